@@ -1,0 +1,463 @@
+"""The one input converter of skpih.
+
+Every public function and estimator passes its trajectory input through
+:func:`check_trajectories` (a set) or :func:`check_trajectory` (a single
+trajectory). They accept the data model of the package and return its
+internal form:
+
+* a list of float64, C-contiguous arrays of shape ``(n_samples_i, n_channels)``
+  with the NaN end padding stripped;
+* for poses (7 channels), the quaternion stored scalar first
+  ``(qw, qx, qy, qz)`` in channels 3 to 6, normalised to unit length and with
+  signs made continuous along the trajectory (the dot product of consecutive
+  quaternions is non-negative).
+
+Accepted inputs for a set of trajectories:
+
+* a list (or tuple) of array-likes, each ``(n_samples_i, n_channels)`` or, for
+  univariate series, ``(n_samples_i,)``;
+* a 3-D array ``(n_trajectories, n_samples, n_channels)``, padded at the end
+  with NaN (tslearn's convention);
+* a 2-D array ``(n_trajectories, n_samples)``: a set of univariate series,
+  possibly NaN padded at the end.
+"""
+
+from numbers import Integral
+
+import numpy as np
+
+__all__ = [
+    "LAYOUTS",
+    "QUATERNION_ORDERS",
+    "POSITION",
+    "QUATERNION",
+    "check_trajectories",
+    "check_trajectory",
+    "resolve_layout",
+    "to_internal_order",
+    "to_user_order",
+    "to_nan_padded",
+    "check_window",
+]
+
+#: Accepted values of the ``layout`` argument.
+LAYOUTS = ("auto", "pose", "position", "generic")
+#: Accepted values of the ``quaternion_order`` argument.
+QUATERNION_ORDERS = ("wxyz", "xyzw")
+#: Channels of the position in a pose or position trajectory.
+POSITION = slice(0, 3)
+#: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
+QUATERNION = slice(3, 7)
+
+_QUAT_NORM_EPS = 1e-12
+
+
+def resolve_layout(n_channels, layout="auto"):
+    """Return the channel layout of trajectories with ``n_channels`` channels.
+
+    Parameters
+    ----------
+    n_channels : int
+        Number of channels of the trajectories.
+    layout : {"auto", "pose", "position", "generic"}, default="auto"
+        ``"auto"`` reads 7 channels as a pose (position + unit quaternion),
+        3 channels as a position and anything else as generic Euclidean
+        channels. ``"generic"`` forces generic channels whatever their count
+        (use it for 7 channels that are not a pose).
+
+    Returns
+    -------
+    layout : {"pose", "position", "generic"}
+        The resolved layout.
+
+    Examples
+    --------
+    >>> resolve_layout(7)
+    'pose'
+    >>> resolve_layout(7, layout="generic")
+    'generic'
+    """
+    if layout not in LAYOUTS:
+        raise ValueError(
+            f"layout must be one of {LAYOUTS}, got {layout!r}."
+        )
+    if layout == "auto":
+        return {7: "pose", 3: "position"}.get(int(n_channels), "generic")
+    expected = {"pose": 7, "position": 3}.get(layout)
+    if expected is not None and n_channels != expected:
+        raise ValueError(
+            f"layout={layout!r} needs {expected} channels, the data have "
+            f"{n_channels}."
+        )
+    return layout
+
+
+def _check_quaternion_order(quaternion_order):
+    if quaternion_order not in QUATERNION_ORDERS:
+        raise ValueError(
+            f"quaternion_order must be one of {QUATERNION_ORDERS}, got "
+            f"{quaternion_order!r}."
+        )
+
+
+def to_internal_order(array, quaternion_order="wxyz"):
+    """Return a copy of pose data with quaternions scalar first.
+
+    Parameters
+    ----------
+    array : ndarray of shape (..., 7)
+        Poses with the quaternion in ``quaternion_order`` in channels 3 to 6.
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Order of the quaternion components in ``array``.
+
+    Returns
+    -------
+    array : ndarray of shape (..., 7)
+        Poses with the quaternion as ``(qw, qx, qy, qz)``.
+    """
+    _check_quaternion_order(quaternion_order)
+    out = np.array(array, dtype=np.float64, copy=True)
+    if quaternion_order == "xyzw":
+        out[..., 3:7] = out[..., [6, 3, 4, 5]]
+    return out
+
+
+def to_user_order(array, quaternion_order="wxyz"):
+    """Return a copy of internal (scalar-first) pose data in the user's order.
+
+    The inverse of :func:`to_internal_order`.
+
+    Parameters
+    ----------
+    array : ndarray of shape (..., 7)
+        Poses with the quaternion as ``(qw, qx, qy, qz)``.
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Order wanted for the returned quaternion components.
+
+    Returns
+    -------
+    array : ndarray of shape (..., 7)
+    """
+    _check_quaternion_order(quaternion_order)
+    out = np.array(array, dtype=np.float64, copy=True)
+    if quaternion_order == "xyzw":
+        out[..., 3:7] = out[..., [4, 5, 6, 3]]
+    return out
+
+
+def _as_float_array(obj, what):
+    """Convert ``obj`` to a float64 array or raise a clear error."""
+    if isinstance(obj, (str, bytes, dict)) or obj is None:
+        raise TypeError(
+            f"{what} must be array-like of numbers, got {type(obj).__name__}."
+        )
+    try:
+        arr = np.asarray(obj)
+    except ValueError as exc:  # ragged nesting
+        raise ValueError(
+            f"{what} is ragged or nested inconsistently: {exc}"
+        ) from None
+    if arr.dtype == object:
+        raise ValueError(
+            f"{what} is ragged or holds non-numeric values (it converts to "
+            "an object array)."
+        )
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(
+            f"{what} must hold real numbers, got dtype {arr.dtype}."
+        )
+    return np.array(arr, dtype=np.float64, order="C", copy=True)
+
+
+def _strip_end_padding(arr, what):
+    """Remove trailing all-NaN rows and reject any remaining non-finite."""
+    finite_rows = np.isfinite(arr).all(axis=1)
+    nan_rows = np.isnan(arr).all(axis=1)
+    # trailing padding: the longest suffix of all-NaN rows
+    n = arr.shape[0]
+    end = n
+    while end > 0 and nan_rows[end - 1]:
+        end -= 1
+    if end == 0:
+        raise ValueError(f"{what} is empty (no samples, or only NaN padding).")
+    if not finite_rows[:end].all():
+        bad = int(np.flatnonzero(~finite_rows[:end])[0])
+        raise ValueError(
+            f"{what} has NaN or inf at sample {bad} (only whole rows of NaN "
+            "at the end are accepted, as padding)."
+        )
+    return np.ascontiguousarray(arr[:end])
+
+
+def _normalise_quaternions(traj, what):
+    q = traj[:, QUATERNION]
+    norms = np.linalg.norm(q, axis=1)
+    bad = np.flatnonzero(norms < _QUAT_NORM_EPS)
+    if bad.size:
+        raise ValueError(
+            f"{what} has a zero-norm quaternion at sample {int(bad[0])}."
+        )
+    q = q / norms[:, None]
+    # sign continuity: flip every quaternion whose dot product with its
+    # predecessor (after that one's own flip) is negative
+    if q.shape[0] > 1:
+        dots = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+        flips = np.concatenate(([1.0], np.where(np.cumsum(dots) % 2, -1.0, 1.0)))
+        q = q * flips[:, None]
+    traj[:, QUATERNION] = q
+    return traj
+
+
+def _finish(traj, layout, quaternion_order, what):
+    if layout == "pose":
+        traj = to_internal_order(traj, quaternion_order)
+        traj = _normalise_quaternions(traj, what)
+    return np.ascontiguousarray(traj, dtype=np.float64)
+
+
+def check_trajectories(
+    X,
+    *,
+    layout="auto",
+    quaternion_order="wxyz",
+    name="X",
+    min_trajectories=1,
+):
+    """Validate a set of trajectories and convert it to the internal form.
+
+    Parameters
+    ----------
+    X : list of array-like of shape (n_samples_i, n_channels) or (n_samples_i,), \
+            or array-like of shape (n_trajectories, n_samples, n_channels) or \
+            (n_trajectories, n_samples)
+        The trajectories. 3-D and 2-D arrays may be padded at the end of the
+        time axis with NaN; a 2-D array is a set of univariate series.
+    layout : {"auto", "pose", "position", "generic"}, default="auto"
+        Channel layout, see :func:`resolve_layout`.
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Order of the quaternion components of pose data: scalar first
+        (default) or scalar last (scipy's order).
+    name : str, default="X"
+        Name of the argument, used in error messages.
+    min_trajectories : int, default=1
+        Minimum number of trajectories required.
+
+    Returns
+    -------
+    trajectories : list of ndarray of shape (n_samples_i, n_channels)
+        float64, C-contiguous, padding stripped; pose quaternions scalar
+        first, unit norm and sign-continuous.
+    layout : {"pose", "position", "generic"}
+        The resolved channel layout.
+
+    Raises
+    ------
+    ValueError
+        If the set is empty, a trajectory is empty or has NaN/inf inside,
+        channel counts differ, data are ragged or a quaternion has zero norm.
+        The message names the trajectory index.
+    TypeError
+        If the data are not numeric.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> X = [np.zeros((4, 3)), np.ones((2, 3))]
+    >>> trajectories, layout = check_trajectories(X)
+    >>> [t.shape for t in trajectories], layout
+    ([(4, 3), (2, 3)], 'position')
+    >>> padded = np.array([[1.0, 2.0, np.nan], [1.0, 2.0, 3.0]])
+    >>> [t.shape for t in check_trajectories(padded)[0]]
+    [(2, 1), (3, 1)]
+    """
+    _check_quaternion_order(quaternion_order)
+    if layout not in LAYOUTS:
+        raise ValueError(f"layout must be one of {LAYOUTS}, got {layout!r}.")
+    if isinstance(X, (str, bytes, dict)) or X is None:
+        raise TypeError(
+            f"{name} must be a list of trajectories or an array, got "
+            f"{type(X).__name__}."
+        )
+    if isinstance(X, np.ndarray) and X.dtype != object:
+        if X.ndim == 2:
+            items = [row[:, None] for row in X]
+        elif X.ndim == 3:
+            items = list(X)
+        else:
+            raise ValueError(
+                f"{name} as an array must be 2-D (n_trajectories, n_samples) "
+                f"or 3-D (n_trajectories, n_samples, n_channels), got shape "
+                f"{X.shape}."
+            )
+    else:
+        try:
+            items = list(X)
+        except TypeError:
+            raise TypeError(
+                f"{name} must be a list of trajectories or an array, got "
+                f"{type(X).__name__}."
+            ) from None
+    if len(items) < max(int(min_trajectories), 1):
+        if not items:
+            raise ValueError(f"{name} is empty: it holds no trajectory.")
+        raise ValueError(
+            f"{name} holds {len(items)} trajectories, at least "
+            f"{min_trajectories} are required."
+        )
+    arrays = []
+    # a list of scalars is one univariate series given flat: reject clearly
+    for i, item in enumerate(items):
+        what = f"{name}[{i}]"
+        if np.isscalar(item) and not isinstance(item, (str, bytes)):
+            raise ValueError(
+                f"{what} is a number, not a trajectory: {name} must be a list "
+                "of trajectories (wrap a single trajectory in a list)."
+            )
+        arr = _as_float_array(item, what)
+        if arr.ndim == 1:
+            arr = arr[:, None]
+        elif arr.ndim != 2:
+            raise ValueError(
+                f"{what} must be 1-D or 2-D (n_samples, n_channels), got "
+                f"shape {arr.shape}."
+            )
+        if arr.shape[1] == 0:
+            raise ValueError(f"{what} has no channels (shape {arr.shape}).")
+        if arr.shape[0] == 0:
+            raise ValueError(f"{what} is empty (no samples).")
+        arrays.append(arr)
+    n_channels = arrays[0].shape[1]
+    for i, arr in enumerate(arrays):
+        if arr.shape[1] != n_channels:
+            raise ValueError(
+                f"{name}[{i}] has {arr.shape[1]} channels, but {name}[0] has "
+                f"{n_channels}: all trajectories need the same channel count."
+            )
+    resolved = resolve_layout(n_channels, layout)
+    out = [
+        _finish(_strip_end_padding(arr, f"{name}[{i}]"), resolved,
+                quaternion_order, f"{name}[{i}]")
+        for i, arr in enumerate(arrays)
+    ]
+    return out, resolved
+
+
+def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
+    """Validate one trajectory and convert it to the internal form.
+
+    Parameters
+    ----------
+    a : array-like of shape (n_samples, n_channels) or (n_samples,)
+        The trajectory; a 1-D array is a univariate series. Trailing rows of
+        NaN are stripped as padding.
+    layout : {"auto", "pose", "position", "generic"}, default="auto"
+        Channel layout, see :func:`resolve_layout`.
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Order of the quaternion components of pose data.
+    name : str, default="a"
+        Name of the argument, used in error messages.
+
+    Returns
+    -------
+    trajectory : ndarray of shape (n_samples, n_channels)
+    layout : {"pose", "position", "generic"}
+
+    Examples
+    --------
+    >>> t, layout = check_trajectory([1.0, 2.0, 3.0])
+    >>> t.shape, layout
+    ((3, 1), 'generic')
+    """
+    _check_quaternion_order(quaternion_order)
+    arr = _as_float_array(a, name)
+    if arr.ndim == 0:
+        raise ValueError(f"{name} must be a trajectory, got a scalar.")
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim != 2:
+        raise ValueError(
+            f"{name} must be 1-D or 2-D (n_samples, n_channels), got shape "
+            f"{arr.shape}."
+        )
+    if arr.shape[0] == 0:
+        raise ValueError(f"{name} is empty (no samples).")
+    if arr.shape[1] == 0:
+        raise ValueError(f"{name} has no channels (shape {arr.shape}).")
+    resolved = resolve_layout(arr.shape[1], layout)
+    traj = _strip_end_padding(arr, name)
+    return _finish(traj, resolved, quaternion_order, name), resolved
+
+
+def check_window(window, n, m, name="window"):
+    """Convert a Sakoe-Chiba ``window`` to an integer radius.
+
+    Parameters
+    ----------
+    window : None, int or float
+        ``None``: no constraint. An int >= 0: the radius in samples. A float
+        in [0, 1]: a fraction of the longer length.
+    n, m : int
+        Lengths of the two series.
+    name : str, default="window"
+        Name of the argument, used in error messages.
+
+    Returns
+    -------
+    radius : int
+        The radius ``r``; ``-1`` means no constraint. For ``n <= m`` the band
+        lets sample ``i`` of the shorter series meet samples ``i - r`` to
+        ``i + (m - n) + r`` of the longer one (tslearn's Sakoe-Chiba mask),
+        so an alignment always exists.
+
+    Examples
+    --------
+    >>> check_window(None, 10, 12), check_window(0, 10, 12), check_window(0.5, 10, 12)
+    (-1, 0, 6)
+    """
+    if window is None:
+        return -1
+    if isinstance(window, (bool, np.bool_)):
+        raise TypeError(f"{name} must be None, an int or a float, got bool.")
+    if isinstance(window, Integral):
+        if window < 0:
+            raise ValueError(f"{name} must be >= 0, got {window}.")
+        radius = int(window)
+    elif isinstance(window, float):
+        if not 0.0 <= window <= 1.0 or not np.isfinite(window):
+            raise ValueError(
+                f"{name} as a float is a fraction of the longer length and "
+                f"must be in [0, 1], got {window}."
+            )
+        radius = int(np.ceil(window * max(n, m)))
+    else:
+        raise TypeError(
+            f"{name} must be None, an int or a float, got "
+            f"{type(window).__name__}."
+        )
+    return radius
+
+
+def to_nan_padded(trajectories):
+    """Stack trajectories into a 3-D array padded at the end with NaN.
+
+    Parameters
+    ----------
+    trajectories : list of ndarray of shape (n_samples_i, n_channels)
+
+    Returns
+    -------
+    X : ndarray of shape (n_trajectories, max_n_samples, n_channels)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> to_nan_padded([np.zeros((1, 2)), np.ones((2, 2))])[0]
+    array([[ 0.,  0.],
+           [nan, nan]])
+    """
+    n_max = max(t.shape[0] for t in trajectories)
+    d = trajectories[0].shape[1]
+    out = np.full((len(trajectories), n_max, d), np.nan)
+    for i, t in enumerate(trajectories):
+        out[i, : t.shape[0]] = t
+    return out
