@@ -146,7 +146,11 @@ def to_user_order(array, quaternion_order="wxyz"):
 
 
 def _as_float_array(obj, what):
-    """Convert ``obj`` to a float64 array or raise a clear error."""
+    """Convert ``obj`` to a new float64 C-contiguous array or raise a clear error.
+
+    Non-numeric values raise a ``ValueError`` (strings) or a ``TypeError``
+    (objects that are not numbers at all, such as dicts), with numpy's reason.
+    """
     if isinstance(obj, (str, bytes, dict)) or obj is None:
         raise TypeError(
             f"{what} must be array-like of numbers, got {type(obj).__name__}."
@@ -157,16 +161,17 @@ def _as_float_array(obj, what):
         raise ValueError(
             f"{what} is ragged or nested inconsistently: {exc}"
         ) from None
-    if arr.dtype == object:
-        raise ValueError(
-            f"{what} is ragged or holds non-numeric values (it converts to "
-            "an object array)."
-        )
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(
-            f"{what} must hold real numbers, got dtype {arr.dtype}."
-        )
-    return np.array(arr, dtype=np.float64, order="C", copy=True)
+    if arr.dtype.kind in "biuf":
+        return np.array(arr, dtype=np.float64, order="C", copy=True)
+    if arr.dtype.kind in "USO":
+        try:
+            return np.array(arr, dtype=np.float64, order="C")
+        except TypeError as exc:
+            raise TypeError(f"{what} holds non-numeric values: {exc}") from None
+        except ValueError as exc:
+            reason = "is ragged or holds non-numeric values"
+            raise ValueError(f"{what} {reason}: {exc}") from None
+    raise TypeError(f"{what} must hold real numbers, got dtype {arr.dtype}.")
 
 
 def _strip_end_padding(arr, what):

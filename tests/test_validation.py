@@ -1,0 +1,208 @@
+"""The one input converter: accepted forms, internal form, and its errors."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+from skpih._validation import (
+    check_trajectories,
+    check_trajectory,
+    check_window,
+    resolve_layout,
+    to_internal_order,
+    to_nan_padded,
+    to_user_order,
+)
+
+
+def _pose(n, rng):
+    q = Rotation.random(n, random_state=rng).as_quat(scalar_first=True)
+    return np.hstack([rng.normal(size=(n, 3)), q])
+
+
+def test_list_of_variable_lengths_is_returned_as_float64_c_contiguous():
+    rng = np.random.default_rng(0)
+    X = [rng.normal(size=(5, 3)).astype(np.float32), rng.integers(0, 5, size=(2, 3))]
+    out, layout = check_trajectories(X)
+    assert layout == "position"
+    assert [t.shape for t in out] == [(5, 3), (2, 3)]
+    for t, x in zip(out, X):
+        assert t.dtype == np.float64 and t.flags.c_contiguous
+        np.testing.assert_array_equal(t, np.asarray(x, dtype=np.float64))
+
+
+def test_nan_padded_3d_array_is_stripped():
+    rng = np.random.default_rng(1)
+    X = [rng.normal(size=(4, 3)), rng.normal(size=(7, 3))]
+    out, _ = check_trajectories(to_nan_padded(X))
+    for t, x in zip(out, X):
+        np.testing.assert_array_equal(t, x)
+
+
+def test_2d_array_is_a_set_of_univariate_series():
+    X = np.arange(12.0).reshape(3, 4)
+    X[1, 3] = np.nan
+    out, layout = check_trajectories(X)
+    assert layout == "generic"
+    assert [t.shape for t in out] == [(4, 1), (3, 1), (4, 1)]
+    np.testing.assert_array_equal(out[2][:, 0], X[2])
+
+
+def test_object_array_of_numbers_is_accepted():
+    X = np.arange(6.0).reshape(2, 3).astype(object)
+    out, _ = check_trajectories(X)
+    np.testing.assert_array_equal(out[1][:, 0], [3.0, 4.0, 5.0])
+
+
+def test_list_of_number_lists_is_univariate():
+    out, _ = check_trajectories([[1, 2, 3], [4, 5]])
+    assert [t.shape for t in out] == [(3, 1), (2, 1)]
+
+
+def test_non_contiguous_and_read_only_input_is_not_modified():
+    rng = np.random.default_rng(2)
+    base = _pose(10, rng)
+    base[:, 3:] *= 3.0  # not unit: the converter normalises a copy
+    view = base[::2]
+    view.flags.writeable = False
+    before = view.copy()
+    out, _ = check_trajectories([view])
+    np.testing.assert_array_equal(view, before)
+    np.testing.assert_allclose(np.linalg.norm(out[0][:, 3:], axis=1), 1.0)
+
+
+def test_layouts():
+    assert resolve_layout(7) == "pose"
+    assert resolve_layout(3) == "position"
+    assert resolve_layout(12) == "generic"
+    assert resolve_layout(7, "generic") == "generic"
+    with pytest.raises(ValueError, match="layout='pose' needs 7 channels"):
+        resolve_layout(3, "pose")
+    with pytest.raises(ValueError, match="layout must be one of"):
+        resolve_layout(3, "cartesian")
+
+
+def test_generic_override_leaves_seven_channels_untouched():
+    x = np.arange(21.0).reshape(3, 7)
+    out, layout = check_trajectories([x], layout="generic")
+    assert layout == "generic"
+    np.testing.assert_array_equal(out[0], x)
+
+
+def test_quaternions_are_unit_scalar_first_and_continuous():
+    rng = np.random.default_rng(3)
+    p = _pose(50, rng)
+    signs = rng.choice([-1.0, 1.0], size=50)
+    p[:, 3:] *= (signs * rng.uniform(0.5, 2.0, size=50))[:, None]
+    out, layout = check_trajectories([p])
+    q = out[0][:, 3:]
+    assert layout == "pose"
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0)
+    assert np.all(np.einsum("ij,ij->i", q[1:], q[:-1]) >= 0)
+    # same rotations as the input (scipy reads the scalar-first input)
+    r_in = Rotation.from_quat(p[:, 3:], scalar_first=True)
+    r_out = Rotation.from_quat(q, scalar_first=True)
+    np.testing.assert_allclose((r_in.inv() * r_out).magnitude(), 0.0, atol=1e-7)
+
+
+def test_scalar_last_order_is_converted_and_back():
+    rng = np.random.default_rng(4)
+    p = _pose(6, rng)
+    xyzw = p.copy()
+    xyzw[:, 3:] = Rotation.from_quat(p[:, 3:], scalar_first=True).as_quat()  # scipy order
+    out, _ = check_trajectories([xyzw], quaternion_order="xyzw")
+    ref, _ = check_trajectories([p])
+    np.testing.assert_allclose(out[0], ref[0])
+    np.testing.assert_allclose(to_user_order(ref[0], "xyzw")[:, 3:] * np.sign(
+        to_user_order(ref[0], "xyzw")[:, 6:7]), xyzw[:, 3:] * np.sign(xyzw[:, 6:7]))
+    np.testing.assert_array_equal(to_internal_order(to_user_order(p, "xyzw"), "xyzw"), p)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    lengths=st.lists(st.integers(1, 20), min_size=1, max_size=5),
+    d=st.sampled_from([1, 3, 7, 12]),
+    seed=st.integers(0, 2**31 - 1),
+)
+def test_padding_round_trip(lengths, d, seed):
+    rng = np.random.default_rng(seed)
+    X = [rng.normal(size=(n, d)) for n in lengths]
+    from_list, _ = check_trajectories(X)
+    from_padded, _ = check_trajectories(to_nan_padded(X))
+    assert len(from_list) == len(from_padded) == len(X)
+    for a, b in zip(from_list, from_padded):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize(
+    "X, exc, message",
+    [
+        ([], ValueError, "X is empty: it holds no trajectory"),
+        ([np.zeros((0, 3))], ValueError, r"X\[0\] is empty"),
+        ([np.zeros((3, 3)), np.zeros((0, 3))], ValueError, r"X\[1\] is empty"),
+        ([np.full((3, 3), np.nan)], ValueError, r"X\[0\] is empty \(no samples, or only NaN"),
+        ([np.array([[0.0, 0, 0], [np.nan, 0, 0], [1, 1, 1]])], ValueError,
+         r"X\[0\] has NaN or inf at sample 1"),
+        ([np.zeros((2, 3)), np.array([[0.0, 0, 0], [np.inf, 0, 0]])], ValueError,
+         r"X\[1\] has NaN or inf at sample 1"),
+        ([np.zeros((2, 3)), np.zeros((2, 4))], ValueError,
+         r"X\[1\] has 4 channels, but X\[0\] has 3"),
+        ([[1.0, [2.0, 3.0]]], ValueError, r"X\[0\] is ragged"),
+        ([np.array([["a", "b"]])], ValueError, r"X\[0\] is ragged or holds non-numeric values"),
+        ([np.array([[1.0, {"a": 1}]], dtype=object)], TypeError,
+         r"X\[0\] holds non-numeric values: .*argument must be a string.* number"),
+        ([np.array([[1j, 2j]])], TypeError, r"X\[0\] must hold real numbers, got dtype complex"),
+        ([np.zeros((2, 3, 1))], ValueError, r"X\[0\] must be 1-D or 2-D"),
+        ([1.0, 2.0], ValueError, r"X\[0\] is a number, not a trajectory"),
+        ("abc", TypeError, "X must be a list of trajectories or an array, got str"),
+        ({"a": 1}, TypeError, "X must be a list of trajectories or an array, got dict"),
+        (None, TypeError, "got NoneType"),
+        (np.zeros((2, 2, 2, 2)), ValueError, "X as an array must be 2-D"),
+        ([np.zeros((2, 0))], ValueError, r"X\[0\] has no channels"),
+    ],
+)
+def test_bad_sets_raise_clear_errors(X, exc, message):
+    with pytest.raises(exc, match=message):
+        check_trajectories(X)
+
+
+def test_zero_norm_quaternion_names_trajectory_and_sample():
+    p = np.zeros((4, 7))
+    p[:, 3] = 1.0
+    p[2, 3:] = 0.0
+    with pytest.raises(ValueError, match=r"X\[1\] has a zero-norm quaternion at sample 2"):
+        check_trajectories([np.hstack([np.zeros((3, 3)), np.tile([1.0, 0, 0, 0], (3, 1))]), p])
+
+
+def test_bad_quaternion_order_and_minimum_count():
+    with pytest.raises(ValueError, match="quaternion_order must be one of"):
+        check_trajectories([np.zeros((2, 7))], quaternion_order="zyxw")
+    with pytest.raises(ValueError, match="at least 2 are required"):
+        check_trajectories([np.zeros((2, 3))], min_trajectories=2)
+
+
+def test_single_trajectory():
+    t, layout = check_trajectory(np.arange(6.0).reshape(3, 2))
+    assert t.shape == (3, 2) and layout == "generic"
+    with pytest.raises(ValueError, match="a is empty"):
+        check_trajectory(np.zeros((0, 3)))
+    with pytest.raises(ValueError, match="b must be a trajectory, got a scalar"):
+        check_trajectory(1.0, name="b")
+    with pytest.raises(ValueError, match="a has NaN or inf at sample 0"):
+        check_trajectory([[np.nan, 1.0], [1.0, 1.0]])
+
+
+def test_window():
+    assert check_window(None, 5, 9) == -1
+    assert check_window(3, 5, 9) == 3
+    assert check_window(0.25, 5, 9) == int(np.ceil(0.25 * 9))
+    with pytest.raises(ValueError, match="window must be >= 0"):
+        check_window(-1, 5, 5)
+    with pytest.raises(ValueError, match=r"must be in \[0, 1\]"):
+        check_window(1.5, 5, 5)
+    with pytest.raises(TypeError, match="window must be None, an int or a float"):
+        check_window("3", 5, 5)
+    with pytest.raises(TypeError, match="got bool"):
+        check_window(True, 5, 5)
