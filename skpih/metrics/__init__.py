@@ -1,0 +1,1 @@
+"""Distances between trajectories: the DTW family."""
