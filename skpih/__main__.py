@@ -1,0 +1,8 @@
+"""``python -m skpih``: the ``skpih`` command line (see :mod:`skpih.cli`)."""
+
+import sys
+
+from .cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,241 @@
+"""Matplotlib figures: trajectories in 3-D and the paper's Figure 2.
+
+matplotlib is imported inside the functions, so importing skpih stays light;
+no function calls ``plt.show()``.
+"""
+
+import numpy as np
+
+from ._validation import POSITION, check_trajectories, check_trajectory
+
+__all__ = ["FIGURE2_OFFSETS", "plot_trajectories_3d", "plot_figure2"]
+
+#: Offsets of the error type of the paper's Figure 2: peg tip at
+#: x = -10 mm, y = +10 mm, no rotation.
+FIGURE2_OFFSETS = {"dx_mm": -10, "dy_mm": 10, "rx_deg": 0, "ry_deg": 0,
+                   "rz_deg": 0}
+
+# Figure 2 of the paper: arithmetic mean blue and dotted, DBA red and solid.
+_AVERAGE_STYLES = (
+    {"color": "tab:blue", "linestyle": ":", "linewidth": 2.5},
+    {"color": "tab:red", "linestyle": "-", "linewidth": 2.5},
+)
+
+
+def _positions(trajectories, layout, name):
+    if layout == "generic":
+        raise ValueError(
+            f"{name} must hold positions (3 channels) or poses (7 channels) "
+            f"to be plotted in 3-D, got {trajectories[0].shape[1]} channels."
+        )
+    return [traj[:, POSITION] for traj in trajectories]
+
+
+def _check_averages(averages, labels):
+    """Return the averages as a list of (label, trajectory) pairs."""
+    if averages is None:
+        if labels is not None:
+            raise ValueError("labels were given without averages.")
+        return []
+    if isinstance(averages, dict):
+        if labels is not None:
+            raise ValueError(
+                "labels must be None when averages is a dict (its keys are "
+                "the labels)."
+            )
+        return list(averages.items())
+    if isinstance(averages, np.ndarray) and averages.ndim == 2:
+        averages = [averages]
+    averages = list(averages)
+    if labels is None:
+        labels = [f"average {k}" for k in range(len(averages))]
+    labels = list(labels)
+    if len(labels) != len(averages):
+        raise ValueError(
+            f"labels has {len(labels)} entries for {len(averages)} averages."
+        )
+    return list(zip(labels, averages))
+
+
+def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
+                         average_styles=None, trajectory_kwargs=None):
+    """Plot the positions of trajectories and their averages in 3-D.
+
+    Parameters
+    ----------
+    X : list of array-like of shape (n_samples_i, 3 or 7) or array-like
+        The trajectories (positions or poses, see
+        :func:`skpih._validation.check_trajectories`); drawn as thin grey
+        lines.
+    averages : None, array-like of shape (n_waypoints, 3 or 7), list of \
+            such arrays, or dict of str to array-like, default=None
+        Average trajectories drawn as thick lines; a dict maps legend labels
+        to averages.
+    labels : list of str or None, default=None
+        Legend labels of the averages when ``averages`` is not a dict
+        (default ``"average 0"``, ...).
+    ax : matplotlib 3-D Axes or None, default=None
+        Axes to draw on (``projection="3d"``); a new figure if None.
+    average_styles : list of dict or None, default=None
+        Line keyword arguments per average; the default draws the first
+        average blue and dotted and the second red and solid, as the paper's
+        Figure 2.
+    trajectory_kwargs : dict or None, default=None
+        Line keyword arguments of the trajectories, updating
+        ``{"color": "0.5", "linewidth": 0.8, "alpha": 0.8}``.
+
+    Returns
+    -------
+    ax : matplotlib 3-D Axes
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 1, 20)[:, None]
+    >>> X = [np.hstack([t, t ** 2, k * t]) for k in range(3)]
+    >>> ax = plot_trajectories_3d(X, averages={"mean": np.mean(X, axis=0)})
+    >>> len(ax.lines), ax.get_legend_handles_labels()[1]
+    (4, ['mean'])
+    """
+    import matplotlib.pyplot as plt
+
+    trajectories, layout = check_trajectories(X)
+    positions = _positions(trajectories, layout, "X")
+    pairs = _check_averages(averages, labels)
+    checked = []
+    for k, (label, average) in enumerate(pairs):
+        average, avg_layout = check_trajectory(average, name=f"averages[{k}]")
+        checked.append((str(label),
+                        _positions([average], avg_layout,
+                                   f"averages[{k}]")[0]))
+    if average_styles is None:
+        average_styles = [
+            _AVERAGE_STYLES[k] if k < len(_AVERAGE_STYLES) else {}
+            for k in range(len(checked))
+        ]
+    average_styles = list(average_styles)
+    if len(average_styles) != len(checked):
+        raise ValueError(
+            f"average_styles has {len(average_styles)} entries for "
+            f"{len(checked)} averages."
+        )
+    if ax is None:
+        ax = plt.figure(figsize=(7, 6)).add_subplot(projection="3d")
+    elif getattr(ax, "name", None) != "3d":
+        raise ValueError(
+            "ax must be a 3-D Axes (created with projection='3d')."
+        )
+    style = {"color": "0.5", "linewidth": 0.8, "alpha": 0.8}
+    style.update(trajectory_kwargs or {})
+    for traj in positions:
+        ax.plot(traj[:, 0], traj[:, 1], traj[:, 2], **style)
+    for (label, average), kwargs in zip(checked, average_styles):
+        ax.plot(average[:, 0], average[:, 1], average[:, 2], label=label,
+                **kwargs)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    if checked:
+        ax.legend(loc="upper left")
+    return ax
+
+
+def _figure2_label(y, error_types):
+    """The label of Figure 2's error type in ``y``, or the first label."""
+    from .datasets import error_type_label
+
+    if error_types is not None and set(FIGURE2_OFFSETS) <= set(
+        error_types.columns
+    ):
+        match = np.ones(len(error_types), dtype=bool)
+        for column, value in FIGURE2_OFFSETS.items():
+            match &= np.isclose(error_types[column].to_numpy(float), value)
+        candidates = [label for label in error_types.index[match]
+                      if label in set(y.tolist())]
+        if candidates:
+            return candidates[0]
+    label = error_type_label(**FIGURE2_OFFSETS)
+    if label in set(y.tolist()):
+        return label
+    return np.unique(y)[0]
+
+
+def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
+                 n_waypoints=150, ax=None):
+    """Plot the paper's Figure 2: one error type's corrections and averages.
+
+    The corrections of one error type as thin lines, with their arithmetic
+    mean after RBF resampling (:func:`skpih.barycenters.mean_trajectory`,
+    blue, dotted) and their DBA average (:func:`skpih.barycenters.dba`, red,
+    solid).
+
+    Parameters
+    ----------
+    data : Bunch or tuple (X, y)
+        Trajectories and error-type labels, e.g. the output of
+        :func:`skpih.datasets.load_peg_in_hole`.
+    label : object or None, default=None
+        Error type to plot. None: the type of the paper's figure (peg tip at
+        x = -10 mm, y = +10 mm, no rotation, :data:`FIGURE2_OFFSETS`), found
+        through ``error_types`` or the simulator's label; if the data hold no
+        such type, the first label in sorted order (the title names the type
+        shown).
+    error_types : pandas.DataFrame or None, default=None
+        Offsets per label (columns ``dx_mm, dy_mm, rx_deg, ry_deg,
+        rz_deg``); defaults to ``data.error_types`` if present.
+    n_kernels : int, default=25
+        RBF kernels of the averages.
+    n_waypoints : int, default=150
+        Waypoints of the averages.
+    ax : matplotlib 3-D Axes or None, default=None
+        Axes to draw on; a new figure if None.
+
+    Returns
+    -------
+    figure : matplotlib Figure
+
+    Examples
+    --------
+    >>> from skpih.datasets import make_peg_in_hole
+    >>> data = make_peg_in_hole(n_corrections=3, random_state=0,
+    ...                         error_types=["x-10_y+10_rx0_ry0_rz0"])
+    >>> figure = plot_figure2(data, n_waypoints=40, n_kernels=10)
+    >>> figure.axes[0].get_title()
+    'x-10_y+10_rx0_ry0_rz0: 3 corrections'
+    """
+    from .barycenters import dba, mean_trajectory
+
+    if hasattr(data, "data") and hasattr(data, "target"):
+        X, y = data.data, data.target
+        if error_types is None:
+            error_types = getattr(data, "error_types", None)
+    elif isinstance(data, (tuple, list)) and len(data) == 2:
+        X, y = data
+    else:
+        raise TypeError(
+            "data must be a Bunch with `data` and `target` or a tuple "
+            f"(X, y), got {type(data).__name__}."
+        )
+    trajectories, _ = check_trajectories(X, name="data")
+    y = np.asarray(y)
+    if y.shape != (len(trajectories),):
+        raise ValueError(
+            f"data has {len(trajectories)} trajectories but labels of shape "
+            f"{y.shape}."
+        )
+    if label is None:
+        label = _figure2_label(y, error_types)
+    members = [traj for traj, lab in zip(trajectories, y) if lab == label]
+    if not members:
+        raise ValueError(
+            f"label {label!r} is not in the data; labels: "
+            f"{np.unique(y).tolist()}."
+        )
+    params = {"n_kernels": n_kernels, "n_waypoints": n_waypoints}
+    averages = {
+        "arithmetic mean": mean_trajectory(members, **params),
+        "DBA": dba(members, **params),
+    }
+    ax = plot_trajectories_3d(members, averages=averages, ax=ax)
+    ax.set_title(f"{label}: {len(members)} corrections")
+    return ax.figure
