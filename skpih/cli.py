@@ -1,7 +1,7 @@
 """The ``skpih`` command line.
 
-``skpih reproduce [--data DIR] [--repeats N] [--seed S] [--out DIR]
-[--jobs J]`` runs the paper's experiment (:func:`skpih.experiments.reproduce`)
+``skpih reproduce [--data DIR] [--repeats N] [--train-size K] [--seed S]
+[--out DIR] [--jobs J]`` runs the paper's experiment (:func:`skpih.experiments.reproduce`)
 and writes its tables and Figure 2.
 """
 
@@ -77,6 +77,11 @@ def build_parser():
     reproduce.add_argument("--repeats", metavar="N", type=_positive_int,
                            default=20,
                            help="number of random splits (default 20)")
+    reproduce.add_argument("--train-size", metavar="K", type=_positive_int,
+                           default=7,
+                           help="training corrections per error type, the "
+                                "rest are test corrections (default 7, as "
+                                "the paper's 7/3 split)")
     reproduce.add_argument("--seed", metavar="S", type=_int, default=0,
                            help="random seed (default 0)")
     reproduce.add_argument("--out", metavar="DIR", default="skpih-results",
@@ -107,6 +112,7 @@ def _reproduce(args):
         description = f"recorded trajectories from the directory {args.data}"
     try:
         results = reproduce(data=data, n_repeats=args.repeats,
+                            train_size=args.train_size,
                             random_state=args.seed, out=args.out,
                             n_jobs=args.jobs, progress=True,
                             description=description)
@@ -135,8 +141,12 @@ def main(argv=None):
     Returns
     -------
     exit_code : int
-        0 on success, 1 if the ``--data`` directory cannot be read. Bad
-        arguments exit with status 2 through argparse.
+        0 on success (and for ``--help``), 1 if the ``--data`` directory
+        cannot be read or does not fit the protocol, 2 for bad arguments
+        (argparse prints the usage error to stderr).
     """
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+        return 0 if exc.code is None else int(exc.code)
     return _reproduce(args)
