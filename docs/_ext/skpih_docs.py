@@ -1,0 +1,283 @@
+"""Local Sphinx helpers of the skpih documentation.
+
+* ``.. markdown-include:: path`` renders the small Markdown file written by
+  ``python benchmarks/run.py`` (headings, paragraphs, lists, pipe tables,
+  images, code fences, inline code, links) without a Markdown parser
+  dependency. A missing file renders a note that says how to produce it.
+* ``.. error-catalogue::`` runs each bad input of its content through the
+  function named in ``:call:`` and tabulates the exception it raises, so the
+  messages shown are the ones the installed library gives.
+* ``.. reproduce-tables::`` runs :func:`skpih.experiments.reproduce` with
+  the defaults of ``skpih reproduce`` on the embedded data and renders
+  :func:`skpih.experiments.format_markdown` (without its title), so the
+  numbers on the page are never typed in.
+* At ``builder-inited`` the API reference (``api.rst``) is compared with the
+  ``__all__`` of every public skpih module: a public name that the reference
+  does not document is reported as a warning, which fails ``sphinx-build -W``.
+"""
+
+import importlib
+import pkgutil
+import re
+from pathlib import Path
+
+from docutils import nodes
+from docutils.parsers.rst import Directive, directives
+from sphinx.util import logging
+
+logger = logging.getLogger(__name__)
+
+_HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
+_IMAGE = re.compile(r"^!\[([^\]]*)\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)\s*$")
+_TABLE_RULE = re.compile(r"^\s*\|?\s*:?-{3,}:?\s*(\|\s*:?-{3,}:?\s*)*\|?\s*$")
+_ADORNMENTS = "~^\"'+"
+
+
+def _inline(text):
+    """Convert Markdown inline markup to reStructuredText."""
+    parts = re.split(r"(`[^`]+`)", text)
+    out = []
+    for part in parts:
+        if part.startswith("`") and part.endswith("`") and len(part) > 1:
+            out.append(f"``{part[1:-1]}``")
+            continue
+        part = re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r"`\1 <\2>`__", part)
+        out.append(part)
+    text = "".join(out)
+    # reST needs whitespace or punctuation around inline markup
+    return re.sub(r"``(?=\w)", r"``\\ ", re.sub(r"(?<=\w)``", r"\\ ``", text))
+
+
+def _split_row(line):
+    line = line.strip()
+    if line.startswith("|"):
+        line = line[1:]
+    if line.endswith("|"):
+        line = line[:-1]
+    return [cell.strip() for cell in line.split("|")]
+
+
+def _image_path(path, md_dir, src_dir):
+    if re.match(r"^[a-z]+://", path):
+        return path
+    target = (md_dir / path).resolve()
+    try:
+        return "/" + target.relative_to(src_dir).as_posix()
+    except ValueError:
+        return path
+
+
+def markdown_to_rst(text, md_dir, src_dir):
+    """Convert the benchmark Markdown to reST lines; return (lines, images)."""
+    lines = text.splitlines()
+    levels = sorted({len(m.group(1)) for m in map(_HEADING.match, lines) if m})
+    adornment = {lvl: _ADORNMENTS[min(i, len(_ADORNMENTS) - 1)]
+                 for i, lvl in enumerate(levels)}
+    out, images, i = [], [], 0
+    while i < len(lines):
+        line = lines[i]
+        heading = _HEADING.match(line)
+        image = _IMAGE.match(line.strip())
+        if line.strip().startswith("```"):
+            out += ["", ".. code-block:: text", ""]
+            i += 1
+            while i < len(lines) and not lines[i].strip().startswith("```"):
+                out.append("   " + lines[i])
+                i += 1
+            out.append("")
+        elif heading:
+            title = _inline(heading.group(2))
+            out += ["", title, adornment[len(heading.group(1))] * len(title), ""]
+        elif image:
+            path = _image_path(image.group(2), md_dir, src_dir)
+            images.append(path)
+            out += ["", f".. image:: {path}", f"   :alt: {image.group(1)}",
+                    "   :width: 100%", ""]
+        elif (line.strip().startswith("|") and i + 1 < len(lines)
+              and _TABLE_RULE.match(lines[i + 1])):
+            header = _split_row(line)
+            rows = []
+            i += 2
+            while i < len(lines) and lines[i].strip().startswith("|"):
+                rows.append(_split_row(lines[i]))
+                i += 1
+            out += ["", ".. list-table::", "   :header-rows: 1", ""]
+            for row in [header] + rows:
+                row = (row + [""] * len(header))[: len(header)]
+                out.append(f"   * - {_inline(row[0]) or ' '}")
+                out += [f"     - {_inline(cell) or ' '}" for cell in row[1:]]
+            out.append("")
+            continue
+        elif line.startswith(">"):
+            out.append(_inline(line.lstrip("> ")))
+        else:
+            out.append(_inline(line))
+        i += 1
+    return out, images
+
+
+class MarkdownInclude(Directive):
+    """Render a benchmark Markdown file (and optionally extra plots)."""
+
+    required_arguments = 1
+    option_spec = {"images": directives.unchanged}
+
+    def run(self):
+        env = self.state.document.settings.env
+        src_dir = Path(env.srcdir).resolve()
+        rel, path = env.relfn2path(self.arguments[0])
+        path = Path(path)
+        if not path.is_file():
+            para = nodes.paragraph(text=(
+                f"{self.arguments[0]} is not in this checkout: run "
+                "`python benchmarks/run.py` to produce the benchmark table "
+                "and plots."))
+            return [nodes.note("", para)]
+        env.note_dependency(rel)
+        rst, images = markdown_to_rst(
+            path.read_text(encoding="utf-8"), path.parent, src_dir)
+        pattern = self.options.get("images")
+        if pattern:
+            for extra in sorted(src_dir.glob(pattern.lstrip("/"))):
+                ref = "/" + extra.relative_to(src_dir).as_posix()
+                if ref not in images:
+                    rst += ["", f".. image:: {ref}", f"   :alt: {extra.stem}",
+                            "   :width: 100%", ""]
+        self.state_machine.insert_input(rst, str(path))
+        return []
+
+
+class ErrorCatalogue(Directive):
+    """Tabulate the errors raised for bad inputs.
+
+    Options: ``:setup:`` Python statements run first, ``:call:`` an
+    expression evaluating to the function to call. Content: one case per
+    line, ``<python expression of the input> ;; <what it means>``.
+    """
+
+    has_content = True
+    option_spec = {"setup": directives.unchanged, "call": directives.unchanged_required}
+
+    def run(self):
+        namespace = {}
+        exec("import numpy as np\n" + self.options.get("setup", ""), namespace)
+        func = eval(self.options["call"], namespace)
+        rows = []
+        for line in self.content:
+            if not line.strip():
+                continue
+            expr, _, meaning = (part.strip() for part in line.partition(";;"))
+            try:
+                func(eval(expr, namespace))
+            except (ValueError, TypeError) as exc:
+                rows.append((expr, type(exc).__name__, str(exc), meaning))
+            else:
+                logger.warning(f"error-catalogue: {expr} raised no error.",
+                               location=(self.state.document.settings.env.docname,
+                                         self.lineno))
+        rst = [".. list-table::", "   :header-rows: 1", "   :widths: 25 10 40 25", "",
+               "   * - input", "     - exception", "     - message", "     - meaning"]
+        for expr, kind, message, meaning in rows:
+            rst += [f"   * - ``{expr}``", f"     - ``{kind}``",
+                    f"     - {_literal(message)}", f"     - {meaning}"]
+        self.state_machine.insert_input(rst, self.state.document.current_source)
+        return []
+
+
+def _literal(text):
+    """An inline literal of ``text`` that reST accepts whatever it contains."""
+    text = " ".join(text.split()).replace("``", "` `")
+    return f":code:`{text.replace('`', chr(92) + '`')}`"
+
+
+class ReproduceTables(Directive):
+    """Run the paper's experiment and render its tables."""
+
+    option_spec = {"repeats": directives.positive_int,
+                   "jobs": directives.positive_int}
+
+    def run(self):
+        import time
+
+        from skpih.experiments import format_markdown, reproduce
+
+        start = time.perf_counter()
+        results = reproduce(n_repeats=self.options.get("repeats", 20),
+                            n_jobs=self.options.get("jobs", 1), progress=False)
+        elapsed = time.perf_counter() - start
+        logger.info(f"reproduce-tables: the experiment took {elapsed:.0f} s")
+        text = format_markdown(results)
+        lines = [line for line in text.splitlines()
+                 if not re.match(r"^#\s", line)]
+        env = self.state.document.settings.env
+        rst, _ = markdown_to_rst("\n".join(lines), Path(env.srcdir),
+                                 Path(env.srcdir))
+        self.state_machine.insert_input(rst, self.state.document.current_source)
+        return []
+
+
+def _documented_names(api_rst):
+    """Fully qualified names listed in the autosummary blocks of ``api.rst``."""
+    names, module, in_block = set(), None, False
+    for line in api_rst.read_text(encoding="utf-8").splitlines():
+        stripped = line.strip()
+        match = re.match(r"^\.\. (?:current)?module:: (\S+)", stripped)
+        if match:
+            module, in_block = match.group(1), False
+        elif stripped.startswith(".. autosummary::"):
+            in_block = True
+        elif in_block and line.startswith("   ") and stripped:
+            if not stripped.startswith(":"):
+                names.add(stripped if "." in stripped and stripped.startswith("skpih")
+                          else f"{module}.{stripped}")
+        elif in_block and stripped and not line.startswith(" "):
+            in_block = False
+    return names
+
+
+def _resolve(qualname):
+    parts = qualname.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for attr in parts[cut:]:
+            obj = getattr(obj, attr)
+        return obj
+    raise ImportError(qualname)
+
+
+def check_api_coverage(app):
+    """Warn about public skpih names that ``api.rst`` does not document."""
+    import skpih
+
+    api_rst = Path(app.srcdir) / "api.rst"
+    documented = set()
+    for qualname in _documented_names(api_rst):
+        try:
+            documented.add(id(_resolve(qualname)))
+        except (ImportError, AttributeError):
+            logger.warning(f"api.rst lists {qualname}, which does not exist.")
+    modules = [skpih] + [
+        importlib.import_module(info.name)
+        for info in pkgutil.walk_packages(skpih.__path__, "skpih.")
+        if not any(p.startswith("_") for p in info.name.split("."))
+    ]
+    for module in modules:
+        for name in getattr(module, "__all__", ()):
+            obj = getattr(module, name, None)
+            if obj is None:
+                logger.warning(f"{module.__name__}.__all__ names {name!r}, "
+                               "which the module does not define.")
+            elif callable(obj) and id(obj) not in documented:
+                logger.warning(f"{module.__name__}.{name} is public but not "
+                               "in the API reference (docs/api.rst).")
+
+
+def setup(app):
+    app.add_directive("markdown-include", MarkdownInclude)
+    app.add_directive("error-catalogue", ErrorCatalogue)
+    app.add_directive("reproduce-tables", ReproduceTables)
+    app.connect("builder-inited", check_api_coverage)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
