@@ -93,6 +93,9 @@ def build_parser():
 
 
 def _reproduce(args):
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only, never a window
     from .experiments import format_markdown, reproduce
 
     if args.data is None:

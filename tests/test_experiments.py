@@ -1,0 +1,325 @@
+"""Tests of skpih.experiments: the paper's protocol, not its scores."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from sklearn.base import clone
+
+from skpih.datasets import make_peg_in_hole
+from skpih.experiments import (
+    PAPER_ACCURACY,
+    default_configurations,
+    format_markdown,
+    reproduce,
+    run_classification,
+    run_novelty,
+    stratified_splits,
+    summarize_classification,
+    summarize_novelty,
+)
+
+LABELS = ["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0",
+          "x+10_y0_rx0_ry0_rz0", "x0_y+10_rx+10_ry0_rz0"]
+SMALL = {"n_waypoints": 30, "n_kernels": 8, "max_iter": 5}
+TRAIN_SIZE = 3
+
+
+@pytest.fixture(scope="module")
+def data():
+    return make_peg_in_hole(n_corrections=5, error_types=LABELS,
+                            random_state=0)
+
+
+@pytest.fixture(scope="module")
+def configurations():
+    return default_configurations(**SMALL)
+
+
+@pytest.fixture(scope="module")
+def classification(data, configurations):
+    return run_classification(data, n_repeats=3, train_size=TRAIN_SIZE,
+                              configurations=configurations, random_state=1,
+                              return_splits=True)
+
+
+@pytest.fixture(scope="module")
+def novelty(data, configurations):
+    subset = {k: configurations[k] for k in ("dba-dtw", "mean-rbf")}
+    return run_novelty(data, train_size=TRAIN_SIZE, configurations=subset,
+                       random_state=1)
+
+
+# --------------------------------------------------------------- splits
+@settings(max_examples=40, deadline=None)
+@given(counts=st.lists(st.integers(2, 12), min_size=1, max_size=6),
+       train_size=st.integers(1, 11), n_repeats=st.integers(1, 4),
+       seed=st.integers(0, 2 ** 31 - 1))
+def test_splits_are_stratified_partitions(counts, train_size, n_repeats,
+                                          seed):
+    y = np.repeat(np.arange(len(counts)), counts)
+    if min(counts) <= train_size:
+        with pytest.raises(ValueError, match="train_size"):
+            stratified_splits(y, n_repeats, train_size, seed)
+        return
+    splits = stratified_splits(y, n_repeats, train_size, seed)
+    assert len(splits) == n_repeats
+    for train, test in splits:
+        assert np.intersect1d(train, test).size == 0
+        np.testing.assert_array_equal(np.sort(np.r_[train, test]),
+                                      np.arange(len(y)))
+        np.testing.assert_array_equal(np.bincount(y[train]),
+                                      np.full(len(counts), train_size))
+        np.testing.assert_array_equal(np.bincount(y[test]),
+                                      np.asarray(counts) - train_size)
+
+
+def test_paper_split_is_7_3_per_type():
+    y = np.repeat(np.arange(12), 10)
+    for train, test in stratified_splits(y, n_repeats=5, random_state=0):
+        assert len(test) == 36
+        assert set(np.bincount(y[train])) == {7}
+        assert set(np.bincount(y[test])) == {3}
+
+
+def test_splits_vary_between_repeats_and_seeds():
+    y = np.repeat(np.arange(12), 10)
+    first = stratified_splits(y, n_repeats=2, random_state=0)
+    assert not np.array_equal(first[0][1], first[1][1])
+    again = stratified_splits(y, n_repeats=2, random_state=0)
+    other = stratified_splits(y, n_repeats=2, random_state=1)
+    for (a, b), (c, d) in zip(first, again):
+        np.testing.assert_array_equal(a, c)
+        np.testing.assert_array_equal(b, d)
+    assert not np.array_equal(first[0][1], other[0][1])
+
+
+def test_returned_splits_are_stratified(data, classification):
+    frame, splits = classification
+    y = np.asarray(data.target)
+    assert len(splits) == 3
+    for train, test in splits:
+        _, train_counts = np.unique(y[train], return_counts=True)
+        _, test_counts = np.unique(y[test], return_counts=True)
+        assert set(train_counts) == {TRAIN_SIZE}
+        assert set(test_counts) == {5 - TRAIN_SIZE}
+    assert set(frame["n_test"]) == {len(LABELS) * (5 - TRAIN_SIZE)}
+    assert set(frame["n_train"]) == {len(LABELS) * TRAIN_SIZE}
+
+
+# ------------------------------------------------------- classification
+def test_every_configuration_and_repeat_is_present(classification,
+                                                   configurations):
+    frame, _ = classification
+    assert list(configurations) == [
+        "mean-rbf", "dba-rbf", "mean-dtw", "dba-dtw", "dba-qdtw",
+        "dba-dtw-k2"]
+    pairs = set(zip(frame["configuration"], frame["repeat"]))
+    assert pairs == {(c, r) for c in configurations for r in range(3)}
+    assert len(frame) == len(pairs)
+    described = frame.drop_duplicates("configuration").set_index(
+        "configuration")
+    assert described.loc["dba-rbf", "similarity"] == "rbf"
+    assert described.loc["mean-dtw", "similarity"] == "dtw"
+    assert described.loc["mean-dtw", "averaging"] == "mean"
+    assert described.loc["dba-qdtw", "similarity"] == "qdtw"
+    assert described.loc["dba-dtw-k2", "n_prototypes_per_class"] == 2
+    assert described.loc["dba-dtw", "n_prototypes_per_class"] == 1
+
+
+def test_accuracies_are_fractions_of_the_test_set(classification):
+    frame, _ = classification
+    assert frame["accuracy"].between(0, 1).all()
+    assert (frame["n_correct"] <= frame["n_test"]).all()
+    np.testing.assert_array_equal(frame["accuracy"],
+                                  frame["n_correct"] / frame["n_test"])
+
+
+@pytest.mark.parametrize("name", ["dba-rbf", "mean-dtw"])
+def test_accuracy_is_nearest_prototype_of_own_type(data, classification,
+                                                   configurations, name):
+    # Recompute one row from the classifier's distances to the prototypes:
+    # a test correction is correct iff the nearest prototype is its type's.
+    frame, splits = classification
+    X, y = data.data, np.asarray(data.target)
+    train, test = splits[1]
+    clf = clone(configurations[name]).fit([X[i] for i in train], y[train])
+    distances = clf.transform([X[i] for i in test])
+    nearest = clf.prototype_labels_[np.argmin(distances, axis=1)]
+    row = frame[(frame["configuration"] == name) & (frame["repeat"] == 1)]
+    assert int(row["n_correct"].iloc[0]) == int(np.sum(nearest == y[test]))
+
+
+def test_same_seed_same_results_other_seed_other_splits(data,
+                                                        configurations,
+                                                        classification):
+    subset = {"mean-dtw": configurations["mean-dtw"]}
+    frame, splits = classification
+    again, again_splits = run_classification(
+        data, n_repeats=3, train_size=TRAIN_SIZE, configurations=subset,
+        random_state=1, return_splits=True)
+    expected = frame[frame["configuration"] == "mean-dtw"].reset_index(
+        drop=True)
+    pd.testing.assert_frame_equal(again, expected)
+    for (a, b), (c, d) in zip(splits, again_splits):
+        np.testing.assert_array_equal(a, c)
+        np.testing.assert_array_equal(b, d)
+    _, other = run_classification(data, n_repeats=1, train_size=TRAIN_SIZE,
+                                  configurations=subset, random_state=2,
+                                  return_splits=True)
+    assert not np.array_equal(other[0][1], splits[0][1])
+
+
+def test_parallel_equals_sequential(data, configurations, classification):
+    subset = {"dba-dtw-k2": configurations["dba-dtw-k2"]}
+    frame, _ = classification
+    parallel = run_classification(data, n_repeats=3, train_size=TRAIN_SIZE,
+                                  configurations=subset, random_state=1,
+                                  n_jobs=2)
+    expected = frame[frame["configuration"] == "dba-dtw-k2"].reset_index(
+        drop=True)
+    pd.testing.assert_frame_equal(parallel, expected)
+
+
+def test_configuration_names_select_defaults(data):
+    frame = run_classification(
+        (data.data, data.target), n_repeats=1, train_size=TRAIN_SIZE,
+        configurations={"mine": default_configurations(**SMALL)["dba-dtw"]})
+    assert frame["configuration"].tolist() == ["mine"]
+    with pytest.raises(ValueError, match="unknown names.*'nope'"):
+        run_classification(data, configurations=["dba-dtw", "nope"])
+
+
+def test_summary_matches_per_repeat_rows(classification):
+    frame, _ = classification
+    summary = summarize_classification(frame).set_index("configuration")
+    assert list(summary.index) == list(dict.fromkeys(frame["configuration"]))
+    for name, group in frame.groupby("configuration"):
+        acc = group["accuracy"].to_numpy()
+        row = summary.loc[name]
+        assert row["n_repeats"] == len(acc)
+        np.testing.assert_allclose(row["accuracy_mean"], np.mean(acc))
+        np.testing.assert_allclose(row["accuracy_std"], np.std(acc, ddof=1))
+        assert row["accuracy_min"] == acc.min()
+        assert row["accuracy_max"] == acc.max()
+    np.testing.assert_array_equal(
+        summary.loc[list(PAPER_ACCURACY), "paper_accuracy"],
+        [27 / 36, 26 / 36, 35 / 36, 1.0])
+    assert summary.loc[["dba-qdtw", "dba-dtw-k2"],
+                       "paper_accuracy"].isna().all()
+
+
+# -------------------------------------------------------------- novelty
+def test_novelty_rows_and_ranges(data, novelty):
+    y = np.asarray(data.target)
+    assert set(zip(novelty["configuration"], novelty["held_out"])) == {
+        (c, label) for c in ("dba-dtw", "mean-rbf") for label in LABELS}
+    for column in ("auc", "detection_rate", "false_alarm_rate"):
+        assert novelty[column].between(0, 1).all(), column
+    for row in novelty.itertuples():
+        assert row.n_novel == np.sum(y == row.held_out)
+        assert row.n_known == (len(LABELS) - 1) * (5 - TRAIN_SIZE)
+
+
+def test_novelty_auc_and_rates_from_scores(data, configurations, novelty):
+    # Recompute one row: same split as the classification's first split.
+    X, y = data.data, np.asarray(data.target)
+    (train, test), = stratified_splits(y, 1, TRAIN_SIZE, 1)
+    held_out = LABELS[2]
+    train = train[y[train] != held_out]
+    known = [X[i] for i in test if y[i] != held_out]
+    novel = [X[i] for i in np.flatnonzero(y == held_out)]
+    clf = clone(configurations["dba-dtw"]).set_params(
+        novelty_threshold="auto").fit([X[i] for i in train], y[train])
+    s_known, s_novel = clf.score_samples(known), clf.score_samples(novel)
+    # Mann-Whitney form of the AUC: P(novel scores lower than known).
+    pairs = s_novel[:, None] - s_known[None, :]
+    auc = np.mean(pairs < 0) + 0.5 * np.mean(pairs == 0)
+    row = novelty[(novelty["configuration"] == "dba-dtw")
+                  & (novelty["held_out"] == held_out)].iloc[0]
+    np.testing.assert_allclose(row["auc"], auc)
+    novel_label = clf.novelty_label if clf.novelty_label is not None \
+        else "novel"
+    assert row["detection_rate"] == np.mean(clf.predict(novel) == novel_label)
+    assert row["false_alarm_rate"] == np.mean(
+        clf.predict(known) == novel_label)
+
+
+def test_novelty_summary_pools_rates(novelty):
+    summary = summarize_novelty(novelty).set_index("configuration")
+    for name, group in novelty.groupby("configuration"):
+        row = summary.loc[name]
+        assert row["n_held_out"] == len(LABELS)
+        np.testing.assert_allclose(row["auc_mean"], group["auc"].mean())
+        flagged = np.sum(group["detection_rate"] * group["n_novel"])
+        np.testing.assert_allclose(row["detection_rate"],
+                                   flagged / group["n_novel"].sum())
+
+
+# ------------------------------------------------------------ reproduce
+def test_reproduce_equals_the_parts(data, configurations, tmp_path):
+    subset = {k: configurations[k] for k in ("mean-rbf", "dba-dtw")}
+    results = reproduce(data, n_repeats=2, train_size=TRAIN_SIZE,
+                        configurations=subset, random_state=3,
+                        out=tmp_path, progress=False)
+    cls = run_classification(data, n_repeats=2, train_size=TRAIN_SIZE,
+                             configurations=subset, random_state=3)
+    nov = run_novelty(data, train_size=TRAIN_SIZE, configurations=subset,
+                      random_state=3)
+    pd.testing.assert_frame_equal(results["classification"], cls)
+    pd.testing.assert_frame_equal(results["novelty"], nov)
+    summary = results["summary"].set_index("configuration")
+    np.testing.assert_array_equal(
+        summary["accuracy_mean"],
+        summarize_classification(cls).set_index("configuration")[
+            "accuracy_mean"])
+    np.testing.assert_array_equal(
+        summary["novelty_auc_mean"],
+        summarize_novelty(nov).set_index("configuration")["auc_mean"])
+    for name in ("results.csv", "results.md", "classification_runs.csv",
+                 "novelty_runs.csv", "figure2.png"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    written = pd.read_csv(tmp_path / "results.csv",
+                          float_precision="round_trip")
+    pd.testing.assert_frame_equal(written, results["summary"],
+                                  check_dtype=False)
+    text = format_markdown(results)
+    assert text == (tmp_path / "results.md").read_text(encoding="utf-8")
+    assert "user-supplied" in text
+    assert "| mean-rbf |" in text and "| dba-dtw |" in text
+
+
+def test_default_data_is_described_as_simulated(monkeypatch):
+    import skpih.datasets
+
+    small = make_peg_in_hole(n_corrections=4, error_types=LABELS[:2],
+                             random_state=0)
+    monkeypatch.setattr(skpih.datasets, "load_peg_in_hole", lambda: small)
+    results = reproduce(n_repeats=1, train_size=TRAIN_SIZE, progress=False,
+                        configurations={"dba-dtw": default_configurations(
+                            **SMALL)["dba-dtw"]})
+    assert "SIMULATED" in results["settings"]["data"]
+    assert "SIMULATED" in format_markdown(results)
+
+
+# ----------------------------------------------------------- bad input
+def test_bad_arguments(data):
+    with pytest.raises(ValueError, match="train_size=5 leaves no test"):
+        run_classification(data, train_size=5)
+    with pytest.raises(ValueError, match="n_repeats must be >= 1"):
+        run_classification(data, n_repeats=0)
+    with pytest.raises(TypeError, match="n_repeats must be an int"):
+        run_classification(data, n_repeats=2.5)
+    with pytest.raises(TypeError, match="data must be None"):
+        run_classification(42)
+    with pytest.raises(ValueError, match="one label per trajectory"):
+        run_classification((data.data, data.target[:-1]))
+    with pytest.raises(ValueError, match="configurations must not be empty"):
+        run_classification(data, configurations={})
+    with pytest.raises(TypeError, match=r"configurations\['x'\]"):
+        run_classification(data, configurations={"x": "dba"})
+    one_type = make_peg_in_hole(n_corrections=4, error_types=LABELS[:1],
+                                random_state=0)
+    with pytest.raises(ValueError, match="at least 2 error types"):
+        run_novelty(one_type, train_size=TRAIN_SIZE)

@@ -1,0 +1,119 @@
+"""Tests of skpih.plotting."""
+
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
+
+from skpih.barycenters import dba, mean_trajectory  # noqa: E402
+from skpih.datasets import make_peg_in_hole  # noqa: E402
+from skpih.plotting import plot_figure2, plot_trajectories_3d  # noqa: E402
+
+FIGURE2 = "x-10_y+10_rx0_ry0_rz0"
+OTHER = "x+10_y0_rx0_ry0_rz0"
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+@pytest.fixture(scope="module")
+def data():
+    return make_peg_in_hole(n_corrections=3, error_types=[OTHER, FIGURE2],
+                            random_state=0)
+
+
+def _line_xyz(line):
+    x, y, z = line.get_data_3d()
+    return np.column_stack([x, y, z])
+
+
+def test_lines_are_the_positions(data):
+    X = data.data[:3]
+    average = np.mean([x[:50] for x in X], axis=0)
+    ax = plot_trajectories_3d(X, averages=[average], labels=["avg"])
+    assert len(ax.lines) == 4
+    for line, traj in zip(ax.lines[:3], X):
+        np.testing.assert_array_equal(_line_xyz(line), traj[:, :3])
+    np.testing.assert_array_equal(_line_xyz(ax.lines[3]), average[:, :3])
+    assert ax.get_legend_handles_labels()[1] == ["avg"]
+    assert ax.name == "3d"
+
+
+def test_draws_on_given_axes_and_styles():
+    figure = plt.figure()
+    ax = figure.add_subplot(projection="3d")
+    t = np.linspace(0, 1, 10)[:, None]
+    X = [np.hstack([t, t, t]), np.hstack([t, -t, t])]
+    out = plot_trajectories_3d(X, averages={"a": X[0], "b": X[1]}, ax=ax,
+                               trajectory_kwargs={"color": "green"})
+    assert out is ax
+    assert ax.lines[0].get_color() == "green"
+    # Figure 2's convention: first average dotted blue, second solid red.
+    assert ax.lines[2].get_linestyle() == ":"
+    assert ax.lines[3].get_linestyle() == "-"
+    assert ax.lines[3].get_color() == "tab:red"
+
+
+def test_figure2_shows_the_papers_type_with_both_averages(data):
+    figure = plot_figure2(data, n_waypoints=40, n_kernels=10)
+    ax = figure.axes[0]
+    members = [x for x, lab in zip(data.data, data.target) if lab == FIGURE2]
+    assert ax.get_title() == f"{FIGURE2}: {len(members)} corrections"
+    assert len(ax.lines) == len(members) + 2
+    for line, traj in zip(ax.lines, members):
+        np.testing.assert_array_equal(_line_xyz(line), traj[:, :3])
+    expected_mean = mean_trajectory(members, n_kernels=10, n_waypoints=40)
+    expected_dba = dba(members, n_kernels=10, n_waypoints=40)
+    np.testing.assert_allclose(_line_xyz(ax.lines[-2]), expected_mean[:, :3])
+    np.testing.assert_allclose(_line_xyz(ax.lines[-1]), expected_dba[:, :3])
+    assert ax.get_legend_handles_labels()[1] == ["arithmetic mean", "DBA"]
+
+
+def test_figure2_label_from_error_types_table(data):
+    # Labels that are not the simulator's: found through the offsets table.
+    renamed = np.where(data.target == FIGURE2, "paper-type", "other-type")
+    table = pd.DataFrame(
+        {"dx_mm": [10, -10], "dy_mm": [0, 10], "rx_deg": 0, "ry_deg": 0,
+         "rz_deg": 0}, index=["other-type", "paper-type"])
+    figure = plot_figure2((data.data, renamed), error_types=table,
+                          n_waypoints=30, n_kernels=8)
+    assert figure.axes[0].get_title().startswith("paper-type:")
+    figure = plot_figure2((data.data, renamed), n_waypoints=30, n_kernels=8)
+    assert figure.axes[0].get_title().startswith("other-type:")  # sorted
+    figure = plot_figure2(data, label=OTHER, n_waypoints=30, n_kernels=8)
+    assert figure.axes[0].get_title().startswith(OTHER)
+
+
+def test_bad_input(data):
+    t = np.linspace(0, 1, 10)[:, None]
+    with pytest.raises(ValueError, match="3 channels.*7 channels"):
+        plot_trajectories_3d([np.hstack([t, t])])
+    with pytest.raises(ValueError, match="labels has 2 entries for 1"):
+        plot_trajectories_3d([np.hstack([t, t, t])],
+                             averages=[np.hstack([t, t, t])],
+                             labels=["a", "b"])
+    with pytest.raises(ValueError, match="ax must be a 3-D Axes"):
+        plot_trajectories_3d([np.hstack([t, t, t])],
+                             ax=plt.figure().add_subplot())
+    with pytest.raises(ValueError, match="label 'nope' is not in the data"):
+        plot_figure2(data, label="nope")
+    with pytest.raises(TypeError, match="data must be a Bunch"):
+        plot_figure2(data.data)
+
+
+def test_importing_skpih_does_not_import_pyplot():
+    code = ("import sys, skpih, skpih.plotting, skpih.experiments, skpih.cli;"
+            "print('matplotlib.pyplot' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.strip() == "False"
