@@ -1,0 +1,38 @@
+"""Data sets: the simulated peg-in-hole database and readers for recorded data.
+
+* :func:`make_peg_in_hole` simulates the paper's exception database;
+  :func:`load_peg_in_hole` is the embedded default (fixed seed).
+* :func:`load_trajectory_directory` / :func:`save_trajectory_directory` read
+  and write a directory of trajectory files with a ``manifest.csv``;
+  :func:`from_dataframe` converts long-format pandas data.
+"""
+
+from ._io import from_dataframe, load_trajectory_directory, save_trajectory_directory
+from ._simulator import (
+    CORRECTION_MODES,
+    DEFAULT_RANDOM_STATE,
+    ERROR_TYPES,
+    GOAL_QUATERNION,
+    HOLE_POSITION,
+    INSERTION_DEPTH,
+    START_HEIGHT,
+    error_type_label,
+    load_peg_in_hole,
+    make_peg_in_hole,
+)
+
+__all__ = [
+    "CORRECTION_MODES",
+    "DEFAULT_RANDOM_STATE",
+    "ERROR_TYPES",
+    "GOAL_QUATERNION",
+    "HOLE_POSITION",
+    "INSERTION_DEPTH",
+    "START_HEIGHT",
+    "error_type_label",
+    "from_dataframe",
+    "load_peg_in_hole",
+    "load_trajectory_directory",
+    "make_peg_in_hole",
+    "save_trajectory_directory",
+]
