@@ -1,0 +1,643 @@
+"""Behaviour of the prototype classifiers (issue 3 acceptance points, issue 7).
+
+Reference values come from the public building blocks (rbf_encode/decode,
+dba, mean_trajectory), from tslearn's DTW, or from closed forms written here
+(paper Eq. 1 + 2), never from the classifiers themselves.
+"""
+
+import pickle
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import joblib
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose, assert_array_equal
+from scipy.spatial.transform import Rotation
+from scipy.special import softmax
+from sklearn.exceptions import NotFittedError
+from tslearn.metrics import dtw as tslearn_dtw
+
+import skpih
+import skpih._prototypes as prototypes_module
+from skpih.barycenters import dba, mean_trajectory
+from skpih.classification import (
+    DBAPrototypeClassifier,
+    InconsistentVersionWarning,
+    RBFWeightClassifier,
+)
+from skpih.rbf import rbf_decode, rbf_encode
+
+# small and fast settings used throughout
+FAST = dict(n_kernels=8, n_waypoints=30, max_iter=5)
+CLASSIFIERS = [DBAPrototypeClassifier, RBFWeightClassifier]
+
+SHAPES = {
+    "line": lambda s: np.column_stack([s, 0 * s, 0 * s]),
+    "arc": lambda s: np.column_stack(
+        [0.5 * np.cos(np.pi * s), 0.5 * np.sin(np.pi * s), -0.5 * s]
+    ),
+    "lift": lambda s: np.column_stack([0 * s, s, 0.4 * np.sin(np.pi * s)]),
+    "dive": lambda s: np.column_stack([-s, -0.5 * s, -0.6 * s ** 2]),
+}
+AXES = {"line": [0, 0, 1], "arc": [1, 0, 0], "lift": [0, 1, 0], "dive": [1, 1, 0]}
+
+
+def make_set(shapes, n_per_class, seed=0, pose=False, noise=0.01):
+    """Noisy, time-warped, variable-length demonstrations of each shape."""
+    rng = np.random.default_rng(seed)
+    X, y = [], []
+    for label in shapes:
+        for _ in range(n_per_class):
+            n = int(rng.integers(35, 60))
+            s = np.linspace(0.0, 1.0, n) ** rng.uniform(0.8, 1.25)
+            traj = SHAPES[label](s) + noise * rng.standard_normal((n, 3))
+            if pose:
+                axis = np.asarray(AXES[label], float)
+                rotvec = np.outer(0.8 * s, axis / np.linalg.norm(axis))
+                q = Rotation.from_rotvec(rotvec).as_quat(scalar_first=True)
+                q *= rng.choice([-1.0, 1.0])  # quaternion sign is arbitrary
+                traj = np.hstack([traj, q])
+            X.append(traj)
+            y.append(label)
+    return X, np.asarray(y)
+
+
+def resampled(traj, n_kernels, n_waypoints):
+    return rbf_decode(rbf_encode(traj, n_kernels), n_waypoints)
+
+
+def per_axis_dtw(a, b):
+    """Paper Eq. 3 with tslearn's 1-D DTW on each positional axis."""
+    return np.sqrt(sum(tslearn_dtw(a[:, k], b[:, k]) ** 2 for k in range(3)))
+
+
+def rbf_sm(wa, wb, orientation_weight=1.0):
+    """Paper Eq. 1 + Eq. 2 on RBF weights, written out."""
+    eq1 = np.sqrt(np.sum((wa[:, :3] - wb[:, :3]) ** 2))
+    if wa.shape[1] == 3:
+        return eq1
+    qa = wa[:, 3:] / np.linalg.norm(wa[:, 3:], axis=1, keepdims=True)
+    qb = wb[:, 3:] / np.linalg.norm(wb[:, 3:], axis=1, keepdims=True)
+    theta = 2 * np.arccos(np.minimum(1.0, np.abs(np.sum(qa * qb, axis=1))))
+    return eq1 + orientation_weight * np.sqrt(np.sum(theta ** 2))
+
+
+@pytest.fixture(scope="module")
+def data():
+    X, y = make_set(["line", "arc", "lift"], 5, seed=0)
+    Xt, yt = make_set(["line", "arc", "lift"], 3, seed=1)
+    return X, y, Xt, yt
+
+
+@pytest.fixture(scope="module")
+def pose_data():
+    X, y = make_set(["line", "arc", "lift"], 4, seed=2, pose=True)
+    Xt, yt = make_set(["line", "arc", "lift"], 3, seed=3, pose=True)
+    return X, y, Xt, yt
+
+
+# --------------------------------------------------------------------------
+# accuracy, fitted attributes, wiring to the building blocks
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.parametrize("averaging", ["dba", "mean"])
+def test_separated_classes_are_recognised(Classifier, averaging, data, pose_data):
+    for X, y, Xt, yt in (data, pose_data):
+        clf = Classifier(averaging=averaging, **FAST).fit(X, y)
+        assert clf.score(Xt, yt) == 1.0
+        assert clf.score(X, y) == 1.0
+
+
+@pytest.mark.parametrize("metric", ["dtw", "dtw_per_axis", "qdtw"])
+def test_dba_classifier_metrics_on_poses(metric, pose_data):
+    X, y, Xt, yt = pose_data
+    clf = DBAPrototypeClassifier(metric=metric, **FAST).fit(X, y)
+    assert clf.score(Xt, yt) == 1.0
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_fitted_attributes(Classifier, pose_data):
+    X, y, _, _ = pose_data
+    clf = Classifier(**FAST).fit(X, y)
+    assert_array_equal(clf.classes_, np.unique(y))
+    assert clf.prototypes_.shape == (3, 30, 7)
+    assert_array_equal(clf.prototype_labels_, clf.classes_)
+    assert clf.n_channels_in_ == 7
+    assert clf.layout_ == "pose"
+    assert not hasattr(clf, "n_features_in_")  # no meaning for poses
+    assert not hasattr(clf, "thresholds_")
+    assert_allclose(np.linalg.norm(clf.prototypes_[..., 3:], axis=-1), 1.0)
+    if Classifier is RBFWeightClassifier:
+        assert clf.prototype_weights_.shape == (3, 8, 7)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_prototypes_are_the_class_averages(Classifier, pose_data):
+    X, y, _, _ = pose_data
+    for averaging in ("dba", "mean"):
+        clf = Classifier(averaging=averaging, **FAST).fit(X, y)
+        for label, prototype in zip(clf.prototype_labels_, clf.prototypes_):
+            members = [t for t, lab in zip(X, y) if lab == label]
+            if averaging == "dba":
+                expected = dba(members, max_iter=5, n_kernels=8, n_waypoints=30)
+            else:
+                expected = mean_trajectory(members, n_kernels=8, n_waypoints=30)
+            assert_allclose(prototype, expected, atol=1e-12)
+
+
+def test_dba_classifier_distance_is_per_axis_dtw_of_resampled_paths(data):
+    X, y, Xt, _ = data
+    clf = DBAPrototypeClassifier(**FAST).fit(X, y)
+    D = clf.transform(Xt)
+    expected = np.array([
+        [per_axis_dtw(resampled(q, 8, 30), p) for p in clf.prototypes_] for q in Xt
+    ])
+    assert_allclose(D, expected, rtol=1e-10, atol=1e-12)
+    raw = DBAPrototypeClassifier(resample_queries=False, **FAST).fit(X, y)
+    expected_raw = np.array(
+        [[per_axis_dtw(q, p) for p in raw.prototypes_] for q in Xt]
+    )
+    assert_allclose(raw.transform(Xt), expected_raw, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("orientation_weight", [1.0, 0.25])
+def test_rbf_classifier_distance_is_paper_eq1_plus_eq2(orientation_weight, pose_data):
+    X, y, Xt, _ = pose_data
+    clf = RBFWeightClassifier(orientation_weight=orientation_weight, **FAST)
+    clf.fit(X, y)
+    weights = [rbf_encode(p, 8) for p in clf.prototypes_]
+    assert_allclose(clf.prototype_weights_, np.stack(weights), atol=1e-12)
+    expected = np.array([
+        [rbf_sm(rbf_encode(q, 8), w, orientation_weight) for w in weights]
+        for q in Xt
+    ])
+    assert_allclose(clf.transform(Xt), expected, rtol=1e-10, atol=1e-12)
+
+
+def test_rbf_classifier_position_only_uses_eq1(data):
+    X, y, Xt, _ = data
+    clf = RBFWeightClassifier(**FAST).fit(X, y)
+    expected = np.array([
+        [rbf_sm(rbf_encode(q, 8), rbf_encode(p, 8)) for p in clf.prototypes_]
+        for q in Xt
+    ])
+    assert_allclose(clf.transform(Xt), expected, rtol=1e-10, atol=1e-12)
+
+
+# --------------------------------------------------------------------------
+# transform / decision_function / predict_proba / score_samples
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_scores_follow_the_distances(Classifier, data):
+    X, y, Xt, _ = data
+    clf = Classifier(n_prototypes_per_class=2, random_state=0, **FAST).fit(X, y)
+    D = clf.transform(Xt)
+    assert D.shape == (len(Xt), clf.prototypes_.shape[0])
+    assert np.all(D >= 0)
+    per_class = np.column_stack(
+        [D[:, clf.prototype_labels_ == c].min(axis=1) for c in clf.classes_]
+    )
+    assert_allclose(clf.decision_function(Xt), -per_class)
+    assert_allclose(clf.score_samples(Xt), -D.min(axis=1))
+    assert_allclose(
+        clf.predict_proba(Xt), softmax(-per_class / clf.temperature_, axis=1)
+    )
+    assert_array_equal(clf.predict(Xt), clf.classes_[np.argmin(per_class, axis=1)])
+    assert_array_equal(clf.predict(Xt), clf.prototype_labels_[D.argmin(axis=1)])
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_binary_decision_function_follows_sklearn(Classifier, data):
+    X, y, Xt, _ = data
+    keep = y != "lift"
+    clf = Classifier(**FAST).fit([t for t, k in zip(X, keep) if k], y[keep])
+    D = clf.transform(Xt)
+    decision = clf.decision_function(Xt)
+    assert decision.shape == (len(Xt),)
+    assert_allclose(decision, D[:, 0] - D[:, 1])
+    assert_array_equal(clf.predict(Xt), clf.classes_[(decision > 0).astype(int)])
+    proba = clf.predict_proba(Xt)
+    assert_allclose(proba[:, 1], 1 / (1 + np.exp(-decision / clf.temperature_)))
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_auto_temperature_is_median_own_class_distance(Classifier, data):
+    X, y, _, _ = data
+    clf = Classifier(**FAST).fit(X, y)
+    D = clf.transform(X)
+    own = D[np.arange(len(X)), np.searchsorted(clf.classes_, y)]
+    assert clf.temperature_ == pytest.approx(np.median(own), rel=1e-12)
+    fixed = Classifier(temperature=0.5, **FAST).fit(X, y)
+    assert fixed.temperature_ == 0.5
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_auto_temperature_falls_back_to_one(Classifier):
+    a = np.column_stack([np.linspace(0, 1, 20)] * 3)
+    X = [a, a, a[::-1], a[::-1]]
+    clf = Classifier(**FAST).fit(X, [0, 0, 1, 1])
+    assert clf.temperature_ == 1.0
+
+
+# --------------------------------------------------------------------------
+# one demonstration, multi-modal classes
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_class_with_one_demonstration(Classifier, data):
+    X, y, Xt, yt = data
+    X1 = [X[0]] + [t for t, lab in zip(X, y) if lab != "line"]
+    y1 = np.concatenate([["line"], y[y != "line"]])
+    clf = Classifier(**FAST).fit(X1, y1)
+    line = list(clf.classes_).index("line")
+    assert_allclose(clf.prototypes_[line], resampled(X[0], 8, 30), atol=1e-12)
+    assert clf.score(Xt, yt) == 1.0
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_multimodal_classes_get_one_prototype_per_mode(Classifier):
+    Xa, _ = make_set(["line", "dive"], 4, seed=4)  # one class, two modes
+    Xb, _ = make_set(["arc"], 4, seed=5)
+    Xc, _ = make_set(["lift"], 1, seed=6)  # fewer demonstrations than k
+    X = Xa + Xb + Xc
+    y = ["a"] * 8 + ["b"] * 4 + ["c"]
+    clf = Classifier(n_prototypes_per_class=2, random_state=0, **FAST).fit(X, y)
+    assert_array_equal(clf.prototype_labels_, ["a", "a", "b", "b", "c"])
+    assert clf.prototypes_.shape == (5, 30, 3)
+    # each mode of class a has its own prototype: the nearest prototype of
+    # every "line" demonstration is one of them, that of "dive" the other
+    D = clf.transform(Xa)
+    nearest = D[:, :2].argmin(axis=1)
+    assert len(set(nearest[:4])) == 1 and len(set(nearest[4:])) == 1
+    assert nearest[0] != nearest[4]
+    # the single demonstration of class c is its prototype
+    assert_allclose(clf.prototypes_[4], resampled(Xc[0], 8, 30), atol=1e-12)
+    # a class with k demonstrations: one prototype per demonstration
+    clf3 = Classifier(n_prototypes_per_class=4, **FAST).fit(X, y)
+    assert_array_equal(np.unique(clf3.prototype_labels_, return_counts=True)[1],
+                       [4, 4, 1])
+    for j, t in zip(np.flatnonzero(clf3.prototype_labels_ == "b"), Xb):
+        assert_allclose(clf3.prototypes_[j], resampled(t, 8, 30), atol=1e-12)
+
+
+# --------------------------------------------------------------------------
+# incremental learning
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.parametrize("novelty_threshold", [None, "auto"])
+def test_partial_fit_equals_fit_on_all_data(Classifier, novelty_threshold):
+    X, y = make_set(["line", "arc", "lift"], 5, seed=7)
+    params = dict(n_prototypes_per_class=2, novelty_threshold=novelty_threshold,
+                  random_state=3, **FAST)
+    full = Classifier(**params).fit(X, y)
+    inc = Classifier(**params)
+    first = y != "lift"
+    idx = np.flatnonzero(first)
+    inc.partial_fit([X[i] for i in idx[:6]], y[idx[:6]])
+    inc.partial_fit([X[i] for i in idx[6:]], y[idx[6:]])
+    inc.partial_fit([X[i] for i in np.flatnonzero(~first)], y[~first])  # new class
+    assert_array_equal(inc.classes_, full.classes_)
+    assert_array_equal(inc.prototype_labels_, full.prototype_labels_)
+    assert_array_equal(inc.prototypes_, full.prototypes_)
+    assert inc.temperature_ == full.temperature_
+    if novelty_threshold is not None:
+        assert_array_equal(inc.thresholds_, full.thresholds_)
+    Xt, _ = make_set(["line", "arc", "lift", "dive"], 2, seed=8)
+    assert_array_equal(inc.predict(Xt), full.predict(Xt))
+    assert_array_equal(inc.decision_function(Xt), full.decision_function(Xt))
+
+
+def test_partial_fit_recomputes_only_classes_with_new_data(data, monkeypatch):
+    X, y, _, _ = data
+    clf = DBAPrototypeClassifier(**FAST).fit(X, y)
+    before = clf.prototypes_.copy()
+    averaged = []
+
+    def counting_dba(demos, **kwargs):
+        averaged.append(len(demos))
+        return dba(demos, **kwargs)
+
+    monkeypatch.setattr(prototypes_module, "dba", counting_dba)
+    new, _ = make_set(["arc"], 2, seed=9)
+    clf.partial_fit(new, ["arc", "arc"])
+    assert averaged == [7]  # only class "arc" (5 + 2 demonstrations)
+    arc = list(clf.classes_).index("arc")
+    others = [c for c in range(3) if c != arc]
+    assert_array_equal(clf.prototypes_[others], before[others])
+    assert not np.array_equal(clf.prototypes_[arc], before[arc])
+    # a changed parameter recomputes every class
+    averaged.clear()
+    clf.set_params(max_iter=4).partial_fit(new[:1], ["arc"])
+    assert sorted(averaged) == [5, 5, 8]
+
+
+def test_partial_fit_rejects_inconsistent_data(data):
+    X, y, _, _ = data
+    clf = DBAPrototypeClassifier(**FAST).fit(X, y)
+    with pytest.raises(ValueError, match="X has 7 channels .* 3 channels"):
+        clf.partial_fit([np.zeros((5, 7)) + [0, 0, 0, 1, 0, 0, 0]], ["line"])
+    with pytest.raises(ValueError, match="mixes string and non-string labels"):
+        clf.partial_fit(X[:1], [1])
+    with pytest.raises(ValueError, match="not in classes"):
+        clf.partial_fit(X[:1], ["new"], classes=["line", "arc"])
+    # the failed calls left the model as it was
+    assert_array_equal(clf.classes_, np.unique(y))
+
+
+# --------------------------------------------------------------------------
+# invariances and determinism (issue 7)
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_invariant_to_quaternion_signs_and_padding(Classifier, pose_data):
+    X, y, Xt, _ = pose_data
+    clf = Classifier(orientation="qdtw", **FAST).fit(X, y)
+    flipped = [np.hstack([t[:, :3], -t[:, 3:]]) for t in Xt]
+    assert_allclose(clf.transform(flipped), clf.transform(Xt), atol=1e-12)
+    n = max(len(t) for t in Xt)
+    padded = np.full((len(Xt), n + 3, 7), np.nan)
+    for i, t in enumerate(Xt):
+        padded[i, : len(t)] = t
+    assert_array_equal(clf.transform(padded), clf.transform(Xt))
+    refit = Classifier(orientation="qdtw", **FAST).fit(
+        [np.hstack([t[:, :3], -t[:, 3:]]) for t in X], y
+    )
+    assert_allclose(refit.transform(Xt), clf.transform(Xt), atol=1e-10)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_quaternion_order(Classifier, pose_data):
+    X, y, Xt, _ = pose_data
+    wxyz = Classifier(**FAST).fit(X, y)
+    to_xyzw = [np.hstack([t[:, :3], t[:, [4, 5, 6, 3]]]) for t in X]
+    xyzw = Classifier(quaternion_order="xyzw", **FAST).fit(to_xyzw, y)
+    assert_allclose(xyzw.prototypes_[..., [6, 3, 4, 5]], wxyz.prototypes_[..., 3:])
+    assert_allclose(xyzw.prototypes_[..., :3], wxyz.prototypes_[..., :3])
+    queries = [np.hstack([t[:, :3], t[:, [4, 5, 6, 3]]]) for t in Xt]
+    assert_allclose(xyzw.transform(queries), wxyz.transform(Xt), atol=1e-12)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_predictions_invariant_to_training_order(Classifier, data):
+    X, y, Xt, _ = data
+    order = np.random.default_rng(0).permutation(len(X))
+    a = Classifier(**FAST).fit(X, y)
+    b = Classifier(**FAST).fit([X[i] for i in order], y[order])
+    assert_array_equal(a.predict(Xt), b.predict(Xt))
+    assert_allclose(a.transform(Xt), b.transform(Xt), rtol=1e-8)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_deterministic_with_random_state_and_threads(Classifier, data):
+    X, y, Xt, _ = data
+    params = dict(n_prototypes_per_class=2, random_state=42, **FAST)
+    a = Classifier(**params).fit(X, y)
+    b = Classifier(**params).fit(X, y)
+    c = Classifier(n_jobs=2, **params).fit(X, y)
+    for other in (b, c):
+        assert_array_equal(a.prototypes_, other.prototypes_)
+        assert_array_equal(a.transform(Xt), other.transform(Xt))
+    assert_array_equal(c.predict(Xt), a.predict(Xt))
+
+
+@pytest.mark.parametrize("metric", ["dtw_per_axis", "dtw"])
+@pytest.mark.parametrize("window", [None, 3])
+def test_pruned_search_equals_exhaustive(metric, window):
+    shapes = list(SHAPES)
+    X, y = make_set(shapes, 6, seed=10, noise=0.05)
+    Xt, _ = make_set(shapes, 4, seed=11, noise=0.05)
+    params = dict(metric=metric, window=window, n_prototypes_per_class=5,
+                  random_state=0, **FAST)
+    pruned = DBAPrototypeClassifier(prune=True, **params).fit(X, y)
+    full = DBAPrototypeClassifier(prune=False, **params).fit(X, y)
+    assert pruned.prototypes_.shape[0] == 20
+    assert_array_equal(pruned.predict(Xt), full.predict(Xt))
+    assert_array_equal(pruned.score_samples(Xt), full.score_samples(Xt))
+    D = full.transform(Xt)
+    assert_array_equal(pruned.predict(Xt), full.prototype_labels_[D.argmin(axis=1)])
+    assert_allclose(-pruned.score_samples(Xt), D.min(axis=1), rtol=1e-12)
+
+
+# --------------------------------------------------------------------------
+# bad input catalogue (issue 7)
+# --------------------------------------------------------------------------
+
+BAD_PARAMS = [
+    ("averaging", "median"),
+    ("n_kernels", 0),
+    ("n_kernels", 2.5),
+    ("n_waypoints", 0),
+    ("parametrization", "space"),
+    ("window", -1),
+    ("window", 1.5),
+    ("window", "wide"),
+    ("max_iter", 0),
+    ("tol", -1.0),
+    ("orientation", "euler"),
+    ("n_prototypes_per_class", 0),
+    ("novelty_threshold", "high"),
+    ("novelty_threshold", 0.0),
+    ("novelty_threshold", -1.0),
+    ("novelty_quantile", 1.5),
+    ("novelty_margin", 0.0),
+    ("temperature", 0.0),
+    ("temperature", "hot"),
+    ("orientation_weight", -0.1),
+    ("layout", "joint"),
+    ("quaternion_order", "zyxw"),
+    ("n_jobs", "many"),
+    ("random_state", "seed"),
+]
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.parametrize("param, value", BAD_PARAMS)
+def test_bad_parameter_names_the_parameter(Classifier, param, value, data):
+    X, y, _, _ = data
+    clf = Classifier(**{param: value})
+    with pytest.raises(ValueError, match=f"The '{param}' parameter of {Classifier.__name__}"):
+        clf.fit(X, y)
+    with pytest.raises(ValueError, match=f"The '{param}' parameter"):
+        Classifier(**{param: value}).partial_fit(X, y)
+
+
+@pytest.mark.parametrize(
+    "param, value",
+    [("metric", "euclidean"), ("resample_queries", "yes"), ("prune", 1.0)],
+)
+def test_bad_dba_classifier_parameter(param, value, data):
+    X, y, _, _ = data
+    with pytest.raises(ValueError, match=f"The '{param}' parameter"):
+        DBAPrototypeClassifier(**{param: value}).fit(X, y)
+
+
+@pytest.mark.parametrize(
+    "Classifier, params, match",
+    [
+        (DBAPrototypeClassifier, {"metric": "qdtw"}, "metric='qdtw' needs poses"),
+        (DBAPrototypeClassifier, {"orientation": "qdtw"},
+         "orientation='qdtw' needs poses"),
+        (RBFWeightClassifier, {"orientation": "qdtw"},
+         "orientation='qdtw' needs poses"),
+    ],
+)
+def test_pose_only_options_on_positions(Classifier, params, match, data):
+    X, y, _, _ = data
+    with pytest.raises(ValueError, match=match):
+        Classifier(**params, **FAST).fit(X, y)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_bad_data(Classifier, data):
+    X, y, Xt, _ = data
+    clf = Classifier(**FAST)
+    with pytest.raises(NotFittedError):
+        clf.predict(Xt)
+    for method in ("transform", "decision_function", "predict_proba",
+                   "score_samples"):
+        with pytest.raises(NotFittedError):
+            getattr(clf, method)(Xt)
+    with pytest.raises(ValueError, match="X holds 15 trajectories, y holds 14"):
+        clf.fit(X, y[:-1])
+    with pytest.raises(ValueError, match="requires y to be passed"):
+        clf.fit(X, None)
+    with pytest.raises(ValueError, match="only one class"):
+        clf.fit(X, ["line"] * len(X))
+    with pytest.raises(ValueError, match="Unknown label type"):
+        clf.fit(X, np.linspace(0, 1, len(X)))
+    with pytest.raises(ValueError, match=r"X\[1\] has NaN or inf at sample 2"):
+        bad = [t.copy() for t in X]
+        bad[1][2, 0] = np.nan
+        clf.fit(bad, y)
+    with pytest.raises(ValueError, match="X is empty"):
+        clf.fit([], [])
+    with pytest.raises(TypeError, match="X must be a list of trajectories"):
+        clf.fit("trajectories", y)
+    with pytest.raises(TypeError, match="sparse input is not supported"):
+        from scipy.sparse import csr_matrix
+        clf.fit(csr_matrix(np.ones((4, 5))), [0, 0, 1, 1])
+    clf.fit(X, y)
+    with pytest.raises(ValueError, match="X has 7 channels, but .* 3 channels"):
+        clf.predict([np.hstack([t, np.ones((len(t), 4))]) for t in Xt])
+    with pytest.raises(ValueError, match="X has 1 channels"):
+        clf.transform(np.ones((2, 10)))
+
+
+def test_integer_float32_readonly_input(data):
+    X, y, Xt, yt = data
+    clf = DBAPrototypeClassifier(**FAST).fit(X, y)
+    X32 = [t.astype(np.float32) for t in Xt]
+    assert_allclose(clf.transform(X32), clf.transform(Xt), rtol=1e-4)
+    readonly = [np.asfortranarray(t) for t in Xt]
+    for t in readonly:
+        t.flags.writeable = False
+    assert_array_equal(clf.transform(readonly), clf.transform(Xt))
+    ints = [np.round(100 * t).astype(np.int64) for t in X]
+    DBAPrototypeClassifier(**FAST).fit(ints, y).predict(ints)
+
+
+def test_generic_layout_with_seven_channels(pose_data):
+    X, y, Xt, _ = pose_data
+    clf = DBAPrototypeClassifier(layout="generic", metric="dtw", **FAST).fit(X, y)
+    assert clf.layout_ == "generic"
+    # quaternions are plain channels: no renormalisation, no sign handling
+    flipped = [np.hstack([t[:, :3], -t[:, 3:]]) for t in Xt]
+    assert not np.allclose(clf.transform(flipped), clf.transform(Xt))
+
+
+def test_univariate_2d_input_sets_n_features_in():
+    rng = np.random.default_rng(0)
+    X = np.vstack([np.sin(np.linspace(0, 3, 20)) + 0.01 * rng.standard_normal(20)
+                   for _ in range(4)] +
+                  [np.linspace(-1, 1, 20) + 0.01 * rng.standard_normal(20)
+                   for _ in range(4)])
+    y = [0] * 4 + [1] * 4
+    clf = DBAPrototypeClassifier(**FAST).fit(X, y)
+    assert clf.n_features_in_ == 20 and clf.n_channels_in_ == 1
+    assert clf.score(X, y) == 1.0
+    assert clf.predict(X[:, :15]).shape == (8,)  # shorter series are valid
+    clf.fit([row for row in X], y)
+    assert not hasattr(clf, "n_features_in_")
+
+
+# --------------------------------------------------------------------------
+# persistence (issue 7)
+# --------------------------------------------------------------------------
+
+_LOAD_SCRIPT = """
+import pickle, sys, joblib, numpy as np
+with open(sys.argv[1], "rb") as f:
+    clf = pickle.load(f)
+clf2 = joblib.load(sys.argv[2])
+Xt = list(np.load(sys.argv[3], allow_pickle=True))
+out = {}
+for name, model in (("pickle", clf), ("joblib", clf2)):
+    out[name + "_predict"] = model.predict(Xt)
+    out[name + "_decision"] = model.decision_function(Xt)
+    out[name + "_prototypes"] = model.prototypes_
+np.savez(sys.argv[4], **out)
+"""
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_pickle_and_joblib_round_trips_in_a_fresh_process(Classifier, pose_data,
+                                                          tmp_path):
+    X, y, Xt, _ = pose_data
+    clf = Classifier(novelty_threshold="auto", n_prototypes_per_class=2,
+                     random_state=0, **FAST).fit(X, y)
+    same = pickle.loads(pickle.dumps(clf))
+    assert_array_equal(same.predict(Xt), clf.predict(Xt))
+    assert_array_equal(same.decision_function(Xt), clf.decision_function(Xt))
+    joblib.dump(clf, tmp_path / "model.joblib")
+    with open(tmp_path / "model.pkl", "wb") as f:
+        pickle.dump(clf, f)
+    queries = np.empty(len(Xt), dtype=object)
+    queries[:] = Xt
+    np.save(tmp_path / "queries.npy", queries, allow_pickle=True)
+    script = tmp_path / "load.py"
+    script.write_text(_LOAD_SCRIPT)
+    root = Path(skpih.__file__).resolve().parent.parent
+    subprocess.run(
+        [sys.executable, str(script), str(tmp_path / "model.pkl"),
+         str(tmp_path / "model.joblib"), str(tmp_path / "queries.npy"),
+         str(tmp_path / "out.npz")],
+        check=True, cwd=root, env={"PYTHONPATH": str(root), "PATH": ""},
+        capture_output=True,
+    )
+    out = np.load(tmp_path / "out.npz", allow_pickle=True)
+    for name in ("pickle", "joblib"):
+        assert_array_equal(out[name + "_predict"], clf.predict(Xt))
+        assert_array_equal(out[name + "_decision"], clf.decision_function(Xt))
+        assert_array_equal(out[name + "_prototypes"], clf.prototypes_)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_pickles_record_the_version_and_warn_on_mismatch(Classifier, data,
+                                                         monkeypatch):
+    X, y, _, _ = data
+    clf = Classifier(**FAST).fit(X, y)
+    assert clf.__getstate__()["_skpih_version"] == skpih.__version__
+    blob = pickle.dumps(clf)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        pickle.loads(blob)  # same version: silent
+    original = skpih.__version__
+    monkeypatch.setattr(skpih, "__version__", "999.0")
+    with pytest.warns(InconsistentVersionWarning,
+                      match=f"pickled with skpih {original} and is loaded with "
+                            "skpih 999.0") as record:
+        pickle.loads(blob)
+    warning = record[0].message
+    assert warning.original_version != warning.current_version == "999.0"
+    assert issubclass(InconsistentVersionWarning, UserWarning)

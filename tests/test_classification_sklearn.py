@@ -1,0 +1,167 @@
+"""The prototype classifiers inside scikit-learn workflows (issue 3).
+
+Estimator checks (2-D input = a set of univariate series), Pipeline with the
+preprocessing transformers, cross-validation, grid search (also with
+n_jobs=2), clone and parameters.
+"""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_array_equal
+from sklearn.base import clone
+from sklearn.model_selection import GridSearchCV, StratifiedKFold, cross_val_score
+from sklearn.pipeline import Pipeline
+from sklearn.utils.estimator_checks import parametrize_with_checks
+
+from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+
+FAST = dict(n_kernels=8, n_waypoints=30, max_iter=5)
+
+SHAPES = [
+    lambda s: np.column_stack([s, 0 * s, 0 * s]),
+    lambda s: np.column_stack(
+        [0.5 * np.cos(np.pi * s), 0.5 * np.sin(np.pi * s), -0.5 * s]),
+    lambda s: np.column_stack([0 * s, s, 0.4 * np.sin(np.pi * s)]),
+]
+
+
+def make_poses(n_per_class, seed=0):
+    """Variable-length pose demonstrations of three shapes, random q signs."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(seed)
+    X, y = [], []
+    for c, shape in enumerate(SHAPES):
+        for _ in range(n_per_class):
+            n = int(rng.integers(35, 60))
+            s = np.linspace(0.0, 1.0, n) ** rng.uniform(0.8, 1.25)
+            q = Rotation.from_rotvec(np.outer(0.8 * s, np.eye(3)[c])).as_quat(
+                scalar_first=True)
+            X.append(np.hstack([shape(s) + 0.01 * rng.standard_normal((n, 3)),
+                                q * rng.choice([-1.0, 1.0])]))
+            y.append(f"type-{c}")
+    return X, np.asarray(y)
+
+
+# Checks written for tabular data that a time-series classifier cannot pass,
+# each with its reason. Everything else in scikit-learn's suite must pass.
+def _expected_failed_checks(estimator):
+    return {}
+
+
+@parametrize_with_checks(
+    [DBAPrototypeClassifier(**FAST), RBFWeightClassifier(**FAST)],
+    expected_failed_checks=_expected_failed_checks,
+)
+def test_sklearn_compatible(estimator, check):
+    check(estimator)
+
+
+@pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
+def test_pipeline_on_variable_length_poses(Classifier):
+    from skpih.preprocessing import QuaternionHemisphere, RBFResampler
+
+    X, y = make_poses(4, seed=0)
+    Xt, yt = make_poses(3, seed=1)
+    pipe = Pipeline([
+        ("quat", QuaternionHemisphere()),
+        ("resample", RBFResampler(n_kernels=8, n_waypoints=40)),
+        ("clf", Classifier(**FAST)),
+    ])
+    pipe.fit(X, y)
+    assert pipe.score(Xt, yt) == 1.0
+    assert pipe.predict_proba(Xt).shape == (len(Xt), 3)
+    assert pipe.transform(Xt).shape == (len(Xt), 3)  # distances to prototypes
+
+
+@pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
+def test_cross_val_score_stratified(Classifier):
+    X, y = make_poses(5, seed=2)
+    scores = cross_val_score(
+        Classifier(**FAST), X, y,
+        cv=StratifiedKFold(n_splits=5, shuffle=True, random_state=0),
+    )
+    assert scores.shape == (5,)
+    assert scores.min() == 1.0
+
+
+@pytest.mark.parametrize("n_jobs", [None, 2])
+def test_grid_search(n_jobs):
+    X, y = make_poses(4, seed=3)
+    grid = GridSearchCV(
+        DBAPrototypeClassifier(**FAST),
+        {
+            "n_kernels": [6, 8],
+            "window": [None, 0.2],
+            "averaging": ["dba", "mean"],
+            "novelty_threshold": [None, "auto"],
+        },
+        cv=StratifiedKFold(n_splits=2, shuffle=True, random_state=0),
+        n_jobs=n_jobs,
+    ).fit(X, y)
+    assert len(grid.cv_results_["params"]) == 16
+    assert np.all(np.isfinite(grid.cv_results_["mean_test_score"]))
+    assert grid.best_score_ == 1.0
+    assert_array_equal(grid.predict(X), y)
+
+
+def test_grid_search_rbf_classifier_novelty_parameters():
+    X, y = make_poses(4, seed=4)
+    grid = GridSearchCV(
+        RBFWeightClassifier(novelty_threshold="auto", **FAST),
+        {"novelty_quantile": [0.5, 1.0], "novelty_margin": [1.0, 2.0]},
+        cv=StratifiedKFold(n_splits=2, shuffle=True, random_state=0),
+        n_jobs=2,
+    ).fit(X, y)
+    scores = {
+        (p["novelty_quantile"], p["novelty_margin"]): s
+        for p, s in zip(grid.cv_results_["params"],
+                        grid.cv_results_["mean_test_score"])
+    }
+    assert len(scores) == 4
+    # the test folds hold known classes only: wider thresholds flag fewer of
+    # them as novel, so the accuracy cannot drop as quantile or margin grow
+    assert scores[0.5, 1.0] <= scores[0.5, 2.0] <= scores[1.0, 2.0]
+    assert scores[0.5, 1.0] <= scores[1.0, 1.0] <= scores[1.0, 2.0]
+
+
+@pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
+def test_clone_and_params(Classifier):
+    X, y = make_poses(3, seed=5)
+    clf = Classifier(n_kernels=7, novelty_threshold="auto", random_state=1)
+    params = clf.get_params()
+    assert params["n_kernels"] == 7 and params["novelty_threshold"] == "auto"
+    assert list(params) == sorted(Classifier().get_params())
+    copy = clone(clf)
+    assert copy.get_params() == params and copy is not clf
+    clf.set_params(**FAST).fit(X, y)
+    fitted_copy = clone(clf)
+    assert not hasattr(fitted_copy, "prototypes_")
+    assert_array_equal(fitted_copy.fit(X, y).predict(X), clf.predict(X))
+    with pytest.raises(ValueError, match="Invalid parameter 'kernels'"):
+        clf.set_params(kernels=3)
+
+
+def test_signatures_keep_the_documented_order():
+    import inspect
+
+    dba_names = list(inspect.signature(DBAPrototypeClassifier).parameters)
+    assert dba_names == [
+        "averaging", "metric", "n_kernels", "n_waypoints", "parametrization",
+        "window", "max_iter", "tol", "orientation", "n_prototypes_per_class",
+        "novelty_threshold", "novelty_quantile", "novelty_margin",
+        "novelty_label", "temperature", "resample_queries",
+        "orientation_weight", "prune", "layout", "quaternion_order", "n_jobs",
+        "random_state",
+    ]
+    rbf_names = list(inspect.signature(RBFWeightClassifier).parameters)
+    assert rbf_names == [
+        "averaging", "n_kernels", "n_waypoints", "parametrization",
+        "orientation_weight", "window", "max_iter", "tol", "orientation",
+        "n_prototypes_per_class", "novelty_threshold", "novelty_quantile",
+        "novelty_margin", "novelty_label", "temperature", "layout",
+        "quaternion_order", "n_jobs", "random_state",
+    ]
+    defaults = DBAPrototypeClassifier().get_params()
+    assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"
+    assert defaults["n_kernels"] == 25 and defaults["n_waypoints"] == 150
