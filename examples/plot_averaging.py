@@ -1,0 +1,106 @@
+"""
+Arithmetic mean versus DBA: the paper's Figure 2
+================================================
+
+The paper's Figure 2 shows the ten corrections of the error type with the peg
+tip at x = -10 mm, y = +10 mm (no rotation), with two averages: the
+arithmetic mean of the RBF-resampled paths (blue, dotted) and the DTW
+barycenter average, DBA (red, solid). The operator solved this error in more
+than one way: mostly by lifting the peg and putting it down over the hole,
+sometimes by sliding it along the surface. This example rebuilds the figure
+on the simulated data and measures how well each average represents the
+corrections.
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from skpih.barycenters import dba, mean_trajectory
+from skpih.datasets import DEFAULT_RANDOM_STATE, HOLE_POSITION, make_peg_in_hole
+from skpih.metrics import dtw
+from skpih.plotting import plot_trajectories_3d
+from skpih.rbf import rbf_decode, rbf_encode
+
+# %%
+# The corrections
+# ---------------
+# The data of one type do not depend on which other types are simulated, so
+# these are the ten corrections of the embedded data set for this type.
+data = make_peg_in_hole(error_types=["x-10_y+10_rx0_ry0_rz0"],
+                        random_state=DEFAULT_RANDOM_STATE)
+X = data.data
+modes = data.frame["mode"].to_numpy()
+print(dict(zip(*np.unique(modes, return_counts=True))))
+
+# %%
+# The two averages
+# ----------------
+# :func:`~skpih.barycenters.mean_trajectory` resamples every correction to 150
+# waypoints with 25 RBF kernels and averages waypoint by waypoint (positions
+# arithmetically, quaternions by Markley's method).
+# :func:`~skpih.barycenters.dba` averages the raw positions by DBA, then
+# normalises the result to 150 waypoints; the orientation is the Markley mean
+# as in the first approach. ``return_cost=True`` also gives the sum of
+# squared DTW distances after every iteration.
+mean = mean_trajectory(X)
+barycenter, costs = dba(X, return_cost=True)
+
+ax = plot_trajectories_3d(X, averages={"arithmetic mean": mean, "DBA": barycenter})
+ax.set_title("x = -10 mm, y = +10 mm: ten corrections and two averages")
+ax.view_init(elev=20, azim=-60)
+
+# %%
+# Heights
+# -------
+# The height of the peg over the path parameter shows what the 3-D view hides.
+# Waypoint ``k`` of one correction and waypoint ``k`` of another are at
+# different stages of their motions, so the arithmetic mean flattens the
+# lifts into a low hump that no correction follows. DBA averages samples
+# that DTW has matched, and follows the shape of the lifting corrections.
+s = np.linspace(0.0, 1.0, 150)
+fig, ax = plt.subplots(figsize=(8, 3.8))
+for traj, mode in zip(X, modes):
+    path = rbf_decode(rbf_encode(traj), n_waypoints=150)
+    ax.plot(s, 1e3 * (path[:, 2] - HOLE_POSITION[2]), linewidth=0.8,
+            color="0.55" if mode == "lift" else "tab:green")
+ax.plot([], [], color="0.55", label="lift corrections")
+ax.plot([], [], color="tab:green", label="slide corrections")
+ax.plot(s, 1e3 * (mean[:, 2] - HOLE_POSITION[2]), "b:", linewidth=2.5,
+        label="arithmetic mean")
+ax.plot(s, 1e3 * (barycenter[:, 2] - HOLE_POSITION[2]), "r-", linewidth=2.5,
+        label="DBA")
+ax.set(xlabel="path parameter s", ylabel="flange height above the hole (mm)")
+ax.legend(loc="upper right", fontsize="small")
+fig.tight_layout()
+
+# %%
+# DBA converges
+# -------------
+# Every DBA update can only lower the sum of squared DTW distances between
+# the average and the corrections; it stops when the relative decrease falls
+# below ``tol``.
+fig, ax = plt.subplots(figsize=(5, 3))
+ax.plot(np.arange(1, len(costs) + 1), costs, "o-")
+ax.set(xlabel="iteration", ylabel="sum of squared DTW distances (m²)",
+       title="DBA cost")
+fig.tight_layout()
+
+# %%
+# Which average represents the corrections?
+# -----------------------------------------
+# For every correction, the DTW distance of its positions to each average.
+positions = [traj[:, :3] for traj in X]
+d_mean = np.array([dtw(p, mean[:, :3]) for p in positions])
+d_dba = np.array([dtw(p, barycenter[:, :3]) for p in positions])
+closer = int(np.sum(d_dba < d_mean))
+print(f"median DTW distance to the arithmetic mean {1e3 * np.median(d_mean):.1f} mm, "
+      f"to DBA {1e3 * np.median(d_dba):.1f} mm")
+print(f"corrections closer to the DBA average than to the mean: {closer} of {len(X)}")
+
+# %%
+# DBA is closer to most corrections: those of the majority strategy, whose
+# shape it follows. The arithmetic mean sits between the strategies, close to
+# none of them: the paper's multiple-modes problem. A correction of the
+# minority strategy may still be closer to the mean, which is a compromise;
+# :ref:`sphx_glr_auto_examples_plot_multimodal.py` gives such a class a
+# prototype per strategy.

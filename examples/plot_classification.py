@@ -1,0 +1,88 @@
+"""
+Classifying corrections in a scikit-learn pipeline
+==================================================
+
+The paper's second step assigns a newly taught correction to the error type
+whose average trajectory is most similar. Here that is a scikit-learn
+:class:`~sklearn.pipeline.Pipeline`: quaternions into one hemisphere, RBF
+resampling to 150 waypoints, then the nearest-prototype classifier with DBA
+prototypes and the per-axis DTW of Eq. 3 (the paper's best configuration).
+It is evaluated by stratified cross-validation on the 12 simulated error
+types, next to the paper's RBF-weight measure (Eq. 1 + Eq. 2).
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+from sklearn.metrics import ConfusionMatrixDisplay
+from sklearn.model_selection import StratifiedKFold, cross_val_predict, cross_val_score
+from sklearn.pipeline import Pipeline
+
+from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+from skpih.datasets import load_peg_in_hole
+from skpih.preprocessing import QuaternionHemisphere, RBFResampler
+
+# %%
+# Data and pipelines
+# ------------------
+# 12 error types with 10 corrections each, of 2 to 8 s at 100 Hz.
+# The resampler turns the variable-length recordings into an array
+# ``(n, 150, 7)``; the classifier averages each class's training corrections
+# into a prototype and compares queries with the prototypes.
+data = load_peg_in_hole()
+X, y = data.data, data.target
+
+
+def pipeline(classifier):
+    return Pipeline([
+        ("hemisphere", QuaternionHemisphere()),
+        ("resample", RBFResampler(n_kernels=25, n_waypoints=150)),
+        ("classify", classifier),
+    ])
+
+
+dtw_pipeline = pipeline(DBAPrototypeClassifier())
+rbf_pipeline = pipeline(RBFWeightClassifier())
+print(dtw_pipeline)
+
+# %%
+# Cross-validation
+# ----------------
+# Five stratified folds: each fold trains on 8 corrections per type and tests
+# on 2, close to the paper's 7/3 split.
+cv = StratifiedKFold(n_splits=5, shuffle=True, random_state=0)
+scores = {
+    "DBA + per-axis DTW (Eq. 3)": cross_val_score(dtw_pipeline, X, y, cv=cv),
+    "DBA + RBF weights (Eq. 1 + 2)": cross_val_score(rbf_pipeline, X, y, cv=cv),
+}
+
+fig, ax = plt.subplots(figsize=(6, 3))
+for k, (name, values) in enumerate(scores.items()):
+    ax.plot(values, np.full_like(values, k), "o", markersize=8, alpha=0.7)
+    ax.plot(values.mean(), k, "k|", markersize=20)
+ax.set_yticks(range(len(scores)), list(scores))
+ax.set(xlabel="accuracy per fold (| = mean)", xlim=(-0.02, 1.02),
+       title="5-fold cross-validation")
+fig.tight_layout()
+
+# %%
+# Which types are confused?
+# -------------------------
+# ``cross_val_predict`` gives every correction the prediction of the fold in
+# which it was held out.
+predicted = cross_val_predict(rbf_pipeline, X, y, cv=cv)
+fig, ax = plt.subplots(figsize=(8, 7))
+ConfusionMatrixDisplay.from_predictions(y, predicted, ax=ax, colorbar=False,
+                                        xticks_rotation=90)
+ax.set_title("RBF-weight classifier, cross-validated predictions")
+fig.tight_layout()
+
+for name, values in scores.items():
+    print(f"{name}: accuracy {values.mean():.3f} +- {values.std():.3f}")
+
+# %%
+# On the simulated data, as on the paper's recordings, the per-axis DTW
+# pipeline classifies the held-out corrections better than the RBF-weight
+# measure, whose mistakes the confusion matrix shows: the weights compare the
+# paths kernel by kernel at equal path parameters, so two corrections of one
+# type that lift the peg at different moments differ as much as corrections
+# of different types.

@@ -1,0 +1,84 @@
+"""
+One error type, two correction strategies
+=========================================
+
+Human demonstrations of one error type can differ a lot: one operator lifts
+the peg over the hole, another slides it along the surface (the
+*multiple-modes problem* of the paper). One average cannot follow two equally
+frequent strategies. With ``n_prototypes_per_class=2`` the classifier clusters
+each class's corrections by DTW k-means with DBA centroids and keeps one
+prototype per cluster.
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from skpih.classification import DBAPrototypeClassifier
+from skpih.datasets import DEFAULT_RANDOM_STATE, make_peg_in_hole
+
+# %%
+# A class with two strategies
+# ---------------------------
+# The error type x = +10 mm, y = -10 mm, whose ten simulated corrections are
+# split evenly between lifting and sliding, and a second type so that the
+# classifier has two classes.
+data = make_peg_in_hole(error_types=["x+10_y-10_rx0_ry0_rz0", "x-10_y-10_rx0_ry0_rz0"],
+                        random_state=DEFAULT_RANDOM_STATE)
+X, y = data.data, data.target
+modes = data.frame["mode"].to_numpy()
+bimodal = y == "x+10_y-10_rx0_ry0_rz0"
+print(dict(zip(*np.unique(modes[bimodal], return_counts=True))))
+
+# %%
+# One prototype versus two
+# ------------------------
+one = DBAPrototypeClassifier(random_state=0).fit(X, y)
+two = DBAPrototypeClassifier(n_prototypes_per_class=2, random_state=0).fit(X, y)
+print(one.prototypes_.shape, two.prototypes_.shape, two.prototype_labels_)
+
+fig = plt.figure(figsize=(11, 5))
+for k, (clf, title) in enumerate(((one, "one prototype"), (two, "two prototypes"))):
+    ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+    for traj, mode in zip(np.array(X, dtype=object)[bimodal], modes[bimodal]):
+        ax.plot(*traj[:, :3].T, linewidth=0.8,
+                color="0.55" if mode == "lift" else "tab:green")
+    for proto in clf.prototypes_[clf.prototype_labels_ == "x+10_y-10_rx0_ry0_rz0"]:
+        ax.plot(*proto[:, :3].T, color="tab:red", linewidth=2.5)
+    ax.set(title=title, xlabel="x (m)", ylabel="y (m)", zlabel="z (m)")
+    ax.view_init(elev=15, azim=-70)
+fig.suptitle("x = +10 mm, y = -10 mm: lift (grey) and slide (green) "
+             "corrections, prototypes in red")
+fig.tight_layout()
+
+# %%
+# How close is each correction to its class?
+# ------------------------------------------
+# ``transform`` gives the distance of every correction to every prototype;
+# the distance to the nearest prototype of its own class measures how well
+# the prototypes represent the class.
+own = lambda clf: clf.prototype_labels_ == "x+10_y-10_rx0_ry0_rz0"  # noqa: E731
+queries = [traj for traj, b in zip(X, bimodal) if b]
+d_one = one.transform(queries)[:, own(one)].min(axis=1)
+d_two = two.transform(queries)[:, own(two)].min(axis=1)
+cluster = two.transform(queries)[:, own(two)].argmin(axis=1)
+
+fig, ax = plt.subplots(figsize=(6, 3.2))
+order = np.argsort(modes[bimodal])
+ax.plot(1e3 * d_one[order], "o-", label="one prototype")
+ax.plot(1e3 * d_two[order], "s-", label="two prototypes")
+ax.set_xticks(range(len(order)), modes[bimodal][order], rotation=45)
+ax.set(ylabel="distance to own class (mm)", title="per-axis DTW (Eq. 3)")
+ax.legend()
+fig.tight_layout()
+
+agreement = max(np.mean(cluster == (modes[bimodal] == "lift")),
+                np.mean(cluster != (modes[bimodal] == "lift")))
+print(f"clusters agree with the simulated strategies for {agreement:.0%} "
+      "of the corrections")
+print(f"mean distance to the own class: one prototype {1e3 * d_one.mean():.1f} mm, "
+      f"two prototypes {1e3 * d_two.mean():.1f} mm")
+
+# %%
+# With two prototypes, each strategy gets its own average, and the
+# corrections of both strategies are closer to their class than with one
+# prototype, which must follow one strategy and stays far from the other.
