@@ -25,8 +25,11 @@ read. Every problem raises an error naming the file; nothing is skipped.
 """
 
 import csv
+import io
 import math
 import os
+import re
+import warnings
 import zipfile
 import zlib
 from numbers import Real
@@ -63,23 +66,31 @@ KINDS = ("error", "correction")
 #: File formats of trajectory files (their extensions without the dot).
 FORMATS = ("csv", "npy", "npz")
 _MANIFEST_COLUMNS = ("file", "label", "kind")
+_UNLISTED = ("raise", "warn", "ignore")
+_SAVED_NAME = re.compile(r"(error|correction)_[0-9]+\.(csv|npy|npz)")
 _ARRAY_ERRORS = (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError)
 
 
 def _read_csv_rows(path, where):
     """Header (stripped names) and data rows of a CSV file, with clear errors
-    for empty files, ragged lines and blank lines between data lines."""
+    for empty or truncated files, ragged lines and blank lines."""
     try:
         with open(path, newline="", encoding="utf-8") as handle:
-            lines = list(csv.reader(handle))
+            text = handle.read()
     except UnicodeDecodeError:
         raise ValueError(f"{where}: not a UTF-8 text (CSV) file.") from None
+    if not text.strip():
+        raise ValueError(f"{where}: the file is empty (no header, no data).")
+    if not text.endswith(("\n", "\r")):
+        raise ValueError(
+            f"{where}: the last line has no line end (truncated file?)."
+        )
+    try:
+        lines = list(csv.reader(io.StringIO(text, newline="")))
     except csv.Error as exc:
         raise ValueError(f"{where}: malformed CSV ({exc}).") from None
     while lines and not lines[-1]:
         lines.pop()
-    if not lines:
-        raise ValueError(f"{where}: the file is empty (no header, no data).")
     header = [name.strip() for name in lines[0]]
     seen = set()
     for name in header:
@@ -278,7 +289,24 @@ def _check_path(path, name="path"):
     return Path(path)
 
 
-def load_trajectory_directory(path, columns=None, quaternion_order="wxyz"):
+def _unlisted_files(root, listed):
+    """Relative names of trajectory-format files under ``root`` (symbolic
+    links to directories not followed) that are not in ``listed``."""
+    found = []
+    for dirpath, dirnames, filenames in os.walk(root):
+        dirnames.sort()
+        for name in sorted(filenames):
+            candidate = Path(dirpath) / name
+            if candidate.suffix.lower().lstrip(".") not in FORMATS:
+                continue
+            if candidate == root / MANIFEST or candidate.resolve() in listed:
+                continue
+            found.append(candidate.relative_to(root).as_posix())
+    return found
+
+
+def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
+                              unlisted="raise"):
     """Load a recorded trajectory database from a directory.
 
     The format is described in the module documentation: a ``manifest.csv``
@@ -298,6 +326,11 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz"):
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components in the returned arrays (files
         are read by column name, or scalar first for arrays).
+    unlisted : {"raise", "warn", "ignore"}, default="raise"
+        What to do with ``.csv``/``.npy``/``.npz`` files in the directory
+        (or its subdirectories) that the manifest does not list - a sign of
+        a missing manifest row. Use ``"ignore"`` if the directory also holds
+        other data (e.g. force recordings).
 
     Returns
     -------
@@ -336,6 +369,8 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz"):
         raise ValueError(
             f"quaternion_order must be one of {QUATERNION_ORDERS}, got {quaternion_order!r}."
         )
+    if unlisted not in _UNLISTED:
+        raise ValueError(f"unlisted must be one of {_UNLISTED}, got {unlisted!r}.")
     if not root.is_dir():
         raise FileNotFoundError(f"path {str(root)!r} is not an existing directory.")
     root_resolved = root.resolve()
@@ -360,6 +395,17 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz"):
                 f"supported: {', '.join('.' + f for f in FORMATS)}."
             )
         targets.append((target, suffix))
+    if unlisted != "ignore":
+        extra = _unlisted_files(root, {target for target, _ in targets})
+        if extra:
+            message = (
+                f"{manifest_where}: the directory holds trajectory file(s) the "
+                f"manifest does not list: {', '.join(map(repr, extra))} (a "
+                "missing manifest row? pass unlisted='ignore' to allow them)."
+            )
+            if unlisted == "raise":
+                raise ValueError(message)
+            warnings.warn(message, UserWarning, stacklevel=2)
     data, target_labels, times, rows, errors, error_files = [], [], [], [], {}, {}
     for (lineno, file, label, kind), (target, suffix) in zip(entries, targets):
         where = f"trajectory file {file!r} in {str(root)!r}"
@@ -470,7 +516,10 @@ def save_trajectory_directory(
         Order of the quaternion components in ``X`` and
         ``error_trajectories``.
     overwrite : bool, default=False
-        Replace an existing manifest in ``path`` (otherwise an error).
+        Replace an existing manifest in ``path`` (otherwise an error) and
+        remove the files an earlier save wrote there (top-level files named
+        ``correction_<number>`` or ``error_<number>`` with a trajectory
+        extension); other files are left alone.
 
     Returns
     -------
@@ -531,10 +580,15 @@ def save_trajectory_directory(
         )
     root.mkdir(parents=True, exist_ok=True)
     manifest = root / MANIFEST
-    if manifest.exists() and not overwrite:
-        raise FileExistsError(
-            f"{str(manifest)!r} exists; pass overwrite=True to replace it."
-        )
+    if manifest.exists() or manifest.is_symlink():
+        if not overwrite:
+            raise FileExistsError(
+                f"{str(manifest)!r} exists; pass overwrite=True to replace it."
+            )
+        manifest.unlink()
+        for old in root.iterdir():
+            if _SAVED_NAME.fullmatch(old.name) and (old.is_file() or old.is_symlink()):
+                old.unlink()
     width = max(4, len(str(len(items))))
     counters = {name: 0 for name in KINDS}
     entries = []
