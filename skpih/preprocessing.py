@@ -188,7 +188,6 @@ class RBFResampler(_StatelessTransformer):
     Examples
     --------
     >>> import numpy as np
-from scipy.sparse import issparse
     >>> from skpih.preprocessing import RBFResampler
     >>> X = [np.random.default_rng(0).normal(size=(n, 3)) for n in (80, 120)]
     >>> RBFResampler(n_waypoints=50).fit_transform(X).shape
@@ -261,7 +260,6 @@ class RBFWeightEncoder(_StatelessTransformer):
     Examples
     --------
     >>> import numpy as np
-from scipy.sparse import issparse
     >>> from skpih.preprocessing import RBFWeightEncoder
     >>> X = np.sin(np.linspace(0.0, 3.0, 40))[None, :].repeat(3, axis=0)
     >>> RBFWeightEncoder(n_kernels=5).fit_transform(X).shape  # 3 univariate series
@@ -334,7 +332,6 @@ class QuaternionHemisphere(_TrajectoryTransformer):
     Examples
     --------
     >>> import numpy as np
-from scipy.sparse import issparse
     >>> from skpih.preprocessing import QuaternionHemisphere
     >>> pose = np.array([[0.0, 0.0, 0.0, 0.8, 0.6, 0.0, 0.0]] * 3)
     >>> X = [pose, pose * [1, 1, 1, -1, -1, -1, -1]]  # same rotation, two signs

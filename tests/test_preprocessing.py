@@ -1,4 +1,4 @@
-"""The three transformers: scikit-learn conventions, equivalence with rbf, hemispheres."""
+"""The three transformers: scikit-learn conventions, RBF equivalence, hemispheres."""
 
 import pickle
 
@@ -75,11 +75,15 @@ def flatten(W):
 @pytest.mark.parametrize("parametrization", ["time", "arc_length"])
 def test_resampler_equals_encode_then_decode(parametrization):
     X = pose_set()
-    out = RBFResampler(n_kernels=10, n_waypoints=30, parametrization=parametrization).fit_transform(X)
+    resampler = RBFResampler(
+        n_kernels=10, n_waypoints=30, parametrization=parametrization
+    )
+    out = resampler.fit_transform(X)
     assert out.shape == (3, 30, 7)
     for traj, res in zip(X, out):
         w = rbf_encode(traj, n_kernels=10, parametrization=parametrization)
-        np.testing.assert_allclose(res, rbf_decode(w, n_waypoints=30), rtol=1e-12, atol=1e-14)
+        expected = rbf_decode(w, n_waypoints=30)
+        np.testing.assert_allclose(res, expected, rtol=1e-12, atol=1e-14)
 
 
 def test_encoder_equals_rbf_encode():
@@ -87,7 +91,8 @@ def test_encoder_equals_rbf_encode():
     W = RBFWeightEncoder(n_kernels=12).fit_transform(X)
     assert W.shape == (3, 12, 7)
     for traj, w in zip(X, W):
-        np.testing.assert_allclose(w, rbf_encode(traj, n_kernels=12), rtol=1e-12, atol=1e-14)
+        expected = rbf_encode(traj, n_kernels=12)
+        np.testing.assert_allclose(w, expected, rtol=1e-12, atol=1e-14)
 
 
 def test_input_kinds():
@@ -112,7 +117,8 @@ def test_scalar_last_order_in_and_out():
     b = RBFResampler(n_waypoints=25, quaternion_order="xyzw").transform(xyzw)
     np.testing.assert_allclose(b, a[..., [0, 1, 2, 4, 5, 6, 3]], rtol=1e-12, atol=1e-14)
     W = RBFWeightEncoder(quaternion_order="xyzw").transform(xyzw)
-    np.testing.assert_allclose(W, RBFWeightEncoder().transform(X)[..., [0, 1, 2, 4, 5, 6, 3]])
+    expected = RBFWeightEncoder().transform(X)[..., [0, 1, 2, 4, 5, 6, 3]]
+    np.testing.assert_allclose(W, expected)
 
 
 def test_resampled_quaternions_are_unit():
@@ -127,7 +133,7 @@ def test_stateless_transformers_check_channels_after_fit(transformer):
     transformer.fit(X)
     assert transformer.n_channels_in_ == transformer.n_features_in_ == 7
     assert transformer.layout_ == "pose"
-    with pytest.raises(ValueError, match="X has 3 channels, but .* fitted on 7 channels"):
+    with pytest.raises(ValueError, match="X has 3 channels, but .* on 7 channels"):
         transformer.transform([t[:, :3] for t in X])
 
 
@@ -143,7 +149,8 @@ def test_bad_parameters(cls):
 
 def test_bad_input():
     with pytest.raises(ValueError, match=r"X\[1\] has NaN or inf at sample 2"):
-        RBFResampler().fit([np.zeros((5, 3)), np.array([[0, 0, 0], [1, 1, 1], [np.nan, 0, 0], [1, 1, 1.0]])])
+        bad = np.array([[0, 0, 0], [1, 1, 1], [np.nan, 0, 0], [1, 1, 1.0]])
+        RBFResampler().fit([np.zeros((5, 3)), bad])
     with pytest.raises(TypeError, match="sparse input is not supported"):
         from scipy.sparse import csr_matrix
 
@@ -157,7 +164,8 @@ def test_learned_reference_is_the_markley_mean_of_all_quaternions():
     X = pose_set(7)
     hemi = QuaternionHemisphere().fit(X)
     all_q = np.concatenate([t[:, 3:] for t in X])
-    expected = Rotation.from_quat(all_q, scalar_first=True).mean().as_quat(scalar_first=True)
+    expected = Rotation.from_quat(all_q, scalar_first=True).mean()
+    expected = expected.as_quat(scalar_first=True)
     assert abs(hemi.reference_ @ expected) == pytest.approx(1.0, abs=1e-10)
     assert hemi.n_channels_in_ == 7 and hemi.layout_ == "pose"
 
@@ -191,7 +199,8 @@ def test_output_does_not_depend_on_input_signs(flips, flip_all):
     if flip_all:
         flipped[:, 3:] *= -1
     hemi = QuaternionHemisphere().fit([traj])
-    np.testing.assert_allclose(hemi.transform([flipped])[0], hemi.transform([traj])[0], atol=1e-15)
+    expected = hemi.transform([traj])[0]
+    np.testing.assert_allclose(hemi.transform([flipped])[0], expected, atol=1e-15)
 
 
 def test_reference_in_scalar_last_order():
@@ -199,7 +208,8 @@ def test_reference_in_scalar_last_order():
     xyzw = [t[:, [0, 1, 2, 4, 5, 6, 3]] for t in X]
     ref = np.array([0.6, 0.0, 0.8, 0.0])  # wxyz
     a = QuaternionHemisphere(reference=ref).fit(X)
-    b = QuaternionHemisphere(reference=ref[[1, 2, 3, 0]], quaternion_order="xyzw").fit(xyzw)
+    b = QuaternionHemisphere(reference=ref[[1, 2, 3, 0]], quaternion_order="xyzw")
+    b.fit(xyzw)
     np.testing.assert_allclose(b.reference_, a.reference_[[1, 2, 3, 0]])
     for ta, tb in zip(a.transform(X), b.transform(xyzw)):
         np.testing.assert_allclose(tb, ta[:, [0, 1, 2, 4, 5, 6, 3]])
@@ -218,7 +228,8 @@ def test_padded_array_in_padded_array_out():
     out = QuaternionHemisphere().fit_transform(padded)
     assert out.shape == padded.shape
     assert np.isnan(out).sum() == np.isnan(padded).sum()
-    as_list = QuaternionHemisphere().fit(X).transform([p[: len(t)] for p, t in zip(padded, X)])
+    unpadded = [p[: len(t)] for p, t in zip(padded, X)]
+    as_list = QuaternionHemisphere().fit(X).transform(unpadded)
     for i, t in enumerate(as_list):
         np.testing.assert_array_equal(out[i, : len(t)], t)
 
@@ -240,7 +251,7 @@ def test_identity_for_non_pose_data():
 def test_hemisphere_errors():
     with pytest.raises(NotFittedError):
         QuaternionHemisphere().transform(pose_set())
-    with pytest.raises(ValueError, match=r"reference must be one quaternion of shape \(4,\)"):
+    with pytest.raises(ValueError, match=r"one quaternion of shape \(4,\)"):
         QuaternionHemisphere(reference=np.eye(4)).fit(pose_set())
     with pytest.raises(ValueError, match="reference contains a zero-norm quaternion"):
         QuaternionHemisphere(reference=[0.0, 0, 0, 0]).fit(pose_set())
@@ -276,7 +287,11 @@ def test_pipeline_with_a_scikit_learn_classifier():
 
 @pytest.mark.parametrize(
     "transformer",
-    [RBFResampler(n_waypoints=40, parametrization="arc_length"), RBFWeightEncoder(n_kernels=9), QuaternionHemisphere()],
+    [
+        RBFResampler(n_waypoints=40, parametrization="arc_length"),
+        RBFWeightEncoder(n_kernels=9),
+        QuaternionHemisphere(),
+    ],
 )
 def test_clone_and_pickle_round_trip(transformer):
     X = pose_set(13)

@@ -97,7 +97,8 @@ def test_angle_is_exact_at_zero_and_half_turn():
     np.testing.assert_array_equal(Q.angle(q, q), 0.0)
     np.testing.assert_array_equal(Q.angle(q, -q), 0.0)
     assert Q.angle([1.0, 0, 0, 0], [0.0, 1, 0, 0]) == np.pi
-    half_turns = Q.multiply(q, np.column_stack([np.zeros(20), random_quaternions((20,), 10)[:, 1:]]))
+    axes = random_quaternions((20,), 10)[:, 1:]
+    half_turns = Q.multiply(q, np.column_stack([np.zeros(20), axes]))
     np.testing.assert_allclose(Q.angle(q, half_turns), np.pi, rtol=1e-14)
 
 

@@ -211,9 +211,8 @@ def test_input_kinds_give_identical_weights():
     padded = np.vstack([traj, np.full((5, 3), np.nan)])
     for x in (readonly, fortran, strided, padded, traj.tolist()):
         np.testing.assert_array_equal(rbf_encode(x), expected)
-    np.testing.assert_allclose(
-        rbf_encode(traj.astype(np.float32)), rbf_encode(traj.astype(np.float32).astype(float))
-    )
+    single = traj.astype(np.float32)
+    np.testing.assert_allclose(rbf_encode(single), rbf_encode(single.astype(float)))
     ints = np.arange(30).reshape(10, 3)
     np.testing.assert_array_equal(rbf_encode(ints), rbf_encode(ints.astype(float)))
 

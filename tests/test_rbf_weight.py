@@ -26,7 +26,8 @@ def test_closed_form_for_a_known_shift_and_rotation():
     wb[:, 3:] = (qa * turn).as_quat(scalar_first=True)
     expected_p = np.sqrt(n_kernels * 0.05**2)
     expected_o = np.sqrt(n_kernels * 0.2**2)
-    assert rbf_weight_distance(wa, wb) == pytest.approx(expected_p + expected_o, rel=1e-12)
+    expected = expected_p + expected_o
+    assert rbf_weight_distance(wa, wb) == pytest.approx(expected, rel=1e-12)
     assert rbf_weight_distance(wa, wb, orientation_weight=0.0) == pytest.approx(
         expected_p, rel=1e-12
     )
@@ -160,7 +161,7 @@ def test_distance_bad_input():
 
 def test_cdist_bad_input():
     W = np.array([random_pose_weights(5, s) for s in range(3)])
-    with pytest.raises(ValueError, match="WA and WB must hold weights of the same shape"):
+    with pytest.raises(ValueError, match="WA and WB must hold weights of the same"):
         cdist_rbf_weight(W, W[:, :4])
     with pytest.raises(ValueError, match="WA must hold finite weights of one shape"):
         cdist_rbf_weight([W[0], W[1][:4]])
