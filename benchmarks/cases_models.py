@@ -1,0 +1,189 @@
+"""Cases on the models: (5) DBA, (6) end to end, (8) nearest-prototype pruning.
+
+Every case function takes ``(cfg, peers)`` and returns a list of
+:class:`harness.Row`.
+"""
+
+import numpy as np
+
+from . import peers as P
+from .config import random_walks, warped_copies
+from .harness import import_skpih_attr, measure, missing_row, peer_impls, skpih_impl, \
+    timed_row
+
+
+def case_dba(cfg, peers):
+    """(5) DBA of N trajectories with the same initial barycenter and iterations.
+
+    Fairness: every implementation starts from the same array (the first
+    trajectory, as the paper does) and runs ``cfg.dba_iter`` updates with
+    ``tol=0`` (no early stop unless the cost increases); the number of updates
+    each made is read back (skpih: ``return_cost``; peers: their verbose
+    output, untimed) and shown in the note. skpih's public ``dba`` also
+    validates the input and RBF-normalises the result to 150 waypoints, so
+    its result is not compared; ``_dba_core`` (the DBA loop alone) is.
+    """
+    N, n, d = cfg.dba_shape
+    X = random_walks(np.random.default_rng(cfg.seed + 5), N, n, d)
+    trajectories = [np.ascontiguousarray(x) for x in X]
+    init = trajectories[0].copy()
+    k = cfg.dba_iter
+
+    def core(f):
+        return (lambda: f(trajectories, init, k, 0.0, -1)), (lambda out: out[0])
+
+    def public(f):
+        return (lambda: f(X, init=init, max_iter=k, tol=0.0, return_cost=True)), None
+
+    impls = [
+        skpih_impl("skpih _dba_core", "skpih", "skpih.barycenters", "_dba_core", core,
+                   note="DBA loop only"),
+        skpih_impl("skpih dba", "skpih", "skpih.barycenters", "dba", public,
+                   note="public: validation + DBA + RBF normalisation"),
+    ]
+    impls += peer_impls(peers, P.DBA, X, init, k)
+    rows = measure("dba", f"{N} x {n} x {d}, {k} iterations", impls, cfg)
+    for row in rows:
+        if not row.ok:
+            continue
+        try:
+            if row.impl.startswith("skpih"):
+                from skpih.barycenters import _dba_core
+
+                updates = len(_dba_core(trajectories, init, k, 0.0, -1)[1]) - 1
+            else:
+                updates = P.dba_iterations(row.impl, X, init, k)
+            row.note = f"{row.note}; {updates} updates".lstrip("; ")
+        except Exception as exc:  # counting is informative only
+            row.note = f"{row.note}; updates not counted ({type(exc).__name__})"
+    return rows
+
+
+def _embedded(cfg):
+    """The embedded database, restricted to ``cfg.e2e_types`` types, and its split."""
+    from skpih.datasets import load_peg_in_hole
+    from skpih.experiments import stratified_splits
+
+    bunch = load_peg_in_hole()
+    X, y = list(bunch.data), np.asarray(bunch.target)
+    if cfg.e2e_types is not None:
+        keep = np.isin(y, np.unique(y)[: cfg.e2e_types])
+        X = [x for x, k in zip(X, keep) if k]
+        y = y[keep]
+    train, test = stratified_splits(y, n_repeats=1, train_size=7,
+                                    random_state=cfg.seed)[0]
+    return ([X[i] for i in train], y[train], [X[i] for i in test], y[test])
+
+
+def case_end_to_end(cfg, peers):
+    """(6) fit + predict of the paper's protocol (DBA + Eq. 3) on the embedded data.
+
+    One 7/3 split per error type. skpih: ``DBAPrototypeClassifier(averaging="dba",
+    metric="dtw_per_axis", max_iter=M, tol=0)``; tslearn: the same protocol
+    written with tslearn's DBA and ``cdist_dtw`` (benchmarks/tslearn_protocol.py),
+    same medoid init, same M updates (tol=0 in both). The note gives the test
+    accuracy and how many predictions agree with skpih's.
+    """
+    try:
+        X_train, y_train, X_test, y_test = _embedded(cfg)
+    except Exception as exc:
+        status = f"not available: embedded data ({type(exc).__name__}: {exc})"[:200]
+        return [missing_row("end_to_end", "skpih", "skpih", "embedded database", status)]
+    M = cfg.e2e_max_iter
+    n_types = len(np.unique(y_train))
+    size = (f"{n_types} types, {len(X_train)} train + {len(X_test)} test "
+            f"trajectories, {M} DBA updates")
+
+    def skpih_fit_predict(cls, **params):
+        def fn():
+            return cls(averaging="dba", metric="dtw_per_axis", **params).fit(
+                X_train, y_train).predict(X_test)
+        return fn, np.asarray
+
+    def tslearn_fit_predict():
+        from .tslearn_protocol import fit_predict
+
+        return (lambda: fit_predict(X_train, y_train, X_test, max_iter=M, tol=0.0)), \
+            np.asarray
+
+    impls = [
+        skpih_impl("skpih", "skpih", "skpih.classification", "DBAPrototypeClassifier",
+                   lambda cls: skpih_fit_predict(cls, max_iter=M, tol=0.0)),
+        skpih_impl("skpih (defaults: max_iter=30, tol=1e-5)", "reference",
+                   "skpih.classification", "DBAPrototypeClassifier",
+                   lambda cls: skpih_fit_predict(cls),
+                   note="relative-tolerance stop, as users run it"),
+    ]
+    for name in peers:
+        if name == "tslearn":
+            impls += peer_impls([name], {"tslearn": tslearn_fit_predict})
+        else:
+            impls += peer_impls([name], {})
+
+    def agreement(value, reference):
+        return float(np.sum(np.asarray(value) != np.asarray(reference)))
+
+    rows = measure("end_to_end", size, impls, cfg, diff=agreement)
+    for row in rows:
+        if row.ok and "value" in row.extra:
+            accuracy = float(np.mean(row.extra["value"] == y_test))
+            row.note = f"{row.note}; test accuracy {accuracy:.3f}".lstrip("; ")
+            row.extra["diff_is_count"] = True
+    return rows
+
+
+def case_pruning(cfg, peers):
+    """(8) ``nearest_prototypes`` for many queries with and without pruning.
+
+    Prototypes: random walks; queries: time-warped noisy copies of random
+    prototypes (see :func:`config.warped_copies`), so that every query has a
+    clear nearest prototype, as in classification. The note and
+    ``extra["fraction"]`` give the fraction of full DTWs computed.
+    """
+    f, reason = import_skpih_attr("skpih.metrics", "nearest_prototypes")
+    rng = np.random.default_rng(cfg.seed + 8)
+    L = cfg.pruning_length
+    rows = []
+    for window in cfg.pruning_windows:
+        wlabel = "none" if window is None else str(window)
+        for K in cfg.pruning_prototypes:
+            protos = random_walks(rng, K, L, 3)
+            queries, _ = warped_copies(rng, protos, cfg.pruning_queries)
+            size = (f"{cfg.pruning_queries} queries x {K} prototypes, {L} x 3, "
+                    f"{cfg.pruning_metric}, window {wlabel}")
+            group = f"K={K}, window={wlabel}"
+            results = {}
+            for prune in (True, False):
+                impl = "skpih prune=True" if prune else "skpih prune=False"
+                kind = "skpih" if prune else "reference"
+                if f is None:
+                    rows.append(missing_row("pruning", impl, kind, size, reason, group))
+                    continue
+
+                def fn(prune=prune, Q=queries, Pr=protos):
+                    return f(Q, Pr, metric=cfg.pruning_metric, window=window,
+                             prune=prune, return_n_computed=True)
+
+                def warm(prune=prune, Q=queries[:2], Pr=protos[:2]):
+                    return f(Q, Pr, metric=cfg.pruning_metric, window=window,
+                             prune=prune, return_n_computed=True)
+
+                row, out = timed_row("pruning", impl, kind, size, fn, cfg.repeats,
+                                     group=group, warmup=warm, budget_s=cfg.budget_s,
+                                     n_cells=cfg.pruning_queries * K * L * L)
+                if out is not None:
+                    indices, distances, n_computed = out[0], out[1], out[-1]
+                    fraction = float(np.sum(n_computed)) / (cfg.pruning_queries * K)
+                    row.extra.update(fraction=fraction, K=K, window=wlabel, prune=prune)
+                    row.note = f"full DTWs computed: {100 * fraction:.1f} %"
+                    results[prune] = (np.asarray(indices), np.asarray(distances))
+                rows.append(row)
+            if len(results) == 2:
+                pruned, full = rows[-2], rows[-1]
+                same = (np.array_equal(results[True][0], results[False][0])
+                        and np.array_equal(results[True][1], results[False][1]))
+                pruned.extra["speedup_pruning"] = full.median_s / pruned.median_s
+                pruned.note += (f"; {pruned.extra['speedup_pruning']:.1f}x faster than "
+                                "unpruned; " + ("identical results" if same else
+                                                "RESULTS DIFFER from unpruned"))
+    return rows

@@ -1,0 +1,114 @@
+"""Sizes of the benchmark cases and the synthetic inputs they use."""
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass
+class Config:
+    """Sizes, repeats and seed of one benchmark run.
+
+    The defaults are the full suite (issue 5's sizes); :meth:`quick` is the
+    smoke run. ``budget_s`` caps the time spent on the repeats of one timed
+    call: a call that takes longer than ``budget_s / repeats`` is repeated
+    fewer times (at least once after the warm-up call).
+    """
+
+    repeats: int = 5
+    budget_s: float = 20.0
+    seed: int = 0
+    #: (1) and (9): pairwise matrix of N random walks of n samples, d channels
+    pairwise_shape: tuple = (120, 150, 3)
+    #: (2), (3): one pair of random walks of this length, 3 channels
+    pair_length: int = 1000
+    #: (4): one pair of poses (7 channels) of this length
+    pose_length: int = 1000
+    #: (5): DBA of N trajectories of n samples, d channels, fixed iterations
+    dba_shape: tuple = (10, 500, 3)
+    dba_iter: int = 10
+    #: (6): number of error types of the embedded database (None = all 12)
+    #: and DBA iterations of both protocols (tol=0, so both run them all)
+    e2e_types: object = None
+    e2e_max_iter: int = 30
+    #: (7): pair length and Sakoe-Chiba radii (None = no window)
+    window_length: int = 1000
+    window_radii: tuple = (0, 5, 10, 25, 50, 100, 200, 400, None)
+    #: (8): queries, prototype counts, series length, metric, windows
+    pruning_queries: int = 1000
+    pruning_prototypes: tuple = (10, 100, 1000)
+    pruning_length: int = 100
+    pruning_metric: str = "dtw_per_axis"
+    pruning_windows: tuple = (None, 0.1)
+    #: (10): length of the pair of the first-call timing
+    compile_length: int = 100
+    quick_mode: bool = False
+
+    @classmethod
+    def quick(cls, **overrides):
+        """The smoke-run sizes (whole suite in well under a minute)."""
+        params = dict(
+            repeats=1, budget_s=5.0, pairwise_shape=(20, 60, 3), pair_length=200,
+            pose_length=200, dba_shape=(4, 80, 3), dba_iter=2, e2e_types=3,
+            e2e_max_iter=3, window_length=200, window_radii=(0, 10, 50, None),
+            pruning_queries=40, pruning_prototypes=(5, 20), pruning_length=40,
+            pruning_windows=(None,), compile_length=50, quick_mode=True,
+        )
+        params.update(overrides)
+        return cls(**params)
+
+
+def random_walks(rng, n_series, length, n_channels):
+    """Gaussian random walks ``(n_series, length, n_channels)``."""
+    return np.cumsum(rng.standard_normal((n_series, length, n_channels)), axis=1)
+
+
+def random_poses(rng, length):
+    """One pose trajectory ``(length, 7)``: random-walk position (metres, mm steps)
+    and a unit quaternion (scalar first) integrated from a random angular velocity."""
+    from scipy.spatial.transform import Rotation
+
+    position = np.cumsum(1e-3 * rng.standard_normal((length, 3)), axis=0)
+    steps = Rotation.from_rotvec(0.02 * rng.standard_normal((length, 3)))
+    rotation = Rotation.identity()
+    quats = np.empty((length, 4))
+    for k in range(length):
+        rotation = steps[k] * rotation
+        x, y, z, w = rotation.as_quat()
+        quats[k] = (w, x, y, z)
+    return np.hstack([position, quats])
+
+
+def warped_copies(rng, prototypes, n_queries, noise=0.1):
+    """Queries near the prototypes: a random prototype, time-warped and noisy.
+
+    Each query picks a prototype at random, warps its time axis by a smooth
+    monotone map ``t + a sin(pi t) / pi`` (``|a| <= 0.3``) and adds Gaussian
+    noise of ``noise`` times the prototypes' per-step standard deviation.
+    Returns ``(queries (n_queries, n, d), picked prototype indices)``.
+    """
+    n_proto, length, n_channels = prototypes.shape
+    t = np.linspace(0.0, 1.0, length)
+    scale = noise * np.std(np.diff(prototypes, axis=1))
+    picked = rng.integers(0, n_proto, size=n_queries)
+    queries = np.empty((n_queries, length, n_channels))
+    for q, p in enumerate(picked):
+        warp = t + rng.uniform(-0.3, 0.3) * np.sin(np.pi * t) / np.pi
+        for k in range(n_channels):
+            queries[q, :, k] = np.interp(warp, t, prototypes[p, :, k])
+        queries[q] += scale * rng.standard_normal((length, n_channels))
+    return queries, picked
+
+
+def band_cells(n, m, radius):
+    """Number of cells of tslearn's Sakoe-Chiba band (all cells if radius is None)."""
+    if radius is None:
+        return n * m
+    total = 0
+    for i in range(n):
+        if n <= m:
+            lo, hi = i - radius, i + (m - n) + radius
+        else:
+            lo, hi = i - (n - m) - radius, i + radius
+        total += min(hi, m - 1) - max(lo, 0) + 1
+    return total

@@ -1,0 +1,297 @@
+"""Timing, result rows, optional peer imports and machine description.
+
+Nothing here sets thread counts: ``run.py`` pins them before numpy and numba
+are imported (see README.md).
+"""
+
+import dataclasses
+import functools
+import importlib
+import os
+import platform
+import statistics
+import sys
+import time
+
+import numpy as np
+
+#: Peers benchmarked by default: display name -> importable module.
+DEFAULT_PEERS = ("tslearn", "aeon", "dtaidistance")
+
+#: Columns of every results table, in order.
+TABLE_COLUMNS = (
+    "implementation",
+    "input",
+    "median",
+    "ns/cell",
+    "speed-up vs fastest peer",
+    "first call",
+    "max abs diff vs skpih",
+    "note",
+)
+
+
+@dataclasses.dataclass
+class Row:
+    """One timed implementation of one case.
+
+    ``kind`` is ``"skpih"`` (the code under test), ``"peer"`` (an other
+    library; the fastest peer of a group is the reference of the speed-up) or
+    ``"reference"`` (an other skpih call shown for comparison).
+    ``status`` is ``"ok"``, ``"not installed"`` or an error/unavailability
+    message; only ``"ok"`` rows carry times.
+    """
+
+    case: str
+    impl: str
+    kind: str
+    size: str
+    group: str = ""
+    status: str = "ok"
+    median_s: float = float("nan")
+    first_call_s: float = float("nan")
+    repeats: int = 0
+    n_cells: float = float("nan")
+    diff_vs_skpih: float = float("nan")
+    note: str = ""
+    extra: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def ok(self):
+        return self.status == "ok"
+
+    @property
+    def ns_per_cell(self):
+        if not self.ok or not self.n_cells == self.n_cells or self.n_cells <= 0:
+            return float("nan")
+        return self.median_s / self.n_cells * 1e9
+
+
+def time_call(fn, repeats, warmup=None, budget_s=float("inf")):
+    """Time ``fn()``: first call, then up to ``repeats`` timed calls.
+
+    Parameters
+    ----------
+    fn : callable
+        The call to time (no arguments).
+    repeats : int
+        Number of timed calls after the first one; the median is reported.
+    warmup : callable or None
+        If given, called once instead of ``fn`` as the first (compile) call,
+        e.g. the same function on a tiny input when one full call is long.
+        ``first_call_s`` is then the time of that warm-up call.
+    budget_s : float
+        Stop repeating once the timed calls have taken this long (at least
+        one timed call is always made).
+
+    Returns
+    -------
+    first_call_s, median_s, n_timed, result
+        ``result`` is the value of the last call of ``fn``.
+    """
+    t0 = time.perf_counter()
+    result = (warmup or fn)()
+    first = time.perf_counter() - t0
+    times = []
+    for _ in range(max(1, int(repeats))):
+        t0 = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t0)
+        if sum(times) >= budget_s:
+            break
+    return first, statistics.median(times), len(times), result
+
+
+def timed_row(case, impl, kind, size, fn, repeats, *, group="", n_cells=float("nan"),
+              note="", warmup=None, budget_s=float("inf")):
+    """Run :func:`time_call` and wrap it in a :class:`Row` (errors become a status).
+
+    Returns ``(row, result)``; ``result`` is None when the call failed.
+    """
+    try:
+        first, median, n_timed, result = time_call(fn, repeats, warmup=warmup,
+                                                   budget_s=budget_s)
+    except Exception as exc:  # a peer's failure is reported, never a crash
+        msg = f"error: {type(exc).__name__}: {exc}".replace("\n", " ")
+        return Row(case, impl, kind, size, group=group, status=msg[:200], note=note), None
+    row = Row(case, impl, kind, size, group=group, median_s=median, first_call_s=first,
+              repeats=n_timed, n_cells=n_cells, note=note)
+    return row, result
+
+
+def missing_row(case, impl, kind, size, status, group="", note=""):
+    """A row for an implementation that could not run (not installed, no equivalent)."""
+    return Row(case, impl, kind, size, group=group, status=status, note=note)
+
+
+@dataclasses.dataclass
+class Impl:
+    """An implementation to time: ``make()`` returns ``(fn, post)`` (see peers.py).
+
+    ``make`` is None when the implementation cannot run; ``status`` says why.
+    ``post`` may be None when the result is not comparable with skpih's.
+    """
+
+    impl: str
+    kind: str
+    make: object
+    status: str = "ok"
+    note: str = ""
+    warmup: object = None
+
+
+def peer_impls(peers, factories, *args, note=""):
+    """One :class:`Impl` per requested peer, in the order of ``peers``.
+
+    A peer that does not import is ``"not installed"``; a peer without a
+    factory for this case has ``"no equivalent function"``.
+    """
+    impls = []
+    for name in peers:
+        module, reason = import_peer(name)
+        if module is None:
+            impls.append(Impl(name, "peer", None, status=reason))
+        elif name not in factories:
+            impls.append(Impl(name, "peer", None, status="no equivalent function"))
+        else:
+            impls.append(Impl(name, "peer", functools.partial(factories[name], *args),
+                              note=note))
+    return impls
+
+
+def skpih_impl(impl, kind, module, attr, build, note=""):
+    """An :class:`Impl` of ``module.attr`` (``build(obj) -> (fn, post)``), or
+    its unavailability while the module is being written."""
+    obj, reason = import_skpih_attr(module, attr)
+    if obj is None:
+        return Impl(impl, kind, None, status=reason, note=note)
+    return Impl(impl, kind, lambda: build(obj), note=note)
+
+
+def max_abs_diff(value, reference):
+    """Largest absolute difference (upper triangle only for square matrices)."""
+    value = np.asarray(value, dtype=float)
+    reference = np.asarray(reference, dtype=float)
+    if value.shape != reference.shape:
+        return float("inf")
+    if value.ndim == 2 and value.shape[0] == value.shape[1] and value.shape[0] > 1:
+        iu = np.triu_indices(value.shape[0], 1)
+        value, reference = value[iu], reference[iu]
+    if value.size == 0:
+        return 0.0
+    return float(np.max(np.abs(value - reference)))
+
+
+def measure(case, size, impls, cfg, *, group="", n_cells=float("nan"),
+            diff=max_abs_diff):
+    """Time every implementation on the same inputs; one :class:`Row` each.
+
+    The first ``"skpih"`` implementation that runs gives the reference value
+    of the ``max abs diff vs skpih`` column of the others.
+    """
+    rows, reference = [], None
+    for im in impls:
+        if im.make is None:
+            rows.append(missing_row(case, im.impl, im.kind, size, im.status, group,
+                                    im.note))
+            continue
+        try:
+            fn, post = im.make()
+        except Exception as exc:
+            status = f"error: {type(exc).__name__}: {exc}".replace("\n", " ")[:200]
+            rows.append(missing_row(case, im.impl, im.kind, size, status, group, im.note))
+            continue
+        row, result = timed_row(case, im.impl, im.kind, size, fn, cfg.repeats,
+                                group=group, n_cells=n_cells, note=im.note,
+                                warmup=im.warmup, budget_s=cfg.budget_s)
+        if result is not None and post is not None:
+            value = post(result)
+            row.extra["value"] = value
+            if reference is None and im.kind == "skpih":
+                reference = value
+            elif reference is not None:
+                row.diff_vs_skpih = diff(value, reference)
+        rows.append(row)
+    return rows
+
+
+def import_peer(name):
+    """Import the peer module ``name``; ``(module, None)`` or ``(None, reason)``."""
+    try:
+        return importlib.import_module(name), None
+    except Exception as exc:  # ImportError, or a broken install
+        if isinstance(exc, ImportError):
+            return None, "not installed"
+        return None, f"import failed: {type(exc).__name__}: {exc}"[:200]
+
+
+def import_skpih_attr(module, attr):
+    """``getattr(import module, attr)`` or ``(None, reason)`` while skpih is being written."""
+    try:
+        mod = importlib.import_module(module)
+    except Exception as exc:
+        return None, f"not available: {module} ({type(exc).__name__}: {exc})"[:200]
+    obj = getattr(mod, attr, None)
+    if obj is None:
+        return None, f"not available: {module}.{attr}"
+    return obj, None
+
+
+def fill_speedups(rows):
+    """Set ``extra["speedup"]`` = fastest peer median / row median, per (case, group)."""
+    best = {}
+    for r in rows:
+        if r.ok and r.kind == "peer":
+            key = (r.case, r.group)
+            if key not in best or r.median_s < best[key][0]:
+                best[key] = (r.median_s, r.impl)
+    for r in rows:
+        key = (r.case, r.group)
+        if r.ok and key in best and r.median_s > 0:
+            r.extra["speedup"] = best[key][0] / r.median_s
+            r.extra["fastest_peer"] = best[key][1]
+    return rows
+
+
+def _cpu_model():
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def _version(name):
+    mod, reason = import_peer(name)
+    if mod is None:
+        return reason
+    return str(getattr(mod, "__version__", "unknown"))
+
+
+def machine_info(peers=DEFAULT_PEERS):
+    """CPU, cores, load, thread settings and library versions, as a dict."""
+    try:
+        affinity = len(os.sched_getaffinity(0))
+    except AttributeError:
+        affinity = os.cpu_count()
+    try:
+        load = os.getloadavg()
+    except OSError:
+        load = (float("nan"),) * 3
+    info = {
+        "cpu": _cpu_model(),
+        "logical cores": os.cpu_count(),
+        "usable cores": affinity,
+        "load average (1, 5, 15 min)": ", ".join(f"{x:.2f}" for x in load),
+        "platform": platform.platform(),
+        "python": sys.version.split()[0],
+    }
+    for var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
+                "OPENBLAS_NUM_THREADS", "OPENBLAS_CORETYPE"):
+        info[var] = os.environ.get(var, "(unset)")
+    for name in ("skpih", "numpy", "numba", "scipy", "sklearn", "joblib", *peers):
+        info[f"version {name}"] = _version(name)
+    return info

@@ -1,0 +1,150 @@
+"""PNG plots of a benchmark run (matplotlib, Agg backend)."""
+
+from pathlib import Path
+
+COLORS = {"skpih": "#c0392b", "tslearn": "#2980b9", "aeon": "#27ae60",
+          "dtaidistance": "#8e44ad"}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _color(impl):
+    return COLORS.get(impl.split()[0], "#7f8c8d")
+
+
+def plot_ns_per_cell(rows, path):
+    """Grouped bars: ns per cell of every implementation, cases (1) and (2)."""
+    cases = [c for c in ("pairwise", "single")
+             if any(r.case == c and r.ok for r in rows)]
+    if not cases:
+        return False
+    plt = _pyplot()
+    impls = []
+    for r in rows:
+        if r.case in cases and r.ok and r.impl not in impls:
+            impls.append(r.impl)
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    width = 0.8 / max(1, len(impls))
+    for k, impl in enumerate(impls):
+        xs, ys = [], []
+        for c, case in enumerate(cases):
+            r = next((r for r in rows if r.case == case and r.impl == impl and r.ok), None)
+            if r is not None:
+                xs.append(c + (k - (len(impls) - 1) / 2) * width)
+                ys.append(r.ns_per_cell)
+        bars = ax.bar(xs, ys, width, label=impl, color=_color(impl))
+        ax.bar_label(bars, fmt="%.2f", fontsize=7)
+    labels = {"pairwise": "(1) pairwise matrix", "single": "(2) one long pair"}
+    ax.set_xticks(range(len(cases)), [labels[c] for c in cases])
+    ax.set_ylabel("ns per DP cell (lower is better)")
+    ax.set_title("DTW cost per cell, single thread")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def plot_speedups(rows, path):
+    """Horizontal bars: skpih's speed-up over the fastest peer, per case."""
+    items = []
+    for r in rows:
+        if r.ok and r.kind == "skpih" and "speedup" in r.extra and r.case != "window":
+            items.append((f"{r.case}: {r.impl}", r.extra["speedup"],
+                          r.extra.get("fastest_peer", "")))
+    if not items:
+        return False
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 0.5 * len(items) + 1.2))
+    names = [i[0] for i in items][::-1]
+    values = [i[1] for i in items][::-1]
+    bars = ax.barh(names, values, color=COLORS["skpih"])
+    ax.bar_label(bars, labels=[f"{v:.2f}x vs {p}" for _, v, p in items][::-1], fontsize=8)
+    ax.axvline(1.0, color="k", lw=0.8)
+    ax.set_xlabel("speed-up over the fastest peer (above 1: skpih faster)")
+    ax.set_xlim(0, max(values) * 1.35)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def plot_window_curve(rows, path):
+    """Time per pair against the Sakoe-Chiba radius, one line per implementation."""
+    wrows = [r for r in rows if r.case == "window" and r.ok]
+    if not wrows:
+        return False
+    plt = _pyplot()
+    radii = [r.extra["radius"] for r in wrows if r.extra["radius"] is not None]
+    full_at = 2 * max(radii) if radii else 1
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for impl in dict.fromkeys(r.impl for r in wrows):
+        pts = sorted((full_at if r.extra["radius"] is None else r.extra["radius"],
+                      r.median_s * 1e3) for r in wrows if r.impl == impl)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=impl,
+                color=_color(impl))
+    ax.set_xlabel(f"Sakoe-Chiba radius r (rightmost point: no window, drawn at r={full_at})")
+    ax.set_ylabel("ms per pair")
+    ax.set_title(f"Cost against the window radius ({wrows[0].size.split(',')[0]})")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def plot_pruning(rows, path):
+    """Predict time against the number of prototypes, with and without pruning."""
+    prows = [r for r in rows if r.case == "pruning" and r.ok and "K" in r.extra]
+    if not prows:
+        return False
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    series = {}
+    for r in prows:
+        key = (r.extra["window"], r.extra["prune"])
+        series.setdefault(key, []).append((r.extra["K"], r.median_s, r.extra["fraction"]))
+    for (window, prune), pts in sorted(series.items(), key=str):
+        pts.sort()
+        line, = ax.plot([p[0] for p in pts], [p[1] for p in pts],
+                        "o-" if prune else "s--",
+                        label=f"window={window}, prune={prune}")
+        if prune:
+            for k, t, frac in pts:
+                ax.annotate(f"{100 * frac:.0f} %", (k, t), textcoords="offset points",
+                            xytext=(4, -12), fontsize=7, color=line.get_color())
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("number of prototypes")
+    ax.set_ylabel("seconds for all queries")
+    ax.set_title(f"nearest_prototypes ({prows[0].size.split(' x ')[0]} queries); "
+                 "labels: % of full DTWs computed", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+PLOTS = {"ns_per_cell.png": plot_ns_per_cell, "speedup.png": plot_speedups,
+         "window_curve.png": plot_window_curve, "pruning.png": plot_pruning}
+
+
+def write_plots(rows, directory):
+    """Write every plot that has data; return the file names written."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, fn in PLOTS.items():
+        if fn(rows, directory / name):
+            written.append(name)
+    return written

@@ -1,0 +1,179 @@
+"""Markdown table, target summary, PNG plots and JSON of a benchmark run."""
+
+import json
+import math
+from pathlib import Path
+
+from .harness import TABLE_COLUMNS
+
+
+def fmt_time(seconds):
+    """``1.23 s``, ``45.6 ms``, ``789 us``."""
+    if seconds is None or not math.isfinite(seconds):
+        return ""
+    if seconds >= 1.0:
+        return f"{seconds:.2f} s"
+    if seconds >= 1e-3:
+        return f"{seconds * 1e3:.3g} ms"
+    return f"{seconds * 1e6:.3g} us"
+
+
+def _fmt(x, spec):
+    return format(x, spec) if x is not None and math.isfinite(x) else ""
+
+
+def table_row(row):
+    """The cells of one result row, in the order of ``TABLE_COLUMNS``."""
+    speedup = row.extra.get("speedup")
+    if row.extra.get("diff_is_count"):
+        diff = "" if not math.isfinite(row.diff_vs_skpih) else \
+            f"{int(row.diff_vs_skpih)} predictions differ"
+    else:
+        diff = _fmt(row.diff_vs_skpih, ".1e")
+    median = fmt_time(row.median_s) if row.ok else row.status
+    if row.ok and row.repeats:
+        median += f" ({row.repeats}x)"
+    return [
+        row.impl,
+        row.size,
+        median,
+        _fmt(row.ns_per_cell, ".2f"),
+        "" if speedup is None else f"{speedup:.2f}x",
+        fmt_time(row.first_call_s) if row.ok else "",
+        diff,
+        row.note.replace("|", "/"),
+    ]
+
+
+def markdown_table(rows):
+    """A pipe table of ``rows`` with the columns ``TABLE_COLUMNS``."""
+    lines = ["| " + " | ".join(TABLE_COLUMNS) + " |",
+             "| " + " | ".join("---" for _ in TABLE_COLUMNS) + " |"]
+    for row in rows:
+        cells = [c.replace("|", "/") for c in table_row(row)]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _first(rows, case, impl=None, kind=None, group=None):
+    for r in rows:
+        if (r.case == case and r.ok and (impl is None or r.impl == impl)
+                and (kind is None or r.kind == kind) and (group is None or r.group == group)):
+            return r
+    return None
+
+
+def _verdict(value, target, higher_is_better=True):
+    ok = value >= target if higher_is_better else value <= target
+    return "met" if ok else "NOT met"
+
+
+def summary_lines(rows):
+    """Issue 5's targets, read off the rows (only those that ran)."""
+    out = []
+
+    def speedup_line(case, impl, label, target):
+        r = _first(rows, case, impl=impl)
+        if r is None or "speedup" not in r.extra:
+            return
+        s = r.extra["speedup"]
+        out.append(f"- {label}: {s:.2f}x the speed of the fastest peer "
+                   f"({r.extra['fastest_peer']})"
+                   + (f", {r.ns_per_cell:.2f} ns per cell" if math.isfinite(r.ns_per_cell)
+                      else "")
+                   + (f"; target >= {target}x: {_verdict(s, target)}" if target else ""))
+
+    speedup_line("pairwise", "skpih", "(1) pairwise `cdist_dtw`", 2)
+    speedup_line("single", "skpih", "(2) single pair `dtw`", None)
+    speedup_line("per_axis", "skpih dtw_per_axis",
+                 "(3) `dtw_per_axis` vs three 1-D DTWs", None)
+    fused = _first(rows, "per_axis", impl="skpih dtw_per_axis")
+    dep = _first(rows, "per_axis", impl="skpih dtw (dependent, same pair)")
+    if fused and dep:
+        ratio = fused.median_s / dep.median_s
+        out.append(f"- (3) `dtw_per_axis` takes {ratio:.2f}x the time of one dependent "
+                   f"`dtw` on the same pair; target <= 1.5x: "
+                   f"{_verdict(ratio, 1.5, higher_is_better=False)}")
+    q = _first(rows, "qdtw", impl="skpih qdtw")
+    if q:
+        out.append(f"- (4) `qdtw`: {q.ns_per_cell:.2f} ns per cell (no peer)")
+    speedup_line("dba", "skpih dba", "(5) public `dba`", 3)
+    speedup_line("dba", "skpih _dba_core", "(5) DBA loop `_dba_core`", 3)
+    speedup_line("end_to_end", "skpih", "(6) end to end fit + predict", None)
+    for r in rows:
+        if r.case == "pruning" and r.ok and r.extra.get("prune"):
+            line = (f"- (8) {r.group}: pruning computes "
+                    f"{100 * r.extra['fraction']:.1f} % of the full DTWs")
+            if "speedup_pruning" in r.extra:
+                line += f", {r.extra['speedup_pruning']:.1f}x faster than unpruned"
+            out.append(line)
+    nj = _first(rows, "n_jobs", impl="skpih n_jobs=2")
+    if nj and "speedup_n_jobs" in nj.extra:
+        out.append(f"- (9) `cdist_dtw` n_jobs=2: {nj.extra['speedup_n_jobs']:.2f}x "
+                   "the speed of n_jobs=1")
+    imp = _first(rows, "compile", impl="import skpih")
+    cold = _first(rows, "compile", impl="first dtw call, cold cache (compiles)")
+    if imp:
+        compiled = imp.extra.get("compiled_after_import", [])
+        out.append(f"- (10) `import skpih`: {fmt_time(imp.median_s)}; "
+                   + ("compiles nothing (confirmed)" if not compiled else
+                      f"COMPILES {len(compiled)} kernels at import")
+                   + (f"; first `dtw` call with an empty cache: {fmt_time(cold.median_s)}"
+                      if cold else ""))
+    return out
+
+
+def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
+                   image_dir="_static/bench", notes=()):
+    """Write the results page (Markdown) to ``path``.
+
+    ``images`` are file names in ``image_dir`` (relative to ``path``'s folder).
+    """
+    lines = ["# skpih benchmark results", "",
+             "Written by `python benchmarks/run.py`; do not edit by hand. "
+             "Times are medians of repeated calls after a first (warm-up) call; "
+             "`first call` is that first call in the process (numba compile or "
+             "cache load included); `speed-up vs fastest peer` is the fastest peer's "
+             "median divided by the row's (above 1: faster than every peer); "
+             "`max abs diff vs skpih` compares the row's result with skpih's.", "",
+             "```", command, "```", ""]
+    lines += list(notes)
+    lines += ["## Machine", ""]
+    lines += [f"- {key}: {value}" for key, value in info.items()]
+    lines += ["", "## Targets (issue 5)", ""]
+    lines += summary_lines(rows) or ["- no case ran"]
+    for name, (number, title, fn) in cases_meta.items():
+        case_rows = [r for r in rows if r.case == name]
+        if not case_rows:
+            continue
+        lines += ["", f"## ({number}) {title}", ""]
+        doc = (fn.__doc__ or "").strip().split("\n\n")
+        if len(doc) > 1:
+            lines += [" ".join(part.strip() for part in doc[1].splitlines()), ""]
+        if name in durations:
+            lines += [f"Case run time: {durations[name]:.1f} s.", ""]
+        lines += [markdown_table(case_rows)]
+    if images:
+        lines += ["", "## Plots", ""]
+        lines += [f"![{name.rsplit('.', 1)[0]}]({image_dir}/{name})" for name in images]
+    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def write_json(path, rows, info, durations):
+    """Raw results (for scripts): machine info, durations, one dict per row."""
+    def clean(value):
+        if isinstance(value, float) and not math.isfinite(value):
+            return None
+        return value
+
+    data = {"machine": info, "durations_s": durations, "rows": []}
+    for r in rows:
+        extra = {k: clean(v) for k, v in r.extra.items() if k != "value"
+                 and isinstance(v, (int, float, str, bool, list, type(None)))}
+        data["rows"].append({
+            "case": r.case, "group": r.group, "impl": r.impl, "kind": r.kind,
+            "input": r.size, "status": r.status, "median_s": clean(r.median_s),
+            "first_call_s": clean(r.first_call_s), "repeats": r.repeats,
+            "ns_per_cell": clean(r.ns_per_cell), "diff_vs_skpih": clean(r.diff_vs_skpih),
+            "note": r.note, **extra})
+    Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
