@@ -258,8 +258,8 @@ def _check_times(t, unit, first, where):
         k = int(np.flatnonzero(steps <= 0)[0])
         problem = "duplicate time stamp" if steps[k] == 0 else "time goes backwards"
         raise ValueError(
-            f"{where}: {problem} at {unit} {k + 1 + first} (t = {t[k]!r} then "
-            f"{t[k + 1]!r}); time stamps must be strictly increasing."
+            f"{where}: {problem} at {unit} {k + 1 + first} (t = {float(t[k])!r} "
+            f"then {float(t[k + 1])!r}); time stamps must be strictly increasing."
         )
 
 
@@ -457,10 +457,11 @@ def _check_labels(y, n, name):
     if len(labels) != n:
         raise ValueError(f"{name} has {len(labels)} labels but X has {n} trajectories.")
     for i, label in enumerate(labels):
-        if not label or label != label.strip():
+        if not label or label != label.strip() or any(ord(c) < 32 for c in label):
             raise ValueError(
-                f"{name}[{i}] = {label!r}: labels must be non-empty without "
-                "surrounding whitespace (the manifest ignores it)."
+                f"{name}[{i}] = {label!r}: labels must be non-empty, without "
+                "surrounding whitespace (the manifest ignores it) and without "
+                "control characters such as line breaks."
             )
     return labels
 
@@ -691,7 +692,7 @@ def from_dataframe(
             order = np.argsort(t, kind="stable")
             if (np.diff(t[order]) == 0).any():
                 k = int(np.flatnonzero(np.diff(t[order]) == 0)[0])
-                raise ValueError(f"{what} has the time stamp {t[order][k]!r} twice.")
+                raise ValueError(f"{what} has the time stamp {float(t[order][k])!r} twice.")
             group = group.iloc[order]
         values = group[channels].to_numpy(dtype=float)
         bad = np.argwhere(~np.isfinite(values))
