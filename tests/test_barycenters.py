@@ -1,0 +1,394 @@
+"""Barycenters: the arithmetic mean trajectory and DBA.
+
+Reference values come from tslearn (DBA, DTW), scipy (rotation means) and the
+RBF resampling of :mod:`skpih.rbf`, never from the code under test.
+"""
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
+    from tslearn.barycenters import dtw_barycenter_averaging
+    from tslearn.metrics import GLOBAL_CONSTRAINT_CODE
+    from tslearn.metrics import dtw as tslearn_dtw
+    from tslearn.utils import to_time_series_dataset
+
+from skpih.barycenters import _dba_core, dba, mean_trajectory
+from skpih.rbf import _resample
+
+
+def _walk(rng, n, d=3):
+    return np.cumsum(rng.normal(size=(n, d)), axis=0)
+
+
+def _smooth_pose(rng, n, start=None):
+    """A random pose trajectory with a slowly turning orientation."""
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    positions = rng.normal(size=3) + t * rng.normal(size=3) + 0.1 * np.sin(
+        6 * t * rng.normal(size=3))
+    rotvec = (rng.normal(scale=0.3, size=3) if start is None else start) + t * \
+        rng.normal(scale=0.5, size=3)
+    q = Rotation.from_rotvec(rotvec).as_quat(scalar_first=True)
+    q *= np.sign(q[:, :1])  # qw > 0: these rotations are below 180 degrees
+    return np.hstack([positions, q])
+
+
+def _tslearn_cost(barycenter, X, radius=None):
+    params = {} if radius is None else {
+        "global_constraint": "sakoe_chiba", "sakoe_chiba_radius": radius}
+    return sum(tslearn_dtw(barycenter, x, **params) ** 2 for x in X)
+
+
+# ---------------------------------------------------------------------------
+# DBA against tslearn
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("radius", [None, 4])
+@pytest.mark.parametrize("d", [1, 3])
+def test_dba_core_matches_tslearn(radius, d):
+    rng = np.random.default_rng(d)
+    X = [_walk(rng, n, d) for n in (30, 41, 36, 45)]
+    init = _walk(rng, 38, d)
+    metric_params = None if radius is None else {
+        # tslearn's DBA passes metric_params to its numba kernel: codes, not names
+        "global_constraint": GLOBAL_CONSTRAINT_CODE["sakoe_chiba"],
+        "sakoe_chiba_radius": radius,
+    }
+    expected = dtw_barycenter_averaging(
+        to_time_series_dataset(X), init_barycenter=init, max_iter=6, tol=0.0,
+        metric_params=metric_params,
+    )
+    barycenter, costs = _dba_core(X, init, max_iter=6, tol=0.0,
+                                  radius=-1 if radius is None else radius)
+    np.testing.assert_allclose(barycenter, expected, atol=1e-6, rtol=0)
+    assert len(costs) == 7
+    np.testing.assert_allclose(costs[0], _tslearn_cost(init, X, radius),
+                               rtol=1e-10)
+    np.testing.assert_allclose(costs[-1], _tslearn_cost(expected, X, radius),
+                               rtol=1e-10)
+
+
+def test_dba_before_normalisation_is_tslearn_then_rbf():
+    rng = np.random.default_rng(7)
+    X = [_walk(rng, n, 2) for n in (25, 33, 29)]
+    init = X[1]
+    expected = dtw_barycenter_averaging(
+        to_time_series_dataset(X), init_barycenter=init, max_iter=4, tol=0.0)
+    result = dba(X, init=1, max_iter=4, tol=0.0, n_kernels=12, n_waypoints=40)
+    np.testing.assert_allclose(
+        result, _resample(expected, 12, 40, "time", "generic"), atol=1e-6)
+
+
+def test_medoid_init_is_the_smallest_sum_of_squared_dtw():
+    rng = np.random.default_rng(3)
+    X = [_walk(rng, n) for n in (20, 26, 23, 30, 21)]
+    sums = [_tslearn_cost(x, X) for x in X]
+    _, costs = dba(X, max_iter=1, return_cost=True)
+    np.testing.assert_allclose(costs[0], min(sums), rtol=1e-10)
+
+
+def test_random_init_is_deterministic_under_random_state():
+    rng = np.random.default_rng(4)
+    X = [_walk(rng, n) for n in (20, 26, 23, 30, 21)]
+    a = dba(X, init="random", random_state=5, n_kernels=8, n_waypoints=20)
+    b = dba(X, init="random", random_state=5, n_kernels=8, n_waypoints=20)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_init_array_of_another_length():
+    rng = np.random.default_rng(5)
+    X = [_walk(rng, n) for n in (20, 26, 23)]
+    init = _walk(rng, 11)
+    expected = dtw_barycenter_averaging(
+        to_time_series_dataset(X), init_barycenter=init, max_iter=3, tol=0.0)
+    result = dba(X, init=init, max_iter=3, tol=0.0, n_kernels=11,
+                 n_waypoints=11)
+    np.testing.assert_allclose(
+        result, _resample(expected, 11, 11, "time", "position"), atol=1e-6)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n_traj=st.integers(1, 5),
+    d=st.integers(1, 3),
+    window=st.sampled_from([None, 0, 2, 0.3]),
+)
+def test_cost_never_increases(seed, n_traj, d, window):
+    rng = np.random.default_rng(seed)
+    X = [_walk(rng, int(rng.integers(2, 20)), d) for _ in range(n_traj)]
+    _, costs = dba(X, init="random", random_state=seed % 1000, window=window,
+                   max_iter=15, tol=0.0, n_kernels=4, n_waypoints=10,
+                   return_cost=True)
+    # with tol=0, iterations end early only on a rejected (cost-increasing)
+    # update or a perfect fit: exact DBA must do all of them
+    assert len(costs) == 16 or costs[-1] == 0.0
+    assert np.all(np.diff(costs) <= 0.0)
+
+
+def test_tol_stops_when_the_relative_decrease_is_small():
+    rng = np.random.default_rng(6)
+    X = [_walk(rng, n) for n in (40, 46, 43, 50)]
+    _, costs = dba(X, max_iter=50, tol=1e-3, return_cost=True)
+    decreases = -np.diff(costs) / np.array(costs[:-1])
+    assert len(costs) < 51
+    assert decreases[-1] < 1e-3
+    assert np.all(decreases[:-1] >= 1e-3)
+
+
+# ---------------------------------------------------------------------------
+# DBA: behaviour
+# ---------------------------------------------------------------------------
+
+
+def test_dba_of_one_trajectory_is_its_resampling():
+    rng = np.random.default_rng(8)
+    x = _walk(rng, 37, 2)
+    np.testing.assert_allclose(
+        dba([x], n_kernels=10, n_waypoints=30),
+        _resample(x, 10, 30, "time", "generic"), atol=1e-12)
+
+
+@pytest.mark.parametrize("orientation", ["markley", "qdtw"])
+@pytest.mark.parametrize("parametrization", ["time", "arc_length"])
+def test_dba_of_one_pose_is_its_resampling(orientation, parametrization):
+    rng = np.random.default_rng(9)
+    x = _smooth_pose(rng, 45)
+    np.testing.assert_allclose(
+        dba([x], orientation=orientation, parametrization=parametrization,
+            n_kernels=10, n_waypoints=30),
+        _resample(x, 10, 30, parametrization, "pose"), atol=1e-10)
+
+
+def test_dba_recovers_a_time_shifted_bump_that_the_mean_smears():
+    t = np.linspace(0.0, 1.0, 200)
+
+    def bump(centre, s=t):
+        return np.exp(-(((s - centre) / 0.06) ** 2))
+
+    X = [bump(0.35), bump(0.65)]
+    truth = bump(0.5, np.linspace(0.0, 1.0, 150))[:, None]
+    kwargs = dict(n_kernels=60, n_waypoints=150)
+    barycenter = dba(X, **kwargs)
+    mean = mean_trajectory(X, **kwargs)
+
+    def error(candidate):  # shape error, insensitive to timing
+        return tslearn_dtw(candidate, truth) / np.linalg.norm(truth)
+
+    def peak_error(candidate):
+        return abs(candidate.max() - truth.max()) / truth.max()
+
+    assert error(barycenter) < 0.25 * error(mean)
+    assert peak_error(barycenter) < 0.05
+    assert peak_error(mean) > 0.4
+
+
+@pytest.mark.parametrize("orientation", ["markley", "qdtw"])
+def test_dba_pose_quaternions_are_unit_and_continuous(orientation):
+    rng = np.random.default_rng(10)
+    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    result = dba(X, orientation=orientation, n_kernels=10, n_waypoints=25)
+    q = result[:, 3:]
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
+    assert np.all(np.einsum("ij,ij->i", q[1:], q[:-1]) >= 0)
+
+
+def test_markley_dba_orientation_is_the_mean_trajectory_orientation():
+    rng = np.random.default_rng(11)
+    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    kwargs = dict(n_kernels=10, n_waypoints=25)
+    np.testing.assert_allclose(dba(X, **kwargs)[:, 3:],
+                               mean_trajectory(X, **kwargs)[:, 3:], atol=1e-12)
+
+
+def test_markley_dba_positions_are_dba_of_the_positions():
+    rng = np.random.default_rng(12)
+    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    kwargs = dict(n_kernels=10, n_waypoints=25, max_iter=5)
+    np.testing.assert_allclose(dba(X, **kwargs)[:, :3],
+                               dba([x[:, :3] for x in X], **kwargs),
+                               atol=1e-12)
+
+
+def test_qdtw_without_orientation_weight_aligns_positions_only():
+    rng = np.random.default_rng(13)
+    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    kwargs = dict(n_kernels=10, n_waypoints=25, max_iter=5, tol=0.0)
+    np.testing.assert_allclose(
+        dba(X, orientation="qdtw", orientation_weight=0.0, **kwargs)[:, :3],
+        dba(X, orientation="markley", **kwargs)[:, :3], atol=1e-10)
+
+
+def test_qdtw_dba_keeps_only_improving_updates():
+    rng = np.random.default_rng(14)
+    X = [_smooth_pose(rng, n) for n in (30, 42, 37, 35)]
+    _, costs = dba(X, orientation="qdtw", orientation_weight=2.0, max_iter=10,
+                   tol=0.0, n_kernels=8, n_waypoints=20, return_cost=True)
+    assert len(costs) > 2
+    assert np.all(np.diff(costs) <= 0.0)
+    assert costs[-1] < 0.7 * costs[0]
+
+
+@pytest.mark.parametrize("orientation", ["markley", "qdtw"])
+def test_dba_is_invariant_to_quaternion_sign_flips(orientation):
+    rng = np.random.default_rng(15)
+    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    flipped = [x.copy() for x in X]
+    flipped[0][:, 3:] *= -1
+    flipped[2][20:, 3:] *= -1  # a jump in sign: validation makes it continuous
+    kwargs = dict(orientation=orientation, n_kernels=10, n_waypoints=25)
+    np.testing.assert_allclose(dba(flipped, **kwargs), dba(X, **kwargs),
+                               atol=1e-12)
+
+
+def test_dba_quaternion_order():
+    rng = np.random.default_rng(16)
+    X = [_smooth_pose(rng, n) for n in (30, 34)]
+    xyzw = [x[:, [0, 1, 2, 4, 5, 6, 3]] for x in X]
+    kwargs = dict(n_kernels=8, n_waypoints=20)
+    np.testing.assert_allclose(
+        dba(xyzw, quaternion_order="xyzw", **kwargs),
+        dba(X, **kwargs)[:, [0, 1, 2, 4, 5, 6, 3]], atol=1e-12)
+
+
+# ---------------------------------------------------------------------------
+# mean trajectory
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("parametrization", ["time", "arc_length"])
+def test_mean_of_identical_trajectories_is_the_resampling(parametrization):
+    rng = np.random.default_rng(17)
+    pose = _smooth_pose(rng, 33)
+    np.testing.assert_allclose(
+        mean_trajectory([pose] * 4, n_kernels=9, n_waypoints=21,
+                        parametrization=parametrization),
+        _resample(pose, 9, 21, parametrization, "pose"), atol=1e-12)
+    walk = _walk(rng, 33, 4)
+    np.testing.assert_allclose(
+        mean_trajectory([walk] * 3, n_kernels=9, n_waypoints=21,
+                        parametrization=parametrization),
+        _resample(walk, 9, 21, parametrization, "generic"), atol=1e-12)
+
+
+def test_mean_trajectory_matches_numpy_and_scipy_per_waypoint():
+    rng = np.random.default_rng(18)
+    X = [_smooth_pose(rng, n) for n in (30, 44, 38, 51)]
+    result = mean_trajectory(X, n_kernels=8, n_waypoints=15)
+    resampled = np.stack([_resample(x, 8, 15, "time", "pose") for x in X])
+    np.testing.assert_allclose(result[:, :3], resampled[:, :, :3].mean(axis=0),
+                               atol=1e-12)
+    for w in range(15):
+        expected = Rotation.from_quat(resampled[:, w, 3:],
+                                      scalar_first=True).mean()
+        assert Rotation.from_quat(result[w, 3:], scalar_first=True).approx_equal(
+            expected, atol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(result[:, 3:], axis=1), 1.0,
+                               atol=1e-12)
+
+
+def test_mean_trajectory_is_invariant_to_quaternion_sign_flips():
+    rng = np.random.default_rng(19)
+    X = [_smooth_pose(rng, n) for n in (30, 44, 38)]
+    flipped = [x.copy() for x in X]
+    flipped[0][:, 3:] *= -1
+    np.testing.assert_allclose(mean_trajectory(flipped), mean_trajectory(X),
+                               atol=1e-12)
+
+
+def test_mean_trajectory_accepts_nan_padded_arrays():
+    rng = np.random.default_rng(20)
+    X = [_walk(rng, n) for n in (20, 27)]
+    padded = to_time_series_dataset(X)
+    np.testing.assert_allclose(mean_trajectory(padded, n_waypoints=12),
+                               mean_trajectory(X, n_waypoints=12), atol=1e-12)
+
+
+# ---------------------------------------------------------------------------
+# errors
+# ---------------------------------------------------------------------------
+
+
+@pytest.fixture
+def walks():
+    rng = np.random.default_rng(21)
+    return [_walk(rng, n) for n in (12, 15, 14)]
+
+
+@pytest.mark.parametrize("init", [3, -1])
+def test_bad_init_index(walks, init):
+    with pytest.raises(ValueError, match="init"):
+        dba(walks, init=init)
+
+
+@pytest.mark.parametrize("init", ["first", True, None])
+def test_bad_init_value(walks, init):
+    with pytest.raises((ValueError, TypeError), match="init"):
+        dba(walks, init=init)
+
+
+def test_init_array_with_wrong_channel_count(walks):
+    with pytest.raises(ValueError, match="init has 2 channels"):
+        dba(walks, init=np.zeros((5, 2)))
+
+
+def test_init_array_with_nan(walks):
+    with pytest.raises(ValueError, match="init"):
+        dba(walks, init=np.array([[0.0, 1.0, np.nan], [1.0, 1.0, 1.0]]))
+
+
+def test_bad_orientation(walks):
+    with pytest.raises(ValueError, match="orientation"):
+        dba(walks, orientation="slerp")
+
+
+def test_qdtw_needs_poses(walks):
+    with pytest.raises(ValueError, match="orientation='qdtw'.*'position'"):
+        dba(walks, orientation="qdtw")
+
+
+@pytest.mark.parametrize("function", [dba, mean_trajectory])
+def test_empty_set(function):
+    with pytest.raises(ValueError, match="X is empty"):
+        function([])
+
+
+@pytest.mark.parametrize("max_iter", [0, -2, 1.5, "10"])
+def test_bad_max_iter(walks, max_iter):
+    with pytest.raises((ValueError, TypeError), match="max_iter"):
+        dba(walks, max_iter=max_iter)
+
+
+@pytest.mark.parametrize("tol", [-1e-3, "small"])
+def test_bad_tol(walks, tol):
+    with pytest.raises((ValueError, TypeError), match="tol"):
+        dba(walks, tol=tol)
+
+
+@pytest.mark.parametrize("window", [-1, 1.5, "wide"])
+def test_bad_window(walks, window):
+    with pytest.raises((ValueError, TypeError), match="window"):
+        dba(walks, window=window)
+
+
+@pytest.mark.parametrize("param, value", [
+    ("n_kernels", 0), ("n_waypoints", 0), ("parametrization", "space"),
+    ("layout", "quaternion"), ("quaternion_order", "zyxw"),
+])
+@pytest.mark.parametrize("function", [dba, mean_trajectory])
+def test_bad_resampling_parameters(walks, function, param, value):
+    with pytest.raises(ValueError, match=param):
+        function(walks, **{param: value})
+
+
+def test_bad_trajectory_is_named(walks):
+    walks[1][3, 0] = np.inf
+    with pytest.raises(ValueError, match=r"X\[1\]"):
+        dba(walks)
