@@ -161,3 +161,387 @@ def _backtrack(acc):
         path[k, 0] = i
         path[k, 1] = j
     return path[k::-1].copy()
+
+
+# ---------------------------------------------------------------------------
+# distances: anti-diagonal wavefront, O(min(n, m)) memory
+# ---------------------------------------------------------------------------
+#
+# The cells of anti-diagonal k = i + j depend only on diagonals k - 1 and
+# k - 2, so a whole diagonal is one vectorisable loop (no min/add chain from
+# cell to cell). With ``a`` the shorter series (n <= m), diagonal buffers are
+# indexed by ``p = i + 1``; ``p = 0`` is the boundary (0 before the first
+# cell, inf after). Before diagonal k is written, the cell just below its
+# range is set to inf and the cell just above it after: the next two
+# diagonals read nothing stale (both range limits grow by at most one per
+# diagonal). Local costs are computed first for the whole diagonal from
+# channel-major copies, ``b`` reversed so that both reads are contiguous.
+#
+# kinds of local cost
+_DEPENDENT = 0  # sum over channels of squared differences (one recurrence)
+_PER_CHANNEL = 1  # one squared difference and one recurrence per channel
+_POSE = 2  # ||p_a - p_b||**2 + w * theta(q_a, q_b)**2 (one recurrence)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _diag_range(k, n, m, radius):
+    """Rows ``(ilo, ihi)`` of anti-diagonal ``k`` inside the band (n <= m)."""
+    ilo = max(0, k - m + 1)
+    ihi = min(n - 1, k)
+    if radius >= 0:
+        # band: -r <= j - i <= (m - n) + r with j = k - i
+        ilo = max(ilo, (k - (m - n) - radius + 1) // 2)
+        ihi = min(ihi, (k + radius) // 2)
+    return ilo, ihi
+
+
+@njit(cache=True, nogil=True)
+def _diag_cost(kind, at, br, ilo, cnt, off, weight, cost):
+    """Local costs of ``cnt`` cells of a diagonal into ``cost[0, :cnt]``.
+
+    ``_DEPENDENT`` and ``_POSE`` only (``_PER_CHANNEL`` fuses its cost into
+    :func:`_diag_step_1d`); ``cost[1]`` is scratch.
+    """
+    c = cost[0]
+    n_pos = at.shape[0] if kind == _DEPENDENT else 3
+    for t in range(cnt):
+        c[t] = 0.0
+    for ch in range(n_pos):
+        x = at[ch, ilo:ilo + cnt]
+        y = br[ch, off + ilo:off + ilo + cnt]
+        for t in range(cnt):
+            diff = x[t] - y[t]
+            c[t] += diff * diff
+    if kind == _POSE:
+        dot = cost[1]
+        for t in range(cnt):
+            dot[t] = 0.0
+        for ch in range(3, 7):
+            x = at[ch, ilo:ilo + cnt]
+            y = br[ch, off + ilo:off + ilo + cnt]
+            for t in range(cnt):
+                dot[t] += x[t] * y[t]
+        for t in range(cnt):
+            g = abs(dot[t])
+            if g > 1.0:
+                g = 1.0
+            theta = 2.0 * np.arccos(g)
+            c[t] = c[t] + weight * (theta * theta)
+
+
+@njit(cache=True, nogil=True)
+def _diag_step(cost, diag, up, left, out):
+    """``out[t] = cost[t] + min(diag[t], up[t], left[t])`` (vectorised)."""
+    for t in range(cost.shape[0]):
+        x = diag[t]
+        y = up[t]
+        z = left[t]
+        x = x if x < y else y
+        x = x if x < z else z
+        out[t] = cost[t] + x
+
+
+@njit(cache=True, nogil=True)
+def _diag_step_1d(x, y, diag, up, left, out):
+    """``out[t] = (x[t] - y[t])**2 + min(diag[t], up[t], left[t])``."""
+    for t in range(x.shape[0]):
+        u = diag[t]
+        v = up[t]
+        w = left[t]
+        u = u if u < v else v
+        u = u if u < w else w
+        diff = x[t] - y[t]
+        out[t] = diff * diff + u
+
+
+@njit(cache=True, nogil=True)
+def _range_min(x):
+    """Minimum of a 1-D array with four independent accumulators."""
+    m0 = m1 = m2 = m3 = _INF
+    n4 = x.shape[0] - x.shape[0] % 4
+    for t in range(0, n4, 4):
+        m0 = min(m0, x[t])
+        m1 = min(m1, x[t + 1])
+        m2 = min(m2, x[t + 2])
+        m3 = min(m3, x[t + 3])
+    for t in range(n4, x.shape[0]):
+        m0 = min(m0, x[t])
+    return min(min(m0, m1), min(m2, m3))
+
+
+@njit(cache=True, nogil=True)
+def _dtw_diag(a, b, radius, threshold, kind, weight):
+    """Accumulated DTW cost(s) of ``a`` and ``b`` by anti-diagonals.
+
+    Parameters
+    ----------
+    a, b : ndarray (n, d), (m, d)
+    radius : int
+        Sakoe-Chiba radius, -1 for none.
+    threshold : float
+        Early abandoning: return inf (every entry) as soon as the cost is
+        known to exceed it (every path crosses diagonal k or k + 1, and costs
+        only grow along a path). ``np.inf`` to never abandon.
+    kind : int
+        ``_DEPENDENT``, ``_PER_CHANNEL`` or ``_POSE``.
+    weight : float
+        Orientation weight (``_POSE`` only), >= 0.
+
+    Returns
+    -------
+    cost : ndarray (q,)
+        The accumulated cost; ``q = d`` for ``_PER_CHANNEL`` (one per
+        channel; abandoning compares their sum), ``q = 1`` otherwise.
+    """
+    if a.shape[0] > b.shape[0]:
+        a, b = b, a
+    n, m, d = a.shape[0], b.shape[0], a.shape[1]
+    q = d if kind == _PER_CHANNEL else 1
+    at = np.empty((d, n))
+    br = np.empty((d, m))
+    for i in range(n):
+        for ch in range(d):
+            at[ch, i] = a[i, ch]
+    for j in range(m):
+        for ch in range(d):
+            br[ch, m - 1 - j] = b[j, ch]
+    cost = np.empty((2, n + 1))
+    d0 = np.full((q, n + 2), _INF)
+    d1 = np.full((q, n + 2), _INF)
+    d2 = np.full((q, n + 2), _INF)
+    d0[:, 0] = 0.0
+    abandon = threshold < _INF
+    for k in range(n + m - 1):
+        ilo, ihi = _diag_range(k, n, m, radius)
+        cnt = max(ihi - ilo + 1, 0)
+        off = m - 1 - k
+        if kind == _PER_CHANNEL:
+            for r in range(q):
+                d2[r, ilo] = _INF
+                _diag_step_1d(at[r, ilo:ilo + cnt],
+                              br[r, off + ilo:off + ilo + cnt],
+                              d0[r, ilo:ilo + cnt], d1[r, ilo:ilo + cnt],
+                              d1[r, ilo + 1:ilo + 1 + cnt],
+                              d2[r, ilo + 1:ilo + 1 + cnt])
+                d2[r, ihi + 2] = _INF
+        else:
+            _diag_cost(kind, at, br, ilo, cnt, off, weight, cost)
+            d2[0, ilo] = _INF
+            _diag_step(cost[0, :cnt], d0[0, ilo:ilo + cnt],
+                       d1[0, ilo:ilo + cnt], d1[0, ilo + 1:ilo + 1 + cnt],
+                       d2[0, ilo + 1:ilo + 1 + cnt])
+            d2[0, ihi + 2] = _INF
+        if abandon and (k & 3) == 3:
+            total = 0.0
+            for r in range(q):
+                cur_min = _range_min(d2[r, ilo + 1:ilo + 1 + cnt])
+                lo1, hi1 = _diag_range(k - 1, n, m, radius)
+                pm = _range_min(d1[r, lo1 + 1:hi1 + 2])
+                total += min(cur_min, pm)
+            if total > threshold:
+                return np.full(q, _INF)
+        d0, d1, d2 = d1, d2, d0
+    return d1[:, n].copy()
+
+
+@njit(cache=True, nogil=True)
+def _pair_cost(a, b, radius, threshold, kind, weight):
+    """Scalar accumulated cost of one pair (per-channel costs summed)."""
+    c = _dtw_diag(a, b, radius, threshold, kind, weight)
+    total = 0.0
+    for r in range(c.shape[0]):
+        total += c[r]
+    return total
+
+
+@njit(cache=True, nogil=True)
+def _cdist_block(xflat, xoff, xlen_id, yflat, yoff, ylen_id, radii, start,
+                 stop, symmetric, kind, weight):
+    """Rows ``start:stop`` of the matrix of accumulated costs.
+
+    Series ``i`` of a set is ``flat[off[i]:off[i + 1]]``; ``radii`` is
+    indexed by ``(xlen_id[i], ylen_id[j])``. With ``symmetric`` only the
+    entries right of the diagonal are computed (the rest stays 0).
+    """
+    ny = yoff.shape[0] - 1
+    out = np.zeros((stop - start, ny))
+    for i in range(start, stop):
+        a = xflat[xoff[i]:xoff[i + 1]]
+        j0 = i + 1 if symmetric else 0
+        for j in range(j0, ny):
+            b = yflat[yoff[j]:yoff[j + 1]]
+            out[i - start, j] = _pair_cost(
+                a, b, radii[xlen_id[i], ylen_id[j]], _INF, kind, weight)
+    return out
+
+
+# ---------------------------------------------------------------------------
+# lower bounds (LB_Kim, LB_Keogh) and pruned nearest-prototype search
+# ---------------------------------------------------------------------------
+#
+# Every bound is built from the very floating-point operations of the DP
+# (same differences, squares and summation order), so ``bound <= cost``
+# holds exactly, not only up to rounding: pruning never changes a result.
+
+
+@njit(cache=True, nogil=True)
+def _envelope(b, n, radius):
+    """Upper and lower envelopes ``(n, d)`` of ``b`` over the band.
+
+    Entry ``i`` is the max / min of ``b[lo:hi + 1]`` with ``(lo, hi)`` the
+    band of row ``i`` of an ``(n, len(b))`` alignment (monotone deques).
+    """
+    m, d = b.shape
+    upper = np.empty((n, d))
+    lower = np.empty((n, d))
+    if radius < 0:
+        for ch in range(d):
+            hi_v = b[0, ch]
+            lo_v = b[0, ch]
+            for j in range(1, m):
+                hi_v = max(hi_v, b[j, ch])
+                lo_v = min(lo_v, b[j, ch])
+            upper[:, ch] = hi_v
+            lower[:, ch] = lo_v
+        return upper, lower
+    qmax = np.empty(m, dtype=np.int64)
+    qmin = np.empty(m, dtype=np.int64)
+    for ch in range(d):
+        h_max = t_max = h_min = t_min = 0  # deque heads / tails
+        nxt = 0
+        for i in range(n):
+            lo, hi = _band(i, n, m, radius)
+            while nxt <= hi:
+                v = b[nxt, ch]
+                while t_max > h_max and b[qmax[t_max - 1], ch] <= v:
+                    t_max -= 1
+                qmax[t_max] = nxt
+                t_max += 1
+                while t_min > h_min and b[qmin[t_min - 1], ch] >= v:
+                    t_min -= 1
+                qmin[t_min] = nxt
+                t_min += 1
+                nxt += 1
+            while qmax[h_max] < lo:
+                h_max += 1
+            while qmin[h_min] < lo:
+                h_min += 1
+            upper[i, ch] = b[qmax[h_max], ch]
+            lower[i, ch] = b[qmin[h_min], ch]
+    return upper, lower
+
+
+@njit(cache=True, nogil=True)
+def _lb_keogh_sq(a, upper, lower, per_channel, n_ch):
+    """LB_Keogh of ``a`` against an envelope, squared.
+
+    ``per_channel``: one bound per channel ``(n_ch,)`` (per-axis DTW);
+    otherwise ``(1,)``, the per-sample sums over the first ``n_ch`` channels
+    (dependent DTW: all channels; QDTW: the 3 positional ones).
+    """
+    out = np.zeros(n_ch if per_channel else 1)
+    for i in range(a.shape[0]):
+        row = 0.0
+        for ch in range(n_ch):
+            x = a[i, ch]
+            if x > upper[i, ch]:
+                e = x - upper[i, ch]
+            elif x < lower[i, ch]:
+                e = lower[i, ch] - x
+            else:
+                e = 0.0
+            if per_channel:
+                out[ch] += e * e
+            else:
+                row += e * e
+        if not per_channel:
+            out[0] += row
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _lb_kim_sq(a, b, per_channel, n_ch):
+    """Cost of the first plus the last cell (both on every path), squared."""
+    n, m = a.shape[0], b.shape[0]
+    out = np.zeros(n_ch if per_channel else 1)
+    for ch in range(n_ch):
+        diff = a[0, ch] - b[0, ch]
+        if per_channel:
+            out[ch] = diff * diff
+        else:
+            out[0] += diff * diff
+    if n > 1 or m > 1:
+        last = 0.0
+        for ch in range(n_ch):
+            diff = a[n - 1, ch] - b[m - 1, ch]
+            if per_channel:
+                out[ch] = out[ch] + diff * diff
+            else:
+                last += diff * diff
+        if not per_channel:
+            out[0] = out[0] + last
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _envelopes(pflat, poff, n, radii):
+    """Envelopes of every prototype for queries of length ``n``."""
+    n_proto = poff.shape[0] - 1
+    d = pflat.shape[1]
+    upper = np.empty((n_proto, n, d))
+    lower = np.empty((n_proto, n, d))
+    for c in range(n_proto):
+        u, lo = _envelope(pflat[poff[c]:poff[c + 1]], n, radii[c])
+        upper[c] = u
+        lower[c] = lo
+    return upper, lower
+
+
+@njit(cache=True, nogil=True)
+def _nearest_block(qflat, qoff, pflat, poff, radii, upper, lower, prune,
+                   kind, weight, n_lb):
+    """Nearest prototype of each query (all of one length).
+
+    Returns ``(index, accumulated cost, number of DP runs)`` per query.
+    Ties go to the lowest prototype index, with and without pruning: both
+    compare the same accumulated costs, pruning only skips candidates whose
+    bound is strictly above the best cost so far, and early abandoning only
+    stops a DP that is strictly above it.
+    """
+    n_q = qoff.shape[0] - 1
+    n_proto = poff.shape[0] - 1
+    per_channel = kind == _PER_CHANNEL
+    best_idx = np.full(n_q, -1, dtype=np.int64)
+    best_cost = np.full(n_q, _INF)
+    n_runs = np.zeros(n_q, dtype=np.int64)
+    lb = np.zeros(n_proto)
+    for s in range(n_q):
+        a = qflat[qoff[s]:qoff[s + 1]]
+        if prune:
+            for c in range(n_proto):
+                b = pflat[poff[c]:poff[c + 1]]
+                kim = _lb_kim_sq(a, b, per_channel, n_lb)
+                keogh = _lb_keogh_sq(a, upper[c], lower[c], per_channel, n_lb)
+                total = 0.0
+                for r in range(kim.shape[0]):
+                    total += max(kim[r], keogh[r])
+                lb[c] = total
+            order = np.argsort(lb, kind="mergesort")
+        else:
+            order = np.arange(n_proto)
+        bi = -1
+        bc = _INF
+        for t in range(n_proto):
+            c = order[t]
+            if prune and lb[c] > bc:
+                break
+            b = pflat[poff[c]:poff[c + 1]]
+            cost = _pair_cost(a, b, radii[c], bc if prune else _INF, kind,
+                              weight)
+            n_runs[s] += 1
+            if bi < 0 or cost < bc or (cost == bc and c < bi):
+                bi = c
+                bc = cost
+        best_idx[s] = bi
+        best_cost[s] = bc
+    return best_idx, best_cost, n_runs

@@ -1,0 +1,142 @@
+"""Nearest-prototype search under the DTW family, with pruning."""
+
+import numpy as np
+from joblib import Parallel, delayed, effective_n_jobs
+
+from . import _kernels as _k
+from .dtw import (
+    _KIND,
+    _check_metric,
+    _check_orientation_weight,
+    _pack,
+    _radius_table,
+    _validate_set,
+)
+
+__all__ = ["nearest_prototypes"]
+
+
+def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
+                  weight, n_lb):
+    qflat, qoff, _ = _pack(queries)
+    return _k._nearest_block(qflat, qoff, pflat, poff, radii, upper, lower,
+                             prune, kind, weight, n_lb)
+
+
+def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
+                       n_jobs=None, orientation_weight=1.0, layout="auto",
+                       quaternion_order="wxyz", return_n_computed=False):
+    """Index of and distance to the nearest prototype of each trajectory.
+
+    With ``prune=True`` the search skips most full DTW computations without
+    changing any result:
+
+    1. a lower bound of every candidate's squared distance is computed:
+       LB_Kim (cost of the first and of the last samples, which every
+       alignment matches) and LB_Keogh (distance of the query to the band
+       envelope of the candidate), the larger of the two; for
+       ``"dtw_per_axis"`` per axis, the sum over axes of the per-axis
+       bounds; for ``"qdtw"`` the positional part;
+    2. candidates are visited in order of increasing bound (ties: by index)
+       and the search stops at the first bound above the best distance so
+       far;
+    3. each DTW is abandoned early as soon as the alignment cost reached on
+       two consecutive anti-diagonals exceeds the best distance so far.
+
+    Bounds are computed with the same floating-point operations as the
+    distances, so they hold exactly and the result is identical to
+    ``prune=False`` (exhaustive search).
+
+    Parameters
+    ----------
+    X : list of array-like or array-like of shape (n_queries, n_samples, \
+            n_channels)
+        The query trajectories; variable lengths allowed.
+    prototypes : same as X
+        The candidate prototypes, same channel count as ``X``.
+    metric : {"dtw", "dtw_per_axis", "qdtw"}, default="dtw"
+        Distance, see :func:`skpih.metrics.cdist_dtw`.
+    window : None, int or float, default=None
+        Sakoe-Chiba constraint, see :func:`skpih.metrics.dtw`.
+    prune : bool, default=True
+        Use lower bounds and early abandoning (same result, less work).
+    n_jobs : int, default=None
+        Threads over blocks of queries (joblib, ``prefer="threads"``; a
+        ``joblib.parallel_backend`` context, e.g. dask, is honoured).
+    orientation_weight : float, default=1.0
+        Weight of the squared angle, ``metric="qdtw"`` only.
+    layout : {"auto", "pose", "position", "generic"}, default="auto"
+        Channel layout for ``"dtw_per_axis"`` and ``"qdtw"``.
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Quaternion order of pose data.
+    return_n_computed : bool, default=False
+        Also return, per query, how many DTW recurrences were run (abandoned
+        ones included); without pruning that is ``len(prototypes)``.
+
+    Returns
+    -------
+    indices : ndarray of shape (n_queries,), dtype int64
+        Index of the nearest prototype; ties go to the lowest index.
+    distances : ndarray of shape (n_queries,)
+        The distance to it.
+    n_computed : ndarray of shape (n_queries,), dtype int64
+        Only if ``return_n_computed``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skpih.metrics import nearest_prototypes
+    >>> t = np.linspace(0, 1, 20)
+    >>> prototypes = [np.sin(2 * np.pi * f * t) for f in (1, 2, 3)]
+    >>> queries = [np.sin(2 * np.pi * 3 * t) + 0.01, np.sin(2 * np.pi * t)]
+    >>> indices, distances = nearest_prototypes(queries, prototypes)
+    >>> indices, distances.round(4)
+    (array([2, 0]), array([0.0447, 0.    ]))
+    """
+    metric = _check_metric(metric)
+    weight = _check_orientation_weight(orientation_weight)
+    for value, name in ((prune, "prune"),
+                        (return_n_computed, "return_n_computed")):
+        if not isinstance(value, (bool, np.bool_)):
+            raise TypeError(f"{name} must be a bool, got "
+                            f"{type(value).__name__}.")
+    queries, _, q_ch = _validate_set(X, metric, layout, quaternion_order, "X")
+    protos, _, p_ch = _validate_set(prototypes, metric, layout,
+                                    quaternion_order, "prototypes")
+    if q_ch != p_ch:
+        raise ValueError(
+            f"X has {q_ch} channels but prototypes has {p_ch}: both need the "
+            "same channel count.")
+    kind = _KIND[metric]
+    n_lb = 3 if metric == "qdtw" else queries[0].shape[1]
+    pflat, poff, plen = _pack(protos)
+    pflat_lb = np.ascontiguousarray(pflat[:, :n_lb])
+    q_len = np.array([q.shape[0] for q in queries])
+    indices = np.empty(len(queries), dtype=np.int64)
+    costs = np.empty(len(queries))
+    n_runs = np.empty(len(queries), dtype=np.int64)
+    n_eff = effective_n_jobs(n_jobs)
+    no_envelope = np.empty((0, 0, 0))
+    for n in np.unique(q_len):
+        members = np.flatnonzero(q_len == n)
+        table, _, p_ids = _radius_table(window, np.array([n]), plen)
+        radii = np.ascontiguousarray(table[0, p_ids])
+        if prune:
+            upper, lower = _k._envelopes(pflat_lb, poff, int(n), radii)
+        else:
+            upper = lower = no_envelope
+        n_blocks = min(len(members), 1 if n_eff == 1 else 4 * n_eff)
+        blocks = np.array_split(members, n_blocks)
+        results = Parallel(n_jobs=n_jobs, prefer="threads")(
+            delayed(_search_block)([queries[i] for i in block], pflat, poff,
+                                   radii, upper, lower, prune, kind, weight,
+                                   n_lb)
+            for block in blocks)
+        for block, (idx, cost, runs) in zip(blocks, results):
+            indices[block] = idx
+            costs[block] = cost
+            n_runs[block] = runs
+    distances = np.sqrt(costs)
+    if return_n_computed:
+        return indices, distances, n_runs
+    return indices, distances

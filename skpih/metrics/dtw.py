@@ -1,0 +1,467 @@
+"""Dynamic time warping between trajectories.
+
+Thin, documented wrappers around the numba kernels of
+:mod:`skpih.metrics._kernels`: every function validates its input with
+:mod:`skpih._validation`, converts ``window`` to a Sakoe-Chiba radius (the band
+of tslearn's ``sakoe_chiba_mask``) and returns the square root of the
+accumulated cost, tslearn's convention.
+
+* :func:`dtw` / :func:`dtw_path`: dependent multivariate DTW, squared
+  Euclidean local cost, all channels treated alike;
+* :func:`dtw_per_axis`: the paper's Eq. 3, one 1-D DTW per positional axis;
+* :func:`qdtw`: DTW on poses with a position plus geodesic-angle local cost;
+* :func:`cdist_dtw`: pairwise matrices of any of the three, in parallel;
+* :func:`lb_keogh`: the LB_Keogh lower bound of :func:`dtw`.
+"""
+
+from numbers import Real
+
+import numpy as np
+from joblib import Parallel, delayed, effective_n_jobs
+
+from .._validation import (
+    POSITION,
+    QUATERNION_ORDERS,
+    check_trajectories,
+    check_trajectory,
+    check_window,
+    resolve_layout,
+)
+from . import _kernels as _k
+
+__all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
+
+METRICS = ("dtw", "dtw_per_axis", "qdtw")
+
+_KIND = {"dtw": _k._DEPENDENT, "dtw_per_axis": _k._PER_CHANNEL,
+         "qdtw": _k._POSE}
+
+
+# ---------------------------------------------------------------------------
+# argument checks shared with _search
+# ---------------------------------------------------------------------------
+
+
+def _check_metric(metric):
+    if not isinstance(metric, str) or metric not in METRICS:
+        raise ValueError(f"metric must be one of {METRICS}, got {metric!r}.")
+    return metric
+
+
+def _check_orientation_weight(orientation_weight):
+    if isinstance(orientation_weight, (bool, np.bool_)) or not isinstance(
+            orientation_weight, Real):
+        raise TypeError(
+            "orientation_weight must be a real number, got "
+            f"{type(orientation_weight).__name__}.")
+    w = float(orientation_weight)
+    if not np.isfinite(w) or w < 0:
+        raise ValueError(
+            f"orientation_weight must be finite and >= 0, got {w}.")
+    return w
+
+
+def _check_same_channels(a, b, name_a, name_b):
+    if a.shape[1] != b.shape[1]:
+        raise ValueError(
+            f"{name_a} has {a.shape[1]} channels but {name_b} has "
+            f"{b.shape[1]}: both need the same channel count.")
+
+
+def _metric_channels(trajectories, metric, layout):
+    """Channels a metric compares: per-axis DTW uses x, y, z of poses."""
+    if metric == "dtw_per_axis" and layout in ("pose", "position"):
+        return [np.ascontiguousarray(t[:, POSITION]) for t in trajectories]
+    return trajectories
+
+
+def _validate_set(X, metric, layout, quaternion_order, name):
+    """Validate a set for ``metric``.
+
+    Returns the arrays the kernels see, the resolved layout and the channel
+    count of the input.
+    """
+    if quaternion_order not in QUATERNION_ORDERS:
+        raise ValueError(f"quaternion_order must be one of "
+                         f"{QUATERNION_ORDERS}, got {quaternion_order!r}.")
+    if metric == "dtw":
+        # dependent DTW compares raw channels: no quaternion processing
+        trajectories, _ = check_trajectories(X, layout="generic", name=name)
+        resolved = resolve_layout(trajectories[0].shape[1], layout)
+    else:
+        trajectories, resolved = check_trajectories(
+            X, layout=layout, quaternion_order=quaternion_order, name=name)
+    n_channels = trajectories[0].shape[1]
+    if metric == "qdtw" and resolved != "pose":
+        raise ValueError(
+            f"metric='qdtw' needs pose trajectories (7 channels: x, y, z and "
+            f"a unit quaternion), but {name} has {n_channels} channels read "
+            f"as {resolved!r}.")
+    return (_metric_channels(trajectories, metric, resolved), resolved,
+            n_channels)
+
+
+def _pose_pair(a, b, quaternion_order):
+    a, la = check_trajectory(a, layout="auto",
+                             quaternion_order=quaternion_order, name="a")
+    b, lb = check_trajectory(b, layout="auto",
+                             quaternion_order=quaternion_order, name="b")
+    for arr, lay, name in ((a, la, "a"), (b, lb, "b")):
+        if lay != "pose":
+            raise ValueError(
+                f"qdtw needs pose trajectories (7 channels: x, y, z and a "
+                f"unit quaternion), but {name} has {arr.shape[1]} channels.")
+    return a, b
+
+
+def _generic_pair(a, b):
+    a, _ = check_trajectory(a, layout="generic", name="a")
+    b, _ = check_trajectory(b, layout="generic", name="b")
+    _check_same_channels(a, b, "a", "b")
+    return a, b
+
+
+def _pack(trajectories):
+    """Concatenate trajectories: ``(flat, offsets, lengths)``."""
+    lengths = np.array([t.shape[0] for t in trajectories], dtype=np.int64)
+    offsets = np.zeros(len(trajectories) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    return np.ascontiguousarray(np.concatenate(trajectories)), offsets, lengths
+
+
+def _radius_table(window, x_lengths, y_lengths):
+    """Radii by unique lengths: ``(table, x_ids, y_ids)``."""
+    ux, x_ids = np.unique(x_lengths, return_inverse=True)
+    uy, y_ids = np.unique(y_lengths, return_inverse=True)
+    if window is None or not isinstance(window, float):
+        # the radius does not depend on the lengths (check_window validates)
+        table = np.full((ux.size, uy.size),
+                        check_window(window, int(ux[0]), int(uy[0])),
+                        dtype=np.int64)
+    else:
+        table = np.array([[check_window(window, int(n), int(m)) for m in uy]
+                          for n in ux], dtype=np.int64).reshape(ux.size,
+                                                                uy.size)
+    return table, x_ids.astype(np.int64), y_ids.astype(np.int64)
+
+
+def _row_blocks(work, n_blocks):
+    """Split rows into at most ``n_blocks`` contiguous blocks of equal work."""
+    n = len(work)
+    cum = np.cumsum(work, dtype=np.float64)
+    if n_blocks <= 1 or n == 0 or cum[-1] == 0:
+        return [(0, n)]
+    targets = cum[-1] * np.arange(1, n_blocks) / n_blocks
+    cuts = np.searchsorted(cum, targets, side="right")
+    bounds = np.unique(np.clip(np.concatenate(([0], cuts, [n])), 0, n))
+    return [(int(s), int(e)) for s, e in zip(bounds[:-1], bounds[1:])]
+
+
+# ---------------------------------------------------------------------------
+# single pairs
+# ---------------------------------------------------------------------------
+
+
+def dtw(a, b, window=None):
+    """Dependent multivariate DTW distance.
+
+    The local cost of aligning ``a[i]`` with ``b[j]`` is the squared
+    Euclidean distance over all channels; the distance is the square root of
+    the minimal accumulated cost, as in ``tslearn.metrics.dtw``. Every channel
+    is treated alike: for 7-channel poses the quaternion components are
+    compared raw (use :func:`qdtw` for an orientation-aware distance).
+
+    Parameters
+    ----------
+    a : array-like of shape (n_samples_a, n_channels) or (n_samples_a,)
+        First trajectory (1-D: a univariate series). Trailing NaN rows are
+        padding and are dropped.
+    b : array-like of shape (n_samples_b, n_channels) or (n_samples_b,)
+        Second trajectory, same number of channels as ``a``.
+    window : None, int or float, default=None
+        Sakoe-Chiba constraint: ``None`` for none, an int radius in samples,
+        or a float in [0, 1], a fraction of the longer length. For unequal
+        lengths the band widens as tslearn's ``sakoe_chiba_mask`` does, so an
+        alignment always exists.
+
+    Returns
+    -------
+    distance : float
+        The DTW distance (>= 0).
+
+    Examples
+    --------
+    >>> from skpih.metrics import dtw
+    >>> dtw([1.0, 2.0, 3.0], [1.0, 2.0, 2.0, 4.0])
+    1.0
+    >>> dtw([0.0, 1.0, 2.0], [1.0, 2.0, 3.0], window=0)  # Euclidean distance
+    1.7320508075688772
+    """
+    a, b = _generic_pair(a, b)
+    radius = check_window(window, a.shape[0], b.shape[0])
+    return float(np.sqrt(_k._pair_cost(a, b, radius, np.inf, _k._DEPENDENT,
+                                       0.0)))
+
+
+def dtw_path(a, b, window=None):
+    """Optimal DTW alignment path and distance.
+
+    Parameters
+    ----------
+    a : array-like of shape (n_samples_a, n_channels) or (n_samples_a,)
+        First trajectory.
+    b : array-like of shape (n_samples_b, n_channels) or (n_samples_b,)
+        Second trajectory, same number of channels as ``a``.
+    window : None, int or float, default=None
+        Sakoe-Chiba constraint, see :func:`dtw`.
+
+    Returns
+    -------
+    path : list of tuple (int, int)
+        Index pairs ``(i, j)`` from ``(0, 0)`` to ``(n_a - 1, n_b - 1)``,
+        with tslearn's tie-breaking (diagonal step first, then a step in
+        ``a``, then in ``b``): equal to ``tslearn.metrics.dtw_path``.
+    distance : float
+        The DTW distance, equal to :func:`dtw`.
+
+    Examples
+    --------
+    >>> from skpih.metrics import dtw_path
+    >>> path, distance = dtw_path([1.0, 2.0, 3.0], [1.0, 2.0, 2.0, 3.0])
+    >>> path
+    [(0, 0), (1, 1), (1, 2), (2, 3)]
+    >>> distance
+    0.0
+    """
+    a, b = _generic_pair(a, b)
+    radius = check_window(window, a.shape[0], b.shape[0])
+    acc = _k._acc_cost_sqeuclidean(a, b, radius)
+    path = [(int(i), int(j)) for i, j in _k._backtrack(acc)]
+    return path, float(np.sqrt(acc[-1, -1]))
+
+
+def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
+    """Per-axis DTW similarity measure (Eq. 3 of the paper).
+
+    One 1-D DTW per positional axis, combined as
+    ``sqrt(d_x**2 + d_y**2 + d_z**2)``; each axis gets its own alignment.
+    For pose (7 channels) and position (3 channels) layouts the axes are
+    channels 0 to 2; for generic layouts there is one 1-D DTW per channel.
+    The recurrences of all axes run side by side in one pass over the band.
+
+    Parameters
+    ----------
+    a : array-like of shape (n_samples_a, n_channels) or (n_samples_a,)
+        First trajectory.
+    b : array-like of shape (n_samples_b, n_channels) or (n_samples_b,)
+        Second trajectory, same number of channels as ``a``.
+    window : None, int or float, default=None
+        Sakoe-Chiba constraint, see :func:`dtw`.
+    layout : {"auto", "pose", "position", "generic"}, default="auto"
+        Channel layout, see :func:`skpih._validation.resolve_layout`.
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Quaternion order of pose input (validated; orientations are not
+        compared).
+
+    Returns
+    -------
+    distance : float
+        ``sqrt(sum_k d_k**2)`` with ``d_k`` the 1-D DTW distance of axis k.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skpih.metrics import dtw_per_axis
+    >>> a = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 0.0], [2.0, 2.0, 0.0]])
+    >>> b = np.array([[0.0, 0.0, 3.0], [2.0, 2.0, 3.0]])
+    >>> round(dtw_per_axis(a, b), 6)  # x: 1, y: 0, z: 3 per sample
+    5.291503
+    """
+    a, la = check_trajectory(a, layout=layout,
+                             quaternion_order=quaternion_order, name="a")
+    b, lb = check_trajectory(b, layout=layout,
+                             quaternion_order=quaternion_order, name="b")
+    _check_same_channels(a, b, "a", "b")
+    a, b = _metric_channels([a, b], "dtw_per_axis", la)
+    radius = check_window(window, a.shape[0], b.shape[0])
+    return float(np.sqrt(_k._pair_cost(a, b, radius, np.inf,
+                                       _k._PER_CHANNEL, 0.0)))
+
+
+def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
+    """Quaternion DTW between two pose trajectories.
+
+    The local cost of aligning pose ``a[i]`` with ``b[j]`` is
+    ``||p_a - p_b||**2 + w * theta(q_a, q_b)**2`` with ``theta`` the geodesic
+    angle ``2 * acos(min(1, |<q_a, q_b>|))`` in radians (the rotation angle
+    between the two orientations, so ``q`` and ``-q`` are the same). The
+    distance is the square root of the minimal accumulated cost.
+
+    Parameters
+    ----------
+    a : array-like of shape (n_samples_a, 7)
+        Poses ``x, y, z`` then a quaternion (normalised on input).
+    b : array-like of shape (n_samples_b, 7)
+        Poses, same convention.
+    window : None, int or float, default=None
+        Sakoe-Chiba constraint, see :func:`dtw`.
+    orientation_weight : float, default=1.0
+        Weight ``w >= 0`` of the squared angle (squared metres per squared
+        radian).
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Order of the quaternion components.
+
+    Returns
+    -------
+    distance : float
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skpih.metrics import qdtw
+    >>> a = np.array([[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]])
+    >>> half_turn_z = np.array([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]])
+    >>> round(qdtw(a, half_turn_z) / np.pi, 6)
+    1.0
+    >>> round(qdtw(a, -half_turn_z, orientation_weight=0.25) / np.pi, 6)
+    0.5
+    """
+    w = _check_orientation_weight(orientation_weight)
+    a, b = _pose_pair(a, b, quaternion_order)
+    radius = check_window(window, a.shape[0], b.shape[0])
+    return float(np.sqrt(_k._pair_cost(a, b, radius, np.inf, _k._POSE, w)))
+
+
+def lb_keogh(query, candidate, window=None):
+    """LB_Keogh lower bound of :func:`dtw`.
+
+    Every index ``i`` of ``query`` is aligned with at least one sample of
+    ``candidate`` inside its band; the bound sums, over ``i``, the squared
+    distance of ``query[i]`` to the per-channel envelope (min / max) of
+    ``candidate`` over that band, and returns its square root. It is computed
+    with the same floating-point operations as :func:`dtw`, so
+    ``lb_keogh(q, c, window) <= dtw(q, c, window)`` holds exactly.
+
+    Parameters
+    ----------
+    query : array-like of shape (n_samples_q, n_channels) or (n_samples_q,)
+        The query.
+    candidate : array-like of shape (n_samples_c, n_channels) or \
+            (n_samples_c,)
+        The candidate whose envelope is taken; lengths may differ.
+    window : None, int or float, default=None
+        Sakoe-Chiba constraint, see :func:`dtw` (the band is the one of
+        ``dtw(query, candidate, window)``); ``None`` gives the global
+        min / max envelope.
+
+    Returns
+    -------
+    bound : float
+
+    Examples
+    --------
+    >>> from skpih.metrics import dtw, lb_keogh
+    >>> q, c = [0.0, 3.0, 0.0, 0.0], [0.0, 1.0, 1.0, 0.0]
+    >>> lb_keogh(q, c, window=1), round(dtw(q, c, window=1), 4)
+    (2.0, 2.2361)
+    """
+    q, c = _generic_pair(query, candidate)
+    radius = check_window(window, q.shape[0], c.shape[0])
+    upper, lower = _k._envelope(c, q.shape[0], radius)
+    lb = _k._lb_keogh_sq(q, upper, lower, False, q.shape[1])
+    return float(np.sqrt(lb[0]))
+
+
+# ---------------------------------------------------------------------------
+# pairwise matrices
+# ---------------------------------------------------------------------------
+
+
+def _accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
+    """Matrix of accumulated costs (squared distances) of two packed sets."""
+    xflat, xoff, xlen = _pack(x_tr)
+    yflat, yoff, ylen = (xflat, xoff, xlen) if symmetric else _pack(y_tr)
+    radii, x_ids, y_ids = _radius_table(window, xlen, ylen)
+    ny = ylen.size
+    if symmetric:
+        suffix = np.cumsum(ylen[::-1])[::-1] - ylen  # sum of later lengths
+        work = xlen * suffix
+    else:
+        work = xlen * ylen.sum()
+    n_eff = effective_n_jobs(n_jobs)
+    blocks = _row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
+    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
+        delayed(_k._cdist_block)(xflat, xoff, x_ids, yflat, yoff, y_ids,
+                                 radii, start, stop, symmetric, kind, weight)
+        for start, stop in blocks)
+    out = np.concatenate(parts) if parts else np.zeros((0, ny))
+    if symmetric:
+        out = out + out.T
+    return out
+
+
+def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
+              orientation_weight=1.0, layout="auto", quaternion_order="wxyz"):
+    """Pairwise DTW-family distances between two sets of trajectories.
+
+    Parameters
+    ----------
+    X : list of array-like or array-like of shape (n_a, n_samples, n_channels)
+        First set; variable lengths allowed (a list, or a 3-D array padded at
+        the end with NaN).
+    Y : same as X, default=None
+        Second set, same channel count. ``None``: distances within ``X``;
+        only one triangle is computed and the matrix is symmetric with a zero
+        diagonal.
+    metric : {"dtw", "dtw_per_axis", "qdtw"}, default="dtw"
+        :func:`dtw`, :func:`dtw_per_axis` or :func:`qdtw`.
+    window : None, int or float, default=None
+        Sakoe-Chiba constraint, see :func:`dtw` (a float is a fraction of the
+        longer series of each pair).
+    n_jobs : int, default=None
+        Number of threads (``joblib.Parallel(n_jobs, prefer="threads")``
+        over blocks of rows; the kernels release the GIL). ``None`` means 1
+        unless inside a ``joblib.parallel_backend`` context: with
+        ``parallel_backend("dask")`` the blocks run on a dask cluster.
+        Results do not depend on ``n_jobs`` or the backend.
+    orientation_weight : float, default=1.0
+        Weight of the squared angle, ``metric="qdtw"`` only.
+    layout : {"auto", "pose", "position", "generic"}, default="auto"
+        Channel layout for ``"dtw_per_axis"`` and ``"qdtw"`` (``"dtw"``
+        compares all channels raw and ignores it).
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Quaternion order of pose data.
+
+    Returns
+    -------
+    distances : ndarray of shape (n_a, n_b)
+        ``distances[i, j]`` is the distance between ``X[i]`` and ``Y[j]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skpih.metrics import cdist_dtw
+    >>> X = [np.array([1.0, 2.0, 3.0]), np.array([1.0, 2.0, 2.0, 4.0])]
+    >>> cdist_dtw(X)
+    array([[0., 1.],
+           [1., 0.]])
+    >>> cdist_dtw(X, [np.array([1.0, 3.0])], window=0.5).round(4)
+    array([[1.    ],
+           [1.7321]])
+    """
+    metric = _check_metric(metric)
+    weight = _check_orientation_weight(orientation_weight)
+    x_tr, _, x_ch = _validate_set(X, metric, layout, quaternion_order, "X")
+    symmetric = Y is None
+    if symmetric:
+        y_tr = x_tr
+    else:
+        y_tr, _, y_ch = _validate_set(Y, metric, layout, quaternion_order,
+                                      "Y")
+        if x_ch != y_ch:
+            raise ValueError(
+                f"X has {x_ch} channels but Y has {y_ch}: both sets need "
+                "the same channel count.")
+    acc = _accumulated_cdist(x_tr, y_tr, symmetric, window, _KIND[metric],
+                             weight, n_jobs)
+    return np.sqrt(acc)
