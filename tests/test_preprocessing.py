@@ -300,3 +300,51 @@ def test_clone_and_pickle_round_trip(transformer):
     loaded = pickle.loads(pickle.dumps(fitted))
     for a, b in zip(loaded.transform(X), fitted.transform(X)):
         np.testing.assert_array_equal(a, b)
+
+
+# -- robustness ---------------------------------------------------------------
+
+
+@st.composite
+def trajectory_sets(draw):
+    """Random sets: 1-4 trajectories of 1-300 samples, 1/3/7/12 channels."""
+    d = draw(st.sampled_from([1, 3, 7, 12]))
+    lengths = draw(st.lists(st.integers(1, 300), min_size=1, max_size=4))
+    seed = draw(st.integers(0, 2**32 - 1))
+    scale = draw(st.sampled_from([1e-9, 1.0, 1e6]))
+    rng = np.random.default_rng(seed)
+    X = []
+    for n in lengths:
+        t = scale * np.cumsum(rng.normal(size=(n, d)), axis=0)
+        if draw(st.booleans()):
+            t[:] = t[0]  # motionless
+        if d == 7:  # random signs and norms of the quaternions
+            t[:, 3:] = rng.normal(size=(n, 4)) * rng.uniform(0.1, 10, (n, 1))
+        X.append(t)
+    return X
+
+
+@settings(max_examples=40, deadline=None)
+@given(trajectory_sets(), st.sampled_from(["time", "arc_length"]))
+def test_random_sets_give_finite_outputs_independent_of_padding(X, parametrization):
+    import warnings
+
+    padded = np.full((len(X), max(len(t) for t in X) + 2, X[0].shape[1]), np.nan)
+    for i, t in enumerate(X):
+        padded[i, : len(t)] = t
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # motionless fallback
+        for transformer in (
+            RBFResampler(n_waypoints=20, parametrization=parametrization),
+            RBFWeightEncoder(n_kernels=10, parametrization=parametrization),
+        ):
+            out = transformer.fit_transform(X)
+            assert np.isfinite(out).all()
+            np.testing.assert_array_equal(transformer.transform(padded), out)
+    hemi = QuaternionHemisphere().fit(X)
+    out = hemi.transform(padded)
+    assert out.shape == padded.shape
+    assert np.isfinite(np.concatenate(hemi.transform(X))).all()
+    if X[0].shape[1] == 7:
+        for t in hemi.transform(X):
+            np.testing.assert_allclose(np.linalg.norm(t[:, 3:], axis=1), 1.0)

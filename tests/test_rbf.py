@@ -106,7 +106,7 @@ def test_arc_length_of_pose_ignores_orientation():
 
 def test_motionless_trajectory_falls_back_to_time_with_warning():
     still = np.tile([0.1, 0.2, 0.3], (20, 1))
-    with pytest.warns(UserWarning, match="zero arc length"):
+    with pytest.warns(UserWarning, match=r"zero \(or non-finite\) arc length"):
         w = rbf_encode(still, n_kernels=5, parametrization="arc_length")
     np.testing.assert_allclose(w, rbf_encode(still, n_kernels=5), atol=1e-12)
     np.testing.assert_allclose(w, np.tile([0.1, 0.2, 0.3], (5, 1)), atol=1e-12)
@@ -129,8 +129,34 @@ def test_arc_length_spreads_waypoints_of_a_dwelling_trajectory():
 def test_weights_are_the_least_squares_solution():
     traj = smooth_curve(300, 4, seed=1)
     a = reference_basis(np.linspace(0, 1, 300), 25)
-    expected = np.linalg.solve(a.T @ a, a.T @ traj)  # normal equations
-    np.testing.assert_allclose(rbf_encode(traj), expected, rtol=1e-9, atol=1e-9)
+    expected = np.linalg.lstsq(a, traj, rcond=None)[0]
+    np.testing.assert_allclose(rbf_encode(traj), expected, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("n_kernels, n", [(1, 5), (2, 3), (25, 26), (200, 201)])
+def test_time_weights_match_lstsq_for_all_sizes(n_kernels, n):
+    traj = np.random.default_rng(n).normal(size=(n, 2))
+    a = reference_basis(np.linspace(0, 1, n), n_kernels) if n_kernels > 1 else None
+    a = np.ones((n, 1)) if a is None else a
+    expected = np.linalg.lstsq(a, traj, rcond=None)[0]
+    np.testing.assert_allclose(
+        rbf_encode(traj, n_kernels=n_kernels), expected, rtol=1e-9, atol=1e-10
+    )
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1.0, 1e6])
+@pytest.mark.parametrize("parametrization", ["time", "arc_length"])
+def test_magnitudes_and_duplicated_samples(scale, parametrization):
+    rng = np.random.default_rng(3)
+    traj = scale * np.repeat(np.cumsum(rng.normal(size=(60, 3)), axis=0), 3, axis=0)
+    out = rbf_decode(rbf_encode(traj, parametrization=parametrization), 150)
+    assert np.isfinite(out).all()
+    assert np.abs(out).max() < 1.5 * np.abs(traj).max()
+    smooth = scale * smooth_curve(300, 3)
+    w = rbf_encode(smooth, parametrization=parametrization)
+    s = _path_parameter(smooth, parametrization, "position")
+    back = reference_basis(s, 25) @ w  # the path at the samples' parameters
+    assert np.abs(back - smooth).max() < 0.05 * scale
 
 
 @settings(max_examples=30, deadline=None)
