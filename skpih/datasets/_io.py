@@ -19,9 +19,12 @@ Trajectory files, by extension:
     ``allow_pickle=False``; quaternions on disk are always scalar first.
 
 Positions are in metres; time stamps in seconds and strictly increasing.
+CSV files are UTF-8 and end with a line end (a file cut short is refused).
 Every manifest entry must resolve (following symbolic links) inside the
 directory; an entry that does not is refused before any trajectory file is
-read. Every problem raises an error naming the file; nothing is skipped.
+read. Trajectory-format files the manifest does not list are an error by
+default (a lost manifest row). Every problem raises an error naming the
+file; nothing is skipped silently.
 """
 
 import csv
@@ -387,7 +390,9 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         where = f"{manifest_where}, line {lineno}"
         target = _resolve_inside(root_resolved, file, where)
         if not target.is_file():
-            raise FileNotFoundError(f"{where}: the listed file {file!r} does not exist (or is not a file).")
+            raise FileNotFoundError(
+                f"{where}: the listed file {file!r} does not exist (or is not a file)."
+            )
         suffix = target.suffix.lower().lstrip(".")
         if suffix not in FORMATS:
             raise ValueError(
@@ -688,7 +693,9 @@ def from_dataframe(
         if time_col is not None:
             t = pd.to_numeric(group[time_col], errors="coerce").to_numpy(dtype=float)
             if not np.isfinite(t).all():
-                raise ValueError(f"{what}: column {time_col!r} holds a non-numeric or non-finite value.")
+                raise ValueError(
+                    f"{what}: column {time_col!r} holds a non-numeric or non-finite value."
+                )
             order = np.argsort(t, kind="stable")
             if (np.diff(t[order]) == 0).any():
                 k = int(np.flatnonzero(np.diff(t[order]) == 0)[0])
