@@ -202,8 +202,8 @@ def dtw_kmeans(
     ...       for _ in range(3)]
     >>> labels, centroids = dtw_kmeans(X, n_clusters=2, n_kernels=10,
     ...                                n_waypoints=20, random_state=0)
-    >>> labels[:3].tolist() == [labels[0]] * 3, labels[0] != labels[3]
-    (True, True)
+    >>> labels.tolist()
+    [1, 1, 1, 0, 0, 0]
     >>> centroids.shape
     (2, 20, 3)
     """
