@@ -171,6 +171,8 @@ def _as_float_array(obj, what):
         except ValueError as exc:
             reason = "is ragged or holds non-numeric values"
             raise ValueError(f"{what} {reason}: {exc}") from None
+    if arr.dtype.kind == "c":
+        raise ValueError(f"Complex data not supported: {what} has dtype {arr.dtype}.")
     raise TypeError(f"{what} must hold real numbers, got dtype {arr.dtype}.")
 
 
@@ -284,6 +286,19 @@ def check_trajectories(
             f"{type(X).__name__}."
         )
     if isinstance(X, np.ndarray) and X.dtype != object:
+        if X.ndim == 2 and X.shape[1] == 0:
+            raise ValueError(
+                f"Found array with 0 feature(s) (shape={X.shape}) while a minimum "
+                f"of 1 is required: {name} as a 2-D array is a set of univariate "
+                "series, and these have no samples."
+            )
+        if X.ndim == 1:
+            raise ValueError(
+                f"{name} is a 1-D array: Reshape your data. A set of trajectories is "
+                "a list of arrays, a 3-D array (n_trajectories, n_samples, "
+                "n_channels) or a 2-D array (n_trajectories, n_samples); wrap a "
+                "single univariate series as X[None, :]."
+            )
         if X.ndim == 2:
             items = [row[:, None] for row in X]
         elif X.ndim == 3:
@@ -316,7 +331,8 @@ def check_trajectories(
         if np.isscalar(item) and not isinstance(item, (str, bytes)):
             raise ValueError(
                 f"{what} is a number, not a trajectory: {name} must be a list "
-                "of trajectories (wrap a single trajectory in a list)."
+                "of trajectories (Reshape your data: wrap a single trajectory in "
+                "a list)."
             )
         arr = _as_float_array(item, what)
         if arr.ndim == 1:
