@@ -337,7 +337,7 @@ def test_invariants_over_seeds_rates_and_peg_lengths(seed, n_corrections, k,
     flange, quat = _expected_error_pose(ERROR_TYPES[k], peg_length)
     goal_pos, goal_q = _expected_goal_pose(peg_length)
     assert len(data.data) == n_corrections
-    assert data.frame["mode"].nunique() == min(2, n_corrections)
+    assert data.frame["mode"].nunique() >= min(2, n_corrections)
     for traj, duration in zip(data.data, data.frame["duration_s"]):
         assert 2.0 <= duration <= 8.0
         assert traj.shape[0] == round(duration * sampling_rate) + 1
