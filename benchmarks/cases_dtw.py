@@ -9,7 +9,7 @@ import numpy as np
 
 from . import peers as P
 from .config import band_cells, random_poses, random_walks
-from .harness import Impl, measure, peer_impls, skpih_impl
+from .harness import measure, peer_impls, skpih_impl
 
 _METRICS = "skpih.metrics"
 
@@ -82,7 +82,7 @@ def case_qdtw(cfg, peers):
                    lambda f: ((lambda: f(a, b)), None),
                    note="not orientation-aware; cost reference"),
     ]
-    impls += [Impl(name, "peer", None, status="no equivalent function") for name in peers]
+    impls += peer_impls(peers, {})
     return measure("qdtw", f"{n} x {n} x 7 (poses)", impls, cfg, n_cells=n * n)
 
 

@@ -138,7 +138,9 @@ def case_pruning(cfg, peers):
     Prototypes: random walks; queries: time-warped noisy copies of random
     prototypes (see :func:`config.warped_copies`), so that every query has a
     clear nearest prototype, as in classification. The note and
-    ``extra["fraction"]`` give the fraction of full DTWs computed.
+    ``extra["fraction"]`` give the fraction of query-prototype pairs whose DTW
+    recurrence was started (``return_n_computed``; early-abandoned ones
+    included), the rest being skipped by the lower bounds.
     """
     f, reason = import_skpih_attr("skpih.metrics", "nearest_prototypes")
     rng = np.random.default_rng(cfg.seed + 8)
@@ -175,7 +177,8 @@ def case_pruning(cfg, peers):
                     indices, distances, n_computed = out[0], out[1], out[-1]
                     fraction = float(np.sum(n_computed)) / (cfg.pruning_queries * K)
                     row.extra.update(fraction=fraction, K=K, window=wlabel, prune=prune)
-                    row.note = f"full DTWs computed: {100 * fraction:.1f} %"
+                    row.note = (f"DTW recurrences run: {100 * fraction:.1f} % "
+                                "of the pairs (early-abandoned ones included)")
                     results[prune] = (np.asarray(indices), np.asarray(distances))
                 rows.append(row)
             if len(results) == 2:

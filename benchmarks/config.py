@@ -40,8 +40,10 @@ class Config:
     pruning_length: int = 100
     pruning_metric: str = "dtw_per_axis"
     pruning_windows: tuple = (None, 0.1)
-    #: (10): length of the pair of the first-call timing
+    #: (10): length of the pair of the first-call timing; with compile_cold, a
+    #: first process with an empty numba cache measures the real compile time
     compile_length: int = 100
+    compile_cold: bool = True
     quick_mode: bool = False
 
     @classmethod

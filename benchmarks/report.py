@@ -102,8 +102,8 @@ def summary_lines(rows):
     speedup_line("end_to_end", "skpih", "(6) end to end fit + predict", None)
     for r in rows:
         if r.case == "pruning" and r.ok and r.extra.get("prune"):
-            line = (f"- (8) {r.group}: pruning computes "
-                    f"{100 * r.extra['fraction']:.1f} % of the full DTWs")
+            line = (f"- (8) {r.group}: pruning runs the DTW recurrence on "
+                    f"{100 * r.extra['fraction']:.1f} % of the pairs")
             if "speedup_pruning" in r.extra:
                 line += f", {r.extra['speedup_pruning']:.1f}x faster than unpruned"
             out.append(line)

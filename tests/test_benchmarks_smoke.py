@@ -1,0 +1,173 @@
+"""Smoke test of the benchmark harness (benchmarks/): tiny inputs, no timing assertions.
+
+It checks that the harness runs every case, writes a table with the expected
+columns, and reports a missing peer instead of crashing.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from benchmarks import peers as peer_adapters  # noqa: E402
+from benchmarks.config import Config, band_cells, warped_copies  # noqa: E402
+from benchmarks.harness import TABLE_COLUMNS, Row, fill_speedups, time_call  # noqa: E402
+from benchmarks.report import markdown_table  # noqa: E402
+from benchmarks.run import main  # noqa: E402
+from benchmarks.suite import CASES, resolve_cases, run_cases  # noqa: E402
+
+BOGUS = "skpih_no_such_peer_module"
+
+
+def tiny_config():
+    return Config.quick(
+        pairwise_shape=(4, 12, 3), pair_length=16, pose_length=12, dba_shape=(3, 10, 3),
+        dba_iter=1, e2e_types=2, e2e_max_iter=1, window_length=16,
+        window_radii=(0, 3, None), pruning_queries=5, pruning_prototypes=(2, 3),
+        pruning_length=10, compile_length=8, compile_cold=False,
+    )
+
+
+def reference_dtw(a, b, radius=None):
+    """Plain O(nm) DTW (squared Euclidean cost, sqrt of the total), |i - j| <= r."""
+    a, b = np.atleast_2d(a.T).T, np.atleast_2d(b.T).T
+    n, m = len(a), len(b)
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            if radius is not None and abs(i - j) > radius:
+                continue
+            cost = np.sum((a[i - 1] - b[j - 1]) ** 2)
+            acc[i, j] = cost + min(acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
+    return np.sqrt(acc[n, m])
+
+
+def _cells(line):
+    return [c.strip() for c in line.strip().strip("|").split("|")]
+
+
+def check_table(text):
+    lines = [line for line in text.splitlines() if line.startswith("|")]
+    assert _cells(lines[0]) == list(TABLE_COLUMNS)
+    assert all(len(_cells(line)) == len(TABLE_COLUMNS) for line in lines)
+    return lines
+
+
+@pytest.fixture(scope="module")
+def tiny_run():
+    cases = [name for name in CASES if name != "compile"]
+    return run_cases(tiny_config(), cases=cases, peers=("dtaidistance", BOGUS), log=None)
+
+
+def test_every_case_reports_rows_and_a_bogus_peer_is_not_installed(tiny_run):
+    rows, durations = tiny_run
+    assert set(durations) == set(CASES) - {"compile"}
+    assert {r.case for r in rows} == set(durations)
+    bogus = [r for r in rows if r.impl == BOGUS]
+    assert bogus and all(r.status == "not installed" for r in bogus)
+    # the case functions themselves never failed as a whole
+    assert not [r for r in rows if r.impl == "skpih" and r.size == ""]
+
+
+def test_table_has_the_expected_columns(tiny_run):
+    rows, _ = tiny_run
+    lines = check_table(markdown_table(rows))
+    assert len(lines) == len(rows) + 2
+    assert any("not installed" in line for line in lines)
+
+
+def test_rows_that_ran_have_times(tiny_run):
+    rows, _ = tiny_run
+    for r in rows:
+        if r.ok:
+            assert r.median_s >= 0 and r.repeats >= 1
+
+
+def test_main_writes_markdown_plots_and_json(tmp_path):
+    code = main(["--quick", "--cases", "2", "7", "--repeats", "1",
+                 "--peers", BOGUS, "--out", str(tmp_path)])
+    assert code == 0
+    md = (tmp_path / "benchmarks_results.md").read_text(encoding="utf-8")
+    check_table(md)
+    assert "not installed" in md and "## Machine" in md
+    data = json.loads((tmp_path / "_static" / "bench" / "results.json").read_text())
+    assert {r["case"] for r in data["rows"]} == {"single", "window"}
+    assert all(r["status"] == "not installed" for r in data["rows"] if r["impl"] == BOGUS)
+
+
+def test_compile_case_runs_in_a_fresh_process():
+    rows, _ = run_cases(tiny_config(), cases=["compile"], peers=(), log=None)
+    assert rows and all(r.case == "compile" for r in rows)
+
+
+def test_resolve_cases_by_name_and_number():
+    assert resolve_cases(None) == list(CASES)
+    assert resolve_cases(["1", "dba", 1]) == ["pairwise", "dba"]
+    with pytest.raises(ValueError, match="unknown case"):
+        resolve_cases(["nope"])
+
+
+def test_time_call_budget_limits_repeats():
+    calls = []
+    first, median, n_timed, result = time_call(lambda: calls.append(1) or len(calls), 5,
+                                               budget_s=0.0)
+    assert n_timed == 1 and result == 2 and len(calls) == 2
+
+
+def test_fill_speedups_uses_the_fastest_peer():
+    rows = [Row("c", "skpih", "skpih", "", median_s=1.0),
+            Row("c", "p1", "peer", "", median_s=4.0),
+            Row("c", "p2", "peer", "", median_s=2.0),
+            Row("c", "p3", "peer", "", status="not installed")]
+    fill_speedups(rows)
+    assert rows[0].extra["speedup"] == 2.0 and rows[0].extra["fastest_peer"] == "p2"
+    assert "speedup" not in rows[3].extra
+
+
+def test_band_cells_counts_tslearns_sakoe_chiba_band():
+    masks = pytest.importorskip("tslearn.metrics")
+    for n, m, r in [(10, 10, 0), (10, 10, 3), (8, 13, 2), (13, 8, 2), (6, 6, 20)]:
+        mask = np.asarray(masks.sakoe_chiba_mask(n, m, radius=r))
+        inside = mask if mask.dtype == bool else np.isfinite(mask)  # old tslearn: 0/inf
+        assert band_cells(n, m, r) == int(inside.sum())
+    assert band_cells(5, 7, None) == 35
+
+
+def test_warped_copies_shape_and_picks():
+    rng = np.random.default_rng(0)
+    protos = rng.standard_normal((3, 20, 2)).cumsum(axis=1)
+    queries, picked = warped_copies(rng, protos, 7)
+    assert queries.shape == (7, 20, 2) and set(picked) <= {0, 1, 2}
+
+
+# peer adapters give the DTW of the reference on tiny inputs (those installed;
+# the tslearn adapters are direct calls of tslearn's functions and tslearn's
+# numba compile is slow, so they are left to the full benchmark's diff column)
+
+def _walks(seed, *shape):
+    return np.random.default_rng(seed).standard_normal(shape).cumsum(axis=-2)
+
+
+@pytest.mark.parametrize("peer", ["aeon", "dtaidistance"])
+def test_peer_adapters_agree_with_the_reference(peer):
+    pytest.importorskip(peer)
+    X = _walks(1, 3, 9, 2)
+    fn, post = peer_adapters.PAIRWISE[peer](X)
+    D = post(fn())
+    for i in range(3):
+        for j in range(i + 1, 3):
+            assert D[i, j] == pytest.approx(reference_dtw(X[i], X[j]), rel=1e-10)
+    a, b = X[0], X[1]
+    for radius in (None, 0, 2):
+        fn, post = peer_adapters.PAIR[peer](a, b, radius)
+        assert post(fn()) == pytest.approx(reference_dtw(a, b, radius), rel=1e-10)
+    fn, post = peer_adapters.PER_AXIS[peer](a, b)
+    expected = np.sqrt(sum(reference_dtw(a[:, k], b[:, k]) ** 2 for k in range(2)))
+    assert post(fn()) == pytest.approx(expected, rel=1e-10)
