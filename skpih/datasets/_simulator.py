@@ -217,7 +217,8 @@ def _timeline(vias, starts, durations, t):
         s = _min_jerk((t - start) / duration)[:, None]
         tip = tip + s * (vias[i + 1][0] - vias[i][0])
         step = (vias[i][1].inv() * vias[i + 1][1]).as_rotvec()
-        quat = _qmul(quat, _qexp(s * step))
+        if step.any():
+            quat = _qmul(quat, _qexp(s * step))
     return tip, quat
 
 
