@@ -204,6 +204,8 @@ def _normalise_quaternions(traj, what):
         raise ValueError(
             f"{what} has a zero-norm quaternion at sample {int(bad[0])}."
         )
+    # leave already-unit quaternions bit-identical, so conversion is idempotent
+    norms = np.where(np.abs(norms - 1.0) <= 4 * np.finfo(np.float64).eps, 1.0, norms)
     q = q / norms[:, None]
     # sign continuity: flip every quaternion whose dot product with its
     # predecessor (after that one's own flip) is negative

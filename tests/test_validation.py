@@ -210,3 +210,14 @@ def test_window():
         check_window("3", 5, 5)
     with pytest.raises(TypeError, match="got bool"):
         check_window(True, 5, 5)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), scale=st.floats(1e-6, 1e6))
+def test_conversion_is_idempotent(seed, scale):
+    rng = np.random.default_rng(seed)
+    p = _pose(20, rng)
+    p[:, 3:] *= scale
+    once, _ = check_trajectories([p])
+    twice, _ = check_trajectories(once)
+    np.testing.assert_array_equal(once[0], twice[0])
