@@ -53,15 +53,34 @@ def _sqeuclidean(a, i, b, j):
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _angle_sq_from_chords(dm, dp):
+    """Squared geodesic angle from ``|q_a - s q_b|**2`` and ``|q_a + s q_b|**2``.
+
+    With ``s = sign(<q_a, q_b>)`` this is ``(2 * acos(|<q_a, q_b>|))**2``
+    written as ``(4 * atan(|q_a - s q_b| / |q_a + s q_b|))**2``: exact 0 for
+    equal quaternions and accurate for small angles, where ``acos`` of a dot
+    product close to 1 loses half the digits (``dp >= 2`` for unit
+    quaternions, so the ratio is in [0, 1]).
+    """
+    theta = 4.0 * np.arctan(np.sqrt(dm / dp))
+    return theta * theta
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _quat_angle_sq(a, i, b, j):
     """Squared geodesic angle between the quaternions of a[i] and b[j]."""
-    dot = (a[i, 3] * b[j, 3] + a[i, 4] * b[j, 4]
-           + a[i, 5] * b[j, 5] + a[i, 6] * b[j, 6])
-    dot = abs(dot)
-    if dot > 1.0:
-        dot = 1.0
-    theta = 2.0 * np.arccos(dot)
-    return theta * theta
+    dot = 0.0
+    for k in range(3, 7):
+        dot += a[i, k] * b[j, k]
+    s = 1.0 if dot >= 0.0 else -1.0
+    dm = 0.0
+    dp = 0.0
+    for k in range(3, 7):
+        u = a[i, k] - s * b[j, k]
+        v = a[i, k] + s * b[j, k]
+        dm += u * u
+        dp += v * v
+    return _angle_sq_from_chords(dm, dp)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -200,7 +219,7 @@ def _diag_cost(kind, at, br, ilo, cnt, off, weight, cost):
     """Local costs of ``cnt`` cells of a diagonal into ``cost[0, :cnt]``.
 
     ``_DEPENDENT`` and ``_POSE`` only (``_PER_CHANNEL`` fuses its cost into
-    :func:`_diag_step_1d`); ``cost[1]`` is scratch.
+    :func:`_diag_step_1d`); ``cost[1:4]`` is scratch.
     """
     c = cost[0]
     n_pos = at.shape[0] if kind == _DEPENDENT else 3
@@ -213,20 +232,29 @@ def _diag_cost(kind, at, br, ilo, cnt, off, weight, cost):
             diff = x[t] - y[t]
             c[t] += diff * diff
     if kind == _POSE:
-        dot = cost[1]
+        # same operations as _quat_angle_sq, one channel at a time
+        sgn, dm, dp = cost[1], cost[2], cost[3]
         for t in range(cnt):
-            dot[t] = 0.0
+            sgn[t] = 0.0
+            dm[t] = 0.0
+            dp[t] = 0.0
         for ch in range(3, 7):
             x = at[ch, ilo:ilo + cnt]
             y = br[ch, off + ilo:off + ilo + cnt]
             for t in range(cnt):
-                dot[t] += x[t] * y[t]
+                sgn[t] += x[t] * y[t]
         for t in range(cnt):
-            g = abs(dot[t])
-            if g > 1.0:
-                g = 1.0
-            theta = 2.0 * np.arccos(g)
-            c[t] = c[t] + weight * (theta * theta)
+            sgn[t] = 1.0 if sgn[t] >= 0.0 else -1.0
+        for ch in range(3, 7):
+            x = at[ch, ilo:ilo + cnt]
+            y = br[ch, off + ilo:off + ilo + cnt]
+            for t in range(cnt):
+                u = x[t] - sgn[t] * y[t]
+                v = x[t] + sgn[t] * y[t]
+                dm[t] += u * u
+                dp[t] += v * v
+        for t in range(cnt):
+            c[t] = c[t] + weight * _angle_sq_from_chords(dm[t], dp[t])
 
 
 @njit(cache=True, nogil=True)
@@ -305,7 +333,7 @@ def _dtw_diag(a, b, radius, threshold, kind, weight):
     for j in range(m):
         for ch in range(d):
             br[ch, m - 1 - j] = b[j, ch]
-    cost = np.empty((2, n + 1))
+    cost = np.empty((4, n + 1))
     d0 = np.full((q, n + 2), _INF)
     d1 = np.full((q, n + 2), _INF)
     d2 = np.full((q, n + 2), _INF)

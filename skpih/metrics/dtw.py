@@ -295,6 +295,9 @@ def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
     ``||p_a - p_b||**2 + w * theta(q_a, q_b)**2`` with ``theta`` the geodesic
     angle ``2 * acos(min(1, |<q_a, q_b>|))`` in radians (the rotation angle
     between the two orientations, so ``q`` and ``-q`` are the same). The
+    angle is evaluated in the equivalent, numerically stable form
+    ``4 * atan(|q_a - s q_b| / |q_a + s q_b|)``, ``s = sign(<q_a, q_b>)``:
+    exactly 0 for equal orientations and accurate for small angles. The
     distance is the square root of the minimal accumulated cost.
 
     Parameters
