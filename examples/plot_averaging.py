@@ -30,7 +30,7 @@ data = make_peg_in_hole(error_types=["x-10_y+10_rx0_ry0_rz0"],
                         random_state=DEFAULT_RANDOM_STATE)
 X = data.data
 modes = data.frame["mode"].to_numpy()
-print(dict(zip(*np.unique(modes, return_counts=True))))
+print(data.frame["mode"].value_counts().to_dict())
 
 # %%
 # The two averages
@@ -52,11 +52,16 @@ ax.view_init(elev=20, azim=-60)
 # %%
 # Heights
 # -------
-# The height of the peg over the path parameter shows what the 3-D view hides.
-# Waypoint ``k`` of one correction and waypoint ``k`` of another are at
-# different stages of their motions, so the arithmetic mean flattens the
-# lifts into a low hump that no correction follows. DBA averages samples
-# that DTW has matched, and follows the shape of the lifting corrections.
+# The height of the flange over the path parameter shows what the 3-D view
+# hides. The simulated operator lifts the peg by anything from 1 to 6 cm, or
+# slides it without lifting. Waypoint ``k`` of one correction and waypoint
+# ``k`` of another are at different stages of their motions, so the
+# arithmetic mean is a smooth hump between all of them that no correction
+# follows. DBA averages samples that DTW has matched: it keeps the length of
+# its initial trajectory (the medoid) and moves towards the corrections that
+# resemble it. Its bumps are where DTW matched many samples of a high lift to
+# a few samples of the average, which the update then pulls upwards.
+
 s = np.linspace(0.0, 1.0, 150)
 fig, ax = plt.subplots(figsize=(8, 3.8))
 for traj, mode in zip(X, modes):
@@ -98,9 +103,13 @@ print(f"median DTW distance to the arithmetic mean {1e3 * np.median(d_mean):.1f}
 print(f"corrections closer to the DBA average than to the mean: {closer} of {len(X)}")
 
 # %%
-# DBA is closer to most corrections: those of the majority strategy, whose
-# shape it follows. The arithmetic mean sits between the strategies, close to
-# none of them: the paper's multiple-modes problem. A correction of the
-# minority strategy may still be closer to the mean, which is a compromise;
-# :ref:`sphx_glr_auto_examples_plot_multimodal.py` gives such a class a
+# The two averages represent different corrections. DBA, started from the
+# medoid (a correction with a low lift), converges to a low path and is close
+# to the sliding corrections and the low lifts; the high lifts are closer to
+# the arithmetic mean, a compromise that lies near none of them. The median
+# distance is lower for DBA: it represents the typical correction better,
+# which is the paper's finding for Figure 2. But where the demonstrations
+# spread over several strategies, no single average represents them all:
+# that is the multiple-modes problem, and
+# :ref:`sphx_glr_auto_examples_plot_multimodal.py` gives such a class one
 # prototype per strategy.

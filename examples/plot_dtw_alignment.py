@@ -39,8 +39,10 @@ path = np.asarray(path)
 
 cost = ((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=-1)
 fig, ax = plt.subplots(figsize=(5, 4.5))
-ax.imshow(np.sqrt(cost).T * 1e3, origin="lower", cmap="viridis", aspect="auto")
+image = ax.imshow(np.sqrt(cost).T * 1e3, origin="lower", cmap="viridis",
+                  aspect="auto")
 ax.plot(path[:, 0], path[:, 1], color="w", linewidth=1.5)
+fig.colorbar(image, ax=ax)
 ax.set(xlabel="sample of a", ylabel="sample of b",
        title="distance of samples (mm) and the warping path")
 fig.tight_layout()
@@ -49,7 +51,10 @@ fig.tight_layout()
 # Matched samples
 # ---------------
 # The height ``z`` of both corrections, ``b`` shifted down for clarity, with
-# every 15th matched pair joined by a line.
+# every 15th matched pair joined by a line. DTW removes differences of timing,
+# not of shape: ``b`` lifts the peg less high than ``a``, so the whole
+# plateau of ``a`` is matched to the top of ``b``, and the height difference
+# stays in the distance.
 offset = 0.03
 fig, ax = plt.subplots(figsize=(8, 3.5))
 ax.plot(a[:, 2], color="tab:blue", label="a")
@@ -85,6 +90,11 @@ print(f"dependent DTW (one alignment for all axes): {1e3 * distance:.3f} mm")
 
 # %%
 # ``dtw_per_axis`` is exactly the combination of the three one-dimensional
-# distances. It can never exceed the dependent DTW: each axis chooses its own
-# best alignment, while the dependent DTW must use one alignment for all
-# three, and any single alignment is one of the candidates of every axis.
+# distances, and it can never exceed the dependent DTW: each axis chooses its
+# own best alignment, while the dependent DTW must use one alignment for all
+# three, and that alignment is also a candidate of every axis. Here the
+# height dominates, because the two corrections lift the peg to different
+# heights. The distances are large numbers of millimetres because a DTW
+# distance accumulates the squared differences of all matched pairs (several
+# hundred here); the classifiers compare paths resampled to 150 waypoints,
+# which puts all trajectories on the same footing.
