@@ -112,7 +112,8 @@ def case_end_to_end(cfg, peers):
         skpih_impl("skpih (defaults: max_iter=30, tol=1e-5)", "reference",
                    "skpih.classification", "DBAPrototypeClassifier",
                    lambda cls: skpih_fit_predict(cls),
-                   note="relative-tolerance stop, as users run it"),
+                   note="default stop rule (relative tol), as users run it; "
+                        "not the peers' settings", speedup=False),
     ]
     for name in peers:
         if name == "tslearn":
@@ -171,8 +172,7 @@ def case_pruning(cfg, peers):
                              prune=prune, return_n_computed=True)
 
                 row, out = timed_row("pruning", impl, kind, size, fn, cfg.repeats,
-                                     group=group, warmup=warm, budget_s=cfg.budget_s,
-                                     n_cells=cfg.pruning_queries * K * L * L)
+                                     group=group, warmup=warm, budget_s=cfg.budget_s)
                 if out is not None:
                     indices, distances, n_computed = out[0], out[1], out[-1]
                     fraction = float(np.sum(n_computed)) / (cfg.pruning_queries * K)

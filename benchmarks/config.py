@@ -54,7 +54,8 @@ class Config:
             pose_length=200, dba_shape=(4, 80, 3), dba_iter=2, e2e_types=3,
             e2e_max_iter=3, window_length=200, window_radii=(0, 10, 50, None),
             pruning_queries=40, pruning_prototypes=(5, 20), pruning_length=40,
-            pruning_windows=(None,), compile_length=50, quick_mode=True,
+            pruning_windows=(None,), compile_length=50, compile_cold=False,
+            quick_mode=True,
         )
         params.update(overrides)
         return cls(**params)

@@ -130,6 +130,8 @@ class Impl:
 
     ``make`` is None when the implementation cannot run; ``status`` says why.
     ``post`` may be None when the result is not comparable with skpih's.
+    ``speedup=False`` keeps the row out of the speed-up column (e.g. a run
+    with other settings than the peers').
     """
 
     impl: str
@@ -138,6 +140,7 @@ class Impl:
     status: str = "ok"
     note: str = ""
     warmup: object = None
+    speedup: bool = True
 
 
 def peer_impls(peers, factories, *args, note=""):
@@ -159,13 +162,13 @@ def peer_impls(peers, factories, *args, note=""):
     return impls
 
 
-def skpih_impl(impl, kind, module, attr, build, note=""):
+def skpih_impl(impl, kind, module, attr, build, note="", speedup=True):
     """An :class:`Impl` of ``module.attr`` (``build(obj) -> (fn, post)``), or
     its unavailability while the module is being written."""
     obj, reason = import_skpih_attr(module, attr)
     if obj is None:
-        return Impl(impl, kind, None, status=reason, note=note)
-    return Impl(impl, kind, lambda: build(obj), note=note)
+        return Impl(impl, kind, None, status=reason, note=note, speedup=speedup)
+    return Impl(impl, kind, lambda: build(obj), note=note, speedup=speedup)
 
 
 def max_abs_diff(value, reference):
@@ -204,6 +207,8 @@ def measure(case, size, impls, cfg, *, group="", n_cells=float("nan"),
         row, result = timed_row(case, im.impl, im.kind, size, fn, cfg.repeats,
                                 group=group, n_cells=n_cells, note=im.note,
                                 warmup=im.warmup, budget_s=cfg.budget_s)
+        if not im.speedup:
+            row.extra["no_speedup"] = True
         if result is not None and post is not None:
             value = post(result)
             row.extra["value"] = value
@@ -238,7 +243,11 @@ def import_skpih_attr(module, attr):
 
 
 def fill_speedups(rows):
-    """Set ``extra["speedup"]`` = fastest peer median / row median, per (case, group)."""
+    """Set ``extra["speedup"]`` = fastest peer median / row median, per (case, group).
+
+    Only for skpih and peer rows, and for reference rows that computed the
+    same quantity as skpih (a finite ``diff_vs_skpih``).
+    """
     best = {}
     for r in rows:
         if r.ok and r.kind == "peer":
@@ -247,7 +256,9 @@ def fill_speedups(rows):
                 best[key] = (r.median_s, r.impl)
     for r in rows:
         key = (r.case, r.group)
-        if r.ok and key in best and r.median_s > 0:
+        comparable = r.kind != "reference" or np.isfinite(r.diff_vs_skpih)
+        if (r.ok and key in best and r.median_s > 0 and comparable
+                and not r.extra.get("no_speedup")):
             r.extra["speedup"] = best[key][0] / r.median_s
             r.extra["fastest_peer"] = best[key][1]
     return rows
