@@ -47,9 +47,9 @@ print(dtw_pipeline)
 # %%
 # Cross-validation
 # ----------------
-# Five stratified folds: each fold trains on 8 corrections per type and tests
-# on 2, close to the paper's 7/3 split.
-cv = StratifiedKFold(n_splits=5, shuffle=True, random_state=0)
+# Three stratified folds: each fold trains on 6 or 7 corrections per type and
+# tests on the other 3 or 4, close to the paper's 7/3 split.
+cv = StratifiedKFold(n_splits=3, shuffle=True, random_state=0)
 scores = {
     "DBA + per-axis DTW (Eq. 3)": cross_val_score(dtw_pipeline, X, y, cv=cv),
     "DBA + RBF weights (Eq. 1 + 2)": cross_val_score(rbf_pipeline, X, y, cv=cv),
@@ -61,7 +61,7 @@ for k, (name, values) in enumerate(scores.items()):
     ax.plot(values.mean(), k, "k|", markersize=20)
 ax.set_yticks(range(len(scores)), list(scores))
 ax.set(xlabel="accuracy per fold (| = mean)", xlim=(-0.02, 1.02),
-       title="5-fold cross-validation")
+       title="3-fold cross-validation")
 fig.tight_layout()
 
 # %%

@@ -21,40 +21,52 @@ from skpih.datasets import DEFAULT_RANDOM_STATE, make_peg_in_hole
 # %%
 # A smaller problem
 # -----------------
-# To keep the search fast: six error types, the recordings at 25 Hz instead of
-# 100 Hz, prototypes of 60 waypoints and at most 10 DBA iterations. The grid
-# is 4 kernel counts by 3 thresholds, 3 folds each.
+# To keep the search fast: four error types, the recordings at 25 Hz instead
+# of 100 Hz, prototypes of 60 waypoints and at most 10 DBA iterations.
 error_types = ["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0",
-               "x+10_y0_rx0_ry0_rz0", "x0_y-10_rx0_ry0_rz0",
-               "x+10_y+10_rx0_ry0_rz0", "x0_y+10_rx+10_ry0_rz0"]
+               "x+10_y0_rx0_ry0_rz0", "x0_y+10_rx+10_ry0_rz0"]
 data = make_peg_in_hole(error_types=error_types, sampling_rate=25.0,
                         random_state=DEFAULT_RANDOM_STATE)
 X, y = data.data, data.target
-
 clf = DBAPrototypeClassifier(n_waypoints=60, max_iter=10)
+
+# %%
+# Which thresholds?
+# -----------------
+# A float threshold is in the units of the similarity measure, here the
+# per-axis DTW of Eq. 3 between paths of 60 waypoints, in metres. To know the
+# scale, fit once with ``"auto"`` and read the learned per-class thresholds
+# ``thresholds_``; the grid then tries half and all of their median, next to
+# no threshold and ``"auto"`` itself.
+probe = clf.set_params(novelty_threshold="auto").fit(X, y)
+typical = float(np.median(probe.thresholds_))
+print(f"learned thresholds (mm): {np.round(1e3 * probe.thresholds_, 1)}")
+
 grid = {
-    "n_kernels": [5, 10, 25, 40],
-    "novelty_threshold": [None, "auto", 0.005],
+    "n_kernels": [5, 10, 25],
+    "novelty_threshold": [None, "auto", typical / 2, typical],
 }
-search = GridSearchCV(clf, grid, cv=StratifiedKFold(3, shuffle=True, random_state=0))
+cv = StratifiedKFold(3, shuffle=True, random_state=0)
+search = GridSearchCV(clf.set_params(novelty_threshold=None), grid, cv=cv)
 search.fit(X, y)
 
 # %%
 # The heat map
 # ------------
 # ``cv_results_`` holds one row per candidate; a pivot gives the grid.
+names = {None: "none", "auto": '"auto"', typical / 2: f"{500 * typical:.0f} mm",
+         typical: f"{1e3 * typical:.0f} mm"}
 results = pd.DataFrame(search.cv_results_)
-results["threshold"] = results["param_novelty_threshold"].map(
-    lambda t: "none" if t is None else str(t))
+results["threshold"] = [names[t] for t in results["param_novelty_threshold"]]
 table = results.pivot(index="param_n_kernels", columns="threshold",
-                      values="mean_test_score")[["none", "auto", "0.005"]]
+                      values="mean_test_score")[list(names.values())]
 
-fig, ax = plt.subplots(figsize=(5.5, 4))
+fig, ax = plt.subplots(figsize=(6, 3.6))
 image = ax.imshow(table.to_numpy(), cmap="viridis", vmin=0, vmax=1)
 for (i, j), value in np.ndenumerate(table.to_numpy()):
     ax.text(j, i, f"{value:.2f}", ha="center", va="center",
             color="k" if value > 0.5 else "w")
-ax.set_xticks(range(table.shape[1]), ["none", '"auto"', "5 mm"])
+ax.set_xticks(range(table.shape[1]), table.columns)
 ax.set_yticks(range(table.shape[0]), table.index)
 ax.set(xlabel="novelty_threshold", ylabel="n_kernels",
        title="cross-validated accuracy")

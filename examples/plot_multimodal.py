@@ -21,13 +21,14 @@ from skpih.datasets import DEFAULT_RANDOM_STATE, make_peg_in_hole
 # ---------------------------
 # The error type x = +10 mm, y = -10 mm, whose ten simulated corrections are
 # split evenly between lifting and sliding, and a second type so that the
-# classifier has two classes.
+# classifier has two classes. Sampled at 25 Hz instead of 100 Hz to keep the
+# example fast; the strategies are the same.
 data = make_peg_in_hole(error_types=["x+10_y-10_rx0_ry0_rz0", "x-10_y-10_rx0_ry0_rz0"],
-                        random_state=DEFAULT_RANDOM_STATE)
+                        sampling_rate=25.0, random_state=DEFAULT_RANDOM_STATE)
 X, y = data.data, data.target
 modes = data.frame["mode"].to_numpy()
 bimodal = y == "x+10_y-10_rx0_ry0_rz0"
-print(dict(zip(*np.unique(modes[bimodal], return_counts=True))))
+print(data.frame["mode"][bimodal].value_counts().to_dict())
 
 # %%
 # One prototype versus two
@@ -45,6 +46,9 @@ for k, (clf, title) in enumerate(((one, "one prototype"), (two, "two prototypes"
     for proto in clf.prototypes_[clf.prototype_labels_ == "x+10_y-10_rx0_ry0_rz0"]:
         ax.plot(*proto[:, :3].T, color="tab:red", linewidth=2.5)
     ax.set(title=title, xlabel="x (m)", ylabel="y (m)", zlabel="z (m)")
+    ax.tick_params(labelsize=7)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(plt.MaxNLocator(4))
     ax.view_init(elev=15, azim=-70)
 fig.suptitle("x = +10 mm, y = -10 mm: lift (grey) and slide (green) "
              "corrections, prototypes in red")
