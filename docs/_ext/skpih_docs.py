@@ -201,6 +201,14 @@ class ReproduceTables(Directive):
 
         from skpih.experiments import format_markdown, reproduce
 
+        env = self.state.document.settings.env
+        if str(env.config.sphinx_gallery_conf.get("plot_gallery")) == "False":
+            para = nodes.paragraph(text=(
+                "This build skipped running the experiment "
+                "(SKPIH_DOCS_PLOT_GALLERY=False); run `skpih reproduce` to "
+                "see the tables."))
+            return [nodes.note("", para)]
+
         start = time.perf_counter()
         results = reproduce(n_repeats=self.options.get("repeats", 20),
                             n_jobs=self.options.get("jobs", 1), progress=False)
@@ -209,7 +217,6 @@ class ReproduceTables(Directive):
         text = format_markdown(results)
         lines = [line for line in text.splitlines()
                  if not re.match(r"^#\s", line)]
-        env = self.state.document.settings.env
         rst, _ = markdown_to_rst("\n".join(lines), Path(env.srcdir),
                                  Path(env.srcdir))
         self.state_machine.insert_input(rst, self.state.document.current_source)
@@ -236,16 +243,21 @@ def _documented_names(api_rst):
 
 
 def _resolve(qualname):
+    """The object a dotted name documents (an attribute wins over a module).
+
+    ``skpih.metrics.dtw`` is the function ``dtw`` of the package
+    ``skpih.metrics``, although a submodule of that name exists too.
+    """
     parts = qualname.split(".")
-    for cut in range(len(parts), 0, -1):
+    for cut in range(len(parts) - 1, 0, -1):
         try:
             obj = importlib.import_module(".".join(parts[:cut]))
-        except ImportError:
+            for attr in parts[cut:]:
+                obj = getattr(obj, attr)
+        except (ImportError, AttributeError):
             continue
-        for attr in parts[cut:]:
-            obj = getattr(obj, attr)
         return obj
-    raise ImportError(qualname)
+    return importlib.import_module(qualname)
 
 
 def check_api_coverage(app):
