@@ -21,7 +21,7 @@ import numpy as np
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions, validate_params
 
-from ._barycenter_kernels import _dba_accumulate, _qdba_accumulate
+from ._barycenter_kernels import LANES, _dba_lanes, _qdba_accumulate
 from ._validation import (
     LAYOUTS,
     POSITION,
@@ -175,6 +175,70 @@ def _converged(previous, cost, tol):
     return previous <= 0.0 or previous - cost < tol * previous
 
 
+class _LaneAligner:
+    """One squared Euclidean DBA step over groups of ``LANES`` trajectories.
+
+    Trajectories are grouped by length (sorted, so padding stays small) and
+    packed once; calling with a barycenter aligns every group and returns the
+    total cost and a function computing the updated barycenter.
+    """
+
+    def __init__(self, trajectories, radii, n_barycenter):
+        order = np.argsort([t.shape[0] for t in trajectories], kind="stable")
+        d = trajectories[0].shape[1]
+        self.groups = []
+        for start in range(0, len(order), LANES):
+            members = order[start:start + LANES]
+            lengths = np.zeros(LANES, dtype=np.int64)
+            group_radii = np.full(LANES, -1, dtype=np.int64)
+            m_max = max(trajectories[i].shape[0] for i in members)
+            lanes = np.zeros((m_max, d, LANES))
+            for k, i in enumerate(members):
+                lengths[k] = trajectories[i].shape[0]
+                group_radii[k] = radii[i]
+                lanes[:lengths[k], :, k] = trajectories[i]
+            codes = np.empty((n_barycenter, m_max, LANES), dtype=np.int8)
+            self.groups.append((lanes, lengths, group_radii, codes))
+
+    def __call__(self, barycenter):
+        sums = np.zeros_like(barycenter)
+        counts = np.zeros(barycenter.shape[0])
+        costs = np.zeros(LANES)
+        cost = 0.0
+        for lanes, lengths, radii, codes in self.groups:
+            costs[:] = 0.0
+            _dba_lanes(barycenter, lanes, lengths, radii, codes, sums, counts,
+                       costs)
+            cost += float(costs.sum())
+        return cost, lambda: sums / counts[:, None]
+
+
+class _PoseAligner:
+    """One QDTW DBA step: aligned positions averaged, quaternions by Markley."""
+
+    def __init__(self, trajectories, radii, orientation_weight):
+        self.data = np.ascontiguousarray(np.concatenate(trajectories))
+        self.offsets = np.concatenate(
+            ([0], np.cumsum([t.shape[0] for t in trajectories]))
+        ).astype(np.int64)
+        self.radii = radii
+        self.orientation_weight = orientation_weight
+
+    def __call__(self, barycenter):
+        sums, quaternions, weights, dist = _qdba_accumulate(
+            barycenter, self.data, self.offsets, self.radii,
+            self.orientation_weight,
+        )
+
+        def update():
+            out = np.empty_like(barycenter)
+            out[:, POSITION] = sums / weights.sum(axis=1)[:, None]
+            out[:, QUATERNION] = markley_mean(quaternions, weights)
+            return out
+
+        return float(dist.sum()), update
+
+
 def _dba_core(trajectories, init, max_iter, tol, radius,
               orientation_weight=None):
     """DBA on raw internal arrays.
@@ -209,24 +273,17 @@ def _dba_core(trajectories, init, max_iter, tol, radius,
         but with QDTW the Markley mean of the aligned quaternions is not the
         exact minimiser of their squared angles.
     """
-    lengths = [t.shape[0] for t in trajectories]
-    data = np.ascontiguousarray(np.concatenate(trajectories), dtype=np.float64)
-    offsets = np.concatenate(([0], np.cumsum(lengths))).astype(np.int64)
-    radii = np.array(
-        np.broadcast_to(np.asarray(radius, dtype=np.int64), (len(lengths),))
-    )
+    radii = np.array(np.broadcast_to(np.asarray(radius, dtype=np.int64),
+                                     (len(trajectories),)))
     barycenter = candidate = np.array(init, dtype=np.float64, order="C",
                                       copy=True)
+    if orientation_weight is None:
+        step = _LaneAligner(trajectories, radii, barycenter.shape[0])
+    else:
+        step = _PoseAligner(trajectories, radii, float(orientation_weight))
     costs = []
     for iteration in range(max_iter + 1):
-        if orientation_weight is None:
-            sums, counts, dist = _dba_accumulate(candidate, data, offsets,
-                                                 radii)
-        else:
-            sums, quaternions, weights, dist = _qdba_accumulate(
-                candidate, data, offsets, radii, float(orientation_weight)
-            )
-        cost = float(dist.sum())
+        cost, update = step(candidate)
         if costs and cost > costs[-1]:
             break  # reject an update that increases the cost
         barycenter = candidate
@@ -235,12 +292,7 @@ def _dba_core(trajectories, init, max_iter, tol, radius,
             iteration > 0 and _converged(costs[-2], costs[-1], tol)
         ):
             break
-        if orientation_weight is None:
-            candidate = sums / counts[:, None]
-        else:
-            candidate = np.empty_like(barycenter)
-            candidate[:, POSITION] = sums / weights.sum(axis=1)[:, None]
-            candidate[:, QUATERNION] = markley_mean(quaternions, weights)
+        candidate = update()
     return barycenter, costs
 
 

@@ -19,7 +19,10 @@ with warnings.catch_warnings():
     from tslearn.metrics import dtw as tslearn_dtw
     from tslearn.utils import to_time_series_dataset
 
+from skpih._barycenter_kernels import LANES, _dba_lanes
+from skpih._validation import check_window
 from skpih.barycenters import _dba_core, dba, mean_trajectory
+from skpih.metrics._kernels import _acc_cost_sqeuclidean, _backtrack
 from skpih.rbf import _resample
 
 
@@ -73,6 +76,42 @@ def test_dba_core_matches_tslearn(radius, d):
                                rtol=1e-10)
     np.testing.assert_allclose(costs[-1], _tslearn_cost(expected, X, radius),
                                rtol=1e-10)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n_lanes=st.integers(1, LANES),
+    d=st.integers(1, 4),
+    window=st.sampled_from([None, 0, 1, 3, 0.2]),
+)
+def test_lane_kernel_equals_the_pairwise_dtw_kernels(seed, n_lanes, d, window):
+    """Costs and paths of the side-by-side alignment are the metrics' ones."""
+    rng = np.random.default_rng(seed)
+    barycenter = rng.normal(size=(int(rng.integers(1, 25)), d))
+    X = [rng.normal(size=(int(rng.integers(1, 25)), d)) for _ in range(n_lanes)]
+    m_max = max(len(x) for x in X)
+    lanes = np.zeros((m_max, d, LANES))
+    lengths = np.zeros(LANES, dtype=np.int64)
+    radii = np.full(LANES, -1, dtype=np.int64)
+    sums, counts = np.zeros((len(barycenter), d)), np.zeros(len(barycenter))
+    expected_sums, expected_counts = np.zeros_like(sums), np.zeros_like(counts)
+    expected_costs = np.zeros(LANES)
+    for k, x in enumerate(X):
+        lanes[:len(x), :, k] = x
+        lengths[k] = len(x)
+        radii[k] = check_window(window, len(barycenter), len(x))
+        acc = _acc_cost_sqeuclidean(barycenter, x, radii[k])
+        expected_costs[k] = acc[-1, -1]
+        for i, j in _backtrack(acc):
+            expected_sums[i] += x[j]
+            expected_counts[i] += 1
+    costs = np.zeros(LANES)
+    codes = np.empty((len(barycenter), m_max, LANES), dtype=np.int8)
+    _dba_lanes(barycenter, lanes, lengths, radii, codes, sums, counts, costs)
+    np.testing.assert_array_equal(costs, expected_costs)
+    np.testing.assert_array_equal(counts, expected_counts)
+    np.testing.assert_allclose(sums, expected_sums, rtol=1e-12, atol=1e-12)
 
 
 def test_dba_before_normalisation_is_tslearn_then_rbf():
