@@ -21,8 +21,11 @@ with ``novelty_threshold="auto"``; the held-out type's corrections (novel)
 and the held-in test corrections (known) are scored with ``score_samples``.
 The ROC AUC of the negated scores (novel = positive class) and the detection
 and false-alarm rates of the learned thresholds are reported. To keep this
-affordable one split is used per held-out type: the first split of the
-classification experiment with the same seed.
+affordable one split is used (the first split of the classification
+experiment with the same seed), and each configuration is fitted once on all
+types: prototypes and thresholds are per class, so the model without type
+``h`` is that fit with the prototypes of ``h`` left out (see
+:func:`run_novelty`).
 
 The method itself lives in :mod:`skpih.classification`; this module only
 runs it.
@@ -285,21 +288,37 @@ def _classify(estimator, X_train, y_train, X_test, y_test):
     return int(np.sum(np.asarray(predicted) == y_test))
 
 
-def _novelty(estimator, X_train, y_train, X_known, X_novel):
-    """Fit with the automatic threshold; score known and novel samples."""
+def _novelty(estimator, X_train, y_train, X_query, y_query, is_test):
+    """Leave-one-type-out novelty scores of one configuration.
+
+    One fit on all types' training splits stands for the fits on all but one
+    type: a class's prototypes and threshold depend only on its own
+    demonstrations (per-class seeds, leave-one-out thresholds), so the fit
+    without type ``h`` is this fit with the prototypes of ``h`` left out.
+    Its ``score_samples`` is minus the distance to the nearest remaining
+    prototype (from ``transform``), and it predicts a novelty iff that
+    distance exceeds the nearest class's threshold (``thresholds_``).
+    """
     from sklearn.metrics import roc_auc_score
 
     estimator.set_params(novelty_threshold="auto").fit(X_train, y_train)
-    scores = np.concatenate([estimator.score_samples(X_known),
-                             estimator.score_samples(X_novel)])
-    is_novel = np.r_[np.zeros(len(X_known)), np.ones(len(X_novel))]
-    flagged_known = ~np.isin(estimator.predict(X_known), estimator.classes_)
-    flagged_novel = ~np.isin(estimator.predict(X_novel), estimator.classes_)
-    return {
-        "auc": float(roc_auc_score(is_novel, -scores)),
-        "detection_rate": float(np.mean(flagged_novel)),
-        "false_alarm_rate": float(np.mean(flagged_known)),
-    }
+    distances = estimator.transform(X_query)
+    owner = np.searchsorted(estimator.classes_, estimator.prototype_labels_)
+    out = []
+    for held_out in estimator.classes_:
+        kept = np.flatnonzero(estimator.prototype_labels_ != held_out)
+        nearest = kept[np.argmin(distances[:, kept], axis=1)]
+        distance = distances[np.arange(len(distances)), nearest]
+        flagged = distance > estimator.thresholds_[owner[nearest]]
+        novel = y_query == held_out
+        known = is_test & ~novel
+        rows = novel | known
+        out.append({
+            "auc": float(roc_auc_score(novel[rows], distance[rows])),
+            "detection_rate": float(np.mean(flagged[novel])),
+            "false_alarm_rate": float(np.mean(flagged[known])),
+        })
+    return out
 
 
 def _classification_tasks(X, y, configurations, splits, seeds):
@@ -324,19 +343,20 @@ def _classification_frame(rows, n_correct):
 
 def _novelty_tasks(X, y, configurations, split, seed):
     train, test = split
+    is_test = np.zeros(len(y), dtype=bool)
+    is_test[test] = True
     tasks, rows = [], []
     for name, estimator in configurations.items():
-        for held_out in np.unique(y):
-            train_in = train[y[train] != held_out]
-            known = test[y[test] != held_out]
-            novel = np.flatnonzero(y == held_out)
-            tasks.append(delayed(_novelty)(
-                _seeded(estimator, seed), [X[i] for i in train_in],
-                y[train_in], [X[i] for i in known], [X[i] for i in novel],
-            ))
-            rows.append({**_describe(name, estimator),
-                         "held_out": held_out, "n_known": len(known),
-                         "n_novel": len(novel)})
+        tasks.append(delayed(_novelty)(
+            _seeded(estimator, seed), [X[i] for i in train], y[train], X, y,
+            is_test,
+        ))
+        rows.append([
+            {**_describe(name, estimator), "held_out": held_out,
+             "n_known": int(np.sum(is_test & (y != held_out))),
+             "n_novel": int(np.sum(y == held_out))}
+            for held_out in np.unique(y)
+        ])
     return tasks, rows
 
 
@@ -484,12 +504,21 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
                 n_jobs=None, progress=False):
     """Evaluate novelty detection, leaving one error type out at a time.
 
-    For every configuration and every error type: fit the classifier with
-    ``novelty_threshold="auto"`` on the training split of the other types,
-    then score all corrections of the held-out type (novel) and the test
-    corrections of the other types (known) with ``score_samples``. One split
-    per held-out type is used: the first split that
-    :func:`run_classification` draws with the same ``random_state``.
+    For every configuration and every error type: the classifier with
+    ``novelty_threshold="auto"`` fitted on the training split of the other
+    types scores all corrections of the held-out type (novel) and the test
+    corrections of the other types (known). One split is used: the first
+    split that :func:`run_classification` draws with the same
+    ``random_state``.
+
+    The classifiers' prototypes and thresholds are per class (each class's
+    depend only on its own demonstrations), so the fit without type ``h`` is
+    the fit on all types with the prototypes of ``h`` left out: each
+    configuration is fitted once, its ``transform`` distances give
+    ``score_samples`` of every held-out model (minus the distance to the
+    nearest remaining prototype) and its ``thresholds_`` their novelty
+    decisions (novel iff that distance exceeds the nearest class's
+    threshold). The tests check this against real fits without ``h``.
 
     Parameters
     ----------
@@ -504,7 +533,7 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     random_state : int, RandomState instance or None, default=0
         Seed of the split and of the classifiers' own randomness.
     n_jobs : int or None, default=None
-        Number of joblib workers; each fit is one task.
+        Number of joblib workers; each configuration is one task.
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
 
@@ -536,7 +565,7 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     X, y, _, _ = _load(data)
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, 1, train_size, y)
-    _check_novelty_classes(y)
+    _check_novelty(y, train_size)
     tasks, rows = _novelty_tasks(X, y, configurations, splits[0], seeds[0])
     bar = _progress_bar(len(tasks), progress)
     try:
@@ -547,7 +576,12 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     return frame
 
 
-def _check_novelty_classes(y):
+def _check_novelty(y, train_size):
+    if train_size < 2:
+        raise ValueError(
+            "novelty detection learns its thresholds from leave-one-out "
+            f"distances and needs train_size >= 2, got {train_size}."
+        )
     if len(np.unique(y)) < 2:
         raise ValueError(
             "novelty detection leaves one error type out and needs at least "
@@ -556,7 +590,9 @@ def _check_novelty_classes(y):
 
 
 def _novelty_frame(rows, scores):
-    return pd.concat([pd.DataFrame(rows), pd.DataFrame(scores)], axis=1)
+    return pd.DataFrame([{**row, **score}
+                         for config_rows, config_scores in zip(rows, scores)
+                         for row, score in zip(config_rows, config_scores)])
 
 
 def summarize_novelty(results):
@@ -747,7 +783,7 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     X, y, source, error_types = _load(data)
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, n_repeats, train_size, y)
-    _check_novelty_classes(y)
+    _check_novelty(y, train_size)
     cls_tasks, cls_rows = _classification_tasks(X, y, configurations,
                                                 splits, seeds)
     nov_tasks, nov_rows = _novelty_tasks(X, y, configurations, splits[0],

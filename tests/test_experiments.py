@@ -222,28 +222,35 @@ def test_novelty_rows_and_ranges(data, novelty):
         assert row.n_known == (len(LABELS) - 1) * (5 - TRAIN_SIZE)
 
 
-def test_novelty_auc_and_rates_from_scores(data, configurations, novelty):
-    # Recompute one row: same split as the classification's first split.
+@pytest.mark.parametrize("name", ["dba-dtw", "mean-rbf"])
+def test_novelty_rows_equal_real_fits_without_the_type(data, configurations,
+                                                       novelty, name):
+    # Each row from a real fit on the other types (same split as the
+    # classification's first split, same seed), scored with its own
+    # score_samples and predict.
     X, y = data.data, np.asarray(data.target)
     (train, test), = stratified_splits(y, 1, TRAIN_SIZE, 1)
-    held_out = LABELS[2]
-    train = train[y[train] != held_out]
-    known = [X[i] for i in test if y[i] != held_out]
-    novel = [X[i] for i in np.flatnonzero(y == held_out)]
-    clf = clone(configurations["dba-dtw"]).set_params(
-        novelty_threshold="auto").fit([X[i] for i in train], y[train])
-    s_known, s_novel = clf.score_samples(known), clf.score_samples(novel)
-    # Mann-Whitney form of the AUC: P(novel scores lower than known).
-    pairs = s_novel[:, None] - s_known[None, :]
-    auc = np.mean(pairs < 0) + 0.5 * np.mean(pairs == 0)
-    row = novelty[(novelty["configuration"] == "dba-dtw")
-                  & (novelty["held_out"] == held_out)].iloc[0]
-    np.testing.assert_allclose(row["auc"], auc)
-    novel_label = clf.novelty_label if clf.novelty_label is not None \
-        else "novel"
-    assert row["detection_rate"] == np.mean(clf.predict(novel) == novel_label)
-    assert row["false_alarm_rate"] == np.mean(
-        clf.predict(known) == novel_label)
+    seed = np.random.RandomState(1)
+    stratified_splits(y, 1, TRAIN_SIZE, seed)
+    seed = seed.randint(np.iinfo(np.int32).max)
+    for held_out in LABELS:
+        fit_on = train[y[train] != held_out]
+        known = [X[i] for i in test if y[i] != held_out]
+        novel = [X[i] for i in np.flatnonzero(y == held_out)]
+        clf = clone(configurations[name]).set_params(
+            novelty_threshold="auto", random_state=seed,
+        ).fit([X[i] for i in fit_on], y[fit_on])
+        s_known, s_novel = clf.score_samples(known), clf.score_samples(novel)
+        # Mann-Whitney form of the AUC: P(a novel sample scores lower).
+        pairs = s_novel[:, None] - s_known[None, :]
+        auc = np.mean(pairs < 0) + 0.5 * np.mean(pairs == 0)
+        row = novelty[(novelty["configuration"] == name)
+                      & (novelty["held_out"] == held_out)].iloc[0]
+        np.testing.assert_allclose(row["auc"], auc, rtol=1e-12)
+        assert row["detection_rate"] == np.mean(
+            clf.predict(novel) == clf.novelty_label_)
+        assert row["false_alarm_rate"] == np.mean(
+            clf.predict(known) == clf.novelty_label_)
 
 
 def test_novelty_summary_pools_rates(novelty):
@@ -323,3 +330,5 @@ def test_bad_arguments(data):
                                 random_state=0)
     with pytest.raises(ValueError, match="at least 2 error types"):
         run_novelty(one_type, train_size=TRAIN_SIZE)
+    with pytest.raises(ValueError, match="needs train_size >= 2, got 1"):
+        run_novelty(data, train_size=1)
