@@ -16,7 +16,6 @@ import zlib
 from numbers import Integral, Real
 
 import numpy as np
-from scipy.sparse import issparse
 from scipy.special import softmax
 from sklearn.base import (
     BaseEstimator,
@@ -38,6 +37,7 @@ from ._validation import (
 )
 from .barycenters import dba, mean_trajectory
 from .clustering import dtw_kmeans
+from .preprocessing import _as_input
 
 __all__ = ["InconsistentVersionWarning"]
 
@@ -98,6 +98,21 @@ def _append_label(classes, label):
     return np.concatenate([classes.astype(object), np.array([label], dtype=object)])
 
 
+def _table_width(X, trajectories):
+    """Columns of ``X`` if it is a table of univariate series, else None.
+
+    A table: a 2-D array, or a sequence of 1-D series of one length.
+    """
+    if isinstance(X, np.ndarray) and X.dtype != object:
+        return X.shape[1] if X.ndim == 2 else None
+    if trajectories[0].shape[1] != 1:
+        return None
+    shapes = {np.shape(item) for item in X}
+    if len(shapes) == 1 and len(shape := shapes.pop()) == 1:
+        return shape[0]
+    return None
+
+
 def _is_string_labels(labels):
     return labels.dtype.kind in "USO" and all(
         isinstance(c, (str, np.str_)) for c in labels
@@ -133,11 +148,11 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         "novelty_threshold": [
             None,
             StrOptions({"auto"}),
-            Interval(Real, 0, None, closed="neither"),
+            Interval(Real, 0, None, closed="right"),
         ],
         "novelty_quantile": [Interval(Real, 0, 1, closed="both")],
         "novelty_margin": [Interval(Real, 0, None, closed="neither")],
-        "novelty_label": ["no_validation"],
+        "novelty_label": "no_validation",
         "temperature": [
             StrOptions({"auto"}),
             Interval(Real, 0, None, closed="neither"),
@@ -159,15 +174,9 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         return "dtw_per_axis"
 
     # ------------------------------------------------------------- validation
-    def _check_X(self, X, name="X"):
-        if issparse(X):
-            raise TypeError(
-                f"{name} is a sparse matrix; sparse input is not supported: "
-                "pass trajectories as dense arrays."
-            )
+    def _check_X(self, X):
         return check_trajectories(
-            X, layout=self.layout, quaternion_order=self.quaternion_order,
-            name=name,
+            X, layout=self.layout, quaternion_order=self.quaternion_order
         )
 
     def _check_X_y(self, X, y):
@@ -197,8 +206,22 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         """(parameter, value) pairs that only work on poses."""
         return [("orientation", "qdtw")]
 
+    def _check_width(self, X):
+        """2-D arrays after a 2-D fit must keep ``n_features_in_`` columns."""
+        if (hasattr(self, "n_features_in_") and isinstance(X, np.ndarray)
+                and X.ndim == 2 and X.shape[1] != self.n_features_in_):
+            raise ValueError(
+                f"X has {X.shape[1]} features, but {type(self).__name__} is "
+                f"expecting {self.n_features_in_} features as input (fit got "
+                "a 2-D array of univariate series of that length; for series "
+                "of other lengths pass a list of series, or pad the array "
+                "with NaN to that width)."
+            )
+
     def _check_query(self, X):
         check_is_fitted(self)
+        X = _as_input(X)
+        self._check_width(X)
         trajectories, _ = self._check_X(X)
         n_channels = trajectories[0].shape[1]
         if n_channels != self.n_channels_in_:
@@ -229,11 +252,17 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         self : object
             The fitted classifier.
         """
+        X = _as_input(X)
         trajectories, layout, y = self._check_X_y(X, y)
         random_base = int(
             check_random_state(self.random_state).randint(np.iinfo(np.int32).max)
         )
-        self._update(X, trajectories, layout, y, {}, random_base, refit_all=True)
+        self._update(trajectories, layout, y, {}, random_base, refit_all=True)
+        width = _table_width(X, trajectories)
+        if width is not None:
+            self.n_features_in_ = width
+        elif hasattr(self, "n_features_in_"):
+            del self.n_features_in_
         return self
 
     @_fit_context(prefer_skip_nested_validation=True)
@@ -265,6 +294,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         self : object
             The updated classifier.
         """
+        X = _as_input(X)
         trajectories, layout, y = self._check_X_y(X, y)
         if classes is not None:
             unknown = np.setdiff1d(np.unique(y), np.asarray(classes))
@@ -274,6 +304,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
                 )
         if not hasattr(self, "_class_state"):
             return self.fit(X, y)
+        self._check_width(X)
         n_channels = trajectories[0].shape[1]
         if n_channels != self.n_channels_in_ or layout != self.layout_:
             raise ValueError(
@@ -288,7 +319,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
                 f"so far ({self.classes_.tolist()})."
             )
         refit_all = self._params_snapshot() != self._fitted_params
-        self._update(X, trajectories, layout, y, self._class_state,
+        self._update(trajectories, layout, y, self._class_state,
                      self._random_base, refit_all=refit_all)
         return self
 
@@ -297,7 +328,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         params.pop("n_jobs")
         return repr(sorted(params.items()))
 
-    def _update(self, X, trajectories, layout, y, state, random_base, refit_all):
+    def _update(self, trajectories, layout, y, state, random_base, refit_all):
         """Add demonstrations to ``state``, refit touched classes, assemble.
 
         Nothing is stored on ``self`` before every check has passed.
@@ -326,10 +357,6 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         self._fitted_params = self._params_snapshot()
         self.layout_ = layout
         self.n_channels_in_ = trajectories[0].shape[1]
-        if isinstance(X, np.ndarray) and X.ndim == 2:
-            self.n_features_in_ = X.shape[1]
-        elif hasattr(self, "n_features_in_"):
-            del self.n_features_in_
         self.classes_ = all_labels
         self.novelty_label_ = novelty_label
         self._assemble(thresholds)
@@ -389,9 +416,9 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
             orientation=self.orientation, n_kernels=self.n_kernels,
             n_waypoints=self.n_waypoints, parametrization=self.parametrization,
             orientation_weight=self.orientation_weight, layout=layout,
-            quaternion_order="wxyz",
+            quaternion_order="wxyz", n_jobs=self.n_jobs,
         )
-        return np.asarray(result[1])
+        return result[1]
 
     def _fit_class(self, demos, layout, seed):
         """Prototypes, training and leave-one-out distances of one class."""
@@ -449,6 +476,9 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         self._prototype_class = np.repeat(np.arange(self.classes_.size), counts)
         self._class_starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
         self._embedded = self._embed_prototypes(prototypes, self.layout_)
+        # distances of identical data are zero up to rounding, which is
+        # relative to the magnitude of the data
+        self._rounding = 1e-9 * max(np.linalg.norm(p) for p in self._embedded)
         self.prototypes_ = (
             to_user_order(prototypes, self.quaternion_order)
             if self.layout_ == "pose" else prototypes
@@ -465,10 +495,20 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
             distances = np.concatenate(
                 [self._class_state[label]["distances"] for label in self.classes_]
             )
-            median = float(np.median(distances))
-            self.temperature_ = median if np.isfinite(median) and median > 0 else 1.0
+            self.temperature_ = self._auto_temperature(np.median(distances))
         else:
             self.temperature_ = float(self.temperature)
+
+    def _auto_temperature(self, median):
+        """``median``, or 1.0 when it is zero or negligible.
+
+        Negligible: below ``1e-9`` times the largest distance between two
+        prototypes (identical demonstrations leave only rounding noise).
+        """
+        spread = self._pairwise(self._embedded, self._embedded, self.layout_).max()
+        if np.isfinite(median) and median > 1e-9 * spread and median > 0:
+            return float(median)
+        return 1.0
 
     # ------------------------------------------------------------ prediction
     def transform(self, X):
@@ -565,7 +605,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         indices, distances = self._nearest_prototype(X)
         classes = self._prototype_class[indices]
         if hasattr(self, "thresholds_"):
-            novel = distances > self.thresholds_[classes]
+            novel = distances > self.thresholds_[classes] + self._rounding
             classes = np.where(novel, self.classes_.size, classes)
         return self._output_labels[classes]
 

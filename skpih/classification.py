@@ -64,8 +64,10 @@ _AVERAGING_PARAMETERS = """
         ``novelty_margin``; a class with a single demonstration has no
         leave-one-out distance and gets the median threshold of the other
         classes. A query is novel when its distance is strictly greater than
-        the threshold of its nearest prototype's class (so identical
-        demonstrations, threshold 0, still accept an identical query).
+        the threshold of its nearest prototype's class, plus a rounding
+        tolerance of 1e-9 times the largest norm of a prototype (as
+        compared: resampled path or RBF weights), so that identical
+        demonstrations (threshold 0) still accept an identical query.
         With novelty on, a single class is valid.
     novelty_quantile : float in [0, 1], default=0.95
         Quantile of the leave-one-out distances for ``"auto"``.
@@ -78,9 +80,11 @@ _AVERAGING_PARAMETERS = """
     temperature : "auto" or float > 0, default="auto"
         Temperature ``T`` of :meth:`predict_proba`,
         ``softmax(-d_c / T)``. ``"auto"``: the median distance of the
-        training demonstrations to their own class's nearest prototype
-        (1.0 if that median is 0), so probabilities do not depend on the
-        units of the data."""
+        training demonstrations to their own class's nearest prototype, so
+        probabilities do not depend on the units of the data; 1.0 when that
+        median is zero or negligible (at most 1e-9 times the largest
+        distance between two prototypes), e.g. for identical
+        demonstrations."""
 
 _LAYOUT_PARAMETERS = """
     layout : {"auto", "pose", "position", "generic"}, default="auto"
@@ -110,8 +114,10 @@ _SHARED_ATTRIBUTES = """
     n_channels_in_ : int
         Number of channels seen in fit.
     n_features_in_ : int
-        Length of the series, only when fit got a 2-D array (a set of
-        univariate series).
+        Only when fit got a 2-D array (a set of univariate series): its
+        number of columns. A 2-D array given later must have as many
+        columns (pad it with NaN, or pass a list, for other lengths); lists
+        and 3-D arrays may hold series of any length.
     layout_ : {"pose", "position", "generic"}
         Resolved channel layout.
     thresholds_ : ndarray of shape (n_classes,)

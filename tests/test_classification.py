@@ -566,9 +566,23 @@ def test_univariate_2d_input_sets_n_features_in():
     clf = DBAPrototypeClassifier(**FAST).fit(X, y)
     assert clf.n_features_in_ == 20 and clf.n_channels_in_ == 1
     assert clf.score(X, y) == 1.0
-    assert clf.predict(X[:, :15]).shape == (8,)  # shorter series are valid
-    clf.fit([row for row in X], y)
+    with pytest.raises(ValueError, match="X has 15 features, but "
+                       "DBAPrototypeClassifier is expecting 20 features"):
+        clf.predict(X[:, :15])
+    # shorter series are valid as a list or NaN padded to the fitted width
+    short = [row[:15] for row in X]
+    padded = np.hstack([X[:, :15], np.full((8, 5), np.nan)])
+    assert_array_equal(clf.predict(short), clf.predict(padded))
+    assert_array_equal(clf.transform(short), clf.transform(padded))
+    with pytest.raises(ValueError, match="X has 15 features"):
+        clf.partial_fit(X[:, :15], y)
+    clf.partial_fit(short, y)  # a list is fine
+    assert clf.n_features_in_ == 20
+    clf.fit([row.tolist() for row in X], y)  # equal-length lists: a table too
+    assert clf.n_features_in_ == 20
+    clf.fit([row[: 20 - i % 3] for i, row in enumerate(X)], y)  # ragged
     assert not hasattr(clf, "n_features_in_")
+    clf.predict(X[:, :15])
 
 
 # --------------------------------------------------------------------------

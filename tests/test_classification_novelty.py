@@ -117,7 +117,7 @@ def test_identical_demonstrations_accept_an_identical_query(Classifier):
     b = SHAPES["arc"](s)
     clf = Classifier(novelty_threshold="auto", **FAST).fit(
         [a, a, a, b, b, b], ["a", "a", "a", "b", "b", "b"])
-    assert_array_equal(clf.thresholds_, [0.0, 0.0])
+    assert np.all(clf.thresholds_ < 1e-12)  # zero up to rounding
     assert_array_equal(clf.predict([a, b]), ["a", "b"])
     assert_array_equal(clf.predict([a + [0, 0, 0.01]]), ["novel"])
 
@@ -135,9 +135,10 @@ def test_novelty_labels(Classifier, known):
     out = clf.set_params(novelty_label="unknown-error").fit(X, y).predict(far + X[:1])
     assert out.tolist() == ["unknown-error", "line"]  # no truncation
     out = clf.set_params(novelty_label=None).fit(X, y_int + 10).predict(far + X[:1])
-    assert out.tolist() == [-1, 10]
+    assert out.tolist() == [-1, y_int[0] + 10]
     mixed = clf.set_params(novelty_label="new").fit(X, y_int).predict(far + X[:1])
-    assert mixed.tolist() == ["new", 0]  # an object array, labels not cast
+    assert mixed.tolist() == ["new", y_int[0]]  # object array, labels not cast
+    assert mixed.dtype == object
     with pytest.raises(ValueError, match="novelty_label='arc' is one of the known"):
         clf.set_params(novelty_label="arc").fit(X, y)
     with pytest.raises(ValueError, match="novelty_label=2 is one of the known"):
