@@ -215,9 +215,10 @@ def _diag_range(k, n, m, radius):
 
 
 @njit(cache=True, nogil=True)
-def _diag_cost(kind, at, br, ilo, cnt, off, weight, cost):
-    """Local costs of ``cnt`` cells of a diagonal into ``cost[0, :cnt]``.
+def _diag_cost(kind, at, br, lo, cnt, off, weight, cost):
+    """Local costs of ``cnt`` flat cells of a diagonal into ``cost[0, :cnt]``.
 
+    The cells are ``at[:, lo:lo + cnt]`` against ``br[:, off:off + cnt]``.
     ``_DEPENDENT`` and ``_POSE`` only (``_PER_CHANNEL`` fuses its cost into
     :func:`_diag_step_1d`); ``cost[1:4]`` is scratch.
     """
@@ -226,8 +227,8 @@ def _diag_cost(kind, at, br, ilo, cnt, off, weight, cost):
     for t in range(cnt):
         c[t] = 0.0
     for ch in range(n_pos):
-        x = at[ch, ilo:ilo + cnt]
-        y = br[ch, off + ilo:off + ilo + cnt]
+        x = at[ch, lo:lo + cnt]
+        y = br[ch, off:off + cnt]
         for t in range(cnt):
             diff = x[t] - y[t]
             c[t] += diff * diff
@@ -239,15 +240,15 @@ def _diag_cost(kind, at, br, ilo, cnt, off, weight, cost):
             dm[t] = 0.0
             dp[t] = 0.0
         for ch in range(3, 7):
-            x = at[ch, ilo:ilo + cnt]
-            y = br[ch, off + ilo:off + ilo + cnt]
+            x = at[ch, lo:lo + cnt]
+            y = br[ch, off:off + cnt]
             for t in range(cnt):
                 sgn[t] += x[t] * y[t]
         for t in range(cnt):
             sgn[t] = 1.0 if sgn[t] >= 0.0 else -1.0
         for ch in range(3, 7):
-            x = at[ch, ilo:ilo + cnt]
-            y = br[ch, off + ilo:off + ilo + cnt]
+            x = at[ch, lo:lo + cnt]
+            y = br[ch, off:off + cnt]
             for t in range(cnt):
                 u = x[t] - sgn[t] * y[t]
                 v = x[t] + sgn[t] * y[t]
@@ -298,78 +299,104 @@ def _range_min(x):
 
 
 @njit(cache=True, nogil=True)
-def _dtw_diag(a, b, radius, threshold, kind, weight):
-    """Accumulated DTW cost(s) of ``a`` and ``b`` by anti-diagonals.
+def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight):
+    """Anti-diagonal DTW of ``lanes`` pairs of lengths ``(n, m)``, n <= m.
 
-    Parameters
-    ----------
-    a, b : ndarray (n, d), (m, d)
-    radius : int
-        Sakoe-Chiba radius, -1 for none.
-    threshold : float
-        Early abandoning: return inf (every entry) as soon as the cost is
-        known to exceed it (every path crosses diagonal k or k + 1, and costs
-        only grow along a path). ``np.inf`` to never abandon.
-    kind : int
-        ``_DEPENDENT``, ``_PER_CHANNEL`` or ``_POSE``.
-    weight : float
-        Orientation weight (``_POSE`` only), >= 0.
+    ``at`` is ``(d, n * lanes)``: sample ``i`` of the shorter series of lane
+    ``l`` at column ``i * lanes + l``; ``br`` is ``(d, m * lanes)`` with the
+    longer series reversed: sample ``j`` at ``(m - 1 - j) * lanes + l``. The
+    lanes are independent pairs computed together, so every diagonal is one
+    long contiguous loop (``lanes=1``: one pair).
 
-    Returns
-    -------
-    cost : ndarray (q,)
-        The accumulated cost; ``q = d`` for ``_PER_CHANNEL`` (one per
-        channel; abandoning compares their sum), ``q = 1`` otherwise.
+    Returns ``(q, lanes)`` accumulated costs, ``q = d`` for ``_PER_CHANNEL``
+    and 1 otherwise. ``threshold``: early abandoning, every entry is inf
+    once the sum over ``q`` of the smallest cost on two consecutive
+    diagonals (every path crosses one of them; costs only grow along a
+    path) exceeds it; ``np.inf`` never abandons.
     """
-    if a.shape[0] > b.shape[0]:
-        a, b = b, a
-    n, m, d = a.shape[0], b.shape[0], a.shape[1]
-    q = d if kind == _PER_CHANNEL else 1
-    at = np.empty((d, n))
-    br = np.empty((d, m))
-    for i in range(n):
-        for ch in range(d):
-            at[ch, i] = a[i, ch]
-    for j in range(m):
-        for ch in range(d):
-            br[ch, m - 1 - j] = b[j, ch]
-    cost = np.empty((4, n + 1))
-    d0 = np.full((q, n + 2), _INF)
-    d1 = np.full((q, n + 2), _INF)
-    d2 = np.full((q, n + 2), _INF)
-    d0[:, 0] = 0.0
+    L = lanes
+    q = at.shape[0] if kind == _PER_CHANNEL else 1
+    cost = np.empty((4, (n + 1) * L))
+    d0 = np.full((q, (n + 2) * L), _INF)
+    d1 = np.full((q, (n + 2) * L), _INF)
+    d2 = np.full((q, (n + 2) * L), _INF)
+    d0[:, :L] = 0.0
     abandon = threshold < _INF
     for k in range(n + m - 1):
         ilo, ihi = _diag_range(k, n, m, radius)
-        cnt = max(ihi - ilo + 1, 0)
-        off = m - 1 - k
+        cnt = max(ihi - ilo + 1, 0) * L
+        lo = ilo * L
+        off = (m - 1 - k + ilo) * L
+        for r in range(q):
+            d2[r, lo:lo + L] = _INF
+            d2[r, (ihi + 2) * L:(ihi + 3) * L] = _INF
         if kind == _PER_CHANNEL:
             for r in range(q):
-                d2[r, ilo] = _INF
-                _diag_step_1d(at[r, ilo:ilo + cnt],
-                              br[r, off + ilo:off + ilo + cnt],
-                              d0[r, ilo:ilo + cnt], d1[r, ilo:ilo + cnt],
-                              d1[r, ilo + 1:ilo + 1 + cnt],
-                              d2[r, ilo + 1:ilo + 1 + cnt])
-                d2[r, ihi + 2] = _INF
+                _diag_step_1d(at[r, lo:lo + cnt], br[r, off:off + cnt],
+                              d0[r, lo:lo + cnt], d1[r, lo:lo + cnt],
+                              d1[r, lo + L:lo + L + cnt],
+                              d2[r, lo + L:lo + L + cnt])
         else:
-            _diag_cost(kind, at, br, ilo, cnt, off, weight, cost)
-            d2[0, ilo] = _INF
-            _diag_step(cost[0, :cnt], d0[0, ilo:ilo + cnt],
-                       d1[0, ilo:ilo + cnt], d1[0, ilo + 1:ilo + 1 + cnt],
-                       d2[0, ilo + 1:ilo + 1 + cnt])
-            d2[0, ihi + 2] = _INF
+            _diag_cost(kind, at, br, lo, cnt, off, weight, cost)
+            _diag_step(cost[0, :cnt], d0[0, lo:lo + cnt], d1[0, lo:lo + cnt],
+                       d1[0, lo + L:lo + L + cnt], d2[0, lo + L:lo + L + cnt])
         if abandon and (k & 3) == 3:
+            lo1, hi1 = _diag_range(k - 1, n, m, radius)
             total = 0.0
             for r in range(q):
-                cur_min = _range_min(d2[r, ilo + 1:ilo + 1 + cnt])
-                lo1, hi1 = _diag_range(k - 1, n, m, radius)
-                pm = _range_min(d1[r, lo1 + 1:hi1 + 2])
-                total += min(cur_min, pm)
+                total += min(_range_min(d2[r, lo + L:lo + L + cnt]),
+                             _range_min(d1[r, (lo1 + 1) * L:(hi1 + 2) * L]))
             if total > threshold:
-                return np.full(q, _INF)
+                return np.full((q, L), _INF)
         d0, d1, d2 = d1, d2, d0
-    return d1[:, n].copy()
+    return d1[:, n * L:(n + 1) * L].copy()
+
+
+@njit(cache=True, nogil=True)
+def _lanes_layout(flat, starts, n, reverse):
+    """Channel-major lane layout ``(d, n * lanes)`` of equal-length series.
+
+    Lane ``l`` is ``flat[starts[l]:starts[l] + n]``, reversed in time if
+    ``reverse``.
+    """
+    L = starts.shape[0]
+    d = flat.shape[1]
+    out = np.empty((d, n * L))
+    for l in range(L):
+        s = starts[l]
+        for i in range(n):
+            src = s + (n - 1 - i if reverse else i)
+            for ch in range(d):
+                out[ch, i * L + l] = flat[src, ch]
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
+    """Accumulated costs ``(q, lanes)`` of ``a`` against several series.
+
+    The series are ``flat[starts[l]:starts[l] + m]``, all of length ``m``.
+    """
+    n = a.shape[0]
+    one = np.zeros(1, dtype=np.int64)
+    L = starts.shape[0]
+    if n <= m:
+        at = np.repeat(_lanes_layout(a, one, n, False), L).reshape(
+            (a.shape[1], n * L))
+        br = _lanes_layout(flat, starts, m, True)
+        return _diag_core(at, br, n, m, L, radius, threshold, kind, weight)
+    at = _lanes_layout(flat, starts, m, False)
+    br = np.repeat(_lanes_layout(a, one, n, True), L).reshape(
+        (a.shape[1], n * L))
+    return _diag_core(at, br, m, n, L, radius, threshold, kind, weight)
+
+
+@njit(cache=True, nogil=True)
+def _dtw_diag(a, b, radius, threshold, kind, weight):
+    """Accumulated DTW cost(s) ``(q,)`` of one pair, see :func:`_diag_core`."""
+    starts = np.zeros(1, dtype=np.int64)
+    return _dtw_lanes(a, b, starts, b.shape[0], radius, threshold, kind,
+                      weight)[:, 0].copy()
 
 
 @njit(cache=True, nogil=True)
@@ -384,22 +411,39 @@ def _pair_cost(a, b, radius, threshold, kind, weight):
 
 @njit(cache=True, nogil=True)
 def _cdist_block(xflat, xoff, xlen_id, yflat, yoff, ylen_id, radii, start,
-                 stop, symmetric, kind, weight):
+                 stop, symmetric, kind, weight, lanes):
     """Rows ``start:stop`` of the matrix of accumulated costs.
 
     Series ``i`` of a set is ``flat[off[i]:off[i + 1]]``; ``radii`` is
     indexed by ``(xlen_id[i], ylen_id[j])``. With ``symmetric`` only the
-    entries right of the diagonal are computed (the rest stays 0).
+    entries right of the diagonal are computed (the rest stays 0). Each row
+    runs against up to ``lanes`` columns of one length at a time
+    (:func:`_dtw_lanes`).
     """
     ny = yoff.shape[0] - 1
     out = np.zeros((stop - start, ny))
+    by_length = np.argsort(ylen_id, kind="mergesort")  # by length, then index
+    n_groups = ylen_id.max() + 1 if ny > 0 else 0
+    bounds = np.searchsorted(ylen_id[by_length], np.arange(n_groups + 1))
     for i in range(start, stop):
         a = xflat[xoff[i]:xoff[i + 1]]
         j0 = i + 1 if symmetric else 0
-        for j in range(j0, ny):
-            b = yflat[yoff[j]:yoff[j + 1]]
-            out[i - start, j] = _pair_cost(
-                a, b, radii[xlen_id[i], ylen_id[j]], _INF, kind, weight)
+        for g in range(n_groups):
+            members = by_length[bounds[g]:bounds[g + 1]]
+            members = members[np.searchsorted(members, j0):]
+            if members.shape[0] == 0:
+                continue
+            m = yoff[members[0] + 1] - yoff[members[0]]
+            radius = radii[xlen_id[i], g]
+            for c0 in range(0, members.shape[0], lanes):
+                chunk = members[c0:c0 + lanes]
+                acc = _dtw_lanes(a, yflat, yoff[chunk], m, radius, _INF,
+                                 kind, weight)
+                for t in range(chunk.shape[0]):
+                    total = 0.0
+                    for r in range(acc.shape[0]):
+                        total += acc[r, t]
+                    out[i - start, chunk[t]] = total
     return out
 
 

@@ -33,6 +33,9 @@ __all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
 
 METRICS = ("dtw", "dtw_per_axis", "qdtw")
 
+# pairs computed together by the cdist kernel (see _kernels._dtw_lanes)
+_LANES = 8
+
 _KIND = {"dtw": _k._DEPENDENT, "dtw_per_axis": _k._PER_CHANNEL,
          "qdtw": _k._POSE}
 
@@ -395,7 +398,8 @@ def _accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
     blocks = _row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
     parts = Parallel(n_jobs=n_jobs, prefer="threads")(
         delayed(_k._cdist_block)(xflat, xoff, x_ids, yflat, yoff, y_ids,
-                                 radii, start, stop, symmetric, kind, weight)
+                                 radii, start, stop, symmetric, kind, weight,
+                                 _LANES)
         for start, stop in blocks)
     out = np.concatenate(parts) if parts else np.zeros((0, ny))
     if symmetric:
