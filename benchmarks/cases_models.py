@@ -60,7 +60,7 @@ def case_dba(cfg, peers):
 
 
 def _embedded(cfg):
-    """The embedded database, restricted to ``cfg.e2e_types`` types, and its split."""
+    """The embedded database, restricted to ``cfg.e2e_types`` types, split 7/3."""
     from skpih.datasets import load_peg_in_hole
     from skpih.experiments import stratified_splits
 
@@ -75,14 +75,20 @@ def _embedded(cfg):
     return ([X[i] for i in train], y[train], [X[i] for i in test], y[test])
 
 
+def _first_types(X, y, n_types):
+    keep = np.isin(y, np.unique(y)[:n_types])
+    return [x for x, k in zip(X, keep) if k], y[keep]
+
+
 def case_end_to_end(cfg, peers):
     """(6) fit + predict of the paper's protocol (DBA + Eq. 3) on the embedded data.
 
     One 7/3 split per error type. skpih: ``DBAPrototypeClassifier(averaging="dba",
     metric="dtw_per_axis", max_iter=M, tol=0)``; tslearn: the same protocol
     written with tslearn's DBA and ``cdist_dtw`` (benchmarks/tslearn_protocol.py),
-    same medoid init, same M updates (tol=0 in both). The note gives the test
-    accuracy and how many predictions agree with skpih's.
+    same medoid init, same M updates (tol=0 in both). The first (compile) call
+    of each is a run on two types with one update. The note gives the test
+    accuracy; the diff column, how many predictions differ from skpih's.
     """
     try:
         X_train, y_train, X_test, y_test = _embedded(cfg)
@@ -93,18 +99,23 @@ def case_end_to_end(cfg, peers):
     n_types = len(np.unique(y_train))
     size = (f"{n_types} types, {len(X_train)} train + {len(X_test)} test "
             f"trajectories, {M} DBA updates")
+    small_train = _first_types(X_train, y_train, 2)
+    small_test = _first_types(X_test, y_test, 2)[0]
 
     def skpih_fit_predict(cls, **params):
-        def fn():
-            return cls(averaging="dba", metric="dtw_per_axis", **params).fit(
-                X_train, y_train).predict(X_test)
-        return fn, np.asarray
+        def run(X, y, Xt, **extra):
+            return cls(averaging="dba", metric="dtw_per_axis",
+                       **{**params, **extra}).fit(X, y).predict(Xt)
+
+        return ((lambda: run(X_train, y_train, X_test)), np.asarray,
+                lambda: run(*small_train, small_test, max_iter=1))
 
     def tslearn_fit_predict():
         from .tslearn_protocol import fit_predict
 
-        return (lambda: fit_predict(X_train, y_train, X_test, max_iter=M, tol=0.0)), \
-            np.asarray
+        return ((lambda: fit_predict(X_train, y_train, X_test, max_iter=M, tol=0.0)),
+                np.asarray,
+                lambda: fit_predict(*small_train, small_test, max_iter=1, tol=0.0))
 
     impls = [
         skpih_impl("skpih", "skpih", "skpih.classification", "DBAPrototypeClassifier",

@@ -126,7 +126,10 @@ def missing_row(case, impl, kind, size, status, group="", note=""):
 
 @dataclasses.dataclass
 class Impl:
-    """An implementation to time: ``make()`` returns ``(fn, post)`` (see peers.py).
+    """An implementation to time: ``make()`` returns ``(fn, post)`` (see peers.py)
+    or ``(fn, post, warmup)``, ``warmup`` replacing the first full call (a call
+    on a small input that compiles the same kernels, for cases where one full
+    call is long).
 
     ``make`` is None when the implementation cannot run; ``status`` says why.
     ``post`` may be None when the result is not comparable with skpih's.
@@ -199,14 +202,16 @@ def measure(case, size, impls, cfg, *, group="", n_cells=float("nan"),
                                     im.note))
             continue
         try:
-            fn, post = im.make()
+            made = im.make()
+            fn, post = made[:2]
+            warmup = made[2] if len(made) > 2 else im.warmup
         except Exception as exc:
             status = f"error: {type(exc).__name__}: {exc}".replace("\n", " ")[:200]
             rows.append(missing_row(case, im.impl, im.kind, size, status, group, im.note))
             continue
         row, result = timed_row(case, im.impl, im.kind, size, fn, cfg.repeats,
                                 group=group, n_cells=n_cells, note=im.note,
-                                warmup=im.warmup, budget_s=cfg.budget_s)
+                                warmup=warmup, budget_s=cfg.budget_s)
         if not im.speedup:
             row.extra["no_speedup"] = True
         if result is not None and post is not None:

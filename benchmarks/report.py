@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 from pathlib import Path
 
 from .harness import TABLE_COLUMNS
@@ -123,6 +124,14 @@ def summary_lines(rows):
     return out
 
 
+def _doc_paragraphs(fn):
+    """The case function's docstring as Markdown paragraphs (roles stripped)."""
+    text = re.sub(r":\w+:`~?([^`]+)`", r"`\1`", (fn.__doc__ or "").strip())
+    text = re.sub(r"^\(\d+\)\s*", "", text.replace("``", "`"))
+    return [" ".join(line.strip() for line in part.splitlines())
+            for part in text.split("\n\n") if part.strip()]
+
+
 def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
                    image_dir="_static/bench", notes=()):
     """Write the results page (Markdown) to ``path``.
@@ -147,11 +156,12 @@ def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
         if not case_rows:
             continue
         lines += ["", f"## ({number}) {title}", ""]
-        doc = (fn.__doc__ or "").strip().split("\n\n")
-        if len(doc) > 1:
-            lines += [" ".join(part.strip() for part in doc[1].splitlines()), ""]
+        for paragraph in _doc_paragraphs(fn):
+            lines += [paragraph, ""]
         if name in durations:
-            lines += [f"Case run time: {durations[name]:.1f} s.", ""]
+            load = case_rows[0].extra.get("load_1min")
+            load_text = "" if load is None else f" (1-minute load average at its start: {load:.2f})"
+            lines += [f"Case run time: {durations[name]:.1f} s{load_text}.", ""]
         lines += [markdown_table(case_rows)]
     if images:
         lines += ["", "## Plots", ""]

@@ -1,5 +1,6 @@
 """The registry of benchmark cases and the function that runs them."""
 
+import os
 import sys
 import time
 
@@ -46,13 +47,15 @@ def run_cases(cfg, cases=None, peers=DEFAULT_PEERS, log=sys.stderr):
     """Run the selected cases; return ``(rows, seconds per case)``.
 
     A case that fails as a whole is reported as one error row; the others
-    still run.
+    still run. The 1-minute load average at the start of each case is stored
+    in the first row's ``extra["load_1min"]`` (the machine may be shared).
     """
     rows, durations = [], {}
     for name in resolve_cases(cases):
         number, title, fn = CASES[name]
         if log is not None:
             print(f"[{number}] {name}: {title} ...", file=log, flush=True)
+        load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
         t0 = time.perf_counter()
         try:
             case_rows = fn(cfg, tuple(peers))
@@ -60,6 +63,8 @@ def run_cases(cfg, cases=None, peers=DEFAULT_PEERS, log=sys.stderr):
             case_rows = [missing_row(name, "skpih", "skpih", "",
                                      f"error: {type(exc).__name__}: {exc}"[:200])]
         durations[name] = time.perf_counter() - t0
+        if case_rows:
+            case_rows[0].extra["load_1min"] = load
         if log is not None:
             print(f"    done in {durations[name]:.1f} s", file=log, flush=True)
         rows += case_rows
