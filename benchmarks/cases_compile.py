@@ -90,8 +90,8 @@ def case_compile(cfg, peers):
                 f"COMPILED AT IMPORT: {', '.join(compiled)}"))
 
     def row(impl, seconds, note=""):
-        return Row("compile", impl, "skpih", size, median_s=seconds, first_call_s=seconds,
-                   repeats=1, note=note)
+        return Row("compile", impl, "skpih", size, median_s=seconds, median_wall_s=seconds,
+                   first_call_s=seconds, repeats=1, note=note)
 
     rows = [
         row("import numpy + numba", first["import_numba"], "baseline of the process"),

@@ -108,7 +108,8 @@ def case_n_jobs(cfg, peers):
     """(9) ``cdist_dtw`` with ``n_jobs=1`` and ``n_jobs=2`` (threads, GIL released).
 
     Only skpih: the peers' parallel modes (numba/OpenMP threads) are pinned
-    to one thread by run.py for the single-thread cases.
+    to one thread by run.py for the single-thread cases. The speed-up is on
+    the wall clock (CPU time adds up the threads).
     """
     N, n, d = cfg.pairwise_shape
     X = random_walks(_rng(cfg, 1), N, n, d)
@@ -122,6 +123,7 @@ def case_n_jobs(cfg, peers):
     ]
     rows = measure("n_jobs", size, impls, cfg, n_cells=cells)
     if len(rows) == 2 and rows[0].ok and rows[1].ok:
-        rows[1].extra["speedup_n_jobs"] = rows[0].median_s / rows[1].median_s
+        # wall clock whatever cfg.clock: CPU time adds up the threads
+        rows[1].extra["speedup_n_jobs"] = rows[0].median_wall_s / rows[1].median_wall_s
         rows[1].note = f"speed-up over n_jobs=1: {rows[1].extra['speedup_n_jobs']:.2f}x"
     return rows

@@ -183,7 +183,8 @@ def case_pruning(cfg, peers):
                              prune=prune, return_n_computed=True)
 
                 row, out = timed_row("pruning", impl, kind, size, fn, cfg.repeats,
-                                     group=group, warmup=warm, budget_s=cfg.budget_s)
+                                     group=group, warmup=warm, budget_s=cfg.budget_s,
+                                     clock=cfg.clock)
                 if out is not None:
                     indices, distances, n_computed = out[0], out[1], out[-1]
                     fraction = float(np.sum(n_computed)) / (cfg.pruning_queries * K)

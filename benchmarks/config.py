@@ -17,6 +17,9 @@ class Config:
 
     repeats: int = 5
     budget_s: float = 20.0
+    #: clock of ns/cell and speed-ups: "wall" (perf_counter) or "cpu"
+    #: (process_time, robust to other processes on a shared machine)
+    clock: str = "wall"
     seed: int = 0
     #: (1) and (9): pairwise matrix of N random walks of n samples, d channels
     pairwise_shape: tuple = (120, 150, 3)

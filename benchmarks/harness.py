@@ -4,6 +4,7 @@ Nothing here sets thread counts: ``run.py`` pins them before numpy and numba
 are imported (see README.md).
 """
 
+import collections
 import dataclasses
 import functools
 import importlib
@@ -22,7 +23,8 @@ DEFAULT_PEERS = ("tslearn", "aeon", "dtaidistance")
 TABLE_COLUMNS = (
     "implementation",
     "input",
-    "median",
+    "median (wall)",
+    "median (CPU)",
     "ns/cell",
     "speed-up vs fastest peer",
     "first call",
@@ -39,7 +41,9 @@ class Row:
     library; the fastest peer of a group is the reference of the speed-up) or
     ``"reference"`` (an other skpih call shown for comparison).
     ``status`` is ``"ok"``, ``"not installed"`` or an error/unavailability
-    message; only ``"ok"`` rows carry times.
+    message; only ``"ok"`` rows carry times. ``median_s`` is the median on
+    the run's clock (``Config.clock``: wall or CPU time), the one ns/cell and
+    the speed-ups use; both medians are kept.
     """
 
     case: str
@@ -49,6 +53,8 @@ class Row:
     group: str = ""
     status: str = "ok"
     median_s: float = float("nan")
+    median_wall_s: float = float("nan")
+    median_cpu_s: float = float("nan")
     first_call_s: float = float("nan")
     repeats: int = 0
     n_cells: float = float("nan")
@@ -67,8 +73,16 @@ class Row:
         return self.median_s / self.n_cells * 1e9
 
 
+Timing = collections.namedtuple(
+    "Timing", "first_call_s median_wall_s median_cpu_s n_timed result")
+
+
 def time_call(fn, repeats, warmup=None, budget_s=float("inf")):
     """Time ``fn()``: first call, then up to ``repeats`` timed calls.
+
+    Wall-clock time (``time.perf_counter``) and the process's CPU time
+    (``time.process_time``: all threads of the process, robust to other
+    processes' load on a shared machine) are both measured.
 
     Parameters
     ----------
@@ -81,42 +95,47 @@ def time_call(fn, repeats, warmup=None, budget_s=float("inf")):
         e.g. the same function on a tiny input when one full call is long.
         ``first_call_s`` is then the time of that warm-up call.
     budget_s : float
-        Stop repeating once the timed calls have taken this long (at least
-        one timed call is always made).
+        Stop repeating once the timed calls have taken this long (wall clock;
+        at least one timed call is always made).
 
     Returns
     -------
-    first_call_s, median_s, n_timed, result
+    Timing
+        ``(first_call_s, median_wall_s, median_cpu_s, n_timed, result)``;
         ``result`` is the value of the last call of ``fn``.
     """
     t0 = time.perf_counter()
     result = (warmup or fn)()
     first = time.perf_counter() - t0
-    times = []
+    wall, cpu = [], []
     for _ in range(max(1, int(repeats))):
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         result = fn()
-        times.append(time.perf_counter() - t0)
-        if sum(times) >= budget_s:
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+        if sum(wall) >= budget_s:
             break
-    return first, statistics.median(times), len(times), result
+    return Timing(first, statistics.median(wall), statistics.median(cpu), len(wall),
+                  result)
 
 
 def timed_row(case, impl, kind, size, fn, repeats, *, group="", n_cells=float("nan"),
-              note="", warmup=None, budget_s=float("inf")):
+              note="", warmup=None, budget_s=float("inf"), clock="wall"):
     """Run :func:`time_call` and wrap it in a :class:`Row` (errors become a status).
 
+    ``clock`` ("wall" or "cpu") chooses the row's ``median_s``.
     Returns ``(row, result)``; ``result`` is None when the call failed.
     """
     try:
-        first, median, n_timed, result = time_call(fn, repeats, warmup=warmup,
-                                                   budget_s=budget_s)
+        t = time_call(fn, repeats, warmup=warmup, budget_s=budget_s)
     except Exception as exc:  # a peer's failure is reported, never a crash
         msg = f"error: {type(exc).__name__}: {exc}".replace("\n", " ")
         return Row(case, impl, kind, size, group=group, status=msg[:200], note=note), None
-    row = Row(case, impl, kind, size, group=group, median_s=median, first_call_s=first,
-              repeats=n_timed, n_cells=n_cells, note=note)
-    return row, result
+    row = Row(case, impl, kind, size, group=group,
+              median_s=t.median_cpu_s if clock == "cpu" else t.median_wall_s,
+              median_wall_s=t.median_wall_s, median_cpu_s=t.median_cpu_s,
+              first_call_s=t.first_call_s, repeats=t.n_timed, n_cells=n_cells, note=note)
+    return row, t.result
 
 
 def missing_row(case, impl, kind, size, status, group="", note=""):
@@ -211,7 +230,7 @@ def measure(case, size, impls, cfg, *, group="", n_cells=float("nan"),
             continue
         row, result = timed_row(case, im.impl, im.kind, size, fn, cfg.repeats,
                                 group=group, n_cells=n_cells, note=im.note,
-                                warmup=warmup, budget_s=cfg.budget_s)
+                                warmup=warmup, budget_s=cfg.budget_s, clock=cfg.clock)
         if not im.speedup:
             row.extra["no_speedup"] = True
         if result is not None and post is not None:

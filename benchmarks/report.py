@@ -31,13 +31,14 @@ def table_row(row):
             f"{int(row.diff_vs_skpih)} predictions differ"
     else:
         diff = _fmt(row.diff_vs_skpih, ".1e")
-    median = fmt_time(row.median_s) if row.ok else row.status
+    median = fmt_time(row.median_wall_s) if row.ok else row.status
     if row.ok and row.repeats:
         median += f" ({row.repeats}x)"
     return [
         row.impl,
         row.size,
         median,
+        fmt_time(row.median_cpu_s) if row.ok else "",
         _fmt(row.ns_per_cell, ".2f"),
         "" if speedup is None else f"{speedup:.2f}x",
         fmt_time(row.first_call_s) if row.ok else "",
@@ -133,14 +134,19 @@ def _doc_paragraphs(fn):
 
 
 def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
-                   image_dir="_static/bench", notes=()):
+                   image_dir="_static/bench", clock="wall", notes=()):
     """Write the results page (Markdown) to ``path``.
 
-    ``images`` are file names in ``image_dir`` (relative to ``path``'s folder).
+    ``images`` are file names in ``image_dir`` (relative to ``path``'s folder);
+    ``clock`` is the clock of ns/cell and the speed-ups.
     """
+    clock_text = ("wall-clock time" if clock == "wall" else
+                  "CPU time of the process (robust to other processes' load)")
     lines = ["# skpih benchmark results", "",
              "Written by `python benchmarks/run.py`; do not edit by hand. "
-             "Times are medians of repeated calls after a first (warm-up) call; "
+             "Times are medians of repeated calls after a first (warm-up) call, "
+             "on the wall clock and as CPU time of the process; "
+             f"`ns/cell` and the speed-ups use the {clock_text}. "
              "`first call` is that first call in the process (numba compile or "
              "cache load included); `speed-up vs fastest peer` is the fastest peer's "
              "median divided by the row's (above 1: faster than every peer); "
@@ -183,6 +189,7 @@ def write_json(path, rows, info, durations):
         data["rows"].append({
             "case": r.case, "group": r.group, "impl": r.impl, "kind": r.kind,
             "input": r.size, "status": r.status, "median_s": clean(r.median_s),
+            "median_wall_s": clean(r.median_wall_s), "median_cpu_s": clean(r.median_cpu_s),
             "first_call_s": clean(r.first_call_s), "repeats": r.repeats,
             "ns_per_cell": clean(r.ns_per_cell), "diff_vs_skpih": clean(r.diff_vs_skpih),
             "note": r.note, **extra})

@@ -4,7 +4,7 @@
 Usage::
 
     python benchmarks/run.py [--quick] [--cases NAME_OR_NUMBER ...] [--repeats N]
-                             [--peers NAME ...] [--out DIR]
+                             [--clock wall|cpu] [--peers NAME ...] [--out DIR]
 
 Single-threaded by default: NUMBA_NUM_THREADS, OMP_NUM_THREADS, MKL_NUM_THREADS
 and OPENBLAS_NUM_THREADS are set to 1 here, before numpy and numba are
@@ -66,6 +66,9 @@ def build_parser():
                             f"{num}={name}" for name, (num, _, _) in CASES.items()))
     parser.add_argument("--repeats", type=_positive_int,
                         help="timed calls per measurement (default 5, quick 1)")
+    parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                        help="clock of ns/cell and speed-ups: wall (default) or cpu "
+                             "(process CPU time; use it on a loaded, shared machine)")
     parser.add_argument("--peers", nargs="*", default=list(DEFAULT_PEERS), metavar="PEER",
                         help="peer modules (default: %(default)s)")
     parser.add_argument("--out", type=Path,
@@ -89,11 +92,12 @@ def run(cfg, cases=None, peers=DEFAULT_PEERS, out=None, command="", log=sys.stde
     info["load average at the end"] = machine_info(())["load average (1, 5, 15 min)"]
     info["total run time"] = f"{time.perf_counter() - t0:.1f} s"
     info["mode"] = "quick (smoke run)" if cfg.quick_mode else "full"
+    info["clock of ns/cell and speed-ups"] = cfg.clock
     images = write_plots(rows, image_dir)
     selected = {name: CASES[name] for name in resolve_cases(cases)}
     md = out / RESULTS_MD
     write_markdown(md, rows, info, selected, command, durations, images=images,
-                   image_dir=IMAGE_DIR)
+                   image_dir=IMAGE_DIR, clock=cfg.clock)
     write_json(image_dir / "results.json", rows, info, durations)
     return rows, md
 
@@ -103,6 +107,7 @@ def main(argv=None):
     cfg = Config.quick() if args.quick else Config()
     if args.repeats is not None:
         cfg.repeats = args.repeats
+    cfg.clock = args.clock
     try:
         cases = resolve_cases(args.cases)
     except ValueError as exc:

@@ -91,7 +91,7 @@ def test_rows_that_ran_have_times(tiny_run):
 
 
 def test_main_writes_markdown_plots_and_json(tmp_path):
-    code = main(["--quick", "--cases", "2", "7", "--repeats", "1",
+    code = main(["--quick", "--cases", "2", "7", "--repeats", "1", "--clock", "cpu",
                  "--peers", BOGUS, "--out", str(tmp_path)])
     assert code == 0
     md = (tmp_path / "benchmarks_results.md").read_text(encoding="utf-8")
@@ -116,9 +116,9 @@ def test_resolve_cases_by_name_and_number():
 
 def test_time_call_budget_limits_repeats():
     calls = []
-    first, median, n_timed, result = time_call(lambda: calls.append(1) or len(calls), 5,
-                                               budget_s=0.0)
-    assert n_timed == 1 and result == 2 and len(calls) == 2
+    timing = time_call(lambda: calls.append(1) or len(calls), 5, budget_s=0.0)
+    assert timing.n_timed == 1 and timing.result == 2 and len(calls) == 2
+    assert timing.median_wall_s >= 0 and timing.median_cpu_s >= 0
 
 
 def test_fill_speedups_uses_the_fastest_peer():
