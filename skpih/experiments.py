@@ -363,7 +363,11 @@ def _novelty_tasks(X, y, configurations, split, seed):
 def _run(tasks, n_jobs, bar):
     """Run joblib tasks in order, advancing the tqdm ``bar`` (or None)."""
     results = []
-    for result in Parallel(n_jobs=n_jobs, return_as="generator")(tasks):
+    # Threads: the distance and DBA kernels release the GIL, and threads
+    # share the compiled kernels (process workers would load or compile
+    # them again) and the data (no pickling).
+    parallel = Parallel(n_jobs=n_jobs, prefer="threads", return_as="generator")
+    for result in parallel(tasks):
         results.append(result)
         if bar is not None:
             bar.update(1)
@@ -411,7 +415,8 @@ def run_classification(data=None, n_repeats=20, train_size=7,
     random_state : int, RandomState instance or None, default=0
         Seed of the splits and of the classifiers' own randomness.
     n_jobs : int or None, default=None
-        Number of joblib workers; each fit is one task.
+        Number of joblib workers (threads by default; the kernels release
+        the GIL); each fit is one task.
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
     return_splits : bool, default=False
@@ -533,7 +538,8 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     random_state : int, RandomState instance or None, default=0
         Seed of the split and of the classifiers' own randomness.
     n_jobs : int or None, default=None
-        Number of joblib workers; each configuration is one task.
+        Number of joblib workers (threads by default); each configuration is
+        one task.
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
 
@@ -751,7 +757,8 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         ``novelty_runs.csv`` and ``figure2.png``
         (:func:`skpih.plotting.plot_figure2`).
     n_jobs : int or None, default=None
-        Number of joblib workers; each fit is one task.
+        Number of joblib workers (threads by default; the kernels release
+        the GIL); each fit is one task.
     progress : bool, default=True
         Show one tqdm progress bar over all fits on stderr.
     description : str or None, default=None

@@ -27,8 +27,9 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def data_dir(tmp_path_factory):
     path = tmp_path_factory.mktemp("recorded")
+    # 20 Hz keeps the default classifiers (DBA on raw samples) fast here.
     data = make_peg_in_hole(n_corrections=5, error_types=LABELS,
-                            random_state=0)
+                            sampling_rate=20.0, random_state=0)
     save_trajectory_directory(path, data.data, data.target)
     return path
 
