@@ -288,15 +288,23 @@ def fill_speedups(rows):
     return rows
 
 
-def _cpu_model():
+def _cpuinfo():
+    """Model name and SIMD extensions from /proc/cpuinfo (first CPU)."""
+    model, flags = platform.processor() or "unknown", set()
     try:
         with open("/proc/cpuinfo", encoding="utf-8") as fh:
             for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
+                key, _, value = line.partition(":")
+                key = key.strip()
+                if key == "model name":
+                    model = value.strip()
+                elif key == "flags":
+                    flags = set(value.split())
+                    break
     except OSError:
         pass
-    return platform.processor() or "unknown"
+    simd = [f for f in ("sse4_2", "avx", "avx2", "fma", "avx512f") if f in flags]
+    return model, ", ".join(simd) or "unknown"
 
 
 def _version(name):
@@ -316,11 +324,13 @@ def machine_info(peers=DEFAULT_PEERS):
         load = os.getloadavg()
     except OSError:
         load = (float("nan"),) * 3
+    model, simd = _cpuinfo()
     info = {
-        "cpu": _cpu_model(),
+        "cpu": model,
+        "SIMD extensions": simd,
         "logical cores": os.cpu_count(),
         "usable cores": affinity,
-        "load average (1, 5, 15 min)": ", ".join(f"{x:.2f}" for x in load),
+        "load average at the start (1, 5, 15 min)": ", ".join(f"{x:.2f}" for x in load),
         "platform": platform.platform(),
         "python": sys.version.split()[0],
     }

@@ -77,24 +77,32 @@ def plot_speedups(rows, path):
 
 
 def plot_window_curve(rows, path):
-    """Time per pair against the Sakoe-Chiba radius, one line per implementation."""
+    """Against the Sakoe-Chiba radius: time per pair and ns per band cell."""
     wrows = [r for r in rows if r.case == "window" and r.ok]
     if not wrows:
         return False
     plt = _pyplot()
     radii = [r.extra["radius"] for r in wrows if r.extra["radius"] is not None]
     full_at = 2 * max(radii) if radii else 1
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4))
     for impl in dict.fromkeys(r.impl for r in wrows):
         pts = sorted((full_at if r.extra["radius"] is None else r.extra["radius"],
-                      r.median_s * 1e3) for r in wrows if r.impl == impl)
+                      r.median_s * 1e3, r.ns_per_cell) for r in wrows if r.impl == impl)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=impl,
                 color=_color(impl))
-    ax.set_xlabel(f"Sakoe-Chiba radius r (rightmost point: no window, drawn at r={full_at})")
+        ax2.plot([max(p[0], 0.5) for p in pts], [p[2] for p in pts], "o-", label=impl,
+                 color=_color(impl))
+    ax.set_xlabel(f"radius r (rightmost point: no window, drawn at r={full_at})")
     ax.set_ylabel("ms per pair")
-    ax.set_title(f"Cost against the window radius ({wrows[0].size.split(',')[0]})")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    ax.set_title(f"Time per pair ({wrows[0].size.split(',')[0]})", fontsize=10)
+    ax2.set_xscale("log")
+    ax2.set_yscale("log")
+    ax2.set_xlabel("radius r (log; r=0 drawn at 0.5)")
+    ax2.set_ylabel("ns per cell of the band (flat = O(n r))")
+    ax2.set_title("Cost per band cell", fontsize=10)
+    for a in (ax, ax2):
+        a.legend(fontsize=8)
+        a.grid(alpha=0.3, which="both")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -129,6 +129,7 @@ def _doc_paragraphs(fn):
     """The case function's docstring as Markdown paragraphs (roles stripped)."""
     text = re.sub(r":\w+:`~?([^`]+)`", r"`\1`", (fn.__doc__ or "").strip())
     text = re.sub(r"^\(\d+\)\s*", "", text.replace("``", "`"))
+    text = text[:1].upper() + text[1:]
     return [" ".join(line.strip() for line in part.splitlines())
             for part in text.split("\n\n") if part.strip()]
 

@@ -89,9 +89,10 @@ def run(cfg, cases=None, peers=DEFAULT_PEERS, out=None, command="", log=sys.stde
     info = machine_info(peers)
     t0 = time.perf_counter()
     rows, durations = run_cases(cfg, cases=cases, peers=peers, log=log)
-    info["load average at the end"] = machine_info(())["load average (1, 5, 15 min)"]
+    info["load average at the end"] = machine_info(())[
+        "load average at the start (1, 5, 15 min)"]
     info["total run time"] = f"{time.perf_counter() - t0:.1f} s"
-    info["mode"] = "quick (smoke run)" if cfg.quick_mode else "full"
+    info["sizes"] = "quick (smoke run)" if cfg.quick_mode else "full (issue 5)"
     info["clock of ns/cell and speed-ups"] = cfg.clock
     images = write_plots(rows, image_dir)
     selected = {name: CASES[name] for name in resolve_cases(cases)}
