@@ -32,7 +32,6 @@ from ._validation import (
     LAYOUTS,
     QUATERNION_ORDERS,
     check_trajectories,
-    to_internal_order,
     to_user_order,
 )
 from .barycenters import dba, mean_trajectory
@@ -62,7 +61,9 @@ class InconsistentVersionWarning(UserWarning):
     --------
     >>> w = InconsistentVersionWarning("DBAPrototypeClassifier", "0.2", "0.1")
     >>> print(w)
-    DBAPrototypeClassifier was pickled with skpih 0.1 and is loaded with skpih 0.2; the model may not behave as it did. Refit it under the running version.
+    DBAPrototypeClassifier was pickled with skpih 0.1 and is loaded with
+    skpih 0.2; the model may not behave as it did. Refit it under the
+    running version.
     """
 
     def __init__(self, estimator_name, current_version, original_version):
@@ -512,7 +513,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
 
     # ------------------------------------------------------------ prediction
     def transform(self, X):
-        """Distances of each trajectory to every prototype.
+        """Compute the distance of each trajectory to every prototype.
 
         Parameters
         ----------
@@ -622,6 +623,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         Returns
         -------
         scores : ndarray of shape (n_trajectories,)
+            ``-min_j d(x, p_j)`` over all prototypes.
         """
         _, distances = self._nearest_prototype(X)
         return -distances

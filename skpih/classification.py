@@ -30,11 +30,13 @@ __all__ = [
     "InconsistentVersionWarning",
 ]
 
-_SHARED_PARAMETERS = """
+_AVERAGING = """
     averaging : {"dba", "mean"}, default="dba"
         How the demonstrations of a class are averaged into a prototype:
         DBA (:func:`skpih.barycenters.dba`) or the arithmetic mean after RBF
-        resampling (:func:`skpih.barycenters.mean_trajectory`).
+        resampling (:func:`skpih.barycenters.mean_trajectory`)."""
+
+_N_KERNELS = """
     n_kernels : int, default=25
         Number of RBF kernels of the path encoding (the paper: 25)."""
 
@@ -143,7 +145,8 @@ _NOTES = """
 
 def _doc(template):
     return (
-        template.replace("%(shared)s", _SHARED_PARAMETERS)
+        template.replace("%(averaging_param)s", _AVERAGING)
+        .replace("%(n_kernels)s", _N_KERNELS)
         .replace("%(averaging)s", _AVERAGING_PARAMETERS)
         .replace("%(layout)s", _LAYOUT_PARAMETERS)
         .replace("%(attributes)s", _SHARED_ATTRIBUTES)
@@ -160,12 +163,12 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
     with DBA averaging is the paper's best configuration (100 % accuracy).
 
     Parameters
-    ----------%(shared)s
+    ----------%(averaging_param)s
     metric : {"dtw_per_axis", "dtw", "qdtw"}, default="dtw_per_axis"
         Distance between a query and a prototype: per-axis DTW of the
         positions (Eq. 3), dependent DTW over all channels, or QDTW
         (positions and geodesic orientation angle, poses only); see
-        :mod:`skpih.metrics`.
+        :mod:`skpih.metrics`.%(n_kernels)s
     n_waypoints : int, default=150
         Waypoints of each prototype (the paper: 150).
     parametrization : {"time", "arc_length"}, default="time"
@@ -294,7 +297,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
 
 
 class RBFWeightClassifier(_PrototypeClassifier):
-    __doc__ = _doc("""Nearest-prototype classifier on RBF weights (the paper's RBF method).
+    __doc__ = _doc("""Nearest-prototype classifier on RBF weights (paper Eq. 1 + 2).
 
     Prototypes are computed as in :class:`DBAPrototypeClassifier`; each
     prototype and each query is then encoded as ``n_kernels`` RBF weights
@@ -304,7 +307,7 @@ class RBFWeightClassifier(_PrototypeClassifier):
     use Eq. 1 alone, generic channels the Euclidean distance of the weights.
 
     Parameters
-    ----------%(shared)s
+    ----------%(averaging_param)s%(n_kernels)s
     n_waypoints : int, default=150
         Waypoints of each prototype (the paper: 150).
     parametrization : {"time", "arc_length"}, default="time"

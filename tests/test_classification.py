@@ -1,8 +1,8 @@
 """Behaviour of the prototype classifiers (issue 3 acceptance points, issue 7).
 
 Reference values come from the public building blocks (rbf_encode/decode,
-dba, mean_trajectory), from tslearn's DTW, or from closed forms written here
-(paper Eq. 1 + 2), never from the classifiers themselves.
+dba, mean_trajectory), from a plain DTW dynamic programme or from closed
+forms written here (paper Eq. 1 + 2), never from the classifiers themselves.
 """
 
 import pickle
@@ -14,11 +14,12 @@ from pathlib import Path
 import joblib
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 from scipy.spatial.transform import Rotation
 from scipy.special import softmax
 from sklearn.exceptions import NotFittedError
-from tslearn.metrics import dtw as tslearn_dtw
 
 import skpih
 import skpih._prototypes as prototypes_module
@@ -69,9 +70,21 @@ def resampled(traj, n_kernels, n_waypoints):
     return rbf_decode(rbf_encode(traj, n_kernels), n_waypoints)
 
 
+def dtw_reference(a, b):
+    """Plain dynamic programme of 1-D DTW (sqrt of the squared-cost sum)."""
+    n, m = len(a), len(b)
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            acc[i, j] = (a[i - 1] - b[j - 1]) ** 2 + min(
+                acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
+    return np.sqrt(acc[n, m])
+
+
 def per_axis_dtw(a, b):
-    """Paper Eq. 3 with tslearn's 1-D DTW on each positional axis."""
-    return np.sqrt(sum(tslearn_dtw(a[:, k], b[:, k]) ** 2 for k in range(3)))
+    """Paper Eq. 3 with the reference 1-D DTW on each positional axis."""
+    return np.sqrt(sum(dtw_reference(a[:, k], b[:, k]) ** 2 for k in range(3)))
 
 
 def rbf_sm(wa, wb, orientation_weight=1.0):
@@ -466,7 +479,8 @@ BAD_PARAMS = [
 def test_bad_parameter_names_the_parameter(Classifier, param, value, data):
     X, y, _, _ = data
     clf = Classifier(**{param: value})
-    with pytest.raises(ValueError, match=f"The '{param}' parameter of {Classifier.__name__}"):
+    message = f"The '{param}' parameter of {Classifier.__name__}"
+    with pytest.raises(ValueError, match=message):
         clf.fit(X, y)
     with pytest.raises(ValueError, match=f"The '{param}' parameter"):
         Classifier(**{param: value}).partial_fit(X, y)
@@ -591,31 +605,45 @@ def test_univariate_2d_input_sets_n_features_in():
 
 _LOAD_SCRIPT = """
 import pickle, sys, joblib, numpy as np
-with open(sys.argv[1], "rb") as f:
-    clf = pickle.load(f)
-clf2 = joblib.load(sys.argv[2])
-Xt = list(np.load(sys.argv[3], allow_pickle=True))
+folder = sys.argv[1]
+Xt = list(np.load(folder + "/queries.npy", allow_pickle=True))
 out = {}
-for name, model in (("pickle", clf), ("joblib", clf2)):
-    out[name + "_predict"] = model.predict(Xt)
-    out[name + "_decision"] = model.decision_function(Xt)
-    out[name + "_prototypes"] = model.prototypes_
-np.savez(sys.argv[4], **out)
+for name in sys.argv[2:]:
+    with open(f"{folder}/{name}.pkl", "rb") as f:
+        models = {"pickle": pickle.load(f),
+                  "joblib": joblib.load(f"{folder}/{name}.joblib")}
+    for how, model in models.items():
+        out[f"{name}_{how}_predict"] = model.predict(Xt)
+        out[f"{name}_{how}_decision"] = model.decision_function(Xt)
+        out[f"{name}_{how}_proba"] = model.predict_proba(Xt)
+np.savez(folder + "/out.npz", **out)
 """
 
 
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_pickle_and_joblib_round_trips_in_a_fresh_process(Classifier, pose_data,
-                                                          tmp_path):
+def test_pickle_and_joblib_round_trips_in_a_fresh_process(pose_data, tmp_path):
+    from sklearn.pipeline import make_pipeline
+
+    from skpih.preprocessing import QuaternionHemisphere
+
     X, y, Xt, _ = pose_data
-    clf = Classifier(novelty_threshold="auto", n_prototypes_per_class=2,
-                     random_state=0, **FAST).fit(X, y)
-    same = pickle.loads(pickle.dumps(clf))
-    assert_array_equal(same.predict(Xt), clf.predict(Xt))
-    assert_array_equal(same.decision_function(Xt), clf.decision_function(Xt))
-    joblib.dump(clf, tmp_path / "model.joblib")
-    with open(tmp_path / "model.pkl", "wb") as f:
-        pickle.dump(clf, f)
+    params = dict(novelty_threshold="auto", n_prototypes_per_class=2,
+                  random_state=0, **FAST)
+    models = {
+        "dba": DBAPrototypeClassifier(**params).fit(X, y),
+        "rbf": RBFWeightClassifier(**params).fit(X, y),
+        "pipeline": make_pipeline(QuaternionHemisphere(),
+                                  DBAPrototypeClassifier(**params)).fit(X, y),
+    }
+    for name, model in models.items():
+        same = pickle.loads(pickle.dumps(model))
+        assert_array_equal(same.predict(Xt), model.predict(Xt))
+        assert_array_equal(same.decision_function(Xt), model.decision_function(Xt))
+        clf = same[-1] if name == "pipeline" else same
+        assert_array_equal(clf.prototypes_, (model[-1] if name == "pipeline"
+                                             else model).prototypes_)
+        joblib.dump(model, tmp_path / f"{name}.joblib")
+        with open(tmp_path / f"{name}.pkl", "wb") as f:
+            pickle.dump(model, f)
     queries = np.empty(len(Xt), dtype=object)
     queries[:] = Xt
     np.save(tmp_path / "queries.npy", queries, allow_pickle=True)
@@ -623,17 +651,17 @@ def test_pickle_and_joblib_round_trips_in_a_fresh_process(Classifier, pose_data,
     script.write_text(_LOAD_SCRIPT)
     root = Path(skpih.__file__).resolve().parent.parent
     subprocess.run(
-        [sys.executable, str(script), str(tmp_path / "model.pkl"),
-         str(tmp_path / "model.joblib"), str(tmp_path / "queries.npy"),
-         str(tmp_path / "out.npz")],
+        [sys.executable, str(script), str(tmp_path), *models],
         check=True, cwd=root, env={"PYTHONPATH": str(root), "PATH": ""},
         capture_output=True,
     )
     out = np.load(tmp_path / "out.npz", allow_pickle=True)
-    for name in ("pickle", "joblib"):
-        assert_array_equal(out[name + "_predict"], clf.predict(Xt))
-        assert_array_equal(out[name + "_decision"], clf.decision_function(Xt))
-        assert_array_equal(out[name + "_prototypes"], clf.prototypes_)
+    for name, model in models.items():
+        for how in ("pickle", "joblib"):
+            assert_array_equal(out[f"{name}_{how}_predict"], model.predict(Xt))
+            assert_array_equal(out[f"{name}_{how}_decision"],
+                               model.decision_function(Xt))
+            assert_array_equal(out[f"{name}_{how}_proba"], model.predict_proba(Xt))
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -655,3 +683,73 @@ def test_pickles_record_the_version_and_warn_on_mismatch(Classifier, data,
     warning = record[0].message
     assert warning.original_version != warning.current_version == "999.0"
     assert issubclass(InconsistentVersionWarning, UserWarning)
+
+
+# --------------------------------------------------------------------------
+# property-based: random valid data never breaks the classifiers (issue 7)
+# --------------------------------------------------------------------------
+
+
+@st.composite
+def labelled_sets(draw):
+    """Random labelled trajectory sets: 1-50 samples, 1/3/7/12 channels,
+    constant trajectories, duplicated samples, magnitudes 1e-9 to 1e6, and
+    for poses quaternions of random norms and signs."""
+    n_channels = draw(st.sampled_from([1, 3, 7, 12]))
+    sizes = draw(st.lists(st.integers(1, 3), min_size=2, max_size=3))
+    scale = draw(st.sampled_from([1e-9, 1e-3, 1.0, 1e6]))
+    rng = np.random.default_rng(draw(st.integers(0, 2 ** 32 - 1)))
+    X, y = [], []
+    for label, size in enumerate(sizes):
+        for _ in range(size):
+            n = int(rng.integers(1, 50))
+            traj = scale * np.cumsum(rng.standard_normal((n, n_channels)), axis=0)
+            kind = rng.integers(3)
+            if kind == 1:
+                traj[:] = traj[0]  # motionless
+            elif kind == 2:
+                traj = np.repeat(traj, 2, axis=0)  # duplicated samples
+            if n_channels == 7:
+                q = Rotation.random(len(traj), random_state=rng).as_quat()
+                q *= rng.uniform(0.5, 2.0, (len(traj), 1))  # any norm
+                q *= rng.choice([-1.0, 1.0], (len(traj), 1))  # any sign
+                traj[:, 3:] = q
+            X.append(traj)
+            y.append(label)
+    return X, np.asarray(y)
+
+
+def _flip_quaternions(X):
+    return [np.hstack([t[:, :3], -t[:, 3:]]) if t.shape[1] == 7 else t for t in X]
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@settings(max_examples=30, deadline=None)
+@given(data=labelled_sets(), novelty=st.sampled_from([None, "auto"]),
+       k=st.sampled_from([1, 2]))
+def test_random_valid_sets(Classifier, data, novelty, k):
+    X, y = data
+    clf = Classifier(n_kernels=5, n_waypoints=20, max_iter=3,
+                     novelty_threshold=novelty, n_prototypes_per_class=k,
+                     random_state=0)
+    if novelty == "auto" and not np.any(np.bincount(y) > 1):
+        with pytest.raises(ValueError, match="needs a class with two or more"):
+            clf.fit(X, y)
+        return
+    clf.fit(X, y)
+    D = clf.transform(X)
+    assert np.all(np.isfinite(D)) and np.all(D >= 0)
+    proba = clf.predict_proba(X)
+    assert np.all(np.isfinite(proba))
+    assert_allclose(proba.sum(axis=1), 1.0)
+    predicted = clf.predict(X)
+    assert set(predicted) <= set(clf.classes_) | {clf.novelty_label_}
+    if novelty == "auto":
+        assert np.all(np.isfinite(clf.thresholds_)) and np.all(clf.thresholds_ >= 0)
+    # invariant to the sign of quaternions and to NaN end padding
+    assert_allclose(clf.transform(_flip_quaternions(X)), D, rtol=1e-9,
+                    atol=1e-12 * max(1.0, D.max()))
+    padded = np.full((len(X), max(len(t) for t in X) + 2, X[0].shape[1]), np.nan)
+    for i, t in enumerate(X):
+        padded[i, : len(t)] = t
+    assert_array_equal(clf.transform(padded), D)

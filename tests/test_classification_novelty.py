@@ -1,17 +1,16 @@
 """Novelty detection of the prototype classifiers (issue 3, issue 7).
 
 The reference thresholds are recomputed here from the public building blocks
-(dba, rbf_encode/rbf_decode and tslearn's DTW, or Eq. 1 + 2 written out),
-following the documented rule: quantile of the leave-one-out distances times
-the margin; a query is novel iff its distance exceeds the threshold of its
-nearest prototype's class.
+(dba, rbf_encode/rbf_decode) and a plain DTW dynamic programme or Eq. 1 + 2
+written out, following the documented rule: quantile of the leave-one-out
+distances times the margin; a query is novel iff its distance exceeds the
+threshold of its nearest prototype's class.
 """
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 from scipy.spatial.transform import Rotation
-from tslearn.metrics import dtw as tslearn_dtw
 
 from skpih.barycenters import dba
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
@@ -48,8 +47,20 @@ def make_set(shapes, n_per_class, seed=0, noise=0.01, pose=False):
     return X, np.asarray(y)
 
 
+def dtw_reference(a, b):
+    """Plain dynamic programme of 1-D DTW (sqrt of the squared-cost sum)."""
+    n, m = len(a), len(b)
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            acc[i, j] = (a[i - 1] - b[j - 1]) ** 2 + min(
+                acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
+    return np.sqrt(acc[n, m])
+
+
 def per_axis_dtw(a, b):
-    return np.sqrt(sum(tslearn_dtw(a[:, k], b[:, k]) ** 2 for k in range(3)))
+    return np.sqrt(sum(dtw_reference(a[:, k], b[:, k]) ** 2 for k in range(3)))
 
 
 def rbf_eq1(wa, wb):
