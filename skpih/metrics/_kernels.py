@@ -16,7 +16,9 @@ Conventions shared by every kernel:
 * distances return the *accumulated* (squared) cost; the public wrappers take
   the square root.
 
-Nothing here is compiled at import: no eager signatures.
+Nothing here is compiled at import: no eager signatures. Kernels that
+divide use ``error_model="numpy"`` (IEEE division, no Python zero-division
+check), which keeps their loops vectorisable; their divisors are never 0.
 """
 
 import numpy as np
@@ -52,7 +54,33 @@ def _sqeuclidean(a, i, b, j):
     return c
 
 
-@njit(cache=True, nogil=True, inline="always")
+# arctan on [0, 1] as in Cephes (range reduction at 0.66, rational
+# approximation, ~1 ulp): branch-free, so diagonal loops stay vectorised
+_ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1,
+           -7.500855792314704667340e1, -1.228866684490136173410e2,
+           -6.485021904942025371773e1)
+_ATAN_Q = (2.485846490142306297962e1, 1.650270098316988542046e2,
+           4.328810604912902668951e2, 4.853903996359136964868e2,
+           1.945506571482613964425e2)
+_PIO4 = 7.85398163397448309616e-1
+_MOREBITS = 6.123233995736765886130e-17
+
+
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _atan01(x):
+    """``arctan(x)`` for ``0 <= x <= 1``."""
+    big = x > 0.66
+    r = (x - 1.0) / (x + 1.0) if big else x
+    z = r * r
+    p = ((((_ATAN_P[0] * z + _ATAN_P[1]) * z + _ATAN_P[2]) * z + _ATAN_P[3])
+         * z + _ATAN_P[4])
+    q = (((((z + _ATAN_Q[0]) * z + _ATAN_Q[1]) * z + _ATAN_Q[2]) * z
+          + _ATAN_Q[3]) * z + _ATAN_Q[4])
+    y = r * (z * p / q) + r
+    return (_PIO4 + (y + 0.5 * _MOREBITS)) if big else y
+
+
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _angle_sq_from_chords(dm, dp):
     """Squared geodesic angle from ``|q_a - s q_b|**2`` and ``|q_a + s q_b|**2``.
 
@@ -62,11 +90,11 @@ def _angle_sq_from_chords(dm, dp):
     product close to 1 loses half the digits (``dp >= 2`` for unit
     quaternions, so the ratio is in [0, 1]).
     """
-    theta = 4.0 * np.arctan(np.sqrt(dm / dp))
+    theta = 4.0 * _atan01(np.sqrt(dm / dp))
     return theta * theta
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _quat_angle_sq(a, i, b, j):
     """Squared geodesic angle between the quaternions of a[i] and b[j]."""
     dot = 0.0
@@ -83,7 +111,7 @@ def _quat_angle_sq(a, i, b, j):
     return _angle_sq_from_chords(dm, dp)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _pose_cost(a, i, b, j, orientation_weight):
     c = 0.0
     for k in range(3):
@@ -120,7 +148,7 @@ def _acc_cost_sqeuclidean(a, b, radius):
     return acc
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _acc_cost_pose(a, b, radius, orientation_weight):
     """Accumulated cost matrix ``(n, m)`` of QDTW, ``inf`` outside the band.
 
@@ -214,7 +242,7 @@ def _diag_range(k, n, m, radius):
     return ilo, ihi
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _diag_cost(kind, at, br, lo, cnt, off, weight, cost):
     """Local costs of ``cnt`` flat cells of a diagonal into ``cost[0, :cnt]``.
 
