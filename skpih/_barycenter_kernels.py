@@ -4,21 +4,28 @@ An iteration of DBA aligns every trajectory to the same barycenter and
 accumulates what the update needs; here one compiled call does it for a group
 of trajectories.
 
-Squared Euclidean DBA (:func:`_dba_lanes`): ``LANES`` trajectories are
-aligned side by side, the lane index innermost, so the recurrences of
-independent alignments interleave instead of waiting on each other (a single
-DTW recurrence is latency bound: each cell needs its left neighbour). The
-trajectories of a group come as ``lanes`` (``m_max, d, LANES``), padded at
-the end; padding never reaches the valid cells, which only look left, up and
-diagonally. Each cell stores the direction of its best predecessor, and the
-paths are followed back from those codes. The cell operations and the
-tie-breaking are those of :func:`skpih.metrics._kernels._acc_cost_sqeuclidean`
-and :func:`skpih.metrics._kernels._backtrack` (``diagonal``, then ``up``, then
-``left`` on ties; the Sakoe-Chiba band of :func:`~skpih.metrics._kernels._band`),
-so costs and paths are identical to theirs.
+Squared Euclidean DBA (:func:`_dba_lanes`) aligns ``LANES`` trajectories side
+by side. They come lane-interleaved: ``lanes[ch, j * LANES + k]`` is channel
+``ch`` of sample ``j`` of lane ``k``, the lanes padded at the end to a common
+length (padding never reaches the valid cells, which only look left, up and
+diagonally). A row of the accumulated cost matrices is computed in passes:
 
-QDTW DBA (:func:`_qdba_accumulate`) uses the accumulated-cost and backtracking
-kernels of :mod:`skpih.metrics._kernels` directly.
+1. local costs of the whole row (one contiguous loop, vectorised);
+2. ``cost + min(diagonal, up)`` (vectorised, it only reads the previous row);
+3. the left recurrence ``min(that, cost + left)``, the only serial part: the
+   lanes' chains interleave, so they do not wait on each other;
+4. the direction of each cell's best predecessor (vectorised), from which the
+   paths are followed back.
+
+``cost + min(a, b) == min(cost + a, cost + b)`` in floating point (rounding
+is monotone), so every accumulated cost is bit for bit that of
+:func:`skpih.metrics._kernels._acc_cost_sqeuclidean`, and the directions use
+the tie-breaking of :func:`skpih.metrics._kernels._backtrack` (diagonal, then
+up, then left): costs and paths are the metrics kernels' ones, in the band of
+:func:`skpih.metrics._kernels._band`.
+
+QDTW DBA (:func:`_qdba_accumulate`) uses the accumulated-cost and
+backtracking kernels of :mod:`skpih.metrics._kernels` directly.
 
 Nothing here is compiled at import: no eager signatures.
 """
@@ -35,104 +42,159 @@ _DIAG, _UP, _LEFT = 0, 1, 2
 
 
 @njit(cache=True, nogil=True)
+def _row_costs(b_i, lanes, start, c):
+    """``c[t] = sum_ch (b_i[ch] - lanes[ch, start + t])**2``.
+
+    Channel by channel, in the order of the metrics kernels.
+    """
+    n = c.shape[0]
+    for t in range(n):
+        c[t] = 0.0
+    for ch in range(lanes.shape[0]):
+        b = b_i[ch]
+        row = lanes[ch, start:start + n]
+        for t in range(n):
+            diff = b - row[t]
+            c[t] += diff * diff
+
+
+@njit(cache=True, nogil=True)
+def _add_min2(c, diag, up, out):
+    """``out[t] = c[t] + min(diag[t], up[t])``."""
+    for t in range(c.shape[0]):
+        x = diag[t]
+        y = up[t]
+        out[t] = c[t] + (y if y < x else x)
+
+
+@njit(cache=True, nogil=True)
+def _left_recurrence(c, row):
+    """``row[t + LANES] = min(row[t + LANES], c[t] + row[t])``, in order.
+
+    ``row[t]`` is the left neighbour of ``row[t + LANES]`` in the same lane:
+    ``LANES`` independent chains, interleaved.
+    """
+    for t in range(c.shape[0]):
+        left = c[t] + row[t]
+        here = row[t + LANES]
+        row[t + LANES] = here if here <= left else left
+
+
+@njit(cache=True, nogil=True)
+def _directions(diag, up, left, codes):
+    """Best predecessor of each cell, first minimum of (diag, up, left)."""
+    for t in range(codes.shape[0]):
+        x = diag[t]
+        y = up[t]
+        take_up = y < x
+        best = y if take_up else x
+        code = _UP if take_up else _DIAG
+        codes[t] = _LEFT if left[t] < best else code
+
+
+@njit(cache=True, nogil=True)
 def _dba_lanes(barycenter, lanes, lengths, radii, codes, sums, counts, costs):
     """Align ``LANES`` trajectories to ``barycenter``; accumulate in place.
 
     Parameters
     ----------
     barycenter : ndarray (n_b, d)
-    lanes : ndarray (m_max, d, LANES)
-        Lane ``k`` holds a trajectory of ``lengths[k]`` samples, then padding.
+    lanes : ndarray (d, m_max * LANES)
+        Lane-interleaved trajectories (see the module docstring); lane ``k``
+        has ``lengths[k]`` samples, then padding.
     lengths, radii : int64 ndarray (LANES,)
-        Lengths and Sakoe-Chiba radii (``-1``: no window) of the lanes.
-    codes : int8 ndarray (n_b, m_max, LANES)
+        Lengths and Sakoe-Chiba radii (``-1``: no window) of the lanes; a
+        lane of length 0 is unused.
+    codes : int8 ndarray (n_b, m_max * LANES)
         Workspace: best-predecessor direction of every cell.
     sums, counts : ndarray (n_b, d) and (n_b,)
         Receive the sums and counts of the samples aligned to each
-        barycenter sample (lanes with ``lengths[k] == 0`` are skipped).
+        barycenter sample.
     costs : ndarray (LANES,)
-        Receives the accumulated (squared) DTW cost of each lane.
+        Receives the accumulated (squared) DTW cost of each used lane.
     """
-    n_b, d = barycenter.shape
-    m_max = lanes.shape[0]
-    prev = np.empty((m_max + 1, LANES))
-    cur = np.empty((m_max + 1, LANES))
-    c = np.empty(LANES)
+    n_b = barycenter.shape[0]
+    d = lanes.shape[0]
+    m_max = lanes.shape[1] // LANES
+    # row buffers: column j of lane k at (j + 1) * LANES + k; column -1 is the
+    # boundary (0 above cell (0, 0), inf elsewhere), column m_max a sentinel
+    prev = np.full((m_max + 2) * LANES, np.inf)
+    cur = np.full((m_max + 2) * LANES, np.inf)
+    prev[:LANES] = 0.0
+    c = np.empty(m_max * LANES)
     lo = np.empty(LANES, dtype=np.int64)
     hi = np.empty(LANES, dtype=np.int64)
     banded = False
     for k in range(LANES):
-        if radii[k] >= 0:
-            banded = True
+        banded = banded or radii[k] >= 0
     for i in range(n_b):
-        # the union of the lanes' bands: cells outside it stay stale, so
-        # the cells just beside it (read by the next row) are set to inf
-        row_lo, row_hi = m_max, 0
-        for k in range(LANES):
-            lo[k], hi[k] = _band(i, n_b, max(lengths[k], 1), radii[k])
-            row_lo = min(row_lo, lo[k])
-            row_hi = max(row_hi, hi[k])
-        if not banded:
-            row_hi = m_max - 1
-        if row_lo > 0:
+        row_lo, row_hi = 0, m_max - 1
+        if banded:
+            # the union of the used lanes' bands
+            row_lo, row_hi = m_max - 1, 0
             for k in range(LANES):
-                cur[row_lo - 1, k] = np.inf
+                if lengths[k] > 0:
+                    lo[k], hi[k] = _band(i, n_b, lengths[k], radii[k])
+                    row_lo = min(row_lo, lo[k])
+                    row_hi = max(row_hi, hi[k])
+        t0 = row_lo * LANES
+        t1 = (row_hi + 1) * LANES
+        # cells beside the computed range: read by this row and the next
         for k in range(LANES):
-            cur[row_hi + 1, k] = np.inf
-        for j in range(row_lo, row_hi + 1):
+            cur[t0 + k] = np.inf
+            cur[t1 + LANES + k] = np.inf
+        cost = c[:t1 - t0]
+        _row_costs(barycenter[i], lanes, t0, cost)
+        _add_min2(cost, prev[t0:t1], prev[t0 + LANES:t1 + LANES],
+                  cur[t0 + LANES:t1 + LANES])
+        if banded:
             for k in range(LANES):
-                c[k] = 0.0
-            for ch in range(d):
-                b_ich = barycenter[i, ch]
-                for k in range(LANES):
-                    diff = b_ich - lanes[j, ch, k]
-                    c[k] += diff * diff
-            if i == 0:
-                for k in range(LANES):
-                    cur[j, k] = c[k] + (cur[j - 1, k] if j > 0 else 0.0)
-            elif j == 0:
-                for k in range(LANES):
-                    cur[0, k] = c[k] + prev[0, k]
-            else:
-                for k in range(LANES):
-                    diag = prev[j - 1, k]
-                    up = prev[j, k]
-                    left = cur[j - 1, k]
-                    take_up = up < diag
-                    best = up if take_up else diag
-                    code = _UP if take_up else _DIAG
-                    take_left = left < best
-                    best = left if take_left else best
-                    code = _LEFT if take_left else code
-                    codes[i, j, k] = code
-                    cur[j, k] = c[k] + best
-            if banded:
-                for k in range(LANES):
-                    if j < lo[k] or j > hi[k]:
-                        cur[j, k] = np.inf
+                if lengths[k] > 0:
+                    for j in range(row_lo, lo[k]):
+                        cur[(j + 1) * LANES + k] = np.inf
+        _left_recurrence(cost, cur[t0:t1 + LANES])
+        if banded:
+            for k in range(LANES):
+                if lengths[k] > 0:
+                    for j in range(hi[k] + 1, row_hi + 1):
+                        cur[(j + 1) * LANES + k] = np.inf
+        if i > 0:
+            _directions(prev[t0:t1], prev[t0 + LANES:t1 + LANES],
+                        cur[t0:t1], codes[i, t0:t1])
+        else:
+            prev[:LANES] = np.inf
         prev, cur = cur, prev
+    # follow the paths back, the lanes interleaved (their memory accesses
+    # overlap instead of waiting on each other)
+    pi = np.full(LANES, n_b - 1, dtype=np.int64)
+    pj = lengths - 1
+    active = 0
     for k in range(LANES):
-        if lengths[k] == 0:
-            continue
-        i = n_b - 1
-        j = lengths[k] - 1
-        costs[k] = prev[j, k]
-        while True:
+        if lengths[k] > 0:
+            costs[k] = prev[lengths[k] * LANES + k]
+            active += 1
+    while active > 0:
+        for k in range(LANES):
+            i = pi[k]
+            j = pj[k]
+            if j < 0:
+                continue
             counts[i] += 1.0
             for ch in range(d):
-                sums[i, ch] += lanes[j, ch, k]
+                sums[i, ch] += lanes[ch, j * LANES + k]
             if i == 0 and j == 0:
-                break
-            if i == 0:
-                j -= 1
+                pj[k] = -1
+                active -= 1
+            elif i == 0:
+                pj[k] = j - 1
             elif j == 0:
-                i -= 1
+                pi[k] = i - 1
             else:
-                code = codes[i, j, k]
+                code = codes[i, j * LANES + k]
                 if code != _LEFT:
-                    i -= 1
+                    pi[k] = i - 1
                 if code != _UP:
-                    j -= 1
+                    pj[k] = j - 1
 
 
 @njit(cache=True, nogil=True)

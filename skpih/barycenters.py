@@ -192,13 +192,14 @@ class _LaneAligner:
             lengths = np.zeros(LANES, dtype=np.int64)
             group_radii = np.full(LANES, -1, dtype=np.int64)
             m_max = max(trajectories[i].shape[0] for i in members)
-            lanes = np.zeros((m_max, d, LANES))
+            lanes = np.zeros((d, m_max, LANES))
             for k, i in enumerate(members):
                 lengths[k] = trajectories[i].shape[0]
                 group_radii[k] = radii[i]
-                lanes[:lengths[k], :, k] = trajectories[i]
-            codes = np.empty((n_barycenter, m_max, LANES), dtype=np.int8)
-            self.groups.append((lanes, lengths, group_radii, codes))
+                lanes[:, :lengths[k], k] = trajectories[i].T
+            codes = np.empty((n_barycenter, m_max * LANES), dtype=np.int8)
+            self.groups.append((lanes.reshape(d, m_max * LANES), lengths,
+                                group_radii, codes))
 
     def __call__(self, barycenter):
         sums = np.zeros_like(barycenter)

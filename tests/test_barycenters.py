@@ -91,14 +91,14 @@ def test_lane_kernel_equals_the_pairwise_dtw_kernels(seed, n_lanes, d, window):
     barycenter = rng.normal(size=(int(rng.integers(1, 25)), d))
     X = [rng.normal(size=(int(rng.integers(1, 25)), d)) for _ in range(n_lanes)]
     m_max = max(len(x) for x in X)
-    lanes = np.zeros((m_max, d, LANES))
+    lanes = np.zeros((d, m_max, LANES))
     lengths = np.zeros(LANES, dtype=np.int64)
     radii = np.full(LANES, -1, dtype=np.int64)
     sums, counts = np.zeros((len(barycenter), d)), np.zeros(len(barycenter))
     expected_sums, expected_counts = np.zeros_like(sums), np.zeros_like(counts)
     expected_costs = np.zeros(LANES)
     for k, x in enumerate(X):
-        lanes[:len(x), :, k] = x
+        lanes[:, :len(x), k] = x.T
         lengths[k] = len(x)
         radii[k] = check_window(window, len(barycenter), len(x))
         acc = _acc_cost_sqeuclidean(barycenter, x, radii[k])
@@ -107,8 +107,9 @@ def test_lane_kernel_equals_the_pairwise_dtw_kernels(seed, n_lanes, d, window):
             expected_sums[i] += x[j]
             expected_counts[i] += 1
     costs = np.zeros(LANES)
-    codes = np.empty((len(barycenter), m_max, LANES), dtype=np.int8)
-    _dba_lanes(barycenter, lanes, lengths, radii, codes, sums, counts, costs)
+    codes = np.empty((len(barycenter), m_max * LANES), dtype=np.int8)
+    _dba_lanes(barycenter, lanes.reshape(d, m_max * LANES), lengths, radii,
+               codes, sums, counts, costs)
     np.testing.assert_array_equal(costs, expected_costs)
     np.testing.assert_array_equal(counts, expected_counts)
     np.testing.assert_allclose(sums, expected_sums, rtol=1e-12, atol=1e-12)
