@@ -8,6 +8,24 @@
 * :func:`lb_keogh`: the LB_Keogh lower bound of :func:`dtw`;
 * :func:`nearest_prototypes`: nearest-prototype search with lower bounds and
   early abandoning.
+
+Fast paths (numba, ``cache=True``, GIL released):
+
+* every distance runs an anti-diagonal wavefront (the cells of one
+  anti-diagonal are independent, so the loop over them vectorises) in
+  O(min(n, m)) memory; with a window only the band is visited, O(n * r);
+* :func:`cdist_dtw` runs each row against up to 8 columns *of the same
+  length* in one sweep, so sets of equal-length series are fastest; call it
+  once on a set rather than :func:`dtw` in a loop (each public call pays
+  ~20-50 us of input validation); ``n_jobs`` splits rows over threads;
+* :func:`nearest_prototypes` with ``return_n_computed=True`` reports the DTW
+  recurrences actually run per query, ``prune=False`` is the exhaustive
+  baseline;
+* to time the kernels alone (no validation), with float64 C-contiguous
+  ``(n, d)`` arrays: ``_kernels._pair_cost(a, b, radius, np.inf, kind, w)``
+  with ``radius`` from :func:`skpih._validation.check_window` and ``kind``
+  ``_kernels._DEPENDENT``, ``_PER_CHANNEL`` or ``_POSE`` (internal
+  scalar-first quaternions); it returns the accumulated (squared) cost.
 """
 
 from ._search import nearest_prototypes
