@@ -57,7 +57,7 @@ def _tslearn_cost(barycenter, X, radius=None):
 @pytest.mark.parametrize("d", [1, 3])
 def test_dba_core_matches_tslearn(radius, d):
     rng = np.random.default_rng(d)
-    X = [_walk(rng, n, d) for n in (30, 41, 36, 45)]
+    X = [_walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]  # two lane groups
     init = _walk(rng, 38, d)
     metric_params = None if radius is None else {
         # tslearn's DBA passes metric_params to its numba kernel: codes, not names
