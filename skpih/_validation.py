@@ -22,7 +22,7 @@ Accepted inputs for a set of trajectories:
   possibly NaN padded at the end.
 """
 
-from numbers import Integral
+from numbers import Integral, Real
 
 import numpy as np
 
@@ -445,7 +445,8 @@ def check_window(window, n, m, name="window"):
         if window < 0:
             raise ValueError(f"{name} must be >= 0, got {window}.")
         radius = int(window)
-    elif isinstance(window, float):
+    elif isinstance(window, Real):
+        window = float(window)
         if not 0.0 <= window <= 1.0 or not np.isfinite(window):
             raise ValueError(
                 f"{name} as a float is a fraction of the longer length and "

@@ -202,6 +202,8 @@ def test_window():
     assert check_window(None, 5, 9) == -1
     assert check_window(3, 5, 9) == 3
     assert check_window(0.25, 5, 9) == int(np.ceil(0.25 * 9))
+    assert check_window(np.float32(0.25), 5, 9) == int(np.ceil(0.25 * 9))
+    assert check_window(np.int64(2), 5, 9) == 2
     with pytest.raises(ValueError, match="window must be >= 0"):
         check_window(-1, 5, 5)
     with pytest.raises(ValueError, match=r"must be in \[0, 1\]"):
