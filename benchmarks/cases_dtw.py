@@ -35,12 +35,30 @@ def case_pairwise(cfg, peers):
     return measure("pairwise", size, impls, cfg, n_cells=cells)
 
 
+def _kernel_only(a, b, radius):
+    """skpih's DTW kernel without the public function's validation
+    (``_kernels._pair_cost``, as documented in ``skpih.metrics``)."""
+    return skpih_impl(
+        "skpih kernel only (no validation)", "reference", "skpih.metrics._kernels",
+        "_pair_cost",
+        lambda f: ((lambda: f(a, b, -1 if radius is None else radius, np.inf,
+                              _kernel_kind(), 0.0)), lambda r: float(np.sqrt(r))),
+        note="private _pair_cost: the cost of the public call's input checks")
+
+
+def _kernel_kind():
+    from skpih.metrics import _kernels
+
+    return _kernels._DEPENDENT
+
+
 def case_single(cfg, peers):
     """(2) ``dtw(a, b)`` on one pair of long random walks."""
     n = cfg.pair_length
     a, b = _pair(cfg, n)
     impls = [skpih_impl("skpih", "skpih", _METRICS, "dtw",
-                        lambda f: ((lambda: f(a, b)), float))]
+                        lambda f: ((lambda: f(a, b)), float)),
+             _kernel_only(a, b, None)]
     impls += peer_impls(peers, P.PAIR, a, b)
     return measure("single", f"{n} x {n} x 3", impls, cfg, n_cells=n * n)
 
@@ -94,7 +112,8 @@ def case_window(cfg, peers):
     for radius in cfg.window_radii:
         label = "none" if radius is None else str(radius)
         impls = [skpih_impl("skpih", "skpih", _METRICS, "dtw",
-                            lambda f, r=radius: ((lambda: f(a, b, window=r)), float))]
+                            lambda f, r=radius: ((lambda: f(a, b, window=r)), float)),
+                 _kernel_only(a, b, radius)]
         impls += peer_impls(peers, P.PAIR, a, b, radius)
         group_rows = measure("window", f"{n} x {n} x 3, r = {label}", impls, cfg,
                              group=f"r={label}", n_cells=band_cells(n, n, radius))
