@@ -180,12 +180,17 @@ class _LaneAligner:
 
     Trajectories are grouped by length (sorted, so padding stays small) and
     packed once; calling with a barycenter aligns every group and returns the
-    total cost and a function computing the updated barycenter.
+    total cost and a function computing the updated barycenter. The groups
+    share one direction-code workspace, sized for the longest.
     """
 
     def __init__(self, trajectories, radii, n_barycenter):
         order = np.argsort([t.shape[0] for t in trajectories], kind="stable")
         d = trajectories[0].shape[1]
+        workspace = np.empty(
+            n_barycenter * max(t.shape[0] for t in trajectories) * LANES,
+            dtype=np.int8,
+        )
         self.groups = []
         for start in range(0, len(order), LANES):
             members = order[start:start + LANES]
@@ -197,7 +202,8 @@ class _LaneAligner:
                 lengths[k] = trajectories[i].shape[0]
                 group_radii[k] = radii[i]
                 lanes[:, :lengths[k], k] = trajectories[i].T
-            codes = np.empty((n_barycenter, m_max * LANES), dtype=np.int8)
+            codes = workspace[:n_barycenter * m_max * LANES].reshape(
+                n_barycenter, m_max * LANES)
             self.groups.append((lanes.reshape(d, m_max * LANES), lengths,
                                 group_radii, codes))
 
