@@ -255,6 +255,9 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         """
         X = _as_input(X)
         trajectories, layout, y = self._check_X_y(X, y)
+        return self._fit(X, trajectories, layout, y)
+
+    def _fit(self, X, trajectories, layout, y):
         random_base = int(
             check_random_state(self.random_state).randint(np.iinfo(np.int32).max)
         )
@@ -272,10 +275,12 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
 
         Only the classes that receive data get new prototypes (and novelty
         statistics); the result equals a fresh :meth:`fit` on all data seen
-        so far. Unlike scikit-learn's usual rule, labels never seen before
-        simply create new classes, so ``classes`` need not be given.
-        Changing a parameter between calls makes the next call recompute
-        every class from the stored demonstrations.
+        so far (for k-means prototypes, with an int ``random_state``: the
+        per-class seeds are drawn at the first call). Unlike scikit-learn's
+        usual rule, labels never seen before simply create new classes, so
+        ``classes`` need not be given. Changing a parameter between calls
+        makes the next call recompute every class from the stored
+        demonstrations.
 
         Parameters
         ----------
@@ -304,7 +309,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
                     f"y holds labels that are not in classes: {unknown.tolist()}."
                 )
         if not hasattr(self, "_class_state"):
-            return self.fit(X, y)
+            return self._fit(X, trajectories, layout, y)
         self._check_width(X)
         n_channels = trajectories[0].shape[1]
         if n_channels != self.n_channels_in_ or layout != self.layout_:
@@ -559,7 +564,8 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
             ``-min_j d(x, p_j)`` over the prototypes of each class (higher
             = closer). With two classes, scikit-learn's binary convention:
             the score of ``classes_[1]`` minus that of ``classes_[0]``,
-            positive when the query is closer to ``classes_[1]``.
+            positive when the query is closer to ``classes_[1]``. With a
+            single class (novelty detection on), one column.
         """
         scores = self._class_scores(X)
         if scores.shape[1] == 2:
