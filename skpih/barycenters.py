@@ -317,7 +317,7 @@ def _initial_barycenter(init, channels, window, metric, orientation_weight,
                 metric == "qdtw") else {}
             distances = cdist_dtw(channels, metric=metric, window=window,
                                   **params)
-            index = int(np.argmin((distances ** 2).sum(axis=1)))
+            index = _medoid_index(channels, (distances ** 2).sum(axis=1))
     else:
         index = int(init)
         if not 0 <= index < n:
@@ -326,6 +326,18 @@ def _initial_barycenter(init, channels, window, metric, orientation_weight,
                 f"trajectories (valid indices 0 to {n - 1})."
             )
     return channels[index]
+
+
+def _medoid_index(trajectories, sums):
+    """Index of the medoid, independent of the order of the trajectories.
+
+    Sums equal to rounding (two trajectories always tie) are broken by the
+    content of the trajectories: the longest, then the smallest in byte order.
+    """
+    best = sums.min()
+    tied = np.flatnonzero(sums <= best + 1e-12 * max(best, 1e-300))
+    return int(min(tied, key=lambda i: (-trajectories[i].shape[0],
+                                        trajectories[i].tobytes())))
 
 
 def _check_init_array(init, layout, quaternion_order, n_channels):
