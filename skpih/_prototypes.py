@@ -129,7 +129,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
     ``_pairwise(Q, P, layout) -> (len(Q), len(P))`` on validated internal
     arrays, optionally ``_nearest(Q, P, layout) -> (indices, distances)``
     (the default takes the argmin of ``_pairwise``),
-    ``_clustering_metric()`` and ``_pose_only_params()``.
+    ``_clustering_metric(layout)`` and ``_pose_only_params()``.
     """
 
     _parameter_constraints = {
@@ -171,7 +171,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         indices = np.argmin(distances, axis=1)
         return indices, distances[np.arange(distances.shape[0]), indices]
 
-    def _clustering_metric(self):
+    def _clustering_metric(self, layout):
         return "dtw_per_axis"
 
     # ------------------------------------------------------------- validation
@@ -416,7 +416,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
 
     def _kmeans(self, demos, k, layout, seed):
         result = dtw_kmeans(
-            demos, n_clusters=k, metric=self._clustering_metric(),
+            demos, n_clusters=k, metric=self._clustering_metric(layout),
             averaging=self.averaging, window=self.window, random_state=seed,
             max_iter_barycenter=self.max_iter, tol=self.tol,
             orientation=self.orientation, n_kernels=self.n_kernels,

@@ -168,7 +168,12 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         Distance between a query and a prototype: per-axis DTW of the
         positions (Eq. 3), dependent DTW over all channels, or QDTW
         (positions and geodesic orientation angle, poses only); see
-        :mod:`skpih.metrics`.%(n_kernels)s
+        :mod:`skpih.metrics`. ``"dtw"`` on poses compares the quaternion
+        components as plain channels; since a trajectory's quaternion sign
+        is arbitrary, its distance is the smaller of the DTW of the query
+        and of the query with negated quaternions (so it is sign invariant;
+        the nearest prototype is then found without pruning), and k-means
+        (``n_prototypes_per_class > 1``) clusters under ``"qdtw"``.%(n_kernels)s
     n_waypoints : int, default=150
         Waypoints of each prototype (the paper: 150).
     parametrization : {"time", "arc_length"}, default="time"
@@ -185,7 +190,8 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         prototype with lower bounds and early abandoning
         (:func:`skpih.metrics.nearest_prototypes`), which skips most DTW
         computations when there are many prototypes; results are identical
-        to the exhaustive search.%(layout)s
+        to the exhaustive search (which ``metric="dtw"`` on poses always
+        uses).%(layout)s
 
     Attributes
     ----------%(attributes)s
@@ -268,8 +274,12 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
     def _pose_only_params(self):
         return [("orientation", "qdtw"), ("metric", "qdtw")]
 
-    def _clustering_metric(self):
-        return self.metric
+    def _clustering_metric(self, layout):
+        return "qdtw" if self._sign_ambiguous(layout) else self.metric
+
+    def _sign_ambiguous(self, layout):
+        """Raw DTW over quaternion channels depends on their global sign."""
+        return self.metric == "dtw" and layout == "pose"
 
     def _embed_queries(self, trajectories, layout):
         if not self.resample_queries:
@@ -290,10 +300,20 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         )
 
     def _pairwise(self, Q, P, layout):
-        return cdist_dtw(Q, P, **self._metric_params(layout))
+        distances = cdist_dtw(Q, P, **self._metric_params(layout))
+        if self._sign_ambiguous(layout):
+            flipped = [np.hstack([q[:, :3], -q[:, 3:]]) for q in Q]
+            distances = np.minimum(
+                distances, cdist_dtw(flipped, P, **self._metric_params(layout))
+            )
+        return distances
 
     def _nearest(self, Q, P, layout):
-        return nearest_prototypes(Q, P, prune=self.prune, **self._metric_params(layout))
+        if self._sign_ambiguous(layout):
+            return super()._nearest(Q, P, layout)
+        return nearest_prototypes(
+            Q, P, prune=self.prune, **self._metric_params(layout)
+        )
 
 
 class RBFWeightClassifier(_PrototypeClassifier):

@@ -82,6 +82,19 @@ def dtw_reference(a, b):
     return np.sqrt(acc[n, m])
 
 
+def dtw_reference_nd(a, b):
+    """Plain dynamic programme of dependent DTW over all channels."""
+    n, m = len(a), len(b)
+    cost = ((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2)
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            acc[i, j] = cost[i - 1, j - 1] + min(
+                acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
+    return np.sqrt(acc[n, m])
+
+
 def per_axis_dtw(a, b):
     """Paper Eq. 3 with the reference 1-D DTW on each positional axis."""
     return np.sqrt(sum(dtw_reference(a[:, k], b[:, k]) ** 2 for k in range(3)))
@@ -387,6 +400,25 @@ def test_invariant_to_quaternion_signs_and_padding(Classifier, pose_data):
         [np.hstack([t[:, :3], -t[:, 3:]]) for t in X], y
     )
     assert_allclose(refit.transform(Xt), clf.transform(Xt), atol=1e-10)
+
+
+@pytest.mark.parametrize("k", [1, 2])
+def test_raw_dtw_on_poses_is_sign_invariant(k, pose_data):
+    X, y, Xt, _ = pose_data
+    flip = lambda S: [np.hstack([t[:, :3], -t[:, 3:]]) for t in S]  # noqa: E731
+    params = dict(metric="dtw", n_prototypes_per_class=k, random_state=0, **FAST)
+    clf = DBAPrototypeClassifier(**params).fit(X, y)
+    D = clf.transform(Xt)
+    assert_array_equal(clf.transform(flip(Xt)), D)
+    mixed = [t if i % 2 else flip([t])[0] for i, t in enumerate(X)]
+    refit = DBAPrototypeClassifier(**params).fit(mixed, y)
+    assert_allclose(refit.transform(Xt), D, rtol=1e-9)
+    assert_array_equal(clf.predict(flip(Xt)), clf.predict(Xt))
+    # the distance: the smaller of the raw DTW of the query and of its flip
+    q = rbf_decode(rbf_encode(Xt[0], 8), 30)
+    expected = [min(dtw_reference_nd(q, p), dtw_reference_nd(flip([q])[0], p))
+                for p in clf.prototypes_]
+    assert_allclose(D[0], expected, rtol=1e-10)
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
