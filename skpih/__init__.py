@@ -1,3 +1,34 @@
-"""skpih: learning robot exception strategies from demonstrated trajectories."""
+"""skpih: learning robot exception strategies from demonstrated trajectories.
+
+The public names most users need are importable from the top level:
+
+* classifiers: :class:`DBAPrototypeClassifier`, :class:`RBFWeightClassifier`;
+* transformers: :class:`RBFResampler`, :class:`RBFWeightEncoder`,
+  :class:`QuaternionHemisphere`;
+* averaging: :func:`mean_trajectory`, :func:`dba`, :func:`dtw_kmeans`.
+
+The distances are in :mod:`skpih.metrics`, quaternion tools in
+:mod:`skpih.quaternion`, the RBF path encoding in :mod:`skpih.rbf`, data sets
+in :mod:`skpih.datasets` and the paper's experiment in
+:mod:`skpih.experiments`. Importing skpih compiles nothing: numba kernels
+compile (or load from their cache) on first use.
+"""
 
 __version__ = "0.1.0"
+
+from .barycenters import dba, mean_trajectory
+from .classification import DBAPrototypeClassifier, RBFWeightClassifier
+from .clustering import dtw_kmeans
+from .preprocessing import QuaternionHemisphere, RBFResampler, RBFWeightEncoder
+
+__all__ = [
+    "DBAPrototypeClassifier",
+    "QuaternionHemisphere",
+    "RBFResampler",
+    "RBFWeightClassifier",
+    "RBFWeightEncoder",
+    "__version__",
+    "dba",
+    "dtw_kmeans",
+    "mean_trajectory",
+]
