@@ -41,6 +41,7 @@ import pandas as pd
 from joblib import Parallel, delayed
 from sklearn.base import clone
 from sklearn.utils import check_random_state
+from threadpoolctl import threadpool_limits
 
 from ._validation import check_trajectories
 
@@ -355,7 +356,7 @@ def _novelty_tasks(X, y, configurations, split, seed):
             {**_describe(name, estimator), "held_out": held_out,
              "n_known": int(np.sum(is_test & (y != held_out))),
              "n_novel": int(np.sum(y == held_out))}
-            for held_out in np.unique(y)
+            for held_out in np.unique(y).tolist()
         ])
     return tasks, rows
 
@@ -365,12 +366,16 @@ def _run(tasks, n_jobs, bar):
     results = []
     # Threads: the distance and DBA kernels release the GIL, and threads
     # share the compiled kernels (process workers would load or compile
-    # them again) and the data (no pickling).
+    # them again) and the data (no pickling). BLAS gets one thread: its
+    # problems here are tiny (RBF least squares), and its own thread pool
+    # only competes with the workers (measured: 3 ms instead of 9-17 ms per
+    # RBF operator on a loaded 2-core machine).
     parallel = Parallel(n_jobs=n_jobs, prefer="threads", return_as="generator")
-    for result in parallel(tasks):
-        results.append(result)
-        if bar is not None:
-            bar.update(1)
+    with threadpool_limits(limits=1, user_api="blas"):
+        for result in parallel(tasks):
+            results.append(result)
+            if bar is not None:
+                bar.update(1)
     return results
 
 
@@ -626,8 +631,9 @@ def summarize_novelty(results):
     ...     "held_out": ["a", "b"], "n_known": [6, 6], "n_novel": [3, 1],
     ...     "auc": [1.0, 0.8], "detection_rate": [1.0, 0.0],
     ...     "false_alarm_rate": [0.0, 0.5]})
-    >>> summarize_novelty(results).iloc[0, 4:].tolist()
-    [2, 0.9, 0.1414213562373095, 0.75, 0.25]
+    >>> summarize_novelty(results).iloc[:, 4:].round(4)
+       n_held_out  auc_mean  auc_std  detection_rate  false_alarm_rate
+    0           2       0.9   0.1414            0.75              0.25
     """
     frame = results.assign(
         novel_flagged=results["detection_rate"] * results["n_novel"],
