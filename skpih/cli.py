@@ -1,8 +1,9 @@
 """The ``skpih`` command line.
 
 ``skpih reproduce [--data DIR] [--repeats N] [--train-size K] [--seed S]
-[--out DIR] [--jobs J]`` runs the paper's experiment (:func:`skpih.experiments.reproduce`)
-and writes its tables and Figure 2.
+[--out DIR] [--jobs J]`` runs the paper's experiment
+(:func:`skpih.experiments.reproduce`), prints its tables and writes them and
+Figure 2 to ``--out``.
 """
 
 import argparse
