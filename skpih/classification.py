@@ -19,9 +19,9 @@ import numpy as np
 from sklearn.utils._param_validation import StrOptions
 
 from ._prototypes import InconsistentVersionWarning, _PrototypeClassifier
+from ._validation import to_user_order
 from .metrics import cdist_dtw, nearest_prototypes
 from .metrics.rbf_weight import cdist_rbf_weight
-from ._validation import to_user_order
 from .rbf import _encode, _resample
 
 __all__ = [
@@ -160,7 +160,8 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
     Each class is averaged into a prototype of ``n_waypoints`` waypoints
     (DBA by default); a query is labelled with the class of its nearest
     prototype under ``metric``, by default the per-axis DTW of Eq. 3, which
-    with DBA averaging is the paper's best configuration (100 % accuracy).
+    with DBA averaging is the paper's best configuration (100 % accuracy
+    on its data).
 
     Parameters
     ----------%(averaging_param)s
