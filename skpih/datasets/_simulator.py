@@ -36,6 +36,7 @@ from scipy.spatial.transform import Rotation
 from sklearn.utils import Bunch
 
 from .._validation import check_trajectory
+from ..quaternion import from_scipy_order, multiply
 
 __all__ = [
     "ERROR_TYPES",
@@ -106,7 +107,16 @@ _ERROR_PRE_HEIGHT = 0.02         # approach waypoint above the error pose (m)
 _ERROR_DWELL = 0.2               # robot at rest at both ends (s)
 
 
-def _signed(value):
+def _signed(value, name):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, Real):
+        raise TypeError(
+            f"{name} must be a whole number, got {type(value).__name__}."
+        )
+    if not float(value).is_integer():
+        raise ValueError(
+            f"{name} must be a whole number (labels encode whole mm and deg), "
+            f"got {value}."
+        )
     value = int(value)
     return "0" if value == 0 else f"{value:+d}"
 
@@ -126,14 +136,22 @@ def error_type_label(dx_mm, dy_mm, rx_deg, ry_deg, rz_deg):
     label : str
         For example ``"x-10_y+10_rx0_ry0_rz0"``.
 
+    Raises
+    ------
+    TypeError
+        If an offset is not a real number.
+    ValueError
+        If an offset is not a whole number.
+
     Examples
     --------
     >>> error_type_label(-10, 0, 0, 10, 0)
     'x-10_y0_rx0_ry+10_rz0'
     """
     return (
-        f"x{_signed(dx_mm)}_y{_signed(dy_mm)}_rx{_signed(rx_deg)}"
-        f"_ry{_signed(ry_deg)}_rz{_signed(rz_deg)}"
+        f"x{_signed(dx_mm, 'dx_mm')}_y{_signed(dy_mm, 'dy_mm')}"
+        f"_rx{_signed(rx_deg, 'rx_deg')}_ry{_signed(ry_deg, 'ry_deg')}"
+        f"_rz{_signed(rz_deg, 'rz_deg')}"
     )
 
 
@@ -146,27 +164,11 @@ def _min_jerk(s):
     return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
 
 
-def _qmul(a, b):
-    """Hamilton product of scalar-first quaternions (broadcasting)."""
-    aw, ax, ay, az = np.moveaxis(a, -1, 0)
-    bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack([
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    ], axis=-1)
-
-
 def _qexp(rotvec):
     """Scalar-first unit quaternions of rotation vectors ``(..., 3)``."""
     angle = np.linalg.norm(rotvec, axis=-1, keepdims=True)
     scale = np.where(angle > 0, np.sin(0.5 * angle) / np.where(angle > 0, angle, 1.0), 0.5)
     return np.concatenate([np.cos(0.5 * angle), scale * rotvec], axis=-1)
-
-
-def _wxyz(rotation):
-    return rotation.as_quat()[..., [3, 0, 1, 2]]
 
 
 def _error_pose_parts(offsets):
@@ -191,11 +193,11 @@ def _to_pose(tip, quat, peg_length, offset=None, rot_noise=None):
     and a small rotation (base frame) about the flange."""
     rotation = Rotation.from_quat(quat[:, [1, 2, 3, 0]])
     position = tip - rotation.apply(np.array([0.0, 0.0, peg_length]))
-    quat = _wxyz(rotation)
+    quat = from_scipy_order(rotation.as_quat())
     if offset is not None:
         position = position + offset
     if rot_noise is not None:
-        quat = _qmul(_qexp(rot_noise), quat)
+        quat = multiply(_qexp(rot_noise), quat)
     quat[quat @ np.asarray(GOAL_QUATERNION) < 0] *= -1.0
     pose, _ = check_trajectory(np.hstack([position, quat]), layout="pose")
     return pose
@@ -212,13 +214,13 @@ def _timeline(vias, starts, durations, t):
     pose is exactly the last via pose.
     """
     tip = np.repeat(vias[0][0][None, :], t.size, axis=0)
-    quat = np.repeat(_wxyz(vias[0][1])[None, :], t.size, axis=0)
+    quat = np.repeat(from_scipy_order(vias[0][1].as_quat())[None, :], t.size, axis=0)
     for i, (start, duration) in enumerate(zip(starts, durations)):
         s = _min_jerk((t - start) / duration)[:, None]
         tip = tip + s * (vias[i + 1][0] - vias[i][0])
         step = (vias[i][1].inv() * vias[i + 1][1]).as_rotvec()
         if step.any():
-            quat = _qmul(quat, _qexp(s * step))
+            quat = multiply(quat, _qexp(s * step))
     return tip, quat
 
 
