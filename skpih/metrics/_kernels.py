@@ -27,7 +27,7 @@ from numba import njit
 _INF = np.inf
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def _band(i, n, m, radius):
     """Inclusive column range ``(lo, hi)`` of row ``i`` in the band."""
     if radius < 0:
@@ -45,7 +45,7 @@ def _band(i, n, m, radius):
     return lo, hi
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def _sqeuclidean(a, i, b, j):
     c = 0.0
     for k in range(a.shape[1]):
@@ -66,7 +66,7 @@ _PIO4 = 7.85398163397448309616e-1
 _MOREBITS = 6.123233995736765886130e-17
 
 
-@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _atan01(x):
     """``arctan(x)`` for ``0 <= x <= 1``."""
     big = x > 0.66
@@ -80,7 +80,7 @@ def _atan01(x):
     return (_PIO4 + (y + 0.5 * _MOREBITS)) if big else y
 
 
-@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _angle_sq_from_chords(dm, dp):
     """Squared geodesic angle from ``|q_a - s q_b|**2`` and ``|q_a + s q_b|**2``.
 
@@ -94,7 +94,7 @@ def _angle_sq_from_chords(dm, dp):
     return theta * theta
 
 
-@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _quat_angle_sq(a, i, b, j):
     """Squared geodesic angle between the quaternions of a[i] and b[j]."""
     dot = 0.0
@@ -111,7 +111,7 @@ def _quat_angle_sq(a, i, b, j):
     return _angle_sq_from_chords(dm, dp)
 
 
-@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _pose_cost(a, i, b, j, orientation_weight):
     c = 0.0
     for k in range(3):
@@ -230,7 +230,7 @@ _PER_CHANNEL = 1  # one squared difference and one recurrence per channel
 _POSE = 2  # ||p_a - p_b||**2 + w * theta(q_a, q_b)**2 (one recurrence)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def _diag_range(k, n, m, radius):
     """Rows ``(ilo, ihi)`` of anti-diagonal ``k`` inside the band (n <= m)."""
     ilo = max(0, k - m + 1)
@@ -348,16 +348,21 @@ def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight):
     d0 = np.full((q, (n + 2) * L), _INF)
     d1 = np.full((q, (n + 2) * L), _INF)
     d2 = np.full((q, (n + 2) * L), _INF)
-    d0[:, :L] = 0.0
+    for r in range(q):
+        for t in range(L):
+            d0[r, t] = 0.0
     abandon = threshold < _INF
+    abandoned = False
     for k in range(n + m - 1):
         ilo, ihi = _diag_range(k, n, m, radius)
         cnt = max(ihi - ilo + 1, 0) * L
         lo = ilo * L
         off = (m - 1 - k + ilo) * L
+        hi = (ihi + 2) * L
         for r in range(q):
-            d2[r, lo:lo + L] = _INF
-            d2[r, (ihi + 2) * L:(ihi + 3) * L] = _INF
+            for t in range(L):
+                d2[r, lo + t] = _INF
+                d2[r, hi + t] = _INF
         if kind == _PER_CHANNEL:
             for r in range(q):
                 _diag_step_1d(at[r, lo:lo + cnt], br[r, off:off + cnt],
@@ -375,9 +380,14 @@ def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight):
                 total += min(_range_min(d2[r, lo + L:lo + L + cnt]),
                              _range_min(d1[r, (lo1 + 1) * L:(hi1 + 2) * L]))
             if total > threshold:
-                return np.full((q, L), _INF)
+                abandoned = True
+                break
         d0, d1, d2 = d1, d2, d0
-    return d1[:, n * L:(n + 1) * L].copy()
+    out = np.empty((q, L))
+    for r in range(q):
+        for t in range(L):
+            out[r, t] = _INF if abandoned else d1[r, n * L + t]
+    return out
 
 
 @njit(cache=True, nogil=True)
@@ -403,75 +413,70 @@ def _lanes_layout(flat, starts, n, reverse):
 def _dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
     """Accumulated costs ``(q, lanes)`` of ``a`` against several series.
 
-    The series are ``flat[starts[l]:starts[l] + m]``, all of length ``m``.
+    The series are ``flat[starts[l]:starts[l] + m]``, all of length ``m``;
+    ``a`` is repeated in every lane.
     """
     n = a.shape[0]
-    one = np.zeros(1, dtype=np.int64)
     L = starts.shape[0]
+    copies = np.zeros(L, dtype=np.int64)
     if n <= m:
-        at = np.repeat(_lanes_layout(a, one, n, False), L).reshape(
-            (a.shape[1], n * L))
+        at = _lanes_layout(a, copies, n, False)
         br = _lanes_layout(flat, starts, m, True)
         return _diag_core(at, br, n, m, L, radius, threshold, kind, weight)
     at = _lanes_layout(flat, starts, m, False)
-    br = np.repeat(_lanes_layout(a, one, n, True), L).reshape(
-        (a.shape[1], n * L))
+    br = _lanes_layout(a, copies, n, True)
     return _diag_core(at, br, m, n, L, radius, threshold, kind, weight)
 
 
 @njit(cache=True, nogil=True)
-def _dtw_diag(a, b, radius, threshold, kind, weight):
-    """Accumulated DTW cost(s) ``(q,)`` of one pair, see :func:`_diag_core`."""
-    starts = np.zeros(1, dtype=np.int64)
-    return _dtw_lanes(a, b, starts, b.shape[0], radius, threshold, kind,
-                      weight)[:, 0].copy()
-
-
-@njit(cache=True, nogil=True)
 def _pair_cost(a, b, radius, threshold, kind, weight):
-    """Scalar accumulated cost of one pair (per-channel costs summed)."""
-    c = _dtw_diag(a, b, radius, threshold, kind, weight)
+    """Accumulated cost of one pair (per-channel costs summed), see
+    :func:`_diag_core`."""
+    c = _dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
+                   threshold, kind, weight)
     total = 0.0
     for r in range(c.shape[0]):
-        total += c[r]
+        total += c[r, 0]
     return total
 
 
 @njit(cache=True, nogil=True)
-def _cdist_block(xflat, xoff, xlen_id, yflat, yoff, ylen_id, radii, start,
-                 stop, symmetric, kind, weight, lanes):
+def _cdist_block(xflat, xoff, xlen_id, yflat, yoff, by_length, bounds, radii,
+                 start, stop, symmetric, kind, weight, lanes):
     """Rows ``start:stop`` of the matrix of accumulated costs.
 
-    Series ``i`` of a set is ``flat[off[i]:off[i + 1]]``; ``radii`` is
-    indexed by ``(xlen_id[i], ylen_id[j])``. With ``symmetric`` only the
-    entries right of the diagonal are computed (the rest stays 0). Each row
-    runs against up to ``lanes`` columns of one length at a time
-    (:func:`_dtw_lanes`).
+    Series ``i`` of a set is ``flat[off[i]:off[i + 1]]``. The columns of
+    length group ``g`` are ``by_length[bounds[g]:bounds[g + 1]]``, in
+    increasing order; ``radii[xlen_id[i], g]`` is the radius of a pair. With
+    ``symmetric`` only the entries right of the diagonal are computed (the
+    rest stays 0). Each row runs against up to ``lanes`` columns of one
+    length at a time (:func:`_dtw_lanes`).
     """
     ny = yoff.shape[0] - 1
     out = np.zeros((stop - start, ny))
-    by_length = np.argsort(ylen_id, kind="mergesort")  # by length, then index
-    n_groups = ylen_id.max() + 1 if ny > 0 else 0
-    bounds = np.searchsorted(ylen_id[by_length], np.arange(n_groups + 1))
+    starts = np.empty(lanes, dtype=np.int64)
     for i in range(start, stop):
         a = xflat[xoff[i]:xoff[i + 1]]
-        j0 = i + 1 if symmetric else 0
-        for g in range(n_groups):
-            members = by_length[bounds[g]:bounds[g + 1]]
-            members = members[np.searchsorted(members, j0):]
-            if members.shape[0] == 0:
+        for g in range(bounds.shape[0] - 1):
+            c0 = bounds[g]
+            while symmetric and c0 < bounds[g + 1] and by_length[c0] <= i:
+                c0 += 1
+            if c0 == bounds[g + 1]:
                 continue
-            m = yoff[members[0] + 1] - yoff[members[0]]
+            m = yoff[by_length[c0] + 1] - yoff[by_length[c0]]
             radius = radii[xlen_id[i], g]
-            for c0 in range(0, members.shape[0], lanes):
-                chunk = members[c0:c0 + lanes]
-                acc = _dtw_lanes(a, yflat, yoff[chunk], m, radius, _INF,
+            while c0 < bounds[g + 1]:
+                c1 = min(c0 + lanes, bounds[g + 1])
+                for t in range(c1 - c0):
+                    starts[t] = yoff[by_length[c0 + t]]
+                acc = _dtw_lanes(a, yflat, starts[:c1 - c0], m, radius, _INF,
                                  kind, weight)
-                for t in range(chunk.shape[0]):
+                for t in range(c1 - c0):
                     total = 0.0
                     for r in range(acc.shape[0]):
                         total += acc[r, t]
-                    out[i - start, chunk[t]] = total
+                    out[i - start, by_length[c0 + t]] = total
+                c0 = c1
     return out
 
 
@@ -485,15 +490,13 @@ def _cdist_block(xflat, xoff, xlen_id, yflat, yoff, ylen_id, radii, start,
 
 
 @njit(cache=True, nogil=True)
-def _envelope(b, n, radius):
-    """Upper and lower envelopes ``(n, d)`` of ``b`` over the band.
+def _envelope(b, n, radius, upper, lower):
+    """Upper and lower envelopes ``(n, d)`` of ``b`` over the band, in place.
 
     Entry ``i`` is the max / min of ``b[lo:hi + 1]`` with ``(lo, hi)`` the
     band of row ``i`` of an ``(n, len(b))`` alignment (monotone deques).
     """
     m, d = b.shape
-    upper = np.empty((n, d))
-    lower = np.empty((n, d))
     if radius < 0:
         for ch in range(d):
             hi_v = b[0, ch]
@@ -501,9 +504,10 @@ def _envelope(b, n, radius):
             for j in range(1, m):
                 hi_v = max(hi_v, b[j, ch])
                 lo_v = min(lo_v, b[j, ch])
-            upper[:, ch] = hi_v
-            lower[:, ch] = lo_v
-        return upper, lower
+            for i in range(n):
+                upper[i, ch] = hi_v
+                lower[i, ch] = lo_v
+        return
     qmax = np.empty(m, dtype=np.int64)
     qmin = np.empty(m, dtype=np.int64)
     for ch in range(d):
@@ -528,7 +532,6 @@ def _envelope(b, n, radius):
                 h_min += 1
             upper[i, ch] = b[qmax[h_max], ch]
             lower[i, ch] = b[qmin[h_min], ch]
-    return upper, lower
 
 
 @njit(cache=True, nogil=True)
@@ -585,15 +588,13 @@ def _lb_kim_sq(a, b, per_channel, n_ch):
 
 @njit(cache=True, nogil=True)
 def _envelopes(pflat, poff, n, radii):
-    """Envelopes of every prototype for queries of length ``n``."""
+    """Envelopes ``(n_proto, n, d)`` of every prototype, queries of length n."""
     n_proto = poff.shape[0] - 1
     d = pflat.shape[1]
     upper = np.empty((n_proto, n, d))
     lower = np.empty((n_proto, n, d))
     for c in range(n_proto):
-        u, lo = _envelope(pflat[poff[c]:poff[c + 1]], n, radii[c])
-        upper[c] = u
-        lower[c] = lo
+        _envelope(pflat[poff[c]:poff[c + 1]], n, radii[c], upper[c], lower[c])
     return upper, lower
 
 
@@ -626,7 +627,7 @@ def _nearest_block(qflat, qoff, pflat, poff, radii, upper, lower, prune,
                 for r in range(kim.shape[0]):
                     total += max(kim[r], keogh[r])
                 lb[c] = total
-            order = np.argsort(lb, kind="mergesort")
+            order = np.argsort(lb)
         else:
             order = np.arange(n_proto)
         bi = -1

@@ -373,7 +373,9 @@ def lb_keogh(query, candidate, window=None):
     """
     q, c = _generic_pair(query, candidate)
     radius = check_window(window, q.shape[0], c.shape[0])
-    upper, lower = _k._envelope(c, q.shape[0], radius)
+    upper = np.empty_like(q)
+    lower = np.empty_like(q)
+    _k._envelope(c, q.shape[0], radius, upper, lower)
     lb = _k._lb_keogh_sq(q, upper, lower, False, q.shape[1])
     return float(np.sqrt(lb[0]))
 
@@ -389,6 +391,8 @@ def _accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
     yflat, yoff, ylen = (xflat, xoff, xlen) if symmetric else _pack(y_tr)
     radii, x_ids, y_ids = _radius_table(window, xlen, ylen)
     ny = ylen.size
+    by_length = np.argsort(y_ids, kind="stable")  # by length, then index
+    bounds = np.searchsorted(y_ids[by_length], np.arange(radii.shape[1] + 1))
     if symmetric:
         suffix = np.cumsum(ylen[::-1])[::-1] - ylen  # sum of later lengths
         work = xlen * suffix
@@ -397,9 +401,9 @@ def _accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
     n_eff = effective_n_jobs(n_jobs)
     blocks = _row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
     parts = Parallel(n_jobs=n_jobs, prefer="threads")(
-        delayed(_k._cdist_block)(xflat, xoff, x_ids, yflat, yoff, y_ids,
-                                 radii, start, stop, symmetric, kind, weight,
-                                 _LANES)
+        delayed(_k._cdist_block)(xflat, xoff, x_ids, yflat, yoff, by_length,
+                                 bounds, radii, start, stop, symmetric, kind,
+                                 weight, _LANES)
         for start, stop in blocks)
     out = np.concatenate(parts) if parts else np.zeros((0, ny))
     if symmetric:
