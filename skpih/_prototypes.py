@@ -33,10 +33,10 @@ from ._validation import (
     QUATERNION_ORDERS,
     check_trajectories,
     to_user_order,
+    unwrap_array_like,
 )
 from .barycenters import dba, mean_trajectory
 from .clustering import dtw_kmeans
-from .preprocessing import _as_input
 
 __all__ = ["InconsistentVersionWarning"]
 
@@ -221,7 +221,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
 
     def _check_query(self, X):
         check_is_fitted(self)
-        X = _as_input(X)
+        X = unwrap_array_like(X)
         self._check_width(X)
         trajectories, _ = self._check_X(X)
         n_channels = trajectories[0].shape[1]
@@ -253,7 +253,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         self : object
             The fitted classifier.
         """
-        X = _as_input(X)
+        X = unwrap_array_like(X)
         trajectories, layout, y = self._check_X_y(X, y)
         return self._fit(X, trajectories, layout, y)
 
@@ -300,7 +300,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         self : object
             The updated classifier.
         """
-        X = _as_input(X)
+        X = unwrap_array_like(X)
         trajectories, layout, y = self._check_X_y(X, y)
         if classes is not None:
             unknown = np.setdiff1d(np.unique(y), np.asarray(classes))

@@ -25,6 +25,7 @@ Accepted inputs for a set of trajectories:
 from numbers import Integral, Real
 
 import numpy as np
+from scipy.sparse import issparse
 
 __all__ = [
     "LAYOUTS",
@@ -38,6 +39,7 @@ __all__ = [
     "to_user_order",
     "to_nan_padded",
     "check_window",
+    "unwrap_array_like",
 ]
 
 #: Accepted values of the ``layout`` argument.
@@ -176,6 +178,37 @@ def _as_float_array(obj, what):
     raise TypeError(f"{what} must hold real numbers, got dtype {arr.dtype}.")
 
 
+def unwrap_array_like(X, name="X"):
+    """Return arrays wrapped in other containers (pandas, ``__array__``) as ndarrays.
+
+    Lists, tuples and ndarrays are returned unchanged.
+
+    Parameters
+    ----------
+    X : object
+        The input.
+    name : str, default="X"
+        Name of the argument, used in error messages.
+
+    Returns
+    -------
+    X : object
+
+    Raises
+    ------
+    TypeError
+        If ``X`` is a sparse matrix.
+    """
+    if issparse(X):
+        raise TypeError(
+            f"{name} is a sparse matrix; sparse input is not supported, "
+            "trajectories must be dense arrays."
+        )
+    if not isinstance(X, (np.ndarray, list, tuple)) and hasattr(X, "__array__"):
+        return np.asarray(X)
+    return X
+
+
 def _strip_end_padding(arr, what):
     """Remove trailing all-NaN rows and reject any remaining non-finite."""
     finite_rows = np.isfinite(arr).all(axis=1)
@@ -282,6 +315,7 @@ def check_trajectories(
     _check_quaternion_order(quaternion_order)
     if layout not in LAYOUTS:
         raise ValueError(f"layout must be one of {LAYOUTS}, got {layout!r}.")
+    X = unwrap_array_like(X, name)
     if isinstance(X, (str, bytes, dict)) or X is None:
         raise TypeError(
             f"{name} must be a list of trajectories or an array, got "

@@ -10,7 +10,6 @@ ordinary scikit-learn pipelines on tabular univariate series.
 from numbers import Integral
 
 import numpy as np
-from scipy.sparse import issparse
 from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
@@ -21,6 +20,7 @@ from ._validation import (
     QUATERNION_ORDERS,
     check_trajectories,
     to_user_order,
+    unwrap_array_like,
 )
 from .quaternion import (
     _check_quaternions,
@@ -32,18 +32,6 @@ from .quaternion import (
 from .rbf import PARAMETRIZATIONS, _encode, _resample
 
 __all__ = ["RBFResampler", "RBFWeightEncoder", "QuaternionHemisphere"]
-
-
-def _as_input(X):
-    """Arrays wrapped in other containers (pandas, array-likes) as ndarrays."""
-    if issparse(X):
-        raise TypeError(
-            "X is a sparse matrix; sparse input is not supported, trajectories "
-            "must be dense arrays."
-        )
-    if not isinstance(X, (np.ndarray, list, tuple)) and hasattr(X, "__array__"):
-        return np.asarray(X)
-    return X
 
 
 def _is_univariate_table(X):
@@ -107,7 +95,7 @@ class _StatelessTransformer(_TrajectoryTransformer):
         self : object
             The transformer.
         """
-        self._check_X(_as_input(X), reset=True)
+        self._check_X(unwrap_array_like(X), reset=True)
         return self
 
     def transform(self, X):
@@ -132,7 +120,7 @@ class _StatelessTransformer(_TrajectoryTransformer):
         """
         if not hasattr(self, "n_channels_in_"):
             self._validate_params()
-        X = _as_input(X)
+        X = unwrap_array_like(X)
         trajectories, layout = self._check_X(X, reset=False)
         out = np.stack([self._transform_one(t, layout) for t in trajectories])
         if layout == "pose":
@@ -368,7 +356,7 @@ class QuaternionHemisphere(_TrajectoryTransformer):
         self : object
             The fitted transformer.
         """
-        trajectories, layout = self._check_X(_as_input(X), reset=True)
+        trajectories, layout = self._check_X(unwrap_array_like(X), reset=True)
         if layout != "pose":
             self.reference_ = None
             return self
@@ -411,7 +399,7 @@ class QuaternionHemisphere(_TrajectoryTransformer):
             Quaternions unit, continuous and in ``quaternion_order``.
         """
         check_is_fitted(self)
-        X = _as_input(X)
+        X = unwrap_array_like(X)
         trajectories, layout = self._check_X(X, reset=False)
         if layout == "pose":
             reference = self._internal(self.reference_)
