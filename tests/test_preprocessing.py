@@ -23,9 +23,6 @@ from skpih.rbf import rbf_decode, rbf_encode
 _COMMON_XFAIL = {
     "check_n_features_in": "n_features_in_ counts channels, not time steps",
     "check_n_features_in_after_fitting": "series of any length are accepted",
-    "check_complex_data": "the input converter raises TypeError for complex data",
-    "check_estimators_empty_data_messages": "message names the empty trajectory",
-    "check_fit2d_predict1d": "message states the accepted shapes instead",
 }
 _HEMISPHERE_XFAIL = {
     **_COMMON_XFAIL,
