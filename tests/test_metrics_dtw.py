@@ -13,9 +13,12 @@ from hypothesis.extra.numpy import arrays
 from tslearn.metrics import cdist_dtw as ts_cdist_dtw
 from tslearn.metrics import dtw as ts_dtw
 from tslearn.metrics import dtw_path as ts_dtw_path
+from tslearn.metrics._dtw import accumulated_matrix as ts_accumulated_matrix
+from tslearn.metrics._masks import sakoe_chiba_mask
 
 from skpih._validation import check_window
 from skpih.metrics import (
+    _kernels,
     cdist_dtw,
     dtw,
     dtw_path,
@@ -40,7 +43,7 @@ def _random_pose(rng, n):
     return np.hstack([rng.normal(size=(n, 3)).cumsum(axis=0), q])
 
 
-def _reference_qdtw(a, b, w, radius=-1):
+def _reference_qdtw(a, b, w, radius=-1, matrix=False):
     """Plain DP: ||dp||^2 + w * theta^2, theta = 2 acos(min(1, |<qa, qb>|))."""
     n, m = len(a), len(b)
     pos = ((a[:, None, :3] - b[None, :, :3]) ** 2).sum(axis=2)
@@ -59,7 +62,7 @@ def _reference_qdtw(a, b, w, radius=-1):
                     continue
             acc[i + 1, j + 1] = cost[i, j] + min(acc[i, j], acc[i, j + 1],
                                                  acc[i + 1, j])
-    return np.sqrt(acc[n, m])
+    return acc[1:, 1:] if matrix else np.sqrt(acc[n, m])
 
 
 WINDOWS = [None, 0, 1, 3, 0.1, 0.5, 1.0, 50]
@@ -152,6 +155,27 @@ def test_cdist_symmetric_zero_diagonal_and_padding():
     for i, x in enumerate(X):
         padded[i, :len(x)] = x
     assert np.array_equal(cdist_dtw(padded), D)
+
+
+@pytest.mark.parametrize("window", [None, 0, 2, 0.5])
+def test_private_cost_matrices(window):
+    # the kernels the barycenters build on: whole matrices, inf off the band
+    rng = np.random.default_rng(6)
+    for n, m in ((1, 1), (1, 9), (9, 1), (7, 12), (12, 7), (10, 10)):
+        a, b = rng.normal(size=(n, 3)), rng.normal(size=(m, 3))
+        radius = check_window(window, n, m)
+        mask = (sakoe_chiba_mask(n, m, radius) if radius >= 0
+                else np.ones((n, m), dtype=bool))
+        expected = ts_accumulated_matrix(a, b, mask)
+        got = _kernels._acc_cost_sqeuclidean(a, b, radius)
+        np.testing.assert_allclose(got, expected, rtol=RTOL, atol=0)
+        assert np.array_equal(np.isinf(got), ~mask)
+        path = [tuple(p) for p in _kernels._backtrack(got).tolist()]
+        assert path == ts_dtw_path(a, b, **_ts_kwargs(window, n, m))[0]
+        pa, pb = _random_pose(rng, n), _random_pose(rng, m)
+        got = _kernels._acc_cost_pose(pa, pb, radius, 0.4)
+        expected = _reference_qdtw(pa, pb, 0.4, radius, matrix=True)
+        np.testing.assert_allclose(got, expected, rtol=RTOL, atol=1e-12)
 
 
 # ---------------------------------------------------------------------------

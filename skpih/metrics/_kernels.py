@@ -45,15 +45,6 @@ def _band(i, n, m, radius):
     return lo, hi
 
 
-@njit(cache=True, nogil=True)
-def _sqeuclidean(a, i, b, j):
-    c = 0.0
-    for k in range(a.shape[1]):
-        diff = a[i, k] - b[j, k]
-        c += diff * diff
-    return c
-
-
 # arctan on [0, 1] as in Cephes (range reduction at 0.66, rational
 # approximation, ~1 ulp): branch-free, so diagonal loops stay vectorised
 _ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1,
@@ -92,122 +83,6 @@ def _angle_sq_from_chords(dm, dp):
     """
     theta = 4.0 * _atan01(np.sqrt(dm / dp))
     return theta * theta
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _quat_angle_sq(a, i, b, j):
-    """Squared geodesic angle between the quaternions of a[i] and b[j]."""
-    dot = 0.0
-    for k in range(3, 7):
-        dot += a[i, k] * b[j, k]
-    s = 1.0 if dot >= 0.0 else -1.0
-    dm = 0.0
-    dp = 0.0
-    for k in range(3, 7):
-        u = a[i, k] - s * b[j, k]
-        v = a[i, k] + s * b[j, k]
-        dm += u * u
-        dp += v * v
-    return _angle_sq_from_chords(dm, dp)
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _pose_cost(a, i, b, j, orientation_weight):
-    c = 0.0
-    for k in range(3):
-        diff = a[i, k] - b[j, k]
-        c += diff * diff
-    return c + orientation_weight * _quat_angle_sq(a, i, b, j)
-
-
-# ---------------------------------------------------------------------------
-# full accumulated cost matrices (for paths and DBA)
-# ---------------------------------------------------------------------------
-
-
-@njit(cache=True, nogil=True)
-def _acc_cost_sqeuclidean(a, b, radius):
-    """Accumulated cost matrix ``(n, m)`` of DTW, ``inf`` outside the band."""
-    n, m = a.shape[0], b.shape[0]
-    acc = np.full((n, m), _INF)
-    for i in range(n):
-        lo, hi = _band(i, n, m, radius)
-        for j in range(lo, hi + 1):
-            c = _sqeuclidean(a, i, b, j)
-            if i == 0 and j == 0:
-                best = 0.0
-            else:
-                best = _INF
-                if i > 0 and j > 0:
-                    best = acc[i - 1, j - 1]
-                if i > 0 and acc[i - 1, j] < best:
-                    best = acc[i - 1, j]
-                if j > 0 and acc[i, j - 1] < best:
-                    best = acc[i, j - 1]
-            acc[i, j] = c + best
-    return acc
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _acc_cost_pose(a, b, radius, orientation_weight):
-    """Accumulated cost matrix ``(n, m)`` of QDTW, ``inf`` outside the band.
-
-    ``a`` and ``b`` are poses with scalar-first unit quaternions in channels
-    3 to 6; the local cost is ``||p_a - p_b||**2 + w * theta**2``.
-    """
-    n, m = a.shape[0], b.shape[0]
-    acc = np.full((n, m), _INF)
-    for i in range(n):
-        lo, hi = _band(i, n, m, radius)
-        for j in range(lo, hi + 1):
-            c = _pose_cost(a, i, b, j, orientation_weight)
-            if i == 0 and j == 0:
-                best = 0.0
-            else:
-                best = _INF
-                if i > 0 and j > 0:
-                    best = acc[i - 1, j - 1]
-                if i > 0 and acc[i - 1, j] < best:
-                    best = acc[i - 1, j]
-                if j > 0 and acc[i, j - 1] < best:
-                    best = acc[i, j - 1]
-            acc[i, j] = c + best
-    return acc
-
-
-@njit(cache=True, nogil=True)
-def _backtrack(acc):
-    """Optimal path ``(k, 2)`` through an accumulated cost matrix.
-
-    Same tie-breaking as tslearn: from ``(i, j)`` step to the first minimum
-    of ``(acc[i-1, j-1], acc[i-1, j], acc[i, j-1])``.
-    """
-    n, m = acc.shape
-    path = np.empty((n + m - 1, 2), dtype=np.int64)
-    i, j = n - 1, m - 1
-    k = 0
-    path[0, 0] = i
-    path[0, 1] = j
-    while i > 0 or j > 0:
-        if i == 0:
-            j -= 1
-        elif j == 0:
-            i -= 1
-        else:
-            diag = acc[i - 1, j - 1]
-            up = acc[i - 1, j]
-            left = acc[i, j - 1]
-            if diag <= up and diag <= left:
-                i -= 1
-                j -= 1
-            elif up <= left:
-                i -= 1
-            else:
-                j -= 1
-        k += 1
-        path[k, 0] = i
-        path[k, 1] = j
-    return path[k::-1].copy()
 
 
 # ---------------------------------------------------------------------------
@@ -261,7 +136,7 @@ def _diag_cost(kind, at, br, lo, cnt, off, weight, cost):
             diff = x[t] - y[t]
             c[t] += diff * diff
     if kind == _POSE:
-        # same operations as _quat_angle_sq, one channel at a time
+        # chords |q_a - s q_b|, |q_a + s q_b| with s = sign(<q_a, q_b>)
         sgn, dm, dp = cost[1], cost[2], cost[3]
         for t in range(cnt):
             sgn[t] = 0.0
@@ -478,6 +353,108 @@ def _cdist_block(xflat, xoff, xlen_id, yflat, yoff, by_length, bounds, radii,
                     out[i - start, by_length[c0 + t]] = total
                 c0 = c1
     return out
+
+
+# ---------------------------------------------------------------------------
+# full accumulated cost matrices (for paths and DBA)
+# ---------------------------------------------------------------------------
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _acc_cost(a, b, radius, kind, weight):
+    """Accumulated cost matrix ``(n, m)``, ``inf`` outside the band.
+
+    The same anti-diagonal sweep as :func:`_diag_core` (``lanes=1``), each
+    diagonal stored into the matrix as it is computed.
+    """
+    n0, m0 = a.shape[0], b.shape[0]
+    acc = np.empty((n0, m0))
+    for i in range(n0):
+        lo, hi = _band(i, n0, m0, radius)
+        for j in range(lo):
+            acc[i, j] = _INF
+        for j in range(hi + 1, m0):
+            acc[i, j] = _INF
+    swap = n0 > m0
+    if swap:
+        a, b = b, a
+    n, m = a.shape[0], b.shape[0]
+    one = np.zeros(1, dtype=np.int64)
+    at = _lanes_layout(a, one, n, False)
+    br = _lanes_layout(b, one, m, True)
+    cost = np.empty((4, n + 1))
+    d0 = np.full(n + 2, _INF)
+    d1 = np.full(n + 2, _INF)
+    d2 = np.full(n + 2, _INF)
+    d0[0] = 0.0
+    for k in range(n + m - 1):
+        ilo, ihi = _diag_range(k, n, m, radius)
+        cnt = max(ihi - ilo + 1, 0)
+        d2[ilo] = _INF
+        d2[ihi + 2] = _INF
+        _diag_cost(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight, cost)
+        _diag_step(cost[0, :cnt], d0[ilo:ilo + cnt], d1[ilo:ilo + cnt],
+                   d1[ilo + 1:ilo + 1 + cnt], d2[ilo + 1:ilo + 1 + cnt])
+        if swap:
+            for t in range(cnt):
+                acc[k - ilo - t, ilo + t] = d2[ilo + 1 + t]
+        else:
+            for t in range(cnt):
+                acc[ilo + t, k - ilo - t] = d2[ilo + 1 + t]
+        d0, d1, d2 = d1, d2, d0
+    return acc
+
+
+@njit(cache=True, nogil=True)
+def _acc_cost_sqeuclidean(a, b, radius):
+    """Accumulated cost matrix ``(n, m)`` of DTW, ``inf`` outside the band."""
+    return _acc_cost(a, b, radius, _DEPENDENT, 0.0)
+
+
+@njit(cache=True, nogil=True)
+def _acc_cost_pose(a, b, radius, orientation_weight):
+    """Accumulated cost matrix ``(n, m)`` of QDTW, ``inf`` outside the band.
+
+    ``a`` and ``b`` are poses with scalar-first unit quaternions in channels
+    3 to 6; the local cost is ``||p_a - p_b||**2 + w * theta**2``, see
+    :func:`_angle_sq_from_chords`.
+    """
+    return _acc_cost(a, b, radius, _POSE, orientation_weight)
+
+
+@njit(cache=True, nogil=True)
+def _backtrack(acc):
+    """Optimal path ``(k, 2)`` through an accumulated cost matrix.
+
+    Same tie-breaking as tslearn: from ``(i, j)`` step to the first minimum
+    of ``(acc[i-1, j-1], acc[i-1, j], acc[i, j-1])``.
+    """
+    n, m = acc.shape
+    path = np.empty((n + m - 1, 2), dtype=np.int64)
+    i, j = n - 1, m - 1
+    k = 0
+    path[0, 0] = i
+    path[0, 1] = j
+    while i > 0 or j > 0:
+        if i == 0:
+            j -= 1
+        elif j == 0:
+            i -= 1
+        else:
+            diag = acc[i - 1, j - 1]
+            up = acc[i - 1, j]
+            left = acc[i, j - 1]
+            if diag <= up and diag <= left:
+                i -= 1
+                j -= 1
+            elif up <= left:
+                i -= 1
+            else:
+                j -= 1
+        k += 1
+        path[k, 0] = i
+        path[k, 1] = j
+    return path[k::-1].copy()
 
 
 # ---------------------------------------------------------------------------
