@@ -165,6 +165,20 @@ def _check_configurations(configurations, name="configurations"):
     return {n: defaults[n] for n in names}
 
 
+def _check_results(results, columns, producer):
+    """Check that ``results`` is a DataFrame made by ``producer``."""
+    if not isinstance(results, pd.DataFrame):
+        raise TypeError(
+            f"results must be the pandas DataFrame of {producer}, got "
+            f"{type(results).__name__}."
+        )
+    missing = [c for c in columns if c not in results.columns]
+    if missing:
+        raise ValueError(
+            f"results lacks the columns {missing} of {producer}."
+        )
+
+
 def _check_int(value, name, minimum):
     if isinstance(value, bool) or not isinstance(value, Integral):
         raise TypeError(f"{name} must be an int, got {type(value).__name__}.")
@@ -250,6 +264,11 @@ def stratified_splits(y, n_repeats=20, train_size=7, random_state=0):
     n_repeats = _check_int(n_repeats, "n_repeats", 1)
     train_size = _check_int(train_size, "train_size", 1)
     y = np.asarray(y)
+    if y.ndim != 1:
+        raise ValueError(f"y must be 1-D (one label per sample), got shape "
+                         f"{y.shape}.")
+    if y.size == 0:
+        raise ValueError("y is empty: give at least one labelled sample.")
     classes, y_index, counts = np.unique(
         y, return_inverse=True, return_counts=True
     )
@@ -499,6 +518,8 @@ def summarize_classification(results):
        accuracy_mean  accuracy_std  paper_accuracy
     0           0.75        0.3536             1.0
     """
+    _check_results(results, _DESCRIPTION_COLUMNS + ["accuracy"],
+                   "run_classification")
     grouped = results.groupby(_DESCRIPTION_COLUMNS, sort=False,
                               dropna=False)["accuracy"]
     summary = grouped.agg(
@@ -635,6 +656,9 @@ def summarize_novelty(results):
        n_held_out  auc_mean  auc_std  detection_rate  false_alarm_rate
     0           2       0.9   0.1414            0.75              0.25
     """
+    _check_results(results, _DESCRIPTION_COLUMNS + [
+        "n_known", "n_novel", "auc", "detection_rate", "false_alarm_rate"],
+        "run_novelty")
     frame = results.assign(
         novel_flagged=results["detection_rate"] * results["n_novel"],
         known_flagged=results["false_alarm_rate"] * results["n_known"],
@@ -684,6 +708,18 @@ def format_markdown(results):
         A markdown document: the data source and settings, the accuracy
         table next to the paper's values and the novelty table.
     """
+    keys = ("settings", "classification_summary", "novelty_summary")
+    if not isinstance(results, dict):
+        raise TypeError(
+            f"results must be the dict returned by reproduce, got "
+            f"{type(results).__name__}."
+        )
+    missing = [key for key in keys if key not in results]
+    if missing:
+        raise ValueError(
+            f"results lacks the keys {missing} of the dict returned by "
+            f"reproduce."
+        )
     settings = results["settings"]
     cls = results["classification_summary"]
     nov = results["novelty_summary"]

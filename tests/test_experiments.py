@@ -332,3 +332,19 @@ def test_bad_arguments(data):
         run_novelty(one_type, train_size=TRAIN_SIZE)
     with pytest.raises(ValueError, match="needs train_size >= 2, got 1"):
         run_novelty(data, train_size=1)
+
+
+def test_bad_results_tables():
+    with pytest.raises(ValueError, match="y must be 1-D"):
+        stratified_splits(np.zeros((4, 2)), train_size=1)
+    with pytest.raises(ValueError, match="y is empty"):
+        stratified_splits([])
+    for function in (summarize_classification, summarize_novelty):
+        with pytest.raises(TypeError, match="results must be the pandas"):
+            function("abc")
+        with pytest.raises(ValueError, match="results lacks the columns"):
+            function(pd.DataFrame({"configuration": ["a"]}))
+    with pytest.raises(TypeError, match="results must be the dict"):
+        format_markdown("abc")
+    with pytest.raises(ValueError, match="results lacks the keys"):
+        format_markdown({})
