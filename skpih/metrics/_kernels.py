@@ -122,8 +122,8 @@ def _diag_cost(kind, at, br, lo, cnt, off, weight, cost):
     """Local costs of ``cnt`` flat cells of a diagonal into ``cost[0, :cnt]``.
 
     The cells are ``at[:, lo:lo + cnt]`` against ``br[:, off:off + cnt]``.
-    ``_DEPENDENT`` and ``_POSE`` only (``_PER_CHANNEL`` fuses its cost into
-    :func:`_diag_step_1d`); ``cost[1:4]`` is scratch.
+    ``_DEPENDENT`` or ``_POSE`` (``_PER_CHANNEL`` runs as ``_DEPENDENT`` on
+    one channel per lane, see :func:`_dtw_lanes`); ``cost[1:4]`` is scratch.
     """
     c = cost[0]
     n_pos = at.shape[0] if kind == _DEPENDENT else 3
@@ -175,7 +175,11 @@ def _diag_step(cost, diag, up, left, out):
 
 @njit(cache=True, nogil=True)
 def _diag_step_1d(x, y, diag, up, left, out):
-    """``out[t] = (x[t] - y[t])**2 + min(diag[t], up[t], left[t])``."""
+    """``out[t] = (x[t] - y[t])**2 + min(diag[t], up[t], left[t])``.
+
+    :func:`_diag_cost` and :func:`_diag_step` in one loop, for one channel
+    (the same operations: ``0.0 + diff**2`` is ``diff**2``).
+    """
     for t in range(x.shape[0]):
         u = diag[t]
         v = up[t]
@@ -187,120 +191,138 @@ def _diag_step_1d(x, y, diag, up, left, out):
 
 
 @njit(cache=True, nogil=True)
-def _range_min(x):
-    """Minimum of a 1-D array with four independent accumulators."""
-    m0 = m1 = m2 = m3 = _INF
-    n4 = x.shape[0] - x.shape[0] % 4
-    for t in range(0, n4, 4):
-        m0 = min(m0, x[t])
-        m1 = min(m1, x[t + 1])
-        m2 = min(m2, x[t + 2])
-        m3 = min(m3, x[t + 3])
-    for t in range(n4, x.shape[0]):
-        m0 = min(m0, x[t])
-    return min(min(m0, m1), min(m2, m3))
+def _lane_mins(x, lanes, mins):
+    """``mins[l] = min(mins[l], x[t])`` over the cells ``t`` of lane ``l``."""
+    for p in range(x.shape[0] // lanes):
+        for t in range(lanes):
+            v = x[p * lanes + t]
+            mins[t] = v if v < mins[t] else mins[t]
 
 
 @njit(cache=True, nogil=True)
-def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight):
-    """Anti-diagonal DTW of ``lanes`` pairs of lengths ``(n, m)``, n <= m.
+def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight, group):
+    """Anti-diagonal DTW of ``lanes`` independent recurrences, n <= m.
 
     ``at`` is ``(d, n * lanes)``: sample ``i`` of the shorter series of lane
     ``l`` at column ``i * lanes + l``; ``br`` is ``(d, m * lanes)`` with the
-    longer series reversed: sample ``j`` at ``(m - 1 - j) * lanes + l``. The
-    lanes are independent pairs computed together, so every diagonal is one
-    long contiguous loop (``lanes=1``: one pair).
+    longer series reversed: sample ``j`` at ``(m - 1 - j) * lanes + l``. All
+    lanes share lengths and band and are computed together, so every
+    diagonal is one long contiguous loop. ``kind`` is ``_DEPENDENT`` or
+    ``_POSE``.
 
-    Returns ``(q, lanes)`` accumulated costs, ``q = d`` for ``_PER_CHANNEL``
-    and 1 otherwise. ``threshold``: early abandoning, every entry is inf
-    once the sum over ``q`` of the smallest cost on two consecutive
-    diagonals (every path crosses one of them; costs only grow along a
-    path) exceeds it; ``np.inf`` never abandons.
+    Returns the ``(lanes,)`` accumulated costs. Early abandoning: consecutive
+    runs of ``group`` lanes form one distance (their costs are summed by the
+    caller, in lane order); as soon as, for every group, the sum of its
+    lanes' smallest cost on two consecutive diagonals exceeds ``threshold``
+    (every path crosses one of them and costs only grow along a path) every
+    entry is inf. ``np.inf`` never abandons.
     """
     L = lanes
-    q = at.shape[0] if kind == _PER_CHANNEL else 1
     cost = np.empty((4, (n + 1) * L))
-    d0 = np.full((q, (n + 2) * L), _INF)
-    d1 = np.full((q, (n + 2) * L), _INF)
-    d2 = np.full((q, (n + 2) * L), _INF)
-    for r in range(q):
-        for t in range(L):
-            d0[r, t] = 0.0
+    d0 = np.full((n + 2) * L, _INF)
+    d1 = np.full((n + 2) * L, _INF)
+    d2 = np.full((n + 2) * L, _INF)
+    for t in range(L):
+        d0[t] = 0.0
+    univariate = kind == _DEPENDENT and at.shape[0] == 1
     abandon = threshold < _INF
     abandoned = False
+    mins = np.empty(L)
     for k in range(n + m - 1):
         ilo, ihi = _diag_range(k, n, m, radius)
         cnt = max(ihi - ilo + 1, 0) * L
         lo = ilo * L
-        off = (m - 1 - k + ilo) * L
         hi = (ihi + 2) * L
-        for r in range(q):
-            for t in range(L):
-                d2[r, lo + t] = _INF
-                d2[r, hi + t] = _INF
-        if kind == _PER_CHANNEL:
-            for r in range(q):
-                _diag_step_1d(at[r, lo:lo + cnt], br[r, off:off + cnt],
-                              d0[r, lo:lo + cnt], d1[r, lo:lo + cnt],
-                              d1[r, lo + L:lo + L + cnt],
-                              d2[r, lo + L:lo + L + cnt])
+        for t in range(L):
+            d2[lo + t] = _INF
+            d2[hi + t] = _INF
+        off = (m - 1 - k + ilo) * L
+        if univariate:
+            _diag_step_1d(at[0, lo:lo + cnt], br[0, off:off + cnt],
+                          d0[lo:lo + cnt], d1[lo:lo + cnt],
+                          d1[lo + L:lo + L + cnt], d2[lo + L:lo + L + cnt])
         else:
             _diag_cost(kind, at, br, lo, cnt, off, weight, cost)
-            _diag_step(cost[0, :cnt], d0[0, lo:lo + cnt], d1[0, lo:lo + cnt],
-                       d1[0, lo + L:lo + L + cnt], d2[0, lo + L:lo + L + cnt])
+            _diag_step(cost[0, :cnt], d0[lo:lo + cnt], d1[lo:lo + cnt],
+                       d1[lo + L:lo + L + cnt], d2[lo + L:lo + L + cnt])
         if abandon and (k & 3) == 3:
             lo1, hi1 = _diag_range(k - 1, n, m, radius)
-            total = 0.0
-            for r in range(q):
-                total += min(_range_min(d2[r, lo + L:lo + L + cnt]),
-                             _range_min(d1[r, (lo1 + 1) * L:(hi1 + 2) * L]))
-            if total > threshold:
-                abandoned = True
+            mins[:] = _INF
+            _lane_mins(d2[lo + L:lo + L + cnt], L, mins)
+            _lane_mins(d1[(lo1 + 1) * L:(hi1 + 2) * L], L, mins)
+            abandoned = True
+            for g in range(0, L, group):
+                total = 0.0
+                for t in range(g, g + group):
+                    total += mins[t]
+                if total <= threshold:
+                    abandoned = False
+            if abandoned:
                 break
         d0, d1, d2 = d1, d2, d0
-    out = np.empty((q, L))
-    for r in range(q):
-        for t in range(L):
-            out[r, t] = _INF if abandoned else d1[r, n * L + t]
+    out = np.empty(L)
+    for t in range(L):
+        out[t] = _INF if abandoned else d1[n * L + t]
     return out
 
 
 @njit(cache=True, nogil=True)
-def _lanes_layout(flat, starts, n, reverse):
-    """Channel-major lane layout ``(d, n * lanes)`` of equal-length series.
+def _lanes_layout(flat, starts, n, reverse, channel_lanes):
+    """Channel-major lane layout of equal-length series.
 
-    Lane ``l`` is ``flat[starts[l]:starts[l] + n]``, reversed in time if
-    ``reverse``.
+    Series ``l`` is ``flat[starts[l]:starts[l] + n]``, reversed in time if
+    ``reverse``. Returns ``(d, n * L)`` with sample ``i`` of series ``l`` at
+    column ``i * L + l`` or, with ``channel_lanes``, ``(1, n * L * d)``
+    with channel ``ch`` of that sample at ``(i * L + l) * d + ch``: every
+    channel its own lane (one 1-D recurrence per channel).
     """
     L = starts.shape[0]
     d = flat.shape[1]
-    out = np.empty((d, n * L))
+    if channel_lanes:
+        out = np.empty((1, n * L * d))
+    else:
+        out = np.empty((d, n * L))
     for l in range(L):
         s = starts[l]
         for i in range(n):
             src = s + (n - 1 - i if reverse else i)
             for ch in range(d):
-                out[ch, i * L + l] = flat[src, ch]
+                if channel_lanes:
+                    out[0, (i * L + l) * d + ch] = flat[src, ch]
+                else:
+                    out[ch, i * L + l] = flat[src, ch]
     return out
 
 
 @njit(cache=True, nogil=True)
 def _dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
-    """Accumulated costs ``(q, lanes)`` of ``a`` against several series.
+    """Accumulated costs ``(q, L)`` of ``a`` against ``L`` series.
 
-    The series are ``flat[starts[l]:starts[l] + m]``, all of length ``m``;
-    ``a`` is repeated in every lane.
+    The series are ``flat[starts[l]:starts[l] + m]``, all of length ``m``.
+    ``q = d`` for ``_PER_CHANNEL`` (one 1-D DTW per channel, each channel
+    in its own lane of :func:`_diag_core`) and 1 otherwise.
     """
     n = a.shape[0]
     L = starts.shape[0]
+    per_channel = kind == _PER_CHANNEL
+    q = a.shape[1] if per_channel else 1
+    core_kind = _DEPENDENT if per_channel else kind
     copies = np.zeros(L, dtype=np.int64)
     if n <= m:
-        at = _lanes_layout(a, copies, n, False)
-        br = _lanes_layout(flat, starts, m, True)
-        return _diag_core(at, br, n, m, L, radius, threshold, kind, weight)
-    at = _lanes_layout(flat, starts, m, False)
-    br = _lanes_layout(a, copies, n, True)
-    return _diag_core(at, br, m, n, L, radius, threshold, kind, weight)
+        at = _lanes_layout(a, copies, n, False, per_channel)
+        br = _lanes_layout(flat, starts, m, True, per_channel)
+        res = _diag_core(at, br, n, m, L * q, radius, threshold, core_kind,
+                         weight, q)
+    else:
+        at = _lanes_layout(flat, starts, m, False, per_channel)
+        br = _lanes_layout(a, copies, n, True, per_channel)
+        res = _diag_core(at, br, m, n, L * q, radius, threshold, core_kind,
+                         weight, q)
+    out = np.empty((q, L))
+    for l in range(L):
+        for r in range(q):
+            out[r, l] = res[l * q + r]
+    return out
 
 
 @njit(cache=True, nogil=True)
@@ -364,7 +386,7 @@ def _cdist_block(xflat, xoff, xlen_id, yflat, yoff, by_length, bounds, radii,
 def _acc_cost(a, b, radius, kind, weight):
     """Accumulated cost matrix ``(n, m)``, ``inf`` outside the band.
 
-    The same anti-diagonal sweep as :func:`_diag_core` (``lanes=1``), each
+    The same anti-diagonal sweep as :func:`_diag_core` (one lane), each
     diagonal stored into the matrix as it is computed.
     """
     n0, m0 = a.shape[0], b.shape[0]
@@ -380,8 +402,8 @@ def _acc_cost(a, b, radius, kind, weight):
         a, b = b, a
     n, m = a.shape[0], b.shape[0]
     one = np.zeros(1, dtype=np.int64)
-    at = _lanes_layout(a, one, n, False)
-    br = _lanes_layout(b, one, m, True)
+    at = _lanes_layout(a, one, n, False, False)
+    br = _lanes_layout(b, one, m, True, False)
     cost = np.empty((4, n + 1))
     d0 = np.full(n + 2, _INF)
     d1 = np.full(n + 2, _INF)
