@@ -75,7 +75,6 @@ sphinx_gallery_conf = {
     "ignore_pattern": r"__init__\.py",
     "doc_module": ("skpih",),
     "backreferences_dir": str(HERE / "generated" / "backreferences"),
-    "reference_url": {"skpih": None},
     "download_all_examples": False,
     "abort_on_example_error": False,
     "only_warn_on_example_error": False,

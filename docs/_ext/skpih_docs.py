@@ -34,18 +34,27 @@ _ADORNMENTS = "~^\"'+"
 
 
 def _inline(text):
-    """Convert Markdown inline markup to reStructuredText."""
+    """Convert Markdown inline markup (code, links) to reStructuredText."""
     parts = re.split(r"(`[^`]+`)", text)
     out = []
-    for part in parts:
-        if part.startswith("`") and part.endswith("`") and len(part) > 1:
-            out.append(f"``{part[1:-1]}``")
-            continue
-        part = re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r"`\1 <\2>`__", part)
-        out.append(part)
-    text = "".join(out)
-    # reST needs whitespace or punctuation around inline markup
-    return re.sub(r"``(?=\w)", r"``\\ ", re.sub(r"(?<=\w)``", r"\\ ``", text))
+    for k, part in enumerate(parts):
+        if k % 2:  # a code span
+            before = "\\ " if out and re.search(r"\w$", out[-1]) else ""
+            after = "\\ " if k + 1 < len(parts) and re.match(r"\w", parts[k + 1]) else ""
+            out.append(f"{before}``{part[1:-1]}``{after}")
+        else:
+            out.append(re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r"`\1 <\2>`__", part))
+    return "".join(out)
+
+
+def _cell(text):
+    """A table cell: inline markup converted, list markers escaped."""
+    text = _inline(text)
+    if not text:
+        return " "
+    if re.match(r"^([-*+]|\d+[.)]|#\.)(\s|$)", text):
+        return "\\" + text
+    return text
 
 
 def _split_row(line):
@@ -103,9 +112,9 @@ def markdown_to_rst(text, md_dir, src_dir):
                 i += 1
             out += ["", ".. list-table::", "   :header-rows: 1", ""]
             for row in [header] + rows:
-                row = (row + [""] * len(header))[: len(header)]
-                out.append(f"   * - {_inline(row[0]) or ' '}")
-                out += [f"     - {_inline(cell) or ' '}" for cell in row[1:]]
+                row = [_cell(c) for c in (row + [""] * len(header))[: len(header)]]
+                out.append(f"   * - {row[0]}")
+                out += [f"     - {cell}" for cell in row[1:]]
             out.append("")
             continue
         elif line.startswith(">"):
