@@ -305,7 +305,28 @@ def test_dtw_properties(pair, window):
     assert d_ab == dtw(b, a, window=window)
     assert dtw(a, a, window=window) == 0.0
     assert lb_keogh(a, b, window=window) <= d_ab
-    assert dtw_per_axis(a, b, window=window) >= 0
+    per_axis = dtw_per_axis(a, b, window=window)
+    assert per_axis >= 0 and per_axis == dtw_per_axis(b, a, window=window)
+    assert dtw_per_axis(a, a, window=window) == 0.0
+
+
+def test_input_dtypes_and_memory_layouts():
+    rng = np.random.default_rng(12)
+    a, b = rng.normal(size=(9, 3)), rng.normal(size=(40, 6))[::2, ::2]
+    expected = ts_dtw(a, b)
+    ro = a.copy()
+    ro.flags.writeable = False
+    assert not b.flags.c_contiguous
+    for x in (a, ro, np.asfortranarray(a)):
+        assert dtw(x, b) == pytest.approx(expected, rel=RTOL)
+    ints = rng.integers(-5, 5, size=(7, 2))
+    assert dtw(ints, ints[::-1]) == pytest.approx(
+        ts_dtw(ints.astype(float), ints[::-1].astype(float)), rel=RTOL)
+    f32 = a.astype(np.float32)
+    assert dtw(f32, b) == pytest.approx(ts_dtw(f32.astype(float), b),
+                                        rel=RTOL)
+    np.testing.assert_allclose(cdist_dtw([ro, b]), cdist_dtw([a, b]),
+                               rtol=0, atol=0)
 
 
 @settings(max_examples=40, deadline=None)
