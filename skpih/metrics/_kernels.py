@@ -98,10 +98,13 @@ def _angle_sq_from_chords(dm, dp):
 # diagonals read nothing stale (both range limits grow by at most one per
 # diagonal). Local costs are computed first for the whole diagonal from
 # channel-major copies, ``b`` reversed so that both reads are contiguous.
+# Independent recurrences with the same lengths and band share one sweep as
+# interleaved *lanes* (cell ``p`` of lane ``l`` at ``p * lanes + l``): up to
+# 8 pairs of a distance matrix, or the channels of per-axis DTW.
 #
 # kinds of local cost
 _DEPENDENT = 0  # sum over channels of squared differences (one recurrence)
-_PER_CHANNEL = 1  # one squared difference and one recurrence per channel
+_PER_CHANNEL = 1  # one 1-D recurrence per channel (each in its own lane)
 _POSE = 2  # ||p_a - p_b||**2 + w * theta(q_a, q_b)**2 (one recurrence)
 
 
