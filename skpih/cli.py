@@ -50,7 +50,7 @@ def build_parser():
     --------
     >>> args = build_parser().parse_args(["reproduce", "--repeats", "3"])
     >>> args.command, args.repeats, args.seed, args.jobs
-    ('reproduce', 3, 0, 1)
+    ('reproduce', 3, 0, -1)
     """
     parser = argparse.ArgumentParser(
         prog="skpih",
@@ -87,9 +87,9 @@ def build_parser():
                            help="random seed (default 0)")
     reproduce.add_argument("--out", metavar="DIR", default="skpih-results",
                            help="output directory (default ./skpih-results)")
-    reproduce.add_argument("--jobs", metavar="J", type=_jobs, default=1,
-                           help="parallel workers (default 1; -1 = all "
-                                "cores)")
+    reproduce.add_argument("--jobs", metavar="J", type=_jobs, default=-1,
+                           help="parallel worker threads (default -1 = all "
+                                "cores; 1 = serial)")
     return parser
 
 
