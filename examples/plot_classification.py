@@ -48,7 +48,10 @@ print(dtw_pipeline)
 # Cross-validation
 # ----------------
 # Three stratified folds: each fold trains on 6 or 7 corrections per type and
-# tests on the other 3 or 4, close to the paper's 7/3 split.
+# tests on the other 3 or 4, close to the paper's 7/3 split. The classifier
+# re-encodes its 150-waypoint input with the same 25 kernels at the same path
+# parameters, which reproduces it exactly (to rounding): a decoded path lies
+# in the span of the kernels, so resampling twice is resampling once.
 cv = StratifiedKFold(n_splits=3, shuffle=True, random_state=0)
 scores = {
     "DBA + per-axis DTW (Eq. 3)": cross_val_score(dtw_pipeline, X, y, cv=cv),
@@ -69,20 +72,26 @@ fig.tight_layout()
 # -------------------------
 # ``cross_val_predict`` gives every correction the prediction of the fold in
 # which it was held out.
-predicted = cross_val_predict(rbf_pipeline, X, y, cv=cv)
+predicted = cross_val_predict(dtw_pipeline, X, y, cv=cv)
 fig, ax = plt.subplots(figsize=(8, 7))
 ConfusionMatrixDisplay.from_predictions(y, predicted, ax=ax, colorbar=False,
                                         xticks_rotation=90)
-ax.set_title("RBF-weight classifier, cross-validated predictions")
+ax.set_title("DBA + per-axis DTW, cross-validated predictions")
 fig.tight_layout()
 
 for name, values in scores.items():
     print(f"{name}: accuracy {values.mean():.3f} +- {values.std():.3f}")
 
 # %%
-# On the simulated data, as on the paper's recordings, the per-axis DTW
-# pipeline classifies the held-out corrections better than the RBF-weight
-# measure, whose mistakes the confusion matrix shows: the weights compare the
-# paths kernel by kernel at equal path parameters, so two corrections of one
-# type that lift the peg at different moments differ as much as corrections
-# of different types.
+# On the simulated data the ranking of the paper (per-axis DTW 97-100 %, RBF
+# weights 72-75 %) does not hold: the RBF-weight measure, which compares the
+# orientations too, does better than Eq. 3, which compares positions only.
+# The confusion matrix shows why. The recorded frame is the flange, a peg
+# length above the tip: a rotation about the peg axis does not move it, so
+# ``x+10_y+10_rx0_ry0_rz-10`` and ``x+10_y+10_rx0_ry0_rz0`` start from the same
+# flange position, and a 10 degree tilt moves it by about 17 mm, so that the
+# flange of ``x+10_y0_rx0_ry-10_rz0`` starts a few millimetres from that of
+# ``x-10_y0_rx0_ry0_rz+10``. Eq. 3 confuses exactly these pairs.
+# :ref:`reproducing` discusses the difference from the paper, and QDTW
+# (``DBAPrototypeClassifier(metric="qdtw")``) adds the orientation to the DTW
+# alignment.

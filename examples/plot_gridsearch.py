@@ -76,9 +76,12 @@ fig.tight_layout()
 print(f"best parameters {search.best_params_}, accuracy {search.best_score_:.3f}")
 
 # %%
-# A fixed threshold of 5 mm (the per-axis DTW is in metres) is tighter than
-# the distances of many held-out corrections to their own prototype, so it
-# rejects known corrections and costs accuracy. The learned ``"auto"``
-# thresholds (a quantile of leave-one-out distances, with a margin) reject
-# few known corrections. The number of kernels matters little for this
-# measure once the prototypes keep the shape of the motion.
+# The number of kernels matters: with 5 or 10 kernels the RBF resampling of
+# prototypes and queries smooths away part of the motion that tells the types
+# apart, and 25 (the paper's choice) does better. A threshold only costs
+# accuracy: half the typical learned threshold rejects known corrections,
+# while the typical threshold and ``"auto"`` reject few or none. Accuracy on
+# known types can never reward a threshold, because rejecting a known
+# correction is always an error, so the best candidate has none or ties with
+# a loose one. Choose thresholds on data that contain error types held out of
+# training, as in :ref:`sphx_glr_auto_examples_plot_novelty.py`.

@@ -83,6 +83,12 @@ print(f"mean distance to the own class: one prototype {1e3 * d_one.mean():.1f} m
       f"two prototypes {1e3 * d_two.mean():.1f} mm")
 
 # %%
-# With two prototypes, each strategy gets its own average, and the
-# corrections of both strategies are closer to their class than with one
-# prototype, which must follow one strategy and stays far from the other.
+# With one prototype, the DBA average follows one of the lifts and stays far
+# from all five slides. With two, k-means separates the lifts from the slides
+# (the agreement printed above) and each strategy gets its own average: the
+# slides are then almost on their prototype, and the mean distance of the
+# class's corrections to their nearest prototype drops sharply. The lifts
+# stay the farthest, because the operator lifts the peg to different heights,
+# which no single path matches; a lift that happened to lie close to the one
+# prototype can end up a little farther from the lift prototype, which
+# averages all five.
