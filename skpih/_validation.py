@@ -39,6 +39,7 @@ __all__ = [
     "to_user_order",
     "to_nan_padded",
     "check_window",
+    "check_n_jobs",
     "unwrap_array_like",
 ]
 
@@ -493,6 +494,40 @@ def check_window(window, n, m, name="window"):
             f"{type(window).__name__}."
         )
     return radius
+
+
+def check_n_jobs(n_jobs, name="n_jobs"):
+    """Validate a joblib ``n_jobs`` argument.
+
+    Parameters
+    ----------
+    n_jobs : None or int
+        ``None`` (one job unless a joblib context says otherwise), a positive
+        number of workers, or a negative number (``-1`` = all cores).
+    name : str, default="n_jobs"
+        Name of the argument, used in error messages.
+
+    Returns
+    -------
+    n_jobs : None or int
+
+    Examples
+    --------
+    >>> check_n_jobs(None), check_n_jobs(-1)
+    (None, -1)
+    """
+    if n_jobs is None:
+        return None
+    if isinstance(n_jobs, (bool, np.bool_)) or not isinstance(n_jobs, Integral):
+        raise TypeError(
+            f"{name} must be None or an int, got {type(n_jobs).__name__}."
+        )
+    if n_jobs == 0:
+        raise ValueError(
+            f"{name}=0 has no meaning: use a positive number of workers, or a "
+            "negative one (-1 = all cores)."
+        )
+    return int(n_jobs)
 
 
 def to_nan_padded(trajectories):

@@ -223,3 +223,30 @@ def test_conversion_is_idempotent(seed, scale):
     once, _ = check_trajectories([p])
     twice, _ = check_trajectories(once)
     np.testing.assert_array_equal(once[0], twice[0])
+
+
+def test_n_jobs():
+    from skpih._validation import check_n_jobs
+
+    assert check_n_jobs(None) is None
+    assert check_n_jobs(2) == 2
+    assert check_n_jobs(np.int64(-1)) == -1
+    with pytest.raises(TypeError, match="n_jobs must be None or an int, got str"):
+        check_n_jobs("a")
+    with pytest.raises(TypeError, match="n_jobs must be None or an int, got float"):
+        check_n_jobs(1.5)
+    with pytest.raises(TypeError, match="got bool"):
+        check_n_jobs(True)
+    with pytest.raises(ValueError, match="n_jobs=0 has no meaning"):
+        check_n_jobs(0)
+
+
+@pytest.mark.parametrize("n_jobs, exc", [("a", TypeError), (1.5, TypeError), (0, ValueError)])
+def test_metrics_validate_n_jobs(n_jobs, exc):
+    from skpih.metrics import cdist_dtw, nearest_prototypes
+
+    X = [np.zeros((3, 2)), np.ones((4, 2))]
+    with pytest.raises(exc, match="n_jobs"):
+        cdist_dtw(X, n_jobs=n_jobs)
+    with pytest.raises(exc, match="n_jobs"):
+        nearest_prototypes(X, X, n_jobs=n_jobs)

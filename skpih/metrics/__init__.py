@@ -7,7 +7,9 @@
 * :func:`cdist_dtw`: pairwise matrices of any of them, parallel with joblib;
 * :func:`lb_keogh`: the LB_Keogh lower bound of :func:`dtw`;
 * :func:`nearest_prototypes`: nearest-prototype search with lower bounds and
-  early abandoning.
+  early abandoning;
+* :func:`rbf_weight_distance`, :func:`cdist_rbf_weight`: the distance between
+  RBF weights of Eq. 1 + Eq. 2 of the paper.
 
 Fast paths (numba, ``cache=True``, GIL released):
 
@@ -30,13 +32,16 @@ Fast paths (numba, ``cache=True``, GIL released):
 
 from ._search import nearest_prototypes
 from .dtw import cdist_dtw, dtw, dtw_path, dtw_per_axis, lb_keogh, qdtw
+from .rbf_weight import cdist_rbf_weight, rbf_weight_distance
 
 __all__ = [
     "cdist_dtw",
+    "cdist_rbf_weight",
     "dtw",
     "dtw_path",
     "dtw_per_axis",
     "lb_keogh",
     "nearest_prototypes",
     "qdtw",
+    "rbf_weight_distance",
 ]

@@ -3,6 +3,7 @@
 import numpy as np
 from joblib import Parallel, delayed, effective_n_jobs
 
+from .._validation import check_n_jobs
 from . import _kernels as _k
 from .dtw import (
     _KIND,
@@ -93,6 +94,7 @@ def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
     >>> indices, distances.round(4)
     (array([2, 0]), array([0.0447, 0.    ]))
     """
+    n_jobs = check_n_jobs(n_jobs)
     metric = _check_metric(metric)
     weight = _check_orientation_weight(orientation_weight)
     for value, name in ((prune, "prune"),

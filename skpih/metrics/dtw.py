@@ -26,6 +26,7 @@ from .._validation import (
     check_trajectory,
     check_window,
     resolve_layout,
+    check_n_jobs,
 )
 from . import _kernels as _k
 
@@ -460,6 +461,7 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
     array([[1.    ],
            [1.7321]])
     """
+    n_jobs = check_n_jobs(n_jobs)
     metric = _check_metric(metric)
     weight = _check_orientation_weight(orientation_weight)
     x_tr, _, x_ch = _validate_set(X, metric, layout, quaternion_order, "X")
