@@ -57,6 +57,11 @@ def _cell(text):
     return text
 
 
+def _escape_enumerator(line):
+    """Keep a leading ``(1)`` or ``2.`` (after a bullet) as text, not a list."""
+    return re.sub(r"^(\s*(?:[-*+]\s+)?)(\(?\d+[.)])(?=\s)", r"\1\\\2", line)
+
+
 def _split_row(line):
     line = line.strip()
     if line.startswith("|"):
@@ -118,9 +123,9 @@ def markdown_to_rst(text, md_dir, src_dir):
             out.append("")
             continue
         elif line.startswith(">"):
-            out.append(_inline(line.lstrip("> ")))
+            out.append(_escape_enumerator(_inline(line.lstrip("> "))))
         else:
-            out.append(_inline(line))
+            out.append(_escape_enumerator(_inline(line)))
         i += 1
     return out, images
 
