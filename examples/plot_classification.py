@@ -11,6 +11,7 @@ It is evaluated by stratified cross-validation on the 12 simulated error
 types, next to the paper's RBF-weight measure (Eq. 1 + Eq. 2).
 """
 
+# sphinx_gallery_thumbnail_number = 2
 import matplotlib.pyplot as plt
 import numpy as np
 from sklearn.metrics import ConfusionMatrixDisplay

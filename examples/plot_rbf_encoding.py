@@ -10,6 +10,7 @@ them, and the decoded path, under the time parametrisation the paper uses and
 under the arc-length parametrisation.
 """
 
+# sphinx_gallery_thumbnail_number = 2
 import matplotlib.pyplot as plt
 import numpy as np
 
