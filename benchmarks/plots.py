@@ -28,10 +28,11 @@ def plot_ns_per_cell(rows, path):
     plt = _pyplot()
     impls = []
     for r in rows:
-        if r.case in cases and r.ok and r.impl not in impls:
+        if r.case in cases and r.ok and r.kind != "reference" and r.impl not in impls:
             impls.append(r.impl)
     fig, ax = plt.subplots(figsize=(7, 3.8))
     width = 0.8 / max(1, len(impls))
+    top = 0.0
     for k, impl in enumerate(impls):
         xs, ys = [], []
         for c, case in enumerate(cases):
@@ -41,11 +42,13 @@ def plot_ns_per_cell(rows, path):
                 ys.append(r.ns_per_cell)
         bars = ax.bar(xs, ys, width, label=impl, color=_color(impl))
         ax.bar_label(bars, fmt="%.2f", fontsize=7)
+        top = max([top, *ys])
+    ax.set_ylim(0, 1.35 * top)
     labels = {"pairwise": "(1) pairwise matrix", "single": "(2) one long pair"}
     ax.set_xticks(range(len(cases)), [labels[c] for c in cases])
     ax.set_ylabel("ns per DP cell (lower is better)")
     ax.set_title("DTW cost per cell, single thread")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, ncol=len(impls), loc="upper center")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -120,21 +123,24 @@ def plot_pruning(rows, path):
     for r in prows:
         key = (r.extra["window"], r.extra["prune"])
         series.setdefault(key, []).append((r.extra["K"], r.median_s, r.extra["fraction"]))
+    windows = sorted({key[0] for key in series})
     for (window, prune), pts in sorted(series.items(), key=str):
         pts.sort()
         line, = ax.plot([p[0] for p in pts], [p[1] for p in pts],
                         "o-" if prune else "s--",
                         label=f"window={window}, prune={prune}")
         if prune:
+            dy = -12 - 10 * windows.index(window)
             for k, t, frac in pts:
-                ax.annotate(f"{100 * frac:.0f} %", (k, t), textcoords="offset points",
-                            xytext=(4, -12), fontsize=7, color=line.get_color())
+                ax.annotate(f"{100 * frac:.1f} %", (k, t), textcoords="offset points",
+                            xytext=(6, dy), fontsize=7, color=line.get_color())
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("number of prototypes")
     ax.set_ylabel("seconds for all queries")
-    ax.set_title(f"nearest_prototypes ({prows[0].size.split(' x ')[0]} queries); "
-                 "labels: % of full DTWs computed", fontsize=9)
+    n_queries = prows[0].size.split(" queries")[0]
+    ax.set_title(f"nearest_prototypes, {n_queries} queries; labels: % of the pairs "
+                 "whose DTW recurrence ran", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()

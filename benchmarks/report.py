@@ -176,14 +176,20 @@ def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def write_json(path, rows, info, durations):
+_ROW_KEYS = ("case", "group", "impl", "kind", "input", "status", "median_s",
+             "median_wall_s", "median_cpu_s", "first_call_s", "repeats", "ns_per_cell",
+             "diff_vs_skpih", "note")
+
+
+def write_json(path, rows, info, durations, command="", clock="wall"):
     """Raw results (for scripts): machine info, durations, one dict per row."""
     def clean(value):
         if isinstance(value, float) and not math.isfinite(value):
             return None
         return value
 
-    data = {"machine": info, "durations_s": durations, "rows": []}
+    data = {"command": command, "clock": clock, "machine": info,
+            "durations_s": durations, "rows": []}
     for r in rows:
         extra = {k: clean(v) for k, v in r.extra.items() if k != "value"
                  and isinstance(v, (int, float, str, bool, list, type(None)))}
@@ -195,3 +201,24 @@ def write_json(path, rows, info, durations):
             "ns_per_cell": clean(r.ns_per_cell), "diff_vs_skpih": clean(r.diff_vs_skpih),
             "note": r.note, **extra})
     Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
+def load_json(path):
+    """Rows, machine info, durations, command and clock of a ``results.json``."""
+    from .harness import Row
+
+    data = json.loads(Path(path).read_text(encoding="utf-8"))
+    nan = float("nan")
+    rows = []
+    for d in data["rows"]:
+        row = Row(d["case"], d["impl"], d["kind"], d["input"], group=d["group"],
+                  status=d["status"], repeats=d["repeats"], note=d["note"])
+        for key in ("median_s", "median_wall_s", "median_cpu_s", "first_call_s",
+                    "diff_vs_skpih"):
+            setattr(row, key, nan if d.get(key) is None else d[key])
+        if d.get("ns_per_cell") is not None and d["ns_per_cell"] > 0:
+            row.n_cells = row.median_s / d["ns_per_cell"] * 1e9
+        row.extra = {k: v for k, v in d.items() if k not in _ROW_KEYS}
+        rows.append(row)
+    return (rows, data["machine"], data["durations_s"], data.get("command", ""),
+            data.get("clock", "wall"))

@@ -41,7 +41,8 @@ from pathlib import Path  # noqa: E402
 from benchmarks.config import Config  # noqa: E402
 from benchmarks.harness import DEFAULT_PEERS, machine_info  # noqa: E402
 from benchmarks.plots import write_plots  # noqa: E402
-from benchmarks.report import markdown_table, write_json, write_markdown  # noqa: E402
+from benchmarks.report import (load_json, markdown_table, write_json,  # noqa: E402
+                               write_markdown)
 from benchmarks.suite import CASES, resolve_cases, run_cases  # noqa: E402
 
 RESULTS_MD = "benchmarks_results.md"
@@ -71,6 +72,14 @@ def build_parser():
                              "(process CPU time; use it on a loaded, shared machine)")
     parser.add_argument("--peers", nargs="*", default=list(DEFAULT_PEERS), metavar="PEER",
                         help="peer modules (default: %(default)s)")
+    parser.add_argument("--from-json", type=Path, metavar="RESULTS_JSON",
+                        help="run nothing: rewrite the Markdown page and the plots "
+                             "from a results.json of an earlier run (into --out, "
+                             "default: the folder that holds _static/bench/)")
+    parser.add_argument("--merge-into", type=Path, metavar="RESULTS_JSON",
+                        help="run --cases and replace their rows in this results.json "
+                             "of an earlier run (e.g. to rerun one case when the machine "
+                             "is idle), then rewrite its page and plots")
     parser.add_argument("--out", type=Path,
                         help="folder for benchmarks_results.md and _static/bench/ "
                              "(default: docs/ for the full suite; a temporary folder "
@@ -94,17 +103,57 @@ def run(cfg, cases=None, peers=DEFAULT_PEERS, out=None, command="", log=sys.stde
     info["total run time"] = f"{time.perf_counter() - t0:.1f} s"
     info["sizes"] = "quick (smoke run)" if cfg.quick_mode else "full (issue 5)"
     info["clock of ns/cell and speed-ups"] = cfg.clock
+    write_json(image_dir / "results.json", rows, info, durations, command=command,
+               clock=cfg.clock)
+    return rows, write_pages(rows, info, durations, command, cfg.clock, out)
+
+
+def write_pages(rows, info, durations, command, clock, out):
+    """The Markdown page and the plots of ``rows``; returns the page's path."""
+    out = Path(out)
+    image_dir = out / IMAGE_DIR
+    image_dir.mkdir(parents=True, exist_ok=True)
     images = write_plots(rows, image_dir)
-    selected = {name: CASES[name] for name in resolve_cases(cases)}
+    present = {r.case for r in rows}
+    selected = {name: meta for name, meta in CASES.items() if name in present}
     md = out / RESULTS_MD
     write_markdown(md, rows, info, selected, command, durations, images=images,
-                   image_dir=IMAGE_DIR, clock=cfg.clock)
-    write_json(image_dir / "results.json", rows, info, durations)
-    return rows, md
+                   image_dir=IMAGE_DIR, clock=clock)
+    return md
+
+
+def merge(cfg, cases, peers, results_json, out=None):
+    """Rerun ``cases`` and replace their rows in ``results_json``; rewrite the pages.
+
+    The machine section gets one line per rerun case with its date and load.
+    """
+    rows, info, durations, command, clock = load_json(results_json)
+    new_rows, new_durations = run_cases(cfg, cases=cases, peers=peers)
+    load = machine_info(())["load average at the start (1, 5, 15 min)"]
+    for name in cases:
+        info[f"case {name} rerun"] = (f"{time.strftime('%Y-%m-%d %H:%M')}, load average "
+                                      f"at the end {load}, clock {cfg.clock}")
+    order = list(CASES)
+    rows = sorted([r for r in rows if r.case not in cases] + new_rows,
+                  key=lambda r: order.index(r.case))
+    durations.update(new_durations)
+    results_json = Path(results_json)
+    write_json(results_json, rows, info, durations, command=command, clock=clock)
+    md = write_pages(rows, info, durations, command, clock,
+                     out or results_json.resolve().parent.parent.parent)
+    print(markdown_table(new_rows))
+    print(f"\nwritten: {md} and {results_json}", file=sys.stderr)
+    return 0
 
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    if args.from_json is not None:
+        rows, info, durations, command, clock = load_json(args.from_json)
+        out = args.out or args.from_json.resolve().parent.parent.parent
+        md = write_pages(rows, info, durations, command, clock, out)
+        print(f"written: {md} and {Path(out) / IMAGE_DIR}/", file=sys.stderr)
+        return 0
     cfg = Config.quick() if args.quick else Config()
     if args.repeats is not None:
         cfg.repeats = args.repeats
@@ -113,6 +162,8 @@ def main(argv=None):
         cases = resolve_cases(args.cases)
     except ValueError as exc:
         build_parser().error(str(exc))
+    if args.merge_into is not None:
+        return merge(cfg, cases, args.peers, args.merge_into, args.out)
     full_suite = not args.quick and cases == list(CASES)
     out = args.out
     if out is None:

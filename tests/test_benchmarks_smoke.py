@@ -102,6 +102,30 @@ def test_main_writes_markdown_plots_and_json(tmp_path):
     assert all(r["status"] == "not installed" for r in data["rows"] if r["impl"] == BOGUS)
 
 
+def test_from_json_rewrites_the_same_page(tmp_path):
+    assert main(["--quick", "--cases", "2", "--peers", BOGUS, "--out", str(tmp_path)]) == 0
+    page = tmp_path / "benchmarks_results.md"
+    first = page.read_text(encoding="utf-8")
+    page.unlink()
+    results = tmp_path / "_static" / "bench" / "results.json"
+    assert main(["--from-json", str(results)]) == 0
+    assert page.read_text(encoding="utf-8") == first
+
+
+def test_merge_into_replaces_the_rerun_case_only(tmp_path):
+    assert main(["--quick", "--cases", "2", "4", "--peers", BOGUS,
+                 "--out", str(tmp_path)]) == 0
+    results = tmp_path / "_static" / "bench" / "results.json"
+    before = json.loads(results.read_text())
+    assert main(["--quick", "--cases", "4", "--peers", BOGUS,
+                 "--merge-into", str(results)]) == 0
+    after = json.loads(results.read_text())
+    assert [r["case"] for r in after["rows"]] == [r["case"] for r in before["rows"]]
+    single = [r for r in after["rows"] if r["case"] == "single"]
+    assert single == [r for r in before["rows"] if r["case"] == "single"]
+    assert "case qdtw rerun" in after["machine"]
+
+
 def test_compile_case_runs_in_a_fresh_process():
     rows, _ = run_cases(tiny_config(), cases=["compile"], peers=(), log=None)
     assert rows and all(r.case == "compile" for r in rows)
