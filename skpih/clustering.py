@@ -189,8 +189,8 @@ def dtw_kmeans(
         The cluster of each trajectory: the members of cluster ``k`` are
         the trajectories ``centroids[k]`` averages (no cluster is empty).
         Once converged, each trajectory's nearest centroid.
-    centroids : ndarray of shape (n_clusters_, n_waypoints, n_channels)
-        The cluster averages, ``n_clusters_ = min(n_clusters, len(X))``.
+    centroids : ndarray of shape (n_found, n_waypoints, n_channels)
+        The cluster averages, ``n_found = min(n_clusters, len(X))``.
 
     Examples
     --------
