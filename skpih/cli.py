@@ -148,6 +148,14 @@ def main(argv=None):
         0 on success (and for ``--help``), 1 if the ``--data`` directory
         cannot be read or does not fit the protocol, 2 for bad arguments
         (argparse prints the usage error to stderr).
+
+    Examples
+    --------
+    >>> import contextlib, io
+    >>> with contextlib.redirect_stderr(io.StringIO()) as err:
+    ...     code = main(["reproduce", "--repeats", "0"])
+    >>> code, "--repeats" in err.getvalue()
+    (2, True)
     """
     try:
         args = build_parser().parse_args(argv)

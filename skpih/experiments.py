@@ -707,6 +707,18 @@ def format_markdown(results):
     text : str
         A markdown document: the data source and settings, the accuracy
         table next to the paper's values and the novelty table.
+
+    Examples
+    --------
+    >>> from skpih.datasets import make_peg_in_hole
+    >>> data = make_peg_in_hole(n_corrections=4, random_state=0,
+    ...     error_types=["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0"])
+    >>> results = reproduce(data, n_repeats=2, train_size=3, progress=False,
+    ...     configurations={"mean-dtw": default_configurations(
+    ...         n_waypoints=30, n_kernels=8)["mean-dtw"]})
+    >>> text = format_markdown(results)
+    >>> [line for line in text.splitlines() if line.startswith("## ")]
+    ['## Classification accuracy (mean ± std over 2 splits)', '## Novelty detection (leave one error type out, one split each)']
     """
     keys = ("settings", "classification_summary", "novelty_summary")
     if not isinstance(results, dict):
