@@ -10,61 +10,19 @@ threshold of its nearest prototype's class.
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
-from scipy.spatial.transform import Rotation
 
 from skpih.barycenters import dba
-from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+from skpih.classification import DBAPrototypeClassifier
 from skpih.rbf import rbf_decode, rbf_encode
 
-FAST = dict(n_kernels=8, n_waypoints=30, max_iter=5)
-CLASSIFIERS = [DBAPrototypeClassifier, RBFWeightClassifier]
-
-SHAPES = {
-    "line": lambda s: np.column_stack([s, 0 * s, 0 * s]),
-    "arc": lambda s: np.column_stack(
-        [0.5 * np.cos(np.pi * s), 0.5 * np.sin(np.pi * s), -0.5 * s]
-    ),
-    "lift": lambda s: np.column_stack([0 * s, s, 0.4 * np.sin(np.pi * s)]),
-    "dive": lambda s: np.column_stack([-s, -0.5 * s, -0.6 * s ** 2]),
-}
-
-
-def make_set(shapes, n_per_class, seed=0, noise=0.01, pose=False):
-    rng = np.random.default_rng(seed)
-    X, y = [], []
-    for c, label in enumerate(shapes):
-        for _ in range(n_per_class):
-            n = int(rng.integers(35, 60))
-            s = np.linspace(0.0, 1.0, n) ** rng.uniform(0.8, 1.25)
-            traj = SHAPES[label](s) + noise * rng.standard_normal((n, 3))
-            if pose:
-                axis = np.eye(3)[c % 3]
-                q = Rotation.from_rotvec(np.outer(0.8 * s, axis)).as_quat(
-                    scalar_first=True)
-                traj = np.hstack([traj, q * rng.choice([-1.0, 1.0])])
-            X.append(traj)
-            y.append(label)
-    return X, np.asarray(y)
-
-
-def dtw_reference(a, b):
-    """Plain dynamic programme of 1-D DTW (sqrt of the squared-cost sum)."""
-    n, m = len(a), len(b)
-    acc = np.full((n + 1, m + 1), np.inf)
-    acc[0, 0] = 0.0
-    for i in range(1, n + 1):
-        for j in range(1, m + 1):
-            acc[i, j] = (a[i - 1] - b[j - 1]) ** 2 + min(
-                acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
-    return np.sqrt(acc[n, m])
-
-
-def per_axis_dtw(a, b):
-    return np.sqrt(sum(dtw_reference(a[:, k], b[:, k]) ** 2 for k in range(3)))
-
-
-def rbf_eq1(wa, wb):
-    return np.sqrt(np.sum((wa - wb) ** 2))
+from _classification_data import (  # tests/ is on sys.path
+    CLASSIFIERS,
+    FAST,
+    SHAPES,
+    make_set,
+    per_axis_dtw,
+    rbf_sm,
+)
 
 
 @pytest.fixture(scope="module")
@@ -88,7 +46,7 @@ def test_auto_thresholds_are_leave_one_out_quantiles(Classifier, known):
                 q = rbf_decode(rbf_encode(query, 8), 30)
                 loo.append(per_axis_dtw(q, prototype))
             else:
-                loo.append(rbf_eq1(rbf_encode(query, 8), rbf_encode(prototype, 8)))
+                loo.append(rbf_sm(rbf_encode(query, 8), rbf_encode(prototype, 8)))
         expected.append(np.quantile(loo, 0.8) * 1.3)
     assert_allclose(clf.thresholds_, expected, rtol=1e-9)
 
