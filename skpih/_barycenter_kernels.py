@@ -1,31 +1,21 @@
 """Numba kernels of DTW barycenter averaging (private).
 
-An iteration of DBA aligns every trajectory to the same barycenter and
-accumulates what the update needs; here one compiled call does it for a group
-of trajectories.
+An iteration of DBA aligns every trajectory to the barycenter and averages
+the samples each barycenter sample is aligned to. The alignment
+(:func:`_aligned_path`) is the anti-diagonal sweep of
+:func:`skpih.metrics._kernels._acc_cost` (the same local costs, the same
+``cost + min(diagonal, up, left)``, the same band), so every accumulated
+cost is bit for bit that of the metrics kernels and of tslearn. Instead of
+storing the ``(n, m)`` matrix of float costs, the sweep records the
+direction of each cell's best predecessor in one byte, with the
+tie-breaking of :func:`skpih.metrics._kernels._backtrack` (diagonal, then
+up, then left), and the path is followed back through these codes: the
+paths are :func:`~skpih.metrics._kernels._backtrack`'s, at an eighth of the
+memory traffic and with contiguous writes only.
 
-Squared Euclidean DBA (:func:`_dba_lanes`) aligns ``LANES`` trajectories side
-by side. They come lane-interleaved: ``lanes[ch, j * LANES + k]`` is channel
-``ch`` of sample ``j`` of lane ``k``, the lanes padded at the end to a common
-length (padding never reaches the valid cells, which only look left, up and
-diagonally). A row of the accumulated cost matrices is computed in passes:
-
-1. local costs of the whole row (one contiguous loop, vectorised);
-2. ``cost + min(diagonal, up)`` (vectorised, it only reads the previous row);
-3. the left recurrence ``min(that, cost + left)``, the only serial part: the
-   lanes' chains interleave, so they do not wait on each other;
-4. the direction of each cell's best predecessor (vectorised), from which the
-   paths are followed back.
-
-``cost + min(a, b) == min(cost + a, cost + b)`` in floating point (rounding
-is monotone), so every accumulated cost is bit for bit that of
-:func:`skpih.metrics._kernels._acc_cost_sqeuclidean`, and the directions use
-the tie-breaking of :func:`skpih.metrics._kernels._backtrack` (diagonal, then
-up, then left): costs and paths are the metrics kernels' ones, in the band of
-:func:`skpih.metrics._kernels._band`.
-
-QDTW DBA (:func:`_qdba_accumulate`) uses the accumulated-cost and
-backtracking kernels of :mod:`skpih.metrics._kernels` directly.
+:func:`_dba_accumulate` (squared Euclidean alignment, arithmetic update) and
+:func:`_qdba_accumulate` (QDTW alignment; positions averaged, quaternions
+collected for Markley's method) run a whole DBA step in one compiled call.
 
 Nothing here is compiled at import: no eager signatures.
 """
@@ -33,168 +23,168 @@ Nothing here is compiled at import: no eager signatures.
 import numpy as np
 from numba import njit
 
-from .metrics._kernels import _acc_cost_pose, _backtrack, _band
-
-#: Number of trajectories aligned side by side by :func:`_dba_lanes`.
-LANES = 4
+from .metrics._kernels import (
+    _DEPENDENT,
+    _INF,
+    _POSE,
+    _diag_cost,
+    _diag_range,
+    _lanes_layout,
+)
 
 _DIAG, _UP, _LEFT = 0, 1, 2
 
 
 @njit(cache=True, nogil=True)
-def _row_costs(b_i, lanes, start, c):
-    """``c[t] = sum_ch (b_i[ch] - lanes[ch, start + t])**2``.
+def _diag_step_codes(cost, diag, up, left, out, codes):
+    """``out = cost + min(diag, up, left)`` and the first minimum's code.
 
-    Channel by channel, in the order of the metrics kernels.
+    ``codes[t]`` is ``_DIAG``, ``_UP`` or ``_LEFT``: the first of
+    ``(diag, up, left)`` equal to their minimum (vectorised).
     """
-    n = c.shape[0]
-    for t in range(n):
-        c[t] = 0.0
-    for ch in range(lanes.shape[0]):
-        b = b_i[ch]
-        row = lanes[ch, start:start + n]
-        for t in range(n):
-            diff = b - row[t]
-            c[t] += diff * diff
-
-
-@njit(cache=True, nogil=True)
-def _add_min2(c, diag, up, out):
-    """``out[t] = c[t] + min(diag[t], up[t])``."""
-    for t in range(c.shape[0]):
+    for t in range(cost.shape[0]):
         x = diag[t]
         y = up[t]
-        out[t] = c[t] + (y if y < x else x)
-
-
-@njit(cache=True, nogil=True)
-def _left_recurrence(c, row):
-    """``row[t + LANES] = min(row[t + LANES], c[t] + row[t])``, in order.
-
-    ``row[t]`` is the left neighbour of ``row[t + LANES]`` in the same lane:
-    ``LANES`` independent chains, interleaved.
-    """
-    for t in range(c.shape[0]):
-        left = c[t] + row[t]
-        here = row[t + LANES]
-        row[t + LANES] = here if here <= left else left
-
-
-@njit(cache=True, nogil=True)
-def _directions(diag, up, left, codes):
-    """Best predecessor of each cell, first minimum of (diag, up, left)."""
-    for t in range(codes.shape[0]):
-        x = diag[t]
-        y = up[t]
+        z = left[t]
         take_up = y < x
         best = y if take_up else x
-        code = _UP if take_up else _DIAG
-        codes[t] = _LEFT if left[t] < best else code
+        code = np.int8(_UP) if take_up else np.int8(_DIAG)
+        take_left = z < best
+        best = z if take_left else best
+        codes[t] = np.int8(_LEFT) if take_left else code
+        out[t] = cost[t] + best
 
 
-@njit(cache=True, nogil=True)
-def _dba_lanes(barycenter, lanes, lengths, radii, codes, sums, counts, costs):
-    """Align ``LANES`` trajectories to ``barycenter``; accumulate in place.
+@njit(cache=True, nogil=True, error_model="numpy")
+def _aligned_path(a, b, radius, kind, weight, codes, path):
+    """Optimal DTW path between ``a`` (n_a, d) and ``b`` (n_b, d).
 
     Parameters
     ----------
-    barycenter : ndarray (n_b, d)
-    lanes : ndarray (d, m_max * LANES)
-        Lane-interleaved trajectories (see the module docstring); lane ``k``
-        has ``lengths[k]`` samples, then padding.
-    lengths, radii : int64 ndarray (LANES,)
-        Lengths and Sakoe-Chiba radii (``-1``: no window) of the lanes; a
-        lane of length 0 is unused.
-    codes : int8 ndarray (n_b, m_max * LANES)
-        Workspace: best-predecessor direction of every cell.
-    sums, counts : ndarray (n_b, d) and (n_b,)
-        Receive the sums and counts of the samples aligned to each
-        barycenter sample.
-    costs : ndarray (LANES,)
-        Receives the accumulated (squared) DTW cost of each used lane.
+    a, b : ndarray
+        float64 C-contiguous series; ``a`` is the barycenter, so "up" is a
+        step back in ``a``.
+    radius : int
+        Sakoe-Chiba radius, ``-1`` for none (the band of
+        :func:`skpih.metrics._kernels._band`).
+    kind : int
+        ``_DEPENDENT`` (squared Euclidean) or ``_POSE`` (QDTW) local cost.
+    weight : float
+        Orientation weight of ``_POSE``.
+    codes : int8 ndarray of at least ``(n_a + n_b - 1) * min(n_a, n_b)``
+        Workspace: the direction code of every cell, diagonal by diagonal.
+    path : int64 ndarray of at least ``(n_a + n_b - 1, 2)``
+        Receives the path, from ``(n_a - 1, n_b - 1)`` back to ``(0, 0)``,
+        as ``(index in a, index in b)``.
+
+    Returns
+    -------
+    cost : float
+        The accumulated cost of the end cell.
+    n_steps : int
+        The number of rows of ``path`` written.
     """
-    n_b = barycenter.shape[0]
-    d = lanes.shape[0]
-    m_max = lanes.shape[1] // LANES
-    # row buffers: column j of lane k at (j + 1) * LANES + k; column -1 is the
-    # boundary (0 above cell (0, 0), inf elsewhere), column m_max a sentinel
-    prev = np.full((m_max + 2) * LANES, np.inf)
-    cur = np.full((m_max + 2) * LANES, np.inf)
-    prev[:LANES] = 0.0
-    c = np.empty(m_max * LANES)
-    lo = np.empty(LANES, dtype=np.int64)
-    hi = np.empty(LANES, dtype=np.int64)
-    banded = False
-    for k in range(LANES):
-        banded = banded or radii[k] >= 0
-    for i in range(n_b):
-        row_lo, row_hi = 0, m_max - 1
-        if banded:
-            # the union of the used lanes' bands
-            row_lo, row_hi = m_max - 1, 0
-            for k in range(LANES):
-                if lengths[k] > 0:
-                    lo[k], hi[k] = _band(i, n_b, lengths[k], radii[k])
-                    row_lo = min(row_lo, lo[k])
-                    row_hi = max(row_hi, hi[k])
-        t0 = row_lo * LANES
-        t1 = (row_hi + 1) * LANES
-        # cells beside the computed range: read by this row and the next
-        for k in range(LANES):
-            cur[t0 + k] = np.inf
-            cur[t1 + LANES + k] = np.inf
-        cost = c[:t1 - t0]
-        _row_costs(barycenter[i], lanes, t0, cost)
-        _add_min2(cost, prev[t0:t1], prev[t0 + LANES:t1 + LANES],
-                  cur[t0 + LANES:t1 + LANES])
-        if banded:
-            for k in range(LANES):
-                if lengths[k] > 0:
-                    for j in range(row_lo, lo[k]):
-                        cur[(j + 1) * LANES + k] = np.inf
-        _left_recurrence(cost, cur[t0:t1 + LANES])
-        if banded:
-            for k in range(LANES):
-                if lengths[k] > 0:
-                    for j in range(hi[k] + 1, row_hi + 1):
-                        cur[(j + 1) * LANES + k] = np.inf
-        if i > 0:
-            _directions(prev[t0:t1], prev[t0 + LANES:t1 + LANES],
-                        cur[t0:t1], codes[i, t0:t1])
+    swap = a.shape[0] > b.shape[0]
+    # the sweep runs over the shorter series x (rows) and the longer y
+    if swap:
+        n, m = b.shape[0], a.shape[0]
+        at = _lanes_layout(b, np.zeros(1, dtype=np.int64), n, False, False)
+        br = _lanes_layout(a, np.zeros(1, dtype=np.int64), m, True, False)
+    else:
+        n, m = a.shape[0], b.shape[0]
+        at = _lanes_layout(a, np.zeros(1, dtype=np.int64), n, False, False)
+        br = _lanes_layout(b, np.zeros(1, dtype=np.int64), m, True, False)
+    cells = codes[:(n + m - 1) * n].reshape((n + m - 1, n))
+    cost = np.empty((4, n + 1))
+    d0 = np.full(n + 2, _INF)
+    d1 = np.full(n + 2, _INF)
+    d2 = np.full(n + 2, _INF)
+    d0[0] = 0.0
+    for k in range(n + m - 1):
+        ilo, ihi = _diag_range(k, n, m, radius)
+        cnt = max(ihi - ilo + 1, 0)
+        d2[ilo] = _INF
+        d2[ihi + 2] = _INF
+        _diag_cost(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight, cost)
+        # in the sweep's frame "up" (row - 1) is d1[i], "left" d1[i + 1];
+        # the codes are in a's frame (up = a step back in a)
+        if swap:
+            _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
+                             d1[ilo + 1:ilo + 1 + cnt], d1[ilo:ilo + cnt],
+                             d2[ilo + 1:ilo + 1 + cnt], cells[k, ilo:ilo + cnt])
         else:
-            prev[:LANES] = np.inf
-        prev, cur = cur, prev
-    # follow the paths back, the lanes interleaved (their memory accesses
-    # overlap instead of waiting on each other)
-    pi = np.full(LANES, n_b - 1, dtype=np.int64)
-    pj = lengths - 1
-    active = 0
-    for k in range(LANES):
-        if lengths[k] > 0:
-            costs[k] = prev[lengths[k] * LANES + k]
-            active += 1
-    while active > 0:
-        for k in range(LANES):
-            i = pi[k]
-            j = pj[k]
-            if j < 0:
-                continue
+            _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
+                             d1[ilo:ilo + cnt], d1[ilo + 1:ilo + 1 + cnt],
+                             d2[ilo + 1:ilo + 1 + cnt], cells[k, ilo:ilo + cnt])
+        d0, d1, d2 = d1, d2, d0
+    total = d1[n]
+    # follow the codes back; (i, j) in the sweep's frame
+    i, j = n - 1, m - 1
+    s = 0
+    while True:
+        if swap:
+            path[s, 0] = j
+            path[s, 1] = i
+        else:
+            path[s, 0] = i
+            path[s, 1] = j
+        s += 1
+        if i == 0 and j == 0:
+            break
+        if i == 0:
+            j -= 1
+        elif j == 0:
+            i -= 1
+        else:
+            code = cells[i + j, i]
+            if code == _DIAG:
+                i -= 1
+                j -= 1
+            elif (code == _UP) != swap:
+                i -= 1
+            else:
+                j -= 1
+    return total, s
+
+
+@njit(cache=True, nogil=True)
+def _workspace(n_b, offsets):
+    """Code and path buffers for aligning ``n_b`` samples to every series."""
+    m_max = 0
+    for k in range(offsets.shape[0] - 1):
+        m_max = max(m_max, offsets[k + 1] - offsets[k])
+    codes = np.empty((n_b + m_max - 1) * min(n_b, m_max), dtype=np.int8)
+    path = np.empty((n_b + m_max - 1, 2), dtype=np.int64)
+    return codes, path
+
+
+@njit(cache=True, nogil=True)
+def _dba_accumulate(barycenter, data, offsets, radii):
+    """One squared Euclidean DBA step.
+
+    Trajectory ``k`` is ``data[offsets[k]:offsets[k + 1]]``, aligned with the
+    Sakoe-Chiba radius ``radii[k]``. Returns ``(sums (n_b, d), counts (n_b,),
+    costs (n_traj,))``: the sums and counts of the samples aligned to each
+    barycenter sample, and the accumulated (squared) DTW cost of each
+    trajectory.
+    """
+    n_b, d = barycenter.shape
+    n_traj = offsets.shape[0] - 1
+    codes, path = _workspace(n_b, offsets)
+    sums = np.zeros((n_b, d))
+    counts = np.zeros(n_b)
+    costs = np.empty(n_traj)
+    for k in range(n_traj):
+        x = data[offsets[k]:offsets[k + 1]]
+        costs[k], n_steps = _aligned_path(barycenter, x, radii[k], _DEPENDENT,
+                                          0.0, codes, path)
+        for s in range(n_steps):
+            i = path[s, 0]
+            j = path[s, 1]
             counts[i] += 1.0
             for ch in range(d):
-                sums[i, ch] += lanes[ch, j * LANES + k]
-            if i == 0 and j == 0:
-                pj[k] = -1
-                active -= 1
-            elif i == 0:
-                pj[k] = j - 1
-            elif j == 0:
-                pi[k] = i - 1
-            else:
-                code = codes[i, j * LANES + k]
-                if code != _LEFT:
-                    pi[k] = i - 1
-                if code != _UP:
-                    pj[k] = j - 1
+                sums[i, ch] += x[j, ch]
+    return sums, counts, costs
 
 
 @njit(cache=True, nogil=True)
@@ -208,6 +198,7 @@ def _qdba_accumulate(barycenter, data, offsets, radii, orientation_weight):
     """
     n_b = barycenter.shape[0]
     n_traj = offsets.shape[0] - 1
+    codes, path = _workspace(n_b, offsets)
     costs = np.empty(n_traj)
     n_max_path = 0
     for k in range(n_traj):
@@ -218,10 +209,9 @@ def _qdba_accumulate(barycenter, data, offsets, radii, orientation_weight):
     n_steps = 0
     for k in range(n_traj):
         x = data[offsets[k]:offsets[k + 1]]
-        acc = _acc_cost_pose(barycenter, x, radii[k], orientation_weight)
-        costs[k] = acc[n_b - 1, x.shape[0] - 1]
-        path = _backtrack(acc)
-        for p in range(path.shape[0]):
+        costs[k], n_path = _aligned_path(barycenter, x, radii[k], _POSE,
+                                         orientation_weight, codes, path)
+        for p in range(n_path - 1, -1, -1):
             steps[n_steps, 0] = path[p, 0]
             steps[n_steps, 1] = offsets[k] + path[p, 1]
             counts[path[p, 0]] += 1

@@ -24,9 +24,9 @@ from sklearn.base import (
     _fit_context,
 )
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_is_fitted, column_or_1d
+from sklearn.utils.validation import check_is_fitted, check_memory, column_or_1d
 
 from ._validation import (
     LAYOUTS,
@@ -35,7 +35,7 @@ from ._validation import (
     to_user_order,
     unwrap_array_like,
 )
-from .barycenters import dba, mean_trajectory
+from .barycenters import _dba, _mean_trajectory
 from .clustering import dtw_kmeans
 
 __all__ = ["InconsistentVersionWarning"]
@@ -163,6 +163,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         "quaternion_order": [StrOptions(set(QUATERNION_ORDERS))],
         "n_jobs": [None, Integral],
         "random_state": ["random_state"],
+        "memory": [None, str, HasMethods(["cache"])],
     }
 
     # ------------------------------------------------------------------ hooks
@@ -332,6 +333,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
     def _params_snapshot(self):
         params = self.get_params(deep=False)
         params.pop("n_jobs")
+        params.pop("memory")
         return repr(sorted(params.items()))
 
     def _update(self, trajectories, layout, y, state, random_base, refit_all):
@@ -351,10 +353,11 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
         for trajectory, label in zip(trajectories, y):
             demonstrations[label].append(trajectory)
         new_state = dict(state)
+        memory = check_memory(self.memory)
         for label in all_labels if refit_all else labels:
             new_state[label] = self._fit_class(
                 demonstrations[label], layout,
-                _class_seed(random_base, label),
+                _class_seed(random_base, label), memory,
             )
         thresholds = self._thresholds(all_labels, new_state)
 
@@ -389,32 +392,33 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
             )
         return label
 
-    def _average(self, demos, layout, seed):
-        """One internal prototype (n_waypoints, d) of a set of demonstrations."""
-        if self.averaging == "mean":
-            return mean_trajectory(
-                demos, n_kernels=self.n_kernels, n_waypoints=self.n_waypoints,
-                parametrization=self.parametrization, layout=layout,
-                quaternion_order="wxyz",
-            )
-        return dba(
-            demos, max_iter=self.max_iter, tol=self.tol, window=self.window,
-            orientation=self.orientation, n_kernels=self.n_kernels,
-            n_waypoints=self.n_waypoints, parametrization=self.parametrization,
-            orientation_weight=self.orientation_weight, layout=layout,
-            quaternion_order="wxyz", random_state=seed,
-        )
+    def _average(self, demos, layout, memory):
+        """One internal prototype (n_waypoints, d) of validated demonstrations.
 
-    def _class_prototypes(self, demos, layout, seed):
+        DBA from the medoid is deterministic (no seed) and goes through
+        ``memory``.
+        """
+        if self.averaging == "mean":
+            return _mean_trajectory(demos, layout, self.n_kernels,
+                                    self.n_waypoints, self.parametrization)
+        return memory.cache(_dba)(
+            demos, layout, max_iter=self.max_iter, tol=self.tol,
+            init="medoid", window=self.window, orientation=self.orientation,
+            n_kernels=self.n_kernels, n_waypoints=self.n_waypoints,
+            parametrization=self.parametrization,
+            orientation_weight=self.orientation_weight, random_state=None,
+        )[0]
+
+    def _class_prototypes(self, demos, layout, seed, memory):
         """Internal prototypes (k, n_waypoints, d) of one class."""
         k = self.n_prototypes_per_class
         if k == 1:
-            return self._average(demos, layout, seed)[None]
+            return self._average(demos, layout, memory)[None]
         if k >= len(demos):
-            return np.stack([self._average([t], layout, seed) for t in demos])
-        return self._kmeans(demos, k, layout, seed)
+            return np.stack([self._average([t], layout, memory) for t in demos])
+        return self._kmeans(demos, k, layout, seed, memory)
 
-    def _kmeans(self, demos, k, layout, seed):
+    def _kmeans(self, demos, k, layout, seed, memory):
         result = dtw_kmeans(
             demos, n_clusters=k, metric=self._clustering_metric(layout),
             averaging=self.averaging, window=self.window, random_state=seed,
@@ -422,13 +426,13 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
             orientation=self.orientation, n_kernels=self.n_kernels,
             n_waypoints=self.n_waypoints, parametrization=self.parametrization,
             orientation_weight=self.orientation_weight, layout=layout,
-            quaternion_order="wxyz", n_jobs=self.n_jobs,
+            quaternion_order="wxyz", n_jobs=self.n_jobs, memory=memory,
         )
         return result[1]
 
-    def _fit_class(self, demos, layout, seed):
+    def _fit_class(self, demos, layout, seed, memory):
         """Prototypes, training and leave-one-out distances of one class."""
-        prototypes = self._class_prototypes(demos, layout, seed)
+        prototypes = self._class_prototypes(demos, layout, seed, memory)
         queries = self._embed_queries(demos, layout)
         distances = self._pairwise(
             queries, self._embed_prototypes(prototypes, layout), layout
@@ -443,7 +447,7 @@ class _PrototypeClassifier(ClassifierMixin, TransformerMixin, BaseEstimator):
             loo = np.empty(len(demos))
             for i in range(len(demos)):
                 held_out = self._class_prototypes(
-                    demos[:i] + demos[i + 1:], layout, seed
+                    demos[:i] + demos[i + 1:], layout, seed, memory
                 )
                 loo[i] = self._pairwise(
                     queries[i:i + 1], self._embed_prototypes(held_out, layout),

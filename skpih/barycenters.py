@@ -21,7 +21,7 @@ import numpy as np
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions, validate_params
 
-from ._barycenter_kernels import LANES, _dba_lanes, _qdba_accumulate
+from ._barycenter_kernels import _dba_accumulate, _qdba_accumulate
 from ._validation import (
     LAYOUTS,
     POSITION,
@@ -175,60 +175,33 @@ def _converged(previous, cost, tol):
     return previous <= 0.0 or previous - cost < tol * previous
 
 
-class _LaneAligner:
-    """One squared Euclidean DBA step over groups of ``LANES`` trajectories.
+class _Aligner:
+    """One DBA step: align every trajectory to a barycenter, then update.
 
-    Trajectories are grouped by length (sorted, so padding stays small) and
-    packed once; calling with a barycenter aligns every group and returns the
-    total cost and a function computing the updated barycenter. The groups
-    share one direction-code workspace, sized for the longest.
+    The trajectories are packed once; calling with a barycenter returns the
+    total cost (sum of squared DTW distances) and a function computing the
+    updated barycenter: the mean of the samples aligned to each barycenter
+    sample.
     """
 
-    def __init__(self, trajectories, radii, n_barycenter):
-        order = np.argsort([t.shape[0] for t in trajectories], kind="stable")
-        d = trajectories[0].shape[1]
-        workspace = np.empty(
-            n_barycenter * max(t.shape[0] for t in trajectories) * LANES,
-            dtype=np.int8,
-        )
-        self.groups = []
-        for start in range(0, len(order), LANES):
-            members = order[start:start + LANES]
-            lengths = np.zeros(LANES, dtype=np.int64)
-            group_radii = np.full(LANES, -1, dtype=np.int64)
-            m_max = max(trajectories[i].shape[0] for i in members)
-            lanes = np.zeros((d, m_max, LANES))
-            for k, i in enumerate(members):
-                lengths[k] = trajectories[i].shape[0]
-                group_radii[k] = radii[i]
-                lanes[:, :lengths[k], k] = trajectories[i].T
-            codes = workspace[:n_barycenter * m_max * LANES].reshape(
-                n_barycenter, m_max * LANES)
-            self.groups.append((lanes.reshape(d, m_max * LANES), lengths,
-                                group_radii, codes))
-
-    def __call__(self, barycenter):
-        sums = np.zeros_like(barycenter)
-        counts = np.zeros(barycenter.shape[0])
-        costs = np.zeros(LANES)
-        cost = 0.0
-        for lanes, lengths, radii, codes in self.groups:
-            costs[:] = 0.0
-            _dba_lanes(barycenter, lanes, lengths, radii, codes, sums, counts,
-                       costs)
-            cost += float(costs.sum())
-        return cost, lambda: sums / counts[:, None]
-
-
-class _PoseAligner:
-    """One QDTW DBA step: aligned positions averaged, quaternions by Markley."""
-
-    def __init__(self, trajectories, radii, orientation_weight):
+    def __init__(self, trajectories, radii):
         self.data = np.ascontiguousarray(np.concatenate(trajectories))
         self.offsets = np.concatenate(
             ([0], np.cumsum([t.shape[0] for t in trajectories]))
         ).astype(np.int64)
         self.radii = radii
+
+    def __call__(self, barycenter):
+        sums, counts, costs = _dba_accumulate(barycenter, self.data,
+                                              self.offsets, self.radii)
+        return float(costs.sum()), lambda: sums / counts[:, None]
+
+
+class _PoseAligner(_Aligner):
+    """One QDTW DBA step: aligned positions averaged, quaternions by Markley."""
+
+    def __init__(self, trajectories, radii, orientation_weight):
+        super().__init__(trajectories, radii)
         self.orientation_weight = orientation_weight
 
     def __call__(self, barycenter):
@@ -285,7 +258,7 @@ def _dba_core(trajectories, init, max_iter, tol, radius,
     barycenter = candidate = np.array(init, dtype=np.float64, order="C",
                                       copy=True)
     if orientation_weight is None:
-        step = _LaneAligner(trajectories, radii, barycenter.shape[0])
+        step = _Aligner(trajectories, radii)
     else:
         step = _PoseAligner(trajectories, radii, float(orientation_weight))
     costs = []

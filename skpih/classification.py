@@ -103,7 +103,19 @@ _LAYOUT_PARAMETERS = """
         Seeds the randomness of k-means (``n_prototypes_per_class > 1``).
         Each class draws from a seed derived from ``random_state`` and its
         label (not its position in ``classes_``), so incremental learning
-        gives the same prototypes as a fresh fit."""
+        gives the same prototypes as a fresh fit.
+    memory : None, str or object with the joblib.Memory interface, \
+            default=None
+        Caches the DBA barycenters (as scikit-learn's ``Pipeline`` caches
+        its transformers): ``None`` caches nothing, a str is the directory
+        of a ``joblib.Memory``. A barycenter is a function of its
+        demonstrations (in order) and of the averaging parameters only, so
+        classifiers that differ elsewhere (``metric``, the novelty and
+        temperature parameters, the classifier class itself) share it:
+        fitting them on the same data, e.g. in ``GridSearchCV`` or for the
+        leave-one-out novelty thresholds of a multi-modal class, computes
+        each barycenter once. Results are identical with and without a
+        cache."""
 
 _SHARED_ATTRIBUTES = """
     classes_ : ndarray of shape (n_classes,)
@@ -248,6 +260,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         quaternion_order="wxyz",
         n_jobs=None,
         random_state=None,
+        memory=None,
     ):
         self.averaging = averaging
         self.metric = metric
@@ -271,6 +284,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         self.quaternion_order = quaternion_order
         self.n_jobs = n_jobs
         self.random_state = random_state
+        self.memory = memory
 
     def _pose_only_params(self):
         return [("orientation", "qdtw"), ("metric", "qdtw")]
@@ -382,6 +396,7 @@ class RBFWeightClassifier(_PrototypeClassifier):
         quaternion_order="wxyz",
         n_jobs=None,
         random_state=None,
+        memory=None,
     ):
         self.averaging = averaging
         self.n_kernels = n_kernels
@@ -402,6 +417,7 @@ class RBFWeightClassifier(_PrototypeClassifier):
         self.quaternion_order = quaternion_order
         self.n_jobs = n_jobs
         self.random_state = random_state
+        self.memory = memory
 
     def _embed_queries(self, trajectories, layout):
         return np.stack([

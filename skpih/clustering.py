@@ -9,7 +9,13 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, StrOptions, validate_params
+from sklearn.utils._param_validation import (
+    HasMethods,
+    Interval,
+    StrOptions,
+    validate_params,
+)
+from sklearn.utils.validation import check_memory
 
 from ._validation import (
     LAYOUTS,
@@ -100,6 +106,7 @@ def _reseed_empty(labels, own_distance, n_clusters):
         "layout": [StrOptions(set(LAYOUTS))],
         "quaternion_order": [StrOptions(set(QUATERNION_ORDERS))],
         "n_jobs": [Integral, None],
+        "memory": [None, str, HasMethods(["cache"])],
     },
     prefer_skip_nested_validation=True,
 )
@@ -123,6 +130,7 @@ def dtw_kmeans(
     layout="auto",
     quaternion_order="wxyz",
     n_jobs=None,
+    memory=None,
 ):
     """Cluster trajectories by k-means under a DTW distance.
 
@@ -182,6 +190,13 @@ def dtw_kmeans(
     n_jobs : int or None, default=None
         Threads of the distance computations (see
         :func:`skpih.metrics.cdist_dtw`).
+    memory : None, str or object with the joblib.Memory interface, \
+            default=None
+        Caches the DBA centroids: a centroid depends only on its members
+        (in order) and the averaging parameters, so runs on overlapping
+        data (other seeds, leave-one-out subsets, other metrics) compute a
+        cluster they share once. ``None`` caches nothing; a str is the
+        directory of a ``joblib.Memory``. Results are identical.
 
     Returns
     -------
@@ -221,12 +236,13 @@ def dtw_kmeans(
             f"layout {layout!r}."
         )
     check_window(window, 1, 1)
+    cached_dba = check_memory(memory).cache(_dba)
 
     def average(members):
         if averaging == "mean":
             return _mean_trajectory(members, layout, n_kernels, n_waypoints,
                                     parametrization)
-        return _dba(
+        return cached_dba(
             members, layout, max_iter=max_iter_barycenter, tol=tol,
             init="medoid", window=window, orientation=orientation,
             n_kernels=n_kernels, n_waypoints=n_waypoints,

@@ -31,11 +31,14 @@ The method itself lives in :mod:`skpih.classification`; this module only
 runs it.
 """
 
+import copy
 import os
 import sys
+import threading
 from numbers import Integral
 from pathlib import Path
 
+import joblib
 import numpy as np
 import pandas as pd
 from joblib import Parallel, delayed
@@ -294,11 +297,50 @@ def stratified_splits(y, n_repeats=20, train_size=7, random_state=0):
     return splits
 
 
-def _seeded(estimator, seed):
-    """Clone ``estimator`` and fix its random_state, if it has one."""
+class _SharedMemory:
+    """In-process cache with the ``joblib.Memory`` interface (``cache``).
+
+    The experiment's fits share their DBA barycenters through it (see the
+    classifiers' ``memory`` parameter): configurations that differ only in
+    the similarity measure, the leave-one-out fits of the novelty
+    thresholds and k-means clusters that recur across splits compute each
+    barycenter once. Entries are keyed by a ``joblib.hash`` of the function
+    and its arguments; a thread asking for an entry that another thread is
+    computing waits for it instead of computing it again. Every call
+    returns a copy, as ``joblib.Memory`` returns a fresh load.
+    """
+
+    def __init__(self):
+        self._entries = {}
+        self._locks = {}
+        self._guard = threading.Lock()
+
+    def cache(self, func):
+        def cached(*args, **kwargs):
+            key = joblib.hash((func.__module__, func.__qualname__, args,
+                               kwargs))
+            with self._guard:
+                lock = self._locks.setdefault(key, threading.Lock())
+            with lock:
+                if key not in self._entries:
+                    self._entries[key] = func(*args, **kwargs)
+                return copy.deepcopy(self._entries[key])
+
+        return cached
+
+
+def _seeded(estimator, seed, memory):
+    """Clone ``estimator``, fix its random_state and share ``memory``.
+
+    ``memory`` is set only where the estimator has a ``memory`` parameter
+    left at None (a user's own cache is kept).
+    """
     estimator = clone(estimator)
-    if "random_state" in estimator.get_params():
+    params = estimator.get_params()
+    if "random_state" in params:
         estimator.set_params(random_state=seed)
+    if "memory" in params and params["memory"] is None:
+        estimator.set_params(memory=memory)
     return estimator
 
 
@@ -341,16 +383,27 @@ def _novelty(estimator, X_train, y_train, X_query, y_query, is_test):
     return out
 
 
-def _classification_tasks(X, y, configurations, splits, seeds):
+def _n_prototypes(estimator):
+    return estimator.get_params().get("n_prototypes_per_class") or 1
+
+
+def _classification_tasks(X, y, configurations, splits, seeds, memory):
+    """One task per repeat: its configurations fitted one after the other.
+
+    Configurations of a repeat share barycenters, so one thread computes
+    them once and the others never wait for it.
+    """
     tasks, rows = [], []
     for repeat, ((train, test), seed) in enumerate(zip(splits, seeds)):
-        for name, estimator in configurations.items():
-            tasks.append(delayed(_classify)(
-                _seeded(estimator, seed), [X[i] for i in train], y[train],
-                [X[i] for i in test], y[test],
-            ))
-            rows.append({**_describe(name, estimator), "repeat": repeat,
-                         "n_train": len(train), "n_test": len(test)})
+        X_train, X_test = [X[i] for i in train], [X[i] for i in test]
+        tasks.append([
+            (_classify, (_seeded(estimator, seed, memory), X_train, y[train],
+                         X_test, y[test]))
+            for estimator in configurations.values()
+        ])
+        rows += [{**_describe(name, estimator), "repeat": repeat,
+                  "n_train": len(train), "n_test": len(test)}
+                 for name, estimator in configurations.items()]
     return tasks, rows
 
 
@@ -361,41 +414,59 @@ def _classification_frame(rows, n_correct):
     return frame
 
 
-def _novelty_tasks(X, y, configurations, split, seed):
+def _novelty_tasks(X, y, configurations, split, seed, memory):
+    """Tasks of the novelty experiment and their result rows.
+
+    One task per number of prototypes per class, holding the
+    configurations that share their (leave-one-out) barycenters, the
+    largest number first: the tasks are each several times a
+    classification task, and the longest should start first.
+    """
     train, test = split
     is_test = np.zeros(len(y), dtype=bool)
     is_test[test] = True
-    tasks, rows = [], []
+    X_train = [X[i] for i in train]
+    groups = {}
     for name, estimator in configurations.items():
-        tasks.append(delayed(_novelty)(
-            _seeded(estimator, seed), [X[i] for i in train], y[train], X, y,
-            is_test,
-        ))
-        rows.append([
-            {**_describe(name, estimator), "held_out": held_out,
+        groups.setdefault(_n_prototypes(estimator), []).append(name)
+    tasks, rows = [], []
+    for k in sorted(groups, reverse=True):
+        tasks.append([
+            (_novelty, (_seeded(configurations[name], seed, memory), X_train,
+                        y[train], X, y, is_test))
+            for name in groups[k]
+        ])
+        rows += [[
+            {**_describe(name, configurations[name]), "held_out": held_out,
              "n_known": int(np.sum(is_test & (y != held_out))),
              "n_novel": int(np.sum(y == held_out))}
             for held_out in np.unique(y).tolist()
-        ])
+        ] for name in groups[k]]
     return tasks, rows
 
 
-def _run(tasks, n_jobs, bar):
-    """Run joblib tasks in order, advancing the tqdm ``bar`` (or None)."""
+def _run_task(task, bar):
+    """Run the calls of one task in order, advancing ``bar`` after each."""
     results = []
+    for func, args in task:
+        results.append(func(*args))
+        if bar is not None:
+            bar.update(1)
+    return results
+
+
+def _run(tasks, n_jobs, bar):
+    """Run tasks (lists of calls) with joblib; return all results in order."""
     # Threads: the distance and DBA kernels release the GIL, and threads
     # share the compiled kernels (process workers would load or compile
-    # them again) and the data (no pickling). BLAS gets one thread: its
-    # problems here are tiny (RBF least squares), and its own thread pool
-    # only competes with the workers (measured: 3 ms instead of 9-17 ms per
-    # RBF operator on a loaded 2-core machine).
-    parallel = Parallel(n_jobs=n_jobs, prefer="threads", return_as="generator")
+    # them again), the data (no pickling) and the barycenter cache. BLAS
+    # gets one thread: its problems here are tiny (RBF least squares), and
+    # its own thread pool only competes with the workers (measured: 3 ms
+    # instead of 9-17 ms per RBF operator on a loaded 2-core machine).
+    parallel = Parallel(n_jobs=n_jobs, prefer="threads")
     with threadpool_limits(limits=1, user_api="blas"):
-        for result in parallel(tasks):
-            results.append(result)
-            if bar is not None:
-                bar.update(1)
-    return results
+        done = parallel(delayed(_run_task)(task, bar) for task in tasks)
+    return [result for task_results in done for result in task_results]
 
 
 def _progress_bar(total, progress):
@@ -479,8 +550,9 @@ def run_classification(data=None, n_repeats=20, train_size=7,
     X, y, _, _ = _load(data)
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, n_repeats, train_size, y)
-    tasks, rows = _classification_tasks(X, y, configurations, splits, seeds)
-    bar = _progress_bar(len(tasks), progress)
+    tasks, rows = _classification_tasks(X, y, configurations, splits, seeds,
+                                        _SharedMemory())
+    bar = _progress_bar(len(rows), progress)
     try:
         frame = _classification_frame(rows, _run(tasks, n_jobs, bar))
     finally:
@@ -598,10 +670,12 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, 1, train_size, y)
     _check_novelty(y, train_size)
-    tasks, rows = _novelty_tasks(X, y, configurations, splits[0], seeds[0])
-    bar = _progress_bar(len(tasks), progress)
+    tasks, rows = _novelty_tasks(X, y, configurations, splits[0], seeds[0],
+                                 _SharedMemory())
+    bar = _progress_bar(len(rows), progress)
     try:
-        frame = _novelty_frame(rows, _run(tasks, n_jobs, bar))
+        frame = _novelty_frame(rows, _run(tasks, n_jobs, bar),
+                               list(configurations))
     finally:
         if bar is not None:
             bar.close()
@@ -621,10 +695,14 @@ def _check_novelty(y, train_size):
         )
 
 
-def _novelty_frame(rows, scores):
-    return pd.DataFrame([{**row, **score}
-                         for config_rows, config_scores in zip(rows, scores)
-                         for row, score in zip(config_rows, config_scores)])
+def _novelty_frame(rows, scores, names):
+    """Rows in the order of the configuration ``names``, then held-out type."""
+    frame = pd.DataFrame([{**row, **score}
+                          for config_rows, config_scores in zip(rows, scores)
+                          for row, score in zip(config_rows, config_scores)])
+    order = frame["configuration"].map({n: i for i, n in enumerate(names)})
+    return frame.iloc[np.argsort(order.to_numpy(), kind="stable")].reset_index(
+        drop=True)
 
 
 def summarize_novelty(results):
@@ -845,18 +923,22 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, n_repeats, train_size, y)
     _check_novelty(y, train_size)
+    # one cache: the first split's barycenters serve both experiments
+    memory = _SharedMemory()
     cls_tasks, cls_rows = _classification_tasks(X, y, configurations,
-                                                splits, seeds)
+                                                splits, seeds, memory)
     nov_tasks, nov_rows = _novelty_tasks(X, y, configurations, splits[0],
-                                         seeds[0])
-    bar = _progress_bar(len(cls_tasks) + len(nov_tasks), progress)
+                                         seeds[0], memory)
+    bar = _progress_bar(len(cls_rows) + len(nov_rows), progress)
     try:
-        done = _run(cls_tasks + nov_tasks, n_jobs, bar)
+        # the novelty tasks are the longest: they start first
+        done = _run(nov_tasks + cls_tasks, n_jobs, bar)
     finally:
         if bar is not None:
             bar.close()
-    classification = _classification_frame(cls_rows, done[:len(cls_tasks)])
-    novelty = _novelty_frame(nov_rows, done[len(cls_tasks):])
+    novelty = _novelty_frame(nov_rows, done[:len(nov_rows)],
+                             list(configurations))
+    classification = _classification_frame(cls_rows, done[len(nov_rows):])
     results = {
         "classification": classification,
         "classification_summary": summarize_classification(classification),

@@ -19,10 +19,19 @@ with warnings.catch_warnings():
     from tslearn.metrics import dtw as tslearn_dtw
     from tslearn.utils import to_time_series_dataset
 
-from skpih._barycenter_kernels import LANES, _dba_lanes
+from skpih._barycenter_kernels import (
+    _aligned_path,
+    _dba_accumulate,
+    _qdba_accumulate,
+)
 from skpih._validation import check_window
 from skpih.barycenters import _dba_core, dba, mean_trajectory
-from skpih.metrics._kernels import _acc_cost_sqeuclidean, _backtrack
+from skpih.metrics._kernels import (
+    _DEPENDENT,
+    _acc_cost_pose,
+    _acc_cost_sqeuclidean,
+    _backtrack,
+)
 from skpih.rbf import _resample
 
 
@@ -57,7 +66,7 @@ def _tslearn_cost(barycenter, X, radius=None):
 @pytest.mark.parametrize("d", [1, 3])
 def test_dba_core_matches_tslearn(radius, d):
     rng = np.random.default_rng(d)
-    X = [_walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]  # two lane groups
+    X = [_walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]  # some shorter
     init = _walk(rng, 38, d)
     metric_params = None if radius is None else {
         # tslearn's DBA passes metric_params to its numba kernel: codes, not names
@@ -78,41 +87,102 @@ def test_dba_core_matches_tslearn(radius, d):
                                rtol=1e-10)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
-    n_lanes=st.integers(1, LANES),
+    n_traj=st.integers(1, 5),
     d=st.integers(1, 4),
     window=st.sampled_from([None, 0, 1, 3, 0.2]),
+    ties=st.booleans(),
 )
-def test_lane_kernel_equals_the_pairwise_dtw_kernels(seed, n_lanes, d, window):
-    """Costs and paths of the side-by-side alignment are the metrics' ones."""
+def test_dba_step_kernel_equals_the_pairwise_dtw_kernels(seed, n_traj, d,
+                                                         window, ties):
+    """Costs and paths of a DBA step are those of the metrics' kernels.
+
+    With ``ties`` the samples are small integers, so that many cells have
+    several best predecessors: the paths must break ties as tslearn does
+    (diagonal, then up, then left). The barycenter is sometimes longer and
+    sometimes shorter than a trajectory (the sweep then runs transposed).
+    """
     rng = np.random.default_rng(seed)
-    barycenter = rng.normal(size=(int(rng.integers(1, 25)), d))
-    X = [rng.normal(size=(int(rng.integers(1, 25)), d)) for _ in range(n_lanes)]
-    m_max = max(len(x) for x in X)
-    lanes = np.zeros((d, m_max, LANES))
-    lengths = np.zeros(LANES, dtype=np.int64)
-    radii = np.full(LANES, -1, dtype=np.int64)
-    sums, counts = np.zeros((len(barycenter), d)), np.zeros(len(barycenter))
-    expected_sums, expected_counts = np.zeros_like(sums), np.zeros_like(counts)
-    expected_costs = np.zeros(LANES)
+
+    def series(n):
+        if ties:
+            return rng.integers(0, 3, size=(n, d)).astype(float)
+        return rng.normal(size=(n, d))
+
+    barycenter = series(int(rng.integers(1, 25)))
+    X = [series(int(rng.integers(1, 25))) for _ in range(n_traj)]
+    radii = np.array([check_window(window, len(barycenter), len(x))
+                      for x in X], dtype=np.int64)
+    expected_sums = np.zeros((len(barycenter), d))
+    expected_counts = np.zeros(len(barycenter))
+    expected_costs = np.zeros(n_traj)
     for k, x in enumerate(X):
-        lanes[:, :len(x), k] = x.T
-        lengths[k] = len(x)
-        radii[k] = check_window(window, len(barycenter), len(x))
         acc = _acc_cost_sqeuclidean(barycenter, x, radii[k])
         expected_costs[k] = acc[-1, -1]
         for i, j in _backtrack(acc):
             expected_sums[i] += x[j]
             expected_counts[i] += 1
-    costs = np.zeros(LANES)
-    codes = np.empty((len(barycenter), m_max * LANES), dtype=np.int8)
-    _dba_lanes(barycenter, lanes.reshape(d, m_max * LANES), lengths, radii,
-               codes, sums, counts, costs)
+    offsets = np.cumsum([0] + [len(x) for x in X]).astype(np.int64)
+    sums, counts, costs = _dba_accumulate(barycenter, np.concatenate(X),
+                                          offsets, radii)
     np.testing.assert_array_equal(costs, expected_costs)
     np.testing.assert_array_equal(counts, expected_counts)
     np.testing.assert_allclose(sums, expected_sums, rtol=1e-12, atol=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(1, 30),
+    m=st.integers(1, 30),
+    window=st.sampled_from([None, 0, 2, 0.3]),
+)
+def test_aligned_path_is_tslearns_path_under_ties(seed, n, m, window):
+    """The path of a pair of integer-valued series (many ties) is tslearn's."""
+    from tslearn.metrics import dtw_path
+
+    rng = np.random.default_rng(seed)
+    a = rng.integers(0, 3, size=(n, 2)).astype(float)
+    b = rng.integers(0, 3, size=(m, 2)).astype(float)
+    radius = check_window(window, n, m)
+    params = {} if radius < 0 else {
+        "global_constraint": "sakoe_chiba", "sakoe_chiba_radius": radius}
+    expected_path, expected_distance = dtw_path(a, b, **params)
+    codes = np.empty((n + m - 1) * min(n, m), dtype=np.int8)
+    path = np.empty((n + m - 1, 2), dtype=np.int64)
+    cost, n_steps = _aligned_path(a, b, radius, _DEPENDENT, 0.0, codes, path)
+    assert path[:n_steps][::-1].tolist() == [list(p) for p in expected_path]
+    np.testing.assert_allclose(np.sqrt(cost), expected_distance, rtol=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), window=st.sampled_from([None, 0, 3]))
+def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window):
+    """The QDTW step aligns along the paths of the QDTW cost matrices."""
+    rng = np.random.default_rng(seed)
+    barycenter = _smooth_pose(rng, int(rng.integers(2, 20)))
+    X = [_smooth_pose(rng, int(rng.integers(2, 20))) for _ in range(3)]
+    radii = np.array([check_window(window, len(barycenter), len(x))
+                      for x in X], dtype=np.int64)
+    expected_sums = np.zeros((len(barycenter), 3))
+    expected_costs = []
+    expected_sets = [[] for _ in barycenter]
+    for k, x in enumerate(X):
+        acc = _acc_cost_pose(barycenter, x, radii[k], 0.7)
+        expected_costs.append(acc[-1, -1])
+        for i, j in _backtrack(acc):
+            expected_sums[i] += x[j, :3]
+            expected_sets[i].append(x[j, 3:])
+    offsets = np.cumsum([0] + [len(x) for x in X]).astype(np.int64)
+    sums, quaternions, weights, costs = _qdba_accumulate(
+        barycenter, np.concatenate(X), offsets, radii, 0.7)
+    np.testing.assert_array_equal(costs, expected_costs)
+    np.testing.assert_allclose(sums, expected_sums, rtol=1e-12, atol=1e-12)
+    for i, aligned in enumerate(expected_sets):
+        used = weights[i] > 0
+        np.testing.assert_array_equal(quaternions[i][used], aligned)
 
 
 def test_dba_before_normalisation_is_tslearn_then_rbf():

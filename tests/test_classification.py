@@ -23,7 +23,7 @@ from sklearn.exceptions import NotFittedError
 
 import skpih
 import skpih._prototypes as prototypes_module
-from skpih.barycenters import dba, mean_trajectory
+from skpih.barycenters import _dba, dba, mean_trajectory
 from skpih.classification import (
     DBAPrototypeClassifier,
     InconsistentVersionWarning,
@@ -282,11 +282,11 @@ def test_partial_fit_recomputes_only_classes_with_new_data(data, monkeypatch):
     before = clf.prototypes_.copy()
     averaged = []
 
-    def counting_dba(demos, **kwargs):
+    def counting_dba(demos, layout, **kwargs):
         averaged.append(len(demos))
-        return dba(demos, **kwargs)
+        return _dba(demos, layout, **kwargs)
 
-    monkeypatch.setattr(prototypes_module, "dba", counting_dba)
+    monkeypatch.setattr(prototypes_module, "_dba", counting_dba)
     new, _ = make_set(["arc"], 2, seed=9)
     clf.partial_fit(new, ["arc", "arc"])
     assert averaged == [7]  # only class "arc" (5 + 2 demonstrations)

@@ -159,7 +159,7 @@ def test_signatures_keep_the_documented_order():
         "novelty_threshold", "novelty_quantile", "novelty_margin",
         "novelty_label", "temperature", "resample_queries",
         "orientation_weight", "prune", "layout", "quaternion_order", "n_jobs",
-        "random_state",
+        "random_state", "memory",
     ]
     rbf_names = list(inspect.signature(RBFWeightClassifier).parameters)
     assert rbf_names == [
@@ -167,7 +167,7 @@ def test_signatures_keep_the_documented_order():
         "orientation_weight", "window", "max_iter", "tol", "orientation",
         "n_prototypes_per_class", "novelty_threshold", "novelty_quantile",
         "novelty_margin", "novelty_label", "temperature", "layout",
-        "quaternion_order", "n_jobs", "random_state",
+        "quaternion_order", "n_jobs", "random_state", "memory",
     ]
     defaults = DBAPrototypeClassifier().get_params()
     assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"
