@@ -13,9 +13,12 @@ up, then left), and the path is followed back through these codes: the
 paths are :func:`~skpih.metrics._kernels._backtrack`'s, at an eighth of the
 memory traffic and with contiguous writes only.
 
-:func:`_dba_accumulate` (squared Euclidean alignment, arithmetic update) and
-:func:`_qdba_accumulate` (QDTW alignment; positions averaged, quaternions
-collected for Markley's method) run a whole DBA step in one compiled call.
+One compiled call (:func:`_align_all`) aligns all trajectories of a DBA
+step; from the second step on, each trajectory's previous path bounds its
+new optimum, and the cells above that bound are pruned (exactly: see
+:func:`_aligned_path`). :func:`_dba_accumulate` (arithmetic update) and
+:func:`_qdba_accumulate` (positions averaged, quaternions collected for
+Markley's method) then average along the paths.
 
 Nothing here is compiled at import: no eager signatures.
 """
@@ -27,6 +30,7 @@ from .metrics._kernels import (
     _DEPENDENT,
     _INF,
     _POSE,
+    _angle_sq_from_chords,
     _diag_cost,
     _diag_range,
     _lanes_layout,
@@ -36,11 +40,12 @@ _DIAG, _UP, _LEFT = 0, 1, 2
 
 
 @njit(cache=True, nogil=True)
-def _diag_step_codes(cost, diag, up, left, out, codes):
+def _diag_step_codes(cost, diag, up, left, out, codes, bound):
     """``out = cost + min(diag, up, left)`` and the first minimum's code.
 
     ``codes[t]`` is ``_DIAG``, ``_UP`` or ``_LEFT``: the first of
-    ``(diag, up, left)`` equal to their minimum (vectorised).
+    ``(diag, up, left)`` equal to their minimum (vectorised). A cell whose
+    accumulated cost exceeds ``bound`` is set to ``inf`` (pruned).
     """
     for t in range(cost.shape[0]):
         x = diag[t]
@@ -52,11 +57,45 @@ def _diag_step_codes(cost, diag, up, left, out, codes):
         take_left = z < best
         best = z if take_left else best
         codes[t] = np.int8(_LEFT) if take_left else code
-        out[t] = cost[t] + best
+        value = cost[t] + best
+        out[t] = value if value <= bound else _INF
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _aligned_path(a, b, radius, kind, weight, codes, path):
+def _path_cost(a, b, path, n_steps, kind, weight):
+    """Sum of the local costs of ``a`` against ``b`` along ``path[:n_steps]``.
+
+    From the end of the path back, the local costs of :func:`_diag_cost`
+    (squared Euclidean, or QDTW's ``||dp||**2 + weight * theta**2``).
+    """
+    total = 0.0
+    for s in range(n_steps):
+        x = a[path[s, 0]]
+        y = b[path[s, 1]]
+        n_pos = a.shape[1] if kind == _DEPENDENT else 3
+        c = 0.0
+        for ch in range(n_pos):
+            diff = x[ch] - y[ch]
+            c += diff * diff
+        if kind == _POSE:
+            dot = 0.0
+            for ch in range(3, 7):
+                dot += x[ch] * y[ch]
+            sgn = 1.0 if dot >= 0.0 else -1.0
+            dm = 0.0
+            dp = 0.0
+            for ch in range(3, 7):
+                u = x[ch] - sgn * y[ch]
+                v = x[ch] + sgn * y[ch]
+                dm += u * u
+                dp += v * v
+            c = c + weight * _angle_sq_from_chords(dm, dp)
+        total += c
+    return total
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _aligned_path(a, b, radius, kind, weight, codes, path, bound):
     """Optimal DTW path between ``a`` (n_a, d) and ``b`` (n_b, d).
 
     Parameters
@@ -76,6 +115,15 @@ def _aligned_path(a, b, radius, kind, weight, codes, path):
     path : int64 ndarray of at least ``(n_a + n_b - 1, 2)``
         Receives the path, from ``(n_a - 1, n_b - 1)`` back to ``(0, 0)``,
         as ``(index in a, index in b)``.
+    bound : float
+        An upper bound of the optimal cost (``inf``: none), e.g. the cost of
+        any warping path. Cells whose accumulated cost exceeds it cannot be
+        on the optimal path nor tie with a cell of it (costs only grow
+        along a path), so they are pruned: set to ``inf``, and each
+        diagonal is computed only over the rows that a finite cell of the
+        two previous diagonals can reach (PrunedDTW, Silva and Batista,
+        2016). Cost and path are exactly those without a bound; if the
+        bound is below the optimum after all, the sweep runs again without.
 
     Returns
     -------
@@ -83,6 +131,9 @@ def _aligned_path(a, b, radius, kind, weight, codes, path):
         The accumulated cost of the end cell.
     n_steps : int
         The number of rows of ``path`` written.
+    n_cells : int
+        The number of cells computed (over both sweeps if the bound was
+        too low).
     """
     swap = a.shape[0] > b.shape[0]
     # the sweep runs over the shorter series x (rows) and the longer y
@@ -99,25 +150,61 @@ def _aligned_path(a, b, radius, kind, weight, codes, path):
     d0 = np.full(n + 2, _INF)
     d1 = np.full(n + 2, _INF)
     d2 = np.full(n + 2, _INF)
-    d0[0] = 0.0
-    for k in range(n + m - 1):
-        ilo, ihi = _diag_range(k, n, m, radius)
-        cnt = max(ihi - ilo + 1, 0)
-        d2[ilo] = _INF
-        d2[ihi + 2] = _INF
-        _diag_cost(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight, cost)
-        # in the sweep's frame "up" (row - 1) is d1[i], "left" d1[i + 1];
-        # the codes are in a's frame (up = a step back in a)
-        if swap:
-            _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
-                             d1[ilo + 1:ilo + 1 + cnt], d1[ilo:ilo + cnt],
-                             d2[ilo + 1:ilo + 1 + cnt], cells[k, ilo:ilo + cnt])
+    total = _INF
+    n_cells = 0
+    for attempt in range(2):
+        d0[:] = _INF
+        d1[:] = _INF
+        d2[:] = _INF
+        d0[0] = 0.0
+        # rows of the finite cells of the two previous diagonals; the
+        # boundary cell before (0, 0) is row -1 of diagonal -1
+        lo1, hi1 = -1, -1
+        lo0, hi0 = n, -2
+        for k in range(n + m - 1):
+            if lo1 > hi1 and lo0 > hi0:
+                break  # every path is pruned: the bound was too low
+            ilo, ihi = _diag_range(k, n, m, radius)
+            ilo = max(ilo, min(lo1, lo0 + 1))
+            ihi = min(ihi, max(hi1 + 1, hi0 + 1))
+            lo0, hi0 = lo1, hi1
+            if ihi < ilo:
+                # no cell here (a narrow band, or all pruned): the next two
+                # diagonals read only inf from this one
+                d2[:] = _INF
+                lo1, hi1 = n, -2
+                d0, d1, d2 = d1, d2, d0
+                continue
+            cnt = ihi - ilo + 1
+            n_cells += cnt
+            d2[ilo] = _INF
+            d2[ihi + 2] = _INF
+            _diag_cost(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight, cost)
+            # in the sweep's frame "up" (row - 1) is d1[i], "left" d1[i + 1];
+            # the codes are in a's frame (up = a step back in a)
+            if swap:
+                _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
+                                 d1[ilo + 1:ilo + 1 + cnt], d1[ilo:ilo + cnt],
+                                 d2[ilo + 1:ilo + 1 + cnt],
+                                 cells[k, ilo:ilo + cnt], bound)
+            else:
+                _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
+                                 d1[ilo:ilo + cnt], d1[ilo + 1:ilo + 1 + cnt],
+                                 d2[ilo + 1:ilo + 1 + cnt],
+                                 cells[k, ilo:ilo + cnt], bound)
+            lo1, hi1 = ilo, ihi
+            while lo1 <= hi1 and d2[lo1 + 1] == _INF:
+                lo1 += 1
+            while hi1 >= lo1 and d2[hi1 + 1] == _INF:
+                hi1 -= 1
+            if lo1 > hi1:
+                lo1, hi1 = n, -2
+            d0, d1, d2 = d1, d2, d0
         else:
-            _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
-                             d1[ilo:ilo + cnt], d1[ilo + 1:ilo + 1 + cnt],
-                             d2[ilo + 1:ilo + 1 + cnt], cells[k, ilo:ilo + cnt])
-        d0, d1, d2 = d1, d2, d0
-    total = d1[n]
+            total = d1[n]
+        if total < _INF or bound == _INF:
+            break
+        bound = _INF
     # follow the codes back; (i, j) in the sweep's frame
     i, j = n - 1, m - 1
     s = 0
@@ -144,90 +231,93 @@ def _aligned_path(a, b, radius, kind, weight, codes, path):
                 i -= 1
             else:
                 j -= 1
-    return total, s
+    return total, s, n_cells
+
+
+#: Relative slack of the pruning bounds: a path's cost summed in another
+#: order may round below the dynamic programme's value of it.
+_BOUND_SLACK = 1e-9
 
 
 @njit(cache=True, nogil=True)
-def _workspace(n_b, offsets):
-    """Code and path buffers for aligning ``n_b`` samples to every series."""
+def _align_all(barycenter, data, offsets, radii, kind, weight, paths,
+               n_steps, costs):
+    """Align every trajectory to ``barycenter``, in place.
+
+    Trajectory ``k`` is ``data[offsets[k]:offsets[k + 1]]``, aligned with
+    the Sakoe-Chiba radius ``radii[k]``. ``paths[k, :n_steps[k]]`` is its
+    path (see :func:`_aligned_path`) and ``costs[k]`` its accumulated cost.
+    A path already there (``n_steps[k] > 0``: the alignment to the previous
+    barycenter of DBA) bounds the new optimum by its cost under the new
+    barycenter, which prunes most cells. Returns the number of cells
+    computed.
+    """
+    n_b = barycenter.shape[0]
     m_max = 0
     for k in range(offsets.shape[0] - 1):
         m_max = max(m_max, offsets[k + 1] - offsets[k])
     codes = np.empty((n_b + m_max - 1) * min(n_b, m_max), dtype=np.int8)
-    path = np.empty((n_b + m_max - 1, 2), dtype=np.int64)
-    return codes, path
+    n_cells = 0
+    for k in range(offsets.shape[0] - 1):
+        x = data[offsets[k]:offsets[k + 1]]
+        bound = _INF
+        if n_steps[k] > 0:
+            bound = _path_cost(barycenter, x, paths[k], n_steps[k], kind,
+                               weight) * (1.0 + _BOUND_SLACK)
+        costs[k], n_steps[k], cells = _aligned_path(
+            barycenter, x, radii[k], kind, weight, codes, paths[k], bound)
+        n_cells += cells
+    return n_cells
 
 
 @njit(cache=True, nogil=True)
-def _dba_accumulate(barycenter, data, offsets, radii):
-    """One squared Euclidean DBA step.
+def _dba_accumulate(barycenter, data, offsets, paths, n_steps):
+    """Sums ``(n_b, d)`` and counts ``(n_b,)`` of the aligned samples.
 
-    Trajectory ``k`` is ``data[offsets[k]:offsets[k + 1]]``, aligned with the
-    Sakoe-Chiba radius ``radii[k]``. Returns ``(sums (n_b, d), counts (n_b,),
-    costs (n_traj,))``: the sums and counts of the samples aligned to each
-    barycenter sample, and the accumulated (squared) DTW cost of each
-    trajectory.
+    The paths are those of :func:`_align_all`.
     """
     n_b, d = barycenter.shape
-    n_traj = offsets.shape[0] - 1
-    codes, path = _workspace(n_b, offsets)
     sums = np.zeros((n_b, d))
     counts = np.zeros(n_b)
-    costs = np.empty(n_traj)
-    for k in range(n_traj):
+    for k in range(offsets.shape[0] - 1):
         x = data[offsets[k]:offsets[k + 1]]
-        costs[k], n_steps = _aligned_path(barycenter, x, radii[k], _DEPENDENT,
-                                          0.0, codes, path)
-        for s in range(n_steps):
-            i = path[s, 0]
-            j = path[s, 1]
+        for s in range(n_steps[k]):
+            i = paths[k, s, 0]
+            j = paths[k, s, 1]
             counts[i] += 1.0
             for ch in range(d):
                 sums[i, ch] += x[j, ch]
-    return sums, counts, costs
+    return sums, counts
 
 
 @njit(cache=True, nogil=True)
-def _qdba_accumulate(barycenter, data, offsets, radii, orientation_weight):
-    """Aligned sets of a pose barycenter under QDTW.
+def _qdba_accumulate(n_b, data, offsets, paths, n_steps):
+    """Aligned sets of a pose barycenter of ``n_b`` samples.
 
-    Returns ``(position_sums (n_b, 3), quaternions (n_b, c_max, 4),
-    weights (n_b, c_max), costs (n_traj,))``: row ``i`` of ``quaternions``
-    holds the quaternions aligned to barycenter sample ``i``, padded with the
+    The paths are those of :func:`_align_all`. Returns
+    ``(position_sums (n_b, 3), quaternions (n_b, c_max, 4),
+    weights (n_b, c_max))``: row ``i`` of ``quaternions`` holds the
+    quaternions aligned to barycenter sample ``i`` (trajectory by
+    trajectory, each along its path from the start), padded with the
     identity at weight 0 up to the largest aligned set ``c_max``.
     """
-    n_b = barycenter.shape[0]
-    n_traj = offsets.shape[0] - 1
-    codes, path = _workspace(n_b, offsets)
-    costs = np.empty(n_traj)
-    n_max_path = 0
-    for k in range(n_traj):
-        n_max_path += n_b + offsets[k + 1] - offsets[k] - 1
-    # (barycenter index, row in data) of every path step of every trajectory
-    steps = np.empty((n_max_path, 2), dtype=np.int64)
     counts = np.zeros(n_b, dtype=np.int64)
-    n_steps = 0
-    for k in range(n_traj):
-        x = data[offsets[k]:offsets[k + 1]]
-        costs[k], n_path = _aligned_path(barycenter, x, radii[k], _POSE,
-                                         orientation_weight, codes, path)
-        for p in range(n_path - 1, -1, -1):
-            steps[n_steps, 0] = path[p, 0]
-            steps[n_steps, 1] = offsets[k] + path[p, 1]
-            counts[path[p, 0]] += 1
-            n_steps += 1
+    for k in range(offsets.shape[0] - 1):
+        for s in range(n_steps[k]):
+            counts[paths[k, s, 0]] += 1
     position_sums = np.zeros((n_b, 3))
     quaternions = np.zeros((n_b, counts.max(), 4))
     quaternions[:, :, 0] = 1.0
     weights = np.zeros((n_b, counts.max()))
     fill = np.zeros(n_b, dtype=np.int64)
-    for s in range(n_steps):
-        i = steps[s, 0]
-        row = steps[s, 1]
-        for c in range(3):
-            position_sums[i, c] += data[row, c]
-        for c in range(4):
-            quaternions[i, fill[i], c] = data[row, 3 + c]
-        weights[i, fill[i]] = 1.0
-        fill[i] += 1
-    return position_sums, quaternions, weights, costs
+    for k in range(offsets.shape[0] - 1):
+        for s in range(n_steps[k] - 1, -1, -1):
+            i = paths[k, s, 0]
+            row = offsets[k] + paths[k, s, 1]
+            for c in range(3):
+                position_sums[i, c] += data[row, c]
+            for c in range(4):
+                quaternions[i, fill[i], c] = data[row, 3 + c]
+            weights[i, fill[i]] = 1.0
+            fill[i] += 1
+    return position_sums, quaternions, weights

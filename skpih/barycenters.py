@@ -21,7 +21,11 @@ import numpy as np
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions, validate_params
 
-from ._barycenter_kernels import _dba_accumulate, _qdba_accumulate
+from ._barycenter_kernels import (
+    _align_all,
+    _dba_accumulate,
+    _qdba_accumulate,
+)
 from ._validation import (
     LAYOUTS,
     POSITION,
@@ -33,6 +37,7 @@ from ._validation import (
     to_user_order,
 )
 from .metrics import cdist_dtw
+from .metrics._kernels import _DEPENDENT, _POSE
 from .quaternion import _make_continuous, markley_mean
 from .rbf import PARAMETRIZATIONS, _resample
 
@@ -181,33 +186,49 @@ class _Aligner:
     The trajectories are packed once; calling with a barycenter returns the
     total cost (sum of squared DTW distances) and a function computing the
     updated barycenter: the mean of the samples aligned to each barycenter
-    sample.
+    sample. The paths of a call bound (and so prune) the next call's
+    alignments; the barycenter keeps its length across calls.
     """
 
-    def __init__(self, trajectories, radii):
+    kind = _DEPENDENT
+
+    def __init__(self, trajectories, radii, n_barycenter,
+                 orientation_weight=0.0):
         self.data = np.ascontiguousarray(np.concatenate(trajectories))
         self.offsets = np.concatenate(
             ([0], np.cumsum([t.shape[0] for t in trajectories]))
         ).astype(np.int64)
         self.radii = radii
+        self.orientation_weight = float(orientation_weight)
+        longest = max(t.shape[0] for t in trajectories)
+        self.paths = np.empty(
+            (len(trajectories), n_barycenter + longest - 1, 2), dtype=np.int64)
+        self.n_steps = np.zeros(len(trajectories), dtype=np.int64)
+
+    def _align(self, barycenter):
+        costs = np.empty(len(self.n_steps))
+        _align_all(barycenter, self.data, self.offsets, self.radii,
+                   self.kind, self.orientation_weight, self.paths,
+                   self.n_steps, costs)
+        return float(costs.sum())
 
     def __call__(self, barycenter):
-        sums, counts, costs = _dba_accumulate(barycenter, self.data,
-                                              self.offsets, self.radii)
-        return float(costs.sum()), lambda: sums / counts[:, None]
+        cost = self._align(barycenter)
+        sums, counts = _dba_accumulate(barycenter, self.data, self.offsets,
+                                       self.paths, self.n_steps)
+        return cost, lambda: sums / counts[:, None]
 
 
 class _PoseAligner(_Aligner):
     """One QDTW DBA step: aligned positions averaged, quaternions by Markley."""
 
-    def __init__(self, trajectories, radii, orientation_weight):
-        super().__init__(trajectories, radii)
-        self.orientation_weight = orientation_weight
+    kind = _POSE
 
     def __call__(self, barycenter):
-        sums, quaternions, weights, dist = _qdba_accumulate(
-            barycenter, self.data, self.offsets, self.radii,
-            self.orientation_weight,
+        cost = self._align(barycenter)
+        sums, quaternions, weights = _qdba_accumulate(
+            barycenter.shape[0], self.data, self.offsets, self.paths,
+            self.n_steps,
         )
 
         def update():
@@ -216,7 +237,7 @@ class _PoseAligner(_Aligner):
             out[:, QUATERNION] = markley_mean(quaternions, weights)
             return out
 
-        return float(dist.sum()), update
+        return cost, update
 
 
 def _dba_core(trajectories, init, max_iter, tol, radius,
@@ -258,9 +279,10 @@ def _dba_core(trajectories, init, max_iter, tol, radius,
     barycenter = candidate = np.array(init, dtype=np.float64, order="C",
                                       copy=True)
     if orientation_weight is None:
-        step = _Aligner(trajectories, radii)
+        step = _Aligner(trajectories, radii, barycenter.shape[0])
     else:
-        step = _PoseAligner(trajectories, radii, float(orientation_weight))
+        step = _PoseAligner(trajectories, radii, barycenter.shape[0],
+                            orientation_weight)
     costs = []
     for iteration in range(max_iter + 1):
         cost, update = step(candidate)

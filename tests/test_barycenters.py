@@ -20,6 +20,7 @@ with warnings.catch_warnings():
     from tslearn.utils import to_time_series_dataset
 
 from skpih._barycenter_kernels import (
+    _align_all,
     _aligned_path,
     _dba_accumulate,
     _qdba_accumulate,
@@ -28,6 +29,7 @@ from skpih._validation import check_window
 from skpih.barycenters import _dba_core, dba, mean_trajectory
 from skpih.metrics._kernels import (
     _DEPENDENT,
+    _POSE,
     _acc_cost_pose,
     _acc_cost_sqeuclidean,
     _backtrack,
@@ -87,6 +89,26 @@ def test_dba_core_matches_tslearn(radius, d):
                                rtol=1e-10)
 
 
+def _align(barycenter, X, radii, kind=_DEPENDENT, weight=0.0, paths=None,
+           n_steps=None):
+    """Run the DBA step kernel; return (costs, paths, n_steps, offsets)."""
+    offsets = np.cumsum([0] + [len(x) for x in X]).astype(np.int64)
+    if paths is None:
+        paths = np.empty((len(X), len(barycenter) + max(map(len, X)) - 1, 2),
+                         dtype=np.int64)
+        n_steps = np.zeros(len(X), dtype=np.int64)
+    costs = np.empty(len(X))
+    n_cells = _align_all(barycenter, np.concatenate(X), offsets, radii, kind,
+                         weight, paths, n_steps, costs)
+    return costs, paths, n_steps, offsets, n_cells
+
+
+def _series(rng, n, d, ties):
+    if ties:  # small integers: many cells have several best predecessors
+        return rng.integers(0, 3, size=(n, d)).astype(float)
+    return rng.normal(size=(n, d))
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
@@ -99,20 +121,15 @@ def test_dba_step_kernel_equals_the_pairwise_dtw_kernels(seed, n_traj, d,
                                                          window, ties):
     """Costs and paths of a DBA step are those of the metrics' kernels.
 
-    With ``ties`` the samples are small integers, so that many cells have
-    several best predecessors: the paths must break ties as tslearn does
-    (diagonal, then up, then left). The barycenter is sometimes longer and
-    sometimes shorter than a trajectory (the sweep then runs transposed).
+    With ``ties`` the samples are small integers, so that the paths must
+    break ties as tslearn does (diagonal, then up, then left). The
+    barycenter is sometimes longer and sometimes shorter than a trajectory
+    (the sweep then runs transposed).
     """
     rng = np.random.default_rng(seed)
-
-    def series(n):
-        if ties:
-            return rng.integers(0, 3, size=(n, d)).astype(float)
-        return rng.normal(size=(n, d))
-
-    barycenter = series(int(rng.integers(1, 25)))
-    X = [series(int(rng.integers(1, 25))) for _ in range(n_traj)]
+    barycenter = _series(rng, int(rng.integers(1, 25)), d, ties)
+    X = [_series(rng, int(rng.integers(1, 25)), d, ties)
+         for _ in range(n_traj)]
     radii = np.array([check_window(window, len(barycenter), len(x))
                       for x in X], dtype=np.int64)
     expected_sums = np.zeros((len(barycenter), d))
@@ -124,12 +141,81 @@ def test_dba_step_kernel_equals_the_pairwise_dtw_kernels(seed, n_traj, d,
         for i, j in _backtrack(acc):
             expected_sums[i] += x[j]
             expected_counts[i] += 1
-    offsets = np.cumsum([0] + [len(x) for x in X]).astype(np.int64)
-    sums, counts, costs = _dba_accumulate(barycenter, np.concatenate(X),
-                                          offsets, radii)
+    costs, paths, n_steps, offsets, _ = _align(barycenter, X, radii)
+    sums, counts = _dba_accumulate(barycenter, np.concatenate(X), offsets,
+                                   paths, n_steps)
     np.testing.assert_array_equal(costs, expected_costs)
     np.testing.assert_array_equal(counts, expected_counts)
     np.testing.assert_allclose(sums, expected_sums, rtol=1e-12, atol=1e-12)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    d=st.integers(1, 3),
+    window=st.sampled_from([None, 0, 2, 0.2]),
+    ties=st.booleans(),
+    shift=st.sampled_from([0.0, 0.01, 0.3, 3.0]),
+)
+def test_pruning_by_the_previous_paths_changes_nothing(seed, d, window, ties,
+                                                       shift):
+    """Bounded by the paths to a previous barycenter, costs and paths are
+    exactly those of unpruned alignments (PrunedDTW is exact), in one sweep
+    over at most the cells of an unpruned one (the bound is valid, so the
+    sweep without it never runs)."""
+    rng = np.random.default_rng(seed)
+    n_b = int(rng.integers(1, 30))
+    previous = _series(rng, n_b, d, ties)
+    barycenter = previous + shift * rng.normal(size=previous.shape)
+    if ties:
+        barycenter = np.round(barycenter)
+    X = [_series(rng, int(rng.integers(1, 30)), d, ties) for _ in range(4)]
+    radii = np.array([check_window(window, n_b, len(x)) for x in X],
+                     dtype=np.int64)
+    _, paths, n_steps, _, _ = _align(previous, X, radii)
+    pruned = _align(barycenter, X, radii, paths=paths, n_steps=n_steps)
+    fresh = _align(barycenter, X, radii)
+    np.testing.assert_array_equal(pruned[0], fresh[0])
+    np.testing.assert_array_equal(pruned[2], fresh[2])
+    assert pruned[4] <= fresh[4]
+    for k in range(len(X)):
+        np.testing.assert_array_equal(pruned[1][k, :pruned[2][k]],
+                                      fresh[1][k, :fresh[2][k]])
+
+
+@pytest.mark.parametrize("factor", [0.0, 0.5, 0.999999])
+def test_a_bound_below_the_optimum_still_gives_the_optimum(factor):
+    rng = np.random.default_rng(3)
+    a, b = _walk(rng, 40), _walk(rng, 55)
+    codes = np.empty(94 * 40, dtype=np.int8)
+    path = np.empty((94, 2), dtype=np.int64)
+    cost, n_steps, n_cells = _aligned_path(a, b, -1, _DEPENDENT, 0.0, codes,
+                                           path, np.inf)
+    assert n_cells == 40 * 55
+    expected = path[:n_steps].copy()
+    bounded, n_bounded, _ = _aligned_path(a, b, -1, _DEPENDENT, 0.0, codes,
+                                          path, factor * cost)
+    assert bounded == cost == _acc_cost_sqeuclidean(a, b, -1)[-1, -1]
+    np.testing.assert_array_equal(path[:n_bounded], expected)
+
+
+def test_a_tight_bound_prunes_most_cells():
+    """The bound of the optimal path itself leaves a band around it."""
+    rng = np.random.default_rng(4)
+    t = np.linspace(0.0, 1.0, 200)[:, None]
+    a = np.hstack([np.sin(6 * t), np.cos(6 * t), t])
+    b = np.hstack([np.sin(6 * t ** 1.3), np.cos(6 * t ** 1.3), t ** 1.3])
+    b += 0.01 * rng.normal(size=b.shape)
+    codes = np.empty(399 * 200, dtype=np.int8)
+    path = np.empty((399, 2), dtype=np.int64)
+    cost, n_steps, _ = _aligned_path(a, b, -1, _DEPENDENT, 0.0, codes, path,
+                                     np.inf)
+    expected = path[:n_steps].copy()
+    bounded, n_bounded, n_cells = _aligned_path(
+        a, b, -1, _DEPENDENT, 0.0, codes, path, cost * (1 + 1e-9))
+    assert bounded == cost
+    np.testing.assert_array_equal(path[:n_bounded], expected)
+    assert n_cells < 0.5 * 200 * 200
 
 
 @settings(max_examples=40, deadline=None)
@@ -152,14 +238,16 @@ def test_aligned_path_is_tslearns_path_under_ties(seed, n, m, window):
     expected_path, expected_distance = dtw_path(a, b, **params)
     codes = np.empty((n + m - 1) * min(n, m), dtype=np.int8)
     path = np.empty((n + m - 1, 2), dtype=np.int64)
-    cost, n_steps = _aligned_path(a, b, radius, _DEPENDENT, 0.0, codes, path)
+    cost, n_steps, _ = _aligned_path(a, b, radius, _DEPENDENT, 0.0, codes,
+                                     path, np.inf)
     assert path[:n_steps][::-1].tolist() == [list(p) for p in expected_path]
     np.testing.assert_allclose(np.sqrt(cost), expected_distance, rtol=1e-12)
 
 
 @settings(max_examples=30, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), window=st.sampled_from([None, 0, 3]))
-def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window):
+@given(seed=st.integers(0, 2**32 - 1), window=st.sampled_from([None, 0, 3]),
+       pruned=st.booleans())
+def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window, pruned):
     """The QDTW step aligns along the paths of the QDTW cost matrices."""
     rng = np.random.default_rng(seed)
     barycenter = _smooth_pose(rng, int(rng.integers(2, 20)))
@@ -175,9 +263,15 @@ def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window):
         for i, j in _backtrack(acc):
             expected_sums[i] += x[j, :3]
             expected_sets[i].append(x[j, 3:])
-    offsets = np.cumsum([0] + [len(x) for x in X]).astype(np.int64)
-    sums, quaternions, weights, costs = _qdba_accumulate(
-        barycenter, np.concatenate(X), offsets, radii, 0.7)
+    paths = n_steps = None
+    if pruned:  # bounded by the paths to another barycenter
+        previous = barycenter.copy()
+        previous[:, :3] += 0.05 * rng.normal(size=(len(barycenter), 3))
+        _, paths, n_steps, _, _ = _align(previous, X, radii, _POSE, 0.7)
+    costs, paths, n_steps, offsets, _ = _align(barycenter, X, radii, _POSE,
+                                               0.7, paths, n_steps)
+    sums, quaternions, weights = _qdba_accumulate(
+        len(barycenter), np.concatenate(X), offsets, paths, n_steps)
     np.testing.assert_array_equal(costs, expected_costs)
     np.testing.assert_allclose(sums, expected_sums, rtol=1e-12, atol=1e-12)
     for i, aligned in enumerate(expected_sets):
