@@ -40,25 +40,49 @@ _DIAG, _UP, _LEFT = 0, 1, 2
 
 
 @njit(cache=True, nogil=True)
-def _diag_step_codes(cost, diag, up, left, out, codes, bound):
-    """``out = cost + min(diag, up, left)`` and the first minimum's code.
+def _sq_costs(at, br, lo, off, cnt, c):
+    """``c[t] = sum_ch (at[ch, lo + t] - br[ch, off + t])**2``, t < cnt.
 
-    ``codes[t]`` is ``_DIAG``, ``_UP`` or ``_LEFT``: the first of
-    ``(diag, up, left)`` equal to their minimum (vectorised). A cell whose
-    accumulated cost exceeds ``bound`` is set to ``inf`` (pruned).
+    Unsigned indices: no negative-index wraparound, so the loops vectorise
+    without a slice (and its reference counting) per diagonal.
     """
-    for t in range(cost.shape[0]):
-        x = diag[t]
-        y = up[t]
-        z = left[t]
+    for t in range(cnt):
+        c[t] = 0.0
+    for ch in range(at.shape[0]):
+        for t in range(cnt):
+            diff = at[ch, lo + t] - br[ch, off + t]
+            c[t] += diff * diff
+
+
+@njit(cache=True, nogil=True)
+def _step_codes(c, d0, d1, d2, cells, k, lo, cnt, swap, bound):
+    """Accumulated costs and direction codes of diagonal ``k``.
+
+    Rows ``lo .. lo + cnt - 1``, local costs ``c[:cnt]``: ``d2 = c +
+    min(diag, up, left)`` from the previous diagonals ``d0`` and ``d1`` (in
+    the sweep's frame "up" is ``d1[i]`` and "left" ``d1[i + 1]``; with
+    ``swap`` the codes are in the barycenter's frame, where they trade
+    places), and ``cells[k, i]`` the first of ``(diag, up, left)`` equal to
+    that minimum: ``_DIAG``, ``_UP`` or ``_LEFT``, the tie-breaking of
+    :func:`skpih.metrics._kernels._backtrack`. A cell whose accumulated
+    cost exceeds ``bound`` is set to ``inf`` (pruned). Unsigned indices, as
+    in :func:`_sq_costs`.
+    """
+    one = np.uint64(1)
+    up = lo + one if swap else lo
+    left = lo if swap else lo + one
+    for t in range(cnt):
+        x = d0[lo + t]
+        y = d1[up + t]
+        z = d1[left + t]
         take_up = y < x
         best = y if take_up else x
         code = np.int8(_UP) if take_up else np.int8(_DIAG)
         take_left = z < best
         best = z if take_left else best
-        codes[t] = np.int8(_LEFT) if take_left else code
-        value = cost[t] + best
-        out[t] = value if value <= bound else _INF
+        cells[k, lo + t] = np.int8(_LEFT) if take_left else code
+        value = c[t] + best
+        d2[lo + one + t] = value if value <= bound else _INF
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -147,6 +171,7 @@ def _aligned_path(a, b, radius, kind, weight, codes, path, bound):
         br = _lanes_layout(b, np.zeros(1, dtype=np.int64), m, True, False)
     cells = codes[:(n + m - 1) * n].reshape((n + m - 1, n))
     cost = np.empty((4, n + 1))
+    c = cost[0]
     d0 = np.full(n + 2, _INF)
     d1 = np.full(n + 2, _INF)
     d2 = np.full(n + 2, _INF)
@@ -179,19 +204,14 @@ def _aligned_path(a, b, radius, kind, weight, codes, path, bound):
             n_cells += cnt
             d2[ilo] = _INF
             d2[ihi + 2] = _INF
-            _diag_cost(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight, cost)
-            # in the sweep's frame "up" (row - 1) is d1[i], "left" d1[i + 1];
-            # the codes are in a's frame (up = a step back in a)
-            if swap:
-                _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
-                                 d1[ilo + 1:ilo + 1 + cnt], d1[ilo:ilo + cnt],
-                                 d2[ilo + 1:ilo + 1 + cnt],
-                                 cells[k, ilo:ilo + cnt], bound)
+            if kind == _DEPENDENT:
+                _sq_costs(at, br, np.uint64(ilo), np.uint64(m - 1 - k + ilo),
+                          np.uint64(cnt), c)
             else:
-                _diag_step_codes(cost[0, :cnt], d0[ilo:ilo + cnt],
-                                 d1[ilo:ilo + cnt], d1[ilo + 1:ilo + 1 + cnt],
-                                 d2[ilo + 1:ilo + 1 + cnt],
-                                 cells[k, ilo:ilo + cnt], bound)
+                _diag_cost(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight,
+                           cost)
+            _step_codes(c, d0, d1, d2, cells, np.uint64(k), np.uint64(ilo),
+                        np.uint64(cnt), swap, bound)
             lo1, hi1 = ilo, ihi
             while lo1 <= hi1 and d2[lo1 + 1] == _INF:
                 lo1 += 1
