@@ -34,24 +34,10 @@ from .metrics._kernels import (
     _diag_cost,
     _diag_range,
     _lanes_layout,
+    _sq_costs,
 )
 
 _DIAG, _UP, _LEFT = 0, 1, 2
-
-
-@njit(cache=True, nogil=True)
-def _sq_costs(at, br, lo, off, cnt, c):
-    """``c[t] = sum_ch (at[ch, lo + t] - br[ch, off + t])**2``, t < cnt.
-
-    Unsigned indices: no negative-index wraparound, so the loops vectorise
-    without a slice (and its reference counting) per diagonal.
-    """
-    for t in range(cnt):
-        c[t] = 0.0
-    for ch in range(at.shape[0]):
-        for t in range(cnt):
-            diff = at[ch, lo + t] - br[ch, off + t]
-            c[t] += diff * diff
 
 
 @njit(cache=True, nogil=True)
@@ -66,7 +52,7 @@ def _step_codes(c, d0, d1, d2, cells, k, lo, cnt, swap, bound):
     that minimum: ``_DIAG``, ``_UP`` or ``_LEFT``, the tie-breaking of
     :func:`skpih.metrics._kernels._backtrack`. A cell whose accumulated
     cost exceeds ``bound`` is set to ``inf`` (pruned). Unsigned indices, as
-    in :func:`_sq_costs`.
+    in :func:`skpih.metrics._kernels._sq_costs`.
     """
     one = np.uint64(1)
     up = lo + one if swap else lo
@@ -261,7 +247,7 @@ _BOUND_SLACK = 1e-9
 
 @njit(cache=True, nogil=True)
 def _align_all(barycenter, data, offsets, radii, kind, weight, paths,
-               n_steps, costs):
+               n_steps, bounds, costs):
     """Align every trajectory to ``barycenter``, in place.
 
     Trajectory ``k`` is ``data[offsets[k]:offsets[k + 1]]``, aligned with
@@ -269,8 +255,8 @@ def _align_all(barycenter, data, offsets, radii, kind, weight, paths,
     path (see :func:`_aligned_path`) and ``costs[k]`` its accumulated cost.
     A path already there (``n_steps[k] > 0``: the alignment to the previous
     barycenter of DBA) bounds the new optimum by its cost under the new
-    barycenter, which prunes most cells. Returns the number of cells
-    computed.
+    barycenter, which prunes most cells; without one, ``bounds[k]`` does
+    (``inf``: no bound). Returns the number of cells computed.
     """
     n_b = barycenter.shape[0]
     m_max = 0
@@ -280,7 +266,7 @@ def _align_all(barycenter, data, offsets, radii, kind, weight, paths,
     n_cells = 0
     for k in range(offsets.shape[0] - 1):
         x = data[offsets[k]:offsets[k + 1]]
-        bound = _INF
+        bound = bounds[k] * (1.0 + _BOUND_SLACK)
         if n_steps[k] > 0:
             bound = _path_cost(barycenter, x, paths[k], n_steps[k], kind,
                                weight) * (1.0 + _BOUND_SLACK)

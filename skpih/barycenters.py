@@ -36,8 +36,8 @@ from ._validation import (
     check_window,
     to_user_order,
 )
-from .metrics import cdist_dtw
 from .metrics._kernels import _DEPENDENT, _POSE
+from .metrics.dtw import _KIND, _accumulated_cdist
 from .quaternion import _make_continuous, markley_mean
 from .rbf import PARAMETRIZATIONS, _resample
 
@@ -193,7 +193,7 @@ class _Aligner:
     kind = _DEPENDENT
 
     def __init__(self, trajectories, radii, n_barycenter,
-                 orientation_weight=0.0):
+                 orientation_weight=0.0, bounds=None):
         self.data = np.ascontiguousarray(np.concatenate(trajectories))
         self.offsets = np.concatenate(
             ([0], np.cumsum([t.shape[0] for t in trajectories]))
@@ -204,12 +204,15 @@ class _Aligner:
         self.paths = np.empty(
             (len(trajectories), n_barycenter + longest - 1, 2), dtype=np.int64)
         self.n_steps = np.zeros(len(trajectories), dtype=np.int64)
+        # bounds of the first alignments (inf: none)
+        self.bounds = np.full(len(trajectories), np.inf) if bounds is None \
+            else np.array(bounds, dtype=np.float64)
 
     def _align(self, barycenter):
         costs = np.empty(len(self.n_steps))
         _align_all(barycenter, self.data, self.offsets, self.radii,
                    self.kind, self.orientation_weight, self.paths,
-                   self.n_steps, costs)
+                   self.n_steps, self.bounds, costs)
         return float(costs.sum())
 
     def __call__(self, barycenter):
@@ -241,7 +244,7 @@ class _PoseAligner(_Aligner):
 
 
 def _dba_core(trajectories, init, max_iter, tol, radius,
-              orientation_weight=None):
+              orientation_weight=None, bounds=None):
     """DBA on raw internal arrays.
 
     Parameters
@@ -260,6 +263,10 @@ def _dba_core(trajectories, init, max_iter, tol, radius,
         ``None``: squared Euclidean alignment, arithmetic update of all
         channels. A float: QDTW alignment with that weight, positions
         averaged arithmetically and quaternions by Markley's method.
+    bounds : array-like of shape (n_trajectories,) or None, default=None
+        Upper bounds of the accumulated costs of the first alignments to
+        ``init`` (they prune them; any valid bound gives the same result),
+        e.g. the costs to the medoid that ``init="medoid"`` computed.
 
     Returns
     -------
@@ -279,10 +286,11 @@ def _dba_core(trajectories, init, max_iter, tol, radius,
     barycenter = candidate = np.array(init, dtype=np.float64, order="C",
                                       copy=True)
     if orientation_weight is None:
-        step = _Aligner(trajectories, radii, barycenter.shape[0])
+        step = _Aligner(trajectories, radii, barycenter.shape[0],
+                        bounds=bounds)
     else:
         step = _PoseAligner(trajectories, radii, barycenter.shape[0],
-                            orientation_weight)
+                            orientation_weight, bounds)
     costs = []
     for iteration in range(max_iter + 1):
         cost, update = step(candidate)
@@ -300,19 +308,27 @@ def _dba_core(trajectories, init, max_iter, tol, radius,
 
 def _initial_barycenter(init, channels, window, metric, orientation_weight,
                         random_state):
-    """The initial barycenter (an array) from ``init`` (not an array)."""
+    """The initial barycenter from ``init`` (not an array).
+
+    Returns ``(barycenter, bounds)``: for the medoid, ``bounds`` are the
+    accumulated (squared) costs of every trajectory to it, which bound (and
+    so prune) DBA's first alignments; otherwise None.
+    """
     n = len(channels)
+    bounds = None
     if isinstance(init, str):
         if init == "random":
             index = int(check_random_state(random_state).randint(n))
         elif n == 1:
             index = 0
         else:
-            params = {"orientation_weight": orientation_weight} if (
-                metric == "qdtw") else {}
-            distances = cdist_dtw(channels, metric=metric, window=window,
-                                  **params)
-            index = _medoid_index(channels, (distances ** 2).sum(axis=1))
+            # the kernels' accumulated costs (squared distances) of the
+            # validated channels, without the square root of cdist_dtw
+            costs = _accumulated_cdist(channels, channels, True, window,
+                                       _KIND[metric], float(orientation_weight),
+                                       None)
+            index = _medoid_index(channels, costs.sum(axis=1))
+            bounds = costs[index]
     else:
         index = int(init)
         if not 0 <= index < n:
@@ -320,7 +336,7 @@ def _initial_barycenter(init, channels, window, metric, orientation_weight,
                 f"init={index} is not a trajectory index: X holds {n} "
                 f"trajectories (valid indices 0 to {n - 1})."
             )
-    return channels[index]
+    return channels[index], bounds
 
 
 def _medoid_index(trajectories, sums):
@@ -363,8 +379,9 @@ def _dba(trajectories, layout, *, max_iter, tol, init, window, orientation,
         channels = [np.ascontiguousarray(t[:, POSITION]) for t in trajectories]
     else:
         channels = trajectories
+    bounds = None
     if isinstance(init, (str, Integral)):
-        start = _initial_barycenter(
+        start, bounds = _initial_barycenter(
             init, channels, window, "qdtw" if qdtw else "dtw",
             orientation_weight, random_state,
         )
@@ -376,7 +393,7 @@ def _dba(trajectories, layout, *, max_iter, tol, init, window, orientation,
     radii = [check_window(window, start.shape[0], t.shape[0]) for t in channels]
     barycenter, costs = _dba_core(
         channels, start, max_iter, tol, radii,
-        orientation_weight if qdtw else None,
+        orientation_weight if qdtw else None, bounds,
     )
     if qdtw:
         barycenter[:, QUATERNION] = _make_continuous(barycenter[:, QUATERNION])

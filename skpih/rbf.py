@@ -75,7 +75,7 @@ def _grid_basis(n_kernels, n_points):
     return basis
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=128)
 def _grid_solver(n_kernels, n_samples):
     """Read-only least-squares operator of the ``"time"`` basis.
 
@@ -84,9 +84,12 @@ def _grid_solver(n_kernels, n_samples):
     conditioned (condition number below 35 for every 2 <= N <= 200 and
     n >= N, measured), so the normal equations lose no accuracy that
     matters, and the weights of every trajectory of a given length cost one
-    matrix product.
+    matrix product. Recorded trajectories have many different lengths (103
+    among the 120 corrections of the embedded data set), hence room for
+    128 operators (25 x 500 doubles each: 100 kB); the basis itself is not
+    kept.
     """
-    basis = _grid_basis(n_kernels, n_samples)
+    basis = _basis(np.linspace(0.0, 1.0, n_samples), n_kernels)
     solver = cho_solve(cho_factor(basis.T @ basis), basis.T)
     solver.flags.writeable = False
     return solver

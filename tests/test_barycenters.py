@@ -99,7 +99,8 @@ def _align(barycenter, X, radii, kind=_DEPENDENT, weight=0.0, paths=None,
         n_steps = np.zeros(len(X), dtype=np.int64)
     costs = np.empty(len(X))
     n_cells = _align_all(barycenter, np.concatenate(X), offsets, radii, kind,
-                         weight, paths, n_steps, costs)
+                         weight, paths, n_steps, np.full(len(X), np.inf),
+                         costs)
     return costs, paths, n_steps, offsets, n_cells
 
 
@@ -277,6 +278,23 @@ def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window, pruned):
     for i, aligned in enumerate(expected_sets):
         used = weights[i] > 0
         np.testing.assert_array_equal(quaternions[i][used], aligned)
+
+
+@pytest.mark.parametrize("window", [None, 3])
+@pytest.mark.parametrize("scale", [1.0, 0.0])
+def test_first_alignment_bounds_change_nothing(window, scale):
+    """Bounds of the first alignments (the medoid's costs, or a bound that
+    is too low) give the DBA of no bounds."""
+    rng = np.random.default_rng(11)
+    X = [_walk(rng, n, 3) for n in (30, 41, 36, 45)]
+    radius = -1 if window is None else window
+    init = X[1]
+    costs = [_acc_cost_sqeuclidean(init, x, radius)[-1, -1] for x in X]
+    expected = _dba_core(X, init, max_iter=5, tol=0.0, radius=radius)
+    bounded = _dba_core(X, init, max_iter=5, tol=0.0, radius=radius,
+                        bounds=scale * np.array(costs))
+    np.testing.assert_array_equal(bounded[0], expected[0])
+    assert bounded[1] == expected[1]
 
 
 def test_dba_before_normalisation_is_tslearn_then_rbf():

@@ -165,32 +165,52 @@ def _diag_cost(kind, at, br, lo, cnt, off, weight, cost):
 
 
 @njit(cache=True, nogil=True)
-def _diag_step(cost, diag, up, left, out):
-    """``out[t] = cost[t] + min(diag[t], up[t], left[t])`` (vectorised)."""
-    for t in range(cost.shape[0]):
-        x = diag[t]
-        y = up[t]
-        z = left[t]
-        x = x if x < y else y
-        x = x if x < z else z
-        out[t] = cost[t] + x
+def _sq_costs(at, br, lo, off, cnt, c):
+    """``c[t] = sum_ch (at[ch, lo + t] - br[ch, off + t])**2`` for t < cnt.
+
+    :func:`_diag_cost` of ``_DEPENDENT`` (the same operations in the same
+    order) on unsigned indices: with no negative-index wraparound to
+    handle, the loops vectorise on the whole arrays, without a slice (and
+    its reference counting) per diagonal, which dominates short diagonals.
+    """
+    for t in range(cnt):
+        c[t] = 0.0
+    for ch in range(at.shape[0]):
+        for t in range(cnt):
+            diff = at[ch, lo + t] - br[ch, off + t]
+            c[t] += diff * diff
 
 
 @njit(cache=True, nogil=True)
-def _diag_step_1d(x, y, diag, up, left, out):
-    """``out[t] = (x[t] - y[t])**2 + min(diag[t], up[t], left[t])``.
+def _step_u(c, d0, d1, d2, lo, lanes, cnt):
+    """One diagonal of the recurrence, on unsigned indices (vectorised).
 
-    :func:`_diag_cost` and :func:`_diag_step` in one loop, for one channel
-    (the same operations: ``0.0 + diff**2`` is ``diff**2``).
+    ``d2[lo + lanes + t] = c[t] + min(d0[lo + t], d1[lo + t],
+    d1[lo + lanes + t])``: diagonal, up and left predecessors.
     """
-    for t in range(x.shape[0]):
-        u = diag[t]
-        v = up[t]
-        w = left[t]
+    for t in range(cnt):
+        x = d0[lo + t]
+        y = d1[lo + t]
+        z = d1[lo + lanes + t]
+        x = x if x < y else y
+        x = x if x < z else z
+        d2[lo + lanes + t] = c[t] + x
+
+
+@njit(cache=True, nogil=True)
+def _step_1d_u(at, br, d0, d1, d2, lo, off, lanes, cnt):
+    """:func:`_sq_costs` of one channel and :func:`_step_u` in one loop.
+
+    The same operations (``0.0 + diff**2`` is ``diff**2``).
+    """
+    for t in range(cnt):
+        u = d0[lo + t]
+        v = d1[lo + t]
+        w = d1[lo + lanes + t]
         u = u if u < v else v
         u = u if u < w else w
-        diff = x[t] - y[t]
-        out[t] = diff * diff + u
+        diff = at[0, lo + t] - br[0, off + t]
+        d2[lo + lanes + t] = diff * diff + u
 
 
 @njit(cache=True, nogil=True)
@@ -222,6 +242,7 @@ def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight, group):
     """
     L = lanes
     cost = np.empty((4, (n + 1) * L))
+    c = cost[0]
     d0 = np.full((n + 2) * L, _INF)
     d1 = np.full((n + 2) * L, _INF)
     d2 = np.full((n + 2) * L, _INF)
@@ -241,13 +262,16 @@ def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight, group):
             d2[hi + t] = _INF
         off = (m - 1 - k + ilo) * L
         if univariate:
-            _diag_step_1d(at[0, lo:lo + cnt], br[0, off:off + cnt],
-                          d0[lo:lo + cnt], d1[lo:lo + cnt],
-                          d1[lo + L:lo + L + cnt], d2[lo + L:lo + L + cnt])
+            _step_1d_u(at, br, d0, d1, d2, np.uint64(lo), np.uint64(off),
+                       np.uint64(L), np.uint64(cnt))
         else:
-            _diag_cost(kind, at, br, lo, cnt, off, weight, cost)
-            _diag_step(cost[0, :cnt], d0[lo:lo + cnt], d1[lo:lo + cnt],
-                       d1[lo + L:lo + L + cnt], d2[lo + L:lo + L + cnt])
+            if kind == _DEPENDENT:
+                _sq_costs(at, br, np.uint64(lo), np.uint64(off),
+                          np.uint64(cnt), c)
+            else:
+                _diag_cost(kind, at, br, lo, cnt, off, weight, cost)
+            _step_u(c, d0, d1, d2, np.uint64(lo), np.uint64(L),
+                    np.uint64(cnt))
         if abandon and (k & 3) == 3:
             lo1, hi1 = _diag_range(k - 1, n, m, radius)
             mins[:] = _INF
@@ -418,8 +442,8 @@ def _acc_cost(a, b, radius, kind, weight):
         d2[ilo] = _INF
         d2[ihi + 2] = _INF
         _diag_cost(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight, cost)
-        _diag_step(cost[0, :cnt], d0[ilo:ilo + cnt], d1[ilo:ilo + cnt],
-                   d1[ilo + 1:ilo + 1 + cnt], d2[ilo + 1:ilo + 1 + cnt])
+        _step_u(cost[0], d0, d1, d2, np.uint64(ilo), np.uint64(1),
+                np.uint64(cnt))
         if swap:
             for t in range(cnt):
                 acc[k - ilo - t, ilo + t] = d2[ilo + 1 + t]
