@@ -625,10 +625,36 @@ def _envelopes(pflat, poff, n, radii):
 
 
 @njit(cache=True, nogil=True)
-def _nearest_block(qflat, qoff, pflat, poff, radii, upper, lower, prune,
-                   kind, weight, n_lb):
+def _lower_bounds(qflat, qoff, pflat, poff, upper, lower, kind, n_lb):
+    """Squared lower bounds ``(n_q, n_proto)``: max(LB_Kim, LB_Keogh).
+
+    Per channel for per-axis DTW (summed over channels), of the first
+    ``n_lb`` channels otherwise. The queries are all of one length.
+    """
+    n_q = qoff.shape[0] - 1
+    n_proto = poff.shape[0] - 1
+    per_channel = kind == _PER_CHANNEL
+    lb = np.zeros((n_q, n_proto))
+    for s in range(n_q):
+        a = qflat[qoff[s]:qoff[s + 1]]
+        for c in range(n_proto):
+            b = pflat[poff[c]:poff[c + 1]]
+            kim = _lb_kim_sq(a, b, per_channel, n_lb)
+            keogh = _lb_keogh_sq(a, upper[c], lower[c], per_channel, n_lb)
+            total = 0.0
+            for r in range(kim.shape[0]):
+                total += max(kim[r], keogh[r])
+            lb[s, c] = total
+    return lb
+
+
+@njit(cache=True, nogil=True)
+def _nearest_block(qflat, qoff, pflat, poff, radii, lb, order, prune, kind,
+                   weight):
     """Nearest prototype of each query (all of one length).
 
+    ``lb`` are the lower bounds of :func:`_lower_bounds` and ``order`` each
+    query's prototypes by increasing bound (any order without ``prune``).
     Returns ``(index, accumulated cost, number of DP runs)`` per query.
     Ties go to the lowest prototype index, with and without pruning: both
     compare the same accumulated costs, pruning only skips candidates whose
@@ -637,30 +663,16 @@ def _nearest_block(qflat, qoff, pflat, poff, radii, upper, lower, prune,
     """
     n_q = qoff.shape[0] - 1
     n_proto = poff.shape[0] - 1
-    per_channel = kind == _PER_CHANNEL
     best_idx = np.full(n_q, -1, dtype=np.int64)
     best_cost = np.full(n_q, _INF)
     n_runs = np.zeros(n_q, dtype=np.int64)
-    lb = np.zeros(n_proto)
     for s in range(n_q):
         a = qflat[qoff[s]:qoff[s + 1]]
-        if prune:
-            for c in range(n_proto):
-                b = pflat[poff[c]:poff[c + 1]]
-                kim = _lb_kim_sq(a, b, per_channel, n_lb)
-                keogh = _lb_keogh_sq(a, upper[c], lower[c], per_channel, n_lb)
-                total = 0.0
-                for r in range(kim.shape[0]):
-                    total += max(kim[r], keogh[r])
-                lb[c] = total
-            order = np.argsort(lb)
-        else:
-            order = np.arange(n_proto)
         bi = -1
         bc = _INF
         for t in range(n_proto):
-            c = order[t]
-            if prune and lb[c] > bc:
+            c = order[s, t]
+            if prune and lb[s, c] > bc:
                 break
             b = pflat[poff[c]:poff[c + 1]]
             cost = _pair_cost(a, b, radii[c], bc if prune else _INF, kind,

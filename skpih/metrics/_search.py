@@ -20,8 +20,18 @@ __all__ = ["nearest_prototypes"]
 def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
                   weight, n_lb):
     qflat, qoff, _ = _pack(queries)
-    return _k._nearest_block(qflat, qoff, pflat, poff, radii, upper, lower,
-                             prune, kind, weight, n_lb)
+    n_q, n_proto = len(queries), poff.shape[0] - 1
+    if prune:
+        lb = _k._lower_bounds(qflat, qoff, pflat, poff, upper, lower, kind,
+                              n_lb)
+        # sorted in numpy: a sort inside the kernel would compile numba's
+        # own quicksort (seconds on a fresh install)
+        order = np.argsort(lb, axis=1, kind="stable")
+    else:
+        lb = np.zeros((n_q, n_proto))
+        order = np.broadcast_to(np.arange(n_proto), (n_q, n_proto))
+    return _k._nearest_block(qflat, qoff, pflat, poff, radii, lb,
+                             np.ascontiguousarray(order), prune, kind, weight)
 
 
 def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
