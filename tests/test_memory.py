@@ -1,0 +1,206 @@
+"""The barycenter cache: the ``memory`` parameter of the classifiers and of
+``dtw_kmeans``, and the experiments' in-process cache.
+
+A cache must never change a result: every fit with a cache is compared with
+the same fit without one. The sharing itself is checked by counting the
+barycenters actually computed.
+"""
+
+import threading
+import time
+
+import joblib
+import numpy as np
+import pytest
+from numpy.testing import assert_array_equal
+from sklearn.utils._param_validation import InvalidParameterError
+
+import skpih._prototypes as prototypes_module
+import skpih.clustering as clustering_module
+from skpih.barycenters import _dba
+from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+from skpih.clustering import dtw_kmeans
+from skpih.experiments import _SharedMemory
+
+from _classification_data import FAST, make_set  # tests/ is on sys.path
+
+
+@pytest.fixture(scope="module")
+def data():
+    return make_set(["line", "arc", "lift"], 5, seed=3, pose=True)
+
+
+@pytest.fixture
+def computed(monkeypatch):
+    """Lengths of the demonstration sets whose DBA is actually computed."""
+    sizes = []
+
+    def counting_dba(trajectories, layout, **kwargs):
+        sizes.append(len(trajectories))
+        return _dba(trajectories, layout, **kwargs)
+
+    monkeypatch.setattr(prototypes_module, "_dba", counting_dba)
+    monkeypatch.setattr(clustering_module, "_dba", counting_dba)
+    return sizes
+
+
+def _fitted_state(clf):
+    state = {"prototypes": clf.prototypes_, "labels": clf.prototype_labels_,
+             "temperature": clf.temperature_}
+    if hasattr(clf, "thresholds_"):
+        state["thresholds"] = clf.thresholds_
+    return state
+
+
+def _assert_same_fit(a, b):
+    sa, sb = _fitted_state(a), _fitted_state(b)
+    assert sa.keys() == sb.keys()
+    for key in sa:
+        assert_array_equal(sa[key], sb[key], err_msg=key)
+
+
+@pytest.mark.parametrize("make", [
+    lambda **kw: DBAPrototypeClassifier(**FAST, **kw),
+    lambda **kw: DBAPrototypeClassifier(metric="qdtw", **FAST, **kw),
+    lambda **kw: RBFWeightClassifier(**FAST, **kw),
+    lambda **kw: DBAPrototypeClassifier(n_prototypes_per_class=2,
+                                        random_state=0, **FAST, **kw),
+    lambda **kw: RBFWeightClassifier(orientation="qdtw", **FAST, **kw),
+])
+def test_a_cache_changes_no_result(data, make, tmp_path):
+    X, y = data
+    plain = make(novelty_threshold="auto").fit(X, y)
+    memory = joblib.Memory(tmp_path, verbose=0)
+    cold = make(novelty_threshold="auto", memory=memory).fit(X, y)
+    warm = make(novelty_threshold="auto", memory=str(tmp_path)).fit(X, y)
+    for clf in (cold, warm):
+        _assert_same_fit(clf, plain)
+        assert_array_equal(clf.predict(X), plain.predict(X))
+        assert_array_equal(clf.transform(X), plain.transform(X))
+
+
+def test_classifiers_differing_in_the_similarity_share_barycenters(
+        data, computed):
+    X, y = data
+    memory = _SharedMemory()
+    for clf in (DBAPrototypeClassifier(**FAST, memory=memory),
+                DBAPrototypeClassifier(metric="qdtw", **FAST, memory=memory),
+                RBFWeightClassifier(**FAST, memory=memory)):
+        clf.fit(X, y)
+    assert computed == [5, 5, 5]  # one DBA per class, for all three
+    computed.clear()
+    for clf in (DBAPrototypeClassifier(**FAST),
+                RBFWeightClassifier(**FAST)):
+        clf.fit(X, y)
+    assert computed == [5] * 6  # without a cache: every fit averages
+
+
+def test_averaging_parameters_are_part_of_the_key(data, computed):
+    X, y = data
+    memory = _SharedMemory()
+    DBAPrototypeClassifier(**FAST, memory=memory).fit(X, y)
+    other = DBAPrototypeClassifier(**{**FAST, "max_iter": 2}, memory=memory)
+    other.fit(X, y)
+    assert computed == [5] * 6
+    _assert_same_fit(other, DBAPrototypeClassifier(**{**FAST, "max_iter": 2})
+                     .fit(X, y))
+
+
+def test_leave_one_out_fits_reuse_the_clusters_they_share(data, computed):
+    """Multi-modal novelty thresholds: the k-means runs on leave-one-out
+    subsets meet clusters already averaged."""
+    X, y = data
+    params = dict(n_prototypes_per_class=2, novelty_threshold="auto",
+                  random_state=0, **FAST)
+    DBAPrototypeClassifier(**params).fit(X, y)
+    uncached = len(computed)
+    computed.clear()
+    DBAPrototypeClassifier(**params, memory=_SharedMemory()).fit(X, y)
+    assert 0 < len(computed) < uncached
+
+
+def test_dtw_kmeans_with_a_cache(data, tmp_path, computed):
+    X, _ = data
+    params = dict(random_state=1, n_kernels=8, n_waypoints=20,
+                  max_iter_barycenter=4)
+    expected = dtw_kmeans(X[:5], 2, **params)
+    n_uncached = len(computed)
+    assert n_uncached >= 2  # one DBA per cluster and k-means round
+    memory = joblib.Memory(tmp_path, verbose=0)
+    for n_computed in (2 * n_uncached, 2 * n_uncached):
+        labels, centroids = dtw_kmeans(X[:5], 2, memory=memory, **params)
+        assert_array_equal(labels, expected[0])
+        assert_array_equal(centroids, expected[1])
+        assert len(computed) == n_computed  # cold: computed; warm: loaded
+
+
+def test_changing_only_the_cache_does_not_refit_every_class(data, computed):
+    X, y = data
+    clf = DBAPrototypeClassifier(**FAST).fit(X[:10], y[:10])
+    computed.clear()
+    clf.set_params(memory=_SharedMemory()).partial_fit(X[10:], y[10:])
+    assert computed == [5]  # only the new class
+
+
+@pytest.mark.parametrize("memory", [3, 1.5, object()])
+def test_bad_memory_is_rejected_by_name(data, memory):
+    X, y = data
+    for clf in (DBAPrototypeClassifier(**FAST, memory=memory),
+                RBFWeightClassifier(**FAST, memory=memory)):
+        with pytest.raises(InvalidParameterError, match="'memory' parameter"):
+            clf.fit(X, y)
+    with pytest.raises(InvalidParameterError, match="'memory' parameter"):
+        dtw_kmeans(X[:4], 2, memory=memory)
+
+
+def test_shared_memory_returns_copies():
+    memory = _SharedMemory()
+    calls = []
+
+    def make(n):
+        calls.append(n)
+        return np.arange(n, dtype=float), [n]
+
+    first = memory.cache(make)(3)
+    first[0][:] = -1.0
+    first[1].append(99)
+    again = memory.cache(make)(3)
+    assert_array_equal(again[0], [0.0, 1.0, 2.0])
+    assert again[1] == [3]
+    assert calls == [3]
+    memory.cache(make)(4)
+    assert calls == [3, 4]
+
+
+def test_shared_memory_computes_a_contended_entry_once():
+    memory = _SharedMemory()
+    calls = []
+
+    def slow(x):
+        calls.append(x)
+        time.sleep(0.2)
+        return x * 2
+
+    cached = memory.cache(slow)
+    results = []
+    threads = [threading.Thread(target=lambda: results.append(cached(21)))
+               for _ in range(4)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert results == [42] * 4
+    assert calls == [21]
+
+
+def test_shared_memory_tells_functions_apart():
+    memory = _SharedMemory()
+
+    def double(x):
+        return 2 * x
+
+    def triple(x):
+        return 3 * x
+
+    assert memory.cache(double)(5) == 10
+    assert memory.cache(triple)(5) == 15
