@@ -27,6 +27,12 @@ types: prototypes and thresholds are per class, so the model without type
 ``h`` is that fit with the prototypes of ``h`` left out (see
 :func:`run_novelty`).
 
+All fits of a run share one in-process cache of DBA barycenters (the
+classifiers' ``memory`` parameter): configurations that differ only in the
+similarity measure, the novelty experiment's fits and k-means clusters that
+recur across splits average each set of demonstrations once. The cache
+changes no result.
+
 The method itself lives in :mod:`skpih.classification`; this module only
 runs it.
 """
@@ -308,12 +314,25 @@ class _SharedMemory:
     and its arguments; a thread asking for an entry that another thread is
     computing waits for it instead of computing it again. Every call
     returns a copy, as ``joblib.Memory`` returns a fresh load.
+
+    Like a ``joblib.Memory`` it is a handle: copies of an estimator holding
+    it (``copy.deepcopy``) share it. Sent to another process (a process or
+    dask backend of joblib), it arrives empty and caches there.
     """
 
     def __init__(self):
         self._entries = {}
         self._locks = {}
         self._guard = threading.Lock()
+
+    def __deepcopy__(self, memo):
+        return self
+
+    def __getstate__(self):
+        return {}
+
+    def __setstate__(self, state):
+        self.__init__()
 
     def cache(self, func):
         def cached(*args, **kwargs):
@@ -445,28 +464,31 @@ def _novelty_tasks(X, y, configurations, split, seed, memory):
     return tasks, rows
 
 
-def _run_task(task, bar):
-    """Run the calls of one task in order, advancing ``bar`` after each."""
-    results = []
-    for func, args in task:
-        results.append(func(*args))
-        if bar is not None:
-            bar.update(1)
-    return results
+def _run_task(task):
+    """Run the calls of one task in order."""
+    return [func(*args) for func, args in task]
 
 
 def _run(tasks, n_jobs, bar):
-    """Run tasks (lists of calls) with joblib; return all results in order."""
+    """Run tasks (lists of calls) with joblib; return all results in order.
+
+    The tqdm ``bar`` (or None) advances by a task's calls when it finishes.
+    """
     # Threads: the distance and DBA kernels release the GIL, and threads
     # share the compiled kernels (process workers would load or compile
     # them again), the data (no pickling) and the barycenter cache. BLAS
     # gets one thread: its problems here are tiny (RBF least squares), and
     # its own thread pool only competes with the workers (measured: 3 ms
     # instead of 9-17 ms per RBF operator on a loaded 2-core machine).
-    parallel = Parallel(n_jobs=n_jobs, prefer="threads")
+    parallel = Parallel(n_jobs=n_jobs, prefer="threads", return_as="generator")
+    results = []
     with threadpool_limits(limits=1, user_api="blas"):
-        done = parallel(delayed(_run_task)(task, bar) for task in tasks)
-    return [result for task_results in done for result in task_results]
+        for task_results in parallel(delayed(_run_task)(task)
+                                     for task in tasks):
+            results += task_results
+            if bar is not None:
+                bar.update(len(task_results))
+    return results
 
 
 def _progress_bar(total, progress):
@@ -511,7 +533,8 @@ def run_classification(data=None, n_repeats=20, train_size=7,
         Seed of the splits and of the classifiers' own randomness.
     n_jobs : int or None, default=None
         Number of joblib workers (threads by default; the kernels release
-        the GIL); each fit is one task.
+        the GIL); each repeat (all configurations on its split) is one
+        task.
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
     return_splits : bool, default=False
@@ -636,8 +659,9 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     random_state : int, RandomState instance or None, default=0
         Seed of the split and of the classifiers' own randomness.
     n_jobs : int or None, default=None
-        Number of joblib workers (threads by default); each configuration is
-        one task.
+        Number of joblib workers (threads by default); configurations
+        with the same number of prototypes per class form one task (they
+        share their barycenters).
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
 
@@ -890,7 +914,8 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         (:func:`skpih.plotting.plot_figure2`).
     n_jobs : int or None, default=None
         Number of joblib workers (threads by default; the kernels release
-        the GIL); each fit is one task.
+        the GIL); each repeat (all configurations on its split) is one
+        task.
     progress : bool, default=True
         Show one tqdm progress bar over all fits on stderr.
     description : str or None, default=None

@@ -182,6 +182,24 @@ def test_parallel_equals_sequential(data, configurations, classification):
     pd.testing.assert_frame_equal(parallel, expected)
 
 
+def test_a_process_backend_gives_the_same_results(data, configurations,
+                                                 classification):
+    """Under joblib's process backend the shared barycenter cache travels
+    empty to each worker (it caches there): results do not change."""
+    import joblib
+
+    subset = {name: configurations[name] for name in ("dba-rbf", "dba-dtw")}
+    frame, _ = classification
+    with joblib.parallel_backend("loky", n_jobs=2):
+        parallel = run_classification(data, n_repeats=3,
+                                      train_size=TRAIN_SIZE,
+                                      configurations=subset, random_state=1,
+                                      n_jobs=2)
+    expected = frame[frame["configuration"].isin(list(subset))].reset_index(
+        drop=True)
+    pd.testing.assert_frame_equal(parallel, expected)
+
+
 def test_configuration_names_select_defaults(data):
     frame = run_classification(
         (data.data, data.target), n_repeats=1, train_size=TRAIN_SIZE,

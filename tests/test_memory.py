@@ -204,3 +204,16 @@ def test_shared_memory_tells_functions_apart():
 
     assert memory.cache(double)(5) == 10
     assert memory.cache(triple)(5) == 15
+
+
+def test_shared_memory_is_a_handle_and_pickles_empty():
+    import copy
+    import pickle
+
+    memory = _SharedMemory()
+    memory.cache(np.ones)(3)
+    clf = DBAPrototypeClassifier(memory=memory)
+    assert copy.deepcopy(clf).memory is memory
+    restored = pickle.loads(pickle.dumps(memory))
+    assert restored._entries == {}
+    assert_array_equal(restored.cache(np.ones)(3), np.ones(3))
