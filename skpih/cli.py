@@ -1,7 +1,7 @@
 """The ``skpih`` command line.
 
-``skpih reproduce [--data DIR] [--repeats N] [--train-size K] [--seed S]
-[--out DIR] [--jobs J]`` runs the paper's experiment
+``skpih reproduce [--data DIR [--unlisted {raise,warn,ignore}]] [--repeats N]
+[--train-size K] [--seed S] [--out DIR] [--jobs J]`` runs the paper's experiment
 (:func:`skpih.experiments.reproduce`), prints its tables and writes them and
 Figure 2 to ``--out``.
 """
@@ -75,6 +75,13 @@ def build_parser():
              "skpih.datasets.load_trajectory_directory); default: the "
              "embedded simulated data set",
     )
+    reproduce.add_argument(
+        "--unlisted", choices=("raise", "warn", "ignore"), default="raise",
+        help="trajectory-format files (.csv, .npy, .npz) in --data that the "
+             "manifest does not list: an error (default), a warning, or "
+             "ignored (for directories that also hold other recordings, "
+             "e.g. forces)",
+    )
     reproduce.add_argument("--repeats", metavar="N", type=_positive_int,
                            default=20,
                            help="number of random splits (default 20)")
@@ -108,7 +115,8 @@ def _reproduce(args):
         from .datasets import load_trajectory_directory
 
         try:
-            data = load_trajectory_directory(args.data)
+            data = load_trajectory_directory(args.data,
+                                             unlisted=args.unlisted)
         except (OSError, ValueError, TypeError) as exc:
             print(f"skpih reproduce: error: --data {args.data}: {exc}",
                   file=sys.stderr)

@@ -129,3 +129,21 @@ def test_data_that_do_not_fit_the_split(data_dir, tmp_path, capsys):
     assert code == 1
     err = capsys.readouterr().err
     assert "train_size=5 leaves no test sample" in err
+
+
+def test_unlisted_files_are_an_error_unless_told(data_dir, expected,
+                                                 tmp_path, capsys):
+    import shutil
+
+    recorded = tmp_path / "recorded"
+    shutil.copytree(data_dir, recorded)
+    (recorded / "forces_0.csv").write_text("t,fx\n0.0,1.0\n")
+    argv = ["reproduce", "--data", str(recorded), "--repeats", "2",
+            "--train-size", "3", "--seed", "5"]
+    assert main(argv + ["--out", str(tmp_path / "a")]) == 1
+    assert "forces_0.csv" in capsys.readouterr().err
+    assert not (tmp_path / "a").exists()
+    out = tmp_path / "b"
+    assert main(argv + ["--out", str(out), "--unlisted", "ignore"]) == 0
+    pd.testing.assert_frame_equal(_read(out / "results.csv"),
+                                  expected["summary"], check_dtype=False)
