@@ -68,7 +68,9 @@ def _tslearn_cost(barycenter, X, radius=None):
 @pytest.mark.parametrize("d", [1, 3])
 def test_dba_core_matches_tslearn(radius, d):
     rng = np.random.default_rng(d)
-    X = [_walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]  # some shorter
+    # shorter and longer than the initial barycenter (38): both orientations
+    # of the alignment sweep
+    X = [_walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]
     init = _walk(rng, 38, d)
     metric_params = None if radius is None else {
         # tslearn's DBA passes metric_params to its numba kernel: codes, not names
@@ -91,7 +93,10 @@ def test_dba_core_matches_tslearn(radius, d):
 
 def _align(barycenter, X, radii, kind=_DEPENDENT, weight=0.0, paths=None,
            n_steps=None):
-    """Run the DBA step kernel; return (costs, paths, n_steps, offsets)."""
+    """Run the DBA step kernel.
+
+    Returns ``(costs, paths, n_steps, offsets, n_cells)``.
+    """
     offsets = np.cumsum([0] + [len(x) for x in X]).astype(np.int64)
     if paths is None:
         paths = np.empty((len(X), len(barycenter) + max(map(len, X)) - 1, 2),
