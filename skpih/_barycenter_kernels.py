@@ -29,11 +29,12 @@ from numba import njit
 from .metrics._kernels import (
     _DEPENDENT,
     _INF,
+    _PER_CHANNEL,
     _POSE,
     _angle_sq_from_chords,
     _diag_cost,
     _diag_range,
-    _lanes_layout,
+    _pair_layouts,
     _sq_costs,
 )
 
@@ -147,14 +148,16 @@ def _aligned_path(a, b, radius, kind, weight, codes, path, bound):
     """
     swap = a.shape[0] > b.shape[0]
     # the sweep runs over the shorter series x (rows) and the longer y
+    one = np.zeros(1, dtype=np.int64)
+    # False (one lane per channel set); computed, not a constant, so that
+    # numba compiles _pair_layouts once for all its callers
+    per_channel = kind == _PER_CHANNEL
     if swap:
         n, m = b.shape[0], a.shape[0]
-        at = _lanes_layout(b, np.zeros(1, dtype=np.int64), n, False, False)
-        br = _lanes_layout(a, np.zeros(1, dtype=np.int64), m, True, False)
+        at, br = _pair_layouts(b, one, n, a, one, m, per_channel)
     else:
         n, m = a.shape[0], b.shape[0]
-        at = _lanes_layout(a, np.zeros(1, dtype=np.int64), n, False, False)
-        br = _lanes_layout(b, np.zeros(1, dtype=np.int64), m, True, False)
+        at, br = _pair_layouts(a, one, n, b, one, m, per_channel)
     cells = codes[:(n + m - 1) * n].reshape((n + m - 1, n))
     cost = np.empty((4, n + 1))
     c = cost[0]

@@ -294,31 +294,39 @@ def _diag_core(at, br, n, m, lanes, radius, threshold, kind, weight, group):
 
 
 @njit(cache=True, nogil=True)
-def _lanes_layout(flat, starts, n, reverse, channel_lanes):
-    """Channel-major lane layout of equal-length series.
+def _pair_layouts(x, x_starts, n, y, y_starts, m, channel_lanes):
+    """Channel-major lane layouts ``(at, br)`` of a sweep.
 
-    Series ``l`` is ``flat[starts[l]:starts[l] + n]``, reversed in time if
-    ``reverse``. Returns ``(d, n * L)`` with sample ``i`` of series ``l`` at
-    column ``i * L + l`` or, with ``channel_lanes``, ``(1, n * L * d)``
-    with channel ``ch`` of that sample at ``(i * L + l) * d + ch``: every
-    channel its own lane (one 1-D recurrence per channel).
+    Lane ``l`` of ``at`` is ``x[x_starts[l]:x_starts[l] + n]``, of ``br``
+    ``y[y_starts[l]:y_starts[l] + m]`` reversed in time. Sample ``i`` of lane
+    ``l`` is column ``i * L + l`` of a ``(d, n * L)`` array or, with
+    ``channel_lanes``, channel ``ch`` of it is column
+    ``(i * L + l) * d + ch`` of a ``(1, n * L * d)`` array: every channel
+    its own lane (one 1-D recurrence per channel). One function for both
+    layouts and a runtime ``channel_lanes``: numba compiles it once
+    (constant flags would compile a version per value).
     """
-    L = starts.shape[0]
-    d = flat.shape[1]
-    if channel_lanes:
-        out = np.empty((1, n * L * d))
-    else:
-        out = np.empty((d, n * L))
+    L = x_starts.shape[0]
+    d = x.shape[1]
+    rows = 1 if channel_lanes else d
+    at = np.empty((rows, n * L * (d if channel_lanes else 1)))
+    br = np.empty((rows, m * L * (d if channel_lanes else 1)))
     for l in range(L):
-        s = starts[l]
         for i in range(n):
-            src = s + (n - 1 - i if reverse else i)
             for ch in range(d):
+                v = x[x_starts[l] + i, ch]
                 if channel_lanes:
-                    out[0, (i * L + l) * d + ch] = flat[src, ch]
+                    at[0, (i * L + l) * d + ch] = v
                 else:
-                    out[ch, i * L + l] = flat[src, ch]
-    return out
+                    at[ch, i * L + l] = v
+        for i in range(m):
+            for ch in range(d):
+                v = y[y_starts[l] + m - 1 - i, ch]
+                if channel_lanes:
+                    br[0, (i * L + l) * d + ch] = v
+                else:
+                    br[ch, i * L + l] = v
+    return at, br
 
 
 @njit(cache=True, nogil=True)
@@ -336,13 +344,11 @@ def _dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
     core_kind = _DEPENDENT if per_channel else kind
     copies = np.zeros(L, dtype=np.int64)
     if n <= m:
-        at = _lanes_layout(a, copies, n, False, per_channel)
-        br = _lanes_layout(flat, starts, m, True, per_channel)
+        at, br = _pair_layouts(a, copies, n, flat, starts, m, per_channel)
         res = _diag_core(at, br, n, m, L * q, radius, threshold, core_kind,
                          weight, q)
     else:
-        at = _lanes_layout(flat, starts, m, False, per_channel)
-        br = _lanes_layout(a, copies, n, True, per_channel)
+        at, br = _pair_layouts(flat, starts, m, a, copies, n, per_channel)
         res = _diag_core(at, br, m, n, L * q, radius, threshold, core_kind,
                          weight, q)
     out = np.empty((q, L))
@@ -429,8 +435,8 @@ def _acc_cost(a, b, radius, kind, weight):
         a, b = b, a
     n, m = a.shape[0], b.shape[0]
     one = np.zeros(1, dtype=np.int64)
-    at = _lanes_layout(a, one, n, False, False)
-    br = _lanes_layout(b, one, m, True, False)
+    # False here; computed, not a constant (see _pair_layouts)
+    at, br = _pair_layouts(a, one, n, b, one, m, kind == _PER_CHANNEL)
     cost = np.empty((4, n + 1))
     d0 = np.full(n + 2, _INF)
     d1 = np.full(n + 2, _INF)
