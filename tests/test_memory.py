@@ -217,3 +217,26 @@ def test_shared_memory_is_a_handle_and_pickles_empty():
     restored = pickle.loads(pickle.dumps(memory))
     assert restored._entries == {}
     assert_array_equal(restored.cache(np.ones)(3), np.ones(3))
+
+
+def test_a_grid_search_over_the_similarity_averages_once_per_fold(
+        data, computed, tmp_path):
+    """The user guide's example: with a joblib.Memory, GridSearchCV's clones
+    share the barycenters of each training fold."""
+    from sklearn.model_selection import GridSearchCV, StratifiedKFold
+
+    X, y = data
+    search = GridSearchCV(
+        DBAPrototypeClassifier(**FAST, memory=joblib.Memory(tmp_path,
+                                                            verbose=0)),
+        {"metric": ["dtw_per_axis", "qdtw"], "resample_queries": [True, False]},
+        cv=StratifiedKFold(2))
+    search.fit(X, y)
+    n_classes = 3
+    assert len(computed) == 2 * n_classes + n_classes  # 2 folds, the refit
+    plain = GridSearchCV(
+        DBAPrototypeClassifier(**FAST),
+        {"metric": ["dtw_per_axis", "qdtw"], "resample_queries": [True, False]},
+        cv=StratifiedKFold(2)).fit(X, y)
+    np.testing.assert_array_equal(search.cv_results_["mean_test_score"],
+                                  plain.cv_results_["mean_test_score"])
