@@ -105,7 +105,7 @@ def _path_cost(a, b, path, n_steps, kind, weight):
     return total
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _aligned_path(a, b, radius, kind, weight, codes, path, bound):
     """Optimal DTW path between ``a`` (n_a, d) and ``b`` (n_b, d).
 

@@ -329,7 +329,7 @@ def _pair_layouts(x, x_starts, n, y, y_starts, m, channel_lanes):
     return at, br
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
     """Accumulated costs ``(q, L)`` of ``a`` against ``L`` series.
 
@@ -358,7 +358,7 @@ def _dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
     return out
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _pair_cost(a, b, radius, threshold, kind, weight):
     """Accumulated cost of one pair (per-channel costs summed), see
     :func:`_diag_core`."""
