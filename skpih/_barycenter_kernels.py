@@ -72,7 +72,7 @@ def _step_codes(c, d0, d1, d2, cells, k, lo, cnt, swap, bound):
         d2[lo + one + t] = value if value <= bound else _INF
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _path_cost(a, b, path, n_steps, kind, weight):
     """Sum of the local costs of ``a`` against ``b`` along ``path[:n_steps]``.
 

@@ -521,7 +521,7 @@ def _backtrack(acc):
 # holds exactly, not only up to rounding: pruning never changes a result.
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _envelope(b, n, radius, upper, lower):
     """Upper and lower envelopes ``(n, d)`` of ``b`` over the band, in place.
 
@@ -566,7 +566,7 @@ def _envelope(b, n, radius, upper, lower):
             lower[i, ch] = b[qmin[h_min], ch]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _lb_keogh_sq(a, upper, lower, per_channel, n_ch):
     """LB_Keogh of ``a`` against an envelope, squared.
 
@@ -594,7 +594,7 @@ def _lb_keogh_sq(a, upper, lower, per_channel, n_ch):
     return out
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _lb_kim_sq(a, b, per_channel, n_ch):
     """Cost of the first plus the last cell (both on every path), squared."""
     n, m = a.shape[0], b.shape[0]
