@@ -131,3 +131,29 @@ def test_bad_input():
         nearest_prototypes(X, X, window=-2)
     with pytest.raises(ValueError, match="metric='qdtw' needs pose"):
         nearest_prototypes(X, X, metric="qdtw")
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 30),
+       window=st.sampled_from([None, 0, 2, 0.3]))
+def test_envelopes_are_the_band_extremes(seed, n, window):
+    """Each row of a prototype's envelope is the max / min of the samples
+    its band row meets (numpy without a window, the kernel with one)."""
+    from skpih._validation import check_window
+    from skpih.metrics._kernels import _band
+    from skpih.metrics._search import _envelopes
+
+    rng = np.random.default_rng(seed)
+    protos = [rng.normal(size=(int(rng.integers(1, 30)), 3)) for _ in range(4)]
+    flat = np.concatenate(protos)
+    offsets = np.cumsum([0] + [len(p) for p in protos]).astype(np.int64)
+    radii = np.array([check_window(window, n, len(p)) for p in protos],
+                     dtype=np.int64)
+    upper, lower = _envelopes(flat, offsets, n, radii)
+    for c, proto in enumerate(protos):
+        for i in range(n):
+            lo, hi = _band(i, n, len(proto), radii[c])
+            np.testing.assert_array_equal(upper[c, i],
+                                          proto[lo:hi + 1].max(axis=0))
+            np.testing.assert_array_equal(lower[c, i],
+                                          proto[lo:hi + 1].min(axis=0))

@@ -17,6 +17,26 @@ from .dtw import (
 __all__ = ["nearest_prototypes"]
 
 
+def _envelopes(pflat, poff, n, radii):
+    """Band envelopes ``(n_proto, n, d)`` of the prototypes for queries of
+    length ``n``.
+
+    Without a window every row of a prototype's envelope is its maximum
+    (minimum) over all samples, computed here with numpy (exact, and
+    nothing to compile); banded envelopes come from the kernel.
+    """
+    if np.all(radii < 0):
+        n_proto = poff.shape[0] - 1
+        upper = np.empty((n_proto, n, pflat.shape[1]))
+        lower = np.empty_like(upper)
+        for c in range(n_proto):
+            proto = pflat[poff[c]:poff[c + 1]]
+            upper[c] = proto.max(axis=0)
+            lower[c] = proto.min(axis=0)
+        return upper, lower
+    return _k._envelopes(pflat, poff, n, radii)
+
+
 def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
                   weight, n_lb):
     qflat, qoff, _ = _pack(queries)
@@ -134,7 +154,7 @@ def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
         table, _, p_ids = _radius_table(window, np.array([n]), plen)
         radii = np.ascontiguousarray(table[0, p_ids])
         if prune:
-            upper, lower = _k._envelopes(pflat_lb, poff, int(n), radii)
+            upper, lower = _envelopes(pflat_lb, poff, int(n), radii)
         else:
             upper = lower = no_envelope
         n_blocks = min(len(members), 1 if n_eff == 1 else 4 * n_eff)
