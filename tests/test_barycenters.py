@@ -236,8 +236,7 @@ def test_aligned_path_is_tslearns_path_under_ties(seed, n, m, window):
     from tslearn.metrics import dtw_path
 
     rng = np.random.default_rng(seed)
-    a = rng.integers(0, 3, size=(n, 2)).astype(float)
-    b = rng.integers(0, 3, size=(m, 2)).astype(float)
+    a, b = _series(rng, n, 2, ties=True), _series(rng, m, 2, ties=True)
     radius = check_window(window, n, m)
     params = {} if radius < 0 else {
         "global_constraint": "sakoe_chiba", "sakoe_chiba_radius": radius}
