@@ -90,6 +90,8 @@ def test_python_m_skpih_end_to_end(data_dir, expected, tmp_path):
     (["reproduce", "--seed", "1.5"], "--seed: expected an integer"),
     (["reproduce", "--jobs", "0"], "--jobs: must be a positive number"),
     (["reproduce", "--train-size", "0"], "--train-size: must be >= 1"),
+    (["reproduce", "--unlisted", "skip"],
+     "--unlisted: invalid choice: 'skip'"),
     (["reproduce", "--bogus"], "unrecognized arguments: --bogus"),
     (["frobnicate"], "invalid choice: 'frobnicate'"),
     ([], "the following arguments are required: command"),
