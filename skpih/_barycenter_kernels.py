@@ -161,15 +161,12 @@ def _aligned_path(a, b, radius, kind, weight, codes, path, bound):
     cells = codes[:(n + m - 1) * n].reshape((n + m - 1, n))
     cost = np.empty((4, n + 1))
     c = cost[0]
-    d0 = np.full(n + 2, _INF)
-    d1 = np.full(n + 2, _INF)
-    d2 = np.full(n + 2, _INF)
     total = _INF
     n_cells = 0
     for attempt in range(2):
-        d0[:] = _INF
-        d1[:] = _INF
-        d2[:] = _INF
+        d0 = np.full(n + 2, _INF)
+        d1 = np.full(n + 2, _INF)
+        d2 = np.full(n + 2, _INF)
         d0[0] = 0.0
         # rows of the finite cells of the two previous diagonals; the
         # boundary cell before (0, 0) is row -1 of diagonal -1
