@@ -52,6 +52,7 @@ exclude_patterns = [
     "auto_examples/*.codeobj.json",
     "sg_execution_times.rst",
     "benchmarks_results.md",
+    "calibration_results.md",
 ]
 default_role = "py:obj"
 nitpicky = False

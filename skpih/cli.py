@@ -1,7 +1,8 @@
 """The ``skpih`` command line.
 
-``skpih reproduce [--data DIR [--unlisted {raise,warn,ignore}]] [--repeats N]
-[--train-size K] [--seed S] [--out DIR] [--jobs J]`` runs the paper's experiment
+``skpih reproduce [--preset {paper,adverse} | --data DIR [--unlisted
+{raise,warn,ignore}]] [--repeats N] [--train-size K] [--seed S] [--out DIR]
+[--jobs J]`` runs the paper's experiment
 (:func:`skpih.experiments.reproduce`), prints its tables and writes them and
 Figure 2 to ``--out``.
 """
@@ -69,7 +70,16 @@ def build_parser():
                     "one error type out, and Figure 2. Without --data it "
                     "runs on the embedded SIMULATED peg-in-hole data set.",
     )
-    reproduce.add_argument(
+    source = reproduce.add_mutually_exclusive_group()
+    source.add_argument(
+        "--preset", choices=("paper", "adverse"), default=None,
+        help="preset of the embedded simulated data: 'paper' (default; "
+             "consistent with the paper's database and calibrated to its "
+             "reported accuracies, so agreement with the paper is by "
+             "construction) or 'adverse' (the earlier model, on which the "
+             "paper's position-only measure fails); not with --data",
+    )
+    source.add_argument(
         "--data", metavar="DIR", default=None,
         help="directory of recorded trajectories with a manifest.csv (see "
              "skpih.datasets.load_trajectory_directory); default: the "
@@ -108,10 +118,12 @@ def _reproduce(args):
 
     if args.data is None:
         data, description = None, None
-        print("Data: the embedded default data set is SIMULATED "
-              "(skpih.datasets.load_peg_in_hole), not the paper's recorded "
-              "database.", file=sys.stderr)
+        preset = args.preset or "paper"
+        print(f"Data: the embedded default data set is SIMULATED "
+              f"(skpih.datasets.load_peg_in_hole(preset={preset!r})), not the "
+              "paper's recorded database.", file=sys.stderr)
     else:
+        preset = None
         from .datasets import load_trajectory_directory
 
         try:
@@ -127,7 +139,7 @@ def _reproduce(args):
                             train_size=args.train_size,
                             random_state=args.seed, out=args.out,
                             n_jobs=args.jobs, progress=True,
-                            description=description)
+                            description=description, preset=preset)
     except ValueError as exc:
         if args.data is None:
             raise

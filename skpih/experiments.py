@@ -196,15 +196,24 @@ def _check_int(value, name, minimum):
     return int(value)
 
 
-def _load(data):
-    """Return ``(X, y, source, error_types)``, X validated, y an array."""
+def _load(data, preset=None):
+    """Return ``(X, y, source, error_types)``, X validated, y an array.
+
+    ``preset`` names the simulator preset of the embedded data (``data`` is
+    None; default ``"paper"``); with other data it must be None.
+    """
     if data is None:
         from .datasets import load_peg_in_hole
 
-        data = load_peg_in_hole()
-        source = ("the embedded default data set skpih.datasets."
-                  "load_peg_in_hole(): SIMULATED peg-in-hole corrections, "
-                  "not the paper's recorded database")
+        preset = "paper" if preset is None else preset
+        data = load_peg_in_hole(preset=preset)
+        source = _embedded_description(data.preset.name)
+    elif preset is not None:
+        raise ValueError(
+            f"preset={preset!r} selects a preset of the embedded simulated "
+            "data and applies only with data=None; the data given are used "
+            "as they are."
+        )
     elif isinstance(data, (str, os.PathLike)):
         from .datasets import load_trajectory_directory
 
@@ -230,6 +239,18 @@ def _load(data):
             f"{len(X)} trajectories, target of shape {y.shape}."
         )
     return X, y, source, error_types
+
+
+def _embedded_description(preset):
+    """How the reports name the embedded data of ``preset``."""
+    text = (f"the embedded default data set skpih.datasets.load_peg_in_hole("
+            f"preset={preset!r}): SIMULATED peg-in-hole corrections, not the "
+            "paper's recorded database")
+    if preset == "paper":
+        text += ("; this preset is calibrated to the paper's four reported "
+                 "accuracies, so agreement with the paper on it is by "
+                 "construction, not evidence for the methods")
+    return text
 
 
 def stratified_splits(y, n_repeats=20, train_size=7, random_state=0):
@@ -510,7 +531,7 @@ def _seeds(random_state, n_repeats, train_size, y):
 
 def run_classification(data=None, n_repeats=20, train_size=7,
                        configurations=None, random_state=0, n_jobs=None,
-                       progress=False, return_splits=False):
+                       progress=False, return_splits=False, *, preset=None):
     """Run the paper's classification experiment over repeated random splits.
 
     Parameters
@@ -539,6 +560,10 @@ def run_classification(data=None, n_repeats=20, train_size=7,
         Show a tqdm progress bar on stderr.
     return_splits : bool, default=False
         Also return the splits.
+    preset : {"paper", "adverse"} or None, default=None
+        Simulator preset of the embedded data (``data=None``; None means
+        ``"paper"``, see :data:`skpih.datasets.PRESETS`). Must be None when
+        ``data`` is given.
 
     Returns
     -------
@@ -570,7 +595,7 @@ def run_classification(data=None, n_repeats=20, train_size=7,
     >>> bool(results["accuracy"].between(0, 1).all())
     True
     """
-    X, y, _, _ = _load(data)
+    X, y, _, _ = _load(data, preset)
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, n_repeats, train_size, y)
     tasks, rows = _classification_tasks(X, y, configurations, splits, seeds,
@@ -627,7 +652,7 @@ def summarize_classification(results):
 
 
 def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
-                n_jobs=None, progress=False):
+                n_jobs=None, progress=False, *, preset=None):
     """Evaluate novelty detection, leaving one error type out at a time.
 
     For every configuration and every error type: the classifier with
@@ -664,6 +689,8 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
         share their barycenters).
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
+    preset : {"paper", "adverse"} or None, default=None
+        As in :func:`run_classification`.
 
     Returns
     -------
@@ -690,7 +717,7 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     >>> bool(results["auc"].between(0, 1).all())
     True
     """
-    X, y, _, _ = _load(data)
+    X, y, _, _ = _load(data, preset)
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, 1, train_size, y)
     _check_novelty(y, train_size)
@@ -888,7 +915,7 @@ def _summary(classification_summary, novelty_summary):
 
 def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
               random_state=0, out=None, n_jobs=None, progress=True, *,
-              description=None):
+              description=None, preset=None):
     """Run the whole experiment: classification, novelty and Figure 2.
 
     Parameters
@@ -921,6 +948,8 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     description : str or None, default=None
         How the report names the data; by default derived from ``data``
         (the embedded default is described as simulated).
+    preset : {"paper", "adverse"} or None, default=None
+        As in :func:`run_classification`.
 
     Returns
     -------
@@ -944,7 +973,7 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
       configuration  n_repeats  n_held_out
     0       dba-dtw          2           2
     """
-    X, y, source, error_types = _load(data)
+    X, y, source, error_types = _load(data, preset)
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, n_repeats, train_size, y)
     _check_novelty(y, train_size)

@@ -94,6 +94,9 @@ def test_python_m_skpih_end_to_end(data_dir, expected, tmp_path):
      "--unlisted: invalid choice: 'skip'"),
     (["reproduce", "--bogus"], "unrecognized arguments: --bogus"),
     (["frobnicate"], "invalid choice: 'frobnicate'"),
+    (["reproduce", "--preset", "recorded"], "--preset: invalid choice: 'recorded'"),
+    (["reproduce", "--preset", "paper", "--data", "somewhere"],
+     "argument --data: not allowed with argument --preset"),
     ([], "the following arguments are required: command"),
 ])
 def test_bad_arguments_exit_2(argv, message, capsys):
@@ -101,6 +104,24 @@ def test_bad_arguments_exit_2(argv, message, capsys):
     err = capsys.readouterr().err
     assert "usage: skpih" in err
     assert message in err
+
+
+@pytest.mark.parametrize("argv, preset", [([], "paper"), (["--preset", "paper"], "paper"),
+                                          (["--preset", "adverse"], "adverse")])
+def test_preset_selects_the_embedded_data(monkeypatch, tmp_path, capsys, argv, preset):
+    import skpih.experiments
+
+    seen = {}
+
+    def fake_reproduce(**kwargs):
+        seen.update(kwargs)
+        raise SystemExit(0)  # stop before any computation
+
+    monkeypatch.setattr(skpih.experiments, "reproduce", fake_reproduce)
+    with pytest.raises(SystemExit):
+        main(["reproduce", "--out", str(tmp_path / "out"), *argv])
+    assert seen["preset"] == preset and seen["data"] is None
+    assert f"preset={preset!r}" in capsys.readouterr().err
 
 
 def test_help_exits_0(capsys):

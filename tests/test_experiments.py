@@ -315,17 +315,37 @@ def test_reproduce_equals_the_parts(data, configurations, tmp_path):
     assert "| mean-rbf |" in text and "| dba-dtw |" in text
 
 
-def test_default_data_is_described_as_simulated(monkeypatch):
+@pytest.mark.parametrize("preset", [None, "paper", "adverse"])
+def test_default_data_is_described_as_simulated(monkeypatch, preset):
     import skpih.datasets
 
-    small = make_peg_in_hole(n_corrections=4, error_types=LABELS[:2],
-                             random_state=0)
-    monkeypatch.setattr(skpih.datasets, "load_peg_in_hole", lambda: small)
+    asked = []
+
+    def small_load(preset):
+        asked.append(preset)
+        return make_peg_in_hole(n_corrections=4, error_types=LABELS[:2],
+                                random_state=0, preset=preset)
+
+    monkeypatch.setattr(skpih.datasets, "load_peg_in_hole", small_load)
     results = reproduce(n_repeats=1, train_size=TRAIN_SIZE, progress=False,
+                        preset=preset,
                         configurations={"dba-dtw": default_configurations(
                             **SMALL)["dba-dtw"]})
-    assert "SIMULATED" in results["settings"]["data"]
-    assert "SIMULATED" in format_markdown(results)
+    assert asked == [preset or "paper"]
+    text = format_markdown(results)
+    for described in (results["settings"]["data"], text):
+        assert "SIMULATED" in described
+        assert f"preset={preset or 'paper'!r}" in described
+        # agreement with the paper on the calibrated preset is by construction
+        assert ("by construction" in described) == (preset != "adverse")
+
+
+def test_preset_applies_to_the_embedded_data_only(data):
+    for function in (run_classification, run_novelty, reproduce):
+        with pytest.raises(ValueError, match="applies only with data=None"):
+            function(data, preset="adverse")
+    with pytest.raises(ValueError, match="preset must be one of"):
+        run_classification(preset="recorded")
 
 
 # ----------------------------------------------------------- bad input

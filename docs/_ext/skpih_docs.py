@@ -8,9 +8,13 @@
   function named in ``:call:`` and tabulates the exception it raises, so the
   messages shown are the ones the installed library gives.
 * ``.. reproduce-tables::`` runs :func:`skpih.experiments.reproduce` with
-  the defaults of ``skpih reproduce`` on the embedded data and renders
+  the defaults of ``skpih reproduce`` on the embedded data (``:preset:``
+  ``paper`` or ``adverse``, ``:repeats:``, ``:jobs:``) and renders
   :func:`skpih.experiments.format_markdown` (without its title), so the
   numbers on the page are never typed in.
+* ``.. model-card::`` renders its reStructuredText content with
+  ``{preset.field}`` placeholders replaced by the values of
+  :data:`skpih.datasets.PRESETS`.
 * At ``builder-inited`` the API reference (``api.rst``) is compared with the
   ``__all__`` of every public skpih module: a public name that the reference
   does not document is reported as a warning, which fails ``sphinx-build -W``.
@@ -208,7 +212,9 @@ class ReproduceTables(Directive):
     """Run the paper's experiment and render its tables."""
 
     option_spec = {"repeats": directives.positive_int,
-                   "jobs": directives.positive_int}
+                   "jobs": directives.positive_int,
+                   "preset": lambda arg: directives.choice(
+                       arg, ("paper", "adverse"))}
 
     def run(self):
         import time
@@ -225,7 +231,8 @@ class ReproduceTables(Directive):
 
         start = time.perf_counter()
         results = reproduce(n_repeats=self.options.get("repeats", 20),
-                            n_jobs=self.options.get("jobs", 1), progress=False)
+                            n_jobs=self.options.get("jobs", 1), progress=False,
+                            preset=self.options.get("preset", "paper"))
         elapsed = time.perf_counter() - start
         logger.info(f"reproduce-tables: the experiment took {elapsed:.0f} s")
         text = format_markdown(results)
@@ -301,7 +308,49 @@ def check_api_coverage(app):
                                "in the API reference (docs/api.rst).")
 
 
+def _preset_value(value):
+    """A preset field as text: ranges as ``a-b``, probabilities as a list."""
+    if isinstance(value, dict):
+        groups = {group: ", ".join(f"{mode} {p:.2g}" for mode, p in table.items())
+                  for group, table in value.items()}
+        if len(set(groups.values())) == 1:
+            return next(iter(groups.values()))
+        return "; ".join(f"{group}: {text}" for group, text in groups.items())
+    if isinstance(value, tuple) and len(value) == 2 and all(
+            isinstance(v, float) for v in value):
+        return f"{value[0]:g}-{value[1]:g}" if value[0] != value[1] else f"{value[0]:g}"
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
+
+
+class ModelCard(Directive):
+    """Render reStructuredText with the simulator presets' values filled in.
+
+    ``{paper.peg_length}`` (any preset, any field) is replaced by the value
+    of that field in :data:`skpih.datasets.PRESETS`, so the model card never
+    shows a value the code does not use.
+    """
+
+    has_content = True
+
+    def run(self):
+        from skpih.datasets import PRESETS
+
+        def fill(match):
+            preset, field = match.group(1), match.group(2)
+            if preset not in PRESETS or not hasattr(PRESETS[preset], field):
+                raise self.error(f"model-card: unknown placeholder {match.group(0)}")
+            return _preset_value(getattr(PRESETS[preset], field))
+
+        text = re.sub(r"\{(\w+)\.(\w+)\}", fill, "\n".join(self.content))
+        self.state_machine.insert_input(text.splitlines(),
+                                        self.state.document.current_source)
+        return []
+
+
 def setup(app):
+    app.add_directive("model-card", ModelCard)
     app.add_directive("markdown-include", MarkdownInclude)
     app.add_directive("error-catalogue", ErrorCatalogue)
     app.add_directive("reproduce-tables", ReproduceTables)

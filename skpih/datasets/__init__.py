@@ -1,7 +1,9 @@
 """Data sets: the simulated peg-in-hole database and readers for recorded data.
 
-* :func:`make_peg_in_hole` simulates the paper's exception database;
-  :func:`load_peg_in_hole` is the embedded default (fixed seed).
+* :func:`make_peg_in_hole` simulates the paper's exception database from a
+  preset of modelling choices (:data:`PRESETS`: ``"paper"``, the default,
+  and ``"adverse"``); :func:`load_peg_in_hole` is the embedded default
+  (fixed seed).
 * :func:`load_trajectory_directory` / :func:`save_trajectory_directory` read
   and write a directory of trajectory files with a ``manifest.csv``;
   :func:`from_dataframe` converts long-format pandas data.
@@ -15,7 +17,9 @@ from ._simulator import (
     GOAL_QUATERNION,
     HOLE_POSITION,
     INSERTION_DEPTH,
+    PRESETS,
     START_HEIGHT,
+    SimulatorPreset,
     error_type_label,
     load_peg_in_hole,
     make_peg_in_hole,
@@ -28,7 +32,9 @@ __all__ = [
     "GOAL_QUATERNION",
     "HOLE_POSITION",
     "INSERTION_DEPTH",
+    "PRESETS",
     "START_HEIGHT",
+    "SimulatorPreset",
     "error_type_label",
     "from_dataframe",
     "load_peg_in_hole",

@@ -26,6 +26,10 @@ Geometry (all positions in metres, in the robot's base frame):
 Trajectories are sampled at ``sampling_rate``; each sample is
 ``(x, y, z, qw, qx, qy, qz)`` of the flange, the quaternion scalar first,
 unit norm, sign-continuous and on the hemisphere of :data:`GOAL_QUATERNION`.
+
+The table of error types and every modelling parameter (peg length,
+correction strategies, raise heights, dwell, hand wobble and tremor, speeds)
+come from a preset (:data:`PRESETS`); keywords override them one by one.
 """
 
 from numbers import Integral, Real
@@ -37,6 +41,14 @@ from sklearn.utils import Bunch
 
 from .._validation import check_trajectory
 from ..quaternion import from_scipy_order, multiply
+from ._presets import (
+    CORRECTION_MODES,
+    MODEL_PARAMETERS,
+    PRESETS,
+    SimulatorPreset,
+    error_type_label,
+    resolve_preset,
+)
 
 __all__ = [
     "ERROR_TYPES",
@@ -46,6 +58,8 @@ __all__ = [
     "START_HEIGHT",
     "DEFAULT_RANDOM_STATE",
     "CORRECTION_MODES",
+    "PRESETS",
+    "SimulatorPreset",
     "error_type_label",
     "make_peg_in_hole",
     "load_peg_in_hole",
@@ -63,99 +77,20 @@ START_HEIGHT = 0.08
 #: Seed of the embedded default data set (the Zenodo record number).
 DEFAULT_RANDOM_STATE = 7568592
 
-#: The 12 error types: peg-tip offset ``dx, dy`` (mm) and orientation offset
-#: ``rx, ry, rz`` (deg, about the hole frame's axes). The first two are the
-#: types the paper names (Figure 2 and the type the RBF method misclassifies).
-ERROR_TYPES = (
-    (-10, 10, 0, 0, 0),
-    (-10, 0, 0, 10, 0),
-    (10, 0, 0, 0, 0),
-    (0, -10, 0, 0, 0),
-    (10, 10, 0, 0, 0),
-    (-10, -10, 0, 0, 0),
-    (10, -10, 0, 0, 0),
-    (0, 10, 10, 0, 0),
-    (0, -10, -10, 0, 0),
-    (10, 0, 0, -10, 0),
-    (-10, 0, 0, 0, 10),
-    (10, 10, 0, 0, -10),
-)
+#: The 12 error types of the default (``"paper"``) preset: peg-tip offset
+#: ``dx, dy`` (mm) and orientation offset ``rx, ry, rz`` (deg, about the hole
+#: frame's axes). The first two are the types the paper names (Figure 2 and
+#: the type the RBF method misclassifies). The ``"adverse"`` preset's table
+#: is ``PRESETS["adverse"].error_types``.
+ERROR_TYPES = PRESETS["paper"].error_types
 
-#: Correction strategies. ``lift``: lift the peg by 1-6 cm, move over the hole
-#: (straightening it on the way), lower it to the entrance, insert.
-#: ``slide``: slide the tip along the surface to the entrance keeping the
-#: orientation, straighten the peg there, insert. ``rotate_first``: straighten
-#: the peg about its resting tip, then slide, then insert. ``simultaneous``:
-#: slide and straighten at once, then insert. The last two need an
-#: orientation error (without one they are the same path as ``slide``).
-CORRECTION_MODES = ("lift", "slide", "rotate_first", "simultaneous")
-
-_MODE_WEIGHTS_ROTATED = (0.4, 0.2, 0.2, 0.2)
-_MODE_WEIGHTS_UPRIGHT = (0.5, 0.5)
-_DURATION_RANGE = (2.0, 8.0)     # total duration of a correction (s)
-_DWELL_RANGE = (0.3, 1.0)        # operator holds still at start and end (s)
 _MAX_DWELL_FRACTION = 0.4        # dwells take at most this share of a demo
-_LIFT_RANGE = (0.01, 0.06)       # lift height of the "lift" mode (m)
-_VIA_JITTER = 0.002              # std of the hand's via-point scatter (m)
 _MAX_OVERLAP = 0.35              # overlap of blended free-space submovements
-_TREMOR_POS_RANGE = (1e-4, 3e-4)  # RMS positional tremor per axis (m)
-_TREMOR_ROT_RANGE = (0.1, 0.3)   # RMS orientational tremor per axis (deg)
 _TREMOR_BAND = (0.2, 2.0)        # tremor frequency band (Hz)
 _TREMOR_COMPONENTS = 8           # sinusoids per tremor channel
 _ERROR_SPEEDS = (0.05, 20.0)     # robot's approach speed: m/s, deg/s
 _ERROR_PRE_HEIGHT = 0.02         # approach waypoint above the error pose (m)
 _ERROR_DWELL = 0.2               # robot at rest at both ends (s)
-
-
-def _signed(value, name):
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, Real):
-        raise TypeError(
-            f"{name} must be a whole number, got {type(value).__name__}."
-        )
-    if not float(value).is_integer():
-        raise ValueError(
-            f"{name} must be a whole number (labels encode whole mm and deg), "
-            f"got {value}."
-        )
-    value = int(value)
-    return "0" if value == 0 else f"{value:+d}"
-
-
-def error_type_label(dx_mm, dy_mm, rx_deg, ry_deg, rz_deg):
-    """Return the readable label of an error type.
-
-    Parameters
-    ----------
-    dx_mm, dy_mm : int
-        Offset of the peg tip from the hole centre along x and y (mm).
-    rx_deg, ry_deg, rz_deg : int
-        Orientation offset about the hole frame's x, y and z axes (deg).
-
-    Returns
-    -------
-    label : str
-        For example ``"x-10_y+10_rx0_ry0_rz0"``.
-
-    Raises
-    ------
-    TypeError
-        If an offset is not a real number.
-    ValueError
-        If an offset is not a whole number.
-
-    Examples
-    --------
-    >>> error_type_label(-10, 0, 0, 10, 0)
-    'x-10_y0_rx0_ry+10_rz0'
-    """
-    return (
-        f"x{_signed(dx_mm, 'dx_mm')}_y{_signed(dy_mm, 'dy_mm')}"
-        f"_rx{_signed(rx_deg, 'rx_deg')}_ry{_signed(ry_deg, 'ry_deg')}"
-        f"_rz{_signed(rz_deg, 'rz_deg')}"
-    )
-
-
-_LABELS = tuple(error_type_label(*offsets) for offsets in ERROR_TYPES)
 
 
 def _min_jerk(s):
@@ -187,15 +122,19 @@ def _goal_tip():
     return np.asarray(HOLE_POSITION) - np.array([0.0, 0.0, INSERTION_DEPTH])
 
 
-def _to_pose(tip, quat, peg_length, offset=None, rot_noise=None):
+def _to_pose(tip, quat, peg_length, offset=None, rot_noise=None, wobble=None):
     """Flange poses ``(n, 7)`` from peg-tip positions and flange quaternions
-    (scalar first), with optional tremor of the flange: a positional offset
-    and a small rotation (base frame) about the flange."""
+    (scalar first), with optional tremor of the flange (a positional offset
+    and a small rotation, base frame, about the flange) and an optional
+    wobble of the hand's grip (a rotation about the flange, applied before
+    the tremor)."""
     rotation = Rotation.from_quat(quat[:, [1, 2, 3, 0]])
     position = tip - rotation.apply(np.array([0.0, 0.0, peg_length]))
     quat = from_scipy_order(rotation.as_quat())
     if offset is not None:
         position = position + offset
+    if wobble is not None:
+        quat = multiply(_qexp(wobble), quat)
     if rot_noise is not None:
         quat = multiply(_qexp(rot_noise), quat)
     quat[quat @ np.asarray(GOAL_QUATERNION) < 0] *= -1.0
@@ -253,7 +192,7 @@ def _segment_cost(a, b, speed, angular_speed):
     return 0.4 + distance / speed + angle / angular_speed
 
 
-def _correction_vias(mode, offsets, rng):
+def _correction_vias(mode, offsets, rng, params):
     """Via poses of one correction and, per submovement, whether it may
     overlap the next one (only moves that do not end at the hole entrance
     before the insertion)."""
@@ -262,11 +201,12 @@ def _correction_vias(mode, offsets, rng):
     entrance = np.asarray(HOLE_POSITION, dtype=float)
     rotated = any(offsets[2:])
     vias = [(err_tip, err_rot)]
-    if mode == "lift":
-        height = rng.uniform(*_LIFT_RANGE)
-        lifted = err_tip + np.array([*rng.normal(0.0, _VIA_JITTER, 2), height])
+    if mode in ("lift", "low_lift"):
+        heights = params.lift_height if mode == "lift" else params.low_lift_height
+        height = rng.uniform(*heights)
+        lifted = err_tip + np.array([*rng.normal(0.0, params.via_scatter, 2), height])
         over = entrance + np.array([
-            *rng.normal(0.0, _VIA_JITTER, 2),
+            *rng.normal(0.0, params.via_scatter, 2),
             height * rng.uniform(0.7, 1.2),
         ])
         vias += [(lifted, err_rot), (over, goal_rot), (entrance, goal_rot)]
@@ -303,20 +243,37 @@ def _tremor(t, rms, rng, n_channels, sampling_rate):
     return waves.sum(axis=2)
 
 
-def _n_intervals(rng, sampling_rate):
-    low = int(np.ceil(_DURATION_RANGE[0] * sampling_rate))
-    high = int(np.floor(_DURATION_RANGE[1] * sampling_rate))
-    return int(np.clip(round(rng.uniform(*_DURATION_RANGE) * sampling_rate), low, high))
+def _wobble(t, start, stop, std_deg, rng):
+    """The hand's orientation wobble: rotation vectors ``(len(t), 3)``.
+
+    ``a1 sin(pi u) + a2 sin(2 pi u)`` over the phase ``u`` in [0, 1] of the
+    free-space motion ``[start, stop]`` (zero while the operator holds still
+    and once the peg is in the entrance), each component of ``a1`` and
+    ``a2`` normal with standard deviation ``std_deg``.
+    """
+    amplitude = np.radians(std_deg) * rng.standard_normal((2, 3))
+    u = ((t - start) / (stop - start))[:, None]
+    wobble = (amplitude[0] * np.sin(np.pi * u)
+              + amplitude[1] * np.sin(2.0 * np.pi * u))
+    # exactly zero outside the motion (sin(pi) is not 0 in floating point)
+    return np.where((u > 0.0) & (u < 1.0), wobble, 0.0)
 
 
-def _correction(mode, offsets, rng, sampling_rate, peg_length):
+def _n_intervals(rng, sampling_rate, duration):
+    low = int(np.ceil(duration[0] * sampling_rate))
+    high = int(np.floor(duration[1] * sampling_rate))
+    return int(np.clip(round(rng.uniform(*duration) * sampling_rate), low, high))
+
+
+def _correction(mode, offsets, rng, sampling_rate, params):
     """One kinesthetic correction from the error pose to the inserted pose."""
-    vias, blend = _correction_vias(mode, offsets, rng)
-    n_intervals = _n_intervals(rng, sampling_rate)
+    vias, blend = _correction_vias(mode, offsets, rng, params)
+    n_intervals = _n_intervals(rng, sampling_rate, params.duration)
     total = n_intervals / sampling_rate
-    dwell = rng.uniform(*_DWELL_RANGE, 2)
-    dwell *= min(1.0, _MAX_DWELL_FRACTION * total / dwell.sum())
-    cost = np.array([_segment_cost(a, b, 0.03, 12.0)
+    dwell = rng.uniform(*params.dwell, 2)
+    if dwell.sum() > 0:
+        dwell *= min(1.0, _MAX_DWELL_FRACTION * total / dwell.sum())
+    cost = np.array([_segment_cost(a, b, *params.hand_speeds)
                      for a, b in zip(vias[:-1], vias[1:])])
     cost *= rng.uniform(0.7, 1.3, cost.size)
     overlap = np.where(blend, rng.uniform(0.0, _MAX_OVERLAP, cost.size), 0.0)
@@ -326,23 +283,36 @@ def _correction(mode, offsets, rng, sampling_rate, peg_length):
         ([0.0], np.cumsum(durations[:-1] * (1.0 - overlap[:-1]))))
     t = np.arange(n_intervals + 1) / sampling_rate
     tip, quat = _timeline(vias, starts, durations, t)
-    pos_noise = _tremor(t, rng.uniform(*_TREMOR_POS_RANGE), rng, 3, sampling_rate)
-    rot_rms = np.radians(rng.uniform(*_TREMOR_ROT_RANGE))
+    pos_noise = _tremor(t, rng.uniform(*params.position_tremor), rng, 3,
+                        sampling_rate)
+    rot_rms = np.radians(rng.uniform(*params.orientation_tremor))
     rot_noise = _tremor(t, rot_rms, rng, 3, sampling_rate)
-    return _to_pose(tip, quat, peg_length, pos_noise, rot_noise)
+    wobble = None
+    if params.orientation_wobble > 0 and starts[-1] > starts[0]:
+        wobble = _wobble(t, starts[0], starts[-1], params.orientation_wobble, rng)
+    return _to_pose(tip, quat, params.peg_length, pos_noise, rot_noise, wobble)
 
 
-def _modes(offsets, n_corrections, rng):
-    """Strategies of one type: the first two fixed and distinct (so every type
-    with at least two corrections shows two modes), the rest drawn at random."""
-    if any(offsets[2:]):
-        choices, weights = CORRECTION_MODES, _MODE_WEIGHTS_ROTATED
-        fixed = ["lift", ("slide", "rotate_first", "simultaneous")[rng.integers(3)]]
-    else:
-        choices, weights = CORRECTION_MODES[:2], _MODE_WEIGHTS_UPRIGHT
-        fixed = ["lift", "slide"]
-    drawn = rng.choice(len(choices), size=max(0, n_corrections - 2), p=weights)
-    return (fixed + [choices[i] for i in drawn])[:n_corrections]
+def _modes(offsets, n_corrections, rng, probabilities):
+    """Strategies of one type's corrections.
+
+    The first correction takes the type's most probable strategy, the second
+    another one drawn in proportion to the probabilities of the others (so
+    every type with two corrections or more shows two strategies, when it
+    has two), the rest are drawn independently.
+    """
+    table = probabilities["rotated" if any(offsets[2:]) else "upright"]
+    choices = [m for m in CORRECTION_MODES if m in table]
+    weights = np.array([table[m] for m in choices])
+    first = choices[int(np.argmax(weights))]
+    modes = [first]
+    others = [m for m in choices if m != first]
+    if n_corrections > 1 and others:
+        p = np.array([table[m] for m in others])
+        modes.append(others[int(rng.choice(len(others), p=p / p.sum()))])
+    drawn = rng.choice(len(choices), size=max(0, n_corrections - len(modes)),
+                       p=weights)
+    return (modes + [choices[i] for i in drawn])[:n_corrections]
 
 
 def _entropy(random_state):
@@ -364,22 +334,23 @@ def _entropy(random_state):
     )
 
 
-def _check_params(n_corrections, error_types, sampling_rate, peg_length):
+def _check_params(n_corrections, error_types, sampling_rate, labels):
     if isinstance(n_corrections, (bool, np.bool_)) or not isinstance(n_corrections, Integral):
         raise TypeError(
             f"n_corrections must be an int, got {type(n_corrections).__name__}."
         )
     if n_corrections < 1:
         raise ValueError(f"n_corrections must be >= 1, got {n_corrections}.")
-    for name, value, minimum in (("sampling_rate", sampling_rate, 1.0),
-                                 ("peg_length", peg_length, 0.0)):
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, Real):
-            raise TypeError(f"{name} must be a real number, got {type(value).__name__}.")
-        if not np.isfinite(value) or value <= 0 or value < minimum:
-            bound = f">= {minimum} Hz" if minimum else "> 0"
-            raise ValueError(f"{name} must be finite and {bound}, got {value}.")
+    if isinstance(sampling_rate, (bool, np.bool_)) or not isinstance(sampling_rate, Real):
+        raise TypeError(
+            f"sampling_rate must be a real number, got {type(sampling_rate).__name__}."
+        )
+    if not np.isfinite(sampling_rate) or sampling_rate < 1.0:
+        raise ValueError(
+            f"sampling_rate must be finite and >= 1.0 Hz, got {sampling_rate}."
+        )
     if error_types is None:
-        return list(range(len(ERROR_TYPES)))
+        return list(range(len(labels)))
     if isinstance(error_types, str):
         raise TypeError(
             "error_types must be None or a list of labels, got a string "
@@ -387,27 +358,26 @@ def _check_params(n_corrections, error_types, sampling_rate, peg_length):
         )
     indices = []
     for label in error_types:
-        if label not in _LABELS:
+        if label not in labels:
             raise ValueError(
                 f"error_types holds the unknown label {label!r}; known labels: "
-                f"{', '.join(_LABELS)}."
+                f"{', '.join(labels)}."
             )
-        if _LABELS.index(label) in indices:
+        if labels.index(label) in indices:
             raise ValueError(f"error_types lists {label!r} twice.")
-        indices.append(_LABELS.index(label))
+        indices.append(labels.index(label))
     if not indices:
         raise ValueError("error_types is empty: give at least one label or None.")
     return indices
 
 
-def _error_types_frame(indices):
-    frame = pd.DataFrame(
-        [ERROR_TYPES[k] for k in indices],
-        index=pd.Index([_LABELS[k] for k in indices], name="label"),
+def _error_types_frame(table, labels, indices):
+    return pd.DataFrame(
+        [table[k] for k in indices],
+        index=pd.Index([labels[k] for k in indices], name="label"),
         columns=["dx_mm", "dy_mm", "rx_deg", "ry_deg", "rz_deg"],
         dtype=float,
     )
-    return frame
 
 
 def _goal_pose(peg_length):
@@ -415,16 +385,24 @@ def _goal_pose(peg_length):
                     peg_length)[0]
 
 
+def _strategies_text(probabilities):
+    def one(table):
+        return ", ".join(f"{mode} {p:.2f}" for mode, p in table.items())
+
+    return (f"upright types: {one(probabilities['upright'])}; rotated types: "
+            f"{one(probabilities['rotated'])}")
+
+
 _DESCR = """\
-Simulated peg-in-hole exception database
-----------------------------------------
+Simulated peg-in-hole exception database (preset {preset!r})
+----------------------------------------------------------
 
 Simulates the set-up of the paper's section 2.1 (Franka arm, 12 error types,
 corrections by kinesthetic teaching, 100 Hz). The data are SIMULATED; the real
 database is Zenodo doi 10.5281/zenodo.7568592.
 
 Recorded pose: the robot flange (x, y, z in metres; unit quaternion qw, qx,
-qy, qz), not the peg tip. The peg ({peg_length} m) lies along the flange z
+qy, qz), not the peg tip. The peg ({p.peg_length} m) lies along the flange z
 axis. Hole entrance at {hole} m (hole frame axes = base axes, z up). Goal:
 peg vertical (flange quaternion {goal_q}), tip {depth} m below the entrance.
 Error pose: tip on the surface at the hole centre + (dx, dy); orientation =
@@ -434,15 +412,19 @@ Per error type: one error trajectory (the robot's programmed approach from the
 tip {start} m above the hole to the error pose; minimum-jerk, no tremor) and
 {n} correction trajectories (error pose -> goal). Corrections: blended
 minimum-jerk submovements between via poses (position: 10s^3-15s^4+6s^5,
-orientation: slerp with the same profile), total duration 2-8 s, holding
-still 0.3-1.0 s at both ends (point accumulation), smooth hand tremor
-(0.1-0.3 mm, 0.1-0.3 deg RMS, 0.2-2 Hz) and one of the strategies lift
-(1-6 cm), slide, rotate_first, simultaneous; every type with at least two
-corrections shows at least two strategies. Sampling rate {rate} Hz.
+orientation: slerp with the same profile), total duration {p.duration[0]}-
+{p.duration[1]} s, holding still {p.dwell[0]}-{p.dwell[1]} s at both ends
+(point accumulation), smooth hand tremor ({tremor_mm[0]:.2g}-{tremor_mm[1]:.2g} mm,
+{p.orientation_tremor[0]}-{p.orientation_tremor[1]} deg RMS, 0.2-2 Hz), an
+orientation wobble of the hand during the motion ({p.orientation_wobble} deg
+per axis) and one strategy per correction ({strategies}; raises
+of {lift_cm[0]:.3g}-{lift_cm[1]:.3g} cm for lift and {low_cm[0]:.3g}-{low_cm[1]:.3g} cm for
+low_lift). Every type with at least two corrections shows at least two
+strategies. Sampling rate {rate} Hz.
 
 Fields: data (list of (n_i, 7) arrays), target (labels), error_trajectories
 (dict label -> (n, 7) array), error_types (offsets per label), frame (label,
-mode, duration_s, n_samples per correction), goal_pose, sampling_rate.
+mode, duration_s, n_samples per correction), goal_pose, sampling_rate, preset.
 """
 
 
@@ -450,14 +432,30 @@ def make_peg_in_hole(
     n_corrections=10,
     error_types=None,
     sampling_rate=100.0,
-    peg_length=0.1,
+    peg_length=None,
     random_state=None,
+    *,
+    preset="paper",
+    strategy_probabilities=None,
+    lift_height=None,
+    low_lift_height=None,
+    dwell=None,
+    orientation_wobble=None,
+    position_tremor=None,
+    orientation_tremor=None,
+    duration=None,
+    hand_speeds=None,
+    via_scatter=None,
 ):
     """Simulate the peg-in-hole exception database.
 
     A physical model of the paper's set-up (section 2.1), see the module
     documentation and ``DESCR`` of the result: the robot's flange pose while
-    an operator corrects a failed insertion by kinesthetic teaching.
+    an operator corrects a failed insertion by kinesthetic teaching. The
+    table of error types and every modelling parameter come from
+    ``preset``; each keyword below that defaults to None takes the preset's
+    value, and an explicit value overrides it (see :data:`PRESETS` and the
+    model card of the user guide for the values and their evidence).
 
     Parameters
     ----------
@@ -465,16 +463,53 @@ def make_peg_in_hole(
         Correction trajectories per error type (>= 1). With at least two,
         every type shows at least two correction strategies (modes).
     error_types : list of str, default=None
-        Labels of the error types to simulate (see :data:`ERROR_TYPES` and
-        :func:`error_type_label`); ``None`` simulates all 12. The data of a
-        type do not depend on which other types are requested.
+        Labels of the error types to simulate (from the preset's table, see
+        :data:`ERROR_TYPES` and :func:`error_type_label`); ``None``
+        simulates all 12. The data of a type do not depend on which other
+        types are requested.
     sampling_rate : float, default=100.0
         Samples per second (>= 1 Hz).
-    peg_length : float, default=0.1
-        Distance from the flange to the peg tip (m, > 0).
+    peg_length : float, default=None
+        Distance from the recorded flange frame to the peg tip (m, > 0).
+        Preset: 0.2 (``"paper"``), 0.1 (``"adverse"``).
     random_state : int, numpy.random.Generator or None, default=None
         Seed of the randomness (numpy's PCG64); an int gives identical data
         on every run.
+    preset : {"paper", "adverse"} or SimulatorPreset, default="paper"
+        The model: ``"paper"`` is consistent with the paper's database and
+        calibrated to its reported accuracies; ``"adverse"`` is the earlier
+        model, on which the paper's position-only measure fails (see
+        :data:`PRESETS`).
+    strategy_probabilities : dict, default=None
+        Probabilities of the correction strategies (:data:`CORRECTION_MODES`):
+        ``{mode: p}`` for all types (strategies that need an orientation error
+        are left out for the upright ones), or ``{"upright": {...},
+        "rotated": {...}}``. Normalised to sum 1. Preset ``"paper"``: lift
+        0.75, low_lift 0.25.
+    lift_height : (float, float), default=None
+        Range of the raise of the ``lift`` strategy (m). Preset: (0.03, 0.04)
+        (``"paper"``), (0.01, 0.06) (``"adverse"``).
+    low_lift_height : (float, float), default=None
+        Range of the raise of the ``low_lift`` strategy, the lower paths (m).
+        Preset: (0.005, 0.015).
+    dwell : (float, float), default=None
+        Range of the holding still at each end (s). Preset: (0.3, 1.0).
+    orientation_wobble : float, default=None
+        Standard deviation (deg) of the components of the hand's orientation
+        wobble during the motion (0 turns it off). Preset: 4.0 (``"paper"``),
+        0.0 (``"adverse"``).
+    position_tremor : (float, float), default=None
+        Range of the RMS positional tremor per axis (m). Preset: (1e-4, 3e-4).
+    orientation_tremor : (float, float), default=None
+        Range of the RMS orientational tremor per axis (deg). Preset:
+        (0.1, 0.3).
+    duration : (float, float), default=None
+        Range of the total duration of a correction (s). Preset: (2.0, 8.0).
+    hand_speeds : (float, float), default=None
+        Nominal speeds of the hand's submovements (m/s, deg/s). Preset:
+        (0.03, 12.0).
+    via_scatter : float, default=None
+        Standard deviation of the via points of a raise (m). Preset: 0.002.
 
     Returns
     -------
@@ -485,7 +520,8 @@ def make_peg_in_hole(
         ``error_types``: DataFrame (index label; columns ``dx_mm, dy_mm,
         rx_deg, ry_deg, rz_deg``); ``frame``: DataFrame with one row per
         correction (``label, mode, duration_s, n_samples``); ``goal_pose``:
-        the inserted flange pose ``(7,)``; ``sampling_rate``; ``DESCR``.
+        the inserted flange pose ``(7,)``; ``sampling_rate``; ``preset``: the
+        :class:`SimulatorPreset` with the values used; ``DESCR``.
 
     Examples
     --------
@@ -493,48 +529,64 @@ def make_peg_in_hole(
     >>> db = make_peg_in_hole(n_corrections=3, error_types=["x-10_y+10_rx0_ry0_rz0"],
     ...                       random_state=0)
     >>> len(db.data), db.data[0].shape[1], list(db.frame["mode"][:2])
-    (3, 7, ['lift', 'slide'])
+    (3, 7, ['lift', 'low_lift'])
     >>> bool(2.0 <= db.frame["duration_s"].min() <= db.frame["duration_s"].max() <= 8.0)
     True
+    >>> make_peg_in_hole(n_corrections=2, preset="adverse", random_state=0,
+    ...                  peg_length=0.15).preset.peg_length
+    0.15
     """
-    indices = _check_params(n_corrections, error_types, sampling_rate, peg_length)
+    params = resolve_preset(preset, dict(
+        peg_length=peg_length, strategy_probabilities=strategy_probabilities,
+        lift_height=lift_height, low_lift_height=low_lift_height, dwell=dwell,
+        orientation_wobble=orientation_wobble, position_tremor=position_tremor,
+        orientation_tremor=orientation_tremor, duration=duration,
+        hand_speeds=hand_speeds, via_scatter=via_scatter,
+    ))
+    labels = params.labels
+    indices = _check_params(n_corrections, error_types, sampling_rate, labels)
     entropy = _entropy(random_state)
     sampling_rate = float(sampling_rate)
-    peg_length = float(peg_length)
     data, target, rows, errors = [], [], [], {}
     for k in indices:
-        offsets, label = ERROR_TYPES[k], _LABELS[k]
-        errors[label] = _error_trajectory(offsets, sampling_rate, peg_length)
+        offsets, label = params.error_types[k], labels[k]
+        errors[label] = _error_trajectory(offsets, sampling_rate, params.peg_length)
         type_rng = np.random.Generator(
             np.random.PCG64(np.random.SeedSequence(entropy, spawn_key=(k,))))
-        modes = _modes(offsets, n_corrections, type_rng)
+        modes = _modes(offsets, n_corrections, type_rng,
+                       params.strategy_probabilities)
         for j, mode in enumerate(modes):
             rng = np.random.Generator(np.random.PCG64(
                 np.random.SeedSequence(entropy, spawn_key=(k, j))))
-            traj = _correction(mode, offsets, rng, sampling_rate, peg_length)
+            traj = _correction(mode, offsets, rng, sampling_rate, params)
             data.append(traj)
             target.append(label)
             rows.append((label, mode, (traj.shape[0] - 1) / sampling_rate,
                          traj.shape[0]))
     frame = pd.DataFrame(rows, columns=["label", "mode", "duration_s", "n_samples"])
     descr = _DESCR.format(
-        peg_length=peg_length, hole=HOLE_POSITION, goal_q=GOAL_QUATERNION,
+        preset=params.name, p=params, hole=HOLE_POSITION, goal_q=GOAL_QUATERNION,
         depth=INSERTION_DEPTH, start=START_HEIGHT, n=n_corrections,
         rate=sampling_rate,
+        tremor_mm=tuple(1e3 * v for v in params.position_tremor),
+        strategies=_strategies_text(params.strategy_probabilities),
+        lift_cm=tuple(100 * v for v in params.lift_height),
+        low_cm=tuple(100 * v for v in params.low_lift_height),
     )
     return Bunch(
         data=data,
         target=np.array(target, dtype=str),
         error_trajectories=errors,
-        error_types=_error_types_frame(indices),
+        error_types=_error_types_frame(params.error_types, labels, indices),
         frame=frame,
-        goal_pose=_goal_pose(peg_length),
+        goal_pose=_goal_pose(params.peg_length),
         sampling_rate=sampling_rate,
+        preset=params,
         DESCR=descr,
     )
 
 
-def load_peg_in_hole(*, return_X_y=False):
+def load_peg_in_hole(*, return_X_y=False, preset="paper"):
     """Load the embedded default peg-in-hole database (simulated).
 
     The 12 error types x 10 corrections of :func:`make_peg_in_hole` with the
@@ -546,6 +598,10 @@ def load_peg_in_hole(*, return_X_y=False):
     ----------
     return_X_y : bool, default=False
         If True, return ``(data, target)`` instead of the Bunch.
+    preset : {"paper", "adverse"}, default="paper"
+        The simulator preset (see :data:`PRESETS`): ``"paper"``, consistent
+        with and calibrated to the paper, or ``"adverse"``, the earlier model
+        on which methods are put to the test.
 
     Returns
     -------
@@ -561,8 +617,15 @@ def load_peg_in_hole(*, return_X_y=False):
     >>> X, y = load_peg_in_hole(return_X_y=True)
     >>> len(X), len(set(y))
     (120, 12)
+    >>> load_peg_in_hole(preset="adverse").preset.name
+    'adverse'
     """
-    bunch = make_peg_in_hole(random_state=DEFAULT_RANDOM_STATE)
+    if isinstance(preset, SimulatorPreset):
+        raise TypeError(
+            "load_peg_in_hole takes a preset name ('paper' or 'adverse'); "
+            "simulate a SimulatorPreset with make_peg_in_hole(preset=...)."
+        )
+    bunch = make_peg_in_hole(random_state=DEFAULT_RANDOM_STATE, preset=preset)
     if return_X_y:
         return bunch.data, bunch.target
     return bunch
