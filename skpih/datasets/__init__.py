@@ -5,9 +5,13 @@
 * :func:`load_trajectory_directory` / :func:`save_trajectory_directory` read
   and write a directory of trajectory files with a ``manifest.csv``;
   :func:`from_dataframe` converts long-format pandas data.
+* :func:`load_rosbag` reads a pose trajectory from a ROS 1 or ROS 2 bag
+  (``PoseStamped``, ``TransformStamped``, ``TFMessage``, ``FrankaState``);
+  it needs the optional ``rosbags`` package (``pip install 'skpih[ros]'``).
 """
 
 from ._io import from_dataframe, load_trajectory_directory, save_trajectory_directory
+from ._rosbag import load_rosbag
 from ._simulator import (
     CORRECTION_MODES,
     DEFAULT_RANDOM_STATE,
@@ -32,6 +36,7 @@ __all__ = [
     "error_type_label",
     "from_dataframe",
     "load_peg_in_hole",
+    "load_rosbag",
     "load_trajectory_directory",
     "make_peg_in_hole",
     "save_trajectory_directory",
