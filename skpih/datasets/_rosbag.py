@@ -61,6 +61,8 @@ MSG_FILES = {FRANKA_ERRORS: "Errors.msg", FRANKA_STATE: "FrankaState.msg"}
 #: O_T_EE must be a homogeneous transform with a rotation to this accuracy.
 TRANSFORM_ATOL = 1e-6
 NS_PER_S = 1_000_000_000
+#: Definition of tf2_msgs/msg/TFMessage (identical in ROS 1 and ROS 2).
+TF_MESSAGE_MSG = "geometry_msgs/TransformStamped[] transforms\n"
 
 
 def import_rosbags():
@@ -101,8 +103,11 @@ def typestore(ros_version):
     Returns
     -------
     typestore : rosbags.typesys.store.Typestore
-        Used to decode bags that embed no message definitions and to write
-        bags (tests, examples). Cached; do not register further types in it.
+        The distribution's standard types (plus ``tf2_msgs/msg/TFMessage``,
+        missing from rosbags' Noetic store) and ``franka_msgs/msg/FrankaState``
+        and ``franka_msgs/msg/Errors`` from the shipped ``.msg`` files. Used
+        to decode bags that embed no message definitions and to write bags
+        (tests, examples). Cached; do not register further types in it.
     """
     rb = import_rosbags()
     if ros_version not in (1, 2):
@@ -111,6 +116,8 @@ def typestore(ros_version):
     types = {}
     for msgtype in MSG_FILES:
         types.update(rb.get_types_from_msg(shipped_msg_text(msgtype), msgtype))
+    if TF_MESSAGE not in store.types:  # rosbags' Noetic store lacks tf2_msgs
+        types.update(rb.get_types_from_msg(TF_MESSAGE_MSG, TF_MESSAGE))
     store.register(types)
     return store
 
