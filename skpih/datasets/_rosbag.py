@@ -362,8 +362,8 @@ def check_increasing(stamps, indices, where):
         hint = " (header stamps left unset by the publisher?)" if stamps[k + 1] == 0 else ""
         raise ValueError(
             f"{where}: {problem} at message {int(indices[k + 1])} (t = {before!r} s, "
-            f"then {after!r} s){hint}; the header stamps of the selected messages "
-            "must be strictly increasing in the order of the bag."
+            f"then {after!r} s){hint}; the header stamps of the topic's messages (of "
+            "the selected frames) must be strictly increasing in the order of the bag."
         )
 
 
@@ -376,13 +376,19 @@ def open_topic(rb, path, topic, ros_version, bag, where):
     default = typestore(ros_version)
     try:
         with rb.AnyReader([path], default_typestore=default) as reader:
-            topics = {name: (info.msgtype, info.msgcount, sorted({c.msgtype for c in info.connections}))
-                      for name, info in reader.topics.items()}
+            topics = {
+                name: (info.msgtype, info.msgcount, sorted({c.msgtype for c in info.connections}))
+                for name, info in reader.topics.items()
+            }
             info = reader.topics.get(topic)
             raws, store, shipped = None, None, False
             if info is not None and info.msgtype in MESSAGE_TYPES:
-                shipped = info.msgtype not in reader.typestore.types
-                store = default if shipped else reader.typestore
+                # a bag that embeds the definition decodes with it; otherwise
+                # (ROS 2 bags before Iron) with the standard types and the
+                # shipped .msg files (rosbags < 0.11: msgdef is the text itself)
+                shipped = not any(getattr(c.msgdef, "data", c.msgdef) for c in info.connections)
+                own = not shipped and info.msgtype in reader.typestore.types
+                store = reader.typestore if own else default
                 raws = [bytes(raw) for _, _, raw in reader.messages(connections=info.connections)]
     except FileNotFoundError as exc:
         raise FileNotFoundError(f"{bag}: cannot read the bag ({exc}).") from exc
@@ -557,7 +563,8 @@ def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
     FileNotFoundError
         If ``path`` does not exist.
     ValueError
-        With the bag and topic named: a path that is not a bag or a bag that
+        With the bag and topic named (messages are numbered from 0 in the
+        order of the bag): a path that is not a bag or a bag that
         cannot be read, an unknown topic (the message lists the bag's topics
         and their types), an unsupported message type, frame options that
         match nothing or more than one frame (pair) (the message lists the
