@@ -545,16 +545,27 @@ def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
     Returns
     -------
     bag : sklearn.utils.Bunch
-        ``data``: ndarray of shape (n_samples, 7), ``x, y, z`` (metres) and
-        the unit, sign-continuous quaternion in ``quaternion_order``: one
-        trajectory, ready to be put in a list ``X``; ``times``: ndarray of
-        shape (n_samples,), the header stamps in seconds (as in the bag, not
-        shifted to 0; strictly increasing) - the ``times`` entries of
-        :func:`load_trajectory_directory` have the same form; ``topic``;
-        ``msgtype``; ``frame_id``: the parent frame of the poses
-        (``header.frame_id``; ``None`` for ``FrankaState``, whose frame is
-        the robot base); ``child_frame_id`` (transforms, else ``None``);
-        ``path``; ``DESCR``.
+        Dictionary-like object with the attributes
+
+        data : ndarray of shape (n_samples, 7)
+            One pose trajectory, ready to be put in a list ``X``: ``x, y,
+            z`` (metres), then the unit, sign-continuous quaternion in
+            ``quaternion_order``.
+        times : ndarray of shape (n_samples,)
+            The header stamps in seconds, strictly increasing, as in the bag
+            (not shifted to 0): the form of the ``times`` entries of
+            :func:`load_trajectory_directory`.
+        topic, msgtype : str
+            The topic read and its message type.
+        frame_id : str or None
+            The parent frame of the poses (``header.frame_id``); ``None``
+            for ``FrankaState``, whose frame is the robot base.
+        child_frame_id : str or None
+            The child frame of transforms; ``None`` for other messages.
+        path : str
+            The bag.
+        DESCR : str
+            A description of what was read.
 
     Raises
     ------
@@ -593,9 +604,9 @@ def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
     >>> import tempfile
     >>> from pathlib import Path
     >>> from rosbags.rosbag1 import Writer
+    >>> from rosbags.typesys import Stores, get_typestore
     >>> from skpih.datasets import load_rosbag
-    >>> from skpih.datasets._rosbag import typestore
-    >>> store = typestore(1)
+    >>> store = get_typestore(Stores.ROS1_NOETIC)
     >>> T = store.types
     >>> def pose_stamped(k):
     ...     stamp = T["builtin_interfaces/msg/Time"](sec=100, nanosec=k * 10_000_000)
