@@ -573,6 +573,19 @@ def test_load_rosbag_missing_or_unreadable_bags(tmp_path, pose_bag):
         load_rosbag(tmp_path, "/pose")
 
 
+def test_load_rosbag_refuses_a_bag_that_lost_messages(tmp_path, rng):
+    store = typestore(2)
+    msgs = [(ns, pose_stamped(store, ns, row))
+            for ns, row in zip(stamps(8), random_poses(rng, 8))]
+    path = write_bag(bag_path(tmp_path, "sqlite3"), "sqlite3",
+                     [("/pose", "geometry_msgs/msg/PoseStamped", msgs)])
+    with sqlite3.connect(path / f"{path.name}.db3") as db:
+        db.execute("DELETE FROM messages WHERE id > 5")
+    with pytest.raises(ValueError, match=f"bag {str(path)!r}, topic '/pose': the bag's index "
+                       "lists 8 messages on the topic but only 5 could be read"):
+        load_rosbag(path, "/pose")
+
+
 def test_load_rosbag_ros2_file_instead_of_directory(tmp_path, rng):
     store = typestore(2)
     row = random_poses(rng, 1)[0]

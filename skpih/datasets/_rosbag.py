@@ -415,6 +415,12 @@ def open_topic(rb, path, topic, ros_version, bag, where):
             f"{where}: the topic carries {found}; load_rosbag reads "
             f"{', '.join(MESSAGE_TYPES)}."
         )
+    if len(raws) < info.msgcount:
+        raise ValueError(
+            f"{where}: the bag's index lists {info.msgcount} messages on the topic "
+            f"but only {len(raws)} could be read (a damaged bag, or an old rosbags: "
+            "pip install -U rosbags)."
+        )
     return raws, info.msgtype, store, shipped
 
 
@@ -575,8 +581,8 @@ def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
         If ``path`` does not exist.
     ValueError
         With the bag and topic named (messages are numbered from 0 in the
-        order of the bag): a path that is not a bag or a bag that
-        cannot be read, an unknown topic (the message lists the bag's topics
+        order of the bag): a path that is not a bag, a bag that cannot be
+        read or yields fewer messages than its index lists, an unknown topic (the message lists the bag's topics
         and their types), an unsupported message type, frame options that
         match nothing or more than one frame (pair) (the message lists the
         topic's frames), header stamps that are not strictly increasing, a
