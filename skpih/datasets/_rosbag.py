@@ -582,12 +582,13 @@ def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
     ValueError
         With the bag and topic named (messages are numbered from 0 in the
         order of the bag): a path that is not a bag, a bag that cannot be
-        read or yields fewer messages than its index lists, an unknown topic (the message lists the bag's topics
-        and their types), an unsupported message type, frame options that
-        match nothing or more than one frame (pair) (the message lists the
-        topic's frames), header stamps that are not strictly increasing, a
-        topic or ``start``/``end`` range without messages, an ``O_T_EE`` that
-        is not a homogeneous transform, a NaN or zero quaternion.
+        read or yields fewer messages than its index lists, an unknown topic
+        (the message lists the bag's topics and their types), an unsupported
+        message type, frame options that match nothing or more than one frame
+        (pair) (the message lists the topic's frames), header stamps that are
+        not strictly increasing, a topic or ``start``/``end`` range without
+        messages, an ``O_T_EE`` that is not a homogeneous transform, a NaN or
+        zero quaternion.
     TypeError
         For arguments of the wrong type.
 
