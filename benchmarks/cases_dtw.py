@@ -37,19 +37,20 @@ def case_pairwise(cfg, peers):
 
 def _kernel_only(a, b, radius):
     """skpih's DTW kernel without the public function's validation
-    (``_kernels._pair_cost``, as documented in ``skpih.metrics``)."""
+    (``skpih._kernels.sweep.pair_cost``, the no-validation entry point
+    documented in ``skpih._kernels``)."""
     return skpih_impl(
-        "skpih kernel only (no validation)", "reference", "skpih.metrics._kernels",
-        "_pair_cost",
+        "skpih kernel only (no validation)", "reference", "skpih._kernels.sweep",
+        "pair_cost",
         lambda f: ((lambda: f(a, b, -1 if radius is None else radius, np.inf,
                               _kernel_kind(), 0.0)), lambda r: float(np.sqrt(r))),
-        note="private _pair_cost: the cost of the public call's input checks")
+        note="the kernel alone: the cost of the public call's input checks")
 
 
 def _kernel_kind():
-    from skpih.metrics import _kernels
+    from skpih._kernels.cost import DEPENDENT
 
-    return _kernels._DEPENDENT
+    return DEPENDENT
 
 
 def case_single(cfg, peers):

@@ -21,7 +21,7 @@ def case_dba(cfg, peers):
     each made is read back (skpih: ``return_cost``; peers: their verbose
     output, untimed) and shown in the note. skpih's public ``dba`` also
     validates the input and RBF-normalises the result to 150 waypoints, so
-    its result is not compared; ``_dba_core`` (the DBA loop alone) is.
+    its result is not compared; the DBA loop alone (``dba_core``) is.
     """
     N, n, d = cfg.dba_shape
     X = random_walks(np.random.default_rng(cfg.seed + 5), N, n, d)
@@ -36,8 +36,8 @@ def case_dba(cfg, peers):
         return (lambda: f(X, init=init, max_iter=k, tol=0.0, return_cost=True)), None
 
     impls = [
-        skpih_impl("skpih _dba_core", "skpih", "skpih.barycenters", "_dba_core", core,
-                   note="DBA loop only"),
+        skpih_impl("skpih DBA loop", "skpih", "skpih._core.averaging", "dba_core",
+                   core, note="DBA loop only (no validation)"),
         skpih_impl("skpih dba", "skpih", "skpih.barycenters", "dba", public,
                    note="public: validation + DBA + RBF normalisation"),
     ]
@@ -48,9 +48,9 @@ def case_dba(cfg, peers):
             continue
         try:
             if row.impl.startswith("skpih"):
-                from skpih.barycenters import _dba_core
+                from skpih._core.averaging import dba_core
 
-                updates = len(_dba_core(trajectories, init, k, 0.0, -1)[1]) - 1
+                updates = len(dba_core(trajectories, init, k, 0.0, -1)[1]) - 1
             else:
                 updates = P.dba_iterations(row.impl, X, init, k)
             row.note = f"{row.note}; {updates} updates".lstrip("; ")

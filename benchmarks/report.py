@@ -100,7 +100,7 @@ def summary_lines(rows):
     if q:
         out.append(f"- (4) `qdtw`: {q.ns_per_cell:.2f} ns per cell (no peer)")
     speedup_line("dba", "skpih dba", "(5) public `dba`", 3)
-    speedup_line("dba", "skpih _dba_core", "(5) DBA loop `_dba_core`", 3)
+    speedup_line("dba", "skpih DBA loop", "(5) DBA loop (no validation)", 3)
     speedup_line("end_to_end", "skpih", "(6) end to end fit + predict", None)
     for r in rows:
         if r.case == "pruning" and r.ok and r.extra.get("prune"):

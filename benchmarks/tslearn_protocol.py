@@ -11,7 +11,7 @@ metric="dtw_per_axis")``. It follows the same steps with the same settings:
    with that init (its length is the barycenter's length);
 4. the barycenter and every query are normalised to ``n_waypoints`` by the
    RBF encoding (25 kernels). tslearn has no such step, so skpih's private
-   ``skpih.rbf._resample`` is used for it; it is not a DTW computation and
+   ``skpih._core.rbf.resample`` is used for it; it is not a DTW computation and
    costs a few milliseconds;
 5. Eq. 3: one 1-D DTW per axis between each query and each prototype
    (``cdist_dtw`` on each channel), ``sqrt(dx^2 + dy^2 + dz^2)``; the
@@ -51,7 +51,7 @@ def fit_predict(X_train, y_train, X_test, *, max_iter=30, tol=1e-5, n_kernels=25
     from tslearn.metrics import cdist_dtw
     from tslearn.utils import to_time_series_dataset
 
-    from skpih.rbf import _resample
+    from skpih._core.rbf import resample
 
     y_train = np.asarray(y_train)
     classes = np.unique(y_train)
@@ -66,10 +66,10 @@ def fit_predict(X_train, y_train, X_test, *, max_iter=30, tol=1e-5, n_kernels=25
                 max_iter=max_iter, tol=tol)
         else:
             barycenter = demos[0]
-        prototypes.append(_resample(np.ascontiguousarray(barycenter), n_kernels,
+        prototypes.append(resample(np.ascontiguousarray(barycenter), n_kernels,
                                     n_waypoints, "time", "position"))
     P = np.stack(prototypes)
-    Q = np.stack([_resample(_positions(x), n_kernels, n_waypoints, "time", "position")
+    Q = np.stack([resample(_positions(x), n_kernels, n_waypoints, "time", "position")
                   for x in X_test])
     squared = sum(cdist_dtw(Q[:, :, k:k + 1], P[:, :, k:k + 1]) ** 2 for k in range(3))
     return classes[np.argmin(squared, axis=1)]

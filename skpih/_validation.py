@@ -27,6 +27,8 @@ from numbers import Integral, Real
 import numpy as np
 from scipy.sparse import issparse
 
+from ._params import LAYOUTS, QUATERNION_NORM_EPS, QUATERNION_ORDERS
+
 __all__ = [
     "LAYOUTS",
     "QUATERNION_ORDERS",
@@ -39,20 +41,17 @@ __all__ = [
     "to_user_order",
     "to_nan_padded",
     "check_window",
+    "validate_window",
     "check_n_jobs",
+    "check_quaternions",
+    "as_float_array",
     "unwrap_array_like",
 ]
 
-#: Accepted values of the ``layout`` argument.
-LAYOUTS = ("auto", "pose", "position", "generic")
-#: Accepted values of the ``quaternion_order`` argument.
-QUATERNION_ORDERS = ("wxyz", "xyzw")
 #: Channels of the position in a pose or position trajectory.
 POSITION = slice(0, 3)
 #: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
 QUATERNION = slice(3, 7)
-
-_QUAT_NORM_EPS = 1e-12
 
 
 def resolve_layout(n_channels, layout="auto"):
@@ -148,7 +147,7 @@ def to_user_order(array, quaternion_order="wxyz"):
     return out
 
 
-def _as_float_array(obj, what):
+def as_float_array(obj, what):
     """Convert ``obj`` to a new float64 C-contiguous array or raise a clear error.
 
     Non-numeric values raise a ``ValueError`` (strings) or a ``TypeError``
@@ -177,6 +176,32 @@ def _as_float_array(obj, what):
     if arr.dtype.kind == "c":
         raise ValueError(f"Complex data not supported: {what} has dtype {arr.dtype}.")
     raise TypeError(f"{what} must hold real numbers, got dtype {arr.dtype}.")
+
+
+def check_quaternions(q, name):
+    """Return ``q`` as a finite float64 array whose last axis has size 4.
+
+    Parameters
+    ----------
+    q : array-like of shape (..., 4)
+        Quaternions.
+    name : str
+        Name of the argument, used in error messages.
+
+    Returns
+    -------
+    q : ndarray of shape (..., 4)
+        A new float64 array.
+    """
+    arr = as_float_array(q, name)
+    if arr.ndim == 0 or arr.shape[-1] != 4:
+        raise ValueError(
+            f"{name} must have quaternions (size 4) in its last axis, got shape "
+            f"{arr.shape}."
+        )
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} contains NaN or inf.")
+    return arr
 
 
 def unwrap_array_like(X, name="X"):
@@ -233,7 +258,7 @@ def _strip_end_padding(arr, what):
 def _normalise_quaternions(traj, what):
     q = traj[:, QUATERNION]
     norms = np.linalg.norm(q, axis=1)
-    bad = np.flatnonzero(norms < _QUAT_NORM_EPS)
+    bad = np.flatnonzero(norms < QUATERNION_NORM_EPS)
     if bad.size:
         raise ValueError(
             f"{what} has a zero-norm quaternion at sample {int(bad[0])}."
@@ -371,7 +396,7 @@ def check_trajectories(
                 "of trajectories (Reshape your data: wrap a single trajectory in "
                 "a list)."
             )
-        arr = _as_float_array(item, what)
+        arr = as_float_array(item, what)
         if arr.ndim == 1:
             arr = arr[:, None]
         elif arr.ndim != 2:
@@ -427,7 +452,7 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
     ((3, 1), 'generic')
     """
     _check_quaternion_order(quaternion_order)
-    arr = _as_float_array(a, name)
+    arr = as_float_array(a, name)
     if arr.ndim == 0:
         raise ValueError(f"{name} must be a trajectory, got a scalar.")
     if arr.ndim == 1:
@@ -494,6 +519,33 @@ def check_window(window, n, m, name="window"):
             f"{type(window).__name__}."
         )
     return radius
+
+
+def validate_window(window, name="window"):
+    """Check a Sakoe-Chiba ``window`` argument without converting it.
+
+    The rule of :func:`check_window` (the one validation of a window),
+    applied before any length is known.
+
+    Parameters
+    ----------
+    window : None, int or float
+        See :func:`check_window`.
+    name : str, default="window"
+        Name of the argument, used in error messages.
+
+    Returns
+    -------
+    window : None, int or float
+        ``window``, unchanged.
+
+    Examples
+    --------
+    >>> validate_window(0.1)
+    0.1
+    """
+    check_window(window, 1, 1, name)
+    return window
 
 
 def check_n_jobs(n_jobs, name="n_jobs"):

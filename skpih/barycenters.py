@@ -15,82 +15,41 @@ average is canonical (see :func:`mean_trajectory`), so flipping the sign of
 an input's quaternions leaves the result unchanged.
 """
 
-from numbers import Integral, Real
+from numbers import Integral
 
 import numpy as np
-from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, StrOptions, validate_params
 
-from ._barycenter_kernels import (
-    _align_all,
-    _dba_accumulate,
-    _qdba_accumulate,
+from ._core.averaging import AveragingSpec
+from ._core.averaging import dba as _dba_internal
+from ._core.averaging import mean_trajectory as _mean_internal
+from ._params import (
+    CHANNELS,
+    NON_NEGATIVE_REAL,
+    ORIENTATION,
+    ORIENTATIONS,
+    POSITIVE_INT,
+    RANDOM_STATE,
+    RESAMPLING,
+    BOOLEAN,
+    Interval,
+    StrOptions,
+    validate_params,
 )
 from ._validation import (
-    LAYOUTS,
-    POSITION,
-    QUATERNION,
-    QUATERNION_ORDERS,
     check_trajectories,
     check_trajectory,
-    check_window,
     to_user_order,
+    validate_window,
 )
-from .metrics._kernels import _DEPENDENT, _POSE
-from .metrics.dtw import _KIND, _accumulated_cdist
-from .quaternion import _make_continuous, markley_mean
-from .rbf import PARAMETRIZATIONS, _resample
 
 __all__ = ["mean_trajectory", "dba", "ORIENTATIONS"]
 
-#: Accepted values of the ``orientation`` argument of :func:`dba`.
-ORIENTATIONS = ("markley", "qdtw")
-
-_RESAMPLING_CONSTRAINTS = {
-    "n_kernels": [Interval(Integral, 1, None, closed="left")],
-    "n_waypoints": [Interval(Integral, 1, None, closed="left")],
-    "parametrization": [StrOptions(set(PARAMETRIZATIONS))],
-    "layout": [StrOptions(set(LAYOUTS))],
-    "quaternion_order": [StrOptions(set(QUATERNION_ORDERS))],
-}
+_RESAMPLING_CONSTRAINTS = {**RESAMPLING, **CHANNELS}
 
 
 # ---------------------------------------------------------------------------
 # arithmetic mean
 # ---------------------------------------------------------------------------
-
-
-def _canonical_sign(q):
-    """Flip a sign-continuous quaternion sequence (n, 4) to a canonical sign.
-
-    The first non-zero component of the first quaternion is made positive:
-    a rule that depends on the rotations only, not on the input signs.
-    """
-    first = q[0, np.flatnonzero(q[0])[0]]
-    return -q if first < 0 else q
-
-
-def _mean_orientation(quaternions):
-    """Markley mean per waypoint of (n_traj, n_waypoints, 4) unit quaternions.
-
-    One vectorised call over the waypoints; the result (n_waypoints, 4) is
-    made sign-continuous and given the canonical sign.
-    """
-    mean = markley_mean(np.swapaxes(quaternions, 0, 1))
-    return _canonical_sign(_make_continuous(mean))
-
-
-def _mean_trajectory(trajectories, layout, n_kernels, n_waypoints,
-                     parametrization):
-    """Mean trajectory of validated internal trajectories (internal order)."""
-    resampled = np.stack([
-        _resample(t, n_kernels, n_waypoints, parametrization, layout)
-        for t in trajectories
-    ])
-    mean = resampled.mean(axis=0)
-    if layout == "pose":
-        mean[:, QUATERNION] = _mean_orientation(resampled[:, :, QUATERNION])
-    return mean
 
 
 def _to_user(barycenter, layout, quaternion_order):
@@ -165,190 +124,14 @@ def mean_trajectory(
     trajectories, layout = check_trajectories(
         X, layout=layout, quaternion_order=quaternion_order
     )
-    mean = _mean_trajectory(trajectories, layout, n_kernels, n_waypoints,
-                            parametrization)
+    mean = _mean_internal(trajectories, layout, n_kernels, n_waypoints,
+                          parametrization)
     return _to_user(mean, layout, quaternion_order)
 
 
 # ---------------------------------------------------------------------------
 # DBA
 # ---------------------------------------------------------------------------
-
-
-def _converged(previous, cost, tol):
-    """Relative decrease of the cost below ``tol`` (or nothing left to fit)."""
-    return previous <= 0.0 or previous - cost < tol * previous
-
-
-class _Aligner:
-    """One DBA step: align every trajectory to a barycenter, then update.
-
-    The trajectories are packed once; calling with a barycenter returns the
-    total cost (sum of squared DTW distances) and a function computing the
-    updated barycenter: the mean of the samples aligned to each barycenter
-    sample. The paths of a call bound (and so prune) the next call's
-    alignments; the barycenter keeps its length across calls.
-    """
-
-    kind = _DEPENDENT
-
-    def __init__(self, trajectories, radii, n_barycenter,
-                 orientation_weight=0.0, bounds=None):
-        self.data = np.ascontiguousarray(np.concatenate(trajectories))
-        self.offsets = np.concatenate(
-            ([0], np.cumsum([t.shape[0] for t in trajectories]))
-        ).astype(np.int64)
-        self.radii = radii
-        self.orientation_weight = float(orientation_weight)
-        longest = max(t.shape[0] for t in trajectories)
-        self.paths = np.empty(
-            (len(trajectories), n_barycenter + longest - 1, 2), dtype=np.int64)
-        self.n_steps = np.zeros(len(trajectories), dtype=np.int64)
-        # bounds of the first alignments (inf: none)
-        self.bounds = np.full(len(trajectories), np.inf) if bounds is None \
-            else np.array(bounds, dtype=np.float64)
-
-    def _align(self, barycenter):
-        costs = np.empty(len(self.n_steps))
-        _align_all(barycenter, self.data, self.offsets, self.radii,
-                   self.kind, self.orientation_weight, self.paths,
-                   self.n_steps, self.bounds, costs)
-        return float(costs.sum())
-
-    def __call__(self, barycenter):
-        cost = self._align(barycenter)
-        sums, counts = _dba_accumulate(barycenter, self.data, self.offsets,
-                                       self.paths, self.n_steps)
-        return cost, lambda: sums / counts[:, None]
-
-
-class _PoseAligner(_Aligner):
-    """One QDTW DBA step: aligned positions averaged, quaternions by Markley."""
-
-    kind = _POSE
-
-    def __call__(self, barycenter):
-        cost = self._align(barycenter)
-        sums, quaternions, weights = _qdba_accumulate(
-            barycenter.shape[0], self.data, self.offsets, self.paths,
-            self.n_steps,
-        )
-
-        def update():
-            out = np.empty_like(barycenter)
-            out[:, POSITION] = sums / weights.sum(axis=1)[:, None]
-            out[:, QUATERNION] = markley_mean(quaternions, weights)
-            return out
-
-        return cost, update
-
-
-def _dba_core(trajectories, init, max_iter, tol, radius,
-              orientation_weight=None, bounds=None):
-    """DBA on raw internal arrays.
-
-    Parameters
-    ----------
-    trajectories : list of ndarray of shape (n_i, d)
-        float64 arrays; for QDTW alignment, poses with internal quaternions.
-    init : ndarray of shape (n_b, d)
-        Initial barycenter; its length is the length of the result.
-    max_iter : int
-        Maximum number of barycenter updates.
-    tol : float
-        Stop when the relative decrease of the cost is below ``tol``.
-    radius : int or sequence of int
-        Sakoe-Chiba radius (``-1``: none), one for all or one per trajectory.
-    orientation_weight : float or None, default=None
-        ``None``: squared Euclidean alignment, arithmetic update of all
-        channels. A float: QDTW alignment with that weight, positions
-        averaged arithmetically and quaternions by Markley's method.
-    bounds : array-like of shape (n_trajectories,) or None, default=None
-        Upper bounds of the accumulated costs of the first alignments to
-        ``init`` (they prune them; any valid bound gives the same result),
-        e.g. the costs to the medoid that ``init="medoid"`` computed.
-
-    Returns
-    -------
-    barycenter : ndarray of shape (n_b, d)
-        The last barycenter (quaternions, if any, not sign-continuous).
-    costs : list of float
-        Sum of squared DTW (or QDTW) distances of the trajectories to the
-        barycenter, for the initial one (``costs[0]``) and after each
-        accepted update; ``costs[-1]`` is the cost of the returned
-        barycenter. An update that would increase the cost is rejected and
-        ends the iterations: exact DBA never increases it (up to rounding),
-        but with QDTW the Markley mean of the aligned quaternions is not the
-        exact minimiser of their squared angles.
-    """
-    radii = np.array(np.broadcast_to(np.asarray(radius, dtype=np.int64),
-                                     (len(trajectories),)))
-    barycenter = candidate = np.array(init, dtype=np.float64, order="C",
-                                      copy=True)
-    if orientation_weight is None:
-        step = _Aligner(trajectories, radii, barycenter.shape[0],
-                        bounds=bounds)
-    else:
-        step = _PoseAligner(trajectories, radii, barycenter.shape[0],
-                            orientation_weight, bounds)
-    costs = []
-    for iteration in range(max_iter + 1):
-        cost, update = step(candidate)
-        if costs and cost > costs[-1]:
-            break  # reject an update that increases the cost
-        barycenter = candidate
-        costs.append(cost)
-        if iteration == max_iter or (
-            iteration > 0 and _converged(costs[-2], costs[-1], tol)
-        ):
-            break
-        candidate = update()
-    return barycenter, costs
-
-
-def _initial_barycenter(init, channels, window, metric, orientation_weight,
-                        random_state):
-    """The initial barycenter from ``init`` (not an array).
-
-    Returns ``(barycenter, bounds)``: for the medoid, ``bounds`` are the
-    accumulated (squared) costs of every trajectory to it, which bound (and
-    so prune) DBA's first alignments; otherwise None.
-    """
-    n = len(channels)
-    bounds = None
-    if isinstance(init, str):
-        if init == "random":
-            index = int(check_random_state(random_state).randint(n))
-        elif n == 1:
-            index = 0
-        else:
-            # the kernels' accumulated costs (squared distances) of the
-            # validated channels, without the square root of cdist_dtw
-            costs = _accumulated_cdist(channels, channels, True, window,
-                                       _KIND[metric], float(orientation_weight),
-                                       None)
-            index = _medoid_index(channels, costs.sum(axis=1))
-            bounds = costs[index]
-    else:
-        index = int(init)
-        if not 0 <= index < n:
-            raise ValueError(
-                f"init={index} is not a trajectory index: X holds {n} "
-                f"trajectories (valid indices 0 to {n - 1})."
-            )
-    return channels[index], bounds
-
-
-def _medoid_index(trajectories, sums):
-    """Index of the medoid, independent of the order of the trajectories.
-
-    Sums equal to rounding (two trajectories always tie) are broken by the
-    content of the trajectories: the longest, then the smallest in byte order.
-    """
-    best = sums.min()
-    tied = np.flatnonzero(sums <= best + 1e-12 * max(best, 1e-300))
-    return int(min(tied, key=lambda i: (-trajectories[i].shape[0],
-                                        trajectories[i].tobytes())))
 
 
 def _check_init_array(init, layout, quaternion_order, n_channels):
@@ -363,72 +146,19 @@ def _check_init_array(init, layout, quaternion_order, n_channels):
     )[0]
 
 
-def _dba(trajectories, layout, *, max_iter, tol, init, window, orientation,
-         n_kernels, n_waypoints, parametrization, orientation_weight,
-         random_state, init_quaternion_order="wxyz"):
-    """DBA of validated internal trajectories; result in internal order."""
-    if orientation == "qdtw" and layout != "pose":
-        raise ValueError(
-            f"orientation='qdtw' aligns poses (7 channels: position and unit "
-            f"quaternion); the data have layout {layout!r}. Use "
-            "orientation='markley' for them."
-        )
-    check_window(window, 1, 1)
-    qdtw = orientation == "qdtw"
-    if layout == "pose" and not qdtw:
-        channels = [np.ascontiguousarray(t[:, POSITION]) for t in trajectories]
-    else:
-        channels = trajectories
-    bounds = None
-    if isinstance(init, (str, Integral)):
-        start, bounds = _initial_barycenter(
-            init, channels, window, "qdtw" if qdtw else "dtw",
-            orientation_weight, random_state,
-        )
-    else:
-        start = _check_init_array(init, layout, init_quaternion_order,
-                                  trajectories[0].shape[1])
-        if layout == "pose" and not qdtw:
-            start = np.ascontiguousarray(start[:, POSITION])
-    radii = [check_window(window, start.shape[0], t.shape[0]) for t in channels]
-    barycenter, costs = _dba_core(
-        channels, start, max_iter, tol, radii,
-        orientation_weight if qdtw else None, bounds,
-    )
-    if qdtw:
-        barycenter[:, QUATERNION] = _make_continuous(barycenter[:, QUATERNION])
-        result = _resample(barycenter, n_kernels, n_waypoints, parametrization,
-                           "pose")
-        result[:, QUATERNION] = _canonical_sign(
-            _make_continuous(result[:, QUATERNION])
-        )
-    elif layout == "pose":
-        positions = _resample(barycenter, n_kernels, n_waypoints,
-                              parametrization, "position")
-        quaternions = np.stack([
-            _resample(t, n_kernels, n_waypoints, parametrization, "pose")
-            [:, QUATERNION] for t in trajectories
-        ])
-        result = np.hstack([positions, _mean_orientation(quaternions)])
-    else:
-        result = _resample(barycenter, n_kernels, n_waypoints, parametrization,
-                           layout)
-    return result, costs
-
-
 @validate_params(
     {
         "X": "no_validation",
-        "max_iter": [Interval(Integral, 1, None, closed="left")],
-        "tol": [Interval(Real, 0, None, closed="left")],
+        "max_iter": POSITIVE_INT,
+        "tol": NON_NEGATIVE_REAL,
         "init": [StrOptions({"medoid", "random"}),
                  Interval(Integral, None, None, closed="neither"),
                  "array-like"],
         "window": "no_validation",
-        "orientation": [StrOptions(set(ORIENTATIONS))],
-        "orientation_weight": [Interval(Real, 0, None, closed="left")],
-        "return_cost": ["boolean"],
-        "random_state": ["random_state"],
+        "orientation": ORIENTATION,
+        "orientation_weight": NON_NEGATIVE_REAL,
+        "return_cost": BOOLEAN,
+        "random_state": RANDOM_STATE,
         **_RESAMPLING_CONSTRAINTS,
     },
     prefer_skip_nested_validation=True,
@@ -563,12 +293,16 @@ def dba(
     if isinstance(init, (bool, np.bool_)):
         raise TypeError("init must be 'medoid', 'random', an int or an array, "
                         "got a bool.")
-    barycenter, costs = _dba(
-        trajectories, layout, max_iter=max_iter, tol=tol, init=init,
-        window=window, orientation=orientation, n_kernels=n_kernels,
-        n_waypoints=n_waypoints, parametrization=parametrization,
-        orientation_weight=orientation_weight, random_state=random_state,
-        init_quaternion_order=quaternion_order,
+    validate_window(window)
+    spec = AveragingSpec(
+        averaging="dba", max_iter=max_iter, tol=tol, window=window,
+        orientation=orientation, n_kernels=n_kernels, n_waypoints=n_waypoints,
+        parametrization=parametrization, orientation_weight=orientation_weight,
     )
+    if not isinstance(init, (str, Integral)):
+        init = _check_init_array(init, layout, quaternion_order,
+                                 trajectories[0].shape[1])
+    barycenter, costs = _dba_internal(trajectories, layout, spec, init,
+                                      random_state)
     barycenter = _to_user(barycenter, layout, quaternion_order)
     return (barycenter, costs) if return_cost else barycenter

@@ -5,108 +5,49 @@ several ways gets one prototype per cluster (the paper's multiple-modes
 problem).
 """
 
-from numbers import Integral, Real
-
-import numpy as np
-from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import (
-    HasMethods,
-    Interval,
-    StrOptions,
-    validate_params,
-)
 from sklearn.utils.validation import check_memory
 
-from ._validation import (
-    LAYOUTS,
-    QUATERNION_ORDERS,
-    check_trajectories,
-    check_window,
-    to_user_order,
+from ._core.averaging import AveragingSpec
+from ._core.kmeans import kmeans
+from ._params import (
+    AVERAGING,
+    AVERAGINGS,
+    CHANNELS,
+    MEMORY,
+    METRIC,
+    METRICS,
+    N_JOBS,
+    NON_NEGATIVE_REAL,
+    ORIENTATION,
+    POSITIVE_INT,
+    RANDOM_STATE,
+    RESAMPLING,
+    needs_poses,
+    validate_params,
 )
-from .barycenters import ORIENTATIONS, _dba, _mean_trajectory
-from .metrics import cdist_dtw
-from .rbf import PARAMETRIZATIONS
+from ._validation import check_trajectories, to_user_order, validate_window
 
 __all__ = ["dtw_kmeans", "METRICS", "AVERAGINGS"]
-
-#: Accepted values of the ``metric`` argument of :func:`dtw_kmeans`.
-METRICS = ("dtw", "dtw_per_axis", "qdtw")
-#: Accepted values of the ``averaging`` argument of :func:`dtw_kmeans`.
-AVERAGINGS = ("dba", "mean")
-
-
-def _kmeans_plusplus(distances, n_clusters, rng):
-    """Seed indices by k-means++ on a precomputed distance matrix (n, n).
-
-    The first seed is drawn uniformly, every next one with probability
-    proportional to its squared distance to the nearest seed (uniformly
-    among the unchosen when all those distances are zero).
-    """
-    n = distances.shape[0]
-    seeds = [int(rng.randint(n))]
-    nearest = distances[seeds[0]] ** 2
-    for _ in range(1, n_clusters):
-        weights = nearest.copy()
-        weights[seeds] = 0.0
-        total = weights.sum()
-        if total > 0:
-            seed = int(rng.choice(n, p=weights / total))
-        else:
-            seed = int(rng.choice(np.setdiff1d(np.arange(n), seeds)))
-        seeds.append(seed)
-        nearest = np.minimum(nearest, distances[seed] ** 2)
-    return np.array(seeds)
-
-
-def _assign(distances, labels):
-    """Nearest centroid of each point; a tie keeps the current cluster."""
-    nearest = np.argmin(distances, axis=1)
-    rows = np.arange(distances.shape[0])
-    keep = distances[rows, labels] <= distances[rows, nearest]
-    return np.where(keep, labels, nearest)
-
-
-def _reseed_empty(labels, own_distance, n_clusters):
-    """Move the farthest points into empty clusters.
-
-    For each empty cluster, the point farthest from its own centroid, among
-    clusters that keep at least one other member, becomes its only member.
-    """
-    labels = labels.copy()
-    own_distance = own_distance.copy()
-    for cluster in range(n_clusters):
-        if np.any(labels == cluster):
-            continue
-        sizes = np.bincount(labels, minlength=n_clusters)
-        movable = sizes[labels] > 1
-        candidate = int(np.argmax(np.where(movable, own_distance, -np.inf)))
-        labels[candidate] = cluster
-        own_distance[candidate] = 0.0
-    return labels
 
 
 @validate_params(
     {
         "X": "no_validation",
-        "n_clusters": [Interval(Integral, 1, None, closed="left")],
-        "metric": [StrOptions(set(METRICS))],
-        "averaging": [StrOptions(set(AVERAGINGS))],
-        "max_iter": [Interval(Integral, 1, None, closed="left")],
+        "n_clusters": POSITIVE_INT,
+        "metric": METRIC,
+        "averaging": AVERAGING,
+        "max_iter": POSITIVE_INT,
         "window": "no_validation",
-        "n_init": [Interval(Integral, 1, None, closed="left")],
-        "random_state": ["random_state"],
-        "max_iter_barycenter": [Interval(Integral, 1, None, closed="left")],
-        "tol": [Interval(Real, 0, None, closed="left")],
-        "orientation": [StrOptions(set(ORIENTATIONS))],
-        "n_kernels": [Interval(Integral, 1, None, closed="left")],
-        "n_waypoints": [Interval(Integral, 1, None, closed="left")],
-        "parametrization": [StrOptions(set(PARAMETRIZATIONS))],
-        "orientation_weight": [Interval(Real, 0, None, closed="left")],
-        "layout": [StrOptions(set(LAYOUTS))],
-        "quaternion_order": [StrOptions(set(QUATERNION_ORDERS))],
-        "n_jobs": [Integral, None],
-        "memory": [None, str, HasMethods(["cache"])],
+        "n_init": POSITIVE_INT,
+        "random_state": RANDOM_STATE,
+        "max_iter_barycenter": POSITIVE_INT,
+        "tol": NON_NEGATIVE_REAL,
+        "orientation": ORIENTATION,
+        **RESAMPLING,
+        "orientation_weight": NON_NEGATIVE_REAL,
+        **CHANNELS,
+        "n_jobs": N_JOBS,
+        "memory": MEMORY,
     },
     prefer_skip_nested_validation=True,
 )
@@ -226,67 +167,22 @@ def dtw_kmeans(
         X, layout=layout, quaternion_order=quaternion_order
     )
     if metric == "qdtw" and layout != "pose":
-        raise ValueError(
-            f"metric='qdtw' compares poses (7 channels); the data have layout "
-            f"{layout!r}."
-        )
+        raise needs_poses("metric='qdtw'", layout)
     if averaging == "dba" and orientation == "qdtw" and layout != "pose":
-        raise ValueError(
-            f"orientation='qdtw' averages poses (7 channels); the data have "
-            f"layout {layout!r}."
-        )
-    check_window(window, 1, 1)
-    cached_dba = check_memory(memory).cache(_dba)
-
-    def average(members):
-        if averaging == "mean":
-            return _mean_trajectory(members, layout, n_kernels, n_waypoints,
-                                    parametrization)
-        return cached_dba(
-            members, layout, max_iter=max_iter_barycenter, tol=tol,
-            init="medoid", window=window, orientation=orientation,
-            n_kernels=n_kernels, n_waypoints=n_waypoints,
-            parametrization=parametrization,
-            orientation_weight=orientation_weight, random_state=None,
-        )[0]
-
-    metric_params = {"metric": metric, "window": window, "n_jobs": n_jobs,
-                     "layout": layout}
-    if metric == "qdtw":
-        metric_params["orientation_weight"] = orientation_weight
-
-    n = len(trajectories)
-    if n < n_clusters:
-        labels = np.arange(n)
-        centroids = np.stack([average([t]) for t in trajectories])
-    else:
-        rng = check_random_state(random_state)
-        pairwise = cdist_dtw(trajectories, **metric_params)
-        best = None
-        for _ in range(n_init):
-            seeds = _kmeans_plusplus(pairwise, n_clusters, rng)
-            distances = pairwise[:, seeds]
-            labels = np.argmin(distances, axis=1)
-            labels[seeds] = np.arange(n_clusters)
-            for iteration in range(max_iter):
-                labels = _reseed_empty(
-                    labels, distances[np.arange(n), labels], n_clusters
-                )
-                centroids = np.stack([
-                    average([t for t, c in zip(trajectories, labels) if c == k])
-                    for k in range(n_clusters)
-                ])
-                distances = cdist_dtw(trajectories, list(centroids),
-                                      **metric_params)
-                new_labels = _assign(distances, labels)
-                if (np.array_equal(new_labels, labels)
-                        or iteration == max_iter - 1):
-                    break
-                labels = new_labels
-            inertia = float((distances[np.arange(n), labels] ** 2).sum())
-            if best is None or inertia < best[0]:
-                best = (inertia, labels, centroids)
-        _, labels, centroids = best
+        raise needs_poses("orientation='qdtw'", layout)
+    validate_window(window)
+    spec = AveragingSpec(
+        averaging=averaging, max_iter=max_iter_barycenter, tol=tol,
+        window=window, orientation=orientation, n_kernels=n_kernels,
+        n_waypoints=n_waypoints, parametrization=parametrization,
+        orientation_weight=orientation_weight,
+    )
+    labels, centroids = kmeans(
+        trajectories, layout, n_clusters, metric, spec, max_iter=max_iter,
+        n_init=n_init, random_state=random_state, window=window,
+        orientation_weight=orientation_weight, n_jobs=n_jobs,
+        memory=check_memory(memory),
+    )
     if layout == "pose":
         centroids = to_user_order(centroids, quaternion_order)
     return labels, centroids

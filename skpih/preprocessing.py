@@ -7,29 +7,21 @@ NaN-end-padded 3-D array, or a 2-D array of univariate series). A 2-D input
 ordinary scikit-learn pipelines on tabular univariate series.
 """
 
-from numbers import Integral
-
 import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
-from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
+from ._core.quaternion import markley_mean, unit
+from ._core.rbf import encode, resample
+from ._params import CHANNELS, PARAMETRIZATION, POSITIVE_INT
 from ._validation import (
-    LAYOUTS,
     QUATERNION,
-    QUATERNION_ORDERS,
+    check_quaternions,
     check_trajectories,
     to_user_order,
     unwrap_array_like,
 )
-from .quaternion import (
-    _check_quaternions,
-    _markley_mean,
-    _normalise,
-    from_scipy_order,
-    to_scipy_order,
-)
-from .rbf import PARAMETRIZATIONS, _encode, _resample
+from .quaternion import from_scipy_order, to_scipy_order
 
 __all__ = ["RBFResampler", "RBFWeightEncoder", "QuaternionHemisphere"]
 
@@ -42,8 +34,7 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
     """Shared input handling: validation, channel count, fitted state."""
 
     _parameter_constraints = {
-        "layout": [StrOptions(set(LAYOUTS))],
-        "quaternion_order": [StrOptions(set(QUATERNION_ORDERS))],
+        **CHANNELS,
     }
 
     def _check_X(self, X, reset):
@@ -184,9 +175,9 @@ class RBFResampler(_StatelessTransformer):
 
     _parameter_constraints = {
         **_TrajectoryTransformer._parameter_constraints,
-        "n_kernels": [Interval(Integral, 1, None, closed="left")],
-        "n_waypoints": [Interval(Integral, 1, None, closed="left")],
-        "parametrization": [StrOptions(set(PARAMETRIZATIONS))],
+        "n_kernels": POSITIVE_INT,
+        "n_waypoints": POSITIVE_INT,
+        "parametrization": PARAMETRIZATION,
     }
 
     def __init__(
@@ -204,7 +195,7 @@ class RBFResampler(_StatelessTransformer):
         self.quaternion_order = quaternion_order
 
     def _transform_one(self, traj, layout):
-        return _resample(
+        return resample(
             traj, self.n_kernels, self.n_waypoints, self.parametrization, layout
         )
 
@@ -259,8 +250,8 @@ class RBFWeightEncoder(_StatelessTransformer):
 
     _parameter_constraints = {
         **_TrajectoryTransformer._parameter_constraints,
-        "n_kernels": [Interval(Integral, 1, None, closed="left")],
-        "parametrization": [StrOptions(set(PARAMETRIZATIONS))],
+        "n_kernels": POSITIVE_INT,
+        "parametrization": PARAMETRIZATION,
     }
 
     def __init__(
@@ -276,7 +267,7 @@ class RBFWeightEncoder(_StatelessTransformer):
         self.quaternion_order = quaternion_order
 
     def _transform_one(self, traj, layout):
-        return _encode(traj, self.n_kernels, self.parametrization, layout)
+        return encode(traj, self.n_kernels, self.parametrization, layout)
 
 
 class QuaternionHemisphere(_TrajectoryTransformer):
@@ -362,15 +353,15 @@ class QuaternionHemisphere(_TrajectoryTransformer):
             return self
         if self.reference is None:
             q = np.concatenate([t[:, QUATERNION] for t in trajectories])
-            reference = _markley_mean(q)
+            reference = markley_mean(q)
         else:
-            reference = _check_quaternions(self.reference, "reference")
+            reference = check_quaternions(self.reference, "reference")
             if reference.shape != (4,):
                 raise ValueError(
                     f"reference must be one quaternion of shape (4,), got "
                     f"shape {reference.shape}."
                 )
-            reference = _normalise(self._internal(reference), "reference")
+            reference = unit(self._internal(reference), "reference")
         if self.quaternion_order == "xyzw":
             reference = to_scipy_order(reference)
         self.reference_ = reference
@@ -404,7 +395,7 @@ class QuaternionHemisphere(_TrajectoryTransformer):
         if layout == "pose":
             reference = self._internal(self.reference_)
             for traj in trajectories:
-                if _markley_mean(traj[:, QUATERNION]) @ reference < 0:
+                if markley_mean(traj[:, QUATERNION]) @ reference < 0:
                     traj[:, QUATERNION] *= -1.0
             trajectories = [
                 to_user_order(t, self.quaternion_order) for t in trajectories

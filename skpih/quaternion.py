@@ -12,7 +12,9 @@ inputs.
 
 import numpy as np
 
-from ._validation import _as_float_array
+from ._core import quaternion as _q
+from ._params import QUATERNION_NORM_EPS
+from ._validation import as_float_array, check_quaternions
 
 __all__ = [
     "multiply",
@@ -25,46 +27,6 @@ __all__ = [
     "from_scipy_order",
     "to_scipy_order",
 ]
-
-_NORM_EPS = 1e-12
-
-
-def _check_quaternions(q, name):
-    """Return ``q`` as a finite float64 array whose last axis has size 4."""
-    arr = _as_float_array(q, name)
-    if arr.ndim == 0 or arr.shape[-1] != 4:
-        raise ValueError(
-            f"{name} must have quaternions (size 4) in its last axis, got shape "
-            f"{arr.shape}."
-        )
-    if not np.isfinite(arr).all():
-        raise ValueError(f"{name} contains NaN or inf.")
-    return arr
-
-
-def _normalise(q, name):
-    """Return unit quaternions; raise on a zero-norm quaternion."""
-    norms = np.linalg.norm(q, axis=-1, keepdims=True)
-    if (norms < _NORM_EPS).any():
-        raise ValueError(f"{name} contains a zero-norm quaternion.")
-    return q / norms
-
-
-def _angle(p, q):
-    """Geodesic angle between unit quaternions, no validation.
-
-    With ``q'`` the sign of ``q`` that lies in the hemisphere of ``p``, the
-    4-vectors ``p`` and ``q'`` make an angle ``alpha = 2 * atan2(|p - q'|,
-    |p + q'|)`` in [0, pi/2] and the rotation angle is ``2 * alpha``. Computed
-    from differences, this is accurate for tiny angles (where ``acos`` of a
-    dot product close to 1 is not) and exactly 0 for identical inputs.
-    """
-    sign = np.where(np.einsum("...i,...i->...", p, q)[..., None] < 0, -1.0, 1.0)
-    q = q * sign
-    return 4.0 * np.arctan2(
-        np.linalg.norm(p - q, axis=-1), np.linalg.norm(p + q, axis=-1)
-    )
-
 
 def multiply(p, q):
     """Hamilton product ``p * q`` of quaternions.
@@ -87,8 +49,8 @@ def multiply(p, q):
     >>> multiply(i, j)  # i * j = k
     array([0., 0., 0., 1.])
     """
-    p = _check_quaternions(p, "p")
-    q = _check_quaternions(q, "q")
+    p = check_quaternions(p, "p")
+    q = check_quaternions(q, "q")
     pw, px, py, pz = np.moveaxis(p, -1, 0)
     qw, qx, qy, qz = np.moveaxis(q, -1, 0)
     return np.stack(
@@ -119,7 +81,7 @@ def conjugate(q):
     >>> conjugate([1.0, 2.0, 3.0, 4.0])
     array([ 1., -2., -3., -4.])
     """
-    q = _check_quaternions(q, "q")
+    q = check_quaternions(q, "q")
     return q * np.array([1.0, -1.0, -1.0, -1.0])
 
 
@@ -146,9 +108,9 @@ def inverse(q):
     >>> inverse([1.0, 1.0, 1.0, 1.0])
     array([ 0.25, -0.25, -0.25, -0.25])
     """
-    q = _check_quaternions(q, "q")
+    q = check_quaternions(q, "q")
     norm2 = np.einsum("...i,...i->...", q, q)[..., None]
-    if (norm2 < _NORM_EPS**2).any():
+    if (norm2 < QUATERNION_NORM_EPS**2).any():
         raise ValueError("q contains a zero-norm quaternion, it has no inverse.")
     return q * np.array([1.0, -1.0, -1.0, -1.0]) / norm2
 
@@ -193,9 +155,9 @@ def angle(p, q):
     >>> float(angle(half_turn_x, [-0.0, -1.0, -0.0, -0.0]))
     0.0
     """
-    p = _normalise(_check_quaternions(p, "p"), "p")
-    q = _normalise(_check_quaternions(q, "q"), "q")
-    theta = _angle(p, q)
+    p = _q.unit(check_quaternions(p, "p"), "p")
+    q = _q.unit(check_quaternions(q, "q"), "q")
+    theta = _q.angle(p, q)
     return float(theta) if theta.ndim == 0 else theta
 
 
@@ -222,22 +184,10 @@ def align_hemisphere(q, reference):
     array([[ 0.5,  0.5, -0.5, -0.5],
            [ 0.5,  0.5, -0.5,  0.5]])
     """
-    q = _check_quaternions(q, "q")
-    reference = _check_quaternions(reference, "reference")
+    q = check_quaternions(q, "q")
+    reference = check_quaternions(reference, "reference")
     dots = np.einsum("...i,...i->...", q, reference)[..., None]
     return np.where(dots < 0, -q, q)
-
-
-def _make_continuous(q, axis=-2):
-    """Sign-continuous copy of ``q`` along ``axis`` (no validation)."""
-    q = np.moveaxis(q, axis, -2)
-    if q.shape[-2] > 1:
-        dots = np.einsum("...i,...i->...", q[..., 1:, :], q[..., :-1, :]) < 0
-        parity = np.cumsum(dots, axis=-1) % 2
-        flips = np.where(parity, -1.0, 1.0)
-        flips = np.concatenate([np.ones(flips.shape[:-1] + (1,)), flips], axis=-1)
-        q = q * flips[..., None]
-    return np.moveaxis(q, -2, axis)
 
 
 def make_continuous(q, axis=-2):
@@ -266,7 +216,7 @@ def make_continuous(q, axis=-2):
     array([[ 0.5,  0.5,  0.5,  0.5],
            [ 0.5,  0.5,  0.5, -0.5]])
     """
-    q = _check_quaternions(q, "q")
+    q = check_quaternions(q, "q")
     if q.ndim < 2:
         raise ValueError(
             f"q must have a sequence axis and a component axis, got shape "
@@ -279,28 +229,7 @@ def make_continuous(q, axis=-2):
             f"axis must index a sequence axis of q (ndim {q.ndim}, the last "
             f"axis holds the components), got {axis}."
         )
-    return _make_continuous(q, axis)
-
-
-def _markley_mean(q, weights=None):
-    """Markley mean over axis -2 of unit quaternions (no validation).
-
-    ``q`` has shape (..., n, 4); ``weights`` is None or broadcasts to
-    (..., n) with a positive entry in each set. Returns (..., 4) in the
-    hemisphere of the first input with a positive weight.
-    """
-    if weights is None:
-        weights = np.ones(q.shape[:-1])
-    else:
-        weights = np.broadcast_to(weights, q.shape[:-1])
-    m = np.einsum("...n,...ni,...nj->...ij", weights, q, q)
-    _, vectors = np.linalg.eigh(m)
-    mean = vectors[..., :, -1]
-    first = np.argmax(weights > 0, axis=-1)
-    reference = np.take_along_axis(q, first[..., None, None], axis=-2)[..., 0, :]
-    return np.where(
-        np.einsum("...i,...i->...", mean, reference)[..., None] < 0, -mean, mean
-    )
+    return _q.make_continuous(q, axis)
 
 
 def markley_mean(q, weights=None):
@@ -345,16 +274,16 @@ def markley_mean(q, weights=None):
     >>> np.round(markley_mean([[1.0, 0, 0, 0], [-1.0, 0, 0, 0]]), 6)
     array([1., 0., 0., 0.])
     """
-    q = _check_quaternions(q, "q")
+    q = check_quaternions(q, "q")
     if q.ndim < 2:
         raise ValueError(
             f"q must have shape (..., n, 4), got shape {q.shape}."
         )
     if q.shape[-2] == 0:
         raise ValueError("q holds no quaternion to average.")
-    q = _normalise(q, "q")
+    q = _q.unit(q, "q")
     if weights is not None:
-        weights = _as_float_array(weights, "weights")
+        weights = as_float_array(weights, "weights")
         try:
             weights = np.broadcast_to(weights, q.shape[:-1])
         except ValueError:
@@ -366,7 +295,7 @@ def markley_mean(q, weights=None):
             raise ValueError("weights must be finite and non-negative.")
         if not (weights > 0).any(axis=-1).all():
             raise ValueError("weights are all zero for a set of quaternions.")
-    return _markley_mean(q, weights)
+    return _q.markley_mean(q, weights)
 
 
 def from_scipy_order(q):
@@ -386,7 +315,7 @@ def from_scipy_order(q):
     >>> from_scipy_order([1.0, 2.0, 3.0, 4.0])
     array([4., 1., 2., 3.])
     """
-    return _check_quaternions(q, "q")[..., [3, 0, 1, 2]]
+    return check_quaternions(q, "q")[..., [3, 0, 1, 2]]
 
 
 def to_scipy_order(q):
@@ -408,4 +337,4 @@ def to_scipy_order(q):
     >>> to_scipy_order([4.0, 1.0, 2.0, 3.0])
     array([1., 2., 3., 4.])
     """
-    return _check_quaternions(q, "q")[..., [1, 2, 3, 0]]
+    return check_quaternions(q, "q")[..., [1, 2, 3, 0]]

@@ -19,22 +19,15 @@ with warnings.catch_warnings():
     from tslearn.metrics import dtw as tslearn_dtw
     from tslearn.utils import to_time_series_dataset
 
-from skpih._barycenter_kernels import (
-    _align_all,
-    _aligned_path,
-    _dba_accumulate,
-    _qdba_accumulate,
-)
+from skpih._core.averaging import dba_core
+from skpih._core.rbf import resample
+from skpih._kernels.cost import DEPENDENT, POSE
+from skpih._kernels.dba import accumulate_barycenter, accumulate_pose_barycenter
+from skpih._kernels.paths import align_all, aligned_path
 from skpih._validation import check_window
-from skpih.barycenters import _dba_core, dba, mean_trajectory
-from skpih.metrics._kernels import (
-    _DEPENDENT,
-    _POSE,
-    _acc_cost_pose,
-    _acc_cost_sqeuclidean,
-    _backtrack,
-)
-from skpih.rbf import _resample
+from skpih.barycenters import dba, mean_trajectory
+
+import _oracles as oracle  # tests/ is on sys.path
 
 
 def _walk(rng, n, d=3):
@@ -81,7 +74,7 @@ def test_dba_core_matches_tslearn(radius, d):
         to_time_series_dataset(X), init_barycenter=init, max_iter=6, tol=0.0,
         metric_params=metric_params,
     )
-    barycenter, costs = _dba_core(X, init, max_iter=6, tol=0.0,
+    barycenter, costs = dba_core(X, init, max_iter=6, tol=0.0,
                                   radius=-1 if radius is None else radius)
     np.testing.assert_allclose(barycenter, expected, atol=1e-6, rtol=0)
     assert len(costs) == 7
@@ -91,7 +84,7 @@ def test_dba_core_matches_tslearn(radius, d):
                                rtol=1e-10)
 
 
-def _align(barycenter, X, radii, kind=_DEPENDENT, weight=0.0, paths=None,
+def _align(barycenter, X, radii, kind=DEPENDENT, weight=0.0, paths=None,
            n_steps=None):
     """Run the DBA step kernel.
 
@@ -103,7 +96,7 @@ def _align(barycenter, X, radii, kind=_DEPENDENT, weight=0.0, paths=None,
                          dtype=np.int64)
         n_steps = np.zeros(len(X), dtype=np.int64)
     costs = np.empty(len(X))
-    n_cells = _align_all(barycenter, np.concatenate(X), offsets, radii, kind,
+    n_cells = align_all(barycenter, np.concatenate(X), offsets, radii, kind,
                          weight, paths, n_steps, np.full(len(X), np.inf),
                          costs)
     return costs, paths, n_steps, offsets, n_cells
@@ -142,13 +135,13 @@ def test_dba_step_kernel_equals_the_pairwise_dtw_kernels(seed, n_traj, d,
     expected_counts = np.zeros(len(barycenter))
     expected_costs = np.zeros(n_traj)
     for k, x in enumerate(X):
-        acc = _acc_cost_sqeuclidean(barycenter, x, radii[k])
+        acc = oracle.acc_cost(barycenter, x, radii[k])
         expected_costs[k] = acc[-1, -1]
-        for i, j in _backtrack(acc):
+        for i, j in oracle.backtrack(acc):
             expected_sums[i] += x[j]
             expected_counts[i] += 1
     costs, paths, n_steps, offsets, _ = _align(barycenter, X, radii)
-    sums, counts = _dba_accumulate(barycenter, np.concatenate(X), offsets,
+    sums, counts = accumulate_barycenter(barycenter, np.concatenate(X), offsets,
                                    paths, n_steps)
     np.testing.assert_array_equal(costs, expected_costs)
     np.testing.assert_array_equal(counts, expected_counts)
@@ -195,13 +188,13 @@ def test_a_bound_below_the_optimum_still_gives_the_optimum(factor):
     a, b = _walk(rng, 40), _walk(rng, 55)
     codes = np.empty(94 * 40, dtype=np.int8)
     path = np.empty((94, 2), dtype=np.int64)
-    cost, n_steps, n_cells = _aligned_path(a, b, -1, _DEPENDENT, 0.0, codes,
+    cost, n_steps, n_cells = aligned_path(a, b, -1, DEPENDENT, 0.0, codes,
                                            path, np.inf)
     assert n_cells == 40 * 55
     expected = path[:n_steps].copy()
-    bounded, n_bounded, _ = _aligned_path(a, b, -1, _DEPENDENT, 0.0, codes,
+    bounded, n_bounded, _ = aligned_path(a, b, -1, DEPENDENT, 0.0, codes,
                                           path, factor * cost)
-    assert bounded == cost == _acc_cost_sqeuclidean(a, b, -1)[-1, -1]
+    assert bounded == cost == oracle.acc_cost(a, b, -1)[-1, -1]
     np.testing.assert_array_equal(path[:n_bounded], expected)
 
 
@@ -214,11 +207,11 @@ def test_a_tight_bound_prunes_most_cells():
     b += 0.01 * rng.normal(size=b.shape)
     codes = np.empty(399 * 200, dtype=np.int8)
     path = np.empty((399, 2), dtype=np.int64)
-    cost, n_steps, _ = _aligned_path(a, b, -1, _DEPENDENT, 0.0, codes, path,
+    cost, n_steps, _ = aligned_path(a, b, -1, DEPENDENT, 0.0, codes, path,
                                      np.inf)
     expected = path[:n_steps].copy()
-    bounded, n_bounded, n_cells = _aligned_path(
-        a, b, -1, _DEPENDENT, 0.0, codes, path, cost * (1 + 1e-9))
+    bounded, n_bounded, n_cells = aligned_path(
+        a, b, -1, DEPENDENT, 0.0, codes, path, cost * (1 + 1e-9))
     assert bounded == cost
     np.testing.assert_array_equal(path[:n_bounded], expected)
     assert n_cells < 0.5 * 200 * 200
@@ -243,7 +236,7 @@ def test_aligned_path_is_tslearns_path_under_ties(seed, n, m, window):
     expected_path, expected_distance = dtw_path(a, b, **params)
     codes = np.empty((n + m - 1) * min(n, m), dtype=np.int8)
     path = np.empty((n + m - 1, 2), dtype=np.int64)
-    cost, n_steps, _ = _aligned_path(a, b, radius, _DEPENDENT, 0.0, codes,
+    cost, n_steps, _ = aligned_path(a, b, radius, DEPENDENT, 0.0, codes,
                                      path, np.inf)
     assert path[:n_steps][::-1].tolist() == [list(p) for p in expected_path]
     np.testing.assert_allclose(np.sqrt(cost), expected_distance, rtol=1e-12)
@@ -253,7 +246,7 @@ def test_aligned_path_is_tslearns_path_under_ties(seed, n, m, window):
 @given(seed=st.integers(0, 2**32 - 1), window=st.sampled_from([None, 0, 3]),
        pruned=st.booleans())
 def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window, pruned):
-    """The QDTW step aligns along the paths of the QDTW cost matrices."""
+    """The QDTW step aligns along the optimal QDTW paths (the reference's)."""
     rng = np.random.default_rng(seed)
     barycenter = _smooth_pose(rng, int(rng.integers(2, 20)))
     X = [_smooth_pose(rng, int(rng.integers(2, 20))) for _ in range(3)]
@@ -263,21 +256,23 @@ def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window, pruned):
     expected_costs = []
     expected_sets = [[] for _ in barycenter]
     for k, x in enumerate(X):
-        acc = _acc_cost_pose(barycenter, x, radii[k], 0.7)
+        acc = oracle.acc_cost_pose(barycenter, x, radii[k], 0.7)
         expected_costs.append(acc[-1, -1])
-        for i, j in _backtrack(acc):
+        for i, j in oracle.backtrack(acc):
             expected_sums[i] += x[j, :3]
             expected_sets[i].append(x[j, 3:])
     paths = n_steps = None
     if pruned:  # bounded by the paths to another barycenter
         previous = barycenter.copy()
         previous[:, :3] += 0.05 * rng.normal(size=(len(barycenter), 3))
-        _, paths, n_steps, _, _ = _align(previous, X, radii, _POSE, 0.7)
-    costs, paths, n_steps, offsets, _ = _align(barycenter, X, radii, _POSE,
+        _, paths, n_steps, _, _ = _align(previous, X, radii, POSE, 0.7)
+    costs, paths, n_steps, offsets, _ = _align(barycenter, X, radii, POSE,
                                                0.7, paths, n_steps)
-    sums, quaternions, weights = _qdba_accumulate(
+    sums, quaternions, weights = accumulate_pose_barycenter(
         len(barycenter), np.concatenate(X), offsets, paths, n_steps)
-    np.testing.assert_array_equal(costs, expected_costs)
+    # the reference angle comes from numpy's arctan2, the kernels' from
+    # their own arctan: equal to rounding
+    np.testing.assert_allclose(costs, expected_costs, rtol=1e-12)
     np.testing.assert_allclose(sums, expected_sums, rtol=1e-12, atol=1e-12)
     for i, aligned in enumerate(expected_sets):
         used = weights[i] > 0
@@ -293,9 +288,9 @@ def test_first_alignment_bounds_change_nothing(window, scale):
     X = [_walk(rng, n, 3) for n in (30, 41, 36, 45)]
     radius = -1 if window is None else window
     init = X[1]
-    costs = [_acc_cost_sqeuclidean(init, x, radius)[-1, -1] for x in X]
-    expected = _dba_core(X, init, max_iter=5, tol=0.0, radius=radius)
-    bounded = _dba_core(X, init, max_iter=5, tol=0.0, radius=radius,
+    costs = [oracle.acc_cost(init, x, radius)[-1, -1] for x in X]
+    expected = dba_core(X, init, max_iter=5, tol=0.0, radius=radius)
+    bounded = dba_core(X, init, max_iter=5, tol=0.0, radius=radius,
                         bounds=scale * np.array(costs))
     np.testing.assert_array_equal(bounded[0], expected[0])
     assert bounded[1] == expected[1]
@@ -309,7 +304,7 @@ def test_dba_before_normalisation_is_tslearn_then_rbf():
         to_time_series_dataset(X), init_barycenter=init, max_iter=4, tol=0.0)
     result = dba(X, init=1, max_iter=4, tol=0.0, n_kernels=12, n_waypoints=40)
     np.testing.assert_allclose(
-        result, _resample(expected, 12, 40, "time", "generic"), atol=1e-6)
+        result, resample(expected, 12, 40, "time", "generic"), atol=1e-6)
 
 
 def test_medoid_init_is_the_smallest_sum_of_squared_dtw():
@@ -337,7 +332,7 @@ def test_init_array_of_another_length():
     result = dba(X, init=init, max_iter=3, tol=0.0, n_kernels=11,
                  n_waypoints=11)
     np.testing.assert_allclose(
-        result, _resample(expected, 11, 11, "time", "position"), atol=1e-6)
+        result, resample(expected, 11, 11, "time", "position"), atol=1e-6)
 
 
 @settings(max_examples=40, deadline=None)
@@ -379,7 +374,7 @@ def test_dba_of_one_trajectory_is_its_resampling():
     x = _walk(rng, 37, 2)
     np.testing.assert_allclose(
         dba([x], n_kernels=10, n_waypoints=30),
-        _resample(x, 10, 30, "time", "generic"), atol=1e-12)
+        resample(x, 10, 30, "time", "generic"), atol=1e-12)
 
 
 @pytest.mark.parametrize("orientation", ["markley", "qdtw"])
@@ -390,7 +385,7 @@ def test_dba_of_one_pose_is_its_resampling(orientation, parametrization):
     np.testing.assert_allclose(
         dba([x], orientation=orientation, parametrization=parametrization,
             n_kernels=10, n_waypoints=30),
-        _resample(x, 10, 30, parametrization, "pose"), atol=1e-10)
+        resample(x, 10, 30, parametrization, "pose"), atol=1e-10)
 
 
 def test_dba_recovers_a_time_shifted_bump_that_the_mean_smears():
@@ -496,19 +491,19 @@ def test_mean_of_identical_trajectories_is_the_resampling(parametrization):
     np.testing.assert_allclose(
         mean_trajectory([pose] * 4, n_kernels=9, n_waypoints=21,
                         parametrization=parametrization),
-        _resample(pose, 9, 21, parametrization, "pose"), atol=1e-12)
+        resample(pose, 9, 21, parametrization, "pose"), atol=1e-12)
     walk = _walk(rng, 33, 4)
     np.testing.assert_allclose(
         mean_trajectory([walk] * 3, n_kernels=9, n_waypoints=21,
                         parametrization=parametrization),
-        _resample(walk, 9, 21, parametrization, "generic"), atol=1e-12)
+        resample(walk, 9, 21, parametrization, "generic"), atol=1e-12)
 
 
 def test_mean_trajectory_matches_numpy_and_scipy_per_waypoint():
     rng = np.random.default_rng(18)
     X = [_smooth_pose(rng, n) for n in (30, 44, 38, 51)]
     result = mean_trajectory(X, n_kernels=8, n_waypoints=15)
-    resampled = np.stack([_resample(x, 8, 15, "time", "pose") for x in X])
+    resampled = np.stack([resample(x, 8, 15, "time", "pose") for x in X])
     np.testing.assert_allclose(result[:, :3], resampled[:, :, :3].mean(axis=0),
                                atol=1e-12)
     for w in range(15):

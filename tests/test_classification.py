@@ -22,8 +22,8 @@ from scipy.special import softmax
 from sklearn.exceptions import NotFittedError
 
 import skpih
-import skpih._prototypes as prototypes_module
-from skpih.barycenters import _dba, dba, mean_trajectory
+import skpih._core.averaging as averaging_module
+from skpih.barycenters import dba, mean_trajectory
 from skpih.classification import (
     DBAPrototypeClassifier,
     InconsistentVersionWarning,
@@ -282,11 +282,13 @@ def test_partial_fit_recomputes_only_classes_with_new_data(data, monkeypatch):
     before = clf.prototypes_.copy()
     averaged = []
 
-    def counting_dba(demos, layout, **kwargs):
-        averaged.append(len(demos))
-        return _dba(demos, layout, **kwargs)
+    medoid_dba = averaging_module.medoid_dba
 
-    monkeypatch.setattr(prototypes_module, "_dba", counting_dba)
+    def counting_dba(demos, layout, spec):
+        averaged.append(len(demos))
+        return medoid_dba(demos, layout, spec)
+
+    monkeypatch.setattr(averaging_module, "medoid_dba", counting_dba)
     new, _ = make_set(["arc"], 2, seed=9)
     clf.partial_fit(new, ["arc", "arc"])
     assert averaged == [7]  # only class "arc" (5 + 2 demonstrations)

@@ -5,7 +5,8 @@ import pytest
 from sklearn.metrics import adjusted_rand_score
 
 from skpih.barycenters import dba, mean_trajectory
-from skpih.clustering import _kmeans_plusplus, _reseed_empty, dtw_kmeans
+from skpih._core.kmeans import kmeans_plusplus, reseed_empty
+from skpih.clustering import dtw_kmeans
 
 FAST = dict(n_kernels=8, n_waypoints=20)
 
@@ -113,7 +114,7 @@ def test_kmeans_plusplus_never_picks_a_seed_twice():
     rng = np.random.RandomState(0)
     distances = np.zeros((5, 5))  # all points coincide
     for _ in range(10):
-        seeds = _kmeans_plusplus(distances, 5, rng)
+        seeds = kmeans_plusplus(distances, 5, rng)
         assert sorted(seeds.tolist()) == [0, 1, 2, 3, 4]
 
 
@@ -122,14 +123,14 @@ def test_kmeans_plusplus_prefers_far_points():
     distances = np.array([[0.0, 0.0, 9.0], [0.0, 0.0, 9.0], [9.0, 9.0, 0.0]])
     rng = np.random.RandomState(0)
     for _ in range(10):
-        seeds = _kmeans_plusplus(distances, 2, rng)
+        seeds = kmeans_plusplus(distances, 2, rng)
         assert 2 in seeds.tolist()
 
 
 def test_empty_cluster_receives_the_farthest_point():
     labels = np.array([0, 0, 0, 1])
     own_distance = np.array([0.1, 0.9, 0.3, 5.0])  # 3 is a singleton
-    np.testing.assert_array_equal(_reseed_empty(labels, own_distance, 3),
+    np.testing.assert_array_equal(reseed_empty(labels, own_distance, 3),
                                   [0, 2, 0, 1])
 
 

@@ -121,7 +121,7 @@ def test_every_configuration_and_repeat_is_present(classification,
     described = frame.drop_duplicates("configuration").set_index(
         "configuration")
     assert described.loc["dba-rbf", "similarity"] == "rbf"
-    assert described.loc["mean-dtw", "similarity"] == "dtw"
+    assert described.loc["mean-dtw", "similarity"] == "dtw_per_axis"
     assert described.loc["mean-dtw", "averaging"] == "mean"
     assert described.loc["dba-qdtw", "similarity"] == "qdtw"
     assert described.loc["dba-dtw-k2", "n_prototypes_per_class"] == 2

@@ -15,12 +15,10 @@ import pytest
 from numpy.testing import assert_array_equal
 from sklearn.utils._param_validation import InvalidParameterError
 
-import skpih._prototypes as prototypes_module
-import skpih.clustering as clustering_module
-from skpih.barycenters import _dba
+import skpih._core.averaging as averaging_module
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.clustering import dtw_kmeans
-from skpih.experiments import _SharedMemory
+from skpih.experiments._cache import SharedMemory
 
 from _classification_data import FAST, make_set  # tests/ is on sys.path
 
@@ -35,12 +33,13 @@ def computed(monkeypatch):
     """Lengths of the demonstration sets whose DBA is actually computed."""
     sizes = []
 
-    def counting_dba(trajectories, layout, **kwargs):
-        sizes.append(len(trajectories))
-        return _dba(trajectories, layout, **kwargs)
+    medoid_dba = averaging_module.medoid_dba
 
-    monkeypatch.setattr(prototypes_module, "_dba", counting_dba)
-    monkeypatch.setattr(clustering_module, "_dba", counting_dba)
+    def counting_dba(trajectories, layout, spec):
+        sizes.append(len(trajectories))
+        return medoid_dba(trajectories, layout, spec)
+
+    monkeypatch.setattr(averaging_module, "medoid_dba", counting_dba)
     return sizes
 
 
@@ -82,7 +81,7 @@ def test_a_cache_changes_no_result(data, make, tmp_path):
 def test_classifiers_differing_in_the_similarity_share_barycenters(
         data, computed):
     X, y = data
-    memory = _SharedMemory()
+    memory = SharedMemory()
     for clf in (DBAPrototypeClassifier(**FAST, memory=memory),
                 DBAPrototypeClassifier(metric="qdtw", **FAST, memory=memory),
                 RBFWeightClassifier(**FAST, memory=memory)):
@@ -97,7 +96,7 @@ def test_classifiers_differing_in_the_similarity_share_barycenters(
 
 def test_averaging_parameters_are_part_of_the_key(data, computed):
     X, y = data
-    memory = _SharedMemory()
+    memory = SharedMemory()
     DBAPrototypeClassifier(**FAST, memory=memory).fit(X, y)
     other = DBAPrototypeClassifier(**{**FAST, "max_iter": 2}, memory=memory)
     other.fit(X, y)
@@ -115,7 +114,7 @@ def test_leave_one_out_fits_reuse_the_clusters_they_share(data, computed):
     DBAPrototypeClassifier(**params).fit(X, y)
     uncached = len(computed)
     computed.clear()
-    DBAPrototypeClassifier(**params, memory=_SharedMemory()).fit(X, y)
+    DBAPrototypeClassifier(**params, memory=SharedMemory()).fit(X, y)
     assert 0 < len(computed) < uncached
 
 
@@ -138,7 +137,7 @@ def test_changing_only_the_cache_does_not_refit_every_class(data, computed):
     X, y = data
     clf = DBAPrototypeClassifier(**FAST).fit(X[:10], y[:10])
     computed.clear()
-    clf.set_params(memory=_SharedMemory()).partial_fit(X[10:], y[10:])
+    clf.set_params(memory=SharedMemory()).partial_fit(X[10:], y[10:])
     assert computed == [5]  # only the new class
 
 
@@ -154,7 +153,7 @@ def test_bad_memory_is_rejected_by_name(data, memory):
 
 
 def test_shared_memory_returns_copies():
-    memory = _SharedMemory()
+    memory = SharedMemory()
     calls = []
 
     def make(n):
@@ -173,7 +172,7 @@ def test_shared_memory_returns_copies():
 
 
 def test_shared_memory_computes_a_contended_entry_once():
-    memory = _SharedMemory()
+    memory = SharedMemory()
     calls = []
 
     def slow(x):
@@ -194,7 +193,7 @@ def test_shared_memory_computes_a_contended_entry_once():
 
 
 def test_shared_memory_tells_functions_apart():
-    memory = _SharedMemory()
+    memory = SharedMemory()
 
     def double(x):
         return 2 * x
@@ -210,7 +209,7 @@ def test_shared_memory_is_a_handle_and_pickles_empty():
     import copy
     import pickle
 
-    memory = _SharedMemory()
+    memory = SharedMemory()
     memory.cache(np.ones)(3)
     clf = DBAPrototypeClassifier(memory=memory)
     assert copy.deepcopy(clf).memory is memory

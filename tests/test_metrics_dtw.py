@@ -17,8 +17,9 @@ from tslearn.metrics._dtw import accumulated_matrix as ts_accumulated_matrix
 from tslearn.metrics._masks import sakoe_chiba_mask
 
 from skpih._validation import check_window
+from skpih._kernels.cost import DEPENDENT, POSE
+from skpih._kernels.paths import aligned_path
 from skpih.metrics import (
-    _kernels,
     cdist_dtw,
     dtw,
     dtw_path,
@@ -157,9 +158,20 @@ def test_cdist_symmetric_zero_diagonal_and_padding():
     assert np.array_equal(cdist_dtw(padded), D)
 
 
+def _aligned(a, b, radius, kind, weight):
+    """Cost and path (from (0, 0)) of the one path kernel."""
+    n, m = len(a), len(b)
+    codes = np.empty((n + m - 1) * min(n, m), dtype=np.int8)
+    path = np.empty((n + m - 1, 2), dtype=np.int64)
+    cost, n_steps, _ = aligned_path(np.ascontiguousarray(a), np.ascontiguousarray(b),
+                                    radius, kind, weight, codes, path, np.inf)
+    return cost, [tuple(p) for p in path[:n_steps][::-1].tolist()]
+
+
 @pytest.mark.parametrize("window", [None, 0, 2, 0.5])
-def test_private_cost_matrices(window):
-    # the kernels the barycenters build on: whole matrices, inf off the band
+def test_path_kernel_costs_and_paths(window):
+    # the alignments DBA and dtw_path build on: tslearn's accumulated costs
+    # and paths; QDTW's against the plain dynamic programme
     rng = np.random.default_rng(6)
     for n, m in ((1, 1), (1, 9), (9, 1), (7, 12), (12, 7), (10, 10)):
         a, b = rng.normal(size=(n, 3)), rng.normal(size=(m, 3))
@@ -167,15 +179,13 @@ def test_private_cost_matrices(window):
         mask = (sakoe_chiba_mask(n, m, radius) if radius >= 0
                 else np.ones((n, m), dtype=bool))
         expected = ts_accumulated_matrix(a, b, mask)
-        got = _kernels._acc_cost_sqeuclidean(a, b, radius)
-        np.testing.assert_allclose(got, expected, rtol=RTOL, atol=0)
-        assert np.array_equal(np.isinf(got), ~mask)
-        path = [tuple(p) for p in _kernels._backtrack(got).tolist()]
+        cost, path = _aligned(a, b, radius, DEPENDENT, 0.0)
+        np.testing.assert_allclose(cost, expected[-1, -1], rtol=RTOL, atol=0)
         assert path == ts_dtw_path(a, b, **_ts_kwargs(window, n, m))[0]
         pa, pb = _random_pose(rng, n), _random_pose(rng, m)
-        got = _kernels._acc_cost_pose(pa, pb, radius, 0.4)
+        cost, _ = _aligned(pa, pb, radius, POSE, 0.4)
         expected = _reference_qdtw(pa, pb, 0.4, radius, matrix=True)
-        np.testing.assert_allclose(got, expected, rtol=RTOL, atol=1e-12)
+        np.testing.assert_allclose(cost, expected[-1, -1], rtol=RTOL, atol=1e-12)
 
 
 # ---------------------------------------------------------------------------

@@ -138,10 +138,10 @@ def test_bad_input():
        window=st.sampled_from([None, 0, 2, 0.3]))
 def test_envelopes_are_the_band_extremes(seed, n, window):
     """Each row of a prototype's envelope is the max / min of the samples
-    its band row meets (numpy without a window, the kernel with one)."""
+    its band row meets (tslearn's band, from the reference module)."""
+    from _oracles import band as _band  # tests/ is on sys.path
+    from skpih._core.distances import _envelopes
     from skpih._validation import check_window
-    from skpih.metrics._kernels import _band
-    from skpih.metrics._search import _envelopes
 
     rng = np.random.default_rng(seed)
     protos = [rng.normal(size=(int(rng.integers(1, 30)), 3)) for _ in range(4)]

@@ -10,19 +10,18 @@ from scipy.spatial.transform import Rotation
 
 from skpih import quaternion as Q
 from skpih._validation import check_trajectory
-from skpih.rbf import (
-    _basis,
-    _decode,
-    _encode,
-    _grid_basis,
-    _path_parameter,
-    _resample,
-    rbf_decode,
-    rbf_encode,
+from skpih._core.rbf import (
+    decode,
+    encode,
+    grid_basis,
+    kernel_matrix,
+    path_parameter,
+    resample,
 )
+from skpih.rbf import rbf_decode, rbf_encode
 
 
-def reference_basis(s, n_kernels):
+def referencekernel_matrix(s, n_kernels):
     """Normalised Gaussian kernels written out from their definition."""
     c = np.linspace(0.0, 1.0, n_kernels)
     sigma2 = (0.75 * (c[1] - c[0])) ** 2
@@ -52,26 +51,26 @@ def pose_trajectory(n, seed=0):
 def test_basis_matches_its_definition(n_kernels):
     s = np.random.default_rng(0).uniform(0, 1, 40)
     np.testing.assert_allclose(
-        _basis(s, n_kernels), reference_basis(s, n_kernels), rtol=1e-12, atol=1e-300
+        kernel_matrix(s, n_kernels), referencekernel_matrix(s, n_kernels), rtol=1e-12, atol=1e-300
     )
-    np.testing.assert_allclose(_basis(s, n_kernels).sum(axis=1), 1.0, rtol=1e-14)
+    np.testing.assert_allclose(kernel_matrix(s, n_kernels).sum(axis=1), 1.0, rtol=1e-14)
 
 
 def test_basis_never_underflows_with_many_kernels():
-    b = _basis(np.linspace(0, 1, 1000), 400)
+    b = kernel_matrix(np.linspace(0, 1, 1000), 400)
     assert np.isfinite(b).all()
     np.testing.assert_allclose(b.sum(axis=1), 1.0, rtol=1e-14)
 
 
 def test_single_kernel_is_constant():
-    np.testing.assert_array_equal(_basis(np.linspace(0, 1, 5), 1), np.ones((5, 1)))
+    np.testing.assert_array_equal(kernel_matrix(np.linspace(0, 1, 5), 1), np.ones((5, 1)))
 
 
 def test_decode_basis_is_cached_and_read_only():
-    b = _grid_basis(25, 150)
-    assert b is _grid_basis(25, 150)
+    b = grid_basis(25, 150)
+    assert b is grid_basis(25, 150)
     assert not b.flags.writeable
-    np.testing.assert_allclose(b, reference_basis(np.linspace(0, 1, 150), 25))
+    np.testing.assert_allclose(b, referencekernel_matrix(np.linspace(0, 1, 150), 25))
 
 
 # -- path parameter --------------------------------------------------------
@@ -80,7 +79,7 @@ def test_decode_basis_is_cached_and_read_only():
 def test_time_parameter_is_normalised_index():
     traj = smooth_curve(7)
     np.testing.assert_allclose(
-        _path_parameter(traj, "time", "position"), np.arange(7) / 6, rtol=0, atol=1e-15
+        path_parameter(traj, "time", "position"), np.arange(7) / 6, rtol=0, atol=1e-15
     )
 
 
@@ -90,16 +89,16 @@ def test_arc_length_parameter(layout):
     channels = traj[:, :3] if layout != "generic" else traj
     steps = [np.linalg.norm(channels[i + 1] - channels[i]) for i in range(49)]
     expected = np.concatenate([[0.0], np.cumsum(steps)]) / np.sum(steps)
-    s = _path_parameter(traj, "arc_length", layout)
+    s = path_parameter(traj, "arc_length", layout)
     np.testing.assert_allclose(s, expected, rtol=1e-12)
     assert s[0] == 0.0 and s[-1] == 1.0
 
 
 def test_arc_length_of_pose_ignores_orientation():
     traj = pose_trajectory(30)
-    generic = _path_parameter(traj, "arc_length", "generic")
-    pose = _path_parameter(traj, "arc_length", "pose")
-    position = _path_parameter(traj[:, :3], "arc_length", "position")
+    generic = path_parameter(traj, "arc_length", "generic")
+    pose = path_parameter(traj, "arc_length", "pose")
+    position = path_parameter(traj[:, :3], "arc_length", "position")
     np.testing.assert_array_equal(pose, position)
     assert not np.allclose(pose, generic)
 
@@ -128,7 +127,7 @@ def test_arc_length_spreads_waypoints_of_a_dwelling_trajectory():
 
 def test_weights_are_the_least_squares_solution():
     traj = smooth_curve(300, 4, seed=1)
-    a = reference_basis(np.linspace(0, 1, 300), 25)
+    a = referencekernel_matrix(np.linspace(0, 1, 300), 25)
     expected = np.linalg.lstsq(a, traj, rcond=None)[0]
     np.testing.assert_allclose(rbf_encode(traj), expected, rtol=1e-10, atol=1e-12)
 
@@ -136,7 +135,7 @@ def test_weights_are_the_least_squares_solution():
 @pytest.mark.parametrize("n_kernels, n", [(1, 5), (2, 3), (25, 26), (200, 201)])
 def test_time_weights_match_lstsq_for_all_sizes(n_kernels, n):
     traj = np.random.default_rng(n).normal(size=(n, 2))
-    a = reference_basis(np.linspace(0, 1, n), n_kernels) if n_kernels > 1 else None
+    a = referencekernel_matrix(np.linspace(0, 1, n), n_kernels) if n_kernels > 1 else None
     a = np.ones((n, 1)) if a is None else a
     expected = np.linalg.lstsq(a, traj, rcond=None)[0]
     np.testing.assert_allclose(
@@ -154,8 +153,8 @@ def test_magnitudes_and_duplicated_samples(scale, parametrization):
     assert np.abs(out).max() < 1.5 * np.abs(traj).max()
     smooth = scale * smooth_curve(300, 3)
     w = rbf_encode(smooth, parametrization=parametrization)
-    s = _path_parameter(smooth, parametrization, "position")
-    back = reference_basis(s, 25) @ w  # the path at the samples' parameters
+    s = path_parameter(smooth, parametrization, "position")
+    back = referencekernel_matrix(s, 25) @ w  # the path at the samples' parameters
     assert np.abs(back - smooth).max() < 0.05 * scale
 
 
@@ -169,9 +168,9 @@ def test_as_many_kernels_as_samples_is_exact(n, seed):
 
 def test_as_many_kernels_as_samples_is_exact_under_arc_length():
     traj = smooth_curve(20, 3, seed=2)
-    s = _path_parameter(traj, "arc_length", "position")
-    w = _encode(traj, 20, "arc_length", "position")
-    np.testing.assert_allclose(reference_basis(s, 20) @ w, traj, atol=1e-8)
+    s = path_parameter(traj, "arc_length", "position")
+    w = encode(traj, 20, "arc_length", "position")
+    np.testing.assert_allclose(referencekernel_matrix(s, 20) @ w, traj, atol=1e-8)
 
 
 @settings(max_examples=30, deadline=None)
@@ -189,8 +188,8 @@ def test_more_kernels_than_samples(n, parametrization):
     traj = smooth_curve(n, 3, seed=n)
     w = rbf_encode(traj, n_kernels=25, parametrization=parametrization)
     assert np.isfinite(w).all()
-    s = _path_parameter(traj, parametrization, "position")
-    np.testing.assert_allclose(reference_basis(s, 25) @ w, traj, atol=1e-8)
+    s = path_parameter(traj, parametrization, "position")
+    np.testing.assert_allclose(referencekernel_matrix(s, 25) @ w, traj, atol=1e-8)
     # between the samples the path stays near their linear interpolation
     out = rbf_decode(w, n_waypoints=101)
     lin = np.column_stack(
@@ -281,13 +280,13 @@ def test_pose_encoding_is_invariant_to_quaternion_signs(flips):
 
 def test_private_helpers_agree_with_the_public_functions():
     traj, _ = check_trajectory(pose_trajectory(90))
-    w = _encode(traj, 25, "arc_length", "pose")
+    w = encode(traj, 25, "arc_length", "pose")
     np.testing.assert_array_equal(
         w, rbf_encode(traj, parametrization="arc_length")
     )
-    np.testing.assert_array_equal(_decode(w, 150, "pose"), rbf_decode(w))
+    np.testing.assert_array_equal(decode(w, 150, "pose"), rbf_decode(w))
     np.testing.assert_array_equal(
-        _resample(traj, 25, 150, "arc_length", "pose"), _decode(w, 150, "pose")
+        resample(traj, 25, 150, "arc_length", "pose"), decode(w, 150, "pose")
     )
 
 

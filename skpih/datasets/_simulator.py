@@ -43,7 +43,6 @@ from .._validation import check_trajectory
 from ..quaternion import from_scipy_order, multiply
 from ._presets import (
     CORRECTION_MODES,
-    MODEL_PARAMETERS,
     PRESETS,
     SimulatorPreset,
     error_type_label,

@@ -22,12 +22,7 @@ Fast paths (numba, ``cache=True``, GIL released):
   ~20-50 us of input validation); ``n_jobs`` splits rows over threads;
 * :func:`nearest_prototypes` with ``return_n_computed=True`` reports the DTW
   recurrences actually run per query, ``prune=False`` is the exhaustive
-  baseline;
-* to time the kernels alone (no validation), with float64 C-contiguous
-  ``(n, d)`` arrays: ``_kernels._pair_cost(a, b, radius, np.inf, kind, w)``
-  with ``radius`` from :func:`skpih._validation.check_window` and ``kind``
-  ``_kernels._DEPENDENT``, ``_PER_CHANNEL`` or ``_POSE`` (internal
-  scalar-first quaternions); it returns the accumulated (squared) cost.
+  baseline.
 """
 
 from ._search import nearest_prototypes

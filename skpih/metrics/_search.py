@@ -1,57 +1,12 @@
 """Nearest-prototype search under the DTW family, with pruning."""
 
 import numpy as np
-from joblib import Parallel, delayed, effective_n_jobs
 
+from .._core.distances import nearest
 from .._validation import check_n_jobs
-from . import _kernels as _k
-from .dtw import (
-    _KIND,
-    _check_metric,
-    _check_orientation_weight,
-    _pack,
-    _radius_table,
-    _validate_set,
-)
+from ._checks import check_metric, check_orientation_weight, validate_set
 
 __all__ = ["nearest_prototypes"]
-
-
-def _envelopes(pflat, poff, n, radii):
-    """Band envelopes ``(n_proto, n, d)`` of the prototypes for queries of
-    length ``n``.
-
-    Without a window every row of a prototype's envelope is its maximum
-    (minimum) over all samples, computed here with numpy (exact, and
-    nothing to compile); banded envelopes come from the kernel.
-    """
-    if np.all(radii < 0):
-        n_proto = poff.shape[0] - 1
-        upper = np.empty((n_proto, n, pflat.shape[1]))
-        lower = np.empty_like(upper)
-        for c in range(n_proto):
-            proto = pflat[poff[c]:poff[c + 1]]
-            upper[c] = proto.max(axis=0)
-            lower[c] = proto.min(axis=0)
-        return upper, lower
-    return _k._envelopes(pflat, poff, n, radii)
-
-
-def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
-                  weight, n_lb):
-    qflat, qoff, _ = _pack(queries)
-    n_q, n_proto = len(queries), poff.shape[0] - 1
-    if prune:
-        lb = _k._lower_bounds(qflat, qoff, pflat, poff, upper, lower, kind,
-                              n_lb)
-        # sorted in numpy: a sort inside the kernel would compile numba's
-        # own quicksort (seconds on a fresh install)
-        order = np.argsort(lb, axis=1, kind="stable")
-    else:
-        lb = np.zeros((n_q, n_proto))
-        order = np.broadcast_to(np.arange(n_proto), (n_q, n_proto))
-    return _k._nearest_block(qflat, qoff, pflat, poff, radii, lb,
-                             np.ascontiguousarray(order), prune, kind, weight)
 
 
 def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
@@ -125,49 +80,22 @@ def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
     (array([2, 0]), array([0.0447, 0.    ]))
     """
     n_jobs = check_n_jobs(n_jobs)
-    metric = _check_metric(metric)
-    weight = _check_orientation_weight(orientation_weight)
+    metric = check_metric(metric)
+    weight = check_orientation_weight(orientation_weight)
     for value, name in ((prune, "prune"),
                         (return_n_computed, "return_n_computed")):
         if not isinstance(value, (bool, np.bool_)):
             raise TypeError(f"{name} must be a bool, got "
                             f"{type(value).__name__}.")
-    queries, _, q_ch = _validate_set(X, metric, layout, quaternion_order, "X")
-    protos, _, p_ch = _validate_set(prototypes, metric, layout,
+    queries, _, q_ch = validate_set(X, metric, layout, quaternion_order, "X")
+    protos, _, p_ch = validate_set(prototypes, metric, layout,
                                     quaternion_order, "prototypes")
     if q_ch != p_ch:
         raise ValueError(
             f"X has {q_ch} channels but prototypes has {p_ch}: both need the "
             "same channel count.")
-    kind = _KIND[metric]
-    n_lb = 3 if metric == "qdtw" else queries[0].shape[1]
-    pflat, poff, plen = _pack(protos)
-    pflat_lb = np.ascontiguousarray(pflat[:, :n_lb])
-    q_len = np.array([q.shape[0] for q in queries])
-    indices = np.empty(len(queries), dtype=np.int64)
-    costs = np.empty(len(queries))
-    n_runs = np.empty(len(queries), dtype=np.int64)
-    n_eff = effective_n_jobs(n_jobs)
-    no_envelope = np.empty((0, 0, 0))
-    for n in np.unique(q_len):
-        members = np.flatnonzero(q_len == n)
-        table, _, p_ids = _radius_table(window, np.array([n]), plen)
-        radii = np.ascontiguousarray(table[0, p_ids])
-        if prune:
-            upper, lower = _envelopes(pflat_lb, poff, int(n), radii)
-        else:
-            upper = lower = no_envelope
-        n_blocks = min(len(members), 1 if n_eff == 1 else 4 * n_eff)
-        blocks = np.array_split(members, n_blocks)
-        results = Parallel(n_jobs=n_jobs, prefer="threads")(
-            delayed(_search_block)([queries[i] for i in block], pflat, poff,
-                                   radii, upper, lower, prune, kind, weight,
-                                   n_lb)
-            for block in blocks)
-        for block, (idx, cost, runs) in zip(blocks, results):
-            indices[block] = idx
-            costs[block] = cost
-            n_runs[block] = runs
+    indices, costs, n_runs = nearest(queries, protos, metric, window, prune,
+                                     n_jobs, weight)
     distances = np.sqrt(costs)
     if return_n_computed:
         return indices, distances, n_runs

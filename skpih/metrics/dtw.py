@@ -1,10 +1,10 @@
 """Dynamic time warping between trajectories.
 
-Thin, documented wrappers around the numba kernels of
-:mod:`skpih.metrics._kernels`: every function validates its input with
-:mod:`skpih._validation`, converts ``window`` to a Sakoe-Chiba radius (the band
-of tslearn's ``sakoe_chiba_mask``) and returns the square root of the
-accumulated cost, tslearn's convention.
+Thin, documented wrappers around the numba kernels of :mod:`skpih._kernels`
+(through :mod:`skpih._core.distances`): every function validates its input
+with :mod:`skpih._validation`, converts ``window`` to a Sakoe-Chiba radius
+(the band of tslearn's ``sakoe_chiba_mask``) and returns the square root of
+the accumulated cost, tslearn's convention.
 
 * :func:`dtw` / :func:`dtw_path`: dependent multivariate DTW, squared
   Euclidean local cost, all channels treated alike;
@@ -14,151 +14,29 @@ accumulated cost, tslearn's convention.
 * :func:`lb_keogh`: the LB_Keogh lower bound of :func:`dtw`.
 """
 
-from numbers import Real
-
 import numpy as np
-from joblib import Parallel, delayed, effective_n_jobs
 
-from .._validation import (
-    POSITION,
-    QUATERNION_ORDERS,
-    check_trajectories,
-    check_trajectory,
-    check_window,
-    resolve_layout,
-    check_n_jobs,
+from .._core.distances import (
+    KIND,
+    accumulated_cdist,
+    band_envelopes,
+    metric_channels,
 )
-from . import _kernels as _k
+from ._checks import (
+    check_metric,
+    check_orientation_weight,
+    check_same_channels,
+    generic_pair,
+    pose_pair,
+    validate_set,
+)
+from .._kernels import bounds as _bounds
+from .._kernels import paths as _paths
+from .._kernels import sweep as _sweep
+from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
+from .._validation import check_n_jobs, check_trajectory, check_window
 
 __all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
-
-METRICS = ("dtw", "dtw_per_axis", "qdtw")
-
-# pairs computed together by the cdist kernel (see _kernels._dtw_lanes)
-_LANES = 8
-
-_KIND = {"dtw": _k._DEPENDENT, "dtw_per_axis": _k._PER_CHANNEL,
-         "qdtw": _k._POSE}
-
-
-# ---------------------------------------------------------------------------
-# argument checks shared with _search
-# ---------------------------------------------------------------------------
-
-
-def _check_metric(metric):
-    if not isinstance(metric, str) or metric not in METRICS:
-        raise ValueError(f"metric must be one of {METRICS}, got {metric!r}.")
-    return metric
-
-
-def _check_orientation_weight(orientation_weight):
-    if isinstance(orientation_weight, (bool, np.bool_)) or not isinstance(
-            orientation_weight, Real):
-        raise TypeError(
-            "orientation_weight must be a real number, got "
-            f"{type(orientation_weight).__name__}.")
-    w = float(orientation_weight)
-    if not np.isfinite(w) or w < 0:
-        raise ValueError(
-            f"orientation_weight must be finite and >= 0, got {w}.")
-    return w
-
-
-def _check_same_channels(a, b, name_a, name_b):
-    if a.shape[1] != b.shape[1]:
-        raise ValueError(
-            f"{name_a} has {a.shape[1]} channels but {name_b} has "
-            f"{b.shape[1]}: both need the same channel count.")
-
-
-def _metric_channels(trajectories, metric, layout):
-    """Channels a metric compares: per-axis DTW uses x, y, z of poses."""
-    if metric == "dtw_per_axis" and layout in ("pose", "position"):
-        return [np.ascontiguousarray(t[:, POSITION]) for t in trajectories]
-    return trajectories
-
-
-def _validate_set(X, metric, layout, quaternion_order, name):
-    """Validate a set for ``metric``.
-
-    Returns the arrays the kernels see, the resolved layout and the channel
-    count of the input.
-    """
-    if quaternion_order not in QUATERNION_ORDERS:
-        raise ValueError(f"quaternion_order must be one of "
-                         f"{QUATERNION_ORDERS}, got {quaternion_order!r}.")
-    if metric == "dtw":
-        # dependent DTW compares raw channels: no quaternion processing
-        trajectories, _ = check_trajectories(X, layout="generic", name=name)
-        resolved = resolve_layout(trajectories[0].shape[1], layout)
-    else:
-        trajectories, resolved = check_trajectories(
-            X, layout=layout, quaternion_order=quaternion_order, name=name)
-    n_channels = trajectories[0].shape[1]
-    if metric == "qdtw" and resolved != "pose":
-        raise ValueError(
-            f"metric='qdtw' needs pose trajectories (7 channels: x, y, z and "
-            f"a unit quaternion), but {name} has {n_channels} channels read "
-            f"as {resolved!r}.")
-    return (_metric_channels(trajectories, metric, resolved), resolved,
-            n_channels)
-
-
-def _pose_pair(a, b, quaternion_order):
-    a, la = check_trajectory(a, layout="auto",
-                             quaternion_order=quaternion_order, name="a")
-    b, lb = check_trajectory(b, layout="auto",
-                             quaternion_order=quaternion_order, name="b")
-    for arr, lay, name in ((a, la, "a"), (b, lb, "b")):
-        if lay != "pose":
-            raise ValueError(
-                f"qdtw needs pose trajectories (7 channels: x, y, z and a "
-                f"unit quaternion), but {name} has {arr.shape[1]} channels.")
-    return a, b
-
-
-def _generic_pair(a, b):
-    a, _ = check_trajectory(a, layout="generic", name="a")
-    b, _ = check_trajectory(b, layout="generic", name="b")
-    _check_same_channels(a, b, "a", "b")
-    return a, b
-
-
-def _pack(trajectories):
-    """Concatenate trajectories: ``(flat, offsets, lengths)``."""
-    lengths = np.array([t.shape[0] for t in trajectories], dtype=np.int64)
-    offsets = np.zeros(len(trajectories) + 1, dtype=np.int64)
-    np.cumsum(lengths, out=offsets[1:])
-    return np.ascontiguousarray(np.concatenate(trajectories)), offsets, lengths
-
-
-def _radius_table(window, x_lengths, y_lengths):
-    """Radii by unique lengths: ``(table, x_ids, y_ids)``."""
-    ux, x_ids = np.unique(x_lengths, return_inverse=True)
-    uy, y_ids = np.unique(y_lengths, return_inverse=True)
-    if window is None or not isinstance(window, float):
-        # the radius does not depend on the lengths (check_window validates)
-        table = np.full((ux.size, uy.size),
-                        check_window(window, int(ux[0]), int(uy[0])),
-                        dtype=np.int64)
-    else:
-        table = np.array([[check_window(window, int(n), int(m)) for m in uy]
-                          for n in ux], dtype=np.int64).reshape(ux.size,
-                                                                uy.size)
-    return table, x_ids.astype(np.int64), y_ids.astype(np.int64)
-
-
-def _row_blocks(work, n_blocks):
-    """Split rows into at most ``n_blocks`` contiguous blocks of equal work."""
-    n = len(work)
-    cum = np.cumsum(work, dtype=np.float64)
-    if n_blocks <= 1 or n == 0 or cum[-1] == 0:
-        return [(0, n)]
-    targets = cum[-1] * np.arange(1, n_blocks) / n_blocks
-    cuts = np.searchsorted(cum, targets, side="right")
-    bounds = np.unique(np.clip(np.concatenate(([0], cuts, [n])), 0, n))
-    return [(int(s), int(e)) for s, e in zip(bounds[:-1], bounds[1:])]
 
 
 # ---------------------------------------------------------------------------
@@ -201,10 +79,10 @@ def dtw(a, b, window=None):
     >>> dtw([0.0, 1.0, 2.0], [1.0, 2.0, 3.0], window=0)  # Euclidean distance
     1.7320508075688772
     """
-    a, b = _generic_pair(a, b)
+    a, b = generic_pair(a, b)
     radius = check_window(window, a.shape[0], b.shape[0])
-    return float(np.sqrt(_k._pair_cost(a, b, radius, np.inf, _k._DEPENDENT,
-                                       0.0)))
+    return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, DEPENDENT,
+                                          0.0)))
 
 
 def dtw_path(a, b, window=None):
@@ -237,11 +115,17 @@ def dtw_path(a, b, window=None):
     >>> distance
     0.0
     """
-    a, b = _generic_pair(a, b)
+    a, b = generic_pair(a, b)
     radius = check_window(window, a.shape[0], b.shape[0])
-    acc = _k._acc_cost_sqeuclidean(a, b, radius)
-    path = [(int(i), int(j)) for i, j in _k._backtrack(acc)]
-    return path, float(np.sqrt(acc[-1, -1]))
+    n, m = a.shape[0], b.shape[0]
+    steps = np.empty((1, n + m - 1, 2), dtype=np.int64)
+    n_steps = np.zeros(1, dtype=np.int64)
+    cost = np.empty(1)
+    _paths.align_all(a, b, np.array([0, m], dtype=np.int64),
+                     np.array([radius], dtype=np.int64), DEPENDENT, 0.0,
+                     steps, n_steps, np.full(1, np.inf), cost)
+    path = [(int(i), int(j)) for i, j in steps[0, n_steps[0] - 1::-1]]
+    return path, float(np.sqrt(cost[0]))
 
 
 def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
@@ -285,11 +169,11 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
                              quaternion_order=quaternion_order, name="a")
     b, lb = check_trajectory(b, layout=layout,
                              quaternion_order=quaternion_order, name="b")
-    _check_same_channels(a, b, "a", "b")
-    a, b = _metric_channels([a, b], "dtw_per_axis", la)
+    check_same_channels(a, b, "a", "b")
+    a, b = metric_channels([a, b], "dtw_per_axis", la)
     radius = check_window(window, a.shape[0], b.shape[0])
-    return float(np.sqrt(_k._pair_cost(a, b, radius, np.inf,
-                                       _k._PER_CHANNEL, 0.0)))
+    return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, PER_CHANNEL,
+                                          0.0)))
 
 
 def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
@@ -333,10 +217,10 @@ def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
     >>> round(qdtw(a, -half_turn_z, orientation_weight=0.25) / np.pi, 6)
     0.5
     """
-    w = _check_orientation_weight(orientation_weight)
-    a, b = _pose_pair(a, b, quaternion_order)
+    w = check_orientation_weight(orientation_weight)
+    a, b = pose_pair(a, b, quaternion_order)
     radius = check_window(window, a.shape[0], b.shape[0])
-    return float(np.sqrt(_k._pair_cost(a, b, radius, np.inf, _k._POSE, w)))
+    return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, POSE, w)))
 
 
 def lb_keogh(query, candidate, window=None):
@@ -372,44 +256,16 @@ def lb_keogh(query, candidate, window=None):
     >>> lb_keogh(q, c, window=1), round(dtw(q, c, window=1), 4)
     (2.0, 2.2361)
     """
-    q, c = _generic_pair(query, candidate)
+    q, c = generic_pair(query, candidate)
     radius = check_window(window, q.shape[0], c.shape[0])
-    upper = np.empty_like(q)
-    lower = np.empty_like(q)
-    _k._envelope(c, q.shape[0], radius, upper, lower)
-    lb = _k._lb_keogh_sq(q, upper, lower, False, q.shape[1])
+    upper, lower = band_envelopes(c, q.shape[0], radius)
+    lb = _bounds.lb_keogh_sq(q, upper, lower, False, q.shape[1])
     return float(np.sqrt(lb[0]))
 
 
 # ---------------------------------------------------------------------------
 # pairwise matrices
 # ---------------------------------------------------------------------------
-
-
-def _accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
-    """Matrix of accumulated costs (squared distances) of two packed sets."""
-    xflat, xoff, xlen = _pack(x_tr)
-    yflat, yoff, ylen = (xflat, xoff, xlen) if symmetric else _pack(y_tr)
-    radii, x_ids, y_ids = _radius_table(window, xlen, ylen)
-    ny = ylen.size
-    by_length = np.argsort(y_ids, kind="stable")  # by length, then index
-    bounds = np.searchsorted(y_ids[by_length], np.arange(radii.shape[1] + 1))
-    if symmetric:
-        suffix = np.cumsum(ylen[::-1])[::-1] - ylen  # sum of later lengths
-        work = xlen * suffix
-    else:
-        work = xlen * ylen.sum()
-    n_eff = effective_n_jobs(n_jobs)
-    blocks = _row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
-    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
-        delayed(_k._cdist_block)(xflat, xoff, x_ids, yflat, yoff, by_length,
-                                 bounds, radii, start, stop, symmetric, kind,
-                                 weight, _LANES)
-        for start, stop in blocks)
-    out = np.concatenate(parts) if parts else np.zeros((0, ny))
-    if symmetric:
-        out = out + out.T
-    return out
 
 
 def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
@@ -462,19 +318,19 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
            [1.7321]])
     """
     n_jobs = check_n_jobs(n_jobs)
-    metric = _check_metric(metric)
-    weight = _check_orientation_weight(orientation_weight)
-    x_tr, _, x_ch = _validate_set(X, metric, layout, quaternion_order, "X")
+    metric = check_metric(metric)
+    weight = check_orientation_weight(orientation_weight)
+    x_tr, _, x_ch = validate_set(X, metric, layout, quaternion_order, "X")
     symmetric = Y is None
     if symmetric:
         y_tr = x_tr
     else:
-        y_tr, _, y_ch = _validate_set(Y, metric, layout, quaternion_order,
+        y_tr, _, y_ch = validate_set(Y, metric, layout, quaternion_order,
                                       "Y")
         if x_ch != y_ch:
             raise ValueError(
                 f"X has {x_ch} channels but Y has {y_ch}: both sets need "
                 "the same channel count.")
-    acc = _accumulated_cdist(x_tr, y_tr, symmetric, window, _KIND[metric],
-                             weight, n_jobs)
+    acc = accumulated_cdist(x_tr, y_tr, symmetric, window, KIND[metric],
+                            weight, n_jobs)
     return np.sqrt(acc)

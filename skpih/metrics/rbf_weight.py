@@ -14,20 +14,11 @@ positions, Eq. 1 alone; of generic channels, the Euclidean (Frobenius)
 distance of the weight matrices.
 """
 
-from numbers import Real
-
 import numpy as np
-from sklearn.utils._param_validation import Interval, StrOptions, validate_params
 
-from .._validation import (
-    LAYOUTS,
-    POSITION,
-    QUATERNION,
-    QUATERNION_ORDERS,
-    check_trajectories,
-    check_trajectory,
-)
-from ..quaternion import _angle
+from .._core.quaternion import angle
+from .._params import CHANNELS, NON_NEGATIVE_REAL, validate_params
+from .._validation import POSITION, QUATERNION, check_trajectories, check_trajectory
 
 __all__ = ["rbf_weight_distance", "cdist_rbf_weight"]
 
@@ -50,15 +41,11 @@ def _rbf_weight_distances(wa, wb, orientation_weight, layout):
     )
     if layout == "position":
         return position
-    theta = _angle(wa[..., QUATERNION], wb[..., QUATERNION])
+    theta = angle(wa[..., QUATERNION], wb[..., QUATERNION])
     return position + orientation_weight * np.sqrt(np.sum(theta**2, axis=-1))
 
 
-_COMMON = {
-    "orientation_weight": [Interval(Real, 0, None, closed="left")],
-    "layout": [StrOptions(set(LAYOUTS))],
-    "quaternion_order": [StrOptions(set(QUATERNION_ORDERS))],
-}
+_COMMON = {"orientation_weight": NON_NEGATIVE_REAL, **CHANNELS}
 
 
 @validate_params(

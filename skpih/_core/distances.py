@@ -1,0 +1,194 @@
+"""DTW-family distances on validated arrays (private, no validation).
+
+Packing of trajectory sets for the kernels, Sakoe-Chiba radii by length,
+pairwise matrices of accumulated costs (:func:`accumulated_cdist`), band
+envelopes and the nearest-prototype search (:func:`nearest`). The numba
+kernels are in :mod:`skpih._kernels`.
+"""
+
+import numpy as np
+from joblib import Parallel, delayed, effective_n_jobs
+from scipy.ndimage import maximum_filter1d, minimum_filter1d
+
+from .._kernels import bounds as _bounds
+from .._kernels import sweep as _sweep
+from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
+from .._validation import POSITION, check_window
+
+#: Kernel kind of each metric name.
+KIND = {"dtw": DEPENDENT, "dtw_per_axis": PER_CHANNEL, "qdtw": POSE}
+
+# pairs computed together by the cdist kernel (see _kernels.sweep.dtw_lanes)
+LANES = 8
+
+
+def metric_channels(trajectories, metric, layout):
+    """Channels a metric compares: per-axis DTW uses x, y, z of poses."""
+    if metric == "dtw_per_axis" and layout in ("pose", "position"):
+        return [np.ascontiguousarray(t[:, POSITION]) for t in trajectories]
+    return trajectories
+
+
+def pack(trajectories):
+    """Concatenate trajectories: ``(flat, offsets, lengths)``."""
+    lengths = np.array([t.shape[0] for t in trajectories], dtype=np.int64)
+    offsets = np.zeros(len(trajectories) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    return np.ascontiguousarray(np.concatenate(trajectories)), offsets, lengths
+
+
+def radius_table(window, x_lengths, y_lengths):
+    """Radii by unique lengths: ``(table, x_ids, y_ids)``."""
+    ux, x_ids = np.unique(x_lengths, return_inverse=True)
+    uy, y_ids = np.unique(y_lengths, return_inverse=True)
+    if window is None or not isinstance(window, float):
+        # the radius does not depend on the lengths (check_window validates)
+        table = np.full((ux.size, uy.size),
+                        check_window(window, int(ux[0]), int(uy[0])),
+                        dtype=np.int64)
+    else:
+        table = np.array([[check_window(window, int(n), int(m)) for m in uy]
+                          for n in ux], dtype=np.int64).reshape(ux.size,
+                                                                uy.size)
+    return table, x_ids.astype(np.int64), y_ids.astype(np.int64)
+
+
+def row_blocks(work, n_blocks):
+    """Split rows into at most ``n_blocks`` contiguous blocks of equal work."""
+    n = len(work)
+    cum = np.cumsum(work, dtype=np.float64)
+    if n_blocks <= 1 or n == 0 or cum[-1] == 0:
+        return [(0, n)]
+    targets = cum[-1] * np.arange(1, n_blocks) / n_blocks
+    cuts = np.searchsorted(cum, targets, side="right")
+    bounds = np.unique(np.clip(np.concatenate(([0], cuts, [n])), 0, n))
+    return [(int(s), int(e)) for s, e in zip(bounds[:-1], bounds[1:])]
+
+
+def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
+    """Matrix of accumulated costs (squared distances) of two sets."""
+    xflat, xoff, xlen = pack(x_tr)
+    yflat, yoff, ylen = (xflat, xoff, xlen) if symmetric else pack(y_tr)
+    radii, x_ids, y_ids = radius_table(window, xlen, ylen)
+    ny = ylen.size
+    by_length = np.argsort(y_ids, kind="stable")  # by length, then index
+    bounds = np.searchsorted(y_ids[by_length], np.arange(radii.shape[1] + 1))
+    if symmetric:
+        suffix = np.cumsum(ylen[::-1])[::-1] - ylen  # sum of later lengths
+        work = xlen * suffix
+    else:
+        work = xlen * ylen.sum()
+    n_eff = effective_n_jobs(n_jobs)
+    blocks = row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
+    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
+        delayed(_sweep.cdist_block)(xflat, xoff, x_ids, yflat, yoff, by_length,
+                                    bounds, radii, start, stop, symmetric,
+                                    kind, weight, LANES)
+        for start, stop in blocks)
+    out = np.concatenate(parts) if parts else np.zeros((0, ny))
+    if symmetric:
+        out = out + out.T
+    return out
+
+
+def cdist(X, Y, metric, layout, window, weight, n_jobs):
+    """Distances (square roots) between validated sets of ``layout``, as
+    :func:`skpih.metrics.cdist_dtw`; ``Y=None``: within ``X``."""
+    X = metric_channels(X, metric, layout)
+    Y = X if Y is None else metric_channels(Y, metric, layout)
+    acc = accumulated_cdist(X, Y, Y is X, window, KIND[metric], weight, n_jobs)
+    return np.sqrt(acc)
+
+
+def band_envelopes(b, n, radius):
+    """Upper and lower envelopes ``(n, d)`` of ``b`` (m, d) over the band.
+
+    Entry ``i`` is the max / min of ``b`` over the columns that row ``i`` of
+    an ``(n, m)`` alignment meets: ``i - r - max(0, n - m)`` to
+    ``i + r + max(0, m - n)``, clipped to ``[0, m - 1]`` (the band of
+    :func:`skpih._validation.check_window`); ``radius < 0``: all of ``b``.
+    Sliding maxima and minima of scipy (exact: no arithmetic).
+    """
+    m = b.shape[0]
+    if radius < 0:
+        shape = (n, b.shape[1])
+        return (np.broadcast_to(b.max(axis=0), shape).copy(),
+                np.broadcast_to(b.min(axis=0), shape).copy())
+    width = abs(m - n) + 2 * radius + 1
+    first = -radius - max(0, n - m)  # first column of row 0's window
+    left = max(0, -first)
+    right = max(0, (n - 1) + first + width - 1 - (m - 1))
+    padded = np.pad(b, ((left, right), (0, 0)), mode="edge")
+    centres = np.arange(n) + first + left + width // 2
+    upper = maximum_filter1d(padded, size=width, axis=0, mode="nearest")
+    lower = minimum_filter1d(padded, size=width, axis=0, mode="nearest")
+    return (np.ascontiguousarray(upper[centres]),
+            np.ascontiguousarray(lower[centres]))
+
+
+def _envelopes(pflat, poff, n, radii):
+    """Band envelopes ``(n_proto, n, d)`` of the prototypes, queries of
+    length ``n``."""
+    n_proto = poff.shape[0] - 1
+    upper = np.empty((n_proto, n, pflat.shape[1]))
+    lower = np.empty_like(upper)
+    for c in range(n_proto):
+        upper[c], lower[c] = band_envelopes(pflat[poff[c]:poff[c + 1]], n,
+                                            int(radii[c]))
+    return upper, lower
+
+
+def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
+                  weight, n_lb):
+    qflat, qoff, _ = pack(queries)
+    n_q, n_proto = len(queries), poff.shape[0] - 1
+    if prune:
+        lb = _bounds.lower_bounds(qflat, qoff, pflat, poff, upper, lower,
+                                  kind, n_lb)
+        # sorted in numpy: a sort inside the kernel would compile numba's
+        # own quicksort (seconds on a fresh install)
+        order = np.argsort(lb, axis=1, kind="stable")
+    else:
+        lb = np.zeros((n_q, n_proto))
+        order = np.broadcast_to(np.arange(n_proto), (n_q, n_proto))
+    return _bounds.nearest_block(qflat, qoff, pflat, poff, radii, lb,
+                                 np.ascontiguousarray(order), prune, kind,
+                                 weight)
+
+
+def nearest(queries, protos, metric, window, prune, n_jobs, weight):
+    """Nearest prototype of each validated query.
+
+    Returns ``(indices, accumulated costs, number of DP runs)``; see
+    :func:`skpih.metrics.nearest_prototypes`.
+    """
+    kind = KIND[metric]
+    n_lb = 3 if metric == "qdtw" else queries[0].shape[1]
+    pflat, poff, plen = pack(protos)
+    pflat_lb = np.ascontiguousarray(pflat[:, :n_lb])
+    q_len = np.array([q.shape[0] for q in queries])
+    indices = np.empty(len(queries), dtype=np.int64)
+    costs = np.empty(len(queries))
+    n_runs = np.empty(len(queries), dtype=np.int64)
+    n_eff = effective_n_jobs(n_jobs)
+    no_envelope = np.empty((0, 0, 0))
+    for n in np.unique(q_len):
+        members = np.flatnonzero(q_len == n)
+        table, _, p_ids = radius_table(window, np.array([n]), plen)
+        radii = np.ascontiguousarray(table[0, p_ids])
+        if prune:
+            upper, lower = _envelopes(pflat_lb, poff, int(n), radii)
+        else:
+            upper = lower = no_envelope
+        n_blocks = min(len(members), 1 if n_eff == 1 else 4 * n_eff)
+        blocks = np.array_split(members, n_blocks)
+        results = Parallel(n_jobs=n_jobs, prefer="threads")(
+            delayed(_search_block)([queries[i] for i in block], pflat, poff,
+                                   radii, upper, lower, prune, kind, weight,
+                                   n_lb)
+            for block in blocks)
+        for block, (idx, cost, runs) in zip(blocks, results):
+            indices[block] = idx
+            costs[block] = cost
+            n_runs[block] = runs
+    return indices, costs, n_runs

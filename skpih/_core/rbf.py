@@ -1,0 +1,152 @@
+"""The RBF path encoding on validated arrays (private, no validation).
+
+A trajectory ``y(s)`` over a path parameter ``s`` in [0, 1] is approximated
+by ``N`` normalised Gaussian kernels with equidistant centres
+``c_k = k / (N - 1)`` and variance ``sigma^2 = (0.75 * (c_{k+1} - c_k))^2``
+(see :mod:`skpih.rbf` for the public functions and the references).
+"""
+
+import warnings
+from functools import lru_cache
+
+import numpy as np
+from scipy.linalg import cho_factor, cho_solve
+
+from .._params import QUATERNION_NORM_EPS
+from .._validation import POSITION, QUATERNION
+
+_WIDTH = 0.75  # kernel standard deviation as a fraction of the centre spacing
+
+
+def kernel_matrix(s, n_kernels):
+    """Normalised Gaussian kernel matrix of shape (len(s), n_kernels).
+
+    Computed as a softmax over the kernels, so no row underflows to zero
+    whatever the number of kernels. Rows sum to one.
+    """
+    s = np.asarray(s, dtype=np.float64)
+    if n_kernels == 1:
+        return np.ones((s.shape[0], 1))
+    centres = np.linspace(0.0, 1.0, n_kernels)
+    sigma = _WIDTH / (n_kernels - 1)
+    exponent = -0.5 * ((s[:, None] - centres[None, :]) / sigma) ** 2
+    exponent -= exponent.max(axis=1, keepdims=True)
+    kernels = np.exp(exponent)
+    return kernels / kernels.sum(axis=1, keepdims=True)
+
+
+@lru_cache(maxsize=32)
+def grid_basis(n_kernels, n_points):
+    """Read-only basis at ``n_points`` equidistant parameters in [0, 1].
+
+    It is both the decoding basis for ``n_points`` waypoints and the
+    encoding basis of a ``n_points``-sample trajectory under ``"time"``.
+    """
+    basis = kernel_matrix(np.linspace(0.0, 1.0, n_points), n_kernels)
+    basis.flags.writeable = False
+    return basis
+
+
+@lru_cache(maxsize=128)
+def grid_solver(n_kernels, n_samples):
+    """Read-only least-squares operator of the ``"time"`` basis.
+
+    The ``(n_kernels, n_samples)`` matrix ``(B^T B)^-1 B^T`` for
+    ``n_samples >= n_kernels``, by Cholesky. The grid basis is well
+    conditioned (condition number below 35 for every 2 <= N <= 200 and
+    n >= N, measured), so the normal equations lose no accuracy that
+    matters, and the weights of every trajectory of a given length cost one
+    matrix product. Recorded trajectories have many different lengths (103
+    among the 120 corrections of the embedded data set), hence room for
+    128 operators (25 x 500 doubles each: 100 kB); the basis itself is not
+    kept.
+    """
+    basis = kernel_matrix(np.linspace(0.0, 1.0, n_samples), n_kernels)
+    solver = cho_solve(cho_factor(basis.T @ basis), basis.T)
+    solver.flags.writeable = False
+    return solver
+
+
+def path_parameter(traj, parametrization, layout):
+    """Path parameter in [0, 1] of each sample of an internal trajectory.
+
+    ``"time"``: ``i / (n - 1)``. ``"arc_length"``: normalised cumulative
+    Euclidean length of the position channels (pose, position) or of all
+    channels (generic); a motionless trajectory falls back to ``"time"``
+    with a ``UserWarning``. A single sample has parameter 0.
+    """
+    n = traj.shape[0]
+    if n == 1:
+        return np.zeros(1)
+    if parametrization == "arc_length":
+        channels = traj[:, POSITION] if layout in ("pose", "position") else traj
+        steps = np.linalg.norm(np.diff(channels, axis=0), axis=1)
+        length = np.concatenate(([0.0], np.cumsum(steps)))
+        total = length[-1]
+        if np.isfinite(total) and total > 0:
+            s = length / total
+            s[-1] = 1.0
+            return s
+        warnings.warn(
+            "The trajectory has zero (or non-finite) arc length: its "
+            "arc-length parameter is undefined, the time parameter is used "
+            "instead.",
+            UserWarning,
+            stacklevel=3,
+        )
+    return np.linspace(0.0, 1.0, n)
+
+
+def encode(traj, n_kernels, parametrization, layout):
+    """RBF weights (n_kernels, d) of an internal trajectory.
+
+    Least squares: a cached operator for ``"time"`` with at least as many
+    samples as kernels, :func:`numpy.linalg.lstsq` otherwise. When the
+    samples do not determine all weights (fewer distinct parameters than
+    kernels), the minimum-norm correction of the weights interpolating the
+    samples linearly at the kernel centres is taken, so unconstrained
+    kernels follow the data instead of falling to 0.
+    A single sample gives constant weights (a constant path).
+    """
+    n = traj.shape[0]
+    if n == 1:
+        return np.repeat(traj, n_kernels, axis=0)
+    if parametrization == "time":
+        if n >= n_kernels:  # full column rank: the plain least-squares fit
+            return grid_solver(n_kernels, n) @ traj
+        basis = grid_basis(n_kernels, n)
+        s = np.linspace(0.0, 1.0, n)
+    else:
+        s = path_parameter(traj, parametrization, layout)
+        basis = kernel_matrix(s, n_kernels)
+    centres = np.linspace(0.0, 1.0, n_kernels)
+    prior = np.stack(
+        [np.interp(centres, s, traj[:, j]) for j in range(traj.shape[1])], axis=1
+    )
+    weights = prior + np.linalg.lstsq(basis, traj - basis @ prior, rcond=None)[0]
+    return weights
+
+
+def decode(weights, n_waypoints, layout):
+    """Trajectory (n_waypoints, d) of internal RBF weights.
+
+    Quaternion rows of a pose are renormalised to unit length.
+    """
+    traj = grid_basis(weights.shape[0], n_waypoints) @ weights
+    if layout == "pose":
+        norms = np.linalg.norm(traj[:, QUATERNION], axis=1)
+        bad = np.flatnonzero(norms < QUATERNION_NORM_EPS)
+        if bad.size:
+            raise ValueError(
+                f"The weights decode to a zero-norm quaternion at waypoint "
+                f"{int(bad[0])}: they do not encode an orientation there."
+            )
+        traj[:, QUATERNION] /= norms[:, None]
+    return traj
+
+
+def resample(traj, n_kernels, n_waypoints, parametrization, layout):
+    """Encode then decode an internal trajectory: (n_waypoints, d)."""
+    return decode(
+        encode(traj, n_kernels, parametrization, layout), n_waypoints, layout
+    )

@@ -1,0 +1,263 @@
+"""The anti-diagonal wavefront of DTW over interleaved lanes (numba, private).
+
+The cells of anti-diagonal ``k = i + j`` depend only on diagonals ``k - 1``
+and ``k - 2``, so a whole diagonal is one vectorisable loop (no min/add chain
+from cell to cell), in O(min(n, m)) memory; with a window only the band is
+visited. With ``a`` the shorter series (n <= m), diagonal buffers are indexed
+by ``p = i + 1``; ``p = 0`` is the boundary (0 before the first cell, inf
+after). Before diagonal k is written, the cell just below its range is set to
+inf and the cell just above it after: the next two diagonals read nothing
+stale (both range limits grow by at most one per diagonal). Local costs are
+computed first for the whole diagonal from channel-major copies, ``b``
+reversed so that both reads are contiguous. Independent recurrences with the
+same lengths and band share one sweep as interleaved *lanes* (cell ``p`` of
+lane ``l`` at ``p * lanes + l``): up to 8 pairs of a distance matrix, or the
+channels of per-axis DTW.
+"""
+
+import numpy as np
+from numba import njit
+
+from .cost import DEPENDENT, INF, PER_CHANNEL, diagonal_costs, squared_costs
+
+
+@njit(cache=True, nogil=True)
+def diagonal_rows(k, n, m, radius):
+    """Rows ``(ilo, ihi)`` of anti-diagonal ``k`` inside the band (n <= m)."""
+    ilo = max(0, k - m + 1)
+    ihi = min(n - 1, k)
+    if radius >= 0:
+        # band: -r <= j - i <= (m - n) + r with j = k - i
+        ilo = max(ilo, (k - (m - n) - radius + 1) // 2)
+        ihi = min(ihi, (k + radius) // 2)
+    return ilo, ihi
+
+
+@njit(cache=True, nogil=True)
+def relax_diagonal(c, d0, d1, d2, lo, lanes, cnt):
+    """One diagonal of the recurrence, on unsigned indices (vectorised).
+
+    ``d2[lo + lanes + t] = c[t] + min(d0[lo + t], d1[lo + t],
+    d1[lo + lanes + t])``: diagonal, up and left predecessors.
+    """
+    for t in range(cnt):
+        x = d0[lo + t]
+        y = d1[lo + t]
+        z = d1[lo + lanes + t]
+        x = x if x < y else y
+        x = x if x < z else z
+        d2[lo + lanes + t] = c[t] + x
+
+
+@njit(cache=True, nogil=True)
+def relax_diagonal_univariate(at, br, d0, d1, d2, lo, off, lanes, cnt):
+    """:func:`~skpih._kernels.cost.squared_costs` of one channel and
+    :func:`relax_diagonal` in one loop.
+
+    The same operations (``0.0 + diff**2`` is ``diff**2``).
+    """
+    for t in range(cnt):
+        u = d0[lo + t]
+        v = d1[lo + t]
+        w = d1[lo + lanes + t]
+        u = u if u < v else v
+        u = u if u < w else w
+        diff = at[0, lo + t] - br[0, off + t]
+        d2[lo + lanes + t] = diff * diff + u
+
+
+@njit(cache=True, nogil=True)
+def lane_minima(x, lanes, mins):
+    """``mins[l] = min(mins[l], x[t])`` over the cells ``t`` of lane ``l``."""
+    for p in range(x.shape[0] // lanes):
+        for t in range(lanes):
+            v = x[p * lanes + t]
+            mins[t] = v if v < mins[t] else mins[t]
+
+
+@njit(cache=True, nogil=True)
+def wavefront(at, br, n, m, lanes, radius, threshold, kind, weight, group):
+    """Anti-diagonal DTW of ``lanes`` independent recurrences, n <= m.
+
+    ``at`` is ``(d, n * lanes)``: sample ``i`` of the shorter series of lane
+    ``l`` at column ``i * lanes + l``; ``br`` is ``(d, m * lanes)`` with the
+    longer series reversed: sample ``j`` at ``(m - 1 - j) * lanes + l``. All
+    lanes share lengths and band and are computed together, so every
+    diagonal is one long contiguous loop. ``kind`` is ``DEPENDENT`` or
+    ``POSE``.
+
+    Returns the ``(lanes,)`` accumulated costs. Early abandoning: consecutive
+    runs of ``group`` lanes form one distance (their costs are summed by the
+    caller, in lane order); as soon as, for every group, the sum of its
+    lanes' smallest cost on two consecutive diagonals exceeds ``threshold``
+    (every path crosses one of them and costs only grow along a path) every
+    entry is inf. ``np.inf`` never abandons.
+    """
+    L = lanes
+    c = np.empty((n + 1) * L)
+    d0 = np.full((n + 2) * L, INF)
+    d1 = np.full((n + 2) * L, INF)
+    d2 = np.full((n + 2) * L, INF)
+    for t in range(L):
+        d0[t] = 0.0
+    univariate = kind == DEPENDENT and at.shape[0] == 1
+    abandon = threshold < INF
+    abandoned = False
+    mins = np.empty(L)
+    for k in range(n + m - 1):
+        ilo, ihi = diagonal_rows(k, n, m, radius)
+        cnt = max(ihi - ilo + 1, 0) * L
+        lo = ilo * L
+        hi = (ihi + 2) * L
+        for t in range(L):
+            d2[lo + t] = INF
+            d2[hi + t] = INF
+        off = (m - 1 - k + ilo) * L
+        if univariate:
+            relax_diagonal_univariate(at, br, d0, d1, d2, np.uint64(lo),
+                                      np.uint64(off), np.uint64(L),
+                                      np.uint64(cnt))
+        else:
+            if kind == DEPENDENT:
+                squared_costs(at, br, np.uint64(lo), np.uint64(off),
+                              np.uint64(cnt), c)
+            else:
+                diagonal_costs(kind, at, br, lo, cnt, off, weight, c)
+            relax_diagonal(c, d0, d1, d2, np.uint64(lo), np.uint64(L),
+                           np.uint64(cnt))
+        if abandon and (k & 3) == 3:
+            lo1, hi1 = diagonal_rows(k - 1, n, m, radius)
+            mins[:] = INF
+            lane_minima(d2[lo + L:lo + L + cnt], L, mins)
+            lane_minima(d1[(lo1 + 1) * L:(hi1 + 2) * L], L, mins)
+            abandoned = True
+            for g in range(0, L, group):
+                total = 0.0
+                for t in range(g, g + group):
+                    total += mins[t]
+                if total <= threshold:
+                    abandoned = False
+            if abandoned:
+                break
+        d0, d1, d2 = d1, d2, d0
+    out = np.empty(L)
+    for t in range(L):
+        out[t] = INF if abandoned else d1[n * L + t]
+    return out
+
+
+@njit(cache=True, nogil=True)
+def lane_layouts(x, x_starts, n, y, y_starts, m, channel_lanes):
+    """Channel-major lane layouts ``(at, br)`` of a sweep.
+
+    Lane ``l`` of ``at`` is ``x[x_starts[l]:x_starts[l] + n]``, of ``br``
+    ``y[y_starts[l]:y_starts[l] + m]`` reversed in time. Sample ``i`` of lane
+    ``l`` is column ``i * L + l`` of a ``(d, n * L)`` array or, with
+    ``channel_lanes``, channel ``ch`` of it is column
+    ``(i * L + l) * d + ch`` of a ``(1, n * L * d)`` array: every channel
+    its own lane (one 1-D recurrence per channel). One function for both
+    layouts and a runtime ``channel_lanes``: numba compiles it once
+    (constant flags would compile a version per value).
+    """
+    L = x_starts.shape[0]
+    d = x.shape[1]
+    rows = 1 if channel_lanes else d
+    at = np.empty((rows, n * L * (d if channel_lanes else 1)))
+    br = np.empty((rows, m * L * (d if channel_lanes else 1)))
+    for l in range(L):
+        for i in range(n):
+            for ch in range(d):
+                v = x[x_starts[l] + i, ch]
+                if channel_lanes:
+                    at[0, (i * L + l) * d + ch] = v
+                else:
+                    at[ch, i * L + l] = v
+        for i in range(m):
+            for ch in range(d):
+                v = y[y_starts[l] + m - 1 - i, ch]
+                if channel_lanes:
+                    br[0, (i * L + l) * d + ch] = v
+                else:
+                    br[ch, i * L + l] = v
+    return at, br
+
+
+@njit(cache=True, nogil=True, inline="always")
+def dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
+    """Accumulated costs ``(q, L)`` of ``a`` against ``L`` series.
+
+    The series are ``flat[starts[l]:starts[l] + m]``, all of length ``m``.
+    ``q = d`` for ``PER_CHANNEL`` (one 1-D DTW per channel, each channel
+    in its own lane of :func:`wavefront`) and 1 otherwise.
+    """
+    n = a.shape[0]
+    L = starts.shape[0]
+    per_channel = kind == PER_CHANNEL
+    q = a.shape[1] if per_channel else 1
+    core_kind = DEPENDENT if per_channel else kind
+    copies = np.zeros(L, dtype=np.int64)
+    if n <= m:
+        at, br = lane_layouts(a, copies, n, flat, starts, m, per_channel)
+        res = wavefront(at, br, n, m, L * q, radius, threshold, core_kind,
+                        weight, q)
+    else:
+        at, br = lane_layouts(flat, starts, m, a, copies, n, per_channel)
+        res = wavefront(at, br, m, n, L * q, radius, threshold, core_kind,
+                        weight, q)
+    out = np.empty((q, L))
+    for l in range(L):
+        for r in range(q):
+            out[r, l] = res[l * q + r]
+    return out
+
+
+@njit(cache=True, nogil=True, inline="always")
+def pair_cost(a, b, radius, threshold, kind, weight):
+    """Accumulated cost of one pair (per-channel costs summed), see
+    :func:`wavefront`."""
+    c = dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
+                  threshold, kind, weight)
+    total = 0.0
+    for r in range(c.shape[0]):
+        total += c[r, 0]
+    return total
+
+
+@njit(cache=True, nogil=True)
+def cdist_block(xflat, xoff, xlen_id, yflat, yoff, by_length, bounds, radii,
+                start, stop, symmetric, kind, weight, lanes):
+    """Rows ``start:stop`` of the matrix of accumulated costs.
+
+    Series ``i`` of a set is ``flat[off[i]:off[i + 1]]``. The columns of
+    length group ``g`` are ``by_length[bounds[g]:bounds[g + 1]]``, in
+    increasing order; ``radii[xlen_id[i], g]`` is the radius of a pair. With
+    ``symmetric`` only the entries right of the diagonal are computed (the
+    rest stays 0). Each row runs against up to ``lanes`` columns of one
+    length at a time (:func:`dtw_lanes`).
+    """
+    ny = yoff.shape[0] - 1
+    out = np.zeros((stop - start, ny))
+    starts = np.empty(lanes, dtype=np.int64)
+    for i in range(start, stop):
+        a = xflat[xoff[i]:xoff[i + 1]]
+        for g in range(bounds.shape[0] - 1):
+            c0 = bounds[g]
+            while symmetric and c0 < bounds[g + 1] and by_length[c0] <= i:
+                c0 += 1
+            if c0 == bounds[g + 1]:
+                continue
+            m = yoff[by_length[c0] + 1] - yoff[by_length[c0]]
+            radius = radii[xlen_id[i], g]
+            while c0 < bounds[g + 1]:
+                c1 = min(c0 + lanes, bounds[g + 1])
+                for t in range(c1 - c0):
+                    starts[t] = yoff[by_length[c0 + t]]
+                acc = dtw_lanes(a, yflat, starts[:c1 - c0], m, radius, INF,
+                                kind, weight)
+                for t in range(c1 - c0):
+                    total = 0.0
+                    for r in range(acc.shape[0]):
+                        total += acc[r, t]
+                    out[i - start, by_length[c0 + t]] = total
+                c0 = c1
+    return out

@@ -1,0 +1,99 @@
+"""Option tuples and parameter constraints: the one place (private).
+
+Every accepted value of a string option and every constraint of a public
+parameter is defined here once; public functions and estimators build their
+``validate_params`` / ``_parameter_constraints`` from these pieces.
+
+This is also the only module that imports scikit-learn's private
+``sklearn.utils._param_validation`` (its API has been stable from
+scikit-learn 1.2 on; the oldest supported scikit-learn, pinned in
+``pyproject.toml``, is tested in CI), so a change there is mended here.
+"""
+
+from numbers import Integral, Real
+
+from sklearn.utils._param_validation import (  # noqa: F401  (re-exported)
+    HasMethods,
+    Interval,
+    StrOptions,
+    validate_params,
+)
+
+#: Accepted values of the ``layout`` argument.
+LAYOUTS = ("auto", "pose", "position", "generic")
+#: Accepted values of the ``quaternion_order`` argument.
+QUATERNION_ORDERS = ("wxyz", "xyzw")
+#: Accepted values of the ``parametrization`` argument of the RBF encoding.
+PARAMETRIZATIONS = ("time", "arc_length")
+#: The DTW-family distances.
+METRICS = ("dtw", "dtw_per_axis", "qdtw")
+#: Accepted values of the ``averaging`` argument.
+AVERAGINGS = ("dba", "mean")
+#: Accepted values of the ``orientation`` argument of DBA.
+ORIENTATIONS = ("markley", "qdtw")
+
+#: Below this norm a quaternion (or a quaternion weight) has no direction.
+QUATERNION_NORM_EPS = 1e-12
+
+
+def options(values):
+    """Constraint: one of the strings ``values``."""
+    return [StrOptions(set(values))]
+
+
+POSITIVE_INT = [Interval(Integral, 1, None, closed="left")]
+NON_NEGATIVE_REAL = [Interval(Real, 0, None, closed="left")]
+POSITIVE_REAL = [Interval(Real, 0, None, closed="neither")]
+WINDOW = [
+    None,
+    Interval(Integral, 0, None, closed="left"),
+    Interval(Real, 0, 1, closed="both"),
+]
+MEMORY = [None, str, HasMethods(["cache"])]
+N_JOBS = [None, Integral]
+BOOLEAN = ["boolean"]
+RANDOM_STATE = ["random_state"]
+LAYOUT = options(LAYOUTS)
+QUATERNION_ORDER = options(QUATERNION_ORDERS)
+PARAMETRIZATION = options(PARAMETRIZATIONS)
+METRIC = options(METRICS)
+AVERAGING = options(AVERAGINGS)
+ORIENTATION = options(ORIENTATIONS)
+
+#: Constraints of the RBF resampling parameters.
+RESAMPLING = {
+    "n_kernels": POSITIVE_INT,
+    "n_waypoints": POSITIVE_INT,
+    "parametrization": PARAMETRIZATION,
+}
+
+#: Constraints of the channel layout parameters.
+CHANNELS = {"layout": LAYOUT, "quaternion_order": QUATERNION_ORDER}
+
+
+def needs_poses(what, layout, data="the data", advice=""):
+    """The error of a pose-only option given data of another ``layout``.
+
+    Parameters
+    ----------
+    what : str
+        The option, e.g. ``"metric='qdtw'"``.
+    layout : str
+        The resolved layout of the data.
+    data : str, default="the data"
+        What holds the data, e.g. ``"X"``.
+    advice : str, default=""
+        A sentence appended to the message.
+
+    Returns
+    -------
+    error : ValueError
+
+    Examples
+    --------
+    >>> print(needs_poses("metric='qdtw'", "position", "X"))
+    metric='qdtw' needs poses (7 channels: x, y, z and a unit quaternion), but X has layout 'position'.
+    """
+    text = (f"{what} needs poses (7 channels: x, y, z and a unit quaternion), "
+            f"but {data} has layout {layout!r}.")
+    return ValueError(f"{text} {advice}".strip())

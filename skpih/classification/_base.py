@@ -1,0 +1,372 @@
+"""Shared base of the prototype classifiers (private).
+
+A prototype classifier summarises the demonstrations of each class by one or
+more average trajectories (*prototypes*) and labels a query with the class
+of its nearest prototype. The two public classifiers of
+:mod:`skpih.classification` differ only in how prototypes and queries are
+embedded and compared (the hooks :meth:`_PrototypeClassifier._embed_queries`,
+:meth:`_PrototypeClassifier._embed_prototypes` and
+:meth:`_PrototypeClassifier._pairwise`); everything else - averaging,
+multi-modal classes, novelty thresholds, temperature, incremental learning,
+persistence - lives here once.
+"""
+
+import warnings
+from numbers import Integral, Real
+
+import joblib
+import numpy as np
+from sklearn.base import (
+    BaseEstimator,
+    ClassifierMixin,
+    TransformerMixin,
+    _fit_context,
+)
+from sklearn.utils import check_random_state
+from sklearn.utils.multiclass import check_classification_targets
+from sklearn.utils.validation import check_memory, column_or_1d
+
+from .._core.averaging import AveragingSpec
+from .._params import (
+    AVERAGING,
+    CHANNELS,
+    MEMORY,
+    NON_NEGATIVE_REAL,
+    ORIENTATION,
+    POSITIVE_INT,
+    POSITIVE_REAL,
+    RANDOM_STATE,
+    RESAMPLING,
+    WINDOW,
+    Interval,
+    StrOptions,
+    needs_poses,
+)
+from .._validation import check_trajectories, to_user_order, unwrap_array_like
+from ..exceptions import InconsistentVersionWarning
+from . import _novelty
+from ._queries import _PrototypeQueries
+from ._state import append_label, class_seed, fit_class, is_string_labels
+
+
+def _table_width(X, trajectories):
+    """Columns of ``X`` if it is a table of univariate series, else None.
+
+    A table: a 2-D array, or a sequence of 1-D series of one length.
+    """
+    if isinstance(X, np.ndarray) and X.dtype != object:
+        return X.shape[1] if X.ndim == 2 else None
+    if trajectories[0].shape[1] != 1:
+        return None
+    shapes = {np.shape(item) for item in X}
+    if len(shapes) == 1 and len(shape := shapes.pop()) == 1:
+        return shape[0]
+    return None
+
+
+class _PrototypeClassifier(_PrototypeQueries, ClassifierMixin, TransformerMixin,
+                           BaseEstimator):
+    """Nearest-prototype classifier of trajectories (shared implementation).
+
+    Subclasses define ``__init__`` (their parameters) and the three hooks
+    ``_embed_queries(trajectories, layout)``,
+    ``_embed_prototypes(prototypes, layout)`` and
+    ``_pairwise(Q, P, layout) -> (len(Q), len(P))`` on validated internal
+    arrays, optionally ``_nearest(Q, P, layout) -> (indices, distances)``
+    (the default takes the argmin of ``_pairwise``),
+    ``_clustering_metric(layout)`` and ``_pose_only_params()``.
+    """
+
+    _parameter_constraints = {
+        "averaging": AVERAGING,
+        **RESAMPLING,
+        "window": WINDOW,
+        "max_iter": POSITIVE_INT,
+        "tol": NON_NEGATIVE_REAL,
+        "orientation": ORIENTATION,
+        "n_prototypes_per_class": POSITIVE_INT,
+        "novelty_threshold": [
+            None,
+            StrOptions({"auto"}),
+            Interval(Real, 0, None, closed="right"),
+        ],
+        "novelty_quantile": [Interval(Real, 0, 1, closed="both")],
+        "novelty_margin": POSITIVE_REAL,
+        "novelty_label": "no_validation",
+        "temperature": [StrOptions({"auto"}), *POSITIVE_REAL],
+        "orientation_weight": NON_NEGATIVE_REAL,
+        **CHANNELS,
+        "n_jobs": [None, Integral],
+        "random_state": RANDOM_STATE,
+        "memory": MEMORY,
+    }
+
+    # ------------------------------------------------------------------ hooks
+    def _nearest(self, Q, P, layout):
+        distances = self._pairwise(Q, P, layout)
+        indices = np.argmin(distances, axis=1)
+        return indices, distances[np.arange(distances.shape[0]), indices]
+
+    def _clustering_metric(self, layout):
+        return "dtw_per_axis"
+
+    # ------------------------------------------------------------- validation
+    def _check_X(self, X):
+        return check_trajectories(
+            X, layout=self.layout, quaternion_order=self.quaternion_order
+        )
+
+    def _check_X_y(self, X, y):
+        if y is None:
+            raise ValueError(
+                f"{type(self).__name__} requires y to be passed, but the "
+                "target y is None."
+            )
+        trajectories, layout = self._check_X(X)
+        y = column_or_1d(y, warn=True)
+        check_classification_targets(y)
+        if len(y) != len(trajectories):
+            raise ValueError(
+                f"X and y have inconsistent lengths: X holds "
+                f"{len(trajectories)} trajectories, y holds {len(y)} labels."
+            )
+        if layout != "pose":
+            for param, value in self._pose_only_params():
+                if getattr(self, param) == value:
+                    raise needs_poses(f"{param}={value!r}", layout)
+        return trajectories, layout, y
+
+    def _pose_only_params(self):
+        """(parameter, value) pairs that only work on poses."""
+        return [("orientation", "qdtw")]
+
+    # --------------------------------------------------------------- fitting
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y):
+        """Learn the prototypes (and novelty thresholds) of every class.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Training trajectories (variable lengths allowed; 3-D and 2-D
+            arrays may be NaN padded at the end; a 2-D array is a set of
+            univariate series).
+        y : array-like of shape (n_trajectories,)
+            Class labels (e.g. error types), of any type.
+
+        Returns
+        -------
+        self : object
+            The fitted classifier.
+        """
+        X = unwrap_array_like(X)
+        trajectories, layout, y = self._check_X_y(X, y)
+        return self._fit(X, trajectories, layout, y)
+
+    def _fit(self, X, trajectories, layout, y):
+        random_base = int(
+            check_random_state(self.random_state).randint(np.iinfo(np.int32).max)
+        )
+        self._update(trajectories, layout, y, {}, random_base, refit_all=True)
+        width = _table_width(X, trajectories)
+        if width is not None:
+            self.n_features_in_ = width
+        elif hasattr(self, "n_features_in_"):
+            del self.n_features_in_
+        return self
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def partial_fit(self, X, y, classes=None):
+        """Add demonstrations and update the prototypes of their classes.
+
+        Only the classes that receive data get new prototypes (and novelty
+        statistics); the result equals a fresh :meth:`fit` on all data seen
+        so far (for k-means prototypes, with an int ``random_state``: the
+        per-class seeds are drawn at the first call). Unlike scikit-learn's
+        usual rule, labels never seen before simply create new classes, so
+        ``classes`` need not be given. Changing a parameter between calls
+        makes the next call recompute every class from the stored
+        demonstrations.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            New demonstrations, with the channel count of earlier calls.
+        y : array-like of shape (n_trajectories,)
+            Their labels.
+        classes : array-like, default=None
+            Accepted for scikit-learn compatibility. If given, every label in
+            ``y`` must be in it; classes without demonstrations have no
+            prototype and do not appear in ``classes_`` until they get data.
+
+        Returns
+        -------
+        self : object
+            The updated classifier.
+        """
+        X = unwrap_array_like(X)
+        trajectories, layout, y = self._check_X_y(X, y)
+        if classes is not None:
+            unknown = np.setdiff1d(np.unique(y), np.asarray(classes))
+            if unknown.size:
+                raise ValueError(
+                    f"y holds labels that are not in classes: {unknown.tolist()}."
+                )
+        if not hasattr(self, "_class_state"):
+            return self._fit(X, trajectories, layout, y)
+        self._check_width(X)
+        n_channels = trajectories[0].shape[1]
+        if n_channels != self.n_channels_in_ or layout != self.layout_:
+            raise ValueError(
+                f"X has {n_channels} channels (layout {layout!r}), but "
+                f"{type(self).__name__} was fitted on trajectories with "
+                f"{self.n_channels_in_} channels (layout {self.layout_!r}); "
+                "call fit to start over."
+            )
+        if is_string_labels(self.classes_) != is_string_labels(y):
+            raise ValueError(
+                "y mixes string and non-string labels with the classes seen "
+                f"so far ({self.classes_.tolist()})."
+            )
+        refit_all = self._params_snapshot() != self._fitted_params
+        self._update(trajectories, layout, y, self._class_state,
+                     self._random_base, refit_all=refit_all)
+        return self
+
+    def _params_snapshot(self):
+        """A hash of the parameters that shape the model (not ``n_jobs`` and
+        ``memory``): a change between ``partial_fit`` calls refits every
+        class."""
+        params = self.get_params(deep=False)
+        params.pop("n_jobs")
+        params.pop("memory")
+        return joblib.hash(sorted(params.items()))
+
+    def _update(self, trajectories, layout, y, state, random_base, refit_all):
+        """Add demonstrations to ``state``, refit touched classes, assemble.
+
+        Nothing is stored on ``self`` before every check has passed.
+        """
+        labels = np.unique(y)
+        known = self.classes_ if state else labels[:0]
+        all_labels = np.unique(np.concatenate([known, labels]))
+        self._check_n_classes(all_labels)
+        novelty_label = _novelty.resolve_novelty_label(
+            self.novelty_threshold, self.novelty_label, all_labels)
+        demonstrations = {
+            label: list(state[label].demos) if label in state else []
+            for label in all_labels
+        }
+        for trajectory, label in zip(trajectories, y):
+            demonstrations[label].append(trajectory)
+        new_state = dict(state)
+        memory = check_memory(self.memory)
+        for label in all_labels if refit_all else labels:
+            new_state[label] = fit_class(
+                self, demonstrations[label], layout,
+                class_seed(random_base, label), memory,
+                leave_one_out=self.novelty_threshold == "auto",
+            )
+        thresholds = _novelty.thresholds(
+            self.novelty_threshold, self.novelty_quantile, self.novelty_margin,
+            all_labels, new_state,
+        )
+
+        self._class_state = new_state
+        self._random_base = random_base
+        self._fitted_params = self._params_snapshot()
+        self.layout_ = layout
+        self.n_channels_in_ = trajectories[0].shape[1]
+        self.classes_ = all_labels
+        self.novelty_label_ = novelty_label
+        self._assemble(thresholds)
+
+    def _check_n_classes(self, labels):
+        if labels.size < 2 and self.novelty_threshold is None:
+            raise ValueError(
+                f"y has only one class ({labels.tolist()}); "
+                f"{type(self).__name__} needs at least two classes, or "
+                "novelty detection (set novelty_threshold) to tell the one "
+                "known class from novel samples."
+            )
+
+    def _averaging_spec(self):
+        """The :class:`~skpih._core.averaging.AveragingSpec` of the
+        prototypes."""
+        return AveragingSpec(
+            averaging=self.averaging, max_iter=self.max_iter, tol=self.tol,
+            window=self.window, orientation=self.orientation,
+            n_kernels=self.n_kernels, n_waypoints=self.n_waypoints,
+            parametrization=self.parametrization,
+            orientation_weight=self.orientation_weight,
+        )
+
+    def _assemble(self, thresholds):
+        """Fitted attributes from the per-class state, in classes_ order."""
+        parts = [self._class_state[label].prototypes for label in self.classes_]
+        counts = np.array([p.shape[0] for p in parts])
+        prototypes = np.concatenate(parts)
+        self._prototype_class = np.repeat(np.arange(self.classes_.size), counts)
+        self._class_starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+        self._embedded = self._embed_prototypes(prototypes, self.layout_)
+        # distances of identical data are zero up to rounding, which is
+        # relative to the magnitude of the data
+        self._rounding = 1e-9 * max(np.linalg.norm(p) for p in self._embedded)
+        self.prototypes_ = (
+            to_user_order(prototypes, self.quaternion_order)
+            if self.layout_ == "pose" else prototypes
+        )
+        self.prototype_labels_ = self.classes_[self._prototype_class]
+        if thresholds is None:
+            if hasattr(self, "thresholds_"):
+                del self.thresholds_
+            self._output_labels = self.classes_
+        else:
+            self.thresholds_ = thresholds
+            self._output_labels = append_label(self.classes_, self.novelty_label_)
+        if self.temperature == "auto":
+            distances = np.concatenate(
+                [self._class_state[label].distances for label in self.classes_]
+            )
+            self.temperature_ = self._auto_temperature(np.median(distances))
+        else:
+            self.temperature_ = float(self.temperature)
+
+    def _auto_temperature(self, median):
+        """``median``, or 1.0 when it is zero or negligible.
+
+        Negligible: below ``1e-9`` times the largest distance between two
+        prototypes (identical demonstrations leave only rounding noise).
+        """
+        spread = self._pairwise(self._embedded, self._embedded, self.layout_).max()
+        if np.isfinite(median) and median > 1e-9 * spread and median > 0:
+            return float(median)
+        return 1.0
+
+    # ----------------------------------------------------------- persistence
+    def __getstate__(self):
+        from .. import __version__
+
+        state = super().__getstate__()
+        state["_skpih_version"] = __version__
+        return state
+
+    def __setstate__(self, state):
+        from .. import __version__
+
+        state = dict(state)
+        version = state.pop("_skpih_version", None)
+        if version != __version__:
+            warnings.warn(
+                InconsistentVersionWarning(type(self).__name__, __version__, version)
+            )
+        super().__setstate__(state)
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.input_tags.three_d_array = True
+        return tags

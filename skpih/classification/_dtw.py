@@ -1,0 +1,174 @@
+"""The nearest-prototype classifier under DTW (the paper's DTW method)."""
+
+import numpy as np
+
+from .._core.rbf import resample
+from .._params import BOOLEAN, METRIC
+from ..metrics import cdist_dtw, nearest_prototypes
+from ._base import _PrototypeClassifier
+from ._docs import fill
+
+
+class DBAPrototypeClassifier(_PrototypeClassifier):
+    __doc__ = fill("""Nearest-prototype classifier under DTW (the paper's DTW method).
+
+    Each class is averaged into a prototype of ``n_waypoints`` waypoints
+    (DBA by default); a query is labelled with the class of its nearest
+    prototype under ``metric``, by default the per-axis DTW of Eq. 3, which
+    with DBA averaging is the paper's best configuration (100 % accuracy
+    on its data).
+
+    Parameters
+    ----------%(averaging_param)s
+    metric : {"dtw_per_axis", "dtw", "qdtw"}, default="dtw_per_axis"
+        Distance between a query and a prototype: per-axis DTW of the
+        positions (Eq. 3), dependent DTW over all channels, or QDTW
+        (positions and geodesic orientation angle, poses only); see
+        :mod:`skpih.metrics`. ``"dtw"`` on poses compares the quaternion
+        components as plain channels; since a trajectory's quaternion sign
+        is arbitrary, its distance is the smaller of the DTW of the query
+        and of the query with negated quaternions (so it is sign invariant;
+        the nearest prototype is then found without pruning), and k-means
+        (``n_prototypes_per_class > 1``) clusters under ``"qdtw"``.%(n_kernels)s
+    n_waypoints : int, default=150
+        Waypoints of each prototype (the paper: 150).
+    parametrization : {"time", "arc_length"}, default="time"
+        Path parameter of the RBF encoding (:func:`skpih.rbf.rbf_encode`).%(averaging)s
+    resample_queries : bool, default=True
+        Compare queries after the same RBF resampling to ``n_waypoints`` as
+        the prototypes (so both are paths of equal length and sampling);
+        ``False`` compares the raw queries.
+    orientation_weight : float >= 0, default=1.0
+        Weight of the squared orientation angle in QDTW (metric and
+        ``orientation="qdtw"``).
+    prune : bool, default=True
+        :meth:`predict` and :meth:`score_samples` search the nearest
+        prototype with lower bounds and early abandoning
+        (:func:`skpih.metrics.nearest_prototypes`), which skips most DTW
+        computations when there are many prototypes; results are identical
+        to the exhaustive search (which ``metric="dtw"`` on poses always
+        uses).%(layout)s
+
+    Attributes
+    ----------%(attributes)s
+%(notes)s
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skpih.classification import DBAPrototypeClassifier
+    >>> rng = np.random.default_rng(0)
+    >>> t = np.linspace(0.0, 1.0, 40)
+    >>> def curve(k): return np.column_stack(
+    ...     [np.cos(k * t), np.sin(k * t), t]) + 0.01 * rng.standard_normal((40, 3))
+    >>> X = [curve(1) for _ in range(3)] + [curve(3) for _ in range(3)]
+    >>> y = ["a"] * 3 + ["b"] * 3
+    >>> clf = DBAPrototypeClassifier(n_kernels=10, n_waypoints=30).fit(X, y)
+    >>> clf.prototypes_.shape
+    (2, 30, 3)
+    >>> clf.predict([curve(1), curve(3)]).tolist()
+    ['a', 'b']
+    >>> clf.transform([curve(1)]).shape
+    (1, 2)
+    """)
+
+    _parameter_constraints = {
+        **_PrototypeClassifier._parameter_constraints,
+        "metric": METRIC,
+        "resample_queries": BOOLEAN,
+        "prune": BOOLEAN,
+    }
+
+    def __init__(
+        self,
+        averaging="dba",
+        metric="dtw_per_axis",
+        n_kernels=25,
+        n_waypoints=150,
+        parametrization="time",
+        window=None,
+        max_iter=30,
+        tol=1e-5,
+        orientation="markley",
+        n_prototypes_per_class=1,
+        novelty_threshold=None,
+        novelty_quantile=0.95,
+        novelty_margin=1.5,
+        novelty_label=None,
+        temperature="auto",
+        resample_queries=True,
+        orientation_weight=1.0,
+        prune=True,
+        layout="auto",
+        quaternion_order="wxyz",
+        n_jobs=None,
+        random_state=None,
+        memory=None,
+    ):
+        self.averaging = averaging
+        self.metric = metric
+        self.n_kernels = n_kernels
+        self.n_waypoints = n_waypoints
+        self.parametrization = parametrization
+        self.window = window
+        self.max_iter = max_iter
+        self.tol = tol
+        self.orientation = orientation
+        self.n_prototypes_per_class = n_prototypes_per_class
+        self.novelty_threshold = novelty_threshold
+        self.novelty_quantile = novelty_quantile
+        self.novelty_margin = novelty_margin
+        self.novelty_label = novelty_label
+        self.temperature = temperature
+        self.resample_queries = resample_queries
+        self.orientation_weight = orientation_weight
+        self.prune = prune
+        self.layout = layout
+        self.quaternion_order = quaternion_order
+        self.n_jobs = n_jobs
+        self.random_state = random_state
+        self.memory = memory
+
+    def _pose_only_params(self):
+        return [("orientation", "qdtw"), ("metric", "qdtw")]
+
+    def _clustering_metric(self, layout):
+        return "qdtw" if self._sign_ambiguous(layout) else self.metric
+
+    def _sign_ambiguous(self, layout):
+        """Raw DTW over quaternion channels depends on their global sign."""
+        return self.metric == "dtw" and layout == "pose"
+
+    def _embed_queries(self, trajectories, layout):
+        if not self.resample_queries:
+            return list(trajectories)
+        return [
+            resample(t, self.n_kernels, self.n_waypoints, self.parametrization, layout)
+            for t in trajectories
+        ]
+
+    def _embed_prototypes(self, prototypes, layout):
+        return list(prototypes)
+
+    def _metric_params(self, layout):
+        return dict(
+            metric=self.metric, window=self.window, n_jobs=self.n_jobs,
+            orientation_weight=self.orientation_weight, layout=layout,
+            quaternion_order="wxyz",
+        )
+
+    def _pairwise(self, Q, P, layout):
+        distances = cdist_dtw(Q, P, **self._metric_params(layout))
+        if self._sign_ambiguous(layout):
+            flipped = [np.hstack([q[:, :3], -q[:, 3:]]) for q in Q]
+            distances = np.minimum(
+                distances, cdist_dtw(flipped, P, **self._metric_params(layout))
+            )
+        return distances
+
+    def _nearest(self, Q, P, layout):
+        if self._sign_ambiguous(layout):
+            return super()._nearest(Q, P, layout)
+        return nearest_prototypes(
+            Q, P, prune=self.prune, **self._metric_params(layout)
+        )

@@ -1,0 +1,162 @@
+"""Answering queries with a fitted prototype classifier (private).
+
+The mixin :class:`_PrototypeQueries` holds the methods that use a fitted
+model: distances to the prototypes (``transform``), class scores and
+probabilities, predictions with novelty, and ``score_samples``. They need the
+hooks ``_embed_queries``, ``_pairwise``, ``_nearest`` and the fitted
+attributes set by ``_PrototypeClassifier._assemble``.
+"""
+
+import numpy as np
+from scipy.special import softmax
+from sklearn.utils.validation import check_is_fitted
+
+from .._validation import unwrap_array_like
+
+
+class _PrototypeQueries:
+    """Query methods of a fitted prototype classifier (mixin)."""
+
+    def _check_width(self, X):
+        """2-D arrays after a 2-D fit must keep ``n_features_in_`` columns."""
+        if (hasattr(self, "n_features_in_") and isinstance(X, np.ndarray)
+                and X.ndim == 2 and X.shape[1] != self.n_features_in_):
+            raise ValueError(
+                f"X has {X.shape[1]} features, but {type(self).__name__} is "
+                f"expecting {self.n_features_in_} features as input (fit got "
+                "a 2-D array of univariate series of that length; for series "
+                "of other lengths pass a list of series, or pad the array "
+                "with NaN to that width)."
+            )
+
+    def _check_query(self, X):
+        check_is_fitted(self)
+        X = unwrap_array_like(X)
+        self._check_width(X)
+        trajectories, _ = self._check_X(X)
+        n_channels = trajectories[0].shape[1]
+        if n_channels != self.n_channels_in_:
+            raise ValueError(
+                f"X has {n_channels} channels, but {type(self).__name__} was "
+                f"fitted on trajectories with {self.n_channels_in_} channels."
+            )
+        return trajectories
+
+    # ------------------------------------------------------------ prediction
+    def transform(self, X):
+        """Compute the distance of each trajectory to every prototype.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Query trajectories, with the channel count seen in fit.
+
+        Returns
+        -------
+        distances : ndarray of shape (n_trajectories, n_prototypes)
+            Column ``j`` is the distance to ``prototypes_[j]``.
+        """
+        return self._pairwise(
+            self._embed_queries(self._check_query(X), self.layout_),
+            self._embedded, self.layout_,
+        )
+
+    def _nearest_prototype(self, X):
+        return self._nearest(
+            self._embed_queries(self._check_query(X), self.layout_),
+            self._embedded, self.layout_,
+        )
+
+    def _class_scores(self, X):
+        distances = self.transform(X)
+        return -np.minimum.reduceat(distances, self._class_starts, axis=1)
+
+    def decision_function(self, X):
+        """Negative distance to the nearest prototype of each class.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Query trajectories.
+
+        Returns
+        -------
+        scores : ndarray of shape (n_trajectories, n_classes) or \
+                (n_trajectories,)
+            ``-min_j d(x, p_j)`` over the prototypes of each class (higher
+            = closer). With two classes, scikit-learn's binary convention:
+            the score of ``classes_[1]`` minus that of ``classes_[0]``,
+            positive when the query is closer to ``classes_[1]``. With a
+            single class (novelty detection on), one column.
+        """
+        scores = self._class_scores(X)
+        if scores.shape[1] == 2:
+            return scores[:, 1] - scores[:, 0]
+        return scores
+
+    def predict_proba(self, X):
+        """Softmax of the class scores divided by ``temperature_``.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Query trajectories.
+
+        Returns
+        -------
+        proba : ndarray of shape (n_trajectories, n_classes)
+            ``softmax(-d_c / temperature_)`` over the known classes (novelty
+            is not a class here: see :meth:`predict` and
+            :meth:`score_samples`).
+        """
+        return softmax(self._class_scores(X) / self.temperature_, axis=1)
+
+    def predict(self, X):
+        """Label of the nearest prototype, or ``novelty_label_`` if too far.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Query trajectories.
+
+        Returns
+        -------
+        y_pred : ndarray of shape (n_trajectories,)
+            With novelty detection on, a query whose distance to its nearest
+            prototype exceeds that prototype's class threshold
+            (``thresholds_``; strictly greater) is labelled
+            ``novelty_label_``.
+        """
+        indices, distances = self._nearest_prototype(X)
+        classes = self._prototype_class[indices]
+        if hasattr(self, "thresholds_"):
+            novel = distances > self.thresholds_[classes] + self._rounding
+            classes = np.where(novel, self.classes_.size, classes)
+        return self._output_labels[classes]
+
+    def score_samples(self, X):
+        """Negative distance to the nearest prototype (higher = more normal).
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Query trajectories.
+
+        Returns
+        -------
+        scores : ndarray of shape (n_trajectories,)
+            ``-min_j d(x, p_j)`` over all prototypes.
+        """
+        _, distances = self._nearest_prototype(X)
+        return -distances
+

@@ -1,0 +1,380 @@
+"""The paper's classification protocol: data, splits, seeded fits (private)."""
+
+import os
+import sys
+from numbers import Integral
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from joblib import Parallel, delayed
+from sklearn.base import clone
+from sklearn.utils import check_random_state
+from threadpoolctl import threadpool_limits
+
+from .._validation import check_trajectories
+from ._cache import SharedMemory
+from ._configurations import (
+    DESCRIPTION_COLUMNS,
+    PAPER_ACCURACY,
+    check_configurations,
+    check_results,
+    describe,
+)
+
+
+def check_int(value, name, minimum):
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        raise TypeError(f"{name} must be an int, got {type(value).__name__}.")
+    if value < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value}.")
+    return int(value)
+
+
+def load(data, preset=None):
+    """Return ``(X, y, source, error_types)``, X validated, y an array.
+
+    ``preset`` names the simulator preset of the embedded data (``data`` is
+    None; default ``"paper"``); with other data it must be None.
+    """
+    if data is None:
+        from ..datasets import load_peg_in_hole
+
+        preset = "paper" if preset is None else preset
+        data = load_peg_in_hole(preset=preset)
+        source = embedded_description(data.preset.name)
+    elif preset is not None:
+        raise ValueError(
+            f"preset={preset!r} selects a preset of the embedded simulated "
+            "data and applies only with data=None; the data given are used "
+            "as they are."
+        )
+    elif isinstance(data, (str, os.PathLike)):
+        from ..datasets import load_trajectory_directory
+
+        source = f"recorded trajectories from the directory {Path(data)}"
+        data = load_trajectory_directory(data)
+    else:
+        source = "user-supplied trajectories"
+    error_types = getattr(data, "error_types", None)
+    if hasattr(data, "data") and hasattr(data, "target"):
+        X, y = data.data, data.target
+    elif isinstance(data, (tuple, list)) and len(data) == 2:
+        X, y = data
+    else:
+        raise TypeError(
+            "data must be None, a directory path, a Bunch with `data` and "
+            f"`target`, or a tuple (X, y), got {type(data).__name__}."
+        )
+    X, _ = check_trajectories(X, name="data.data", min_trajectories=2)
+    y = np.asarray(y)
+    if y.ndim != 1 or len(y) != len(X):
+        raise ValueError(
+            f"data.target must be 1-D with one label per trajectory: "
+            f"{len(X)} trajectories, target of shape {y.shape}."
+        )
+    return X, y, source, error_types
+
+
+def embedded_description(preset):
+    """How the reports name the embedded data of ``preset``."""
+    text = (f"the embedded default data set skpih.datasets.load_peg_in_hole("
+            f"preset={preset!r}): SIMULATED peg-in-hole corrections, not the "
+            "paper's recorded database")
+    if preset == "paper":
+        text += ("; this preset is calibrated to the paper's four reported "
+                 "accuracies, so agreement with the paper on it is by "
+                 "construction, not evidence for the methods")
+    return text
+
+
+def stratified_splits(y, n_repeats=20, train_size=7, random_state=0):
+    """Draw the paper's random per-class splits.
+
+    In every repeat and for every class, ``train_size`` of the class's
+    samples are drawn at random (without replacement) for training; the rest
+    of the class is the test set.
+
+    Parameters
+    ----------
+    y : array-like of shape (n_samples,)
+        Class labels (error types).
+    n_repeats : int, default=20
+        Number of independent splits.
+    train_size : int, default=7
+        Number of training samples per class. Every class needs more than
+        ``train_size`` samples.
+    random_state : int, RandomState instance or None, default=0
+        Seed of the splits.
+
+    Returns
+    -------
+    splits : list of (ndarray, ndarray)
+        ``n_repeats`` pairs ``(train_indices, test_indices)``, each sorted.
+
+    Raises
+    ------
+    ValueError
+        If a class has ``train_size`` samples or fewer.
+
+    Examples
+    --------
+    >>> y = ["a"] * 4 + ["b"] * 4
+    >>> train, test = stratified_splits(y, n_repeats=1, train_size=3)[0]
+    >>> len(train), len(test)
+    (6, 2)
+    >>> sorted(y[i] for i in test)
+    ['a', 'b']
+    """
+    n_repeats = check_int(n_repeats, "n_repeats", 1)
+    train_size = check_int(train_size, "train_size", 1)
+    y = np.asarray(y)
+    if y.ndim != 1:
+        raise ValueError(f"y must be 1-D (one label per sample), got shape "
+                         f"{y.shape}.")
+    if y.size == 0:
+        raise ValueError("y is empty: give at least one labelled sample.")
+    classes, y_index, counts = np.unique(
+        y, return_inverse=True, return_counts=True
+    )
+    small = [(c, n) for c, n in zip(classes.tolist(), counts.tolist())
+             if n <= train_size]
+    if small:
+        raise ValueError(
+            f"train_size={train_size} leaves no test sample for the classes "
+            f"(label, n_samples) {small}: every class needs more than "
+            f"train_size samples."
+        )
+    rng = check_random_state(random_state)
+    members = [np.flatnonzero(y_index == k) for k in range(len(classes))]
+    splits = []
+    for _ in range(n_repeats):
+        train, test = [], []
+        for idx in members:
+            permuted = rng.permutation(idx)
+            train.append(permuted[:train_size])
+            test.append(permuted[train_size:])
+        splits.append((np.sort(np.concatenate(train)),
+                       np.sort(np.concatenate(test))))
+    return splits
+
+
+def seeded(estimator, seed, memory):
+    """Clone ``estimator``, fix its random_state and share ``memory``.
+
+    ``memory`` is set only where the estimator has a ``memory`` parameter
+    left at None (a user's own cache is kept).
+    """
+    estimator = clone(estimator)
+    params = estimator.get_params()
+    if "random_state" in params:
+        estimator.set_params(random_state=seed)
+    if "memory" in params and params["memory"] is None:
+        estimator.set_params(memory=memory)
+    return estimator
+
+
+def _classify(estimator, X_train, y_train, X_test, y_test):
+    """Fit on the training split; return the number of correct predictions."""
+    predicted = estimator.fit(X_train, y_train).predict(X_test)
+    return int(np.sum(np.asarray(predicted) == y_test))
+
+
+def classification_tasks(X, y, configurations, splits, seeds, memory):
+    """One task per repeat: its configurations fitted one after the other.
+
+    Configurations of a repeat share barycenters, so one thread computes
+    them once and the others never wait for it.
+    """
+    tasks, rows = [], []
+    for repeat, ((train, test), seed) in enumerate(zip(splits, seeds)):
+        X_train, X_test = [X[i] for i in train], [X[i] for i in test]
+        tasks.append([
+            (_classify, (seeded(estimator, seed, memory), X_train, y[train],
+                         X_test, y[test]))
+            for estimator in configurations.values()
+        ])
+        rows += [{**describe(name, estimator), "repeat": repeat,
+                  "n_train": len(train), "n_test": len(test)}
+                 for name, estimator in configurations.items()]
+    return tasks, rows
+
+
+def classification_frame(rows, n_correct):
+    frame = pd.DataFrame(rows)
+    frame["n_correct"] = n_correct
+    frame["accuracy"] = frame["n_correct"] / frame["n_test"]
+    return frame
+
+
+def _run_task(task):
+    """Run the calls of one task in order."""
+    return [func(*args) for func, args in task]
+
+
+def run(tasks, n_jobs, bar):
+    """Run tasks (lists of calls) with joblib; return all results in order.
+
+    The tqdm ``bar`` (or None) advances by a task's calls when it finishes.
+    """
+    # Threads: the distance and DBA kernels release the GIL, and threads
+    # share the compiled kernels (process workers would load or compile
+    # them again), the data (no pickling) and the barycenter cache. BLAS
+    # gets one thread: its problems here are tiny (RBF least squares), and
+    # its own thread pool only competes with the workers (measured: 3 ms
+    # instead of 9-17 ms per RBF operator on a loaded 2-core machine).
+    parallel = Parallel(n_jobs=n_jobs, prefer="threads", return_as="generator")
+    results = []
+    with threadpool_limits(limits=1, user_api="blas"):
+        for task_results in parallel(delayed(_run_task)(task)
+                                     for task in tasks):
+            results += task_results
+            if bar is not None:
+                bar.update(len(task_results))
+    return results
+
+
+def progress_bar(total, progress):
+    if not progress:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, file=sys.stderr, unit="fit",
+                desc="skpih reproduce")
+
+
+def draw_seeds(random_state, n_repeats, train_size, y):
+    """Splits and one classifier seed per repeat, from one random stream."""
+    rng = check_random_state(random_state)
+    splits = stratified_splits(y, n_repeats, train_size, rng)
+    seeds = rng.randint(np.iinfo(np.int32).max, size=n_repeats).tolist()
+    return splits, seeds
+
+
+def execute(tasks, n_rows, n_jobs, progress):
+    """Run ``tasks`` with a progress bar over their ``n_rows`` calls."""
+    bar = progress_bar(n_rows, progress)
+    try:
+        return run(tasks, n_jobs, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def run_classification(data=None, n_repeats=20, train_size=7,
+                       configurations=None, random_state=0, n_jobs=None,
+                       progress=False, return_splits=False, *, preset=None):
+    """Run the paper's classification experiment over repeated random splits.
+
+    Parameters
+    ----------
+    data : None, str, path, Bunch or tuple (X, y), default=None
+        ``None``: the embedded (simulated) data set
+        :func:`skpih.datasets.load_peg_in_hole`; a path: a directory read by
+        :func:`skpih.datasets.load_trajectory_directory`; a Bunch with
+        ``data`` and ``target``; or a tuple ``(X, y)`` of trajectories
+        (quaternions scalar first) and their error-type labels.
+    n_repeats : int, default=20
+        Number of random splits.
+    train_size : int, default=7
+        Training corrections per error type (the paper's 7 of 10).
+    configurations : None, list of str or dict of str to estimator, \
+            default=None
+        ``None``: all of :func:`default_configurations`; a list: a subset of
+        their names; a dict: your own named classifiers.
+    random_state : int, RandomState instance or None, default=0
+        Seed of the splits and of the classifiers' own randomness.
+    n_jobs : int or None, default=None
+        Number of joblib workers (threads by default; the kernels release
+        the GIL); each repeat (all configurations on its split) is one
+        task.
+    progress : bool, default=False
+        Show a tqdm progress bar on stderr.
+    return_splits : bool, default=False
+        Also return the splits.
+    preset : {"paper", "adverse"} or None, default=None
+        Simulator preset of the embedded data (``data=None``; None means
+        ``"paper"``, see :data:`skpih.datasets.PRESETS`). Must be None when
+        ``data`` is given.
+
+    Returns
+    -------
+    results : pandas.DataFrame
+        One row per configuration and repeat: ``configuration``,
+        ``averaging``, ``similarity``, ``n_prototypes_per_class``,
+        ``repeat``, ``n_train``, ``n_test``, ``n_correct``, ``accuracy``.
+    splits : list of (ndarray, ndarray)
+        Only if ``return_splits``: the ``(train, test)`` indices of every
+        repeat (see :func:`stratified_splits`).
+
+    See Also
+    --------
+    summarize_classification : mean and standard deviation per configuration.
+
+    Examples
+    --------
+    >>> from skpih.experiments import default_configurations, run_classification
+    >>> from skpih.datasets import make_peg_in_hole
+    >>> data = make_peg_in_hole(n_corrections=4, random_state=0,
+    ...     error_types=["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0"])
+    >>> configurations = {
+    ...     name: clf for name, clf in default_configurations(
+    ...         n_waypoints=30, n_kernels=8, max_iter=3).items()
+    ...     if name in ("mean-dtw", "dba-dtw")}
+    >>> results = run_classification(data, n_repeats=2, train_size=3,
+    ...                              configurations=configurations)
+    >>> results[["configuration", "repeat", "n_test"]].values.tolist()
+    [['mean-dtw', 0, 2], ['dba-dtw', 0, 2], ['mean-dtw', 1, 2], ['dba-dtw', 1, 2]]
+    >>> bool(results["accuracy"].between(0, 1).all())
+    True
+    """
+    X, y, _, _ = load(data, preset)
+    configurations = check_configurations(configurations)
+    splits, repeat_seeds = draw_seeds(random_state, n_repeats, train_size, y)
+    tasks, rows = classification_tasks(X, y, configurations, splits,
+                                       repeat_seeds, SharedMemory())
+    frame = classification_frame(rows, execute(tasks, len(rows), n_jobs,
+                                               progress))
+    return (frame, splits) if return_splits else frame
+
+
+def summarize_classification(results):
+    """Summarise :func:`run_classification` per configuration.
+
+    Parameters
+    ----------
+    results : pandas.DataFrame
+        The output of :func:`run_classification`.
+
+    Returns
+    -------
+    summary : pandas.DataFrame
+        One row per configuration (in the order of ``results``):
+        the description columns, ``n_repeats``, ``accuracy_mean``,
+        ``accuracy_std`` (sample standard deviation, ``ddof=1``; NaN for one
+        repeat), ``accuracy_min``, ``accuracy_max`` and ``paper_accuracy``
+        (the paper's single-split value, NaN where the paper has none).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> results = pd.DataFrame({
+    ...     "configuration": ["dba-dtw", "dba-dtw"], "averaging": "dba",
+    ...     "similarity": "dtw", "n_prototypes_per_class": 1,
+    ...     "accuracy": [1.0, 0.5]})
+    >>> summary = summarize_classification(results)
+    >>> summary[["accuracy_mean", "accuracy_std", "paper_accuracy"]].round(4)
+       accuracy_mean  accuracy_std  paper_accuracy
+    0           0.75        0.3536             1.0
+    """
+    check_results(results, DESCRIPTION_COLUMNS + ["accuracy"],
+                   "run_classification")
+    grouped = results.groupby(DESCRIPTION_COLUMNS, sort=False,
+                              dropna=False)["accuracy"]
+    summary = grouped.agg(
+        n_repeats="count", accuracy_mean="mean", accuracy_std="std",
+        accuracy_min="min", accuracy_max="max",
+    ).reset_index()
+    summary["paper_accuracy"] = summary["configuration"].map(
+        PAPER_ACCURACY).astype(float)
+    return summary

@@ -1,0 +1,254 @@
+"""The whole experiment and its report: tables, markdown, files (private)."""
+
+from numbers import Integral
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ._cache import SharedMemory
+from ._configurations import (
+    DESCRIPTION_COLUMNS,
+    SIMILARITY_NAMES,
+    check_configurations,
+)
+from ._novelty import (
+    check_novelty,
+    novelty_frame,
+    novelty_tasks,
+    summarize_novelty,
+)
+from ._protocol import (
+    classification_frame,
+    classification_tasks,
+    draw_seeds,
+    execute,
+    load,
+    summarize_classification,
+)
+
+
+def _percent(mean, std=np.nan):
+    if pd.isna(mean):
+        return "-"
+    if pd.isna(std):
+        return f"{100 * mean:.2f} %"
+    return f"{100 * mean:.2f} ± {100 * std:.2f} %"
+
+
+def _markdown_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |",
+             "|" + "|".join(" --- " for _ in header) + "|"]
+    lines += ["| " + " | ".join(str(cell) for cell in row) + " |"
+              for row in rows]
+    return "\n".join(lines)
+
+
+def format_markdown(results):
+    """Render the tables of :func:`reproduce` as markdown.
+
+    Parameters
+    ----------
+    results : dict of pandas.DataFrame
+        The output of :func:`reproduce` (keys ``"classification_summary"``
+        and ``"novelty_summary"``, and the ``"settings"`` Series).
+
+    Returns
+    -------
+    text : str
+        A markdown document: the data source and settings, the accuracy
+        table next to the paper's values and the novelty table.
+
+    Examples
+    --------
+    >>> from skpih.experiments import default_configurations, format_markdown, reproduce
+    >>> from skpih.datasets import make_peg_in_hole
+    >>> data = make_peg_in_hole(n_corrections=4, random_state=0,
+    ...     error_types=["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0"])
+    >>> results = reproduce(data, n_repeats=2, train_size=3, progress=False,
+    ...     configurations={"mean-dtw": default_configurations(
+    ...         n_waypoints=30, n_kernels=8)["mean-dtw"]})
+    >>> text = format_markdown(results)
+    >>> [line for line in text.splitlines() if line.startswith("## ")]
+    ['## Classification accuracy (mean ± std over 2 splits)', '## Novelty detection (leave one error type out, one split each)']
+    """
+    keys = ("settings", "classification_summary", "novelty_summary")
+    if not isinstance(results, dict):
+        raise TypeError(
+            f"results must be the dict returned by reproduce, got "
+            f"{type(results).__name__}."
+        )
+    missing = [key for key in keys if key not in results]
+    if missing:
+        raise ValueError(
+            f"results lacks the keys {missing} of the dict returned by "
+            f"reproduce."
+        )
+    settings = results["settings"]
+    cls = results["classification_summary"]
+    nov = results["novelty_summary"]
+    lines = [
+        "# skpih reproduce: Goerz et al., section 3",
+        "",
+        f"Data: {settings['data']}.",
+        "",
+        f"Protocol: per error type a random split into {settings['train_size']}"
+        f" training corrections and the rest as test corrections "
+        f"({settings['n_test']} test corrections in total); "
+        f"{settings['n_repeats']} random splits, seed "
+        f"{settings['random_state']}.",
+        "",
+        f"## Classification accuracy (mean ± std over "
+        f"{settings['n_repeats']} splits)",
+        "",
+        _markdown_table(
+            ["configuration", "averaging", "similarity", "prototypes/type",
+             "accuracy", "min", "max", "paper (one split)"],
+            [[r.configuration, r.averaging,
+              SIMILARITY_NAMES.get(r.similarity, r.similarity),
+              r.n_prototypes_per_class,
+              _percent(r.accuracy_mean, r.accuracy_std),
+              _percent(r.accuracy_min), _percent(r.accuracy_max),
+              _percent(r.paper_accuracy)] for r in cls.itertuples()],
+        ),
+        "",
+        "## Novelty detection (leave one error type out, one split each)",
+        "",
+        _markdown_table(
+            ["configuration", "ROC AUC (mean ± std)", "detection rate",
+             "false-alarm rate"],
+            [[r.configuration,
+              f"{r.auc_mean:.3f} ± {r.auc_std:.3f}",
+              _percent(r.detection_rate), _percent(r.false_alarm_rate)]
+             for r in nov.itertuples()],
+        ),
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _summary(classification_summary, novelty_summary):
+    """One row per configuration: accuracy and novelty results."""
+    novelty = novelty_summary.drop(
+        columns=[c for c in DESCRIPTION_COLUMNS if c != "configuration"]
+    ).rename(columns={"auc_mean": "novelty_auc_mean",
+                      "auc_std": "novelty_auc_std"})
+    return classification_summary.merge(novelty, on="configuration",
+                                        how="left")
+
+
+def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
+              random_state=0, out=None, n_jobs=None, progress=True, *,
+              description=None, preset=None):
+    """Run the whole experiment: classification, novelty and Figure 2.
+
+    Parameters
+    ----------
+    data : None, str, path, Bunch or tuple (X, y), default=None
+        As in :func:`run_classification`; ``None`` is the embedded
+        **simulated** data set.
+    n_repeats : int, default=20
+        Number of random splits of the classification experiment.
+    train_size : int, default=7
+        Training corrections per error type.
+    configurations : None, list of str or dict of str to estimator, \
+            default=None
+        As in :func:`run_classification`, used by both experiments.
+    random_state : int, RandomState instance or None, default=0
+        Seed. The results equal those of :func:`run_classification` and
+        :func:`run_novelty` called with the same seed.
+    out : None, str or path, default=None
+        If given, a directory (created if needed) that receives
+        ``results.csv`` (the ``"summary"`` table), ``results.md``
+        (:func:`format_markdown`), ``classification_runs.csv``,
+        ``novelty_runs.csv`` and ``figure2.png``
+        (:func:`skpih.plotting.plot_figure2`).
+    n_jobs : int or None, default=None
+        Number of joblib workers (threads by default; the kernels release
+        the GIL); each repeat (all configurations on its split) is one
+        task.
+    progress : bool, default=True
+        Show one tqdm progress bar over all fits on stderr.
+    description : str or None, default=None
+        How the report names the data; by default derived from ``data``
+        (the embedded default is described as simulated).
+    preset : {"paper", "adverse"} or None, default=None
+        As in :func:`run_classification`.
+
+    Returns
+    -------
+    results : dict
+        ``"classification"`` (:func:`run_classification`),
+        ``"classification_summary"`` (:func:`summarize_classification`),
+        ``"novelty"`` (:func:`run_novelty`), ``"novelty_summary"``
+        (:func:`summarize_novelty`), ``"summary"`` (both summaries, one row
+        per configuration) and ``"settings"`` (a pandas Series: data source,
+        n_repeats, train_size, n_test, random_state).
+
+    Examples
+    --------
+    >>> from skpih.experiments import default_configurations, format_markdown, reproduce
+    >>> from skpih.datasets import make_peg_in_hole
+    >>> data = make_peg_in_hole(n_corrections=4, random_state=0,
+    ...     error_types=["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0"])
+    >>> results = reproduce(data, n_repeats=2, train_size=3, progress=False,
+    ...     configurations={"dba-dtw": default_configurations(
+    ...         n_waypoints=30, n_kernels=8, max_iter=3)["dba-dtw"]})
+    >>> results["summary"][["configuration", "n_repeats", "n_held_out"]]
+      configuration  n_repeats  n_held_out
+    0       dba-dtw          2           2
+    """
+    X, y, source, error_types = load(data, preset)
+    configurations = check_configurations(configurations)
+    splits, seeds = draw_seeds(random_state, n_repeats, train_size, y)
+    check_novelty(y, train_size)
+    # one cache: the first split's barycenters serve both experiments
+    memory = SharedMemory()
+    cls_tasks, cls_rows = classification_tasks(X, y, configurations,
+                                               splits, seeds, memory)
+    nov_tasks, nov_rows = novelty_tasks(X, y, configurations, splits[0],
+                                        seeds[0], memory)
+    # the novelty tasks are the longest: they start first
+    done = execute(nov_tasks + cls_tasks, len(cls_rows) + len(nov_rows),
+                   n_jobs, progress)
+    novelty = novelty_frame(nov_rows, done[:len(nov_rows)],
+                            list(configurations))
+    classification = classification_frame(cls_rows, done[len(nov_rows):])
+    results = {
+        "classification": classification,
+        "classification_summary": summarize_classification(classification),
+        "novelty": novelty,
+        "novelty_summary": summarize_novelty(novelty),
+    }
+    results["summary"] = _summary(results["classification_summary"],
+                                  results["novelty_summary"])
+    results["settings"] = pd.Series({
+        "data": source if description is None else str(description),
+        "n_repeats": len(splits), "train_size": train_size,
+        "n_test": len(splits[0][1]),
+        "random_state": random_state if isinstance(random_state, Integral)
+        else repr(random_state),
+    })
+    if out is not None:
+        _write(results, X, y, error_types, Path(out))
+    return results
+
+
+def _write(results, X, y, error_types, out):
+    """Write the result files of :func:`reproduce` to ``out``."""
+    from ..plotting import plot_figure2
+
+    out.mkdir(parents=True, exist_ok=True)
+    results["summary"].to_csv(out / "results.csv", index=False)
+    results["classification"].to_csv(out / "classification_runs.csv",
+                                     index=False)
+    results["novelty"].to_csv(out / "novelty_runs.csv", index=False)
+    (out / "results.md").write_text(format_markdown(results),
+                                    encoding="utf-8")
+    figure = plot_figure2((X, y), error_types=error_types)
+    try:
+        figure.savefig(out / "figure2.png", dpi=120)
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close(figure)

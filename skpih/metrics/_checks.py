@@ -1,0 +1,89 @@
+"""Argument checks of the DTW-family distances (private).
+
+Shared by :mod:`skpih.metrics.dtw` and :mod:`skpih.metrics._search`: each
+validates its input once here, then calls :mod:`skpih._core.distances`.
+"""
+
+from numbers import Real
+
+import numpy as np
+
+from .._core.distances import metric_channels
+from .._params import METRICS, needs_poses
+from .._validation import (
+    QUATERNION_ORDERS,
+    check_trajectories,
+    check_trajectory,
+    resolve_layout,
+)
+
+
+
+def check_metric(metric):
+    if not isinstance(metric, str) or metric not in METRICS:
+        raise ValueError(f"metric must be one of {METRICS}, got {metric!r}.")
+    return metric
+
+
+def check_orientation_weight(orientation_weight):
+    if isinstance(orientation_weight, (bool, np.bool_)) or not isinstance(
+            orientation_weight, Real):
+        raise TypeError(
+            "orientation_weight must be a real number, got "
+            f"{type(orientation_weight).__name__}.")
+    w = float(orientation_weight)
+    if not np.isfinite(w) or w < 0:
+        raise ValueError(
+            f"orientation_weight must be finite and >= 0, got {w}.")
+    return w
+
+
+def check_same_channels(a, b, name_a, name_b):
+    if a.shape[1] != b.shape[1]:
+        raise ValueError(
+            f"{name_a} has {a.shape[1]} channels but {name_b} has "
+            f"{b.shape[1]}: both need the same channel count.")
+
+
+def validate_set(X, metric, layout, quaternion_order, name):
+    """Validate a set for ``metric``.
+
+    Returns the arrays the kernels see, the resolved layout and the channel
+    count of the input.
+    """
+    if quaternion_order not in QUATERNION_ORDERS:
+        raise ValueError(f"quaternion_order must be one of "
+                         f"{QUATERNION_ORDERS}, got {quaternion_order!r}.")
+    if metric == "dtw":
+        # dependent DTW compares raw channels: no quaternion processing
+        trajectories, _ = check_trajectories(X, layout="generic", name=name)
+        resolved = resolve_layout(trajectories[0].shape[1], layout)
+    else:
+        trajectories, resolved = check_trajectories(
+            X, layout=layout, quaternion_order=quaternion_order, name=name)
+    n_channels = trajectories[0].shape[1]
+    if metric == "qdtw" and resolved != "pose":
+        raise needs_poses("metric='qdtw'", resolved,
+                          f"{name} (of {n_channels} channels)")
+    return (metric_channels(trajectories, metric, resolved), resolved,
+            n_channels)
+
+
+def pose_pair(a, b, quaternion_order):
+    a, la = check_trajectory(a, layout="auto",
+                             quaternion_order=quaternion_order, name="a")
+    b, lb = check_trajectory(b, layout="auto",
+                             quaternion_order=quaternion_order, name="b")
+    for arr, lay, name in ((a, la, "a"), (b, lb, "b")):
+        if lay != "pose":
+            raise ValueError(
+                f"qdtw needs pose trajectories (7 channels: x, y, z and a "
+                f"unit quaternion), but {name} has {arr.shape[1]} channels.")
+    return a, b
+
+
+def generic_pair(a, b):
+    a, _ = check_trajectory(a, layout="generic", name="a")
+    b, _ = check_trajectory(b, layout="generic", name="b")
+    check_same_channels(a, b, "a", "b")
+    return a, b
