@@ -58,6 +58,11 @@ LIFT_CENTRE = 0.035  # m, an assumption (the middle of the earlier 1-6 cm)
 LOW_WIDTH = 0.01     # m, width of the lower paths' range
 MIN_SEPARATION = 0.006  # m
 
+# The grid: peg lengths of a Franka Hand holding a peg (its fingertips are
+# about 0.1 m below the flange); raise spreads up to the earlier model's
+# scale; lower paths centred at least 1 cm below the raise's centre (a lower
+# path must stay lower); wobbles around the values at which the RBF measure
+# lands near the paper's figures (a first look: 0 deg gave ~85 %, 4 deg ~55 %).
 GRID = {
     "peg_length": (0.15, 0.2, 0.25),
     "lift_spread": (0.005, 0.01, 0.02),

@@ -5,11 +5,11 @@ Arithmetic mean versus DBA: the paper's Figure 2
 The paper's Figure 2 shows the ten corrections of the error type with the peg
 tip at x = -10 mm, y = +10 mm (no rotation), with two averages: the
 arithmetic mean of the RBF-resampled paths (blue, dotted) and the DTW
-barycenter average, DBA (red, solid). The operator solved this error in more
-than one way: mostly by lifting the peg and putting it down over the hole,
-sometimes by sliding it along the surface. This example rebuilds the figure
-on the simulated data and measures how well each average represents the
-corrections.
+barycenter average, DBA (red, solid). The operator did not always raise the arm in
+the same way: most corrections lift the peg alike, "three lower thin paths"
+take a lower route. This example rebuilds the figure on the simulated data
+(the default preset, whose corrections follow Figure 2) and measures how well
+each average represents the corrections.
 """
 
 import matplotlib.pyplot as plt
@@ -53,14 +53,14 @@ ax.view_init(elev=20, azim=-60)
 # Heights
 # -------
 # The height of the flange over the path parameter shows what the 3-D view
-# hides. The simulated operator lifts the peg by anything from 1 to 6 cm, or
-# slides it without lifting. Waypoint ``k`` of one correction and waypoint
-# ``k`` of another are at different stages of their motions, so the
-# arithmetic mean is a smooth hump between all of them that no correction
-# follows. DBA averages samples that DTW has matched: it keeps the length of
-# its initial trajectory (the medoid) and moves towards the corrections that
-# resemble it. Its bumps are where DTW matched many samples of a high lift to
-# a few samples of the average, which the update then pulls upwards.
+# hides. The simulated operator raises the peg by 3 to 4 cm in most
+# corrections and takes a lower path of 2 to 3 cm in the others (green),
+# at different speeds and with different pauses. Waypoint ``k`` of one
+# correction and waypoint ``k`` of another are at different stages of their
+# motions, so the arithmetic mean is a smooth hump between all of them that
+# no correction follows. DBA averages samples that DTW has matched: it keeps
+# the length of its initial trajectory (the medoid) and moves towards the
+# corrections that resemble it.
 
 s = np.linspace(0.0, 1.0, 150)
 fig, ax = plt.subplots(figsize=(8, 3.8))
@@ -68,8 +68,8 @@ for traj, mode in zip(X, modes):
     path = rbf_decode(rbf_encode(traj), n_waypoints=150)
     ax.plot(s, 1e3 * (path[:, 2] - HOLE_POSITION[2]), linewidth=0.8,
             color="0.55" if mode == "lift" else "tab:green")
-ax.plot([], [], color="0.55", label="lift corrections")
-ax.plot([], [], color="tab:green", label="slide corrections")
+ax.plot([], [], color="0.55", label="corrections that lift")
+ax.plot([], [], color="tab:green", label="lower paths")
 ax.plot(s, 1e3 * (mean[:, 2] - HOLE_POSITION[2]), "b:", linewidth=2.5,
         label="arithmetic mean")
 ax.plot(s, 1e3 * (barycenter[:, 2] - HOLE_POSITION[2]), "r-", linewidth=2.5,
@@ -104,12 +104,12 @@ print(f"corrections closer to the DBA average than to the mean: {closer} of {len
 
 # %%
 # The two averages represent different corrections. DBA, started from the
-# medoid (a correction with a low lift), converges to a low path and is close
-# to the sliding corrections and the low lifts; the high lifts are closer to
-# the arithmetic mean, a compromise that lies near none of them. The median
-# distance is lower for DBA: it represents the typical correction better,
-# which is the paper's finding for Figure 2. But where the demonstrations
-# spread over several strategies, no single average represents them all:
-# that is the multiple-modes problem, and
+# medoid, follows the majority of corrections that lift the peg alike: most
+# of them are closer to it than to the arithmetic mean, which is a compromise
+# between the raises and the lower paths. The lower paths are far from both,
+# so the median distances are close. This is the paper's finding for
+# Figure 2: DBA represents the typical correction better. But where the
+# demonstrations spread over several strategies, no single average
+# represents them all: that is the multiple-modes problem, and
 # :ref:`sphx_glr_auto_examples_plot_multimodal.py` gives such a class one
 # prototype per strategy.

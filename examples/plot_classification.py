@@ -84,15 +84,15 @@ for name, values in scores.items():
     print(f"{name}: accuracy {values.mean():.3f} +- {values.std():.3f}")
 
 # %%
-# On the simulated data the ranking of the paper (per-axis DTW 97-100 %, RBF
-# weights 72-75 %) does not hold: the RBF-weight measure, which compares the
-# orientations too, does better than Eq. 3, which compares positions only.
-# The confusion matrix shows why. The recorded frame is the flange, a peg
-# length above the tip: a rotation about the peg axis does not move it, so
-# ``x+10_y+10_rx0_ry0_rz-10`` and ``x+10_y+10_rx0_ry0_rz0`` start from the same
-# flange position, and a 10 degree tilt moves it by about 17 mm, so that the
-# flange of ``x+10_y0_rx0_ry-10_rz0`` starts a few millimetres from that of
-# ``x-10_y0_rx0_ry0_rz+10``. Eq. 3 confuses exactly these pairs.
-# :ref:`reproducing` discusses the difference from the paper, and QDTW
-# (``DBAPrototypeClassifier(metric="qdtw")``) adds the orientation to the DTW
-# alignment.
+# On the default simulated data the paper's ranking holds: per-axis DTW
+# (Eq. 3) classifies almost every correction correctly, the RBF-weight
+# measure about three in four. That is by construction: the default preset
+# of the simulator was calibrated to the paper's four accuracies (see
+# :ref:`model_card`). The confusion matrix shows where Eq. 3 still errs:
+# between neighbouring error positions, 10 mm apart, when a correction takes
+# one of the lower paths. On the ``adverse`` preset
+# (``load_peg_in_hole(preset="adverse")``), where two types start at the
+# same flange position and the lifts vary from 1 to 6 cm, the ranking turns
+# over; :ref:`reproducing` shows both, and QDTW
+# (``DBAPrototypeClassifier(metric="qdtw")``) adds the orientation to the
+# DTW alignment.

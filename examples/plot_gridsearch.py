@@ -76,12 +76,12 @@ fig.tight_layout()
 print(f"best parameters {search.best_params_}, accuracy {search.best_score_:.3f}")
 
 # %%
-# The number of kernels matters: with 5 or 10 kernels the RBF resampling of
-# prototypes and queries smooths away part of the motion that tells the types
-# apart, and 25 (the paper's choice) does better. A threshold only costs
-# accuracy: half the typical learned threshold rejects known corrections,
-# while the typical threshold and ``"auto"`` reject few or none. Accuracy on
-# known types can never reward a threshold, because rejecting a known
+# On these four types every number of kernels classifies all held-out
+# corrections without a threshold, so the search keeps the first candidate,
+# 5 kernels (the paper's 25 do as well here). A threshold only costs
+# accuracy: half the typical learned threshold rejects many known
+# corrections, while the typical threshold and ``"auto"`` reject a few.
+# Accuracy on known types can never reward a threshold, because rejecting a known
 # correction is always an error, so the best candidate has none or ties with
 # a loose one. Choose thresholds on data that contain error types held out of
 # training, as in :ref:`sphx_glr_auto_examples_plot_novelty.py`.

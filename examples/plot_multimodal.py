@@ -4,7 +4,7 @@ One error type, two correction strategies
 
 Human demonstrations of one error type can differ a lot: one operator lifts
 the peg over the hole, another slides it along the surface (the
-*multiple-modes problem* of the paper). One average cannot follow two equally
+*multiple-modes problem* of the paper). One average cannot follow two
 frequent strategies. With ``n_prototypes_per_class=2`` the classifier clusters
 each class's corrections by DTW k-means with DBA centroids and keeps one
 prototype per cluster.
@@ -19,12 +19,13 @@ from skpih.datasets import DEFAULT_RANDOM_STATE, make_peg_in_hole
 # %%
 # A class with two strategies
 # ---------------------------
-# The error type x = +10 mm, y = -10 mm, whose ten simulated corrections are
-# split evenly between lifting and sliding, and a second type so that the
-# classifier has two classes. Sampled at 25 Hz instead of 100 Hz to keep the
-# example fast; the strategies are the same.
+# The error type x = +10 mm, y = -10 mm of the simulator's ``adverse``
+# preset, whose ten corrections are split between lifting and sliding,
+# and a second type so that the classifier has two classes. Sampled at 25 Hz
+# instead of 100 Hz to keep the example fast; the strategies are the same.
 data = make_peg_in_hole(error_types=["x+10_y-10_rx0_ry0_rz0", "x-10_y-10_rx0_ry0_rz0"],
-                        sampling_rate=25.0, random_state=DEFAULT_RANDOM_STATE)
+                        sampling_rate=25.0, random_state=DEFAULT_RANDOM_STATE,
+                        preset="adverse")
 X, y = data.data, data.target
 modes = data.frame["mode"].to_numpy()
 bimodal = y == "x+10_y-10_rx0_ry0_rz0"
@@ -84,11 +85,11 @@ print(f"mean distance to the own class: one prototype {1e3 * d_one.mean():.1f} m
 
 # %%
 # With one prototype, the DBA average follows one of the lifts and stays far
-# from all five slides. With two, k-means separates the lifts from the slides
+# from all the slides. With two, k-means separates the lifts from the slides
 # (the agreement printed above) and each strategy gets its own average: the
 # slides are then almost on their prototype, and the mean distance of the
 # class's corrections to their nearest prototype drops sharply. The lifts
 # stay the farthest, because the operator lifts the peg to different heights,
 # which no single path matches; a lift that happened to lie close to the one
 # prototype can end up a little farther from the lift prototype, which
-# averages all five.
+# averages all of them.

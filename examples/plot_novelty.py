@@ -93,12 +93,12 @@ for metric, (scores, is_novel, flagged) in results.items():
 # The AUC says how well the distance separates new from known error types
 # over all thresholds; the two rates are those of the thresholds learned with
 # ``"auto"`` (the 95 % quantile of each class's leave-one-out distances, times
-# 1.5). QDTW separates better than Eq. 3 because it sees the orientation: a
-# held-out type with a tilt or a turn is far from every prototype (the group on
-# the right of its histogram), while a held-out type that differs from a known
-# one only in position lies among the known corrections. The learned
+# 1.5). On the default simulated data Eq. 3 separates better than QDTW: the
+# error types start at distinct positions, while QDTW, which weighs a radian
+# of orientation like a metre, is dominated by the hand's orientation wobble
+# (on the ``adverse`` preset it is the other way round). The learned
 # thresholds are cautious: they raise no or few false alarms, but detect only
-# part of the novel corrections, and under Eq. 3 hardly any. Operators correct
+# part of the novel corrections. Operators correct
 # one error in several ways, so the leave-one-out distances within a class
 # are wide, and so is a threshold built on them. Lower ``novelty_quantile``
 # or ``novelty_margin`` trade false alarms for detections; choose them on data

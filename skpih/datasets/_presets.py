@@ -214,15 +214,17 @@ PRESETS = MappingProxyType({
     "paper": SimulatorPreset(
         name="paper",
         error_types=_PAPER_TYPES,
-        # calibrated by benchmarks/calibrate_simulator.py (see the model card)
-        peg_length=0.2,
+        # peg_length, the spread of lift_height, the centre of
+        # low_lift_height and orientation_wobble: calibrated by
+        # benchmarks/calibrate_simulator.py (see the model card)
+        peg_length=0.15,
         strategy_probabilities={
             "upright": {"lift": 0.75, "low_lift": 0.25},
             "rotated": {"lift": 0.75, "low_lift": 0.25},
         },
         lift_height=(0.03, 0.04),
-        low_lift_height=(0.005, 0.015),
-        orientation_wobble=4.0,
+        low_lift_height=(0.02, 0.03),
+        orientation_wobble=1.5,
         description="consistent with the paper's database (the default)",
         **_COMMON,
     ),

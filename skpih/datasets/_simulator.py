@@ -32,6 +32,7 @@ correction strategies, raise heights, dwell, hand wobble and tremor, speeds)
 come from a preset (:data:`PRESETS`); keywords override them one by one.
 """
 
+import textwrap
 from numbers import Integral, Real
 
 import numpy as np
@@ -43,7 +44,6 @@ from .._validation import check_trajectory
 from ..quaternion import from_scipy_order, multiply
 from ._presets import (
     CORRECTION_MODES,
-    MODEL_PARAMETERS,
     PRESETS,
     SimulatorPreset,
     error_type_label,
@@ -394,9 +394,6 @@ def _strategies_text(probabilities):
 
 
 _DESCR = """\
-Simulated peg-in-hole exception database (preset {preset!r})
-----------------------------------------------------------
-
 Simulates the set-up of the paper's section 2.1 (Franka arm, 12 error types,
 corrections by kinesthetic teaching, 100 Hz). The data are SIMULATED; the real
 database is Zenodo doi 10.5281/zenodo.7568592.
@@ -412,8 +409,8 @@ Per error type: one error trajectory (the robot's programmed approach from the
 tip {start} m above the hole to the error pose; minimum-jerk, no tremor) and
 {n} correction trajectories (error pose -> goal). Corrections: blended
 minimum-jerk submovements between via poses (position: 10s^3-15s^4+6s^5,
-orientation: slerp with the same profile), total duration {p.duration[0]}-
-{p.duration[1]} s, holding still {p.dwell[0]}-{p.dwell[1]} s at both ends
+orientation: slerp with the same profile), total duration
+{p.duration[0]}-{p.duration[1]} s, holding still {p.dwell[0]}-{p.dwell[1]} s at both ends
 (point accumulation), smooth hand tremor ({tremor_mm[0]:.2g}-{tremor_mm[1]:.2g} mm,
 {p.orientation_tremor[0]}-{p.orientation_tremor[1]} deg RMS, 0.2-2 Hz), an
 orientation wobble of the hand during the motion ({p.orientation_wobble} deg
@@ -426,6 +423,14 @@ Fields: data (list of (n_i, 7) arrays), target (labels), error_trajectories
 (dict label -> (n, 7) array), error_types (offsets per label), frame (label,
 mode, duration_s, n_samples per correction), goal_pose, sampling_rate, preset.
 """
+
+
+def _describe(title, text):
+    """``DESCR``: the title, underlined, then the paragraphs of ``text``
+    filled to 78 columns."""
+    paragraphs = [" ".join(p.split()) for p in text.strip().split("\n\n")]
+    body = "\n\n".join(textwrap.fill(p, 78) for p in paragraphs)
+    return f"{title}\n{'-' * len(title)}\n\n{body}\n"
 
 
 def make_peg_in_hole(
@@ -471,7 +476,7 @@ def make_peg_in_hole(
         Samples per second (>= 1 Hz).
     peg_length : float, default=None
         Distance from the recorded flange frame to the peg tip (m, > 0).
-        Preset: 0.2 (``"paper"``), 0.1 (``"adverse"``).
+        Preset: 0.15 (``"paper"``), 0.1 (``"adverse"``).
     random_state : int, numpy.random.Generator or None, default=None
         Seed of the randomness (numpy's PCG64); an int gives identical data
         on every run.
@@ -491,12 +496,12 @@ def make_peg_in_hole(
         (``"paper"``), (0.01, 0.06) (``"adverse"``).
     low_lift_height : (float, float), default=None
         Range of the raise of the ``low_lift`` strategy, the lower paths (m).
-        Preset: (0.005, 0.015).
+        Preset: (0.02, 0.03) (``"paper"``; unused by ``"adverse"``).
     dwell : (float, float), default=None
         Range of the holding still at each end (s). Preset: (0.3, 1.0).
     orientation_wobble : float, default=None
         Standard deviation (deg) of the components of the hand's orientation
-        wobble during the motion (0 turns it off). Preset: 4.0 (``"paper"``),
+        wobble during the motion (0 turns it off). Preset: 1.5 (``"paper"``),
         0.0 (``"adverse"``).
     position_tremor : (float, float), default=None
         Range of the RMS positional tremor per axis (m). Preset: (1e-4, 3e-4).
@@ -564,7 +569,8 @@ def make_peg_in_hole(
             rows.append((label, mode, (traj.shape[0] - 1) / sampling_rate,
                          traj.shape[0]))
     frame = pd.DataFrame(rows, columns=["label", "mode", "duration_s", "n_samples"])
-    descr = _DESCR.format(
+    title = f"Simulated peg-in-hole exception database (preset {params.name!r})"
+    descr = _describe(title, _DESCR.format(
         preset=params.name, p=params, hole=HOLE_POSITION, goal_q=GOAL_QUATERNION,
         depth=INSERTION_DEPTH, start=START_HEIGHT, n=n_corrections,
         rate=sampling_rate,
@@ -572,7 +578,7 @@ def make_peg_in_hole(
         strategies=_strategies_text(params.strategy_probabilities),
         lift_cm=tuple(100 * v for v in params.lift_height),
         low_cm=tuple(100 * v for v in params.low_lift_height),
-    )
+    ))
     return Bunch(
         data=data,
         target=np.array(target, dtype=str),
