@@ -10,7 +10,13 @@ internal form:
 * for poses (7 channels), the quaternion stored scalar first
   ``(qw, qx, qy, qz)`` in channels 3 to 6, normalised to unit length and with
   signs made continuous along the trajectory (the dot product of consecutive
-  quaternions is non-negative).
+  quaternions is non-negative). Quaternions of any finite magnitude are
+  normalised without overflow (scaled before squaring).
+
+Values that distances square (positions, generic channels) must not exceed
+``MAX_ABS_VALUE`` (1e100) in magnitude: beyond it, sums of squared
+differences could overflow float64, so no result could be trusted to be
+finite. Such data are refused with a ``ValueError`` naming the trajectory.
 
 Accepted inputs for a set of trajectories:
 
@@ -32,6 +38,7 @@ __all__ = [
     "QUATERNION_ORDERS",
     "POSITION",
     "QUATERNION",
+    "MAX_ABS_VALUE",
     "check_trajectories",
     "check_trajectory",
     "resolve_layout",
@@ -52,7 +59,15 @@ POSITION = slice(0, 3)
 #: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
 QUATERNION = slice(3, 7)
 
+#: Largest absolute value accepted in a position or generic channel: the
+#: squared differences that the distances sum along an alignment stay far
+#: from float64's overflow (about 1.8e308) for any size of data that fits
+#: in memory. Quaternion channels are exempt: they are normalised.
+MAX_ABS_VALUE = 1e100
+
 _QUAT_NORM_EPS = 1e-12
+# magnitudes whose squares neither overflow nor underflow in a 4-norm
+_DIRECT_NORM_RANGE = (1e-150, 1e150)
 
 
 def resolve_layout(n_channels, layout="auto"):
@@ -230,9 +245,30 @@ def _strip_end_padding(arr, what):
     return np.ascontiguousarray(arr[:end])
 
 
+def _quaternion_norms(q):
+    """Euclidean norms of the rows of ``q``, without overflow or underflow.
+
+    Rows whose largest magnitude lies outside ``[1e-150, 1e150]`` are divided
+    by it before squaring (so ``1e300 * q`` has the norm ``1e300 * |q|``);
+    the others are computed directly, bit-identical to ``np.linalg.norm``.
+    """
+    scale = np.abs(q).max(axis=1)
+    norms = np.zeros(q.shape[0])
+    low, high = _DIRECT_NORM_RANGE
+    plain = (scale >= low) & (scale <= high)
+    norms[plain] = np.linalg.norm(q[plain], axis=1)
+    scaled = ~plain & (scale > 0)
+    if scaled.any():
+        s = scale[scaled]
+        norms[scaled] = s * np.linalg.norm(q[scaled] / s[:, None], axis=1)
+    return norms
+
+
 def _normalise_quaternions(traj, what):
+    """Normalise the quaternion channels of ``traj`` in place and make their
+    signs continuous; ``traj`` must be an array the caller owns."""
     q = traj[:, QUATERNION]
-    norms = np.linalg.norm(q, axis=1)
+    norms = _quaternion_norms(q)
     bad = np.flatnonzero(norms < _QUAT_NORM_EPS)
     if bad.size:
         raise ValueError(
@@ -251,9 +287,29 @@ def _normalise_quaternions(traj, what):
     return traj
 
 
+def _check_magnitude(traj, layout, what):
+    """Refuse values above ``MAX_ABS_VALUE`` in the channels that distances
+    square (all but the quaternion of a pose, which is normalised)."""
+    values = traj[:, POSITION] if layout == "pose" else traj
+    if max(float(values.max()), -float(values.min())) <= MAX_ABS_VALUE:
+        return
+    i, c = np.argwhere(np.abs(values) > MAX_ABS_VALUE)[0]
+    raise ValueError(
+        f"{what} has the value {float(values[i, c])!r} at sample {int(i)}, "
+        f"channel {int(c)}: absolute values above {MAX_ABS_VALUE:g} are "
+        "refused, because the squared differences that distances sum along "
+        "an alignment could overflow float64 (rescale the data, e.g. to "
+        "metres)."
+    )
+
+
 def _finish(traj, layout, quaternion_order, what):
+    """The internal form of ``traj``, an array the caller owns: modified in
+    place (the quaternion reordered scalar first and normalised)."""
+    _check_magnitude(traj, layout, what)
     if layout == "pose":
-        traj = to_internal_order(traj, quaternion_order)
+        if quaternion_order == "xyzw":
+            traj[:, QUATERNION] = traj[:, [6, 3, 4, 5]]
         traj = _normalise_quaternions(traj, what)
     return np.ascontiguousarray(traj, dtype=np.float64)
 
@@ -297,8 +353,9 @@ def check_trajectories(
     ------
     ValueError
         If the set is empty, a trajectory is empty or has NaN/inf inside,
-        channel counts differ, data are ragged or a quaternion has zero norm.
-        The message names the trajectory index.
+        channel counts differ, data are ragged, a quaternion has zero norm
+        or a position (generic) value exceeds ``MAX_ABS_VALUE`` (1e100) in
+        magnitude. The message names the trajectory index.
     TypeError
         If the data are not numeric.
 
@@ -452,8 +509,10 @@ def check_window(window, n, m, name="window"):
     Parameters
     ----------
     window : None, int or float
-        ``None``: no constraint. An int >= 0: the radius in samples. A float
-        in [0, 1]: a fraction of the longer length.
+        ``None``: no constraint. An int >= 0: the radius in samples; a radius
+        of at least the longer length constrains nothing and is clipped to
+        that length (any int is accepted, however large). A float in
+        [0, 1]: a fraction of the longer length.
     n, m : int
         Lengths of the two series.
     name : str, default="window"
@@ -471,6 +530,8 @@ def check_window(window, n, m, name="window"):
     --------
     >>> check_window(None, 10, 12), check_window(0, 10, 12), check_window(0.5, 10, 12)
     (-1, 0, 6)
+    >>> check_window(2**70, 10, 12)
+    12
     """
     if window is None:
         return -1
@@ -479,7 +540,9 @@ def check_window(window, n, m, name="window"):
     if isinstance(window, Integral):
         if window < 0:
             raise ValueError(f"{name} must be >= 0, got {window}.")
-        radius = int(window)
+        # a radius of the longer length already constrains nothing: clip
+        # larger ones to it, so that any int fits the kernels' int64
+        radius = min(int(window), max(int(n), int(m)))
     elif isinstance(window, Real):
         window = float(window)
         if not 0.0 <= window <= 1.0 or not np.isfinite(window):

@@ -250,3 +250,62 @@ def test_metrics_validate_n_jobs(n_jobs, exc):
         cdist_dtw(X, n_jobs=n_jobs)
     with pytest.raises(exc, match="n_jobs"):
         nearest_prototypes(X, X, n_jobs=n_jobs)
+
+
+def test_window_larger_than_any_length_is_clipped_to_the_longer_length():
+    for window in (12, 13, 2**63, 2**70, np.uint64(2**64 - 1)):
+        assert check_window(window, 10, 12) == 12
+        assert check_window(window, 12, 10) == 12
+    assert check_window(11, 10, 12) == 11
+
+
+@pytest.mark.parametrize("scale", [1e-6, 1e160, 1e300, 1.7e308])
+def test_quaternions_of_any_finite_magnitude_are_normalised(scale):
+    rng = np.random.default_rng(3)
+    p = _pose(6, rng)
+    big = p.copy()
+    big[:, 3:] *= scale
+    with np.errstate(all="raise"):  # no overflow, underflow or 0/0 on the way
+        out, _ = check_trajectories([big])
+    expected, _ = check_trajectories([p])
+    np.testing.assert_allclose(out[0], expected[0], rtol=0, atol=4e-16)
+    np.testing.assert_allclose(np.linalg.norm(out[0][:, 3:], axis=1), 1.0,
+                               rtol=0, atol=4e-16)
+
+
+def test_tiny_quaternion_is_still_a_zero_norm_quaternion():
+    p = _pose(3, np.random.default_rng(4))
+    p[1, 3:] = [1e-200, 0.0, -1e-200, 0.0]
+    with pytest.raises(ValueError, match="zero-norm quaternion at sample 1"):
+        check_trajectories([p])
+
+
+def test_unit_quaternions_stay_bit_identical():
+    p = _pose(50, np.random.default_rng(5))
+    out, _ = check_trajectories([p])
+    np.testing.assert_array_equal(np.abs(out[0][:, 3:]), np.abs(p[:, 3:]))
+
+
+@pytest.mark.parametrize("layout, channel", [("pose", 2), ("position", 0), ("generic", 4)])
+def test_values_whose_squares_could_overflow_are_refused(layout, channel):
+    from skpih._validation import MAX_ABS_VALUE
+
+    rng = np.random.default_rng(6)
+    width = {"pose": 7, "position": 3, "generic": 5}[layout]
+    x = _pose(5, rng)[:, :width] if layout != "generic" else rng.normal(size=(5, 5))
+    accepted = x.copy()
+    accepted[3, channel] = -MAX_ABS_VALUE
+    check_trajectories([x, accepted], layout=layout)
+    refused = x.copy()
+    refused[3, channel] = np.nextafter(-MAX_ABS_VALUE, -np.inf)
+    with pytest.raises(ValueError, match=f"X\\[1\\] has the value .* at sample 3, "
+                                         f"channel {channel}: absolute values above"):
+        check_trajectories([x, refused], layout=layout)
+    with pytest.raises(ValueError, match="a has the value"):
+        check_trajectory(refused, layout=layout)
+
+
+def test_huge_quaternion_components_are_not_refused_as_large_values():
+    p = _pose(4, np.random.default_rng(7))
+    p[:, 3:] *= 1e300
+    check_trajectory(p)

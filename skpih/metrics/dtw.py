@@ -138,9 +138,10 @@ def _radius_table(window, x_lengths, y_lengths):
     ux, x_ids = np.unique(x_lengths, return_inverse=True)
     uy, y_ids = np.unique(y_lengths, return_inverse=True)
     if window is None or not isinstance(window, float):
-        # the radius does not depend on the lengths (check_window validates)
+        # one radius for all pairs (check_window validates); clipped to the
+        # longest lengths it leaves every pair as unconstrained as unclipped
         table = np.full((ux.size, uy.size),
-                        check_window(window, int(ux[0]), int(uy[0])),
+                        check_window(window, int(ux[-1]), int(uy[-1])),
                         dtype=np.int64)
     else:
         table = np.array([[check_window(window, int(n), int(m)) for m in uy]
