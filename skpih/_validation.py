@@ -68,6 +68,8 @@ MAX_ABS_VALUE = 1e100
 _QUAT_NORM_EPS = 1e-12
 # magnitudes whose squares neither overflow nor underflow in a 4-norm
 _DIRECT_NORM_RANGE = (1e-150, 1e150)
+# rows per block of the quaternion normalisation (bounds its temporaries)
+_ROWS_PER_BLOCK = 1 << 16
 
 
 def resolve_layout(n_channels, layout="auto"):
@@ -253,9 +255,11 @@ def _quaternion_norms(q):
     the others are computed directly, bit-identical to ``np.linalg.norm``.
     """
     scale = np.abs(q).max(axis=1)
-    norms = np.zeros(q.shape[0])
     low, high = _DIRECT_NORM_RANGE
     plain = (scale >= low) & (scale <= high)
+    if plain.all():
+        return np.linalg.norm(q, axis=1)
+    norms = np.zeros(q.shape[0])
     norms[plain] = np.linalg.norm(q[plain], axis=1)
     scaled = ~plain & (scale > 0)
     if scaled.any():
@@ -266,24 +270,33 @@ def _quaternion_norms(q):
 
 def _normalise_quaternions(traj, what):
     """Normalise the quaternion channels of ``traj`` in place and make their
-    signs continuous; ``traj`` must be an array the caller owns."""
-    q = traj[:, QUATERNION]
-    norms = _quaternion_norms(q)
-    bad = np.flatnonzero(norms < _QUAT_NORM_EPS)
-    if bad.size:
-        raise ValueError(
-            f"{what} has a zero-norm quaternion at sample {int(bad[0])}."
-        )
-    # leave already-unit quaternions bit-identical, so conversion is idempotent
-    norms = np.where(np.abs(norms - 1.0) <= 4 * np.finfo(np.float64).eps, 1.0, norms)
-    q = q / norms[:, None]
-    # sign continuity: flip every quaternion whose dot product with its
-    # predecessor (after that one's own flip) is negative
-    if q.shape[0] > 1:
-        dots = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
-        flips = np.concatenate(([1.0], np.where(np.cumsum(dots) % 2, -1.0, 1.0)))
-        q = q * flips[:, None]
-    traj[:, QUATERNION] = q
+    signs continuous; ``traj`` must be an array the caller owns.
+
+    Works in blocks of rows, so that its temporaries stay small for long
+    trajectories; the result does not depend on the block size.
+    """
+    parity, last = False, None
+    for start in range(0, traj.shape[0], _ROWS_PER_BLOCK):
+        q = traj[start:start + _ROWS_PER_BLOCK, QUATERNION]
+        norms = _quaternion_norms(q)
+        bad = np.flatnonzero(norms < _QUAT_NORM_EPS)
+        if bad.size:
+            raise ValueError(
+                f"{what} has a zero-norm quaternion at sample {start + int(bad[0])}."
+            )
+        # leave already-unit quaternions bit-identical: conversion is idempotent
+        norms[np.abs(norms - 1.0) <= 4 * np.finfo(np.float64).eps] = 1.0
+        q = q / norms[:, None]
+        # sign continuity: flip every quaternion whose dot product with its
+        # (unflipped) predecessor is negative an odd number of times so far
+        negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+        if last is not None:
+            parity ^= bool(np.dot(q[0], last) < 0)
+        last = q[-1].copy()
+        flips = np.concatenate(([parity], parity ^ (np.cumsum(negative) % 2 == 1)))
+        parity = bool(flips[-1])
+        q[flips] *= -1.0
+        traj[start:start + _ROWS_PER_BLOCK, QUATERNION] = q
     return traj
 
 
@@ -457,7 +470,8 @@ def check_trajectories(
     return out, resolved
 
 
-def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
+def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
+                     copy=True):
     """Validate one trajectory and convert it to the internal form.
 
     Parameters
@@ -471,6 +485,10 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
         Order of the quaternion components of pose data.
     name : str, default="a"
         Name of the argument, used in error messages.
+    copy : bool, default=True
+        If False and ``a`` is a C-contiguous float64 array, it is converted
+        in place (quaternion reordered and normalised) and returned, saving a
+        copy; for arrays the caller owns and does not need again.
 
     Returns
     -------
@@ -484,7 +502,11 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
     ((3, 1), 'generic')
     """
     _check_quaternion_order(quaternion_order)
-    arr = _as_float_array(a, name)
+    if (not copy and isinstance(a, np.ndarray) and a.dtype == np.float64
+            and a.flags.c_contiguous and a.flags.writeable):
+        arr = a
+    else:
+        arr = _as_float_array(a, name)
     if arr.ndim == 0:
         raise ValueError(f"{name} must be a trajectory, got a scalar.")
     if arr.ndim == 1:

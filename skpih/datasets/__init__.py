@@ -7,7 +7,8 @@
   :func:`from_dataframe` converts long-format pandas data.
 """
 
-from ._io import from_dataframe, load_trajectory_directory, save_trajectory_directory
+from ._frames import from_dataframe
+from ._readers import load_trajectory_directory
 from ._simulator import (
     CORRECTION_MODES,
     DEFAULT_RANDOM_STATE,
@@ -20,6 +21,7 @@ from ._simulator import (
     load_peg_in_hole,
     make_peg_in_hole,
 )
+from ._writers import save_trajectory_directory
 
 __all__ = [
     "CORRECTION_MODES",

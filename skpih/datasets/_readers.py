@@ -1,0 +1,300 @@
+"""Readers of a user's recorded trajectory database.
+
+On-disk format (a directory)
+----------------------------
+``manifest.csv``
+    A CSV file with the header ``file,label,kind`` (extra columns are
+    ignored) and one row per trajectory: ``file`` is the trajectory file's
+    path relative to the directory, ``label`` its error type, ``kind`` either
+    ``error`` (the robot's error trajectory of that type, at most one per
+    label) or ``correction`` (a demonstrated correction). Whitespace around
+    the cells is ignored.
+Trajectory files, by extension:
+    ``.csv``: header ``t,x,y,z,qw,qx,qy,qz`` (any order, extra columns
+    ignored; other names through ``columns``), one sample per line.
+    ``.npy``: a numeric array ``(n, 8)`` with the columns
+    ``t, x, y, z, qw, qx, qy, qz``, or ``(n, 7)`` without the time column.
+    ``.npz``: the arrays ``t`` ``(n,)`` and ``pose`` ``(n, 7)``
+    (``x, y, z, qw, qx, qy, qz``). Arrays are read with
+    ``allow_pickle=False``; quaternions on disk are always scalar first.
+
+Positions are in metres; time stamps in seconds and strictly increasing.
+CSV files are UTF-8 (a byte order mark is accepted) and end with a line end
+(a file cut short is refused); number cells are parsed strictly (see
+:mod:`._parsing`: plain decimal numbers only, no NaN or inf). Every manifest
+entry must resolve (following symbolic links) inside the directory, and no
+file may be listed twice under any spelling or link; this is checked before
+any trajectory file is read. Trajectory-format files the manifest does not
+list are an error by default (a lost manifest row). Every problem raises an
+error naming the file; nothing is skipped silently.
+"""
+
+import math
+import warnings
+import zipfile
+import zlib
+
+import numpy as np
+import pandas as pd
+from sklearn.utils import Bunch
+
+from .._validation import QUATERNION_ORDERS, check_trajectory, to_user_order
+from ._manifest import (
+    MANIFEST,
+    TRAJECTORY_COLUMNS,
+    check_path,
+    read_manifest,
+    resolve_inside,
+    resolve_entries,
+    unlisted_files,
+)
+from ._parsing import read_number_table
+
+__all__ = ["load_trajectory_directory"]
+
+_UNLISTED = ("raise", "warn", "ignore")
+_ARRAY_ERRORS = (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError)
+
+
+def read_csv_trajectory(path, columns, where):
+    """Time stamps and poses of a CSV trajectory file (columns by name)."""
+    names = [columns.get(name, name) for name in TRAJECTORY_COLUMNS]
+    t, pose = read_number_table(path, names, where, widths=(1, 7))
+    return t[:, 0], pose, "line", 2
+
+
+def numeric_array(obj, what, where):
+    if not isinstance(obj, np.ndarray) or obj.dtype.kind not in "biuf":
+        kind = getattr(obj, "dtype", type(obj).__name__)
+        raise ValueError(f"{where}: {what} must be a numeric array, got {kind}.")
+    arr = np.asarray(obj, dtype=np.float64)
+    bad = np.argwhere(~np.isfinite(arr))
+    if bad.size:
+        raise ValueError(f"{where}: {what} has a NaN or inf value at index {tuple(bad[0])}.")
+    return arr
+
+
+def read_npy_trajectory(path, where):
+    try:
+        loaded = np.load(path, allow_pickle=False)
+    except _ARRAY_ERRORS as exc:
+        raise ValueError(f"{where}: cannot read the .npy file ({exc}).") from None
+    if not isinstance(loaded, np.ndarray):
+        loaded.close()
+        raise ValueError(f"{where}: the file is an .npz archive, not an .npy array.")
+    arr = numeric_array(loaded, "the array", where)
+    if arr.ndim != 2 or arr.shape[1] not in (7, 8) or arr.shape[0] == 0:
+        raise ValueError(
+            f"{where}: the array must have shape (n, 8) (t, x, y, z, qw, qx, "
+            f"qy, qz) or (n, 7) (no time) with n >= 1, got {arr.shape}."
+        )
+    if arr.shape[1] == 7:
+        return None, arr, "sample", 0
+    return arr[:, 0], arr[:, 1:], "sample", 0
+
+
+def read_npz_trajectory(path, where):
+    try:
+        archive = np.load(path, allow_pickle=False)
+    except _ARRAY_ERRORS as exc:
+        raise ValueError(f"{where}: cannot read the .npz file ({exc}).") from None
+    if not isinstance(archive, np.lib.npyio.NpzFile):
+        raise ValueError(f"{where}: the file holds a single array, not an .npz archive.")
+    try:
+        with archive:
+            missing = [key for key in ("t", "pose") if key not in archive.files]
+            if missing:
+                raise ValueError(
+                    f"missing array(s) {', '.join(map(repr, missing))}; the "
+                    f"archive holds {archive.files}"
+                )
+            t_raw, pose_raw = archive["t"], archive["pose"]
+    except _ARRAY_ERRORS as exc:
+        raise ValueError(f"{where}: cannot read the .npz file ({exc}).") from None
+    t = numeric_array(t_raw, "array 't'", where)
+    pose = numeric_array(pose_raw, "array 'pose'", where)
+    if pose.ndim != 2 or pose.shape[1] != 7 or pose.shape[0] == 0:
+        raise ValueError(
+            f"{where}: array 'pose' must have shape (n, 7) with n >= 1, got {pose.shape}."
+        )
+    if t.shape != (pose.shape[0],):
+        raise ValueError(
+            f"{where}: array 't' must have shape ({pose.shape[0]},) to match "
+            f"'pose', got {t.shape}."
+        )
+    return t, pose, "sample", 0
+
+
+def check_times(t, unit, first, where):
+    steps = np.diff(t)
+    if steps.size and not (steps > 0).all():
+        k = int(np.flatnonzero(steps <= 0)[0])
+        problem = "duplicate time stamp" if steps[k] == 0 else "time goes backwards"
+        raise ValueError(
+            f"{where}: {problem} at {unit} {k + 1 + first} (t = {float(t[k])!r} "
+            f"then {float(t[k + 1])!r}); time stamps must be strictly increasing."
+        )
+
+
+def check_columns(columns):
+    if columns is None:
+        return {}
+    if not isinstance(columns, dict):
+        raise TypeError(
+            f"columns must be None or a dict {{canonical name: column name}}, "
+            f"got {type(columns).__name__}."
+        )
+    unknown = [key for key in columns if key not in TRAJECTORY_COLUMNS]
+    if unknown:
+        raise ValueError(
+            f"columns has unknown canonical name(s) {unknown}; known: "
+            f"{TRAJECTORY_COLUMNS}."
+        )
+    bad = [key for key, value in columns.items() if not isinstance(value, str)]
+    if bad:
+        raise TypeError(f"columns must map to column names (str); {bad} do not.")
+    return dict(columns)
+
+
+def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
+                              unlisted="raise"):
+    """Load a recorded trajectory database from a directory.
+
+    The format is described in the module documentation: a ``manifest.csv``
+    (``file, label, kind``) and one ``.csv``, ``.npy`` or ``.npz`` file per
+    trajectory. Every manifest entry is checked to lie inside ``path``, and
+    to name a file no other entry names, before any trajectory file is
+    opened; every trajectory goes through the package's input converter
+    (unit, sign-continuous quaternions).
+
+    CSV cells are parsed strictly: plain decimal numbers (``-1.25``,
+    ``3e-2``, spaces around allowed), nothing else - no ``nan``, ``inf``,
+    ``1_5`` or ``0x10``. Large CSV files are read by pandas straight into
+    float64: the memory added while loading is at most about twice the
+    file's size.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The directory.
+    columns : dict, default=None
+        Column names of the CSV files for some canonical names, e.g.
+        ``{"t": "time", "qw": "rot_w"}``; unnamed canonical columns keep
+        their names (``t, x, y, z, qw, qx, qy, qz``).
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Order of the quaternion components in the returned arrays (files
+        are read by column name, or scalar first for arrays).
+    unlisted : {"raise", "warn", "ignore"}, default="raise"
+        What to do with ``.csv``/``.npy``/``.npz`` files in the directory
+        (or its subdirectories) that the manifest does not list - a sign of
+        a missing manifest row. Use ``"ignore"`` if the directory also holds
+        other data (e.g. force recordings).
+
+    Returns
+    -------
+    data : sklearn.utils.Bunch
+        ``data``: list of ``(n_i, 7)`` correction trajectories in manifest
+        order; ``target``: array of their labels (str); ``times``: list of
+        their time stamps (``None`` for an ``(n, 7)`` ``.npy`` file);
+        ``error_trajectories``: dict label -> ``(n, 7)`` array;
+        ``frame``: DataFrame, one row per correction (``file, label,
+        n_samples, duration_s``); ``DESCR``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the directory, its manifest or a listed file does not exist.
+    ValueError
+        For any malformed content; the message names the file and the
+        problem (missing column, a cell that is not a plain number - with
+        its line and column -, non-increasing time, wrong kind, empty file,
+        entry outside the directory, two manifest lines naming one file -
+        with both lines -, ...).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from skpih.datasets import load_trajectory_directory, save_trajectory_directory
+    >>> pose = np.tile([0.4, 0.0, 0.2, 1.0, 0.0, 0.0, 0.0], (5, 1))
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     _ = save_trajectory_directory(tmp, [pose, pose[:3]], ["a", "b"])
+    ...     db = load_trajectory_directory(tmp)
+    >>> [t.shape for t in db.data], db.target.tolist(), float(db.times[0][-1])
+    ([(5, 7), (3, 7)], ['a', 'b'], 0.04)
+    """
+    root = check_path(path)
+    columns = check_columns(columns)
+    if quaternion_order not in QUATERNION_ORDERS:
+        raise ValueError(
+            f"quaternion_order must be one of {QUATERNION_ORDERS}, got {quaternion_order!r}."
+        )
+    if unlisted not in _UNLISTED:
+        raise ValueError(f"unlisted must be one of {_UNLISTED}, got {unlisted!r}.")
+    if not root.is_dir():
+        raise FileNotFoundError(f"path {str(root)!r} is not an existing directory.")
+    manifest_where = f"manifest {str(root / MANIFEST)!r}"
+    if not (root / MANIFEST).exists():
+        raise FileNotFoundError(
+            f"{manifest_where} does not exist: a trajectory directory needs a "
+            f"{MANIFEST} with the columns file, label, kind."
+        )
+    resolve_inside(root.resolve(), MANIFEST, manifest_where)
+    entries = read_manifest(root, manifest_where)
+    targets = resolve_entries(root, entries, manifest_where)
+    if unlisted != "ignore":
+        extra = unlisted_files(root, {target for target, _ in targets})
+        if extra:
+            message = (
+                f"{manifest_where}: the directory holds trajectory file(s) the "
+                f"manifest does not list: {', '.join(map(repr, extra))} (a "
+                "missing manifest row? pass unlisted='ignore' to allow them)."
+            )
+            if unlisted == "raise":
+                raise ValueError(message)
+            warnings.warn(message, UserWarning, stacklevel=2)
+    data, target_labels, times, rows, errors, error_files = [], [], [], [], {}, {}
+    for (lineno, file, label, kind), (target, suffix) in zip(entries, targets):
+        where = f"trajectory file {file!r} in {str(root)!r}"
+        if suffix == "csv":
+            t, pose, unit, first = read_csv_trajectory(target, columns, where)
+        elif suffix == "npy":
+            t, pose, unit, first = read_npy_trajectory(target, where)
+        else:
+            t, pose, unit, first = read_npz_trajectory(target, where)
+        if t is not None:
+            check_times(t, unit, first, where)
+        pose, _ = check_trajectory(pose, layout="pose", name=where, copy=False)
+        if quaternion_order != "wxyz":
+            pose = to_user_order(pose, quaternion_order)
+        if kind == "error":
+            if label in errors:
+                raise ValueError(
+                    f"{manifest_where}: label {label!r} has two error "
+                    f"trajectories ({error_files[label]!r} and {file!r}); at "
+                    "most one per label."
+                )
+            errors[label], error_files[label] = pose, file
+            continue
+        data.append(pose)
+        target_labels.append(label)
+        times.append(t)
+        rows.append((file, label, pose.shape[0],
+                     float(t[-1] - t[0]) if t is not None else math.nan))
+    if not data:
+        raise ValueError(f"{manifest_where}: the manifest lists no correction trajectory.")
+    return Bunch(
+        data=data,
+        target=np.array(target_labels, dtype=str),
+        times=times,
+        error_trajectories=errors,
+        frame=pd.DataFrame(rows, columns=["file", "label", "n_samples", "duration_s"]),
+        DESCR=(
+            f"Recorded trajectory database read from {str(root)!r}: "
+            f"{len(data)} corrections of {len(set(target_labels))} error "
+            f"types, {len(errors)} error trajectories. Poses x, y, z, then "
+            f"the quaternion in {quaternion_order!r} order."
+        ),
+    )
+
+
