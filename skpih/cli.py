@@ -4,12 +4,28 @@
 [--train-size K] [--seed S] [--out DIR] [--jobs J]`` runs the paper's experiment
 (:func:`skpih.experiments.reproduce`), prints its tables and writes them and
 Figure 2 to ``--out``.
+
+Every argument is checked before any computation: the data are loaded and
+``--train-size`` checked against their smallest error type, ``--out`` must be
+writable, ``--repeats`` must fit in memory, and ``--jobs`` is clipped to the
+CPUs available (with a notice). A user error prints one line and exits with
+status 2; an interrupt (Ctrl-C) prints one line and exits with status 130.
 """
 
 import argparse
+import os
 import sys
 
 __all__ = ["main", "build_parser"]
+
+#: numpy's RandomState accepts seeds 0 .. 2**32 - 1.
+_SEED_MAX = 2**32 - 1
+# Bookkeeping memory of one repeat before any result (splits, task lists,
+# classifier clones, result rows), per configuration: measured 12.5 KiB with
+# the 120 default trajectories (75 KiB for the 6 configurations), plus an
+# index per trajectory; doubled as a margin.
+_REPEAT_BYTES_PER_CONFIGURATION = 2 * 12_800
+_REPEAT_BYTES_PER_TRAJECTORY = 2 * 16
 
 
 def _positive_int(text):
@@ -27,6 +43,15 @@ def _int(text):
         return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}")
+
+
+def _seed(text):
+    value = _int(text)
+    if not 0 <= value <= _SEED_MAX:
+        raise argparse.ArgumentTypeError(
+            f"must be an integer from 0 to 2**32 - 1 = {_SEED_MAX}, got {value}"
+        )
+    return value
 
 
 def _jobs(text):
@@ -90,55 +115,152 @@ def build_parser():
                            help="training corrections per error type, the "
                                 "rest are test corrections (default 7, as "
                                 "the paper's 7/3 split)")
-    reproduce.add_argument("--seed", metavar="S", type=_int, default=0,
-                           help="random seed (default 0)")
+    reproduce.add_argument("--seed", metavar="S", type=_seed, default=0,
+                           help="random seed, 0 to 2**32 - 1 (default 0)")
     reproduce.add_argument("--out", metavar="DIR", default="skpih-results",
                            help="output directory (default ./skpih-results)")
     reproduce.add_argument("--jobs", metavar="J", type=_jobs, default=-1,
                            help="parallel worker threads (default -1 = all "
-                                "cores; 1 = serial)")
+                                "cores; 1 = serial; more than the CPUs "
+                                "available is clipped to them)")
     return parser
 
 
-def _reproduce(args):
-    import matplotlib
+class _UserError(Exception):
+    """A problem with the command's arguments: one line, exit status 2."""
 
-    matplotlib.use("Agg")  # files only, never a window
-    from .experiments import format_markdown, reproduce
 
+def _error(message):
+    print(f"skpih reproduce: error: {str(message).replace(chr(10), ' ')}",
+          file=sys.stderr)
+
+
+def _available_cpus():
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def _bounded_jobs(jobs):
+    """``--jobs``, clipped to the CPUs available (more threads only compete)."""
+    cpus = _available_cpus()
+    if jobs > cpus:
+        print(f"skpih reproduce: --jobs {jobs} is more than the {cpus} CPUs "
+              f"available; using {cpus}.", file=sys.stderr)
+        return cpus
+    return jobs
+
+
+def _available_memory():
+    """Bytes of memory available to a new allocation, or None if unknown."""
+    try:
+        with open("/proc/meminfo") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:  # pragma: no cover - not Linux
+        pass
+    try:  # pragma: no cover - not Linux
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover
+        return None
+
+
+def _format_bytes(n):
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if n < 1024 or unit == "PiB":
+            return f"{n:.1f} {unit}" if unit != "B" else f"{n} B"
+        n /= 1024
+
+
+def _check_repeats(repeats, n_trajectories, n_configurations):
+    """Refuse a ``--repeats`` whose bookkeeping alone would not fit in memory."""
+    needed = repeats * n_configurations * (
+        _REPEAT_BYTES_PER_CONFIGURATION
+        + _REPEAT_BYTES_PER_TRAJECTORY * n_trajectories)
+    available = _available_memory()
+    if available is not None and needed > available:
+        raise _UserError(
+            f"--repeats {repeats} needs about {_format_bytes(needed)} of memory "
+            f"for its splits and tasks alone, but {_format_bytes(available)} "
+            "are available; use fewer repeats."
+        )
+
+
+def _check_train_size(train_size, y, where):
+    """The protocol's bounds on ``--train-size`` for labels ``y``."""
+    import numpy as np
+
+    labels, counts = np.unique(np.asarray(y), return_counts=True)
+    smallest = int(counts.min())
+    if train_size < 2 or train_size >= smallest:
+        raise _UserError(
+            f"--train-size {train_size}: {where} has {smallest} corrections in "
+            f"its smallest error type ({str(labels[np.argmin(counts)])!r}); the "
+            f"training split needs at least 2 per type (novelty detection) and "
+            f"must leave one for testing, so --train-size must be from 2 to "
+            f"{smallest - 1}."
+        )
+
+
+def _load_data(args):
+    """``(data, description, labels, n_trajectories, where)``: what
+    reproduce gets, and what the arguments are checked against."""
     if args.data is None:
-        data, description = None, None
+        from .datasets import load_peg_in_hole
+
         print("Data: the embedded default data set is SIMULATED "
               "(skpih.datasets.load_peg_in_hole), not the paper's recorded "
               "database.", file=sys.stderr)
-    else:
-        from .datasets import load_trajectory_directory
+        default = load_peg_in_hole()
+        return None, None, default.target, len(default.data), "the default data"
+    from .datasets import load_trajectory_directory
 
-        try:
-            data = load_trajectory_directory(args.data,
-                                             unlisted=args.unlisted)
-        except (OSError, ValueError, TypeError) as exc:
-            print(f"skpih reproduce: error: --data {args.data}: {exc}",
-                  file=sys.stderr)
-            return 1
-        description = f"recorded trajectories from the directory {args.data}"
+    try:
+        data = load_trajectory_directory(args.data, unlisted=args.unlisted)
+    except (OSError, ValueError, TypeError) as exc:
+        raise _UserError(f"--data {args.data}: {exc}") from None
+    description = f"recorded trajectories from the directory {args.data}"
+    return data, description, data.target, len(data.data), f"--data {args.data}"
+
+
+def _reproduce(args):
+    """Check every argument, then run the experiment; the exit status."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only, never a window
+    from ._atomic import check_replaceable
+    from .experiments import (
+        OUTPUT_FILES,
+        default_configurations,
+        format_markdown,
+        reproduce,
+    )
+
+    try:
+        check_replaceable(args.out, OUTPUT_FILES, name="--out")
+    except (OSError, ValueError) as exc:
+        raise _UserError(exc) from None
+    jobs = _bounded_jobs(args.jobs)
+    data, description, labels, n_trajectories, where = _load_data(args)
+    _check_train_size(args.train_size, labels, where)
+    _check_repeats(args.repeats, n_trajectories, len(default_configurations()))
     try:
         results = reproduce(data=data, n_repeats=args.repeats,
                             train_size=args.train_size,
                             random_state=args.seed, out=args.out,
-                            n_jobs=args.jobs, progress=True,
+                            n_jobs=jobs, progress=True,
                             description=description)
     except ValueError as exc:
-        if args.data is None:
-            raise
-        # The data were read but do not fit the protocol (e.g. too few
-        # corrections per error type for the 7/3 split).
-        print(f"skpih reproduce: error: --data {args.data}: {exc}",
-              file=sys.stderr)
+        # The data were read but do not fit the protocol.
+        raise _UserError(f"{where}: {exc}") from None
+    except OSError as exc:  # writing the results failed: the old set is kept
+        _error(f"--out {args.out}: cannot write the results: {exc}")
         return 1
     print(format_markdown(results))
-    print(f"Wrote results.csv, results.md, classification_runs.csv, "
-          f"novelty_runs.csv and figure2.png to {args.out}")
+    print(f"Wrote {', '.join(OUTPUT_FILES[:-1])} and {OUTPUT_FILES[-1]} to "
+          f"{args.out}")
     return 0
 
 
@@ -153,9 +275,13 @@ def main(argv=None):
     Returns
     -------
     exit_code : int
-        0 on success (and for ``--help``), 1 if the ``--data`` directory
-        cannot be read or does not fit the protocol, 2 for bad arguments
-        (argparse prints the usage error to stderr).
+        0 on success (and for ``--help``); 2 for a user error, found before
+        any computation: a bad argument (argparse prints the usage error), a
+        ``--data`` directory that cannot be read or does not fit the
+        protocol, a ``--train-size`` the data cannot split, an ``--out``
+        that cannot be written, or ``--repeats`` too large for the memory
+        (one line on stderr); 1 if writing the results fails (the previous
+        results are kept); 130 if interrupted (Ctrl-C).
 
     Examples
     --------
@@ -166,7 +292,14 @@ def main(argv=None):
     (2, True)
     """
     try:
-        args = build_parser().parse_args(argv)
-    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
-        return 0 if exc.code is None else int(exc.code)
-    return _reproduce(args)
+        try:
+            args = build_parser().parse_args(argv)
+        except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+            return 0 if exc.code is None else int(exc.code)
+        return _reproduce(args)
+    except _UserError as exc:
+        _error(exc)
+        return 2
+    except KeyboardInterrupt:
+        print("skpih: interrupted.", file=sys.stderr)
+        return 130

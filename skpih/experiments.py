@@ -911,7 +911,10 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         ``results.csv`` (the ``"summary"`` table), ``results.md``
         (:func:`format_markdown`), ``classification_runs.csv``,
         ``novelty_runs.csv`` and ``figure2.png``
-        (:func:`skpih.plotting.plot_figure2`).
+        (:func:`skpih.plotting.plot_figure2`). It is checked to be writable
+        before any computation; the files are written as one set (into a
+        temporary folder beside it, swapped in by a rename), so a failure
+        leaves the previous set. Other files in it are kept.
     n_jobs : int or None, default=None
         Number of joblib workers (threads by default; the kernels release
         the GIL); each repeat (all configurations on its split) is one
@@ -944,6 +947,10 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
       configuration  n_repeats  n_held_out
     0       dba-dtw          2           2
     """
+    if out is not None:  # before any computation
+        from ._atomic import check_replaceable
+
+        check_replaceable(out, OUTPUT_FILES, name="out")
     X, y, source, error_types = _load(data)
     configurations = _check_configurations(configurations)
     splits, seeds = _seeds(random_state, n_repeats, train_size, y)
@@ -984,21 +991,28 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     return results
 
 
+#: The files :func:`reproduce` writes to ``out`` (replaced as one set).
+OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
+                "novelty_runs.csv", "figure2.png")
+
+
 def _write(results, X, y, error_types, out):
-    """Write the result files of :func:`reproduce` to ``out``."""
+    """Write the result files of :func:`reproduce` to ``out``, as one set:
+    into a temporary folder beside it, then swapped in by a rename."""
+    from ._atomic import replace_directory
     from .plotting import plot_figure2
 
-    out.mkdir(parents=True, exist_ok=True)
-    results["summary"].to_csv(out / "results.csv", index=False)
-    results["classification"].to_csv(out / "classification_runs.csv",
-                                     index=False)
-    results["novelty"].to_csv(out / "novelty_runs.csv", index=False)
-    (out / "results.md").write_text(format_markdown(results),
-                                    encoding="utf-8")
-    figure = plot_figure2((X, y), error_types=error_types)
-    try:
-        figure.savefig(out / "figure2.png", dpi=120)
-    finally:
-        import matplotlib.pyplot as plt
+    with replace_directory(out, OUTPUT_FILES, name="out") as stage:
+        results["summary"].to_csv(stage / "results.csv", index=False)
+        results["classification"].to_csv(stage / "classification_runs.csv",
+                                         index=False)
+        results["novelty"].to_csv(stage / "novelty_runs.csv", index=False)
+        (stage / "results.md").write_text(format_markdown(results),
+                                          encoding="utf-8")
+        figure = plot_figure2((X, y), error_types=error_types)
+        try:
+            figure.savefig(stage / "figure2.png", dpi=120)
+        finally:
+            import matplotlib.pyplot as plt
 
-        plt.close(figure)
+            plt.close(figure)

@@ -119,7 +119,7 @@ def test_bad_data_directory_prints_reader_error(tmp_path):
          "--out", str(tmp_path / "out")],
         capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300,
     )
-    assert completed.returncode == 1
+    assert completed.returncode == 2
     assert "Traceback" not in completed.stderr
     assert str(info.value) in completed.stderr
     assert not (tmp_path / "out").exists()
@@ -128,9 +128,11 @@ def test_bad_data_directory_prints_reader_error(tmp_path):
 def test_data_that_do_not_fit_the_split(data_dir, tmp_path, capsys):
     code = main(["reproduce", "--data", str(data_dir), "--train-size", "5",
                  "--out", str(tmp_path / "out")])
-    assert code == 1
+    assert code == 2
     err = capsys.readouterr().err
-    assert "train_size=5 leaves no test sample" in err
+    assert (f"--train-size 5: --data {data_dir} has 5 corrections in its "
+            "smallest error type") in err
+    assert "must be from 2 to 4" in err
 
 
 def test_unlisted_files_are_an_error_unless_told(data_dir, expected,
@@ -142,7 +144,7 @@ def test_unlisted_files_are_an_error_unless_told(data_dir, expected,
     (recorded / "forces_0.csv").write_text("t,fx\n0.0,1.0\n")
     argv = ["reproduce", "--data", str(recorded), "--repeats", "2",
             "--train-size", "3", "--seed", "5"]
-    assert main(argv + ["--out", str(tmp_path / "a")]) == 1
+    assert main(argv + ["--out", str(tmp_path / "a")]) == 2
     assert "forces_0.csv" in capsys.readouterr().err
     assert not (tmp_path / "a").exists()
     out = tmp_path / "b"
