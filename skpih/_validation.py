@@ -300,26 +300,26 @@ def _normalise_quaternions(traj, what):
     return traj
 
 
-def _check_magnitude(traj, layout, what):
-    """Refuse values above ``MAX_ABS_VALUE`` in the channels that distances
-    square (all but the quaternion of a pose, which is normalised)."""
+def _check_magnitude(traj, layout, what, max_abs):
+    """Refuse values above ``max_abs`` in the channels that distances square
+    (all but the quaternion of a pose, which is normalised)."""
     values = traj[:, POSITION] if layout == "pose" else traj
-    if max(float(values.max()), -float(values.min())) <= MAX_ABS_VALUE:
+    if max_abs is None or max(float(values.max()), -float(values.min())) <= max_abs:
         return
-    i, c = np.argwhere(np.abs(values) > MAX_ABS_VALUE)[0]
+    i, c = np.argwhere(np.abs(values) > max_abs)[0]
     raise ValueError(
         f"{what} has the value {float(values[i, c])!r} at sample {int(i)}, "
-        f"channel {int(c)}: absolute values above {MAX_ABS_VALUE:g} are "
+        f"channel {int(c)}: absolute values above {max_abs:g} are "
         "refused, because the squared differences that distances sum along "
         "an alignment could overflow float64 (rescale the data, e.g. to "
         "metres)."
     )
 
 
-def _finish(traj, layout, quaternion_order, what):
+def _finish(traj, layout, quaternion_order, what, max_abs=MAX_ABS_VALUE):
     """The internal form of ``traj``, an array the caller owns: modified in
     place (the quaternion reordered scalar first and normalised)."""
-    _check_magnitude(traj, layout, what)
+    _check_magnitude(traj, layout, what, max_abs)
     if layout == "pose":
         if quaternion_order == "xyzw":
             traj[:, QUATERNION] = traj[:, [6, 3, 4, 5]]
@@ -334,6 +334,7 @@ def check_trajectories(
     quaternion_order="wxyz",
     name="X",
     min_trajectories=1,
+    max_abs=MAX_ABS_VALUE,
 ):
     """Validate a set of trajectories and convert it to the internal form.
 
@@ -353,6 +354,11 @@ def check_trajectories(
         Name of the argument, used in error messages.
     min_trajectories : int, default=1
         Minimum number of trajectories required.
+    max_abs : float or None, default=MAX_ABS_VALUE
+        Largest absolute value accepted in the channels distances square
+        (positions, generic channels; not pose quaternions). ``None``
+        accepts any finite value, for callers that compute no distance
+        (such as writers of the data).
 
     Returns
     -------
@@ -464,14 +470,14 @@ def check_trajectories(
     resolved = resolve_layout(n_channels, layout)
     out = [
         _finish(_strip_end_padding(arr, f"{name}[{i}]"), resolved,
-                quaternion_order, f"{name}[{i}]")
+                quaternion_order, f"{name}[{i}]", max_abs)
         for i, arr in enumerate(arrays)
     ]
     return out, resolved
 
 
 def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
-                     copy=True):
+                     copy=True, max_abs=MAX_ABS_VALUE):
     """Validate one trajectory and convert it to the internal form.
 
     Parameters
@@ -489,6 +495,8 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
         If False and ``a`` is a C-contiguous float64 array, it is converted
         in place (quaternion reordered and normalised) and returned, saving a
         copy; for arrays the caller owns and does not need again.
+    max_abs : float or None, default=MAX_ABS_VALUE
+        As in :func:`check_trajectories`.
 
     Returns
     -------
@@ -522,7 +530,7 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
         raise ValueError(f"{name} has no channels (shape {arr.shape}).")
     resolved = resolve_layout(arr.shape[1], layout)
     traj = _strip_end_padding(arr, name)
-    return _finish(traj, resolved, quaternion_order, name), resolved
+    return _finish(traj, resolved, quaternion_order, name, max_abs), resolved
 
 
 def check_window(window, n, m, name="window"):

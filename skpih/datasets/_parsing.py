@@ -124,6 +124,7 @@ def strict_number_table(path, names, where, widths=None):
     Parameters and result as :func:`read_number_table`.
     """
     widths = [len(names)] if widths is None else list(widths)
+    _check_scan(_Scan(path), where)
     values = array("d")
     try:
         with open(path, newline="", encoding="utf-8-sig") as handle:
@@ -216,6 +217,14 @@ class _Scan:
         self.last = block[-1:]
 
 
+def _check_scan(scan, where):
+    if scan.blank:
+        raise ValueError(f"{where}: the file is empty (no header, no data).")
+    if scan.last not in (b"\n", b"\r"):
+        raise ValueError(f"{where}: the last line has no line end (truncated file?).")
+    return scan
+
+
 def read_number_table(path, names, where, widths=None):
     """Read the columns ``names`` of a CSV file as float64, strictly and fast.
 
@@ -240,11 +249,7 @@ def read_number_table(path, names, where, widths=None):
     parts : list of ndarray of shape (n_rows, width)
     """
     widths = [len(names)] if widths is None else list(widths)
-    scan = _Scan(path)
-    if scan.blank:
-        raise ValueError(f"{where}: the file is empty (no header, no data).")
-    if scan.last not in (b"\n", b"\r"):
-        raise ValueError(f"{where}: the last line has no line end (truncated file?).")
+    scan = _check_scan(_Scan(path), where)
     parts = None
     if scan.plain and b'"' not in scan.header:
         try:

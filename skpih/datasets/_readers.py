@@ -30,6 +30,8 @@ error naming the file; nothing is skipped silently.
 """
 
 import math
+import os
+import struct
 import warnings
 import zipfile
 import zlib
@@ -53,7 +55,11 @@ from ._parsing import read_number_table
 __all__ = ["load_trajectory_directory"]
 
 _UNLISTED = ("raise", "warn", "ignore")
-_ARRAY_ERRORS = (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError)
+# what numpy and zipfile raise for corrupted files
+_ARRAY_ERRORS = (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError,
+                 NotImplementedError, RuntimeError, struct.error, OverflowError)
+_NPY_MAGIC = b"\x93NUMPY"
+_ZIP_MAGIC = b"PK"
 
 
 def read_csv_trajectory(path, columns, where):
@@ -74,14 +80,45 @@ def numeric_array(obj, what, where):
     return arr
 
 
+def _check_declared_size(stream, available, what):
+    """Refuse an .npy header that declares more data than the stream holds
+    (a corrupted header would otherwise allocate any amount of memory)."""
+    version = np.lib.format.read_magic(stream)
+    readers = {(1, 0): np.lib.format.read_array_header_1_0,
+               (2, 0): np.lib.format.read_array_header_2_0}
+    if version not in readers:
+        raise ValueError(f"{what}: unsupported .npy format version {version}")
+    shape, _, dtype = readers[version](stream)
+    needed = math.prod(shape) * dtype.itemsize
+    if needed > available - stream.tell():
+        raise ValueError(
+            f"{what}: its header declares shape {shape} of {dtype} ({needed} "
+            f"bytes), but only {available - stream.tell()} bytes follow "
+            "(truncated or corrupted)"
+        )
+
+
+def _read_array(open_stream, available, what):
+    """The array of an .npy stream, after checking its declared size."""
+    with open_stream() as stream:
+        _check_declared_size(stream, available, what)
+    with open_stream() as stream:
+        return np.lib.format.read_array(stream, allow_pickle=False)
+
+
+def _magic(path):
+    with open(path, "rb") as handle:
+        return handle.read(len(_NPY_MAGIC))
+
+
 def read_npy_trajectory(path, where):
+    """Time stamps (or None) and poses of an ``.npy`` trajectory file."""
+    if _magic(path).startswith(_ZIP_MAGIC):
+        raise ValueError(f"{where}: the file is an .npz archive, not an .npy array.")
     try:
-        loaded = np.load(path, allow_pickle=False)
+        loaded = _read_array(lambda: open(path, "rb"), os.path.getsize(path), "the array")
     except _ARRAY_ERRORS as exc:
         raise ValueError(f"{where}: cannot read the .npy file ({exc}).") from None
-    if not isinstance(loaded, np.ndarray):
-        loaded.close()
-        raise ValueError(f"{where}: the file is an .npz archive, not an .npy array.")
     arr = numeric_array(loaded, "the array", where)
     if arr.ndim != 2 or arr.shape[1] not in (7, 8) or arr.shape[0] == 0:
         raise ValueError(
@@ -94,25 +131,28 @@ def read_npy_trajectory(path, where):
 
 
 def read_npz_trajectory(path, where):
-    try:
-        archive = np.load(path, allow_pickle=False)
-    except _ARRAY_ERRORS as exc:
-        raise ValueError(f"{where}: cannot read the .npz file ({exc}).") from None
-    if not isinstance(archive, np.lib.npyio.NpzFile):
+    """Time stamps and poses of an ``.npz`` trajectory file (``t``, ``pose``)."""
+    if _magic(path) == _NPY_MAGIC:
         raise ValueError(f"{where}: the file holds a single array, not an .npz archive.")
+    arrays = {}
     try:
-        with archive:
-            missing = [key for key in ("t", "pose") if key not in archive.files]
+        with zipfile.ZipFile(path) as archive:
+            names = archive.namelist()
+            missing = [key for key in ("t", "pose") if f"{key}.npy" not in names]
             if missing:
+                held = [n[:-4] if n.endswith(".npy") else n for n in names]
                 raise ValueError(
                     f"missing array(s) {', '.join(map(repr, missing))}; the "
-                    f"archive holds {archive.files}"
+                    f"archive holds {held}"
                 )
-            t_raw, pose_raw = archive["t"], archive["pose"]
+            for key in ("t", "pose"):
+                info = archive.getinfo(f"{key}.npy")
+                arrays[key] = _read_array(lambda: archive.open(info), info.file_size,
+                                          f"array {key!r}")
     except _ARRAY_ERRORS as exc:
         raise ValueError(f"{where}: cannot read the .npz file ({exc}).") from None
-    t = numeric_array(t_raw, "array 't'", where)
-    pose = numeric_array(pose_raw, "array 'pose'", where)
+    t = numeric_array(arrays["t"], "array 't'", where)
+    pose = numeric_array(arrays["pose"], "array 'pose'", where)
     if pose.ndim != 2 or pose.shape[1] != 7 or pose.shape[0] == 0:
         raise ValueError(
             f"{where}: array 'pose' must have shape (n, 7) with n >= 1, got {pose.shape}."

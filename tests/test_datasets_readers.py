@@ -1,0 +1,239 @@
+"""``load_trajectory_directory``: strict numbers, one file per entry, memory.
+
+Number cells are plain decimal numbers (``[+-]digits[.digits][e[+-]digits]``,
+spaces around allowed); everything else is an error naming the file, the
+line and the column. No file loads twice, whatever the spelling of its
+entries. A UTF-8 byte order mark is accepted. Loading a large CSV file adds
+little more memory than the returned arrays.
+"""
+
+import io
+import os
+import re
+import tracemalloc
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from skpih.datasets import _parsing, load_trajectory_directory
+
+HEADER = "t,x,y,z,qw,qx,qy,qz"
+ROWS = [[0.0, 0.4, 0.0, 0.2, 1.0, 0.0, 0.0, 0.0],
+        [0.01, 0.41, -1e-3, 0.2, 0.0, 1.0, 0.0, 0.0],
+        [0.02, 0.42, 0.0, 2.5e-1, 0.0, 0.0, 1.0, 0.0]]
+
+
+def _csv_text(rows=ROWS, header=HEADER, end="\n"):
+    return end.join([header] + [",".join(map(repr, r)) for r in rows]) + end
+
+
+def _directory(root, files, manifest=None):
+    root.mkdir(parents=True, exist_ok=True)
+    for name, text in files.items():
+        data = text if isinstance(text, bytes) else text.encode()
+        (root / name).write_bytes(data)
+    if manifest is None:
+        manifest = "file,label,kind\n" + "".join(f"{n},A,correction\n" for n in files)
+    (root / "manifest.csv").write_bytes(manifest if isinstance(manifest, bytes)
+                                        else manifest.encode())
+    return root
+
+
+def _with_cell(value, row=1, column=3):
+    rows = [[repr(v) for v in r] for r in ROWS]
+    rows[row][column] = value
+    return "\n".join([HEADER] + [",".join(r) for r in rows]) + "\n"
+
+
+# ------------------------------------------------------------ duplicates
+def test_entries_naming_one_file_are_refused_naming_both_lines(tmp_path):
+    root = _directory(tmp_path / "db", {"f.csv": _csv_text()})
+    (root / "x").mkdir()
+    os.symlink(root / "f.csv", root / "alias.csv")
+    os.link(root / "f.csv", root / "hard.csv")
+    for spelling in ["./f.csv", "x/../f.csv", "alias.csv", "hard.csv", "x//..//f.csv"]:
+        (root / "manifest.csv").write_text(
+            f"file,label,kind\nf.csv,A,correction\n{spelling},B,correction\n")
+        with pytest.raises(ValueError, match=re.escape(
+                f"lines 2 ('f.csv') and 3 ({spelling!r}) name the same file")):
+            load_trajectory_directory(root, unlisted="ignore")
+
+
+def test_twenty_thousand_spellings_of_one_file_are_refused(tmp_path):
+    root = _directory(tmp_path / "db", {"f.csv": _csv_text()})
+    lines = "".join(f"{'./' * k}f.csv,A,correction\n" for k in range(20_000))
+    (root / "manifest.csv").write_text("file,label,kind\n" + lines)
+    with pytest.raises(ValueError, match="lines 2 \\('f.csv'\\) and 3 \\('./f.csv'\\)"):
+        load_trajectory_directory(root)
+
+
+# ------------------------------------------------------- strict numbers
+@pytest.mark.parametrize("cell", [
+    "1_5", "0x10", "0x1p3", " nan", "nan", "NaN", "inf", "-inf", "Infinity", "1e400",
+    "-1e309", "１５", "٣", "1.2.3", "--1", "1e", "e5", ".", "+", "", "  ", "1 5", "1d5",
+    "1.5f", "0b1", "1j", '"1,5"', "1e5e5", "\u00a01",
+])
+def test_a_cell_that_is_not_a_plain_number_is_refused_naming_line_and_column(
+        tmp_path, cell):
+    root = _directory(tmp_path / "db", {"f.csv": _with_cell(cell)})
+    with pytest.raises(ValueError) as info:
+        load_trajectory_directory(root)
+    message = str(info.value)
+    assert "'f.csv'" in message
+    assert "line 3, column 'z'" in message or "line 3 has" in message, message
+
+
+@pytest.mark.parametrize("cell, value", [
+    ("1.5", 1.5), (" 1.5", 1.5), ("1.5\t", 1.5), ("1.", 1.0), (".5", 0.5), ("+1", 1.0),
+    ("-0", -0.0), ("1E-3", 1e-3), ("2.5e+2", 250.0), ("1e-400", 0.0),
+    ("0.1000000000000000055511151231257827", 0.1), ("123456789012345678901234567890", 1.2345678901234568e29),
+])
+def test_plain_numbers_are_read_exactly(tmp_path, cell, value):
+    root = _directory(tmp_path / "db", {"f.csv": _with_cell(cell)})
+    z = load_trajectory_directory(root).data[0][1, 2]
+    assert z == value and np.signbit(z) == np.signbit(value)
+
+
+@pytest.mark.parametrize("end", ["\n", "\r\n", "\r"])
+@pytest.mark.parametrize("bom", [b"", b"\xef\xbb\xbf"])
+def test_line_ends_and_a_byte_order_mark_are_accepted(tmp_path, end, bom):
+    manifest = bom + "file,label,kind\r\nf.csv,A,correction\r\n".encode()
+    root = _directory(tmp_path / "db", {"f.csv": bom + _csv_text(end=end).encode()},
+                      manifest=manifest)
+    back = load_trajectory_directory(root)
+    np.testing.assert_array_equal(back.times[0], [r[0] for r in ROWS])
+    np.testing.assert_array_equal(back.data[0][:, :3], [r[1:4] for r in ROWS])
+
+
+def test_a_byte_order_mark_inside_the_header_is_named(tmp_path):
+    text = "t,\ufeffx,y,z,qw,qx,qy,qz\n" + _csv_text().split("\n", 1)[1]
+    root = _directory(tmp_path / "db", {"f.csv": text})
+    with pytest.raises(ValueError, match="missing column\\(s\\) 'x'; the header is 't', "
+                                         "'\\\\ufeffx'"):
+        load_trajectory_directory(root)
+
+
+def test_a_text_column_is_ignored_and_numbers_still_strict(tmp_path):
+    rows = [",".join(map(repr, r)) + f",note {i}" for i, r in enumerate(ROWS)]
+    text = HEADER + ",comment\n" + "\n".join(rows) + "\n"
+    root = _directory(tmp_path / "db", {"f.csv": text})
+    back = load_trajectory_directory(root)
+    np.testing.assert_array_equal(back.data[0][:, :3], [r[1:4] for r in ROWS])
+    bad = text.replace("0.41,", "0.4_1,")
+    (root / "f.csv").write_text(bad)
+    with pytest.raises(ValueError, match="line 3, column 'x': cannot parse '0.4_1'"):
+        load_trajectory_directory(root)
+
+
+@pytest.mark.parametrize("body, match", [
+    ("0,1,2,3,1,0,0,0\n0.01,1,2,3,1,0,0,0,9\n", "line 3 has 9 fields but the header has 8"),
+    ("0,1,2,3,1,0,0,0,9\n0.01,1,2,3,1,0,0\n", "line 2 has 9 fields"),
+    ("0,1,2,3,1,0,0,0\n\n0.01,1,2,3,1,0,0,0\n", "line 3 is empty"),
+    ("0,1,2,3,1,0,0,0\n   \n", "line 3 has 1 fields"),
+    ("0,1,2,3,1,0,0,0\x00\n", "NUL|line 2, column 'qz'"),
+])
+def test_structural_problems_are_named(tmp_path, body, match):
+    root = _directory(tmp_path / "db", {"f.csv": HEADER + "\n" + body})
+    with pytest.raises(ValueError, match=match):
+        load_trajectory_directory(root)
+
+
+def test_trailing_blank_lines_are_accepted(tmp_path):
+    root = _directory(tmp_path / "db", {"f.csv": _csv_text() + "\n\n"})
+    assert load_trajectory_directory(root).data[0].shape == (3, 7)
+
+
+# ------------------------------------- the fast reader equals the strict one
+_ALPHABET = "0123456789+-.eE \t"
+
+
+def _both(path, names):
+    try:
+        fast = ("ok", _parsing.read_number_table(path, names, "f")[0])
+    except ValueError as exc:
+        fast = ("error", str(exc))
+    try:
+        strict = ("ok", _parsing.strict_number_table(path, names, "f")[0])
+    except ValueError as exc:
+        strict = ("error", str(exc))
+    return fast, strict
+
+
+@settings(max_examples=300, deadline=None)
+@given(cells=st.lists(st.text(_ALPHABET, min_size=0, max_size=8), min_size=1, max_size=6))
+def test_the_fast_reader_accepts_exactly_the_grammar(tmp_path_factory, cells):
+    path = tmp_path_factory.mktemp("cells") / "f.csv"
+    path.write_text("a,b\n" + "".join(f"{c},1\n" for c in cells))
+    fast, strict = _both(path, ["a"])
+    grammar = all(_parsing.NUMBER.fullmatch(c) and np.isfinite(float(c)) for c in cells)
+    assert (fast[0] == "ok") == (strict[0] == "ok") == grammar, (cells, fast, strict)
+    if grammar:
+        np.testing.assert_array_equal(fast[1][:, 0], [float(c) for c in cells])
+        assert np.array_equal(np.signbit(fast[1][:, 0]), np.signbit(strict[1][:, 0]))
+    else:
+        assert fast[1] == strict[1]
+
+
+@settings(max_examples=150, deadline=None)
+@given(text=st.text(st.sampled_from(list("0123456789.,-e \n\r\"x") + ["\ufeff", "é"]),
+                    min_size=1, max_size=60))
+def test_the_fast_reader_equals_the_strict_reader_on_any_text(tmp_path_factory, text):
+    path = tmp_path_factory.mktemp("text") / "f.csv"
+    path.write_bytes(("a,b\n" + text).encode())
+    fast, strict = _both(path, ["b", "a"])
+    assert fast[0] == strict[0], (text, fast, strict)
+    if fast[0] == "ok":
+        np.testing.assert_array_equal(fast[1], strict[1])
+
+
+# ------------------------------------------------------------------ memory
+def test_loading_a_large_csv_adds_at_most_three_times_its_size(tmp_path):
+    n = 200_000
+    rng = np.random.default_rng(0)
+    q = rng.normal(size=(n, 4))
+    values = np.column_stack([np.arange(n) / 100.0, np.round(rng.normal(size=(n, 3)), 5),
+                              np.round(q / np.linalg.norm(q, axis=1)[:, None], 5)])
+    buffer = io.StringIO()
+    np.savetxt(buffer, values, fmt="%.6g", delimiter=",", header=HEADER, comments="")
+    root = _directory(tmp_path / "db", {"big.csv": buffer.getvalue()})
+    del buffer, values
+    size = (root / "big.csv").stat().st_size
+    tracemalloc.start()
+    try:
+        back = load_trajectory_directory(root)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert back.data[0].shape == (n, 7)
+    assert peak <= 3 * size, (peak / size)
+
+
+def _npy_bytes(array, shape=None):
+    """An .npy file of ``array``, its header declaring ``shape`` if given."""
+    buffer = io.BytesIO()
+    header = np.lib.format.header_data_from_array_1_0(array)
+    if shape is not None:
+        header["shape"] = shape
+    np.lib.format.write_array_header_1_0(buffer, header)
+    buffer.write(np.ascontiguousarray(array).tobytes())
+    return buffer.getvalue()
+
+
+@pytest.mark.parametrize("suffix", [".npy", ".npz"])
+def test_an_array_header_declaring_more_data_than_the_file_holds_is_refused(
+        tmp_path, suffix):
+    values = np.array(ROWS)
+    data = _npy_bytes(values, shape=(3_000_000_000_000, 8))
+    if suffix == ".npz":
+        import zipfile
+
+        with zipfile.ZipFile(tmp_path / "raw.npz", "w") as archive:
+            archive.writestr("t.npy", _npy_bytes(values[:, 0]))
+            archive.writestr("pose.npy", data)
+        data = (tmp_path / "raw.npz").read_bytes()
+    root = _directory(tmp_path / "db", {f"f{suffix}": data})
+    with pytest.raises(ValueError, match="header declares shape \\(3000000000000, 8\\)"):
+        load_trajectory_directory(root)
+    np.testing.assert_array_equal(np.load(io.BytesIO(_npy_bytes(values))), values)
