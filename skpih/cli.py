@@ -225,6 +225,16 @@ def _load_data(args):
     return data, description, data.target, len(data.data), f"--data {args.data}"
 
 
+def _close_progress_bars():
+    """End a progress bar an interrupt left open (mid-line), if any."""
+    tqdm = sys.modules.get("tqdm.std")
+    for bar in list(getattr(getattr(tqdm, "tqdm", None), "_instances", ())):
+        try:
+            bar.close()
+        except AttributeError:  # pragma: no cover - a bar half made
+            pass
+
+
 def _reproduce(args):
     """Check every argument, then run the experiment; the exit status."""
     import matplotlib
@@ -301,5 +311,6 @@ def main(argv=None):
         _error(exc)
         return 2
     except KeyboardInterrupt:
+        _close_progress_bars()
         print("skpih: interrupted.", file=sys.stderr)
         return 130

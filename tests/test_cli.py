@@ -151,3 +151,195 @@ def test_unlisted_files_are_an_error_unless_told(data_dir, expected,
     assert main(argv + ["--out", str(out), "--unlisted", "ignore"]) == 0
     pd.testing.assert_frame_equal(_read(out / "results.csv"),
                                   expected["summary"], check_dtype=False)
+
+
+# ------------------------------------------- checked before any computation
+class _Stop(Exception):
+    """Raised by a stand-in for the experiment: nothing may reach it."""
+
+
+@pytest.fixture
+def no_computation(monkeypatch):
+    """Replace the experiment by a recorder that stops the command."""
+    import skpih.experiments
+
+    calls = []
+
+    def recorder(**kwargs):
+        calls.append(kwargs)
+        raise _Stop
+
+    monkeypatch.setattr(skpih.experiments, "reproduce", recorder)
+    return calls
+
+
+def _error_lines(err):
+    """stderr without the notice on the simulated default data."""
+    return [line for line in err.splitlines() if line and not line.startswith("Data:")]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--seed", "-1"], "--seed: must be an integer from 0 to 2**32 - 1"),
+    (["--seed", "1099511627776"], "got 1099511627776"),
+])
+def test_seeds_numpy_cannot_take_are_usage_errors(argv, message, no_computation, capsys):
+    assert main(["reproduce", *argv]) == 2
+    assert message in capsys.readouterr().err
+    assert no_computation == []
+
+
+@pytest.mark.parametrize("train_size", ["1", "10", "11"])
+def test_train_size_is_checked_against_the_default_data(train_size, no_computation,
+                                                        tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["reproduce", "--train-size", train_size, "--out", str(out)]) == 2
+    lines = _error_lines(capsys.readouterr().err)
+    assert lines == [f"skpih reproduce: error: --train-size {train_size}: the default "
+                     "data has 10 corrections in its smallest error type "
+                     f"{lines[0].split('error type ')[1].split(';')[0]}; the training "
+                     "split needs at least 2 per type (novelty detection) and must "
+                     "leave one for testing, so --train-size must be from 2 to 9."]
+    assert no_computation == [] and not out.exists()
+
+
+def test_an_existing_file_as_out_fails_before_computing(no_computation, tmp_path, capsys):
+    (tmp_path / "results").write_text("not a folder")
+    assert main(["reproduce", "--out", str(tmp_path / "results")]) == 2
+    lines = _error_lines(capsys.readouterr().err)
+    assert lines == [f"skpih reproduce: error: --out {str(tmp_path / 'results')!r} "
+                     "exists and is not a folder."]
+    assert no_computation == []
+
+
+def test_an_unwritable_out_fails_before_computing(no_computation, tmp_path, capsys,
+                                                  monkeypatch):
+    out = tmp_path / "out"
+    out.mkdir()
+    real_access = os.access
+    monkeypatch.setattr(os, "access", lambda path, mode, **kw: (
+        False if Path(path) == out else real_access(path, mode, **kw)))
+    assert main(["reproduce", "--out", str(out)]) == 2
+    assert _error_lines(capsys.readouterr().err) == [
+        f"skpih reproduce: error: --out {str(out)!r} is not writable."]
+    assert no_computation == []
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write into read-only folders")
+def test_a_read_only_out_fails_before_computing(no_computation, tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    os.chmod(out, 0o555)
+    try:
+        assert main(["reproduce", "--out", str(out)]) == 2
+    finally:
+        os.chmod(out, 0o755)
+    assert "is not writable" in capsys.readouterr().err
+    assert no_computation == []
+
+
+def test_repeats_that_cannot_fit_in_memory_are_refused(no_computation, capsys):
+    assert main(["reproduce", "--repeats", "1000000000"]) == 2
+    (line,) = _error_lines(capsys.readouterr().err)
+    assert line.startswith("skpih reproduce: error: --repeats 1000000000 needs about ")
+    assert "of memory for its splits and tasks alone" in line
+    assert no_computation == []
+
+
+def test_train_size_on_recorded_data_is_the_same_clean_error(data_dir, no_computation,
+                                                             capsys):
+    assert main(["reproduce", "--data", str(data_dir), "--train-size", "10"]) == 2
+    (line,) = _error_lines(capsys.readouterr().err)
+    assert f"--train-size 10: --data {data_dir} has 5 corrections" in line
+    assert no_computation == []
+
+
+def test_jobs_beyond_the_cpus_are_clipped_with_a_notice(no_computation, capsys):
+    from skpih.cli import _available_cpus
+
+    with pytest.raises(_Stop):
+        main(["reproduce", "--jobs", "100000"])
+    cpus = _available_cpus()
+    assert no_computation[0]["n_jobs"] == cpus
+    assert (f"skpih reproduce: --jobs 100000 is more than the {cpus} CPUs available; "
+            f"using {cpus}.") in capsys.readouterr().err.splitlines()
+
+
+def test_jobs_within_the_cpus_are_passed_on(no_computation):
+    for jobs in ("1", "-1"):
+        with pytest.raises(_Stop):
+            main(["reproduce", "--jobs", jobs])
+    assert [call["n_jobs"] for call in no_computation] == [1, -1]
+
+
+# --------------------------------------------------- interrupts and output
+def test_an_interrupt_is_one_line_and_status_130(monkeypatch, capsys):
+    import skpih.experiments
+
+    def interrupted(**kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(skpih.experiments, "reproduce", interrupted)
+    assert main(["reproduce"]) == 130
+    assert _error_lines(capsys.readouterr().err) == ["skpih: interrupted."]
+
+
+def test_ctrl_c_during_the_run_exits_130_without_a_traceback(data_dir, tmp_path):
+    import signal
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    child = subprocess.Popen(
+        [sys.executable, "-m", "skpih", "reproduce", "--data", str(data_dir),
+         "--repeats", "200", "--train-size", "3", "--out", str(tmp_path / "out")],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
+    seen = ""
+    while "skpih reproduce:" not in seen:  # the progress bar: computing
+        char = child.stderr.read(1)
+        assert char, seen
+        seen += char
+    child.send_signal(signal.SIGINT)
+    _, err = child.communicate(timeout=300)
+    assert child.returncode == 130
+    assert "Traceback" not in seen + err
+    assert (seen + err).rstrip().splitlines()[-1] == "skpih: interrupted."
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_failure_writing_the_outputs_keeps_the_old_set(data_dir, tmp_path, capsys,
+                                                          monkeypatch):
+    import skpih.plotting
+
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in OUTPUTS:
+        (out / name).write_text(f"old {name}")
+    (out / "mine.txt").write_text("kept")
+
+    def failing_plot(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(skpih.plotting, "plot_figure2", failing_plot)
+    code = main(["reproduce", "--data", str(data_dir), "--repeats", "2",
+                 "--train-size", "3", "--seed", "5", "--out", str(out)])
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    errors = [line for line in err.splitlines() if "error" in line]
+    assert len(errors) == 1 and err.rstrip().splitlines()[-1] == errors[0]
+    assert errors[0].startswith(f"skpih reproduce: error: --out {out}: cannot write")
+    assert sorted(p.name for p in out.iterdir()) == sorted([*OUTPUTS, "mine.txt"])
+    for name in OUTPUTS:
+        assert (out / name).read_text() == f"old {name}"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_outputs_replace_the_old_set_and_keep_other_files(data_dir, expected, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in OUTPUTS:
+        (out / name).write_text("old")
+    (out / "mine.txt").write_text("kept")
+    assert main(["reproduce", "--data", str(data_dir), "--repeats", "2",
+                 "--train-size", "3", "--seed", "5", "--out", str(out)]) == 0
+    _check_outputs(out, expected)
+    assert (out / "mine.txt").read_text() == "kept"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
