@@ -279,7 +279,11 @@ def test_an_interrupt_is_one_line_and_status_130(monkeypatch, capsys):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(skpih.experiments, "reproduce", interrupted)
-    assert main(["reproduce"]) == 130
+    try:
+        code = main(["reproduce"])
+    except KeyboardInterrupt:
+        pytest.fail("the interrupt escaped main()")
+    assert code == 130
     assert _error_lines(capsys.readouterr().err) == ["skpih: interrupted."]
 
 
