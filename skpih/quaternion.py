@@ -12,7 +12,7 @@ inputs.
 
 import numpy as np
 
-from ._validation import _as_float_array
+from ._validation import _as_float_array, _quaternion_norms
 
 __all__ = [
     "multiply",
@@ -43,8 +43,9 @@ def _check_quaternions(q, name):
 
 
 def _normalise(q, name):
-    """Return unit quaternions; raise on a zero-norm quaternion."""
-    norms = np.linalg.norm(q, axis=-1, keepdims=True)
+    """Return unit quaternions; raise on a zero-norm quaternion. Norms of
+    any finite magnitude are computed without overflow."""
+    norms = _quaternion_norms(q.reshape(-1, 4)).reshape(q.shape[:-1] + (1,))
     if (norms < _NORM_EPS).any():
         raise ValueError(f"{name} contains a zero-norm quaternion.")
     return q / norms
@@ -147,10 +148,11 @@ def inverse(q):
     array([ 0.25, -0.25, -0.25, -0.25])
     """
     q = _check_quaternions(q, "q")
-    norm2 = np.einsum("...i,...i->...", q, q)[..., None]
-    if (norm2 < _NORM_EPS**2).any():
+    norms = _quaternion_norms(q.reshape(-1, 4)).reshape(q.shape[:-1] + (1,))
+    if (norms < _NORM_EPS).any():
         raise ValueError("q contains a zero-norm quaternion, it has no inverse.")
-    return q * np.array([1.0, -1.0, -1.0, -1.0]) / norm2
+    # conj(q) / |q|^2 as (conj(q) / |q|) / |q|: no overflow for huge |q|
+    return q * np.array([1.0, -1.0, -1.0, -1.0]) / norms / norms
 
 
 def angle(p, q):

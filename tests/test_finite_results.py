@@ -132,3 +132,16 @@ def test_distances_of_accepted_input_are_finite(seed, log_scale, log_q_scale):
         for func in (qdtw, dtw_per_axis):
             assert np.isfinite(func(a, b))
         assert np.isfinite(dtw(a[:, :3], b[:, :3]))
+
+
+def test_quaternion_functions_accept_quaternions_of_any_finite_magnitude():
+    from skpih import quaternion
+
+    q = Rotation.random(6, random_state=np.random.default_rng(6)).as_quat(scalar_first=True)
+    big = q * 1e300
+    np.testing.assert_allclose(quaternion.angle(big, q[::-1]), quaternion.angle(q, q[::-1]),
+                               rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(quaternion.markley_mean(big), quaternion.markley_mean(q),
+                               rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(quaternion.inverse(big) * 1e300, quaternion.inverse(q),
+                               rtol=1e-13, atol=1e-15)
