@@ -85,14 +85,15 @@ def test_a_cell_that_is_not_a_plain_number_is_refused_naming_line_and_column(
     assert "line 3, column 'z'" in message or "line 3 has" in message, message
 
 
-@pytest.mark.parametrize("cell, value", [
-    ("1.5", 1.5), (" 1.5", 1.5), ("1.5\t", 1.5), ("1.", 1.0), (".5", 0.5), ("+1", 1.0),
-    ("-0", -0.0), ("1E-3", 1e-3), ("2.5e+2", 250.0), ("1e-400", 0.0),
-    ("0.1000000000000000055511151231257827", 0.1), ("123456789012345678901234567890", 1.2345678901234568e29),
+@pytest.mark.parametrize("cell", [
+    "1.5", " 1.5", "1.5\t", "1.", ".5", "+1", "-0", "1E-3", "2.5e+2", "1e-400",
+    "0.1000000000000000055511151231257827", "123456789012345678901234567890",
+    "4.9406564584124654e-324", "-1e100",
 ])
-def test_plain_numbers_are_read_exactly(tmp_path, cell, value):
+def test_plain_numbers_are_read_exactly(tmp_path, cell):
     root = _directory(tmp_path / "db", {"f.csv": _with_cell(cell)})
     z = load_trajectory_directory(root).data[0][1, 2]
+    value = float(cell)  # Python's correctly rounded conversion is the reference
     assert z == value and np.signbit(z) == np.signbit(value)
 
 
