@@ -10,7 +10,13 @@ internal form:
 * for poses (7 channels), the quaternion stored scalar first
   ``(qw, qx, qy, qz)`` in channels 3 to 6, normalised to unit length and with
   signs made continuous along the trajectory (the dot product of consecutive
-  quaternions is non-negative).
+  quaternions is non-negative). Quaternions of any finite magnitude are
+  normalised without overflow (scaled before squaring).
+
+Values that distances square (positions, generic channels) must not exceed
+``MAX_ABS_VALUE`` (1e100) in magnitude: beyond it, sums of squared
+differences could overflow float64, so no result could be trusted to be
+finite. Such data are refused with a ``ValueError`` naming the trajectory.
 
 Accepted inputs for a set of trajectories:
 
@@ -22,16 +28,17 @@ Accepted inputs for a set of trajectories:
   possibly NaN padded at the end.
 """
 
-from numbers import Integral, Real
-
 import numpy as np
 from scipy.sparse import issparse
+
+from ._arguments import check_n_jobs, check_window  # re-exported: their old home
 
 __all__ = [
     "LAYOUTS",
     "QUATERNION_ORDERS",
     "POSITION",
     "QUATERNION",
+    "MAX_ABS_VALUE",
     "check_trajectories",
     "check_trajectory",
     "resolve_layout",
@@ -52,7 +59,17 @@ POSITION = slice(0, 3)
 #: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
 QUATERNION = slice(3, 7)
 
+#: Largest absolute value accepted in a position or generic channel: the
+#: squared differences that the distances sum along an alignment stay far
+#: from float64's overflow (about 1.8e308) for any size of data that fits
+#: in memory. Quaternion channels are exempt: they are normalised.
+MAX_ABS_VALUE = 1e100
+
 _QUAT_NORM_EPS = 1e-12
+# magnitudes whose squares neither overflow nor underflow in a 4-norm
+_DIRECT_NORM_RANGE = (1e-150, 1e150)
+# rows per block of the quaternion normalisation (bounds its temporaries)
+_ROWS_PER_BLOCK = 1 << 16
 
 
 def resolve_layout(n_channels, layout="auto"):
@@ -230,30 +247,82 @@ def _strip_end_padding(arr, what):
     return np.ascontiguousarray(arr[:end])
 
 
+def _quaternion_norms(q):
+    """Euclidean norms of the rows of ``q``, without overflow or underflow.
+
+    Rows whose largest magnitude lies outside ``[1e-150, 1e150]`` are divided
+    by it before squaring (so ``1e300 * q`` has the norm ``1e300 * |q|``);
+    the others are computed directly, bit-identical to ``np.linalg.norm``.
+    """
+    scale = np.abs(q).max(axis=1)
+    low, high = _DIRECT_NORM_RANGE
+    plain = (scale >= low) & (scale <= high)
+    if plain.all():
+        return np.linalg.norm(q, axis=1)
+    norms = np.zeros(q.shape[0])
+    norms[plain] = np.linalg.norm(q[plain], axis=1)
+    scaled = ~plain & (scale > 0)
+    if scaled.any():
+        s = scale[scaled]
+        norms[scaled] = s * np.linalg.norm(q[scaled] / s[:, None], axis=1)
+    return norms
+
+
 def _normalise_quaternions(traj, what):
-    q = traj[:, QUATERNION]
-    norms = np.linalg.norm(q, axis=1)
-    bad = np.flatnonzero(norms < _QUAT_NORM_EPS)
-    if bad.size:
-        raise ValueError(
-            f"{what} has a zero-norm quaternion at sample {int(bad[0])}."
-        )
-    # leave already-unit quaternions bit-identical, so conversion is idempotent
-    norms = np.where(np.abs(norms - 1.0) <= 4 * np.finfo(np.float64).eps, 1.0, norms)
-    q = q / norms[:, None]
-    # sign continuity: flip every quaternion whose dot product with its
-    # predecessor (after that one's own flip) is negative
-    if q.shape[0] > 1:
-        dots = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
-        flips = np.concatenate(([1.0], np.where(np.cumsum(dots) % 2, -1.0, 1.0)))
-        q = q * flips[:, None]
-    traj[:, QUATERNION] = q
+    """Normalise the quaternion channels of ``traj`` in place and make their
+    signs continuous; ``traj`` must be an array the caller owns.
+
+    Works in blocks of rows, so that its temporaries stay small for long
+    trajectories; the result does not depend on the block size.
+    """
+    parity, last = False, None
+    for start in range(0, traj.shape[0], _ROWS_PER_BLOCK):
+        q = traj[start:start + _ROWS_PER_BLOCK, QUATERNION]
+        norms = _quaternion_norms(q)
+        bad = np.flatnonzero(norms < _QUAT_NORM_EPS)
+        if bad.size:
+            raise ValueError(
+                f"{what} has a zero-norm quaternion at sample {start + int(bad[0])}."
+            )
+        # leave already-unit quaternions bit-identical: conversion is idempotent
+        norms[np.abs(norms - 1.0) <= 4 * np.finfo(np.float64).eps] = 1.0
+        q = q / norms[:, None]
+        # sign continuity: flip every quaternion whose dot product with its
+        # (unflipped) predecessor is negative an odd number of times so far
+        negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+        if last is not None:
+            parity ^= bool(np.dot(q[0], last) < 0)
+        last = q[-1].copy()
+        flips = np.concatenate(([parity], parity ^ (np.cumsum(negative) % 2 == 1)))
+        parity = bool(flips[-1])
+        q[flips] *= -1.0
+        traj[start:start + _ROWS_PER_BLOCK, QUATERNION] = q
     return traj
 
 
-def _finish(traj, layout, quaternion_order, what):
+def _check_magnitude(traj, layout, what, max_abs):
+    """Refuse values above ``max_abs`` in the channels that distances square
+    (all but the quaternion of a pose, which is normalised)."""
+    values = traj[:, POSITION] if layout == "pose" else traj
+    if max_abs is None or max(float(values.max()), -float(values.min())) <= max_abs:
+        return
+    i, c = np.argwhere(np.abs(values) > max_abs)[0]
+    raise ValueError(
+        f"{what} has the value {float(values[i, c])!r} at sample {int(i)}, "
+        f"channel {int(c)}: absolute values above {max_abs:g} are "
+        "refused, because the squared differences that distances sum along "
+        "an alignment could overflow float64 (rescale the data, e.g. to "
+        "metres)."
+    )
+
+
+def _finish(traj, layout, quaternion_order, what, max_abs=MAX_ABS_VALUE):
+    """The internal form of ``traj``, an array the caller owns: modified in
+    place (the quaternion reordered scalar first and normalised)."""
+    _check_magnitude(traj, layout, what, max_abs)
     if layout == "pose":
-        traj = to_internal_order(traj, quaternion_order)
+        if quaternion_order == "xyzw":
+            traj[:, QUATERNION] = traj[:, [6, 3, 4, 5]]
         traj = _normalise_quaternions(traj, what)
     return np.ascontiguousarray(traj, dtype=np.float64)
 
@@ -265,6 +334,7 @@ def check_trajectories(
     quaternion_order="wxyz",
     name="X",
     min_trajectories=1,
+    max_abs=MAX_ABS_VALUE,
 ):
     """Validate a set of trajectories and convert it to the internal form.
 
@@ -284,6 +354,11 @@ def check_trajectories(
         Name of the argument, used in error messages.
     min_trajectories : int, default=1
         Minimum number of trajectories required.
+    max_abs : float or None, default=MAX_ABS_VALUE
+        Largest absolute value accepted in the channels distances square
+        (positions, generic channels; not pose quaternions). ``None``
+        accepts any finite value, for callers that compute no distance
+        (such as writers of the data).
 
     Returns
     -------
@@ -297,8 +372,9 @@ def check_trajectories(
     ------
     ValueError
         If the set is empty, a trajectory is empty or has NaN/inf inside,
-        channel counts differ, data are ragged or a quaternion has zero norm.
-        The message names the trajectory index.
+        channel counts differ, data are ragged, a quaternion has zero norm
+        or a position (generic) value exceeds ``MAX_ABS_VALUE`` (1e100) in
+        magnitude. The message names the trajectory index.
     TypeError
         If the data are not numeric.
 
@@ -394,13 +470,14 @@ def check_trajectories(
     resolved = resolve_layout(n_channels, layout)
     out = [
         _finish(_strip_end_padding(arr, f"{name}[{i}]"), resolved,
-                quaternion_order, f"{name}[{i}]")
+                quaternion_order, f"{name}[{i}]", max_abs)
         for i, arr in enumerate(arrays)
     ]
     return out, resolved
 
 
-def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
+def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
+                     copy=True, max_abs=MAX_ABS_VALUE):
     """Validate one trajectory and convert it to the internal form.
 
     Parameters
@@ -414,6 +491,12 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
         Order of the quaternion components of pose data.
     name : str, default="a"
         Name of the argument, used in error messages.
+    copy : bool, default=True
+        If False and ``a`` is a C-contiguous float64 array, it is converted
+        in place (quaternion reordered and normalised) and returned, saving a
+        copy; for arrays the caller owns and does not need again.
+    max_abs : float or None, default=MAX_ABS_VALUE
+        As in :func:`check_trajectories`.
 
     Returns
     -------
@@ -427,7 +510,11 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
     ((3, 1), 'generic')
     """
     _check_quaternion_order(quaternion_order)
-    arr = _as_float_array(a, name)
+    if (not copy and isinstance(a, np.ndarray) and a.dtype == np.float64
+            and a.flags.c_contiguous and a.flags.writeable):
+        arr = a
+    else:
+        arr = _as_float_array(a, name)
     if arr.ndim == 0:
         raise ValueError(f"{name} must be a trajectory, got a scalar.")
     if arr.ndim == 1:
@@ -443,91 +530,7 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a"):
         raise ValueError(f"{name} has no channels (shape {arr.shape}).")
     resolved = resolve_layout(arr.shape[1], layout)
     traj = _strip_end_padding(arr, name)
-    return _finish(traj, resolved, quaternion_order, name), resolved
-
-
-def check_window(window, n, m, name="window"):
-    """Convert a Sakoe-Chiba ``window`` to an integer radius.
-
-    Parameters
-    ----------
-    window : None, int or float
-        ``None``: no constraint. An int >= 0: the radius in samples. A float
-        in [0, 1]: a fraction of the longer length.
-    n, m : int
-        Lengths of the two series.
-    name : str, default="window"
-        Name of the argument, used in error messages.
-
-    Returns
-    -------
-    radius : int
-        The radius ``r``; ``-1`` means no constraint. For ``n <= m`` the band
-        lets sample ``i`` of the shorter series meet samples ``i - r`` to
-        ``i + (m - n) + r`` of the longer one (tslearn's Sakoe-Chiba mask),
-        so an alignment always exists.
-
-    Examples
-    --------
-    >>> check_window(None, 10, 12), check_window(0, 10, 12), check_window(0.5, 10, 12)
-    (-1, 0, 6)
-    """
-    if window is None:
-        return -1
-    if isinstance(window, (bool, np.bool_)):
-        raise TypeError(f"{name} must be None, an int or a float, got bool.")
-    if isinstance(window, Integral):
-        if window < 0:
-            raise ValueError(f"{name} must be >= 0, got {window}.")
-        radius = int(window)
-    elif isinstance(window, Real):
-        window = float(window)
-        if not 0.0 <= window <= 1.0 or not np.isfinite(window):
-            raise ValueError(
-                f"{name} as a float is a fraction of the longer length and "
-                f"must be in [0, 1], got {window}."
-            )
-        radius = int(np.ceil(window * max(n, m)))
-    else:
-        raise TypeError(
-            f"{name} must be None, an int or a float, got "
-            f"{type(window).__name__}."
-        )
-    return radius
-
-
-def check_n_jobs(n_jobs, name="n_jobs"):
-    """Validate a joblib ``n_jobs`` argument.
-
-    Parameters
-    ----------
-    n_jobs : None or int
-        ``None`` (one job unless a joblib context says otherwise), a positive
-        number of workers, or a negative number (``-1`` = all cores).
-    name : str, default="n_jobs"
-        Name of the argument, used in error messages.
-
-    Returns
-    -------
-    n_jobs : None or int
-
-    Examples
-    --------
-    >>> check_n_jobs(None), check_n_jobs(-1)
-    (None, -1)
-    """
-    if n_jobs is None:
-        return None
-    if isinstance(n_jobs, (bool, np.bool_)) or not isinstance(n_jobs, Integral):
-        raise TypeError(
-            f"{name} must be None or an int, got {type(n_jobs).__name__}."
-        )
-    if n_jobs == 0:
-        raise ValueError(
-            f"{name}=0 has no meaning: use a positive number of workers, or a "
-            "negative one (-1 = all cores)."
-        )
-    return int(n_jobs)
+    return _finish(traj, resolved, quaternion_order, name, max_abs), resolved
 
 
 def to_nan_padded(trajectories):
