@@ -109,10 +109,11 @@ def inverse(q):
     array([ 0.25, -0.25, -0.25, -0.25])
     """
     q = check_quaternions(q, "q")
-    norm2 = np.einsum("...i,...i->...", q, q)[..., None]
-    if (norm2 < QUATERNION_NORM_EPS**2).any():
+    norms = _q.norms_of(q)
+    if (norms < QUATERNION_NORM_EPS).any():
         raise ValueError("q contains a zero-norm quaternion, it has no inverse.")
-    return q * np.array([1.0, -1.0, -1.0, -1.0]) / norm2
+    # conj(q) / |q|^2 as (conj(q) / |q|) / |q|: no overflow for huge |q|
+    return q * np.array([1.0, -1.0, -1.0, -1.0]) / norms / norms
 
 
 def angle(p, q):

@@ -6,11 +6,19 @@ Quaternions are scalar first ``(w, x, y, z)`` in the last axis.
 import numpy as np
 
 from .._params import QUATERNION_NORM_EPS
+from .._validation import quaternion_norms
+
+
+def norms_of(q):
+    """Norms ``(..., 1)`` of quaternions of any finite magnitude, without
+    overflow (:func:`skpih._validation.quaternion_norms`)."""
+    return quaternion_norms(q.reshape(-1, 4)).reshape(q.shape[:-1] + (1,))
 
 
 def unit(q, name):
-    """Return unit quaternions; raise on a zero-norm quaternion."""
-    norms = np.linalg.norm(q, axis=-1, keepdims=True)
+    """Return unit quaternions; raise on a zero-norm quaternion. Norms of
+    any finite magnitude are computed without overflow."""
+    norms = norms_of(q)
     if (norms < QUATERNION_NORM_EPS).any():
         raise ValueError(f"{name} contains a zero-norm quaternion.")
     return q / norms

@@ -12,7 +12,8 @@
   it needs the optional ``rosbags`` package (``pip install 'skpih[ros]'``).
 """
 
-from ._io import from_dataframe, load_trajectory_directory, save_trajectory_directory
+from ._frames import from_dataframe
+from ._readers import load_trajectory_directory
 from ._rosbag import load_rosbag
 from ._simulator import (
     CORRECTION_MODES,
@@ -28,6 +29,7 @@ from ._simulator import (
     load_peg_in_hole,
     make_peg_in_hole,
 )
+from ._writers import save_trajectory_directory
 
 __all__ = [
     "CORRECTION_MODES",

@@ -38,7 +38,7 @@ runs it, through the estimators' public API.
 from ._configurations import PAPER_ACCURACY, default_configurations
 from ._novelty import run_novelty, summarize_novelty
 from ._protocol import run_classification, stratified_splits, summarize_classification
-from ._report import format_markdown, reproduce
+from ._report import OUTPUT_FILES, format_markdown, reproduce
 
 __all__ = [
     "PAPER_ACCURACY",
@@ -50,4 +50,5 @@ __all__ = [
     "summarize_novelty",
     "reproduce",
     "format_markdown",
+    "OUTPUT_FILES",
 ]
