@@ -9,7 +9,7 @@ import numpy as np
 class Config:
     """Sizes, repeats and seed of one benchmark run.
 
-    The defaults are the full suite (issue 5's sizes); :meth:`quick` is the
+    The defaults are the full suite; :meth:`quick` is the
     smoke run. ``budget_s`` caps the time spent on the repeats of one timed
     call: a call that takes longer than ``budget_s / repeats`` is repeated
     fewer times (at least once after the warm-up call).

@@ -156,7 +156,7 @@ def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
     lines += list(notes)
     lines += ["## Machine", ""]
     lines += [f"- {key}: {value}" for key, value in info.items()]
-    lines += ["", "## Targets (issue 5)", ""]
+    lines += ["", "## Targets", ""]
     lines += summary_lines(rows) or ["- no case ran"]
     for name, (number, title, fn) in cases_meta.items():
         case_rows = [r for r in rows if r.case == name]

@@ -101,7 +101,7 @@ def run(cfg, cases=None, peers=DEFAULT_PEERS, out=None, command="", log=sys.stde
     info["load average at the end"] = machine_info(())[
         "load average at the start (1, 5, 15 min)"]
     info["total run time"] = f"{time.perf_counter() - t0:.1f} s"
-    info["sizes"] = "quick (smoke run)" if cfg.quick_mode else "full (issue 5)"
+    info["sizes"] = "quick (smoke run)" if cfg.quick_mode else "full"
     info["clock of ns/cell and speed-ups"] = cfg.clock
     write_json(image_dir / "results.json", rows, info, durations, command=command,
                clock=cfg.clock)

@@ -10,7 +10,7 @@ from .cases_dtw import (case_n_jobs, case_pairwise, case_per_axis, case_qdtw,
 from .cases_models import case_dba, case_end_to_end, case_pruning
 from .harness import DEFAULT_PEERS, fill_speedups, missing_row
 
-#: name -> (number in issue 5, title, function(cfg, peers) -> rows)
+#: name -> (case number, title, function(cfg, peers) -> rows)
 CASES = {
     "pairwise": (1, "Pairwise DTW matrix (`cdist_dtw`)", case_pairwise),
     "single": (2, "One pair of long series (`dtw`)", case_single),
@@ -28,7 +28,7 @@ CASES = {
 
 
 def resolve_cases(names):
-    """Case names from names or issue-5 numbers (``None`` = all, in order)."""
+    """Case names from names or case numbers (``None`` = all, in order)."""
     if not names:
         return list(CASES)
     by_number = {str(num): name for name, (num, _, _) in CASES.items()}

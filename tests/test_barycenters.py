@@ -28,22 +28,7 @@ from skpih._validation import check_window
 from skpih.barycenters import dba, mean_trajectory
 
 import _oracles as oracle  # tests/ is on sys.path
-
-
-def _walk(rng, n, d=3):
-    return np.cumsum(rng.normal(size=(n, d)), axis=0)
-
-
-def _smooth_pose(rng, n, start=None):
-    """A random pose trajectory with a slowly turning orientation."""
-    t = np.linspace(0.0, 1.0, n)[:, None]
-    positions = rng.normal(size=3) + t * rng.normal(size=3) + 0.1 * np.sin(
-        6 * t * rng.normal(size=3))
-    rotvec = (rng.normal(scale=0.3, size=3) if start is None else start) + t * \
-        rng.normal(scale=0.5, size=3)
-    q = Rotation.from_rotvec(rotvec).as_quat(scalar_first=True)
-    q *= np.sign(q[:, :1])  # qw > 0: these rotations are below 180 degrees
-    return np.hstack([positions, q])
+from _data import curved_pose, walk
 
 
 def _tslearn_cost(barycenter, X, radius=None):
@@ -63,8 +48,8 @@ def test_dba_core_matches_tslearn(radius, d):
     rng = np.random.default_rng(d)
     # shorter and longer than the initial barycenter (38): both orientations
     # of the alignment sweep
-    X = [_walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]
-    init = _walk(rng, 38, d)
+    X = [walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]
+    init = walk(rng, 38, d)
     metric_params = None if radius is None else {
         # tslearn's DBA passes metric_params to its numba kernel: codes, not names
         "global_constraint": GLOBAL_CONSTRAINT_CODE["sakoe_chiba"],
@@ -185,7 +170,7 @@ def test_pruning_by_the_previous_paths_changes_nothing(seed, d, window, ties,
 @pytest.mark.parametrize("factor", [0.0, 0.5, 0.999999])
 def test_a_bound_below_the_optimum_still_gives_the_optimum(factor):
     rng = np.random.default_rng(3)
-    a, b = _walk(rng, 40), _walk(rng, 55)
+    a, b = walk(rng, 40), walk(rng, 55)
     codes = np.empty(94 * 40, dtype=np.int8)
     path = np.empty((94, 2), dtype=np.int64)
     cost, n_steps, n_cells = aligned_path(a, b, -1, DEPENDENT, 0.0, codes,
@@ -248,8 +233,8 @@ def test_aligned_path_is_tslearns_path_under_ties(seed, n, m, window):
 def test_qdba_step_paths_are_the_qdtw_kernels_paths(seed, window, pruned):
     """The QDTW step aligns along the optimal QDTW paths (the reference's)."""
     rng = np.random.default_rng(seed)
-    barycenter = _smooth_pose(rng, int(rng.integers(2, 20)))
-    X = [_smooth_pose(rng, int(rng.integers(2, 20))) for _ in range(3)]
+    barycenter = curved_pose(rng, int(rng.integers(2, 20)))
+    X = [curved_pose(rng, int(rng.integers(2, 20))) for _ in range(3)]
     radii = np.array([check_window(window, len(barycenter), len(x))
                       for x in X], dtype=np.int64)
     expected_sums = np.zeros((len(barycenter), 3))
@@ -285,7 +270,7 @@ def test_first_alignment_bounds_change_nothing(window, scale):
     """Bounds of the first alignments (the medoid's costs, or a bound that
     is too low) give the DBA of no bounds."""
     rng = np.random.default_rng(11)
-    X = [_walk(rng, n, 3) for n in (30, 41, 36, 45)]
+    X = [walk(rng, n, 3) for n in (30, 41, 36, 45)]
     radius = -1 if window is None else window
     init = X[1]
     costs = [oracle.acc_cost(init, x, radius)[-1, -1] for x in X]
@@ -298,7 +283,7 @@ def test_first_alignment_bounds_change_nothing(window, scale):
 
 def test_dba_before_normalisation_is_tslearn_then_rbf():
     rng = np.random.default_rng(7)
-    X = [_walk(rng, n, 2) for n in (25, 33, 29)]
+    X = [walk(rng, n, 2) for n in (25, 33, 29)]
     init = X[1]
     expected = dtw_barycenter_averaging(
         to_time_series_dataset(X), init_barycenter=init, max_iter=4, tol=0.0)
@@ -309,7 +294,7 @@ def test_dba_before_normalisation_is_tslearn_then_rbf():
 
 def test_medoid_init_is_the_smallest_sum_of_squared_dtw():
     rng = np.random.default_rng(3)
-    X = [_walk(rng, n) for n in (20, 26, 23, 30, 21)]
+    X = [walk(rng, n) for n in (20, 26, 23, 30, 21)]
     sums = [_tslearn_cost(x, X) for x in X]
     _, costs = dba(X, max_iter=1, return_cost=True)
     np.testing.assert_allclose(costs[0], min(sums), rtol=1e-10)
@@ -317,7 +302,7 @@ def test_medoid_init_is_the_smallest_sum_of_squared_dtw():
 
 def test_random_init_is_deterministic_under_random_state():
     rng = np.random.default_rng(4)
-    X = [_walk(rng, n) for n in (20, 26, 23, 30, 21)]
+    X = [walk(rng, n) for n in (20, 26, 23, 30, 21)]
     a = dba(X, init="random", random_state=5, n_kernels=8, n_waypoints=20)
     b = dba(X, init="random", random_state=5, n_kernels=8, n_waypoints=20)
     np.testing.assert_array_equal(a, b)
@@ -325,8 +310,8 @@ def test_random_init_is_deterministic_under_random_state():
 
 def test_init_array_of_another_length():
     rng = np.random.default_rng(5)
-    X = [_walk(rng, n) for n in (20, 26, 23)]
-    init = _walk(rng, 11)
+    X = [walk(rng, n) for n in (20, 26, 23)]
+    init = walk(rng, 11)
     expected = dtw_barycenter_averaging(
         to_time_series_dataset(X), init_barycenter=init, max_iter=3, tol=0.0)
     result = dba(X, init=init, max_iter=3, tol=0.0, n_kernels=11,
@@ -344,7 +329,7 @@ def test_init_array_of_another_length():
 )
 def test_cost_never_increases(seed, n_traj, d, window):
     rng = np.random.default_rng(seed)
-    X = [_walk(rng, int(rng.integers(2, 20)), d) for _ in range(n_traj)]
+    X = [walk(rng, int(rng.integers(2, 20)), d) for _ in range(n_traj)]
     _, costs = dba(X, init="random", random_state=seed % 1000, window=window,
                    max_iter=15, tol=0.0, n_kernels=4, n_waypoints=10,
                    return_cost=True)
@@ -356,7 +341,7 @@ def test_cost_never_increases(seed, n_traj, d, window):
 
 def test_tol_stops_when_the_relative_decrease_is_small():
     rng = np.random.default_rng(6)
-    X = [_walk(rng, n) for n in (40, 46, 43, 50)]
+    X = [walk(rng, n) for n in (40, 46, 43, 50)]
     _, costs = dba(X, max_iter=50, tol=1e-3, return_cost=True)
     decreases = -np.diff(costs) / np.array(costs[:-1])
     assert len(costs) < 51
@@ -371,7 +356,7 @@ def test_tol_stops_when_the_relative_decrease_is_small():
 
 def test_dba_of_one_trajectory_is_its_resampling():
     rng = np.random.default_rng(8)
-    x = _walk(rng, 37, 2)
+    x = walk(rng, 37, 2)
     np.testing.assert_allclose(
         dba([x], n_kernels=10, n_waypoints=30),
         resample(x, 10, 30, "time", "generic"), atol=1e-12)
@@ -381,7 +366,7 @@ def test_dba_of_one_trajectory_is_its_resampling():
 @pytest.mark.parametrize("parametrization", ["time", "arc_length"])
 def test_dba_of_one_pose_is_its_resampling(orientation, parametrization):
     rng = np.random.default_rng(9)
-    x = _smooth_pose(rng, 45)
+    x = curved_pose(rng, 45)
     np.testing.assert_allclose(
         dba([x], orientation=orientation, parametrization=parametrization,
             n_kernels=10, n_waypoints=30),
@@ -414,7 +399,7 @@ def test_dba_recovers_a_time_shifted_bump_that_the_mean_smears():
 @pytest.mark.parametrize("orientation", ["markley", "qdtw"])
 def test_dba_pose_quaternions_are_unit_and_continuous(orientation):
     rng = np.random.default_rng(10)
-    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    X = [curved_pose(rng, n) for n in (40, 52, 47)]
     result = dba(X, orientation=orientation, n_kernels=10, n_waypoints=25)
     q = result[:, 3:]
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
@@ -423,7 +408,7 @@ def test_dba_pose_quaternions_are_unit_and_continuous(orientation):
 
 def test_markley_dba_orientation_is_the_mean_trajectory_orientation():
     rng = np.random.default_rng(11)
-    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    X = [curved_pose(rng, n) for n in (40, 52, 47)]
     kwargs = dict(n_kernels=10, n_waypoints=25)
     np.testing.assert_allclose(dba(X, **kwargs)[:, 3:],
                                mean_trajectory(X, **kwargs)[:, 3:], atol=1e-12)
@@ -431,7 +416,7 @@ def test_markley_dba_orientation_is_the_mean_trajectory_orientation():
 
 def test_markley_dba_positions_are_dba_of_the_positions():
     rng = np.random.default_rng(12)
-    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    X = [curved_pose(rng, n) for n in (40, 52, 47)]
     kwargs = dict(n_kernels=10, n_waypoints=25, max_iter=5)
     np.testing.assert_allclose(dba(X, **kwargs)[:, :3],
                                dba([x[:, :3] for x in X], **kwargs),
@@ -440,7 +425,7 @@ def test_markley_dba_positions_are_dba_of_the_positions():
 
 def test_qdtw_without_orientation_weight_aligns_positions_only():
     rng = np.random.default_rng(13)
-    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    X = [curved_pose(rng, n) for n in (40, 52, 47)]
     kwargs = dict(n_kernels=10, n_waypoints=25, max_iter=5, tol=0.0)
     np.testing.assert_allclose(
         dba(X, orientation="qdtw", orientation_weight=0.0, **kwargs)[:, :3],
@@ -449,7 +434,7 @@ def test_qdtw_without_orientation_weight_aligns_positions_only():
 
 def test_qdtw_dba_keeps_only_improving_updates():
     rng = np.random.default_rng(14)
-    X = [_smooth_pose(rng, n) for n in (30, 42, 37, 35)]
+    X = [curved_pose(rng, n) for n in (30, 42, 37, 35)]
     _, costs = dba(X, orientation="qdtw", orientation_weight=2.0, max_iter=10,
                    tol=0.0, n_kernels=8, n_waypoints=20, return_cost=True)
     assert len(costs) > 2
@@ -460,7 +445,7 @@ def test_qdtw_dba_keeps_only_improving_updates():
 @pytest.mark.parametrize("orientation", ["markley", "qdtw"])
 def test_dba_is_invariant_to_quaternion_sign_flips(orientation):
     rng = np.random.default_rng(15)
-    X = [_smooth_pose(rng, n) for n in (40, 52, 47)]
+    X = [curved_pose(rng, n) for n in (40, 52, 47)]
     flipped = [x.copy() for x in X]
     flipped[0][:, 3:] *= -1
     flipped[2][20:, 3:] *= -1  # a jump in sign: validation makes it continuous
@@ -471,7 +456,7 @@ def test_dba_is_invariant_to_quaternion_sign_flips(orientation):
 
 def test_dba_quaternion_order():
     rng = np.random.default_rng(16)
-    X = [_smooth_pose(rng, n) for n in (30, 34)]
+    X = [curved_pose(rng, n) for n in (30, 34)]
     xyzw = [x[:, [0, 1, 2, 4, 5, 6, 3]] for x in X]
     kwargs = dict(n_kernels=8, n_waypoints=20)
     np.testing.assert_allclose(
@@ -487,21 +472,21 @@ def test_dba_quaternion_order():
 @pytest.mark.parametrize("parametrization", ["time", "arc_length"])
 def test_mean_of_identical_trajectories_is_the_resampling(parametrization):
     rng = np.random.default_rng(17)
-    pose = _smooth_pose(rng, 33)
+    pose = curved_pose(rng, 33)
     np.testing.assert_allclose(
         mean_trajectory([pose] * 4, n_kernels=9, n_waypoints=21,
                         parametrization=parametrization),
         resample(pose, 9, 21, parametrization, "pose"), atol=1e-12)
-    walk = _walk(rng, 33, 4)
+    series = walk(rng, 33, 4)
     np.testing.assert_allclose(
-        mean_trajectory([walk] * 3, n_kernels=9, n_waypoints=21,
+        mean_trajectory([series] * 3, n_kernels=9, n_waypoints=21,
                         parametrization=parametrization),
-        resample(walk, 9, 21, parametrization, "generic"), atol=1e-12)
+        resample(series, 9, 21, parametrization, "generic"), atol=1e-12)
 
 
 def test_mean_trajectory_matches_numpy_and_scipy_per_waypoint():
     rng = np.random.default_rng(18)
-    X = [_smooth_pose(rng, n) for n in (30, 44, 38, 51)]
+    X = [curved_pose(rng, n) for n in (30, 44, 38, 51)]
     result = mean_trajectory(X, n_kernels=8, n_waypoints=15)
     resampled = np.stack([resample(x, 8, 15, "time", "pose") for x in X])
     np.testing.assert_allclose(result[:, :3], resampled[:, :, :3].mean(axis=0),
@@ -517,7 +502,7 @@ def test_mean_trajectory_matches_numpy_and_scipy_per_waypoint():
 
 def test_mean_trajectory_is_invariant_to_quaternion_sign_flips():
     rng = np.random.default_rng(19)
-    X = [_smooth_pose(rng, n) for n in (30, 44, 38)]
+    X = [curved_pose(rng, n) for n in (30, 44, 38)]
     flipped = [x.copy() for x in X]
     flipped[0][:, 3:] *= -1
     np.testing.assert_allclose(mean_trajectory(flipped), mean_trajectory(X),
@@ -526,7 +511,7 @@ def test_mean_trajectory_is_invariant_to_quaternion_sign_flips():
 
 def test_mean_trajectory_accepts_nan_padded_arrays():
     rng = np.random.default_rng(20)
-    X = [_walk(rng, n) for n in (20, 27)]
+    X = [walk(rng, n) for n in (20, 27)]
     padded = to_time_series_dataset(X)
     np.testing.assert_allclose(mean_trajectory(padded, n_waypoints=12),
                                mean_trajectory(X, n_waypoints=12), atol=1e-12)
@@ -540,7 +525,7 @@ def test_mean_trajectory_accepts_nan_padded_arrays():
 @pytest.fixture
 def walks():
     rng = np.random.default_rng(21)
-    return [_walk(rng, n) for n in (12, 15, 14)]
+    return [walk(rng, n) for n in (12, 15, 14)]
 
 
 @pytest.mark.parametrize("init", [3, -1])

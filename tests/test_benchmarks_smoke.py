@@ -22,6 +22,8 @@ from benchmarks.report import markdown_table  # noqa: E402
 from benchmarks.run import main  # noqa: E402
 from benchmarks.suite import CASES, resolve_cases, run_cases  # noqa: E402
 
+import _oracles as oracle  # noqa: E402  (tests/ is on sys.path)
+
 BOGUS = "skpih_no_such_peer_module"
 
 
@@ -35,18 +37,8 @@ def tiny_config():
 
 
 def reference_dtw(a, b, radius=None):
-    """Plain O(nm) DTW (squared Euclidean cost, sqrt of the total), |i - j| <= r."""
-    a, b = np.atleast_2d(a.T).T, np.atleast_2d(b.T).T
-    n, m = len(a), len(b)
-    acc = np.full((n + 1, m + 1), np.inf)
-    acc[0, 0] = 0.0
-    for i in range(1, n + 1):
-        for j in range(1, m + 1):
-            if radius is not None and abs(i - j) > radius:
-                continue
-            cost = np.sum((a[i - 1] - b[j - 1]) ** 2)
-            acc[i, j] = cost + min(acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
-    return np.sqrt(acc[n, m])
+    """The reference DTW (tslearn's band)."""
+    return oracle.dtw(a, b, radius)
 
 
 def _cells(line):

@@ -1,4 +1,5 @@
-"""Behaviour of the prototype classifiers (issue 3 acceptance points, issue 7).
+"""Behaviour of the prototype classifiers: prototypes, distances, predictions,
+incremental learning, parameters, persistence, random valid data.
 
 Reference values come from the public building blocks (rbf_encode/decode,
 dba, mean_trajectory), from a plain DTW dynamic programme or from closed
@@ -31,17 +32,8 @@ from skpih.classification import (
 )
 from skpih.rbf import rbf_decode, rbf_encode
 
-from _classification_data import (  # tests/ is on sys.path
-    CLASSIFIERS,
-    FAST,
-    SHAPES,
-    dtw_reference,
-    dtw_reference_nd,
-    make_set,
-    per_axis_dtw,
-    rbf_sm,
-    resampled,
-)
+import _oracles as oracle  # tests/ is on sys.path
+from _data import CLASSIFIERS, FAST, SHAPES, make_set, resampled
 
 
 @pytest.fixture(scope="module")
@@ -114,12 +106,12 @@ def test_dba_classifier_distance_is_per_axis_dtw_of_resampled_paths(data):
     clf = DBAPrototypeClassifier(**FAST).fit(X, y)
     D = clf.transform(Xt)
     expected = np.array([
-        [per_axis_dtw(resampled(q, 8, 30), p) for p in clf.prototypes_] for q in Xt
+        [oracle.dtw_per_axis(resampled(q, 8, 30), p) for p in clf.prototypes_] for q in Xt
     ])
     assert_allclose(D, expected, rtol=1e-10, atol=1e-12)
     raw = DBAPrototypeClassifier(resample_queries=False, **FAST).fit(X, y)
     expected_raw = np.array(
-        [[per_axis_dtw(q, p) for p in raw.prototypes_] for q in Xt]
+        [[oracle.dtw_per_axis(q, p) for p in raw.prototypes_] for q in Xt]
     )
     assert_allclose(raw.transform(Xt), expected_raw, rtol=1e-10, atol=1e-12)
 
@@ -132,7 +124,7 @@ def test_rbf_classifier_distance_is_paper_eq1_plus_eq2(orientation_weight, pose_
     weights = [rbf_encode(p, 8) for p in clf.prototypes_]
     assert_allclose(clf.prototype_weights_, np.stack(weights), atol=1e-12)
     expected = np.array([
-        [rbf_sm(rbf_encode(q, 8), w, orientation_weight) for w in weights]
+        [oracle.rbf_weight_sm(rbf_encode(q, 8), w, orientation_weight) for w in weights]
         for q in Xt
     ])
     assert_allclose(clf.transform(Xt), expected, rtol=1e-10, atol=1e-12)
@@ -142,7 +134,7 @@ def test_rbf_classifier_position_only_uses_eq1(data):
     X, y, Xt, _ = data
     clf = RBFWeightClassifier(**FAST).fit(X, y)
     expected = np.array([
-        [rbf_sm(rbf_encode(q, 8), rbf_encode(p, 8)) for p in clf.prototypes_]
+        [oracle.rbf_weight_sm(rbf_encode(q, 8), rbf_encode(p, 8)) for p in clf.prototypes_]
         for q in Xt
     ])
     assert_allclose(clf.transform(Xt), expected, rtol=1e-10, atol=1e-12)
@@ -316,7 +308,7 @@ def test_partial_fit_rejects_inconsistent_data(data):
 
 
 # --------------------------------------------------------------------------
-# invariances and determinism (issue 7)
+# invariances and determinism
 # --------------------------------------------------------------------------
 
 
@@ -351,7 +343,7 @@ def test_raw_dtw_on_poses_is_sign_invariant(k, pose_data):
     assert_array_equal(clf.predict(flip(Xt)), clf.predict(Xt))
     # the distance: the smaller of the raw DTW of the query and of its flip
     q = rbf_decode(rbf_encode(Xt[0], 8), 30)
-    expected = [min(dtw_reference_nd(q, p), dtw_reference_nd(flip([q])[0], p))
+    expected = [min(oracle.dtw(q, p), oracle.dtw(flip([q])[0], p))
                 for p in clf.prototypes_]
     assert_allclose(D[0], expected, rtol=1e-10)
 
@@ -410,7 +402,7 @@ def test_pruned_search_equals_exhaustive(metric, window):
 
 
 # --------------------------------------------------------------------------
-# bad input catalogue (issue 7)
+# bad input catalogue
 # --------------------------------------------------------------------------
 
 BAD_PARAMS = [
@@ -567,7 +559,7 @@ def test_univariate_2d_input_sets_n_features_in():
 
 
 # --------------------------------------------------------------------------
-# persistence (issue 7)
+# persistence
 # --------------------------------------------------------------------------
 
 _LOAD_SCRIPT = """
@@ -653,7 +645,7 @@ def test_pickles_record_the_version_and_warn_on_mismatch(Classifier, data,
 
 
 # --------------------------------------------------------------------------
-# property-based: random valid data never breaks the classifiers (issue 7)
+# property-based: random valid data never breaks the classifiers
 # --------------------------------------------------------------------------
 
 

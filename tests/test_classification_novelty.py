@@ -1,4 +1,4 @@
-"""Novelty detection of the prototype classifiers (issue 3, issue 7).
+"""Novelty detection of the prototype classifiers.
 
 The reference thresholds are recomputed here from the public building blocks
 (dba, rbf_encode/rbf_decode) and a plain DTW dynamic programme or Eq. 1 + 2
@@ -15,14 +15,8 @@ from skpih.barycenters import dba
 from skpih.classification import DBAPrototypeClassifier
 from skpih.rbf import rbf_decode, rbf_encode
 
-from _classification_data import (  # tests/ is on sys.path
-    CLASSIFIERS,
-    FAST,
-    SHAPES,
-    make_set,
-    per_axis_dtw,
-    rbf_sm,
-)
+import _oracles as oracle  # tests/ is on sys.path
+from _data import CLASSIFIERS, FAST, SHAPES, make_set
 
 
 @pytest.fixture(scope="module")
@@ -44,9 +38,9 @@ def test_auto_thresholds_are_leave_one_out_quantiles(Classifier, known):
             prototype = dba(rest, max_iter=5, n_kernels=8, n_waypoints=30)
             if Classifier is DBAPrototypeClassifier:
                 q = rbf_decode(rbf_encode(query, 8), 30)
-                loo.append(per_axis_dtw(q, prototype))
+                loo.append(oracle.dtw_per_axis(q, prototype))
             else:
-                loo.append(rbf_sm(rbf_encode(query, 8), rbf_encode(prototype, 8)))
+                loo.append(oracle.rbf_weight_sm(rbf_encode(query, 8), rbf_encode(prototype, 8)))
         expected.append(np.quantile(loo, 0.8) * 1.3)
     assert_allclose(clf.thresholds_, expected, rtol=1e-9)
 

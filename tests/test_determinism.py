@@ -1,4 +1,4 @@
-"""Determinism under a fixed ``random_state`` (issue 7).
+"""Determinism under a fixed ``random_state``.
 
 Two fits with the same ``random_state`` - and a fit with ``n_jobs=2`` -
 give bit-identical prototypes, thresholds and outputs, for both classifiers,

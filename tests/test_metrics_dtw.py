@@ -17,6 +17,8 @@ from tslearn.metrics._dtw import accumulated_matrix as ts_accumulated_matrix
 from tslearn.metrics._masks import sakoe_chiba_mask
 
 from skpih._validation import check_window
+import _oracles as oracle  # tests/ is on sys.path
+from _data import random_pose
 from skpih._kernels.cost import DEPENDENT, POSE
 from skpih._kernels.paths import aligned_path
 from skpih.metrics import (
@@ -38,32 +40,10 @@ def _ts_kwargs(window, n, m):
     return {"global_constraint": "sakoe_chiba", "sakoe_chiba_radius": radius}
 
 
-def _random_pose(rng, n):
-    q = rng.normal(size=(n, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    return np.hstack([rng.normal(size=(n, 3)).cumsum(axis=0), q])
-
-
 def _reference_qdtw(a, b, w, radius=-1, matrix=False):
-    """Plain DP: ||dp||^2 + w * theta^2, theta = 2 acos(min(1, |<qa, qb>|))."""
-    n, m = len(a), len(b)
-    pos = ((a[:, None, :3] - b[None, :, :3]) ** 2).sum(axis=2)
-    qa = a[:, 3:] / np.linalg.norm(a[:, 3:], axis=1, keepdims=True)
-    qb = b[:, 3:] / np.linalg.norm(b[:, 3:], axis=1, keepdims=True)
-    theta = 2 * np.arccos(np.minimum(1.0, np.abs(qa @ qb.T)))
-    cost = pos + w * theta**2
-    acc = np.full((n + 1, m + 1), np.inf)
-    acc[0, 0] = 0.0
-    for i in range(n):
-        for j in range(m):
-            if radius >= 0:
-                if n <= m and not (i - radius <= j <= i + (m - n) + radius):
-                    continue
-                if n > m and not (j - radius <= i <= j + (n - m) + radius):
-                    continue
-            acc[i + 1, j + 1] = cost[i, j] + min(acc[i, j], acc[i, j + 1],
-                                                 acc[i + 1, j])
-    return acc[1:, 1:] if matrix else np.sqrt(acc[n, m])
+    """The reference QDTW: its accumulated cost matrix, or the distance."""
+    acc = oracle.acc_cost_pose(a, b, radius, w)
+    return acc if matrix else np.sqrt(acc[-1, -1])
 
 
 WINDOWS = [None, 0, 1, 3, 0.1, 0.5, 1.0, 50]
@@ -77,7 +57,7 @@ WINDOWS = [None, 0, 1, 3, 0.1, 0.5, 1.0, 50]
 @pytest.mark.parametrize("d", [1, 3, 7])
 @pytest.mark.parametrize("window", WINDOWS)
 def test_dtw_and_path_equal_tslearn(d, window):
-    rng = np.random.default_rng(d * 100 + hash(str(window)) % 97)
+    rng = np.random.default_rng(d * 100 + WINDOWS.index(window))
     for _ in range(6):
         n, m = rng.integers(1, 40, size=2)
         a = rng.normal(size=(n, d)).cumsum(axis=0)
@@ -182,7 +162,7 @@ def test_path_kernel_costs_and_paths(window):
         cost, path = _aligned(a, b, radius, DEPENDENT, 0.0)
         np.testing.assert_allclose(cost, expected[-1, -1], rtol=RTOL, atol=0)
         assert path == ts_dtw_path(a, b, **_ts_kwargs(window, n, m))[0]
-        pa, pb = _random_pose(rng, n), _random_pose(rng, m)
+        pa, pb = random_pose(rng, n), random_pose(rng, m)
         cost, _ = _aligned(pa, pb, radius, POSE, 0.4)
         expected = _reference_qdtw(pa, pb, 0.4, radius, matrix=True)
         np.testing.assert_allclose(cost, expected[-1, -1], rtol=RTOL, atol=1e-12)
@@ -199,8 +179,8 @@ def test_dtw_per_axis_equals_tslearn_per_axis(d, axes, window):
     rng = np.random.default_rng(d + 7)
     for _ in range(4):
         n, m = rng.integers(1, 35, size=2)
-        a = _random_pose(rng, n) if d == 7 else rng.normal(size=(n, d))
-        b = _random_pose(rng, m) if d == 7 else rng.normal(size=(m, d))
+        a = random_pose(rng, n) if d == 7 else rng.normal(size=(n, d))
+        b = random_pose(rng, m) if d == 7 else rng.normal(size=(m, d))
         kw = _ts_kwargs(window, n, m)
         expected = np.sqrt(sum(ts_dtw(a[:, k], b[:, k], **kw) ** 2
                                for k in range(axes)))
@@ -222,7 +202,7 @@ def test_qdtw_equals_reference(w, window):
     rng = np.random.default_rng(int(w * 10) + 3)
     for _ in range(4):
         n, m = rng.integers(1, 25, size=2)
-        a, b = _random_pose(rng, n), _random_pose(rng, m)
+        a, b = random_pose(rng, n), random_pose(rng, m)
         expected = _reference_qdtw(a, b, w, check_window(window, n, m))
         got = qdtw(a, b, window=window, orientation_weight=w)
         assert got == pytest.approx(expected, rel=RTOL, abs=1e-12)
@@ -230,7 +210,7 @@ def test_qdtw_equals_reference(w, window):
 
 def test_qdtw_sign_flip_invariance_and_order():
     rng = np.random.default_rng(8)
-    a, b = _random_pose(rng, 17), _random_pose(rng, 23)
+    a, b = random_pose(rng, 17), random_pose(rng, 23)
     ref = qdtw(a, b)
     a2, b2 = a.copy(), b.copy()
     a2[rng.random(17) < 0.5, 3:] *= -1
@@ -271,8 +251,8 @@ def test_qdtw_angle_is_accurate(angle):
 @pytest.mark.parametrize("metric", ["dtw_per_axis", "qdtw"])
 def test_cdist_other_metrics_match_pairwise(metric):
     rng = np.random.default_rng(2)
-    X = [_random_pose(rng, n) for n in (5, 12, 8, 1)]
-    Y = [_random_pose(rng, n) for n in (7, 3)]
+    X = [random_pose(rng, n) for n in (5, 12, 8, 1)]
+    Y = [random_pose(rng, n) for n in (7, 3)]
     single = {"dtw_per_axis": lambda a, b: dtw_per_axis(a, b, window=2),
               "qdtw": lambda a, b: qdtw(a, b, window=2,
                                         orientation_weight=0.5)}[metric]
@@ -353,7 +333,7 @@ def test_dtw_window_zero_is_euclidean_and_an_upper_bound(pair):
        st.booleans())
 def test_qdtw_properties(n, m, seed, flip):
     rng = np.random.default_rng(seed)
-    a, b = _random_pose(rng, n), _random_pose(rng, m)
+    a, b = random_pose(rng, n), random_pose(rng, m)
     value = qdtw(a, b)
     assert value >= 0 and value == pytest.approx(qdtw(b, a), rel=1e-12)
     assert qdtw(a, a) == 0.0
@@ -377,8 +357,8 @@ def test_lb_keogh_equals_euclidean_for_window_zero():
 
 def _parallel_data():
     rng = np.random.default_rng(9)
-    X = [_random_pose(rng, int(n)) for n in rng.integers(5, 40, size=13)]
-    Y = [_random_pose(rng, int(n)) for n in rng.integers(5, 40, size=5)]
+    X = [random_pose(rng, int(n)) for n in rng.integers(5, 40, size=13)]
+    Y = [random_pose(rng, int(n)) for n in rng.integers(5, 40, size=5)]
     return X, Y
 
 

@@ -12,14 +12,11 @@ from tslearn.metrics import cdist_dtw as ts_cdist_dtw
 
 from skpih.metrics import cdist_dtw, nearest_prototypes
 
+from _data import random_pose  # tests/ is on sys.path
+
 
 def _poses(rng, lengths):
-    out = []
-    for n in lengths:
-        q = rng.normal(size=(n, 4))
-        q /= np.linalg.norm(q, axis=1, keepdims=True)
-        out.append(np.hstack([rng.normal(size=(n, 3)).cumsum(axis=0), q]))
-    return out
+    return [random_pose(rng, n) for n in lengths]
 
 
 def _clustered(rng, n_proto, n_query, length=30, d=3):

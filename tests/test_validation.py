@@ -16,10 +16,7 @@ from skpih._validation import (
     to_user_order,
 )
 
-
-def _pose(n, rng):
-    q = Rotation.random(n, random_state=rng).as_quat(scalar_first=True)
-    return np.hstack([rng.normal(size=(n, 3)), q])
+from _data import random_pose  # tests/ is on sys.path
 
 
 def test_list_of_variable_lengths_is_returned_as_float64_c_contiguous():
@@ -63,7 +60,7 @@ def test_list_of_number_lists_is_univariate():
 
 def test_non_contiguous_and_read_only_input_is_not_modified():
     rng = np.random.default_rng(2)
-    base = _pose(10, rng)
+    base = random_pose(rng, 10)
     base[:, 3:] *= 3.0  # not unit: the converter normalises a copy
     view = base[::2]
     view.flags.writeable = False
@@ -93,7 +90,7 @@ def test_generic_override_leaves_seven_channels_untouched():
 
 def test_quaternions_are_unit_scalar_first_and_continuous():
     rng = np.random.default_rng(3)
-    p = _pose(50, rng)
+    p = random_pose(rng, 50)
     signs = rng.choice([-1.0, 1.0], size=50)
     p[:, 3:] *= (signs * rng.uniform(0.5, 2.0, size=50))[:, None]
     out, layout = check_trajectories([p])
@@ -109,7 +106,7 @@ def test_quaternions_are_unit_scalar_first_and_continuous():
 
 def test_scalar_last_order_is_converted_and_back():
     rng = np.random.default_rng(4)
-    p = _pose(6, rng)
+    p = random_pose(rng, 6)
     xyzw = p.copy()
     xyzw[:, 3:] = Rotation.from_quat(p[:, 3:], scalar_first=True).as_quat()  # scipy order
     out, _ = check_trajectories([xyzw], quaternion_order="xyzw")
@@ -218,7 +215,7 @@ def test_window():
 @given(seed=st.integers(0, 2**31 - 1), scale=st.floats(1e-6, 1e6))
 def test_conversion_is_idempotent(seed, scale):
     rng = np.random.default_rng(seed)
-    p = _pose(20, rng)
+    p = random_pose(rng, 20)
     p[:, 3:] *= scale
     once, _ = check_trajectories([p])
     twice, _ = check_trajectories(once)
@@ -262,7 +259,7 @@ def test_window_larger_than_any_length_is_clipped_to_the_longer_length():
 @pytest.mark.parametrize("scale", [1e-6, 1e160, 1e300, 1.7e308])
 def test_quaternions_of_any_finite_magnitude_are_normalised(scale):
     rng = np.random.default_rng(3)
-    p = _pose(6, rng)
+    p = random_pose(rng, 6)
     big = p.copy()
     big[:, 3:] *= scale
     with np.errstate(all="raise"):  # no overflow, underflow or 0/0 on the way
@@ -274,14 +271,14 @@ def test_quaternions_of_any_finite_magnitude_are_normalised(scale):
 
 
 def test_tiny_quaternion_is_still_a_zero_norm_quaternion():
-    p = _pose(3, np.random.default_rng(4))
+    p = random_pose(np.random.default_rng(4), 3)
     p[1, 3:] = [1e-200, 0.0, -1e-200, 0.0]
     with pytest.raises(ValueError, match="zero-norm quaternion at sample 1"):
         check_trajectories([p])
 
 
 def test_unit_quaternions_stay_bit_identical():
-    p = _pose(50, np.random.default_rng(5))
+    p = random_pose(np.random.default_rng(5), 50)
     out, _ = check_trajectories([p])
     np.testing.assert_array_equal(np.abs(out[0][:, 3:]), np.abs(p[:, 3:]))
 
@@ -292,7 +289,7 @@ def test_values_whose_squares_could_overflow_are_refused(layout, channel):
 
     rng = np.random.default_rng(6)
     width = {"pose": 7, "position": 3, "generic": 5}[layout]
-    x = _pose(5, rng)[:, :width] if layout != "generic" else rng.normal(size=(5, 5))
+    x = random_pose(rng, 5)[:, :width] if layout != "generic" else rng.normal(size=(5, 5))
     accepted = x.copy()
     accepted[3, channel] = -MAX_ABS_VALUE
     check_trajectories([x, accepted], layout=layout)
@@ -306,6 +303,6 @@ def test_values_whose_squares_could_overflow_are_refused(layout, channel):
 
 
 def test_huge_quaternion_components_are_not_refused_as_large_values():
-    p = _pose(4, np.random.default_rng(7))
+    p = random_pose(np.random.default_rng(7), 4)
     p[:, 3:] *= 1e300
     check_trajectory(p)

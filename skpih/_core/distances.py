@@ -68,6 +68,7 @@ def row_blocks(work, n_blocks):
 
 def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
     """Matrix of accumulated costs (squared distances) of two sets."""
+    weight = float(weight)  # one kernel signature
     xflat, xoff, xlen = pack(x_tr)
     yflat, yoff, ylen = (xflat, xoff, xlen) if symmetric else pack(y_tr)
     radii, x_ids, y_ids = radius_table(window, xlen, ylen)
@@ -96,8 +97,10 @@ def cdist(X, Y, metric, layout, window, weight, n_jobs):
     """Distances (square roots) between validated sets of ``layout``, as
     :func:`skpih.metrics.cdist_dtw`; ``Y=None``: within ``X``."""
     X = metric_channels(X, metric, layout)
-    Y = X if Y is None else metric_channels(Y, metric, layout)
-    acc = accumulated_cdist(X, Y, Y is X, window, KIND[metric], weight, n_jobs)
+    symmetric = Y is None
+    Y = X if symmetric else metric_channels(Y, metric, layout)
+    acc = accumulated_cdist(X, Y, symmetric, window, KIND[metric], weight,
+                            n_jobs)
     return np.sqrt(acc)
 
 
@@ -158,12 +161,14 @@ def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
 
 
 def nearest(queries, protos, metric, window, prune, n_jobs, weight):
-    """Nearest prototype of each validated query.
+    """Nearest prototype of each validated query (the compared channels,
+    :func:`metric_channels`).
 
     Returns ``(indices, accumulated costs, number of DP runs)``; see
     :func:`skpih.metrics.nearest_prototypes`.
     """
     kind = KIND[metric]
+    weight = float(weight)  # one kernel signature
     n_lb = 3 if metric == "qdtw" else queries[0].shape[1]
     pflat, poff, plen = pack(protos)
     pflat_lb = np.ascontiguousarray(pflat[:, :n_lb])

@@ -11,7 +11,6 @@ multi-modal classes, novelty thresholds, temperature, incremental learning,
 persistence - lives here once.
 """
 
-import warnings
 from numbers import Integral, Real
 
 import joblib
@@ -43,10 +42,10 @@ from .._params import (
     needs_poses,
 )
 from .._validation import check_trajectories, to_user_order, unwrap_array_like
-from ..exceptions import InconsistentVersionWarning
-from . import _novelty
+from ._novelty import class_thresholds, resolve_novelty_label
+from ._persistence import _VersionedPickle
 from ._queries import _PrototypeQueries
-from ._state import append_label, class_seed, fit_class, is_string_labels
+from ._state import append_label, cached_fit_class, class_seed, is_string_labels
 
 
 def _table_width(X, trajectories):
@@ -64,8 +63,8 @@ def _table_width(X, trajectories):
     return None
 
 
-class _PrototypeClassifier(_PrototypeQueries, ClassifierMixin, TransformerMixin,
-                           BaseEstimator):
+class _PrototypeClassifier(_PrototypeQueries, _VersionedPickle, ClassifierMixin,
+                           TransformerMixin, BaseEstimator):
     """Nearest-prototype classifier of trajectories (shared implementation).
 
     Subclasses define ``__init__`` (their parameters) and the three hooks
@@ -255,7 +254,7 @@ class _PrototypeClassifier(_PrototypeQueries, ClassifierMixin, TransformerMixin,
         known = self.classes_ if state else labels[:0]
         all_labels = np.unique(np.concatenate([known, labels]))
         self._check_n_classes(all_labels)
-        novelty_label = _novelty.resolve_novelty_label(
+        novelty_label = resolve_novelty_label(
             self.novelty_threshold, self.novelty_label, all_labels)
         demonstrations = {
             label: list(state[label].demos) if label in state else []
@@ -266,12 +265,12 @@ class _PrototypeClassifier(_PrototypeQueries, ClassifierMixin, TransformerMixin,
         new_state = dict(state)
         memory = check_memory(self.memory)
         for label in all_labels if refit_all else labels:
-            new_state[label] = fit_class(
+            new_state[label] = cached_fit_class(
                 self, demonstrations[label], layout,
                 class_seed(random_base, label), memory,
                 leave_one_out=self.novelty_threshold == "auto",
             )
-        thresholds = _novelty.thresholds(
+        thresholds = class_thresholds(
             self.novelty_threshold, self.novelty_quantile, self.novelty_margin,
             all_labels, new_state,
         )
@@ -346,25 +345,6 @@ class _PrototypeClassifier(_PrototypeQueries, ClassifierMixin, TransformerMixin,
         if np.isfinite(median) and median > 1e-9 * spread and median > 0:
             return float(median)
         return 1.0
-
-    # ----------------------------------------------------------- persistence
-    def __getstate__(self):
-        from .. import __version__
-
-        state = super().__getstate__()
-        state["_skpih_version"] = __version__
-        return state
-
-    def __setstate__(self, state):
-        from .. import __version__
-
-        state = dict(state)
-        version = state.pop("_skpih_version", None)
-        if version != __version__:
-            warnings.warn(
-                InconsistentVersionWarning(type(self).__name__, __version__, version)
-            )
-        super().__setstate__(state)
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()

@@ -2,9 +2,9 @@
 
 import numpy as np
 
+from .._core.distances import cdist, metric_channels, nearest
 from .._core.rbf import resample
 from .._params import BOOLEAN, METRIC
-from ..metrics import cdist_dtw, nearest_prototypes
 from ._base import _PrototypeClassifier
 from ._docs import fill
 
@@ -150,25 +150,23 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
     def _embed_prototypes(self, prototypes, layout):
         return list(prototypes)
 
-    def _metric_params(self, layout):
-        return dict(
-            metric=self.metric, window=self.window, n_jobs=self.n_jobs,
-            orientation_weight=self.orientation_weight, layout=layout,
-            quaternion_order="wxyz",
-        )
-
     def _pairwise(self, Q, P, layout):
-        distances = cdist_dtw(Q, P, **self._metric_params(layout))
+        distances = cdist(Q, P, self.metric, layout, self.window,
+                          self.orientation_weight, self.n_jobs)
         if self._sign_ambiguous(layout):
             flipped = [np.hstack([q[:, :3], -q[:, 3:]]) for q in Q]
             distances = np.minimum(
-                distances, cdist_dtw(flipped, P, **self._metric_params(layout))
+                distances, cdist(flipped, P, self.metric, layout, self.window,
+                                 self.orientation_weight, self.n_jobs)
             )
         return distances
 
     def _nearest(self, Q, P, layout):
         if self._sign_ambiguous(layout):
             return super()._nearest(Q, P, layout)
-        return nearest_prototypes(
-            Q, P, prune=self.prune, **self._metric_params(layout)
+        indices, costs, _ = nearest(
+            metric_channels(Q, self.metric, layout),
+            metric_channels(P, self.metric, layout), self.metric, self.window,
+            self.prune, self.n_jobs, self.orientation_weight,
         )
+        return indices, np.sqrt(costs)

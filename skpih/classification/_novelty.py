@@ -21,7 +21,7 @@ def resolve_novelty_label(novelty_threshold, novelty_label, labels):
     return label
 
 
-def thresholds(novelty_threshold, quantile, margin, labels, states):
+def class_thresholds(novelty_threshold, quantile, margin, labels, states):
     """One novelty threshold per class (``labels`` order), or None.
 
     A float: that value for every class. ``"auto"``: the ``quantile`` of a

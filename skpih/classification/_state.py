@@ -82,6 +82,57 @@ def class_prototypes(estimator, demos, layout, seed, memory):
     )[1]
 
 
+class Unhashed:
+    """Arguments carried into a cached function outside its cache key.
+
+    ``memory.cache`` keys an entry by its arguments; a value of this class
+    pickles (so hashes) as nothing, so that what it carries - the cache
+    itself, the number of threads - shares entries across values that
+    change no result.
+    """
+
+    def __init__(self, **values):
+        self.__dict__.update(values)
+
+    def __reduce__(self):
+        return (Unhashed, ())
+
+
+#: Parameters that do not shape a class's state (``fit_class``).
+_NOT_CLASS_PARAMETERS = ("n_jobs", "memory", "random_state", "prune",
+                         "novelty_threshold", "novelty_quantile",
+                         "novelty_margin", "novelty_label", "temperature")
+
+
+def class_parameters(estimator):
+    """The parameters of ``estimator`` that shape a class's state."""
+    params = estimator.get_params(deep=False)
+    for name in _NOT_CLASS_PARAMETERS:
+        params.pop(name, None)
+    return params
+
+
+def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out):
+    """:func:`fit_class` through ``memory``.
+
+    The entry is keyed by the estimator's class, its parameters that shape a
+    class's state (:func:`class_parameters`), the demonstrations, layout,
+    seed and ``leave_one_out``: fits that differ elsewhere (the novelty and
+    temperature parameters, the other classes of the data) share it.
+    """
+    return memory.cache(_fit_class_of)(
+        type(estimator), class_parameters(estimator), demos, layout, seed,
+        leave_one_out, Unhashed(memory=memory, n_jobs=estimator.n_jobs),
+    )
+
+
+def _fit_class_of(estimator_class, params, demos, layout, seed, leave_one_out,
+                  context):
+    estimator = estimator_class(**params, n_jobs=context.n_jobs)
+    return fit_class(estimator, demos, layout, seed, context.memory,
+                     leave_one_out)
+
+
 def fit_class(estimator, demos, layout, seed, memory, leave_one_out):
     """The :class:`ClassState` of one class's validated demonstrations.
 

@@ -42,6 +42,8 @@ from sklearn.utils import Bunch
 
 from .._validation import check_trajectory
 from ..quaternion import from_scipy_order, multiply
+from ._motion import qexp, segment_cost, timeline, tremor
+from ._motion import wobble as hand_wobble
 from ._presets import (
     CORRECTION_MODES,
     PRESETS,
@@ -86,24 +88,9 @@ ERROR_TYPES = PRESETS["paper"].error_types
 
 _MAX_DWELL_FRACTION = 0.4        # dwells take at most this share of a demo
 _MAX_OVERLAP = 0.35              # overlap of blended free-space submovements
-_TREMOR_BAND = (0.2, 2.0)        # tremor frequency band (Hz)
-_TREMOR_COMPONENTS = 8           # sinusoids per tremor channel
 _ERROR_SPEEDS = (0.05, 20.0)     # robot's approach speed: m/s, deg/s
 _ERROR_PRE_HEIGHT = 0.02         # approach waypoint above the error pose (m)
 _ERROR_DWELL = 0.2               # robot at rest at both ends (s)
-
-
-def _min_jerk(s):
-    """Minimum-jerk profile 10 s^3 - 15 s^4 + 6 s^5 of ``s`` clipped to [0, 1]."""
-    s = np.clip(s, 0.0, 1.0)
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
-
-
-def _qexp(rotvec):
-    """Scalar-first unit quaternions of rotation vectors ``(..., 3)``."""
-    angle = np.linalg.norm(rotvec, axis=-1, keepdims=True)
-    scale = np.where(angle > 0, np.sin(0.5 * angle) / np.where(angle > 0, angle, 1.0), 0.5)
-    return np.concatenate([np.cos(0.5 * angle), scale * rotvec], axis=-1)
 
 
 def _error_pose_parts(offsets):
@@ -134,33 +121,12 @@ def _to_pose(tip, quat, peg_length, offset=None, rot_noise=None, wobble=None):
     if offset is not None:
         position = position + offset
     if wobble is not None:
-        quat = multiply(_qexp(wobble), quat)
+        quat = multiply(qexp(wobble), quat)
     if rot_noise is not None:
-        quat = multiply(_qexp(rot_noise), quat)
+        quat = multiply(qexp(rot_noise), quat)
     quat[quat @ np.asarray(GOAL_QUATERNION) < 0] *= -1.0
     pose, _ = check_trajectory(np.hstack([position, quat]), layout="pose")
     return pose
-
-
-def _timeline(vias, starts, durations, t):
-    """Tip positions and flange quaternions of blended minimum-jerk moves.
-
-    Submovement ``i`` moves from via pose ``i`` to via pose ``i + 1`` during
-    ``[starts[i], starts[i] + durations[i]]``: the tip by the minimum-jerk
-    profile, the orientation by slerp with the same profile (a rotation about
-    the fixed axis of the relative rotation). Submovements may overlap; their
-    displacements add up (superposition), and at the end of the last one the
-    pose is exactly the last via pose.
-    """
-    tip = np.repeat(vias[0][0][None, :], t.size, axis=0)
-    quat = np.repeat(from_scipy_order(vias[0][1].as_quat())[None, :], t.size, axis=0)
-    for i, (start, duration) in enumerate(zip(starts, durations)):
-        s = _min_jerk((t - start) / duration)[:, None]
-        tip = tip + s * (vias[i + 1][0] - vias[i][0])
-        step = (vias[i][1].inv() * vias[i + 1][1]).as_rotvec()
-        if step.any():
-            quat = multiply(quat, _qexp(s * step))
-    return tip, quat
 
 
 def _error_trajectory(offsets, sampling_rate, peg_length):
@@ -175,21 +141,14 @@ def _error_trajectory(offsets, sampling_rate, peg_length):
     tip, rot = _error_pose_parts(offsets)
     pre = (tip + np.array([0.0, 0.0, _ERROR_PRE_HEIGHT]), rot)
     vias = [start, pre, (tip, rot)]
-    durations = np.array([_segment_cost(a, b, *_ERROR_SPEEDS)
+    durations = np.array([segment_cost(a, b, *_ERROR_SPEEDS)
                           for a, b in zip(vias[:-1], vias[1:])])
     starts = _ERROR_DWELL + np.concatenate(([0.0], np.cumsum(durations)[:-1]))
     total = 2 * _ERROR_DWELL + durations.sum()
     n_intervals = max(1, int(np.ceil(total * sampling_rate)))
     t = np.arange(n_intervals + 1) / sampling_rate
-    tips, quats = _timeline(vias, starts, durations, t)
+    tips, quats = timeline(vias, starts, durations, t)
     return _to_pose(tips, quats, peg_length)
-
-
-def _segment_cost(a, b, speed, angular_speed):
-    """Nominal duration (s) of a move between via poses ``a`` and ``b``."""
-    distance = np.linalg.norm(b[0] - a[0])
-    angle = np.degrees((a[1].inv() * b[1]).magnitude())
-    return 0.4 + distance / speed + angle / angular_speed
 
 
 def _correction_vias(mode, offsets, rng, params):
@@ -228,37 +187,6 @@ def _correction_vias(mode, offsets, rng, params):
     return vias, blend
 
 
-def _tremor(t, rms, rng, n_channels, sampling_rate):
-    """Smooth band-limited noise: sums of random sinusoids in the tremor band
-    (below 2 Hz: the arm's inertia filters physiological tremor), each channel
-    scaled to the RMS ``rms``."""
-    high = min(_TREMOR_BAND[1], 0.45 * sampling_rate)
-    low = min(_TREMOR_BAND[0], 0.5 * high)
-    shape = (n_channels, _TREMOR_COMPONENTS)
-    freq = rng.uniform(low, high, shape)
-    phase = rng.uniform(0.0, 2.0 * np.pi, shape)
-    amp = rng.uniform(0.5, 1.0, shape)
-    amp *= rms / np.sqrt(0.5 * (amp**2).sum(axis=1, keepdims=True))
-    waves = amp[None] * np.sin(2.0 * np.pi * freq[None] * t[:, None, None] + phase[None])
-    return waves.sum(axis=2)
-
-
-def _wobble(t, start, stop, std_deg, rng):
-    """The hand's orientation wobble: rotation vectors ``(len(t), 3)``.
-
-    ``a1 sin(pi u) + a2 sin(2 pi u)`` over the phase ``u`` in [0, 1] of the
-    free-space motion ``[start, stop]`` (zero while the operator holds still
-    and once the peg is in the entrance), each component of ``a1`` and
-    ``a2`` normal with standard deviation ``std_deg``.
-    """
-    amplitude = np.radians(std_deg) * rng.standard_normal((2, 3))
-    u = ((t - start) / (stop - start))[:, None]
-    wobble = (amplitude[0] * np.sin(np.pi * u)
-              + amplitude[1] * np.sin(2.0 * np.pi * u))
-    # exactly zero outside the motion (sin(pi) is not 0 in floating point)
-    return np.where((u > 0.0) & (u < 1.0), wobble, 0.0)
-
-
 def _n_intervals(rng, sampling_rate, duration):
     low = int(np.ceil(duration[0] * sampling_rate))
     high = int(np.floor(duration[1] * sampling_rate))
@@ -273,7 +201,7 @@ def _correction(mode, offsets, rng, sampling_rate, params):
     dwell = rng.uniform(*params.dwell, 2)
     if dwell.sum() > 0:
         dwell *= min(1.0, _MAX_DWELL_FRACTION * total / dwell.sum())
-    cost = np.array([_segment_cost(a, b, *params.hand_speeds)
+    cost = np.array([segment_cost(a, b, *params.hand_speeds)
                      for a, b in zip(vias[:-1], vias[1:])])
     cost *= rng.uniform(0.7, 1.3, cost.size)
     overlap = np.where(blend, rng.uniform(0.0, _MAX_OVERLAP, cost.size), 0.0)
@@ -282,14 +210,15 @@ def _correction(mode, offsets, rng, sampling_rate, params):
     starts = dwell[0] + np.concatenate(
         ([0.0], np.cumsum(durations[:-1] * (1.0 - overlap[:-1]))))
     t = np.arange(n_intervals + 1) / sampling_rate
-    tip, quat = _timeline(vias, starts, durations, t)
-    pos_noise = _tremor(t, rng.uniform(*params.position_tremor), rng, 3,
+    tip, quat = timeline(vias, starts, durations, t)
+    pos_noise = tremor(t, rng.uniform(*params.position_tremor), rng, 3,
                         sampling_rate)
     rot_rms = np.radians(rng.uniform(*params.orientation_tremor))
-    rot_noise = _tremor(t, rot_rms, rng, 3, sampling_rate)
+    rot_noise = tremor(t, rot_rms, rng, 3, sampling_rate)
     wobble = None
     if params.orientation_wobble > 0 and starts[-1] > starts[0]:
-        wobble = _wobble(t, starts[0], starts[-1], params.orientation_wobble, rng)
+        wobble = hand_wobble(t, starts[0], starts[-1], params.orientation_wobble,
+                             rng)
     return _to_pose(tip, quat, params.peg_length, pos_noise, rot_noise, wobble)
 
 

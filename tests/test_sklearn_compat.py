@@ -1,4 +1,4 @@
-"""The prototype classifiers inside scikit-learn workflows (issue 3).
+"""The estimators inside scikit-learn workflows.
 
 Estimator checks (2-D input = a set of univariate series), Pipeline with the
 preprocessing transformers, cross-validation, grid search (also with

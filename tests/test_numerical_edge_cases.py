@@ -1,6 +1,6 @@
-"""Numerical edge cases and out-of-bounds checks (issue 7).
+"""Numerical edge cases and out-of-bounds checks.
 
-Each test pins one edge case of issue 7 that the module tests do not cover
+Each test pins one numerical edge case that the module tests do not cover
 already: exact 0 and 180 degree orientations, more kernels than samples and
 motionless trajectories in the averaging and classifying code, DBA of
 identical copies, identical demonstrations with zero novelty thresholds,
@@ -36,23 +36,12 @@ from skpih.preprocessing import QuaternionHemisphere, RBFResampler, RBFWeightEnc
 from skpih.quaternion import angle
 from skpih.rbf import rbf_decode, rbf_encode
 
+from _data import smooth_pose, walk  # tests/ is on sys.path
+
 ROOT = Path(__file__).resolve().parents[1]
 FAST = dict(n_kernels=5, n_waypoints=12, max_iter=4)
 CLASSIFIERS = [DBAPrototypeClassifier, RBFWeightClassifier]
 IDENTITY = np.array([1.0, 0.0, 0.0, 0.0])
-
-
-def _walk(rng, n, d=3, scale=1.0):
-    return scale * np.cumsum(rng.normal(size=(n, d)), axis=0)
-
-
-def _smooth_pose(rng, n, scale=1.0, turn=2.0):
-    """Positions on a random walk, a steady turn about a random axis."""
-    axis = rng.normal(size=3)
-    axis /= np.linalg.norm(axis)
-    half = 0.5 * turn * np.linspace(0.0, 1.0, n)
-    q = np.column_stack([np.cos(half), np.outer(np.sin(half), axis)])
-    return np.hstack([_walk(rng, n, 3, scale), q])
 
 
 def _flipped(t):
@@ -102,7 +91,7 @@ def test_half_turns_give_exactly_pi():
 def test_averaging_antipodal_and_half_turn_quaternions_stays_finite():
     # the same rotation with both signs, and two rotations 180 deg apart
     rng = np.random.default_rng(0)
-    base = np.hstack([_walk(rng, 20), np.tile(IDENTITY, (20, 1))])
+    base = np.hstack([walk(rng, 20), np.tile(IDENTITY, (20, 1))])
     turned = base.copy()
     turned[:, 3:] = [0.0, 0.0, 0.0, 1.0]
     for X in ([base, _flipped(base)], [base, turned]):
@@ -121,7 +110,7 @@ def test_averaging_antipodal_and_half_turn_quaternions_stays_finite():
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 def test_more_kernels_than_samples_in_averages_and_classifiers(Classifier):
     rng = np.random.default_rng(1)
-    X = [_walk(rng, n) for n in (1, 2, 3, 4, 2, 3)]
+    X = [walk(rng, n) for n in (1, 2, 3, 4, 2, 3)]
     y = [0, 0, 0, 1, 1, 1]
     params = dict(n_kernels=25, n_waypoints=30, max_iter=3)
     for average in (dba(X[:3], **params), mean_trajectory(X[:3], n_kernels=25,
@@ -162,7 +151,7 @@ def test_motionless_trajectories_under_arc_length(pose):
 @pytest.mark.parametrize("scale", [1e-9, 1.0, 1e6])
 def test_dba_of_identical_copies_is_their_resampling(orientation, scale):
     rng = np.random.default_rng(2)
-    traj = _smooth_pose(rng, 37, scale)
+    traj = smooth_pose(rng, 37, scale)
     expected = rbf_decode(rbf_encode(traj, n_kernels=5), n_waypoints=12)
     # copies given as a list, with other quaternion signs, and NaN padded
     padded = np.full((4, 45, 7), np.nan)
@@ -188,7 +177,7 @@ def test_identical_pose_demonstrations_accept_the_identical_query(
                                                             "resample_queries"}:
         pytest.skip("DBAPrototypeClassifier parameter")
     rng = np.random.default_rng(3)
-    a, b = _smooth_pose(rng, 30, scale), _smooth_pose(rng, 45, scale, turn=-1.0)
+    a, b = smooth_pose(rng, 30, scale), smooth_pose(rng, 45, scale, turn=-1.0)
     X = [a] * 3 + [b] * 4
     y = ["a"] * 3 + ["b"] * 4
     clf = Classifier(novelty_threshold="auto", **params, **FAST).fit(X, y)
@@ -276,7 +265,7 @@ def test_non_contiguous_and_read_only_input_is_read_not_written():
 
 def test_read_only_pose_input_is_not_normalised_in_place():
     rng = np.random.default_rng(7)
-    X = [_smooth_pose(rng, n) * [1, 1, 1, -3, -3, -3, -3] for n in (6, 9)]
+    X = [smooth_pose(rng, n) * [1, 1, 1, -3, -3, -3, -3] for n in (6, 9)]
     for t in X:
         t.flags.writeable = False
     before = [t.copy() for t in X]
@@ -299,7 +288,7 @@ def test_dba_of_two_trajectories_does_not_depend_on_their_order():
     # with two trajectories both are medoids (equal sums of squared DTW), so
     # the initial barycenter must not be chosen by position in X
     rng = np.random.default_rng(1)
-    a, b = _walk(rng, 12), _walk(rng, 17)
+    a, b = walk(rng, 12), walk(rng, 17)
     assert_allclose(dba([b, a], **FAST), dba([a, b], **FAST), rtol=1e-10)
 
 
@@ -307,9 +296,9 @@ def test_dba_of_two_trajectories_does_not_depend_on_their_order():
 def test_two_demonstrations_per_class_predictions_do_not_depend_on_order(
         Classifier):
     rng = np.random.default_rng(0)
-    X = [_walk(rng, int(rng.integers(5, 20))) for _ in range(4)]
+    X = [walk(rng, int(rng.integers(5, 20))) for _ in range(4)]
     y = np.array([0, 0, 1, 1])
-    Q = [_walk(rng, 15) for _ in range(10)]
+    Q = [walk(rng, 15) for _ in range(10)]
     a = Classifier(**FAST).fit(X, y)
     b = Classifier(**FAST).fit([X[1], X[0], X[3], X[2]], y)
     assert_allclose(b.prototypes_, a.prototypes_, rtol=1e-10, atol=1e-12)
@@ -320,10 +309,10 @@ def test_dtw_metric_on_poses_is_invariant_to_query_quaternion_signs():
     # metric="dtw" compares quaternion components as numbers: the classifier
     # must give q and -q (one rotation) the same distances
     rng = np.random.default_rng(8)
-    X = [_smooth_pose(rng, n, turn=t) for n, t in ((20, 1.0), (25, 1.2),
+    X = [smooth_pose(rng, n, turn=t) for n, t in ((20, 1.0), (25, 1.2),
                                                     (22, -1.0), (30, -1.3))]
     clf = DBAPrototypeClassifier(metric="dtw", **FAST).fit(X, [0, 0, 1, 1])
-    queries = [_smooth_pose(rng, 18, turn=1.1), _smooth_pose(rng, 27, turn=-1.1)]
+    queries = [smooth_pose(rng, 18, turn=1.1), smooth_pose(rng, 27, turn=-1.1)]
     assert_allclose(clf.transform([_flipped(q) for q in queries]),
                     clf.transform(queries), rtol=1e-12)
     refit = DBAPrototypeClassifier(metric="dtw", **FAST).fit(

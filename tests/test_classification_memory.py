@@ -20,7 +20,7 @@ from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.clustering import dtw_kmeans
 from skpih.experiments._cache import SharedMemory
 
-from _classification_data import FAST, make_set  # tests/ is on sys.path
+from _data import FAST, make_set  # tests/ is on sys.path
 
 
 @pytest.fixture(scope="module")

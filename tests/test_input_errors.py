@@ -1,4 +1,4 @@
-"""Catalogue of bad inputs and their exact error messages (issue 7).
+"""Catalogue of bad inputs and their exact error messages.
 
 One test per (entry point, bad input), for the public entry points and
 inputs that the module test files do not cover yet: wrong types, ragged
@@ -7,7 +7,7 @@ unknown parameter values, channel mismatch at predict. Messages are matched
 in full (``re.escape``); where the message ends with numpy's own reason (the
 ragged cases) its skpih-written prefix is matched.
 
-The valid counterparts the issue names explicitly are tested too: a list of
+The valid counterparts that look alike are tested too: a list of
 variable-length number lists is univariate input.
 
 Already covered elsewhere (not repeated here): ``check_trajectories`` /

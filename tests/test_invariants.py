@@ -1,6 +1,6 @@
-"""Property-based robustness suite (issue 7).
+"""Invariants of every public function and estimator on random valid data.
 
-Random trajectory sets (tests/_strategies.py: 1 to 500 samples, lengths
+Random trajectory sets (tests/_data.py: 1 to 500 samples, lengths
 varying within a set, 1/3/7/12 channels, magnitudes 1e-9 to 1e6, constant
 and duplicated trajectories, quaternions of random norms and signs) go
 through every public function and estimator. The invariants:
@@ -25,7 +25,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
-from _strategies import flip_signs, nan_padded, trajectory_sets, windows
+from _data import flip_signs, nan_padded, trajectory_sets, windows
 from skpih._validation import check_trajectory, check_window
 from skpih.barycenters import dba, mean_trajectory
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
