@@ -8,7 +8,6 @@ kernels are in :mod:`skpih._kernels`.
 
 import numpy as np
 from joblib import Parallel, delayed, effective_n_jobs
-from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
 from .._kernels import bounds as _bounds
 from .._kernels import sweep as _sweep
@@ -113,6 +112,8 @@ def band_envelopes(b, n, radius):
     :func:`skpih._validation.check_window`); ``radius < 0``: all of ``b``.
     Sliding maxima and minima of scipy (exact: no arithmetic).
     """
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d
+
     m = b.shape[0]
     if radius < 0:
         shape = (n, b.shape[1])

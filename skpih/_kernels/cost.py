@@ -10,8 +10,9 @@ kernel serves all of them:
 * :data:`POSE` - ``||p_a - p_b||**2 + w * theta(q_a, q_b)**2`` of poses with
   scalar-first unit quaternions in channels 3 to 6 (QDTW).
 
-The orientation term is defined once, :func:`pose_angle_sq`, and used by
-the sweeps (:func:`diagonal_costs`) and by the path costs of DBA.
+The orientation term is defined once, :func:`pose_angle_sq`; the local
+cost of a cell is :func:`cell_cost`, and :func:`diagonal_costs` computes the
+same for the cells of a diagonal, as loops that vectorise.
 """
 
 import numpy as np
@@ -63,28 +64,6 @@ def angle_sq_from_chords(dm, dp):
     return theta * theta
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def pose_angle_sq(aw, ax, ay, az, bw, bx, by, bz):
-    """Squared geodesic angle between unit quaternions ``a`` and ``b``.
-
-    The sign ``s`` of ``<a, b>`` picks the hemisphere (``q`` and ``-q`` are
-    one rotation); the chords ``|a - s b|`` and ``|a + s b|`` then give the
-    angle (:func:`angle_sq_from_chords`). Sums run over the components in
-    order ``w, x, y, z``.
-    """
-    s = 1.0 if aw * bw + ax * bx + ay * by + az * bz >= 0.0 else -1.0
-    u0 = aw - s * bw
-    u1 = ax - s * bx
-    u2 = ay - s * by
-    u3 = az - s * bz
-    v0 = aw + s * bw
-    v1 = ax + s * bx
-    v2 = ay + s * by
-    v3 = az + s * bz
-    return angle_sq_from_chords(u0 * u0 + u1 * u1 + u2 * u2 + u3 * u3,
-                                v0 * v0 + v1 * v1 + v2 * v2 + v3 * v3)
-
-
 @njit(cache=True, nogil=True)
 def squared_costs(at, br, lo, off, cnt, c):
     """``c[t] = sum_ch (at[ch, lo + t] - br[ch, off + t])**2`` for t < cnt.
@@ -101,38 +80,37 @@ def squared_costs(at, br, lo, off, cnt, c):
             c[t] += diff * diff
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
-def diagonal_costs(kind, at, br, lo, cnt, off, weight, c):
-    """Local costs of ``cnt`` cells of a diagonal into ``c[:cnt]``.
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def pose_angle_sq(aw, ax, ay, az, bw, bx, by, bz):
+    """Squared geodesic angle between unit quaternions ``a`` and ``b``.
 
-    The cells are ``at[:, lo:lo + cnt]`` against ``br[:, off:off + cnt]``
-    (channel-major layouts, see :func:`skpih._kernels.sweep.lane_layouts`).
-    ``DEPENDENT`` or ``POSE`` (``PER_CHANNEL`` runs as ``DEPENDENT`` on one
-    channel per lane). The positional part of ``POSE`` is the squared
-    distance of channels 0 to 2, the same operations as
-    :func:`squared_costs`.
+    The one definition of QDTW's orientation term. The sign ``s`` of
+    ``<a, b>`` picks the hemisphere (``q`` and ``-q`` are one rotation); the
+    chords ``|a - s b|`` and ``|a + s b|`` give the angle
+    (:func:`angle_sq_from_chords`). Sums run over the components in order
+    ``w, x, y, z``; branch-free (selects).
     """
-    n_pos = at.shape[0] if kind == DEPENDENT else 3
-    for t in range(cnt):
-        c[t] = 0.0
-    for ch in range(n_pos):
-        for t in range(cnt):
-            diff = at[ch, lo + t] - br[ch, off + t]
-            c[t] += diff * diff
-    if kind == POSE:
-        for t in range(cnt):
-            c[t] = c[t] + weight * pose_angle_sq(
-                at[3, lo + t], at[4, lo + t], at[5, lo + t], at[6, lo + t],
-                br[3, off + t], br[4, off + t], br[5, off + t], br[6, off + t])
+    s = 1.0 if aw * bw + ax * bx + ay * by + az * bz >= 0.0 else -1.0
+    u0 = aw - s * bw
+    u1 = ax - s * bx
+    u2 = ay - s * by
+    u3 = az - s * bz
+    v0 = aw + s * bw
+    v1 = ax + s * bx
+    v2 = ay + s * by
+    v3 = az + s * bz
+    return angle_sq_from_chords(u0 * u0 + u1 * u1 + u2 * u2 + u3 * u3,
+                                v0 * v0 + v1 * v1 + v2 * v2 + v3 * v3)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def cell_cost(x, y, kind, weight):
-    """Local cost of one cell: samples ``x`` and ``y`` (1-D, ``d`` channels).
+    """Local cost of samples ``x`` and ``y`` (1-D, ``d`` channels).
 
-    The operations of :func:`diagonal_costs` for one cell, in the same
-    order, so a path's cost summed cell by cell is the sum of the very
-    costs the sweep accumulated.
+    The squared distance of the positional channels (all of them for
+    ``DEPENDENT``, 0 to 2 for ``POSE``), summed channel by channel; ``POSE``
+    adds ``weight`` times :func:`pose_angle_sq` of channels 3 to 6: the
+    operations of :func:`diagonal_costs`, for one cell.
     """
     n_pos = x.shape[0] if kind == DEPENDENT else 3
     c = 0.0
@@ -143,3 +121,33 @@ def cell_cost(x, y, kind, weight):
         c = c + weight * pose_angle_sq(x[3], x[4], x[5], x[6],
                                        y[3], y[4], y[5], y[6])
     return c
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def diagonal_costs(kind, at, br, lo, cnt, off, weight, c):
+    """Local costs of ``cnt`` cells of a diagonal into ``c[:cnt]``.
+
+    The cells are ``at[:, lo:lo + cnt]`` against ``br[:, off:off + cnt]``
+    (channel-major layouts, see :func:`skpih._kernels.sweep.lane_layouts`):
+    :func:`cell_cost` of every cell, as loops over the diagonal (slices, so
+    that the loops index from 0, with no negative-index wraparound to
+    check, and vectorise). ``PER_CHANNEL`` runs as ``DEPENDENT`` on one
+    channel per lane.
+    """
+    n_pos = at.shape[0] if kind == DEPENDENT else 3
+    for t in range(cnt):
+        c[t] = 0.0
+    for ch in range(n_pos):
+        x = at[ch, lo:lo + cnt]
+        y = br[ch, off:off + cnt]
+        for t in range(cnt):
+            diff = x[t] - y[t]
+            c[t] += diff * diff
+    if kind == POSE:
+        aw, ax = at[3, lo:lo + cnt], at[4, lo:lo + cnt]
+        ay, az = at[5, lo:lo + cnt], at[6, lo:lo + cnt]
+        bw, bx = br[3, off:off + cnt], br[4, off:off + cnt]
+        by, bz = br[5, off:off + cnt], br[6, off:off + cnt]
+        for t in range(cnt):
+            c[t] = c[t] + weight * pose_angle_sq(aw[t], ax[t], ay[t], az[t],
+                                                 bw[t], bx[t], by[t], bz[t])

@@ -64,7 +64,8 @@ def relax_diagonal_codes(c, d0, d1, d2, cells, k, lo, cnt, swap, bound):
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def path_cost(a, b, path, n_steps, kind, weight):
     """Sum of the local costs of ``a`` against ``b`` along ``path[:n_steps]``
-    (:func:`skpih._kernels.cost.cell_cost`), from the end of the path back."""
+    (:func:`skpih._kernels.cost.cell_cost`: the operations of the sweeps),
+    from the end of the path back."""
     total = 0.0
     for s in range(n_steps):
         total += cell_cost(a[path[s, 0]], b[path[s, 1]], kind, weight)

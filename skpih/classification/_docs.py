@@ -88,8 +88,11 @@ _LAYOUT_PARAMETERS = """
         temperature parameters, the classifier class itself) share it:
         fitting them on the same data, e.g. in ``GridSearchCV`` or for the
         leave-one-out novelty thresholds of a multi-modal class, computes
-        each barycenter once. Results are identical with and without a
-        cache."""
+        each barycenter once. Each class's fitted state (prototypes,
+        distances, leave-one-out distances) is cached too, keyed by its
+        demonstrations and the parameters that shape it: fits that differ
+        only in the other classes, the novelty or the temperature parameters
+        reuse it. Results are identical with and without a cache."""
 
 _SHARED_ATTRIBUTES = """
     classes_ : ndarray of shape (n_classes,)

@@ -16,7 +16,11 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
     (DBA by default); a query is labelled with the class of its nearest
     prototype under ``metric``, by default the per-axis DTW of Eq. 3, which
     with DBA averaging is the paper's best configuration (100 % accuracy
-    on its data).
+    on its data). The class is named after its default averaging but
+    defined by its comparison: prototypes and queries are compared by a
+    DTW-family distance, whatever the averaging (``averaging="mean"`` gives
+    the paper's mean + DTW configuration);
+    :class:`RBFWeightClassifier` compares RBF weights instead.
 
     Parameters
     ----------%(averaging_param)s
