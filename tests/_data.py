@@ -11,17 +11,28 @@
   trajectories, lengths, channels, magnitude, kind of each trajectory) and
   filling it from a seeded NumPy generator, so examples are cheap to build and
   still shrink towards small sets: :func:`trajectory_sets`, :func:`windows`;
-  helpers :func:`nan_padded`, :func:`flip_signs`.
+  helpers :func:`nan_padded`, :func:`flip_signs`;
+* :func:`read_csv_exact`: a CSV file read back with every decimal exact.
 
 Seeds are fixed numbers; nothing here depends on the code under test.
 """
 
 import numpy as np
+import pandas as pd
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.rbf import rbf_decode, rbf_encode
+
+
+def read_csv_exact(path):
+    """``pandas.read_csv`` with exact decimals: the default from pandas 3.1
+    on (which deprecates the option), ``float_precision="round_trip"``
+    before it."""
+    version = tuple(int(p) for p in pd.__version__.split(".")[:2])
+    exact = {} if version >= (3, 1) else {"float_precision": "round_trip"}
+    return pd.read_csv(path, **exact)
 
 
 def walk(rng, n, d=3, scale=1.0):

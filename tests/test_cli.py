@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from _data import read_csv_exact  # tests/ is on sys.path
 from skpih.cli import main
 from skpih.datasets import (
     load_trajectory_directory,
@@ -41,7 +42,7 @@ def expected(data_dir):
 
 
 def _read(path):
-    return pd.read_csv(path, float_precision="round_trip")
+    return read_csv_exact(path)
 
 
 def _check_outputs(out, expected):

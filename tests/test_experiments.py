@@ -7,6 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from sklearn.base import clone
 
+from _data import read_csv_exact  # tests/ is on sys.path
+
 from skpih.datasets import make_peg_in_hole
 from skpih.experiments import (
     PAPER_ACCURACY,
@@ -305,8 +307,7 @@ def test_reproduce_equals_the_parts(data, configurations, tmp_path):
     for name in ("results.csv", "results.md", "classification_runs.csv",
                  "novelty_runs.csv", "figure2.png"):
         assert (tmp_path / name).stat().st_size > 0, name
-    written = pd.read_csv(tmp_path / "results.csv",
-                          float_precision="round_trip")
+    written = read_csv_exact(tmp_path / "results.csv")
     pd.testing.assert_frame_equal(written, results["summary"],
                                   check_dtype=False)
     text = format_markdown(results)

@@ -12,8 +12,9 @@ Two readers implement the grammar and agree on every input (the tests check
 it): :func:`read_number_table` first scans the raw bytes in blocks (constant
 memory) and, when every data byte is one of ``0-9 + - . e E , space tab``,
 no cell is quoted and the comma count matches the header, lets pandas'
-C parser read every column straight into float64 (``float_precision=
-"round_trip"``: the exact value of every decimal). On any doubt, or to name
+C parser read every column straight into float64, the exact value of every
+decimal (pandas' default from 3.1 on, ``float_precision="round_trip"``
+before it). On any doubt, or to name
 a problem, it falls back to :func:`strict_number_table`, Python's ``csv``
 module with a regular expression per cell, which decides and produces the
 error message.
@@ -36,6 +37,11 @@ _BOM = b"\xef\xbb\xbf"
 _BLOCK = 1 << 20
 _ROWS_PER_BLOCK = 1 << 16
 _NON_FINITE = ("nan", "inf", "infinity")
+# pandas >= 3.1 parses decimals exactly by default and deprecates the option.
+_EXACT_FLOATS = (
+    {} if tuple(int(p) for p in pd.__version__.split(".")[:2]) >= (3, 1)
+    else {"float_precision": "round_trip"}
+)
 
 
 def _decode_error(where):
@@ -274,7 +280,7 @@ def _pandas_table(path, n_columns, indices, n_rows, widths):
     try:
         with pd.read_csv(
             path, header=None, skiprows=1, names=list(range(n_columns)),
-            dtype=np.float64, float_precision="round_trip", na_filter=False,
+            dtype=np.float64, na_filter=False, **_EXACT_FLOATS,
             skip_blank_lines=False, engine="c", encoding="utf-8",
             chunksize=_ROWS_PER_BLOCK,
         ) as reader:
