@@ -1,6 +1,6 @@
 """Warnings and errors that users of skpih may want to catch."""
 
-__all__ = ["InconsistentVersionWarning"]
+__all__ = ["InconsistentVersionWarning", "CalibrationWarning"]
 
 
 class InconsistentVersionWarning(UserWarning):
@@ -40,3 +40,20 @@ class InconsistentVersionWarning(UserWarning):
 
     def __str__(self):
         return self.args[0]
+
+
+class CalibrationWarning(UserWarning):
+    """Warning raised when a conformal calibration cannot reach ``alpha``.
+
+    A conformal threshold at the false-alarm rate ``alpha`` needs at least
+    ``1 / alpha - 1`` calibration scores; with fewer, the largest score is
+    the threshold and the smallest achievable rate, ``1 / (n + 1)``, is used
+    (the message names it).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from skpih.exceptions import CalibrationWarning
+    >>> issubclass(CalibrationWarning, UserWarning)
+    True
+    """

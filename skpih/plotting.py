@@ -8,7 +8,8 @@ import numpy as np
 
 from ._validation import POSITION, check_trajectories, check_trajectory
 
-__all__ = ["FIGURE2_OFFSETS", "plot_trajectories_3d", "plot_figure2"]
+__all__ = ["FIGURE2_OFFSETS", "plot_trajectories_3d", "plot_figure2",
+           "plot_novelty_calibration"]
 
 #: Offsets of the error type of the paper's Figure 2: peg tip at
 #: x = -10 mm, y = +10 mm, no rotation.
@@ -238,4 +239,76 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
     }
     ax = plot_trajectories_3d(members, averages=averages, ax=ax)
     ax.set_title(f"{label}: {len(members)} corrections")
+    return ax.figure
+
+
+def plot_novelty_calibration(results, ax=None):
+    """Plot measured against nominal false-alarm rates of conformal novelty.
+
+    One line per configuration and novelty score of
+    :func:`skpih.experiments.run_novelty`: at each nominal rate ``a`` (the
+    ``false_alarm_at_a`` columns), the fraction of known test corrections
+    whose conformal p-value is at most ``a``, pooled over the held-out types.
+    A line close to the diagonal is the evidence that ``novelty_alpha``
+    means what it says.
+
+    Parameters
+    ----------
+    results : pandas.DataFrame
+        The output of :func:`skpih.experiments.run_novelty` (one row per
+        configuration, novelty score and held-out type).
+    ax : matplotlib Axes or None, default=None
+        Axes to draw on; a new figure if None.
+
+    Returns
+    -------
+    figure : matplotlib Figure
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> results = pd.DataFrame({
+    ...     "configuration": "dba-dtw", "novelty_score": "neighbors",
+    ...     "n_known": [10, 10], "false_alarm_at_0.05": [0.0, 0.1],
+    ...     "false_alarm_at_0.2": [0.1, 0.3]})
+    >>> figure = plot_novelty_calibration(results)
+    >>> figure.axes[0].lines[0].get_ydata().round(3).tolist()  # pooled
+    [0.05, 0.2]
+    """
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    if not isinstance(results, pd.DataFrame):
+        raise TypeError(
+            "results must be the DataFrame of skpih.experiments.run_novelty, "
+            f"got {type(results).__name__}."
+        )
+    columns = [c for c in results.columns if c.startswith("false_alarm_at_")]
+    missing = [c for c in ("configuration", "n_known") if c not in results]
+    if missing or not columns:
+        raise ValueError(
+            "results lacks the columns of run_novelty: "
+            f"{missing or ['false_alarm_at_<rate>']}."
+        )
+    nominal = np.array([float(c.rsplit("_", 1)[1]) for c in columns])
+    order = np.argsort(nominal)
+    if "novelty_score" not in results:
+        results = results.assign(novelty_score=None)
+    if ax is None:
+        ax = plt.figure(figsize=(5.5, 4.5)).add_subplot()
+    for (name, score), rows in results.groupby(
+            ["configuration", "novelty_score"], sort=False, dropna=False):
+        weights = rows["n_known"].to_numpy(float)
+        measured = np.array([np.sum(rows[c].to_numpy(float) * weights)
+                             / weights.sum() for c in columns])
+        label = name if pd.isna(score) else f"{name}, {score}"
+        ax.plot(nominal[order], measured[order], "o-", label=label,
+                linestyle="-" if score != "prototype" else "--")
+    top = float(nominal.max())
+    ax.plot([0, top], [0, top], color="0.3", linewidth=1, label="nominal")
+    ax.set(xlabel="nominal false-alarm rate (novelty_alpha)",
+           ylabel="measured false-alarm rate (known test corrections)",
+           title="Conformal novelty thresholds", xlim=(0, 1.05 * top),
+           ylim=(0, None))
+    ax.legend(fontsize="x-small", loc="upper left")
     return ax.figure

@@ -1,22 +1,39 @@
 """Novelty detection of the prototype classifiers.
 
-The reference thresholds are recomputed here from the public building blocks
+The references are recomputed here from the public building blocks
 (dba, rbf_encode/rbf_decode) and a plain DTW dynamic programme or Eq. 1 + 2
-written out, following the documented rule: quantile of the leave-one-out
-distances times the margin; a query is novel iff its distance exceeds the
-threshold of its nearest prototype's class.
+written out (``_oracles``), following the documented rules:
+
+* leave-one-out scores: each demonstration against its class's prototypes
+  averaged without it (``"prototype"``), or against its nearest other
+  demonstration of the class (``"neighbors"``);
+* normalisation: a class's scale is the median of its leave-one-out scores;
+  a calibration score is a leave-one-out score divided by the median of the
+  class's other scores;
+* conformal threshold: the ``ceil((n + 1)(1 - alpha))``-th smallest
+  calibration score; p-value ``(1 + #{calibration >= s}) / (n + 1)``.
 """
+
+import math
+import pickle
+import warnings
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
+from scipy.stats import binom
+from sklearn.utils._param_validation import InvalidParameterError
 
 from skpih.barycenters import dba
-from skpih.classification import DBAPrototypeClassifier
+from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+from skpih.exceptions import CalibrationWarning
 from skpih.rbf import rbf_decode, rbf_encode
 
 import _oracles as oracle  # tests/ is on sys.path
 from _data import CLASSIFIERS, FAST, SHAPES, make_set
+
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.CalibrationWarning")
 
 
 @pytest.fixture(scope="module")
@@ -24,40 +41,246 @@ def known():
     return make_set(["line", "arc", "lift"], 6, seed=0)
 
 
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_auto_thresholds_are_leave_one_out_quantiles(Classifier, known):
-    X, y = known
-    clf = Classifier(novelty_threshold="auto", novelty_quantile=0.8,
-                     novelty_margin=1.3, **FAST).fit(X, y)
-    expected = []
-    for label in clf.classes_:
-        members = [t for t, lab in zip(X, y) if lab == label]
-        loo = []
-        for i, query in enumerate(members):
+# ----------------------------------------------------------- references
+def _embed(Classifier, trajectory):
+    """A trajectory as the classifier compares it (FAST settings)."""
+    if Classifier is DBAPrototypeClassifier:
+        return rbf_decode(rbf_encode(trajectory, 8), 30)
+    return rbf_encode(trajectory, 8)
+
+
+def _distance(Classifier, a, b):
+    if Classifier is DBAPrototypeClassifier:
+        return oracle.dtw_per_axis(a, b)
+    return oracle.rbf_weight_sm(a, b)
+
+
+def _prototype(Classifier, demos):
+    prototype = dba(demos, max_iter=5, n_kernels=8, n_waypoints=30)
+    return _embed(Classifier, prototype)
+
+
+def _leave_one_out(Classifier, members, score):
+    embedded = [_embed(Classifier, t) for t in members]
+    loo = []
+    for i, query in enumerate(embedded):
+        if score == "prototype":
             rest = members[:i] + members[i + 1:]
-            prototype = dba(rest, max_iter=5, n_kernels=8, n_waypoints=30)
-            if Classifier is DBAPrototypeClassifier:
-                q = rbf_decode(rbf_encode(query, 8), 30)
-                loo.append(oracle.dtw_per_axis(q, prototype))
-            else:
-                loo.append(oracle.rbf_weight_sm(rbf_encode(query, 8), rbf_encode(prototype, 8)))
-        expected.append(np.quantile(loo, 0.8) * 1.3)
-    assert_allclose(clf.thresholds_, expected, rtol=1e-9)
+            loo.append(_distance(Classifier, query, _prototype(Classifier, rest)))
+        else:
+            loo.append(min(_distance(Classifier, query, other)
+                           for j, other in enumerate(embedded) if j != i))
+    return np.array(loo)
+
+
+def _reference_calibration(Classifier, X, y, score):
+    """``(scales, sorted calibration scores)`` written out."""
+    scales, calibration = [], []
+    for label in np.unique(y):
+        members = [t for t, lab in zip(X, y) if lab == label]
+        loo = _leave_one_out(Classifier, members, score)
+        scales.append(np.median(loo))
+        calibration += [s / np.median(np.delete(loo, i))
+                        for i, s in enumerate(loo)]
+    return np.array(scales), np.sort(calibration)
+
+
+def _reference_scores(Classifier, clf, X, y, queries, score):
+    """Normalised novelty scores of ``queries`` written out."""
+    nearest = clf.prototype_labels_[clf.transform(queries).argmin(axis=1)]
+    out = []
+    for query, label in zip(queries, nearest):
+        e = _embed(Classifier, query)
+        members = [t for t, lab in zip(X, y) if lab == label]
+        if score == "prototype":
+            raw = _distance(Classifier, e, _prototype(Classifier, members))
+        else:
+            raw = min(_distance(Classifier, e, _embed(Classifier, t))
+                      for t in members)
+        out.append(raw / np.median(_leave_one_out(Classifier, members, score)))
+    return np.array(out)
+
+
+# ------------------------------------------------- calibration and scores
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_calibration_is_the_normalised_leave_one_out_scores(Classifier, score,
+                                                           known):
+    X, y = known
+    clf = Classifier(novelty_threshold="auto", novelty_score=score,
+                     novelty_alpha=0.2, **FAST).fit(X, y)
+    scales, calibration = _reference_calibration(Classifier, X, y, score)
+    assert_allclose(clf.novelty_scales_, scales, rtol=1e-9)
+    assert_allclose(clf.calibration_scores_, calibration, rtol=1e-9)
+    n = calibration.size  # 18: ceil(19 * 0.8) = 16th smallest
+    assert clf.novelty_alpha_ == 0.2
+    k = math.ceil((n + 1) * (1 - 0.2))
+    assert clf.novelty_threshold_ == pytest.approx(calibration[k - 1], rel=1e-9)
+    assert_allclose(clf.thresholds_, clf.novelty_threshold_ * scales, rtol=1e-12)
+
+
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_scores_and_pvalues_against_brute_force(Classifier, score, known):
+    X, y = known
+    clf = Classifier(novelty_threshold="auto", novelty_score=score,
+                     novelty_alpha=0.2, **FAST).fit(X, y)
+    Xt, _ = make_set(["line", "arc", "lift", "dive"], 2, seed=1)
+    expected = _reference_scores(Classifier, clf, X, y, Xt, score)
+    assert_allclose(-clf.score_samples(Xt), expected, rtol=1e-9)
+    _, calibration = _reference_calibration(Classifier, X, y, score)
+    p = (1 + (calibration[None, :] >= expected[:, None]).sum(axis=1)) / (
+        calibration.size + 1)
+    assert_allclose(clf.novelty_pvalues(Xt), p, rtol=1e-12)
+
+
+@pytest.mark.parametrize("alpha", [0.06, 0.2, 0.5])
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_predict_is_novel_iff_pvalue_at_most_alpha(Classifier, score, alpha,
+                                                   known):
+    X, y = known
+    clf = Classifier(novelty_threshold="auto", novelty_score=score,
+                     novelty_alpha=alpha, **FAST).fit(X, y)
+    Xt, _ = make_set(["line", "arc", "lift", "dive"], 5, seed=1)
+    p = clf.novelty_pvalues(Xt)
+    assert p.shape == (len(Xt),)
+    assert np.all((p >= 1 / 19) & (p <= 1))
+    nearest = clf.prototype_labels_[clf.transform(Xt).argmin(axis=1)]
+    assert_array_equal(clf.predict(Xt),
+                       np.where(p <= alpha, "novel", nearest))
+    # and the threshold form of the same rule
+    normalised = -clf.score_samples(Xt)
+    assert_array_equal(p <= alpha, normalised > clf.novelty_threshold_)
+    assert 0 < np.mean(p <= alpha) < 1  # both outcomes occur
+
+
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_false_alarm_rate_is_within_a_binomial_tolerance(Classifier, score):
+    # Exchangeable data: every repetition draws a fresh training set (two
+    # types of 10) and one fresh correction of a known type from the same
+    # generator; the flags are then independent Bernoulli draws whose rate
+    # conformal calibration puts at alpha.
+    alpha, repeats = 0.2, 150
+    flagged = 0
+    for r in range(repeats):
+        X, y = make_set(["line", "arc"], 10, seed=1000 + r)
+        query, _ = make_set(["line", "arc"][r % 2: r % 2 + 1], 1, seed=5000 + r)
+        clf = Classifier(novelty_threshold="auto", novelty_score=score,
+                         novelty_alpha=alpha, **FAST).fit(X, y)
+        flagged += int(clf.predict(query)[0] == "novel")
+    lo, hi = binom.ppf(0.0005, repeats, alpha), binom.isf(0.0005, repeats, alpha)
+    assert lo <= flagged <= hi, (flagged, lo, hi)
+
+
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.parametrize("factor", [1024.0, 2.0 ** -10, 3.7e-3])
+def test_scores_are_invariant_to_scaling_the_data(Classifier, score, factor,
+                                                  known):
+    X, y = known
+    Xt, _ = make_set(["line", "arc", "lift", "dive"], 3, seed=1)
+    params = dict(novelty_threshold="auto", novelty_score=score,
+                  novelty_alpha=0.2, **FAST)
+    a = Classifier(**params).fit(X, y)
+    b = Classifier(**params).fit([factor * t for t in X], y)
+    scaled = [factor * t for t in Xt]
+    assert_allclose(b.score_samples(scaled), a.score_samples(Xt), rtol=1e-9)
+    assert_allclose(b.calibration_scores_, a.calibration_scores_, rtol=1e-9)
+    assert_array_equal(b.novelty_pvalues(scaled), a.novelty_pvalues(Xt))
+    assert_array_equal(b.predict(scaled), a.predict(Xt))
+    assert_allclose(b.novelty_scales_, factor * a.novelty_scales_, rtol=1e-9)
+
+
+def _two_ways(n, seed):
+    """One type whose corrections bulge up or down (half each), and the
+    flat path between them: near their average, far from every one."""
+    up, _ = make_set(["lift"], n, seed=seed)
+    down = [t * [1, 1, -1] for t in make_set(["lift"], n, seed=seed + 1)[0]]
+    flat, _ = make_set(["lift"], n, seed=seed + 2)
+    return up + down, [t * [1, 1, 0] for t in flat]
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_predict_is_novel_iff_distance_exceeds_threshold(Classifier, known):
+def test_neighbors_flag_a_type_between_the_modes_of_a_class(Classifier):
+    X, between = _two_ways(8, seed=20)
+    fresh, _ = _two_ways(4, seed=40)
+    y = ["bulge"] * len(X)
+    flags = {}
+    for score in ("neighbors", "prototype"):
+        clf = Classifier(novelty_threshold="auto", novelty_score=score,
+                         novelty_alpha=0.1, **FAST).fit(X, y)
+        flags[score] = np.mean(clf.predict(between) == "novel")
+        assert np.mean(clf.predict(fresh) == "novel") <= 0.25, score
+    assert flags["neighbors"] == 1.0
+    assert flags["prototype"] == 0.0
+
+
+# ------------------------------------------------- small sets and edge cases
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_too_few_demonstrations_for_alpha_warn_and_use_the_smallest(Classifier,
+                                                                    known):
+    X, y = known  # 18 scores: 1 / 19 is the smallest achievable alpha
+    with pytest.warns(CalibrationWarning,
+                      match=r"smallest achievable novelty_alpha is "
+                            r"1/\(n \+ 1\) = 0\.05263"):
+        clf = Classifier(novelty_threshold="auto", novelty_alpha=0.05,
+                         **FAST).fit(X, y)
+    assert clf.novelty_alpha_ == 1 / 19
+    assert clf.novelty_threshold_ == clf.calibration_scores_[-1]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        Classifier(novelty_threshold="auto", novelty_alpha=1 / 19,
+                   **FAST).fit(X, y)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_single_known_class(Classifier, known):
     X, y = known
-    clf = Classifier(novelty_threshold="auto", **FAST).fit(X, y)
-    Xt, _ = make_set(["line", "arc", "lift", "dive"], 4, seed=1)
-    D = clf.transform(Xt)
-    nearest = D.argmin(axis=1)
-    threshold = clf.thresholds_[np.searchsorted(clf.classes_,
-                                                clf.prototype_labels_[nearest])]
-    novel = D.min(axis=1) > threshold
-    expected = np.where(novel, "novel", clf.prototype_labels_[nearest])
-    assert_array_equal(clf.predict(Xt), expected)
-    assert_allclose(clf.score_samples(Xt), -D.min(axis=1))
+    line = [t for t, lab in zip(X, y) if lab == "line"]
+    with pytest.raises(ValueError, match="only one class"):
+        Classifier(**FAST).fit(line, ["line"] * len(line))
+    clf = Classifier(novelty_threshold="auto", **FAST).fit(line, ["line"] * len(line))
+    assert clf.decision_function(line).shape == (len(line), 1)
+    assert_allclose(clf.predict_proba(line), 1.0)
+    assert clf.calibration_scores_.size == len(line)
+    assert clf.novelty_alpha_ == 1 / 7  # 6 scores
+    others, _ = make_set(["arc", "dive"], 3, seed=6)
+    assert np.all(clf.predict(others) == "novel")
+    assert np.all(clf.novelty_pvalues(others) == 1 / 7)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_class_with_one_demonstration_borrows_the_median_scale(Classifier, known):
+    X, y = known
+    single, _ = make_set(["dive"], 1, seed=8)
+    clf = Classifier(novelty_threshold="auto", **FAST).fit(
+        X + single, np.concatenate([y, ["dive"]]))
+    learned = Classifier(novelty_threshold="auto", **FAST).fit(X, y)
+    dive = list(clf.classes_).index("dive")
+    assert clf.novelty_scales_[dive] == pytest.approx(
+        np.median(learned.novelty_scales_), rel=1e-12)
+    assert_allclose(np.delete(clf.novelty_scales_, dive),
+                    learned.novelty_scales_, rtol=1e-12)
+    assert_array_equal(clf.calibration_scores_, learned.calibration_scores_)
+    with pytest.raises(ValueError, match="needs a class with two or more"):
+        Classifier(novelty_threshold="auto", **FAST).fit(X[:1] + single,
+                                                         ["line", "dive"])
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_identical_demonstrations_accept_an_identical_query(Classifier):
+    s = np.linspace(0, 1, 40)
+    a = SHAPES["line"](s)
+    b = SHAPES["arc"](s)
+    for score in ("neighbors", "prototype"):
+        clf = Classifier(novelty_threshold="auto", novelty_score=score,
+                         **FAST).fit([a, a, a, b, b, b],
+                                     ["a", "a", "a", "b", "b", "b"])
+        assert np.all(clf.thresholds_ < 1e-12)  # zero up to rounding
+        assert_array_equal(clf.predict([a, b]), ["a", "b"])
+        assert_array_equal(clf.predict([a + [0, 0, 0.01]]), ["novel"])
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -67,22 +290,93 @@ def test_held_out_class_is_flagged_held_in_kept(Classifier, pose):
     Xin, _ = make_set(["line", "arc", "lift"], 5, seed=3, pose=pose)
     Xout, _ = make_set(["dive"], 10, seed=4, pose=pose)
     clf = Classifier(novelty_threshold="auto", **FAST).fit(X, y)
-    flagged = np.mean(clf.predict(Xout) == "novel")
-    kept = np.mean(clf.predict(Xin) != "novel")
-    assert flagged >= 0.8, flagged
-    assert kept >= 0.8, kept
+    assert np.mean(clf.predict(Xout) == "novel") == 1.0
+    assert np.mean(clf.predict(Xin) != "novel") >= 0.8
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_identical_demonstrations_accept_an_identical_query(Classifier):
-    s = np.linspace(0, 1, 40)
-    a = SHAPES["line"](s)
-    b = SHAPES["arc"](s)
-    clf = Classifier(novelty_threshold="auto", **FAST).fit(
-        [a, a, a, b, b, b], ["a", "a", "a", "b", "b", "b"])
-    assert np.all(clf.thresholds_ < 1e-12)  # zero up to rounding
-    assert_array_equal(clf.predict([a, b]), ["a", "b"])
-    assert_array_equal(clf.predict([a + [0, 0, 0.01]]), ["novel"])
+def test_multimodal_class_with_two_prototypes(Classifier):
+    Xa, _ = make_set(["line", "dive"], 5, seed=9)
+    Xb, _ = make_set(["arc"], 5, seed=10)
+    X, y = Xa + Xb, ["a"] * 10 + ["b"] * 5
+    Xt, _ = make_set(["line", "dive", "arc"], 3, seed=11)
+    far, _ = make_set(["lift"], 4, seed=12)
+    for score in ("neighbors", "prototype"):
+        clf = Classifier(novelty_threshold="auto", n_prototypes_per_class=2,
+                         novelty_score=score, random_state=0, **FAST).fit(X, y)
+        assert np.mean(clf.predict(Xt) != "novel") >= 0.8
+        assert np.mean(clf.predict(far) == "novel") == 1.0
+
+
+# ------------------------------------------------- same result every way
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_partial_fit_memory_pickle_and_n_jobs_give_the_fit(Classifier, score,
+                                                           known, tmp_path):
+    X, y = known
+    Xt, _ = make_set(["line", "arc", "lift", "dive"], 3, seed=1)
+    params = dict(novelty_threshold="auto", novelty_score=score,
+                  novelty_alpha=0.1, **FAST)
+    fresh = Classifier(**params).fit(X, y)
+    expected = (fresh.novelty_pvalues(Xt), fresh.score_samples(Xt),
+                fresh.predict(Xt))
+    first = np.isin(y, ["line", "arc"])
+    incremental = Classifier(**params).partial_fit(
+        [t for t, f in zip(X, first) if f], y[first])
+    incremental.partial_fit([t for t, f in zip(X, first) if not f], y[~first])
+    others = [
+        incremental,
+        Classifier(memory=str(tmp_path), **params).fit(X, y),
+        Classifier(memory=str(tmp_path), **params).fit(X, y),  # from the cache
+        Classifier(n_jobs=2, **params).fit(X, y),
+        pickle.loads(pickle.dumps(fresh)),
+    ]
+    for clf in others:
+        assert_array_equal(clf.calibration_scores_, fresh.calibration_scores_)
+        assert_array_equal(clf.novelty_scales_, fresh.novelty_scales_)
+        got = (clf.novelty_pvalues(Xt), clf.score_samples(Xt), clf.predict(Xt))
+        for g, e in zip(got, expected):
+            assert_array_equal(g, e)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_changing_the_score_or_alpha_refits_only_the_calibration(Classifier,
+                                                                 known,
+                                                                 tmp_path):
+    # the class states are cached through memory; a refit with another
+    # novelty_alpha or novelty_score equals a fresh fit with it
+    X, y = known
+    Xt, _ = make_set(["line", "dive"], 3, seed=1)
+    clf = Classifier(novelty_threshold="auto", memory=str(tmp_path), **FAST)
+    for score, alpha in (("neighbors", 0.1), ("prototype", 0.1),
+                         ("prototype", 0.3), ("neighbors", 0.3)):
+        clf.set_params(novelty_score=score, novelty_alpha=alpha).fit(X, y)
+        fresh = Classifier(novelty_threshold="auto", novelty_score=score,
+                           novelty_alpha=alpha, **FAST).fit(X, y)
+        assert_array_equal(clf.novelty_pvalues(Xt), fresh.novelty_pvalues(Xt))
+        assert_array_equal(clf.predict(Xt), fresh.predict(Xt))
+
+
+# ------------------------------------------------- float thresholds and labels
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_float_threshold_is_on_the_raw_score(Classifier, score, known):
+    X, y = known
+    clf = Classifier(novelty_threshold=0.4, novelty_score=score,
+                     **FAST).fit(X, y)
+    assert_array_equal(clf.thresholds_, [0.4, 0.4, 0.4])
+    Xt, _ = make_set(["line", "dive"], 3, seed=5)
+    raw = -clf.score_samples(Xt)
+    if score == "prototype":  # the distance to the nearest prototype
+        assert_allclose(raw, clf.transform(Xt).min(axis=1), rtol=1e-12)
+    assert_array_equal(clf.predict(Xt) == "novel", raw > 0.4)
+    assert 0 < np.mean(raw > 0.4) < 1
+    clf.set_params(novelty_threshold=np.inf).fit(X, y)
+    assert not np.any(clf.predict(Xt) == "novel")
+    for name in ("novelty_threshold_", "novelty_scales_", "calibration_scores_"):
+        assert not hasattr(clf, name)
+    with pytest.raises(ValueError, match="novelty_pvalues needs the conformal"):
+        clf.novelty_pvalues(Xt)
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -106,71 +400,67 @@ def test_novelty_labels(Classifier, known):
         clf.set_params(novelty_label="arc").fit(X, y)
     with pytest.raises(ValueError, match="novelty_label=2 is one of the known"):
         clf.set_params(novelty_label=2).fit(X, y_int)
+    with pytest.raises(ValueError, match="novelty_label must be a scalar"):
+        clf.set_params(novelty_label=["a"]).fit(X, y)
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_float_threshold(Classifier, known):
+@pytest.mark.parametrize("params, name", [
+    ({"novelty_alpha": 0.0}, "novelty_alpha"),
+    ({"novelty_alpha": 1.0}, "novelty_alpha"),
+    ({"novelty_alpha": "0.1"}, "novelty_alpha"),
+    ({"novelty_score": "nearest"}, "novelty_score"),
+    ({"novelty_quantile": 1.5}, "novelty_quantile"),
+    ({"novelty_margin": 0.0}, "novelty_margin"),
+])
+def test_bad_novelty_parameters_are_named(Classifier, params, name, known):
     X, y = known
-    clf = Classifier(novelty_threshold=0.4, **FAST).fit(X, y)
-    assert_array_equal(clf.thresholds_, [0.4, 0.4, 0.4])
-    Xt, _ = make_set(["line", "dive"], 3, seed=5)
-    novel = -clf.score_samples(Xt) > 0.4
-    assert_array_equal(clf.predict(Xt) == "novel", novel)
-    clf.set_params(novelty_threshold=np.inf).fit(X, y)
-    assert not np.any(clf.predict(Xt) == "novel")
+    with pytest.raises(InvalidParameterError, match=f"'{name}' parameter"):
+        Classifier(novelty_threshold="auto", **params, **FAST).fit(X, y)
 
 
+# ------------------------------------------------- the deprecated former rule
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_margin_scales_thresholds(Classifier, known):
+def test_former_rule_is_the_quantile_of_leave_one_out_scores_times_margin(
+        Classifier, known):
     X, y = known
-    a = Classifier(novelty_threshold="auto", novelty_margin=1.0, **FAST).fit(X, y)
-    b = Classifier(novelty_threshold="auto", novelty_margin=2.5, **FAST).fit(X, y)
-    assert_allclose(b.thresholds_, 2.5 * a.thresholds_, rtol=1e-12)
-    lo = Classifier(novelty_threshold="auto", novelty_quantile=0.0, **FAST).fit(X, y)
-    hi = Classifier(novelty_threshold="auto", novelty_quantile=1.0, **FAST).fit(X, y)
-    assert np.all(lo.thresholds_ <= a.thresholds_ * 1.5 + 1e-15)
-    assert np.all(hi.thresholds_ >= lo.thresholds_)
+    with pytest.warns(FutureWarning, match="novelty_quantile and novelty_margin "
+                                           "are deprecated"):
+        clf = Classifier(novelty_threshold="auto", novelty_score="prototype",
+                         novelty_quantile=0.8, novelty_margin=1.3,
+                         **FAST).fit(X, y)
+    expected = [np.quantile(_leave_one_out(Classifier, [
+        t for t, lab in zip(X, y) if lab == label], "prototype"), 0.8) * 1.3
+        for label in clf.classes_]
+    assert_allclose(clf.thresholds_, expected, rtol=1e-9)
+    Xt, _ = make_set(["line", "arc", "lift", "dive"], 4, seed=1)
+    D = clf.transform(Xt)
+    nearest = D.argmin(axis=1)
+    threshold = clf.thresholds_[np.searchsorted(clf.classes_,
+                                                clf.prototype_labels_[nearest])]
+    expected = np.where(D.min(axis=1) > threshold, "novel",
+                        clf.prototype_labels_[nearest])
+    assert_array_equal(clf.predict(Xt), expected)
+    with pytest.raises(ValueError, match="novelty_pvalues needs the conformal"):
+        clf.novelty_pvalues(Xt)
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_single_class_needs_novelty(Classifier, known):
+def test_former_rule_defaults_fill_the_unset_parameter(Classifier, known):
     X, y = known
-    line = [t for t, lab in zip(X, y) if lab == "line"]
-    with pytest.raises(ValueError, match="only one class"):
-        Classifier(**FAST).fit(line, ["line"] * len(line))
-    clf = Classifier(novelty_threshold="auto", **FAST).fit(line, ["line"] * len(line))
-    assert clf.decision_function(line).shape == (len(line), 1)
-    assert_allclose(clf.predict_proba(line), 1.0)
-    others, _ = make_set(["arc", "dive"], 3, seed=6)
-    assert np.all(clf.predict(others) == "novel")
-    fresh, _ = make_set(["line"], 5, seed=7)
-    assert np.mean(clf.predict(fresh) == "line") >= 0.8
+    with pytest.warns(FutureWarning):
+        a = Classifier(novelty_threshold="auto", novelty_margin=1.0,
+                       **FAST).fit(X, y)
+    with pytest.warns(FutureWarning):
+        b = Classifier(novelty_threshold="auto", novelty_quantile=0.95,
+                       novelty_margin=1.0, **FAST).fit(X, y)
+    with pytest.warns(FutureWarning):
+        c = Classifier(novelty_threshold="auto", novelty_quantile=0.95,
+                       **FAST).fit(X, y)
+    assert_array_equal(a.thresholds_, b.thresholds_)
+    assert_allclose(c.thresholds_, 1.5 * b.thresholds_, rtol=1e-12)
+    with pytest.warns(FutureWarning, match="deprecated"):  # set, but unused
+        d = Classifier(novelty_threshold=0.3, novelty_margin=2.0,
+                       **FAST).fit(X, y)
+    assert_array_equal(d.thresholds_, [0.3, 0.3, 0.3])
 
-
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_class_with_one_demonstration_borrows_the_median_threshold(Classifier, known):
-    X, y = known
-    single, _ = make_set(["dive"], 1, seed=8)
-    clf = Classifier(novelty_threshold="auto", **FAST).fit(
-        X + single, np.concatenate([y, ["dive"]]))
-    learned = Classifier(novelty_threshold="auto", **FAST).fit(X, y).thresholds_
-    dive = list(clf.classes_).index("dive")
-    assert clf.thresholds_[dive] == pytest.approx(np.median(learned), rel=1e-12)
-    assert_allclose(np.delete(clf.thresholds_, dive), learned, rtol=1e-12)
-    with pytest.raises(ValueError, match="needs a class with two or more"):
-        Classifier(novelty_threshold="auto", **FAST).fit(X[:1] + single,
-                                                         ["line", "dive"])
-
-
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_multimodal_thresholds_use_the_nearest_prototype(Classifier):
-    Xa, _ = make_set(["line", "dive"], 5, seed=9)
-    Xb, _ = make_set(["arc"], 5, seed=10)
-    X, y = Xa + Xb, ["a"] * 10 + ["b"] * 5
-    clf = Classifier(novelty_threshold="auto", n_prototypes_per_class=2,
-                     random_state=0, **FAST).fit(X, y)
-    Xt, _ = make_set(["line", "dive", "arc"], 3, seed=11)
-    kept = np.mean(clf.predict(Xt) != "novel")
-    assert kept >= 0.8
-    far, _ = make_set(["lift"], 4, seed=12)
-    assert np.mean(clf.predict(far) == "novel") >= 0.75

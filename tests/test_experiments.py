@@ -233,18 +233,38 @@ def test_summary_matches_per_repeat_rows(classification):
 # -------------------------------------------------------------- novelty
 def test_novelty_rows_and_ranges(data, novelty):
     y = np.asarray(data.target)
-    assert set(zip(novelty["configuration"], novelty["held_out"])) == {
-        (c, label) for c in ("dba-dtw", "mean-rbf") for label in LABELS}
-    for column in ("auc", "detection_rate", "false_alarm_rate"):
+    assert set(zip(novelty["configuration"], novelty["novelty_score"],
+                   novelty["held_out"])) == {
+        (c, score, label) for c in ("dba-dtw", "mean-rbf")
+        for score in ("neighbors", "prototype") for label in LABELS}
+    assert len(novelty) == 2 * 2 * len(LABELS)
+    # 9 calibration scores (3 known types of 3): the smallest achievable
+    # rate 1/(9 + 1) replaces 0.05 (with a CalibrationWarning)
+    assert (novelty["alpha"] == 1 / (3 * TRAIN_SIZE + 1)).all()
+    rates = [c for c in novelty if c.startswith(("false_alarm_at_",
+                                                 "detection_at_"))]
+    assert sorted(rates) == sorted(
+        f"{kind}_at_{a:g}" for kind in ("false_alarm", "detection")
+        for a in (0.01, 0.05, 0.1, 0.2))
+    # the classifiers' own rate (0.1) and the column at 0.1 agree; no
+    # p-value is below 1/(n + 1) = 0.1
+    np.testing.assert_array_equal(novelty["false_alarm_at_0.1"],
+                                  novelty["false_alarm_rate"])
+    np.testing.assert_array_equal(novelty["detection_at_0.1"],
+                                  novelty["detection_rate"])
+    assert (novelty[["false_alarm_at_0.01", "detection_at_0.05"]] == 0).all(
+        axis=None)
+    for column in ["auc", "detection_rate", "false_alarm_rate"] + rates:
         assert novelty[column].between(0, 1).all(), column
     for row in novelty.itertuples():
         assert row.n_novel == np.sum(y == row.held_out)
         assert row.n_known == (len(LABELS) - 1) * (5 - TRAIN_SIZE)
 
 
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
 @pytest.mark.parametrize("name", ["dba-dtw", "mean-rbf"])
 def test_novelty_rows_equal_real_fits_without_the_type(data, configurations,
-                                                       novelty, name):
+                                                       novelty, name, score):
     # Each row from a real fit on the other types (same split as the
     # classification's first split, same seed), scored with its own
     # score_samples and predict.
@@ -258,30 +278,40 @@ def test_novelty_rows_equal_real_fits_without_the_type(data, configurations,
         known = [X[i] for i in test if y[i] != held_out]
         novel = [X[i] for i in np.flatnonzero(y == held_out)]
         clf = clone(configurations[name]).set_params(
-            novelty_threshold="auto", random_state=seed,
+            novelty_threshold="auto", novelty_score=score, random_state=seed,
         ).fit([X[i] for i in fit_on], y[fit_on])
         s_known, s_novel = clf.score_samples(known), clf.score_samples(novel)
         # Mann-Whitney form of the AUC: P(a novel sample scores lower).
         pairs = s_novel[:, None] - s_known[None, :]
         auc = np.mean(pairs < 0) + 0.5 * np.mean(pairs == 0)
         row = novelty[(novelty["configuration"] == name)
+                      & (novelty["novelty_score"] == score)
                       & (novelty["held_out"] == held_out)].iloc[0]
         np.testing.assert_allclose(row["auc"], auc, rtol=1e-12)
         assert row["detection_rate"] == np.mean(
             clf.predict(novel) == clf.novelty_label_)
         assert row["false_alarm_rate"] == np.mean(
             clf.predict(known) == clf.novelty_label_)
+        p_known, p_novel = clf.novelty_pvalues(known), clf.novelty_pvalues(novel)
+        for alpha in (0.01, 0.1, 0.2):
+            assert row[f"false_alarm_at_{alpha:g}"] == np.mean(p_known <= alpha)
+            assert row[f"detection_at_{alpha:g}"] == np.mean(p_novel <= alpha)
 
 
 def test_novelty_summary_pools_rates(novelty):
-    summary = summarize_novelty(novelty).set_index("configuration")
-    for name, group in novelty.groupby("configuration"):
-        row = summary.loc[name]
+    summary = summarize_novelty(novelty).set_index(["configuration",
+                                                    "novelty_score"])
+    assert len(summary) == 4
+    for key, group in novelty.groupby(["configuration", "novelty_score"]):
+        row = summary.loc[key]
         assert row["n_held_out"] == len(LABELS)
+        assert row["alpha"] == 0.1
         np.testing.assert_allclose(row["auc_mean"], group["auc"].mean())
-        flagged = np.sum(group["detection_rate"] * group["n_novel"])
-        np.testing.assert_allclose(row["detection_rate"],
-                                   flagged / group["n_novel"].sum())
+        for column, n in (("detection_rate", "n_novel"),
+                          ("false_alarm_rate", "n_known"),
+                          ("false_alarm_at_0.2", "n_known")):
+            flagged = np.sum(group[column] * group[n])
+            np.testing.assert_allclose(row[column], flagged / group[n].sum())
 
 
 # ------------------------------------------------------------ reproduce
@@ -301,11 +331,14 @@ def test_reproduce_equals_the_parts(data, configurations, tmp_path):
         summary["accuracy_mean"],
         summarize_classification(cls).set_index("configuration")[
             "accuracy_mean"])
-    np.testing.assert_array_equal(
-        summary["novelty_auc_mean"],
-        summarize_novelty(nov).set_index("configuration")["auc_mean"])
+    novelty = summarize_novelty(nov)
+    for score in ("neighbors", "prototype"):
+        np.testing.assert_array_equal(
+            summary[f"novelty_{score}_auc_mean"],
+            novelty[novelty["novelty_score"] == score].set_index(
+                "configuration")["auc_mean"])
     for name in ("results.csv", "results.md", "classification_runs.csv",
-                 "novelty_runs.csv", "figure2.png"):
+                 "novelty_runs.csv", "figure2.png", "novelty_calibration.png"):
         assert (tmp_path / name).stat().st_size > 0, name
     written = read_csv_exact(tmp_path / "results.csv")
     pd.testing.assert_frame_equal(written, results["summary"],

@@ -259,6 +259,7 @@ def classifiers(draw, n_classes, pose):
         params["resample_queries"] = draw(st.booleans())
     choices = ["auto", 0.5] + ([None] if n_classes > 1 else [])
     params["novelty_threshold"] = draw(st.sampled_from(choices))
+    params["novelty_score"] = draw(st.sampled_from(["neighbors", "prototype"]))
     return Classifier(**params)
 
 
@@ -284,11 +285,25 @@ def _check_outputs(clf, Q):
     assert proba.shape == (n, len(clf.classes_)) and np.isfinite(proba).all()
     assert_allclose(proba.sum(axis=1), 1.0)
     samples = clf.score_samples(Q)
-    assert_allclose(samples, -distances.min(axis=1), rtol=1e-12)
+    assert np.isfinite(samples).all() and (samples <= 0).all()
+    nearest = clf.prototype_labels_[distances.argmin(axis=1)]
+    if clf.novelty_threshold is None or clf.novelty_score == "prototype":
+        raw = distances.min(axis=1)
+        raw = np.where(raw <= clf._rounding, 0.0, raw)  # documented rounding
+        if clf.novelty_threshold == "auto":
+            raw = raw / clf.novelty_scales_[np.searchsorted(clf.classes_,
+                                                            nearest)]
+        assert_allclose(samples, -raw, rtol=1e-12)
     labels = clf.predict(Q)
     allowed = list(clf.classes_) + ([clf.novelty_label_]
                                     if clf.novelty_threshold is not None else [])
     assert set(labels.tolist()) <= set(allowed)
+    known = labels != clf.novelty_label_ if clf.novelty_threshold is not None \
+        else np.ones(n, bool)
+    assert_array_equal(labels[known], nearest[known])
+    if clf.novelty_threshold == "auto":
+        p = clf.novelty_pvalues(Q)
+        assert_array_equal(p <= clf.novelty_alpha_, ~known)
     return distances, labels
 
 
@@ -302,6 +317,7 @@ def _near_tie(distances, clf):
     return two[:, 1] - two[:, 0] <= 1e-7 * (1.0 + two[:, 1])
 
 
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 @settings(max_examples=30, deadline=None)
 @given(st.data())
 def test_classifiers_on_random_sets(data):

@@ -112,24 +112,28 @@ def test_grid_search(n_jobs):
     assert_array_equal(grid.predict(X), y)
 
 
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_grid_search_rbf_classifier_novelty_parameters():
-    X, y = make_poses(4, seed=4)
+    X, y = make_poses(8, seed=4)
     grid = GridSearchCV(
         RBFWeightClassifier(novelty_threshold="auto", **FAST),
-        {"novelty_quantile": [0.5, 1.0], "novelty_margin": [1.0, 2.0]},
+        {"novelty_alpha": [0.1, 0.3, 0.6],
+         "novelty_score": ["neighbors", "prototype"]},
         cv=StratifiedKFold(n_splits=2, shuffle=True, random_state=0),
         n_jobs=2,
     ).fit(X, y)
     scores = {
-        (p["novelty_quantile"], p["novelty_margin"]): s
+        (p["novelty_score"], p["novelty_alpha"]): s
         for p, s in zip(grid.cv_results_["params"],
                         grid.cv_results_["mean_test_score"])
     }
-    assert len(scores) == 4
-    # the test folds hold known classes only: wider thresholds flag fewer of
-    # them as novel, so the accuracy cannot drop as quantile or margin grow
-    assert scores[0.5, 1.0] <= scores[0.5, 2.0] <= scores[1.0, 2.0]
-    assert scores[0.5, 1.0] <= scores[1.0, 1.0] <= scores[1.0, 2.0]
+    assert len(scores) == 6
+    # the test folds hold known classes only: a higher alpha flags more of
+    # them as novel (the same calibration, a lower threshold), so the
+    # accuracy cannot rise with it
+    for score in ("neighbors", "prototype"):
+        assert scores[score, 0.1] >= scores[score, 0.3] >= scores[score, 0.6]
+    assert scores["neighbors", 0.6] < scores["neighbors", 0.1], scores
 
 
 @pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
@@ -159,7 +163,7 @@ def test_signatures_keep_the_documented_order():
         "novelty_threshold", "novelty_quantile", "novelty_margin",
         "novelty_label", "temperature", "resample_queries",
         "orientation_weight", "prune", "layout", "quaternion_order", "n_jobs",
-        "random_state", "memory",
+        "random_state", "memory", "novelty_score", "novelty_alpha",
     ]
     rbf_names = list(inspect.signature(RBFWeightClassifier).parameters)
     assert rbf_names == [
@@ -168,6 +172,7 @@ def test_signatures_keep_the_documented_order():
         "n_prototypes_per_class", "novelty_threshold", "novelty_quantile",
         "novelty_margin", "novelty_label", "temperature", "layout",
         "quaternion_order", "n_jobs", "random_state", "memory",
+        "novelty_score", "novelty_alpha",
     ]
     defaults = DBAPrototypeClassifier().get_params()
     assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"

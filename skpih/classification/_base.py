@@ -42,7 +42,12 @@ from .._params import (
     needs_poses,
 )
 from .._validation import check_trajectories, to_user_order, unwrap_array_like
-from ._novelty import class_thresholds, resolve_novelty_label
+from ._novelty import (
+    NOVELTY_SCORES,
+    _NoveltyDetection,
+    leave_one_out_kinds,
+    resolve_novelty_label,
+)
 from ._persistence import _VersionedPickle
 from ._queries import _PrototypeQueries
 from ._state import append_label, cached_fit_class, class_seed, is_string_labels
@@ -63,8 +68,8 @@ def _table_width(X, trajectories):
     return None
 
 
-class _PrototypeClassifier(_PrototypeQueries, _VersionedPickle, ClassifierMixin,
-                           TransformerMixin, BaseEstimator):
+class _PrototypeClassifier(_PrototypeQueries, _NoveltyDetection, _VersionedPickle,
+                           ClassifierMixin, TransformerMixin, BaseEstimator):
     """Nearest-prototype classifier of trajectories (shared implementation).
 
     Subclasses define ``__init__`` (their parameters) and the three hooks
@@ -89,8 +94,11 @@ class _PrototypeClassifier(_PrototypeQueries, _VersionedPickle, ClassifierMixin,
             StrOptions({"auto"}),
             Interval(Real, 0, None, closed="right"),
         ],
-        "novelty_quantile": [Interval(Real, 0, 1, closed="both")],
-        "novelty_margin": POSITIVE_REAL,
+        "novelty_score": [StrOptions(set(NOVELTY_SCORES))],
+        "novelty_alpha": [Interval(Real, 0, 1, closed="neither")],
+        "novelty_quantile": [Interval(Real, 0, 1, closed="both"),
+                             StrOptions({"deprecated"})],
+        "novelty_margin": [*POSITIVE_REAL, StrOptions({"deprecated"})],
         "novelty_label": "no_validation",
         "temperature": [StrOptions({"auto"}), *POSITIVE_REAL],
         "orientation_weight": NON_NEGATIVE_REAL,
@@ -264,16 +272,19 @@ class _PrototypeClassifier(_PrototypeQueries, _VersionedPickle, ClassifierMixin,
             demonstrations[label].append(trajectory)
         new_state = dict(state)
         memory = check_memory(self.memory)
+        leave_one_out = leave_one_out_kinds(self)
         for label in all_labels if refit_all else labels:
             new_state[label] = cached_fit_class(
                 self, demonstrations[label], layout,
-                class_seed(random_base, label), memory,
-                leave_one_out=self.novelty_threshold == "auto",
+                class_seed(random_base, label), memory, leave_one_out,
             )
-        thresholds = class_thresholds(
-            self.novelty_threshold, self.novelty_quantile, self.novelty_margin,
-            all_labels, new_state,
-        )
+        if (self.novelty_threshold == "auto"
+                and all(new_state[label].loo is None for label in all_labels)):
+            raise ValueError(
+                "novelty_threshold='auto' learns from leave-one-out scores "
+                "and needs a class with two or more demonstrations; every "
+                "class has one. Pass a float novelty_threshold instead."
+            )
 
         self._class_state = new_state
         self._random_base = random_base
@@ -282,7 +293,7 @@ class _PrototypeClassifier(_PrototypeQueries, _VersionedPickle, ClassifierMixin,
         self.n_channels_in_ = trajectories[0].shape[1]
         self.classes_ = all_labels
         self.novelty_label_ = novelty_label
-        self._assemble(thresholds)
+        self._assemble()
 
     def _check_n_classes(self, labels):
         if labels.size < 2 and self.novelty_threshold is None:
@@ -304,7 +315,7 @@ class _PrototypeClassifier(_PrototypeQueries, _VersionedPickle, ClassifierMixin,
             orientation_weight=self.orientation_weight,
         )
 
-    def _assemble(self, thresholds):
+    def _assemble(self):
         """Fitted attributes from the per-class state, in classes_ order."""
         parts = [self._class_state[label].prototypes for label in self.classes_]
         counts = np.array([p.shape[0] for p in parts])
@@ -320,12 +331,10 @@ class _PrototypeClassifier(_PrototypeQueries, _VersionedPickle, ClassifierMixin,
             if self.layout_ == "pose" else prototypes
         )
         self.prototype_labels_ = self.classes_[self._prototype_class]
-        if thresholds is None:
-            if hasattr(self, "thresholds_"):
-                del self.thresholds_
+        self._fit_novelty()
+        if self.novelty_threshold is None:
             self._output_labels = self.classes_
         else:
-            self.thresholds_ = thresholds
             self._output_labels = append_label(self.classes_, self.novelty_label_)
         if self.temperature == "auto":
             distances = np.concatenate(

@@ -33,22 +33,28 @@ _AVERAGING_PARAMETERS = """
         demonstration (that demonstration, resampled).
     novelty_threshold : None, "auto" or float > 0, default=None
         Novelty detection. ``None``: off, every query gets a known label.
-        A float: a query farther than it from its nearest prototype is
-        novel. ``"auto"``: one threshold per class, the ``novelty_quantile``
-        quantile of the class's leave-one-out distances (each demonstration
-        against the prototypes computed without it) times
-        ``novelty_margin``; a class with a single demonstration has no
-        leave-one-out distance and gets the median threshold of the other
-        classes. A query is novel when its distance is strictly greater than
-        the threshold of its nearest prototype's class, plus a rounding
-        tolerance of 1e-9 times the largest norm of a prototype (as
-        compared: resampled path or RBF weights), so that identical
-        demonstrations (threshold 0) still accept an identical query.
-        With novelty on, a single class is valid.
-    novelty_quantile : float in [0, 1], default=0.95
-        Quantile of the leave-one-out distances for ``"auto"``.
-    novelty_margin : float > 0, default=1.5
-        Factor applied to that quantile for ``"auto"``.
+        ``"auto"``: a conformal threshold at the false-alarm rate
+        ``novelty_alpha``. Each training demonstration's leave-one-out
+        novelty score (see ``novelty_score``), divided by the median of its
+        class's (a class with one demonstration takes the median of the
+        others' medians), forms one calibration set ``calibration_scores_``;
+        a query is novel when the conformal p-value of its normalised score
+        against that set (:meth:`novelty_pvalues`) is at most
+        ``novelty_alpha_``. If new corrections of a known type are
+        exchangeable with its training corrections, at most a fraction
+        ``novelty_alpha`` of them is flagged, in expectation. A float: a
+        query whose raw novelty score exceeds it (strictly, beyond a
+        rounding tolerance of 1e-9 times the largest norm of a prototype)
+        is novel; with ``novelty_score="prototype"`` that is its distance to
+        the nearest prototype. With novelty on, a single class is valid.
+    novelty_quantile : float in [0, 1], default="deprecated"
+        Deprecated: setting it (or ``novelty_margin``) makes ``"auto"`` apply
+        the former per-class rule, that quantile (0.95 if unset) of the
+        class's raw leave-one-out novelty scores times ``novelty_margin``,
+        with a ``FutureWarning``; it will be removed in skpih 0.3.
+    novelty_margin : float > 0, default="deprecated"
+        Deprecated: the factor of the former rule (1.5 if unset), see
+        ``novelty_quantile``.
     novelty_label : object, default=None
         Label predicted for novel queries; ``None`` means ``"novel"`` when
         the classes are strings and ``-1`` otherwise. It must differ from
@@ -92,7 +98,22 @@ _LAYOUT_PARAMETERS = """
         distances, leave-one-out distances) is cached too, keyed by its
         demonstrations and the parameters that shape it: fits that differ
         only in the other classes, the novelty or the temperature parameters
-        reuse it. Results are identical with and without a cache."""
+        reuse it. Results are identical with and without a cache.
+    novelty_score : {"neighbors", "prototype"}, default="neighbors"
+        What a query's novelty is measured by, under the classifier's
+        distance: ``"prototype"``, the distance to its nearest prototype (the
+        paper's similarity measure); ``"neighbors"``, the distance to the
+        nearest training demonstration of that prototype's class, embedded
+        as queries are, which follows a class whose corrections take
+        several ways. Their leave-one-out counterparts are each
+        demonstration's distance to the prototypes averaged without it, and
+        to its nearest other demonstration.
+    novelty_alpha : float in (0, 1), default=0.05
+        The target false-alarm rate of ``novelty_threshold="auto"`` on new
+        corrections of known types. With ``n`` calibration scores it must be
+        at least ``1 / (n + 1)``; below that, ``1 / (n + 1)`` is used
+        (``novelty_alpha_``) and a
+        :class:`~skpih.exceptions.CalibrationWarning` says so."""
 
 _SHARED_ATTRIBUTES = """
     classes_ : ndarray of shape (n_classes,)
@@ -112,7 +133,23 @@ _SHARED_ATTRIBUTES = """
     layout_ : {"pose", "position", "generic"}
         Resolved channel layout.
     thresholds_ : ndarray of shape (n_classes,)
-        Novelty threshold of each class; only with novelty detection on.
+        Novelty threshold of each class in raw score units; only with
+        novelty detection on (with ``"auto"``: ``novelty_threshold_`` times
+        the class's ``novelty_scales_``).
+    novelty_threshold_ : float
+        Conformal threshold on normalised novelty scores (``"auto"`` only):
+        the ``ceil((n + 1) (1 - novelty_alpha_))``-th smallest calibration
+        score; a query is novel exactly when its normalised score exceeds
+        it.
+    novelty_alpha_ : float
+        The false-alarm rate used by ``"auto"``: ``novelty_alpha``, or the
+        smallest achievable ``1 / (n + 1)``.
+    novelty_scales_ : ndarray of shape (n_classes,)
+        Each class's scale of novelty scores (``"auto"`` only): the median of
+        its leave-one-out scores, at least the rounding tolerance.
+    calibration_scores_ : ndarray of shape (n,)
+        The sorted normalised leave-one-out novelty scores of all training
+        demonstrations (``"auto"`` only).
     novelty_label_ : object
         Label of novel queries (``None`` when novelty detection is off).
     temperature_ : float
@@ -125,8 +162,8 @@ _NOTES = """
     ``KMeans.transform``; ``decision_function`` the negative distance to
     each class's nearest prototype (for two classes, scikit-learn's binary
     form: score of ``classes_[1]`` minus score of ``classes_[0]``);
-    ``score_samples`` the negative distance to the nearest prototype, for
-    novelty scoring. The demonstrations are kept in the fitted model so that
+    ``score_samples`` the negated novelty score, and :meth:`novelty_pvalues`
+    its conformal p-value. The demonstrations are kept in the fitted model so that
     :meth:`partial_fit` can recompute the classes that receive new data;
     pickles record the skpih version and warn
     (:class:`InconsistentVersionWarning`) when loaded under another one."""

@@ -96,8 +96,8 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         orientation="markley",
         n_prototypes_per_class=1,
         novelty_threshold=None,
-        novelty_quantile=0.95,
-        novelty_margin=1.5,
+        novelty_quantile="deprecated",
+        novelty_margin="deprecated",
         novelty_label=None,
         temperature="auto",
         resample_queries=True,
@@ -108,6 +108,9 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         n_jobs=None,
         random_state=None,
         memory=None,
+        *,
+        novelty_score="neighbors",
+        novelty_alpha=0.05,
     ):
         self.averaging = averaging
         self.metric = metric
@@ -120,6 +123,8 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         self.orientation = orientation
         self.n_prototypes_per_class = n_prototypes_per_class
         self.novelty_threshold = novelty_threshold
+        self.novelty_score = novelty_score
+        self.novelty_alpha = novelty_alpha
         self.novelty_quantile = novelty_quantile
         self.novelty_margin = novelty_margin
         self.novelty_label = novelty_label

@@ -63,12 +63,6 @@ class _PrototypeQueries:
             self._embedded, self.layout_,
         )
 
-    def _nearest_prototype(self, X):
-        return self._nearest(
-            self._embed_queries(self._check_query(X), self.layout_),
-            self._embedded, self.layout_,
-        )
-
     def _class_scores(self, X):
         distances = self.transform(X)
         return -np.minimum.reduceat(distances, self._class_starts, axis=1)
@@ -118,7 +112,7 @@ class _PrototypeQueries:
         return softmax(self._class_scores(X) / self.temperature_, axis=1)
 
     def predict(self, X):
-        """Label of the nearest prototype, or ``novelty_label_`` if too far.
+        """Label of the nearest prototype, or ``novelty_label_`` if novel.
 
         Parameters
         ----------
@@ -130,20 +124,24 @@ class _PrototypeQueries:
         Returns
         -------
         y_pred : ndarray of shape (n_trajectories,)
-            With novelty detection on, a query whose distance to its nearest
-            prototype exceeds that prototype's class threshold
-            (``thresholds_``; strictly greater) is labelled
-            ``novelty_label_``.
+            The class of the nearest prototype. With novelty detection on, a
+            query is labelled ``novelty_label_`` instead when it is novel:
+            with ``novelty_threshold="auto"``, when its conformal p-value
+            (:meth:`novelty_pvalues`) is at most ``novelty_alpha_``; with a
+            float threshold, when its novelty score exceeds it (strictly,
+            beyond a rounding tolerance).
         """
-        indices, distances = self._nearest_prototype(X)
-        classes = self._prototype_class[indices]
-        if hasattr(self, "thresholds_"):
-            novel = distances > self.thresholds_[classes] + self._rounding
-            classes = np.where(novel, self.classes_.size, classes)
+        queries = self._embed_queries(self._check_query(X), self.layout_)
+        if self.novelty_threshold is None:
+            indices, _ = self._nearest(queries, self._embedded, self.layout_)
+            return self._output_labels[self._prototype_class[indices]]
+        classes, scores = self._novelty_scores(queries)
+        classes = np.where(self._novel(classes, scores), self.classes_.size,
+                           classes)
         return self._output_labels[classes]
 
     def score_samples(self, X):
-        """Negative distance to the nearest prototype (higher = more normal).
+        """Negated novelty score (higher = more normal).
 
         Parameters
         ----------
@@ -155,8 +153,17 @@ class _PrototypeQueries:
         Returns
         -------
         scores : ndarray of shape (n_trajectories,)
-            ``-min_j d(x, p_j)`` over all prototypes.
+            Minus the query's novelty score (``novelty_score``: the distance
+            to the nearest prototype, or to the nearest training
+            demonstration of that prototype's class). With the conformal
+            ``novelty_threshold="auto"`` the score is normalised, divided by
+            the scale of that class (``novelty_scales_``), so that scores of
+            queries near different classes compare; otherwise it is the raw
+            distance. Without novelty detection, minus the distance to the
+            nearest prototype. Scores within rounding of zero are zero.
         """
-        _, distances = self._nearest_prototype(X)
-        return -distances
-
+        queries = self._embed_queries(self._check_query(X), self.layout_)
+        classes, scores = self._novelty_scores(queries)
+        if hasattr(self, "novelty_scales_"):
+            scores = scores / self.novelty_scales_[classes]
+        return -scores

@@ -66,8 +66,8 @@ class RBFWeightClassifier(_PrototypeClassifier):
         orientation="markley",
         n_prototypes_per_class=1,
         novelty_threshold=None,
-        novelty_quantile=0.95,
-        novelty_margin=1.5,
+        novelty_quantile="deprecated",
+        novelty_margin="deprecated",
         novelty_label=None,
         temperature="auto",
         layout="auto",
@@ -75,6 +75,9 @@ class RBFWeightClassifier(_PrototypeClassifier):
         n_jobs=None,
         random_state=None,
         memory=None,
+        *,
+        novelty_score="neighbors",
+        novelty_alpha=0.05,
     ):
         self.averaging = averaging
         self.n_kernels = n_kernels
@@ -87,6 +90,8 @@ class RBFWeightClassifier(_PrototypeClassifier):
         self.orientation = orientation
         self.n_prototypes_per_class = n_prototypes_per_class
         self.novelty_threshold = novelty_threshold
+        self.novelty_score = novelty_score
+        self.novelty_alpha = novelty_alpha
         self.novelty_quantile = novelty_quantile
         self.novelty_margin = novelty_margin
         self.novelty_label = novelty_label
@@ -111,8 +116,8 @@ class RBFWeightClassifier(_PrototypeClassifier):
             quaternion_order="wxyz",
         )
 
-    def _assemble(self, thresholds):
-        super()._assemble(thresholds)
+    def _assemble(self):
+        super()._assemble()
         self.prototype_weights_ = (
             to_user_order(self._embedded, self.quaternion_order)
             if self.layout_ == "pose" else self._embedded.copy()

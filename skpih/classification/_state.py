@@ -26,14 +26,20 @@ class ClassState:
         Its prototypes (internal order).
     distances : ndarray of shape (n_demos,)
         Each demonstration's distance to its nearest prototype of the class.
-    loo : ndarray of shape (n_demos,) or None
-        Each demonstration's distance to the prototypes computed without it
-        (novelty thresholds ``"auto"``; None otherwise or for one demo).
+    embedded : list or ndarray
+        The demonstrations embedded as queries are (resampled paths or RBF
+        weights), for the ``"neighbors"`` novelty score.
+    loo : dict of str to ndarray of shape (n_demos,), or None
+        Leave-one-out novelty scores by kind: ``"prototype"``, each
+        demonstration's distance to the prototypes computed without it;
+        ``"neighbors"``, its distance to the nearest other demonstration.
+        None without novelty threshold learning or for one demonstration.
     """
 
     demos: list
     prototypes: np.ndarray
     distances: np.ndarray
+    embedded: object = None
     loo: object = None
 
 
@@ -101,7 +107,8 @@ class Unhashed:
 #: Parameters that do not shape a class's state (``fit_class``).
 _NOT_CLASS_PARAMETERS = ("n_jobs", "memory", "random_state", "prune",
                          "novelty_threshold", "novelty_quantile",
-                         "novelty_margin", "novelty_label", "temperature")
+                         "novelty_margin", "novelty_label", "novelty_score",
+                         "novelty_alpha", "temperature")
 
 
 def class_parameters(estimator):
@@ -117,12 +124,13 @@ def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out):
 
     The entry is keyed by the estimator's class, its parameters that shape a
     class's state (:func:`class_parameters`), the demonstrations, layout,
-    seed and ``leave_one_out``: fits that differ elsewhere (the novelty and
-    temperature parameters, the other classes of the data) share it.
+    seed and the leave-one-out kinds: fits that differ elsewhere (the
+    novelty and temperature parameters, the other classes of the data)
+    share it.
     """
     return memory.cache(_fit_class_of)(
         type(estimator), class_parameters(estimator), demos, layout, seed,
-        leave_one_out, Unhashed(memory=memory, n_jobs=estimator.n_jobs),
+        tuple(leave_one_out), Unhashed(memory=memory, n_jobs=estimator.n_jobs),
     )
 
 
@@ -133,11 +141,13 @@ def _fit_class_of(estimator_class, params, demos, layout, seed, leave_one_out,
                      leave_one_out)
 
 
-def fit_class(estimator, demos, layout, seed, memory, leave_one_out):
+def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
     """The :class:`ClassState` of one class's validated demonstrations.
 
-    With ``leave_one_out`` (and two demonstrations or more), also each
-    demonstration's distance to the prototypes averaged without it.
+    ``leave_one_out`` lists the kinds of leave-one-out scores to compute
+    (``"prototype"``, ``"neighbors"``; with two demonstrations or more):
+    each demonstration's distance to the prototypes averaged without it, or
+    to its nearest other demonstration.
     """
     prototypes = class_prototypes(estimator, demos, layout, seed, memory)
     queries = estimator._embed_queries(demos, layout)
@@ -145,8 +155,11 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out):
         queries, estimator._embed_prototypes(prototypes, layout), layout
     )
     state = ClassState(demos=demos, prototypes=prototypes,
-                       distances=distances.min(axis=1))
-    if leave_one_out and len(demos) > 1:
+                       distances=distances.min(axis=1), embedded=queries)
+    if not leave_one_out or len(demos) < 2:
+        return state
+    state.loo = {}
+    if "prototype" in leave_one_out:
         loo = np.empty(len(demos))
         for i in range(len(demos)):
             held_out = class_prototypes(estimator, demos[:i] + demos[i + 1:],
@@ -155,5 +168,9 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out):
                 queries[i:i + 1], estimator._embed_prototypes(held_out, layout),
                 layout,
             ).min()
-        state.loo = loo
+        state.loo["prototype"] = loo
+    if "neighbors" in leave_one_out:
+        within = estimator._pairwise(queries, queries, layout)
+        np.fill_diagonal(within, np.inf)
+        state.loo["neighbors"] = within.min(axis=1)
     return state

@@ -1,11 +1,13 @@
 """Novelty detection, leaving one error type out (private).
 
-Every held-out type gets a real fit without it; its ``predict`` and
-``score_samples`` give the detections and the scores.
+Every held-out type gets a real fit without it, for every novelty score;
+its ``predict``, ``novelty_pvalues`` and ``score_samples`` give the
+detections, the false alarms at several rates and the scores.
 """
 
 import numpy as np
 import pandas as pd
+from sklearn.base import clone
 from sklearn.metrics import roc_auc_score
 
 from ._cache import SharedMemory
@@ -16,6 +18,20 @@ from ._configurations import (
     describe,
 )
 from ._protocol import draw_seeds, execute, load, seeded
+
+#: Nominal false-alarm rates at which the experiment measures the
+#: conformal thresholds (the calibration figure), besides the classifiers'
+#: own ``novelty_alpha``.
+ALPHAS = (0.01, 0.05, 0.1, 0.2)
+
+#: Novelty scores the experiment compares (where a classifier has them).
+NOVELTY_SCORES = ("neighbors", "prototype")
+
+_ROW_COLUMNS = DESCRIPTION_COLUMNS + ["novelty_score"]
+
+
+def _alpha_column(kind, alpha):
+    return f"{kind}_at_{alpha:g}"
 
 
 def _novelty(estimator, X_train, y_train, X_query, y_query, is_test, held_out):
@@ -31,48 +47,75 @@ def _novelty(estimator, X_train, y_train, X_query, y_query, is_test, held_out):
     rows = novel | (is_test & ~novel)
     queries = [t for t, r in zip(X_query, rows) if r]
     novel = novel[rows]
-    flagged = np.asarray(estimator.predict(queries) == estimator.novelty_label_)
     scores = -estimator.score_samples(queries)
-    return {
+    p = None
+    if hasattr(estimator, "novelty_pvalues"):
+        # predict flags a query exactly when its p-value is at most
+        # novelty_alpha_ (documented and tested): one scoring serves both
+        p = estimator.novelty_pvalues(queries)
+        flagged = p <= estimator.novelty_alpha_
+    else:
+        flagged = np.asarray(estimator.predict(queries)
+                             == estimator.novelty_label_)
+    out = {
         "auc": float(roc_auc_score(novel, scores)),
+        "alpha": float(getattr(estimator, "novelty_alpha_", np.nan)),
         "detection_rate": float(np.mean(flagged[novel])),
         "false_alarm_rate": float(np.mean(flagged[~novel])),
     }
+    if p is not None:
+        for alpha in ALPHAS:
+            out[_alpha_column("false_alarm", alpha)] = float(
+                np.mean(p[~novel] <= alpha))
+            out[_alpha_column("detection", alpha)] = float(
+                np.mean(p[novel] <= alpha))
+    return out
 
 
 def _n_prototypes(estimator):
-    return estimator.get_params().get("n_prototypes_per_class") or 1
+    k = estimator.get_params().get("n_prototypes_per_class") or 1
+    return 0 if k == "auto" else k
+
+
+def _variants(estimator):
+    """The estimator with each novelty score it has (or itself)."""
+    if "novelty_score" not in estimator.get_params():
+        return [(None, estimator)]
+    return [(score, clone(estimator).set_params(novelty_score=score))
+            for score in NOVELTY_SCORES]
 
 
 def novelty_tasks(X, y, configurations, split, seed, memory):
     """Tasks of the novelty experiment and their result rows.
 
-    One call per configuration and held-out type; one task per number of
-    prototypes per class, holding the configurations that share their
-    (leave-one-out) barycenters, the largest number first (the longest
-    tasks start first).
+    One call per configuration, novelty score and held-out type; one task
+    per configuration and novelty score (its calls share the class states),
+    those with the most prototypes per class and the prototype score first
+    (the longest tasks start first). Tasks that share barycenters share the
+    cache ``memory``: a thread waits for an entry another one is computing.
     """
     train, test = split
     is_test = np.zeros(len(y), dtype=bool)
     is_test[test] = True
     X_train = [X[i] for i in train]
-    groups = {}
+    jobs = []
     for name, estimator in configurations.items():
-        groups.setdefault(_n_prototypes(estimator), []).append(name)
+        for score, variant in _variants(seeded(estimator, seed, memory)):
+            jobs.append((-_n_prototypes(estimator), score != "prototype", name,
+                         score, variant))
     tasks, rows = [], []
-    for k in sorted(groups, reverse=True):
+    for _, _, name, score, variant in sorted(jobs, key=lambda job: job[:2]):
         task = []
-        for name in groups[k]:
-            for held_out in np.unique(y).tolist():
-                task.append((_novelty, (
-                    seeded(configurations[name], seed, memory), X_train,
-                    y[train], X, y, is_test, held_out)))
-                rows.append({
-                    **describe(name, configurations[name]),
-                    "held_out": held_out,
-                    "n_known": int(np.sum(is_test & (y != held_out))),
-                    "n_novel": int(np.sum(y == held_out)),
-                })
+        for held_out in np.unique(y).tolist():
+            task.append((_novelty, (seeded(variant, seed, memory), X_train,
+                                    y[train], X, y, is_test, held_out)))
+            rows.append({
+                **describe(name, configurations[name]),
+                "novelty_score": score,
+                "held_out": held_out,
+                "n_known": int(np.sum(is_test & (y != held_out))),
+                "n_novel": int(np.sum(y == held_out)),
+            })
         tasks.append(task)
     return tasks, rows
 
@@ -81,18 +124,20 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
                 n_jobs=None, progress=False, *, preset=None):
     """Evaluate novelty detection, leaving one error type out at a time.
 
-    For every configuration and every error type: the classifier with
-    ``novelty_threshold="auto"`` fitted on the training split of the other
-    types scores all corrections of the held-out type (novel) and the test
-    corrections of the other types (known). One split is used: the first
-    split that :func:`run_classification` draws with the same
-    ``random_state``.
+    For every configuration, every novelty score of :data:`NOVELTY_SCORES`
+    (for classifiers with a ``novelty_score`` parameter) and every error
+    type: the classifier with ``novelty_threshold="auto"`` fitted on the
+    training split of the other types scores all corrections of the
+    held-out type (novel) and the test corrections of the other types
+    (known). One split is used: the first split that
+    :func:`run_classification` draws with the same ``random_state``.
 
     Every held-out type gets a real fit without it, through the
-    classifiers' public API: ``predict`` says which queries are novel and
-    ``score_samples`` scores them. The fits share one barycenter cache, so a
-    class's prototypes (and leave-one-out averages) are computed once for
-    all the fits that hold it.
+    classifiers' public API: ``predict`` says which queries are novel (at the
+    classifier's ``novelty_alpha``), ``novelty_pvalues`` at which nominal
+    false-alarm rates they would be, and ``score_samples`` scores them. The
+    fits share one cache, so a class's prototypes and leave-one-out scores
+    are computed once for all the fits that hold it.
 
     Parameters
     ----------
@@ -118,12 +163,16 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     Returns
     -------
     results : pandas.DataFrame
-        One row per configuration and held-out type: the description
-        columns, ``held_out``, ``n_known``, ``n_novel``, ``auc`` (ROC AUC of
-        the negated ``score_samples`` with novel as the positive class),
-        ``detection_rate`` (fraction of novel samples predicted as novel)
-        and ``false_alarm_rate`` (fraction of known samples predicted as
-        novel).
+        One row per configuration, novelty score (``novelty_score``; None
+        for a classifier without that parameter) and held-out type: the
+        description columns, ``held_out``, ``n_known``, ``n_novel``, ``auc``
+        (ROC AUC of the negated ``score_samples`` with novel as the positive
+        class), ``alpha`` (the fit's ``novelty_alpha_``),
+        ``detection_rate`` (fraction of novel samples predicted as novel),
+        ``false_alarm_rate`` (fraction of known samples predicted as novel)
+        and, for each nominal rate ``a`` of :data:`ALPHAS`, the fractions of
+        known and novel samples whose conformal p-value is at most ``a``
+        (``false_alarm_at_a``, ``detection_at_a``).
 
     Examples
     --------
@@ -135,9 +184,13 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     >>> results = run_novelty(data, train_size=3, configurations={
     ...     "dba-dtw": default_configurations(
     ...         n_waypoints=30, n_kernels=8, max_iter=3)["dba-dtw"]})
-    >>> results[["held_out", "n_known", "n_novel"]].values.tolist()
-    [['x+10_y0_rx0_ry0_rz0', 2, 4], ['x-10_y+10_rx0_ry0_rz0', 2, 4], \
-['x-10_y0_rx0_ry+10_rz0', 2, 4]]
+    >>> results[["novelty_score", "held_out", "n_known", "n_novel"]].head(3)
+      novelty_score               held_out  n_known  n_novel
+    0     neighbors    x+10_y0_rx0_ry0_rz0        2        4
+    1     neighbors  x-10_y+10_rx0_ry0_rz0        2        4
+    2     neighbors  x-10_y0_rx0_ry+10_rz0        2        4
+    >>> len(results)  # and the same for novelty_score="prototype"
+    6
     >>> bool(results["auc"].between(0, 1).all())
     True
     """
@@ -165,15 +218,19 @@ def check_novelty(y, train_size):
 
 
 def novelty_frame(rows, scores, names):
-    """Rows in the order of the configuration ``names``, then held-out type."""
+    """Rows in the order of the configuration ``names``, then novelty score
+    and held-out type."""
     frame = pd.DataFrame([{**row, **score} for row, score in zip(rows, scores)])
-    order = frame["configuration"].map({n: i for i, n in enumerate(names)})
-    return frame.iloc[np.argsort(order.to_numpy(), kind="stable")].reset_index(
-        drop=True)
+    configuration = frame["configuration"].map(
+        {n: i for i, n in enumerate(names)}).to_numpy()
+    score = frame["novelty_score"].map(
+        {s: i for i, s in enumerate(NOVELTY_SCORES)}).fillna(-1).to_numpy()
+    order = np.lexsort((score, configuration))  # stable: held-out order kept
+    return frame.iloc[order].reset_index(drop=True)
 
 
 def summarize_novelty(results):
-    """Summarise :func:`run_novelty` per configuration.
+    """Summarise :func:`run_novelty` per configuration and novelty score.
 
     Parameters
     ----------
@@ -183,40 +240,48 @@ def summarize_novelty(results):
     Returns
     -------
     summary : pandas.DataFrame
-        One row per configuration: the description columns,
-        ``n_held_out``, ``auc_mean``, ``auc_std`` (``ddof=1``),
-        ``detection_rate`` and ``false_alarm_rate`` (pooled over the
-        held-out types: sums of flagged samples over sums of samples).
+        One row per configuration and novelty score: the description
+        columns, ``novelty_score``, ``n_held_out``, ``auc_mean``,
+        ``auc_std`` (``ddof=1``), ``alpha`` (the nominal false-alarm rate of
+        the fits), ``detection_rate`` and ``false_alarm_rate`` (pooled over
+        the held-out types: sums of flagged samples over sums of samples),
+        and, where the results have them, the pooled rates at the nominal
+        rates of :data:`ALPHAS` (``false_alarm_at_0.05``, ...).
 
     Examples
     --------
     >>> import pandas as pd
     >>> results = pd.DataFrame({
     ...     "configuration": "dba-dtw", "averaging": "dba",
-    ...     "similarity": "dtw", "n_prototypes_per_class": 1,
+    ...     "similarity": "dtw_per_axis", "n_prototypes_per_class": 1,
+    ...     "novelty_score": "neighbors", "alpha": 0.05,
     ...     "held_out": ["a", "b"], "n_known": [6, 6], "n_novel": [3, 1],
     ...     "auc": [1.0, 0.8], "detection_rate": [1.0, 0.0],
     ...     "false_alarm_rate": [0.0, 0.5]})
-    >>> summarize_novelty(results).iloc[:, 4:].round(4)
-       n_held_out  auc_mean  auc_std  detection_rate  false_alarm_rate
-    0           2       0.9   0.1414            0.75              0.25
+    >>> summarize_novelty(results).iloc[:, 5:].round(4)
+       n_held_out  auc_mean  auc_std  alpha  detection_rate  false_alarm_rate
+    0           2       0.9   0.1414   0.05            0.75              0.25
     """
     check_results(results, DESCRIPTION_COLUMNS + [
         "n_known", "n_novel", "auc", "detection_rate", "false_alarm_rate"],
         "run_novelty")
-    frame = results.assign(
-        novel_flagged=results["detection_rate"] * results["n_novel"],
-        known_flagged=results["false_alarm_rate"] * results["n_known"],
-    )
-    summary = frame.groupby(DESCRIPTION_COLUMNS, sort=False,
-                            dropna=False).agg(
+    if "novelty_score" not in results:
+        results = results.assign(novelty_score=None)
+    if "alpha" not in results:
+        results = results.assign(alpha=np.nan)
+    rates = [c for c in results.columns
+             if c.startswith(("false_alarm_at_", "detection_at_"))]
+    weighted = {"detection_rate": "n_novel", "false_alarm_rate": "n_known"}
+    weighted.update({c: "n_novel" if c.startswith("detection") else "n_known"
+                     for c in rates})
+    frame = results.assign(**{f"{c}__sum": results[c] * results[n]
+                              for c, n in weighted.items()})
+    summary = frame.groupby(_ROW_COLUMNS, sort=False, dropna=False).agg(
         n_held_out=("auc", "count"), auc_mean=("auc", "mean"),
-        auc_std=("auc", "std"), novel_flagged=("novel_flagged", "sum"),
-        n_novel=("n_novel", "sum"), known_flagged=("known_flagged", "sum"),
-        n_known=("n_known", "sum"),
+        auc_std=("auc", "std"), alpha=("alpha", "mean"),
+        n_novel=("n_novel", "sum"), n_known=("n_known", "sum"),
+        **{f"{c}__sum": (f"{c}__sum", "sum") for c in weighted},
     ).reset_index()
-    summary["detection_rate"] = summary["novel_flagged"] / summary["n_novel"]
-    summary["false_alarm_rate"] = (summary["known_flagged"]
-                                   / summary["n_known"])
-    return summary.drop(columns=["novel_flagged", "n_novel",
-                                 "known_flagged", "n_known"])
+    for c, n in weighted.items():
+        summary[c] = summary.pop(f"{c}__sum") / summary[n]
+    return summary.drop(columns=["n_novel", "n_known"])

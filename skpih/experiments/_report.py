@@ -115,12 +115,18 @@ def format_markdown(results):
         "",
         "## Novelty detection (leave one error type out, one split each)",
         "",
+        "Conformal thresholds (`novelty_threshold=\"auto\"`) at the nominal "
+        "false-alarm rate shown; ROC AUC of the normalised novelty scores, "
+        "novel types as the positive class; rates pooled over the held-out "
+        "types.",
+        "",
         _markdown_table(
-            ["configuration", "ROC AUC (mean ± std)", "detection rate",
-             "false-alarm rate"],
-            [[r.configuration,
+            ["configuration", "novelty score", "ROC AUC (mean ± std)",
+             "detection rate", "false-alarm rate", "nominal rate"],
+            [[r.configuration, r.novelty_score or "-",
               f"{r.auc_mean:.3f} ± {r.auc_std:.3f}",
-              _percent(r.detection_rate), _percent(r.false_alarm_rate)]
+              _percent(r.detection_rate), _percent(r.false_alarm_rate),
+              _percent(r.alpha)]
              for r in nov.itertuples()],
         ),
         "",
@@ -129,13 +135,17 @@ def format_markdown(results):
 
 
 def _summary(classification_summary, novelty_summary):
-    """One row per configuration: accuracy and novelty results."""
-    novelty = novelty_summary.drop(
-        columns=[c for c in DESCRIPTION_COLUMNS if c != "configuration"]
-    ).rename(columns={"auc_mean": "novelty_auc_mean",
-                      "auc_std": "novelty_auc_std"})
-    return classification_summary.merge(novelty, on="configuration",
-                                        how="left")
+    """One row per configuration: accuracy and, per novelty score, novelty
+    results (columns ``novelty_<score>_<column>``)."""
+    summary = classification_summary
+    own = [c for c in DESCRIPTION_COLUMNS if c != "configuration"]
+    for score, rows in novelty_summary.groupby("novelty_score", sort=False,
+                                                dropna=False):
+        prefix = "novelty_" if pd.isna(score) else f"novelty_{score}_"
+        rows = rows.drop(columns=own + ["novelty_score"]).rename(
+            columns=lambda c: c if c == "configuration" else prefix + c)
+        summary = summary.merge(rows, on="configuration", how="left")
+    return summary
 
 
 def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
@@ -162,8 +172,9 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         If given, a directory (created if needed) that receives
         ``results.csv`` (the ``"summary"`` table), ``results.md``
         (:func:`format_markdown`), ``classification_runs.csv``,
-        ``novelty_runs.csv`` and ``figure2.png``
-        (:func:`skpih.plotting.plot_figure2`). It is checked to be writable
+        ``novelty_runs.csv``, ``figure2.png``
+        (:func:`skpih.plotting.plot_figure2`) and ``novelty_calibration.png``
+        (:func:`skpih.plotting.plot_novelty_calibration`). It is checked to be writable
         before any computation; the files are written as one set (into a
         temporary folder beside it, swapped in by a rename), so a failure
         leaves the previous set. Other files in it are kept.
@@ -198,9 +209,10 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     >>> results = reproduce(data, n_repeats=2, train_size=3, progress=False,
     ...     configurations={"dba-dtw": default_configurations(
     ...         n_waypoints=30, n_kernels=8, max_iter=3)["dba-dtw"]})
-    >>> results["summary"][["configuration", "n_repeats", "n_held_out"]]
-      configuration  n_repeats  n_held_out
-    0       dba-dtw          2           2
+    >>> results["summary"][["configuration", "n_repeats",
+    ...                     "novelty_neighbors_n_held_out"]]
+      configuration  n_repeats  novelty_neighbors_n_held_out
+    0       dba-dtw          2                             2
     """
     if out is not None:  # before any computation
         check_replaceable(out, OUTPUT_FILES, name="out")
@@ -242,13 +254,15 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
 
 #: The files :func:`reproduce` writes to ``out`` (replaced as one set).
 OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
-                "novelty_runs.csv", "figure2.png")
+                "novelty_runs.csv", "figure2.png", "novelty_calibration.png")
 
 
 def _write(results, X, y, error_types, out):
     """Write the result files of :func:`reproduce` to ``out``, as one set:
     into a temporary folder beside it, then swapped in by a rename."""
-    from ..plotting import plot_figure2
+    import matplotlib.pyplot as plt
+
+    from ..plotting import plot_figure2, plot_novelty_calibration
 
     with replace_directory(out, OUTPUT_FILES, name="out") as stage:
         results["summary"].to_csv(stage / "results.csv", index=False)
@@ -257,10 +271,13 @@ def _write(results, X, y, error_types, out):
         results["novelty"].to_csv(stage / "novelty_runs.csv", index=False)
         (stage / "results.md").write_text(format_markdown(results),
                                           encoding="utf-8")
-        figure = plot_figure2((X, y), error_types=error_types)
-        try:
-            figure.savefig(stage / "figure2.png", dpi=120)
-        finally:
-            import matplotlib.pyplot as plt
-
-            plt.close(figure)
+        for name, draw in (
+                ("figure2.png", lambda: plot_figure2((X, y),
+                                                     error_types=error_types)),
+                ("novelty_calibration.png",
+                 lambda: plot_novelty_calibration(results["novelty"]))):
+            figure = draw()
+            try:
+                figure.savefig(stage / name, dpi=120)
+            finally:
+                plt.close(figure)

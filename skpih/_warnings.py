@@ -1,0 +1,18 @@
+"""Warnings attributed to the user's line (private)."""
+
+import sys
+import warnings
+from pathlib import Path
+
+import sklearn
+
+_INTERNAL = (str(Path(__file__).resolve().parent), str(Path(sklearn.__file__).resolve().parent))
+
+
+def warn(message, category):
+    """``warnings.warn`` at the first caller outside skpih and scikit-learn
+    (their wrappers included), whatever path led here."""
+    frame, level = sys._getframe(1), 2
+    while frame is not None and frame.f_code.co_filename.startswith(_INTERNAL):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level)
