@@ -302,7 +302,7 @@ def plot_novelty_calibration(results, ax=None):
         measured = np.array([np.sum(rows[c].to_numpy(float) * weights)
                              / weights.sum() for c in columns])
         label = name if pd.isna(score) else f"{name}, {score}"
-        ax.plot(nominal[order], measured[order], "o-", label=label,
+        ax.plot(nominal[order], measured[order], marker="o", label=label,
                 linestyle="-" if score != "prototype" else "--")
     top = float(nominal.max())
     ax.plot([0, top], [0, top], color="0.3", linewidth=1, label="nominal")

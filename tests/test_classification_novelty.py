@@ -24,16 +24,24 @@ from numpy.testing import assert_allclose, assert_array_equal
 from scipy.stats import binom
 from sklearn.utils._param_validation import InvalidParameterError
 
-from skpih.barycenters import dba
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.exceptions import CalibrationWarning
 from skpih.rbf import rbf_decode, rbf_encode
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
+    from tslearn.barycenters import dtw_barycenter_averaging
+    from tslearn.metrics import dtw as tslearn_dtw
+    from tslearn.utils import to_time_series_dataset
 
 import _oracles as oracle  # tests/ is on sys.path
 from _data import CLASSIFIERS, FAST, SHAPES, make_set
 
 pytestmark = pytest.mark.filterwarnings(
     "ignore::skpih.exceptions.CalibrationWarning")
+
+#: FAST with all five DBA updates (no early stop), as the references do.
+EXACT = dict(FAST, tol=0.0)
 
 
 @pytest.fixture(scope="module")
@@ -55,18 +63,36 @@ def _distance(Classifier, a, b):
     return oracle.rbf_weight_sm(a, b)
 
 
-def _prototype(Classifier, demos):
-    prototype = dba(demos, max_iter=5, n_kernels=8, n_waypoints=30)
-    return _embed(Classifier, prototype)
+def _tslearn_dba(demos, init):
+    """Five DBA updates by tslearn (``tol=0``, as the classifiers below)."""
+    return dtw_barycenter_averaging(to_time_series_dataset(demos),
+                                    init_barycenter=init, max_iter=5, tol=0.0)
+
+
+def _support(demos):
+    """The class barycenter before its RBF normalisation: DBA from the
+    medoid (the smallest sum of squared DTW distances)."""
+    sums = [sum(tslearn_dtw(a, b) ** 2 for b in demos) for a in demos]
+    return _tslearn_dba(demos, demos[int(np.argmin(sums))])
+
+
+def _prototype(Classifier, demos, support=None):
+    """The class prototype as compared: the RBF-normalised barycenter of
+    ``demos``; warm-started from ``support`` if given."""
+    barycenter = _support(demos) if support is None else _tslearn_dba(demos,
+                                                                      support)
+    return _embed(Classifier, rbf_decode(rbf_encode(barycenter, 8), 30))
 
 
 def _leave_one_out(Classifier, members, score):
     embedded = [_embed(Classifier, t) for t in members]
+    support = _support(members) if score == "prototype" else None
     loo = []
     for i, query in enumerate(embedded):
-        if score == "prototype":
+        if score == "prototype":  # DBA of the others from the class's
             rest = members[:i] + members[i + 1:]
-            loo.append(_distance(Classifier, query, _prototype(Classifier, rest)))
+            loo.append(_distance(Classifier, query,
+                                 _prototype(Classifier, rest, support)))
         else:
             loo.append(min(_distance(Classifier, query, other)
                            for j, other in enumerate(embedded) if j != i))
@@ -108,7 +134,7 @@ def test_calibration_is_the_normalised_leave_one_out_scores(Classifier, score,
                                                            known):
     X, y = known
     clf = Classifier(novelty_threshold="auto", novelty_score=score,
-                     novelty_alpha=0.2, **FAST).fit(X, y)
+                     novelty_alpha=0.2, **EXACT).fit(X, y)
     scales, calibration = _reference_calibration(Classifier, X, y, score)
     assert_allclose(clf.novelty_scales_, scales, rtol=1e-9)
     assert_allclose(clf.calibration_scores_, calibration, rtol=1e-9)
@@ -124,7 +150,7 @@ def test_calibration_is_the_normalised_leave_one_out_scores(Classifier, score,
 def test_scores_and_pvalues_against_brute_force(Classifier, score, known):
     X, y = known
     clf = Classifier(novelty_threshold="auto", novelty_score=score,
-                     novelty_alpha=0.2, **FAST).fit(X, y)
+                     novelty_alpha=0.2, **EXACT).fit(X, y)
     Xt, _ = make_set(["line", "arc", "lift", "dive"], 2, seed=1)
     expected = _reference_scores(Classifier, clf, X, y, Xt, score)
     assert_allclose(-clf.score_samples(Xt), expected, rtol=1e-9)
@@ -428,7 +454,7 @@ def test_former_rule_is_the_quantile_of_leave_one_out_scores_times_margin(
                                            "are deprecated"):
         clf = Classifier(novelty_threshold="auto", novelty_score="prototype",
                          novelty_quantile=0.8, novelty_margin=1.3,
-                         **FAST).fit(X, y)
+                         **EXACT).fit(X, y)
     expected = [np.quantile(_leave_one_out(Classifier, [
         t for t, lab in zip(X, y) if lab == label], "prototype"), 0.8) * 1.3
         for label in clf.classes_]

@@ -59,6 +59,13 @@ class AveragingSpec:
         if self.averaging == "mean":
             return mean_trajectory(trajectories, layout, self.n_kernels,
                                    self.n_waypoints, self.parametrization)
+        return self.average_and_support(trajectories, layout, memory)[0]
+
+    def average_and_support(self, trajectories, layout, memory=None):
+        """``(average, support)``: :meth:`average` and, for DBA, the
+        barycenter before its RBF normalisation (None for the mean)."""
+        if self.averaging == "mean":
+            return self.average(trajectories, layout), None
         if memory is None:
             return medoid_dba(trajectories, layout, self)
         return memory.cache(medoid_dba)(trajectories, layout, self)
@@ -75,6 +82,37 @@ def mean_trajectory(trajectories, layout, n_kernels, n_waypoints,
     if layout == "pose":
         mean[:, QUATERNION] = mean_orientation(resampled[:, :, QUATERNION])
     return mean
+
+
+def leave_one_out_averages(spec, trajectories, layout, start):
+    """The average of ``trajectories`` without each one in turn.
+
+    The mean of the others, exactly as :meth:`AveragingSpec.average` gives
+    it (each trajectory resampled once); or DBA of the others warm-started
+    from the average of all, ``start = (average, support)`` as
+    :meth:`AveragingSpec.average_and_support` gives them: from the support
+    or, if None, the average itself (internal order). That start lies close
+    to each leave-one-out barycenter, so DBA needs fewer updates than from
+    the medoid.
+    """
+    if spec.averaging == "mean":
+        resampled = np.stack([
+            resample(t, spec.n_kernels, spec.n_waypoints, spec.parametrization,
+                     layout)
+            for t in trajectories
+        ])
+        out = []
+        for i in range(len(trajectories)):
+            rest = np.delete(resampled, i, axis=0)
+            mean = rest.mean(axis=0)
+            if layout == "pose":
+                mean[:, QUATERNION] = mean_orientation(rest[:, :, QUATERNION])
+            out.append(mean)
+        return out
+    average, support = start
+    return [dba(trajectories[:i] + trajectories[i + 1:], layout, spec, average,
+                support=support)[0]
+            for i in range(len(trajectories))]
 
 
 def converged(previous, cost, tol):
@@ -255,15 +293,25 @@ def medoid_index(trajectories, sums):
 
 
 def medoid_dba(trajectories, layout, spec):
-    """DBA from the medoid (deterministic), result in internal order."""
-    return dba(trajectories, layout, spec, "medoid")[0]
+    """DBA from the medoid (deterministic): ``(result, support)``, the
+    result in internal order and the barycenter before its RBF
+    normalisation (see :func:`dba`)."""
+    result, _, support = dba(trajectories, layout, spec, "medoid",
+                             return_support=True)
+    return result, support
 
 
-def dba(trajectories, layout, spec, init, random_state=None):
+def dba(trajectories, layout, spec, init, random_state=None, *, support=None,
+        return_support=False):
     """DBA of validated internal trajectories: ``(result, costs)``.
 
     ``init`` is ``"medoid"``, ``"random"``, an index, or a validated
     initial barycenter (internal order, the channels of the data).
+    ``support``, if given, replaces it: a barycenter in the channels DBA
+    aligns (positions only for poses averaged with ``"markley"``), such as
+    the support of a previous DBA. With ``return_support``, also the
+    barycenter before its RBF normalisation, in those channels:
+    ``(result, costs, support)``.
     """
     qdtw = spec.orientation == "qdtw"
     if qdtw and layout != "pose":
@@ -275,7 +323,9 @@ def dba(trajectories, layout, spec, init, random_state=None):
     else:
         channels = trajectories
     bounds = None
-    if isinstance(init, (str, Integral)):
+    if support is not None:
+        start = support
+    elif isinstance(init, (str, Integral)):
         start, bounds = initial_barycenter(
             init, channels, window, "qdtw" if qdtw else "dtw",
             spec.orientation_weight, random_state,
@@ -309,4 +359,6 @@ def dba(trajectories, layout, spec, init, random_state=None):
     else:
         result = resample(barycenter, n_kernels, n_waypoints, parametrization,
                           layout)
+    if return_support:
+        return result, costs, barycenter
     return result, costs

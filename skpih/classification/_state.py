@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._core.averaging import leave_one_out_averages
 from .._core.kmeans import kmeans
 
 
@@ -69,7 +70,11 @@ def append_label(classes, label):
 
 
 def class_prototypes(estimator, demos, layout, seed, memory):
-    """Internal prototypes ``(k, n_waypoints, d)`` of one class.
+    """``(prototypes, labels, supports)`` of one class: its internal
+    prototypes ``(k, n_waypoints, d)``, the prototype each demonstration
+    was averaged into and, where known, each prototype's DBA support
+    (:meth:`~skpih._core.averaging.AveragingSpec.average_and_support`; else
+    None).
 
     One average; or, with ``k = n_prototypes_per_class > 1``, one per
     demonstration when there are at most ``k``, else DTW k-means clusters.
@@ -77,15 +82,46 @@ def class_prototypes(estimator, demos, layout, seed, memory):
     spec = estimator._averaging_spec()
     k = estimator.n_prototypes_per_class
     if k == 1:
-        return spec.average(demos, layout, memory)[None]
+        average, support = spec.average_and_support(demos, layout, memory)
+        return average[None], np.zeros(len(demos), int), [support]
     if k >= len(demos):
-        return np.stack([spec.average([t], layout, memory) for t in demos])
+        return (np.stack([spec.average([t], layout, memory) for t in demos]),
+                np.arange(len(demos)), [None] * len(demos))
     metric = estimator._clustering_metric(layout)
-    return kmeans(
+    labels, centroids = kmeans(
         demos, layout, k, metric, spec, random_state=seed,
         window=estimator.window, orientation_weight=estimator.orientation_weight,
         n_jobs=estimator.n_jobs, memory=memory,
-    )[1]
+    )
+    return centroids, labels, [None] * len(centroids)
+
+
+def prototype_leave_one_out(estimator, demos, layout, prototypes, labels,
+                            supports, queries):
+    """Each demonstration's distance to its class's prototypes with its own
+    cluster averaged without it.
+
+    The other clusters keep their prototypes; the own cluster's is averaged
+    again from its other members (the mean exactly; DBA warm-started from
+    the cluster's prototype, or its support where known), or dropped if the
+    demonstration was its only member.
+    """
+    spec = estimator._averaging_spec()
+    scores = np.empty(len(demos))
+    for c in range(prototypes.shape[0]):
+        members = np.flatnonzero(labels == c)
+        others = np.delete(prototypes, c, axis=0)
+        averages = (leave_one_out_averages(spec, [demos[i] for i in members],
+                                           layout, (prototypes[c], supports[c]))
+                    if members.size > 1 else [None])
+        for i, average in zip(members, averages):
+            held_out = others if average is None else np.concatenate(
+                [others, average[None]])
+            scores[i] = estimator._pairwise(
+                queries[i:i + 1], estimator._embed_prototypes(held_out, layout),
+                layout,
+            ).min()
+    return scores
 
 
 class Unhashed:
@@ -146,10 +182,12 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
 
     ``leave_one_out`` lists the kinds of leave-one-out scores to compute
     (``"prototype"``, ``"neighbors"``; with two demonstrations or more):
-    each demonstration's distance to the prototypes averaged without it, or
-    to its nearest other demonstration.
+    each demonstration's distance to the prototypes averaged without it
+    (:func:`prototype_leave_one_out`), or to its nearest other
+    demonstration.
     """
-    prototypes = class_prototypes(estimator, demos, layout, seed, memory)
+    prototypes, labels, supports = class_prototypes(estimator, demos, layout,
+                                                    seed, memory)
     queries = estimator._embed_queries(demos, layout)
     distances = estimator._pairwise(
         queries, estimator._embed_prototypes(prototypes, layout), layout
@@ -160,15 +198,8 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
         return state
     state.loo = {}
     if "prototype" in leave_one_out:
-        loo = np.empty(len(demos))
-        for i in range(len(demos)):
-            held_out = class_prototypes(estimator, demos[:i] + demos[i + 1:],
-                                        layout, seed, memory)
-            loo[i] = estimator._pairwise(
-                queries[i:i + 1], estimator._embed_prototypes(held_out, layout),
-                layout,
-            ).min()
-        state.loo["prototype"] = loo
+        state.loo["prototype"] = prototype_leave_one_out(
+            estimator, demos, layout, prototypes, labels, supports, queries)
     if "neighbors" in leave_one_out:
         within = estimator._pairwise(queries, queries, layout)
         np.fill_diagonal(within, np.inf)
