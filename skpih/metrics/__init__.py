@@ -9,7 +9,10 @@
 * :func:`nearest_prototypes`: nearest-prototype search with lower bounds and
   early abandoning;
 * :func:`rbf_weight_distance`, :func:`cdist_rbf_weight`: the distance between
-  RBF weights of Eq. 1 + Eq. 2 of the paper.
+  RBF weights of Eq. 1 + Eq. 2 of the paper;
+* :func:`open_set_score`, :func:`open_set_scorer`: how well a classifier with
+  novelty detection recognises known error types and rejects unseen ones
+  (with :class:`skpih.model_selection.LeaveTypesOut`).
 
 Fast paths (numba, ``cache=True``, GIL released):
 
@@ -25,6 +28,7 @@ Fast paths (numba, ``cache=True``, GIL released):
   baseline.
 """
 
+from ._open_set import open_set_score, open_set_scorer
 from ._search import nearest_prototypes
 from .dtw import cdist_dtw, dtw, dtw_path, dtw_per_axis, lb_keogh, qdtw
 from .rbf_weight import cdist_rbf_weight, rbf_weight_distance
@@ -37,6 +41,8 @@ __all__ = [
     "dtw_per_axis",
     "lb_keogh",
     "nearest_prototypes",
+    "open_set_score",
+    "open_set_scorer",
     "qdtw",
     "rbf_weight_distance",
 ]
