@@ -7,8 +7,11 @@ the robot must also notice an error it has never seen (the paper's
 discussion: a threshold on the similarity measure). This example holds out
 one error type at a time, fits the classifier on the others with
 ``novelty_threshold="auto"``, and scores the held-out corrections (novel)
-against held-in test corrections (known) with ``score_samples``: the negative
-distance to the nearest prototype.
+against held-in test corrections (known). It compares the two novelty
+scores, ``"prototype"`` (the distance to the nearest prototype, the paper's
+similarity measure) and ``"neighbors"`` (the distance to the nearest
+training correction of that prototype's class), and checks that the
+conformal threshold's false-alarm rate is the one asked for.
 """
 
 import matplotlib.pyplot as plt
@@ -38,69 +41,90 @@ train, test = stratified_splits(y, n_repeats=1, train_size=7, random_state=0)[0]
 # ------------------------
 # For every type: fit on the training corrections of the other five, then
 # score the held-out type's ten corrections and the known types' test
-# corrections. ``predict`` returns ``novelty_label`` ("novel" for string
-# labels) for samples beyond the learned threshold of their nearest class.
-# Two similarity measures are compared: the per-axis DTW of Eq. 3 (positions
-# only) and QDTW (positions and orientations).
+# corrections. ``score_samples`` is the negated novelty score, normalised by
+# the scale of the nearest class; ``novelty_pvalues`` its conformal p-value
+# against the training corrections' leave-one-out scores; ``predict`` says
+# ``"novel"`` exactly when the p-value is at most ``novelty_alpha`` (0.05
+# here, the default).
 
 
-def leave_one_type_out(metric):
-    scores, is_novel, flagged = [], [], []
+def leave_one_type_out(novelty_score):
+    scores, p_values, is_novel = [], [], []
     for held_out in error_types:
         fit_idx = train[y[train] != held_out]
         known_idx = test[y[test] != held_out]
         novel_idx = np.flatnonzero(y == held_out)
-        clf = DBAPrototypeClassifier(metric=metric, n_waypoints=60, max_iter=5,
-                                     novelty_threshold="auto")
+        clf = DBAPrototypeClassifier(n_waypoints=60, max_iter=5,
+                                     novelty_threshold="auto",
+                                     novelty_score=novelty_score)
         clf.fit([X[i] for i in fit_idx], y[fit_idx])
         for idx, novel in ((known_idx, False), (novel_idx, True)):
             queries = [X[i] for i in idx]
-            scores.append(clf.score_samples(queries))
-            flagged.append(clf.predict(queries) == "novel")
+            scores.append(-clf.score_samples(queries))
+            p_values.append(clf.novelty_pvalues(queries))
             is_novel.append(np.full(len(idx), novel))
-    return map(np.concatenate, (scores, is_novel, flagged))
+    return [np.concatenate(part) for part in (scores, p_values, is_novel)]
 
 
-results = {metric: tuple(leave_one_type_out(metric))
-           for metric in ("dtw_per_axis", "qdtw")}
+results = {score: leave_one_type_out(score) for score in ("prototype", "neighbors")}
 
 # %%
 # Scores and ROC curves
 # ---------------------
-# The novelty score is the distance to the nearest prototype (the negated
-# ``score_samples``). Known corrections should be close to a prototype of
-# their own type, corrections of an unseen type far from every prototype.
+# Both scores are divided by a scale per class (the median of its
+# leave-one-out scores), so ``1`` is a typical known correction whatever the
+# class. Corrections of a type the classifier has not seen should score high.
 fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
-for ax, (metric, (scores, is_novel, _)) in zip(axes, results.items()):
-    distance = -scores
-    bins = np.linspace(0, distance.max(), 30)
-    ax.hist(distance[~is_novel], bins=bins, alpha=0.6, label="known type")
-    ax.hist(distance[is_novel], bins=bins, alpha=0.6, label="held-out type")
-    ax.set(xlabel=f"{metric} distance to the nearest prototype",
-           ylabel="corrections")
+for ax, (score, (values, _, is_novel)) in zip(axes, results.items()):
+    bins = np.linspace(0, np.quantile(values, 0.98), 30)
+    ax.hist(values[~is_novel], bins=bins, alpha=0.6, label="known type")
+    ax.hist(values[is_novel], bins=bins, alpha=0.6, label="held-out type")
+    ax.set(xlabel=f'normalised "{score}" score', ylabel="corrections")
     ax.legend()
-    RocCurveDisplay.from_predictions(is_novel, distance, ax=axes[2], name=metric)
+    RocCurveDisplay.from_predictions(is_novel, values, ax=axes[2], name=score)
 axes[2].plot([0, 1], [0, 1], "k:", linewidth=0.8)
 axes[2].set_title("novel = positive class")
 fig.tight_layout()
 
-for metric, (scores, is_novel, flagged) in results.items():
-    print(f"{metric}: ROC AUC {roc_auc_score(is_novel, -scores):.3f}, "
-          f"'auto' thresholds detect {flagged[is_novel].mean():.0%} of the "
+for score, (values, p, is_novel) in results.items():
+    flagged = p <= 0.05
+    print(f"{score:9s}: ROC AUC {roc_auc_score(is_novel, values):.3f}, at "
+          f"novelty_alpha=0.05 detects {flagged[is_novel].mean():.0%} of the "
           f"novel corrections, false alarms {flagged[~is_novel].mean():.0%}")
 
 # %%
-# The AUC says how well the distance separates new from known error types
-# over all thresholds; the two rates are those of the thresholds learned with
-# ``"auto"`` (the 95 % quantile of each class's leave-one-out distances, times
-# 1.5). On the default simulated data Eq. 3 separates better than QDTW: the
-# error types start at distinct positions, while QDTW, which weighs a radian
-# of orientation like a metre, is dominated by the hand's orientation wobble
-# (on the ``adverse`` preset it is the other way round). The learned
-# thresholds are cautious: they raise no or few false alarms, but detect only
-# part of the novel corrections. Operators correct
-# one error in several ways, so the leave-one-out distances within a class
-# are wide, and so is a threshold built on them. Lower ``novelty_quantile``
-# or ``novelty_margin`` trade false alarms for detections; choose them on data
-# with held-out types, as here, since accuracy on known types alone always
-# favours the loosest threshold.
+# The prototype of a type is the average of its corrections, but operators
+# correct one error in several ways: a correction far from the average can
+# still be close to another correction of its type, while a correction of a
+# new type, near the average of some known type, lies far from every one of
+# its corrections. The neighbour score measures exactly that, and separates
+# known from new types better than the distance to the prototype.
+#
+# Calibration: is the false-alarm rate the one asked for?
+# -------------------------------------------------------
+# ``novelty_alpha`` is the target false-alarm rate on new corrections of
+# known types: the threshold is the ``ceil((n + 1)(1 - alpha))``-th smallest
+# of the ``n`` training corrections' normalised leave-one-out scores. If new
+# corrections of a known type are exchangeable with its training
+# corrections, at most a fraction ``alpha`` of them is flagged, on average.
+# With the p-values of the known test corrections, the measured rate at any
+# ``alpha`` is the fraction of p-values at most ``alpha``; the line should
+# follow the diagonal (here 90 known test corrections, so expect noise of a
+# few percent).
+alphas = np.linspace(0.01, 0.3, 30)
+fig, ax = plt.subplots(figsize=(4.6, 4.2))
+for score, (_, p, is_novel) in results.items():
+    ax.plot(alphas, [np.mean(p[~is_novel] <= a) for a in alphas], label=score)
+ax.plot([0, 0.3], [0, 0.3], "k:", linewidth=0.8, label="nominal")
+ax.set(xlabel="novelty_alpha (nominal false-alarm rate)",
+       ylabel="measured false-alarm rate", title="known test corrections")
+ax.legend()
+fig.tight_layout()
+
+# %%
+# ``skpih reproduce`` measures the same on the full embedded data set, for
+# every configuration, and draws it as ``novelty_calibration.png``
+# (:func:`skpih.plotting.plot_novelty_calibration`); the benchmarks average
+# it over ten splits (:doc:`/user_guide/novelty`). To choose
+# ``novelty_alpha`` for a task, tune it with error types left out of
+# training: :ref:`sphx_glr_auto_examples_plot_gridsearch.py`.

@@ -17,13 +17,15 @@ standard deviation next to the paper's single-split values.
 
 Novelty detection (the paper's discussion) is evaluated leave one error type
 out: the classifiers are fitted on the training split of all the other types
-with ``novelty_threshold="auto"``; the held-out type's corrections (novel)
-and the held-in test corrections (known) are scored with ``score_samples``.
-The ROC AUC of the negated scores (novel = positive class) and the detection
-and false-alarm rates of the learned thresholds are reported. To keep this
-affordable one split is used (the first split of the classification
-experiment with the same seed); every held-out type gets a real fit without
-it (see :func:`run_novelty`).
+with the conformal ``novelty_threshold="auto"``, once per novelty score
+(:data:`NOVELTY_SCORES`); the held-out type's corrections (novel) and the
+held-in test corrections (known) are scored with ``score_samples`` and
+``novelty_pvalues``. The ROC AUC of the negated scores (novel = positive
+class), the detection and false-alarm rates at the classifiers'
+``novelty_alpha`` and the measured false-alarm rates at the nominal rates of
+:data:`ALPHAS` are reported. To keep this affordable one split is used (the
+first split of the classification experiment with the same seed); every
+held-out type gets a real fit without it (see :func:`run_novelty`).
 
 All fits of a run share one in-process cache of DBA barycenters (the
 classifiers' ``memory`` parameter): configurations that differ only in the
@@ -36,7 +38,7 @@ runs it, through the estimators' public API.
 """
 
 from ._configurations import PAPER_ACCURACY, default_configurations
-from ._novelty import run_novelty, summarize_novelty
+from ._novelty import ALPHAS, NOVELTY_SCORES, run_novelty, summarize_novelty
 from ._protocol import run_classification, stratified_splits, summarize_classification
 from ._report import OUTPUT_FILES, format_markdown, reproduce
 
@@ -46,6 +48,8 @@ __all__ = [
     "stratified_splits",
     "run_classification",
     "summarize_classification",
+    "ALPHAS",
+    "NOVELTY_SCORES",
     "run_novelty",
     "summarize_novelty",
     "reproduce",

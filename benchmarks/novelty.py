@@ -1,0 +1,272 @@
+"""Novelty detection, measured: detection, false alarms, calibration, cost.
+
+Three measurements, written to ``docs/novelty_results.md`` (and the raw
+rows to ``docs/novelty_results.csv``):
+
+1. Leave one error type out on the embedded data, each preset, over
+   ``--splits`` splits (``skpih.experiments.run_novelty`` with
+   ``random_state`` 0, 1, ...): per configuration and novelty score the ROC
+   AUC, the detection rate at ``novelty_alpha=0.05`` and the measured
+   false-alarm rate at every nominal rate of
+   ``skpih.experiments.ALPHAS`` (pooled over the held-out types of a split,
+   then averaged over splits).
+2. Hold one class out on aeon's shipped JapaneseVowels and BasicMotions
+   (their train split for fitting, their test split for scoring): ROC AUC,
+   detection and false alarms at 0.05, per classifier and score.
+3. Cost of novelty detection: the fit time of every configuration with
+   ``novelty_threshold="auto"`` (each score) over the fit time without, on
+   the embedded data's first split (best of ``--repeats`` fits, compiled).
+
+Usage::
+
+    python benchmarks/novelty.py                  # all three, 10 splits
+    python benchmarks/novelty.py --splits 3 --out /tmp/novelty
+    python benchmarks/novelty.py --parts cost aeon
+"""
+
+import argparse
+import platform
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from sklearn.base import clone  # noqa: E402
+from sklearn.metrics import roc_auc_score  # noqa: E402
+
+from skpih.classification import (  # noqa: E402
+    DBAPrototypeClassifier,
+    RBFWeightClassifier,
+)
+from skpih.datasets import load_peg_in_hole  # noqa: E402
+from skpih.exceptions import CalibrationWarning  # noqa: E402
+from skpih.experiments import (  # noqa: E402
+    ALPHAS,
+    default_configurations,
+    run_novelty,
+    stratified_splits,
+)
+
+SCORES = ("neighbors", "prototype")
+
+
+# ----------------------------------------------------------------- part 1
+def leave_one_type_out(preset, n_splits, n_jobs):
+    """Rows of run_novelty over ``n_splits`` splits, with a ``split`` column."""
+    frames = []
+    for seed in range(n_splits):
+        frame = run_novelty(preset=preset, random_state=seed, n_jobs=n_jobs)
+        frames.append(frame.assign(preset=preset, split=seed))
+        print(f"  {preset}: split {seed + 1}/{n_splits}", flush=True)
+    return pd.concat(frames, ignore_index=True)
+
+
+def summarise_splits(rows):
+    """Per preset, configuration and score: AUC (mean of the held-out
+    types, averaged over splits), detection at 0.05 and the false-alarm
+    rate at each nominal rate (pooled per split, averaged over splits)."""
+    pooled = []
+    keys = ["preset", "configuration", "novelty_score", "split"]
+    for key, group in rows.groupby(keys, sort=False):
+        out = dict(zip(keys, key), auc=group["auc"].mean())
+        for alpha in ALPHAS:
+            for kind, n in (("false_alarm", "n_known"), ("detection", "n_novel")):
+                column = f"{kind}_at_{alpha:g}"
+                out[column] = np.sum(group[column] * group[n]) / group[n].sum()
+        pooled.append(out)
+    pooled = pd.DataFrame(pooled)
+    summary = pooled.groupby(keys[:-1], sort=False).agg(
+        n_splits=("split", "count"), auc_mean=("auc", "mean"),
+        auc_std=("auc", "std"),
+        **{c: (c, "mean") for c in pooled.columns
+           if c.startswith(("false_alarm_at_", "detection_at_"))},
+    ).reset_index()
+    return summary
+
+
+# ----------------------------------------------------------------- part 2
+def _aeon(name):
+    import aeon.datasets as datasets
+
+    load = {"JapaneseVowels": datasets.load_japanese_vowels,
+            "BasicMotions": datasets.load_basic_motions}[name]
+    out = []
+    for split in ("train", "test"):
+        X, y = load(split=split)
+        # aeon: (channels, length) per series; skpih: (length, channels)
+        out += [[np.ascontiguousarray(np.asarray(x, float).T) for x in X],
+                np.asarray(y)]
+    return out
+
+
+AEON_SETTINGS = {"JapaneseVowels": {"n_kernels": 10, "n_waypoints": 30},
+                 "BasicMotions": {"n_kernels": 25, "n_waypoints": 100}}
+AEON_CLASSIFIERS = {
+    "DBA, dtw": (DBAPrototypeClassifier, {"metric": "dtw"}),
+    "DBA, dtw_per_axis": (DBAPrototypeClassifier, {"metric": "dtw_per_axis"}),
+    "RBF weights": (RBFWeightClassifier, {}),
+}
+
+
+def hold_one_class_out():
+    rows = []
+    for name, settings in AEON_SETTINGS.items():
+        X_train, y_train, X_test, y_test = _aeon(name)
+        for label, (Classifier, params) in AEON_CLASSIFIERS.items():
+            for score in SCORES:
+                for held_out in np.unique(y_train):
+                    kept = y_train != held_out
+                    clf = Classifier(novelty_threshold="auto",
+                                     novelty_score=score, **settings,
+                                     **params).fit(
+                        [x for x, k in zip(X_train, kept) if k], y_train[kept])
+                    novel = y_test == held_out
+                    p = clf.novelty_pvalues(X_test)
+                    rows.append({
+                        "dataset": name, "classifier": label,
+                        "novelty_score": score, "held_out": held_out,
+                        "auc": roc_auc_score(novel, -clf.score_samples(X_test)),
+                        "detection_at_0.05": np.mean(p[novel] <= 0.05),
+                        "false_alarm_at_0.05": np.mean(p[~novel] <= 0.05),
+                        "known_accuracy": np.mean(
+                            clf.set_params(novelty_threshold=None).fit(
+                                [x for x, k in zip(X_train, kept) if k],
+                                y_train[kept]).predict(
+                                [x for x, n in zip(X_test, novel) if not n])
+                            == y_test[~novel]),
+                    })
+            print(f"  {name}: {label}", flush=True)
+    return pd.DataFrame(rows)
+
+
+# ----------------------------------------------------------------- part 3
+def fit_cost(repeats):
+    data = load_peg_in_hole()
+    X, y = data.data, np.asarray(data.target)
+    (train, _), = stratified_splits(y, 1, 7, 0)
+    X_train, y_train = [X[i] for i in train], y[train]
+    variants = {"none": {"novelty_threshold": None}}
+    variants.update({score: {"novelty_threshold": "auto", "novelty_score": score}
+                     for score in SCORES})
+    rows = []
+    for name, estimator in default_configurations().items():
+        row = {"configuration": name, "n_train": len(y_train),
+               "n_types": int(np.unique(y_train).size)}
+        for variant, params in variants.items():
+            model = clone(estimator).set_params(random_state=0, **params)
+            model.fit(X_train, y_train)  # compiled, caches warm
+            times = []
+            for _ in range(repeats):
+                start = time.perf_counter()
+                clone(model).fit(X_train, y_train)
+                times.append(time.perf_counter() - start)
+            row[f"fit_{variant}_s"] = min(times)
+        for score in SCORES:
+            row[f"ratio_{score}"] = row[f"fit_{score}_s"] / row["fit_none_s"]
+        rows.append(row)
+        print(f"  cost: {name}", flush=True)
+    return pd.DataFrame(rows)
+
+
+# ----------------------------------------------------------------- report
+def _table(frame, columns, formats):
+    head = "| " + " | ".join(columns) + " |"
+    rule = "| " + " | ".join("---" for _ in columns) + " |"
+    body = ["| " + " | ".join(formats.get(c, "{}").format(r[c]) for c in columns)
+            + " |" for _, r in frame.iterrows()]
+    return "\n".join([head, rule, *body])
+
+
+def report(splits, aeon, cost, command):
+    lines = ["# Novelty detection: measured", "",
+             f"Command: `{command}`. Machine: {platform.machine()}, "
+             f"{platform.python_implementation()} {platform.python_version()}.",
+             ""]
+    pct = "{:.1%}"
+    if splits is not None:
+        n = int(splits["n_splits"].max())
+        lines += [
+            "## Leave one error type out, embedded data", "",
+            f"Mean over {n} splits (`run_novelty(random_state=0..{n - 1})`); "
+            "false-alarm and detection rates pooled over the held-out types "
+            "of a split. `FAR@a`: measured false-alarm rate on known test "
+            "corrections at nominal rate `a`; `det@0.05`: detected novel "
+            "corrections at `novelty_alpha=0.05`.", ""]
+        columns = ["preset", "configuration", "novelty_score", "auc_mean",
+                   "detection_at_0.05"] + [f"false_alarm_at_{a:g}" for a in ALPHAS]
+        formats = {"auc_mean": "{:.3f}", **{c: pct for c in columns[4:]}}
+        lines += [_table(splits, columns, formats).replace(
+            "false_alarm_at_", "FAR@").replace("detection_at_0.05", "det@0.05"), ""]
+    if aeon is not None:
+        summary = aeon.groupby(["dataset", "classifier", "novelty_score"],
+                               sort=False).agg(
+            auc_mean=("auc", "mean"), auc_min=("auc", "min"),
+            detection=("detection_at_0.05", "mean"),
+            false_alarm=("false_alarm_at_0.05", "mean"),
+            known_accuracy=("known_accuracy", "mean")).reset_index()
+        lines += [
+            "## Hold one class out, aeon's shipped data", "",
+            "Fitted on the train split without one class, scored on the test "
+            "split (the held-out class novel); means over the held-out "
+            "classes. `known accuracy`: accuracy on the other classes' test "
+            "series without novelty detection.", "",
+            _table(summary, list(summary.columns),
+                   {"auc_mean": "{:.3f}", "auc_min": "{:.3f}", "detection": pct,
+                    "false_alarm": pct, "known_accuracy": pct}), ""]
+    if cost is not None:
+        lines += [
+            "## Cost of novelty detection", "",
+            f"Fit on the embedded data's first split ({cost['n_train'][0]} "
+            f"corrections of {cost['n_types'][0]} types), best of the "
+            "repeats, seconds; ratio = fit with `novelty_threshold=\"auto\"` "
+            "over fit without.", "",
+            _table(cost.drop(columns=["n_train", "n_types"]),
+                   [c for c in cost.columns if c not in ("n_train", "n_types")],
+                   {c: "{:.3f}" for c in cost.columns if c.endswith("_s")}
+                   | {c: "{:.2f}x" for c in cost.columns if c.startswith("ratio")}),
+            ""]
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--splits", type=int, default=10)
+    parser.add_argument("--presets", nargs="+", default=["paper", "adverse"])
+    parser.add_argument("--parts", nargs="+", default=["splits", "aeon", "cost"],
+                        choices=["splits", "aeon", "cost"])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--n-jobs", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=ROOT / "docs")
+    args = parser.parse_args(argv)
+    warnings.simplefilter("ignore", CalibrationWarning)
+    splits = aeon = cost = None
+    raw = []
+    if "splits" in args.parts:
+        rows = pd.concat([leave_one_type_out(p, args.splits, args.n_jobs)
+                          for p in args.presets], ignore_index=True)
+        raw.append(rows.assign(part="splits"))
+        splits = summarise_splits(rows)
+    if "aeon" in args.parts:
+        aeon = hold_one_class_out()
+        raw.append(aeon.assign(part="aeon"))
+    if "cost" in args.parts:
+        cost = fit_cost(args.repeats)
+        raw.append(cost.assign(part="cost"))
+    command = "python benchmarks/novelty.py " + " ".join(
+        argv if argv is not None else sys.argv[1:])
+    args.out.mkdir(parents=True, exist_ok=True)
+    text = report(splits, aeon, cost, command.strip())
+    (args.out / "novelty_results.md").write_text(text + "\n", encoding="utf-8")
+    pd.concat(raw, ignore_index=True).to_csv(args.out / "novelty_results.csv",
+                                             index=False)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
