@@ -34,6 +34,11 @@ ORIENTATIONS = ("markley", "qdtw")
 
 #: Below this norm a quaternion (or a quaternion weight) has no direction.
 QUATERNION_NORM_EPS = 1e-12
+#: ``layout="auto"`` reads 7 channels as a pose only if channels 3 to 6 have
+#: ``abs(norm - 1) <= QUATERNION_UNIT_TOL`` at every sample: unit quaternions
+#: stored in float32 (error about 1e-7) or rounded to 4 decimals (about
+#: 2e-4) pass; generic channels essentially never do.
+QUATERNION_UNIT_TOL = 1e-3
 
 
 def options(values):

@@ -26,13 +26,32 @@ Accepted inputs for a set of trajectories:
   with NaN (tslearn's convention);
 * a 2-D array ``(n_trajectories, n_samples)``: a set of univariate series,
   possibly NaN padded at the end.
+
+Layout resolution (``layout="auto"``): 3 channels are a position; 7 channels
+are a pose only when channels 3 to 6 are unit quaternions within
+``QUATERNION_UNIT_TOL`` (1e-3) at every sample of every trajectory, otherwise
+generic channels, with a :class:`~skpih.exceptions.LayoutWarning` naming the
+first trajectory and sample whose norm is off; any other count is generic.
+A 3-D array (or a list of equally shaped 2-D arrays) with fewer time steps
+than channels, unless it reads as poses, raises an
+:class:`~skpih.exceptions.AxisOrderWarning`: it may be in aeon's
+``(n_cases, n_channels, n_timepoints)`` layout.
 """
+
+import sys
+import warnings
 
 import numpy as np
 from scipy.sparse import issparse
 
 from ._arguments import check_n_jobs, check_window, validate_window  # noqa: F401
-from ._params import LAYOUTS, QUATERNION_NORM_EPS, QUATERNION_ORDERS
+from ._params import (
+    LAYOUTS,
+    QUATERNION_NORM_EPS,
+    QUATERNION_ORDERS,
+    QUATERNION_UNIT_TOL,
+)
+from .exceptions import AxisOrderWarning, LayoutWarning
 
 __all__ = [
     "LAYOUTS",
@@ -43,6 +62,8 @@ __all__ = [
     "check_trajectories",
     "check_trajectory",
     "resolve_layout",
+    "table_width",
+    "QUATERNION_UNIT_TOL",
     "to_internal_order",
     "to_user_order",
     "to_nan_padded",
@@ -72,7 +93,7 @@ _DIRECT_NORM_RANGE = (1e-150, 1e150)
 _ROWS_PER_BLOCK = 1 << 16
 
 
-def resolve_layout(n_channels, layout="auto"):
+def resolve_layout(n_channels, layout="auto", trajectories=None, name="X"):
     """Return the channel layout of trajectories with ``n_channels`` channels.
 
     Parameters
@@ -80,10 +101,22 @@ def resolve_layout(n_channels, layout="auto"):
     n_channels : int
         Number of channels of the trajectories.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        ``"auto"`` reads 7 channels as a pose (position + unit quaternion),
-        3 channels as a position and anything else as generic Euclidean
-        channels. ``"generic"`` forces generic channels whatever their count
-        (use it for 7 channels that are not a pose).
+        ``"auto"`` reads 3 channels as a position, 7 channels as a pose
+        (position + unit quaternion) when their channels 3 to 6 are unit
+        quaternions (see ``trajectories``) and anything else as generic
+        Euclidean channels. ``"pose"`` forces a pose (the quaternions are
+        then normalised), ``"generic"`` generic channels whatever their
+        count.
+    trajectories : list of ndarray of shape (n_samples_i, n_channels), \
+            default=None
+        The data (no padding), for ``"auto"`` with 7 channels: they read as
+        a pose only if ``abs(norm - 1) <= QUATERNION_UNIT_TOL`` (1e-3) for
+        the quaternion (channels 3 to 6) of every sample, otherwise as
+        generic channels with a :class:`~skpih.exceptions.LayoutWarning`
+        naming the first trajectory and sample whose norm is off. ``None``
+        (no data to look at, e.g. RBF weights): 7 channels are a pose.
+    name : str, default="X"
+        Name of the data in the warning.
 
     Returns
     -------
@@ -92,17 +125,45 @@ def resolve_layout(n_channels, layout="auto"):
 
     Examples
     --------
+    >>> import numpy as np
     >>> resolve_layout(7)
     'pose'
     >>> resolve_layout(7, layout="generic")
     'generic'
+    >>> pose = np.array([[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]])
+    >>> resolve_layout(7, trajectories=[pose])
+    'pose'
     """
+    return _resolve_layout(n_channels, layout, trajectories, name)
+
+
+def _resolve_layout(n_channels, layout, trajectories, name, single=False):
+    """:func:`resolve_layout`; ``single``: ``trajectories`` is one
+    trajectory called ``name`` (not a set whose items are ``name[i]``)."""
     if layout not in LAYOUTS:
         raise ValueError(
             f"layout must be one of {LAYOUTS}, got {layout!r}."
         )
     if layout == "auto":
-        return {7: "pose", 3: "position"}.get(int(n_channels), "generic")
+        resolved = {7: "pose", 3: "position"}.get(int(n_channels), "generic")
+        if resolved == "pose" and trajectories is not None:
+            off = first_non_unit_quaternion(trajectories)
+            if off is not None:
+                i, j, norm = off
+                what = name if single else f"{name}[{i}]"
+                _warn(
+                    f"{what} has a quaternion of norm {norm:.6g} at sample {j} "
+                    "(channels 3 to 6): layout='auto' reads 7 channels as a "
+                    "pose only when channels 3 to 6 are unit quaternions "
+                    f"(|norm - 1| <= {QUATERNION_UNIT_TOL:g}) at every sample, "
+                    f"so {name} is read as 7 generic channels. Pass "
+                    "layout='pose' to read poses (their quaternions are then "
+                    "normalised), or layout='generic' to read generic channels "
+                    "without this warning.",
+                    LayoutWarning,
+                )
+                resolved = "generic"
+        return resolved
     expected = {"pose": 7, "position": 3}.get(layout)
     if expected is not None and n_channels != expected:
         raise ValueError(
@@ -110,6 +171,89 @@ def resolve_layout(n_channels, layout="auto"):
             f"{n_channels}."
         )
     return layout
+
+
+def first_non_unit_quaternion(trajectories, tol=QUATERNION_UNIT_TOL):
+    """``(trajectory, sample, norm)`` of the first quaternion (channels 3 to 6)
+    whose norm differs from 1 by more than ``tol``, or None if all are unit.
+
+    Parameters
+    ----------
+    trajectories : list of ndarray of shape (n_samples_i, 7)
+        Finite data, padding stripped.
+    tol : float, default=QUATERNION_UNIT_TOL
+        Tolerance on ``abs(norm - 1)``.
+
+    Returns
+    -------
+    off : tuple of (int, int, float) or None
+    """
+    for i, traj in enumerate(trajectories):
+        for start in range(0, traj.shape[0], _ROWS_PER_BLOCK):
+            norms = quaternion_norms(traj[start:start + _ROWS_PER_BLOCK, QUATERNION])
+            bad = np.flatnonzero(~(np.abs(norms - 1.0) <= tol))
+            if bad.size:
+                k = int(bad[0])
+                return i, start + k, float(norms[k])
+    return None
+
+
+def _warn(message, category):
+    """Warn at the first frame outside skpih and scikit-learn (the user's)."""
+    level, frame = 2, sys._getframe(1)
+    while frame is not None and frame.f_globals.get("__name__", "").split(".")[0] \
+            in ("skpih", "sklearn"):
+        frame = frame.f_back
+        level += 1
+    warnings.warn(message, category, stacklevel=level)
+
+
+def _check_axis_order(shape, name, is_array):
+    """Warn that a stack of ``shape`` (n, n_steps, n_channels) with fewer
+    steps than channels may be in aeon's layout (n_cases, n_channels,
+    n_timepoints)."""
+    n, steps, channels = shape
+    if is_array:
+        kind, fix = f"a 3-D array of shape {tuple(shape)}", f"{name}.transpose(0, 2, 1)"
+    else:
+        kind = f"a list of {n} arrays of shape {tuple(shape[1:])}"
+        fix = f"[x.T for x in {name}]"
+    _warn(
+        f"{name}, {kind}, has fewer time steps than channels. skpih reads it "
+        f"as (n_trajectories, n_samples, n_channels): {n} trajectories of "
+        f"{steps} samples and {channels} channels. In aeon/sktime's layout "
+        f"(n_cases, n_channels, n_timepoints) it would be {n} trajectories of "
+        f"{channels} samples and {steps} channels; if that is meant, pass "
+        f"{fix} (or skpih.datasets.from_aeon({name})).",
+        AxisOrderWarning,
+    )
+
+
+def table_width(X, trajectories):
+    """Columns of ``X`` if it is a table of univariate series, else None.
+
+    A table: a 2-D numeric array, or a sequence of 1-D series of one length
+    (what scikit-learn calls ``n_features_in_``).
+
+    Parameters
+    ----------
+    X : object
+        The input as given (after :func:`unwrap_array_like`).
+    trajectories : list of ndarray
+        ``X`` validated.
+
+    Returns
+    -------
+    width : int or None
+    """
+    if isinstance(X, np.ndarray) and X.dtype != object:
+        return X.shape[1] if X.ndim == 2 else None
+    if trajectories[0].shape[1] != 1:
+        return None
+    shapes = {np.shape(item) for item in X}
+    if len(shapes) == 1 and len(shape := shapes.pop()) == 1:
+        return shape[0]
+    return None
 
 
 def _check_quaternion_order(quaternion_order):
@@ -361,6 +505,8 @@ def check_trajectories(
     name="X",
     min_trajectories=1,
     max_abs=MAX_ABS_VALUE,
+    weights=False,
+    check_axes=True,
 ):
     """Validate a set of trajectories and convert it to the internal form.
 
@@ -372,7 +518,10 @@ def check_trajectories(
         The trajectories. 3-D and 2-D arrays may be padded at the end of the
         time axis with NaN; a 2-D array is a set of univariate series.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout, see :func:`resolve_layout`.
+        Channel layout, see :func:`resolve_layout`: ``"auto"`` reads 7
+        channels as a pose only if channels 3 to 6 are unit quaternions
+        (within ``QUATERNION_UNIT_TOL``) at every sample of every
+        trajectory.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of pose data: scalar first
         (default) or scalar last (scipy's order).
@@ -385,6 +534,14 @@ def check_trajectories(
         (positions, generic channels; not pose quaternions). ``None``
         accepts any finite value, for callers that compute no distance
         (such as writers of the data).
+    weights : bool, default=False
+        The data are RBF weights (one row per kernel), whose quaternion
+        weights are not unit by nature: ``"auto"`` then reads 7 channels as
+        a pose by their count alone, and no axis-order warning is given.
+    check_axes : bool, default=True
+        Warn (:class:`~skpih.exceptions.AxisOrderWarning`) about a 3-D
+        array with fewer time steps than channels; ``False`` for callers
+        that re-read data already checked.
 
     Returns
     -------
@@ -403,6 +560,16 @@ def check_trajectories(
         magnitude. The message names the trajectory index.
     TypeError
         If the data are not numeric.
+
+    Warns
+    -----
+    LayoutWarning
+        With ``layout="auto"``, 7 channels whose channels 3 to 6 are not unit
+        quaternions at some sample (read as generic channels).
+    AxisOrderWarning
+        A 3-D array (or a list of equally shaped 2-D arrays) with fewer time
+        steps than channels, unless read as poses: it may be in aeon's
+        ``(n_cases, n_channels, n_timepoints)`` layout.
 
     Examples
     --------
@@ -493,17 +660,26 @@ def check_trajectories(
                 f"{name}[{i}] has {arr.shape[1]} channels, but {name}[0] has "
                 f"{n_channels}: all trajectories need the same channel count."
             )
-    resolved = resolve_layout(n_channels, layout)
+    stripped = [_strip_end_padding(arr, f"{name}[{i}]")
+                for i, arr in enumerate(arrays)]
+    resolved = resolve_layout(n_channels, layout,
+                              None if weights else stripped, name)
+    if resolved != "pose" and check_axes and not weights:
+        if isinstance(X, np.ndarray) and X.ndim == 3:
+            if X.shape[1] < X.shape[2]:
+                _check_axis_order(X.shape, name, True)
+        elif len({arr.shape for arr in arrays}) == 1 and \
+                arrays[0].shape[0] < n_channels:
+            _check_axis_order((len(arrays),) + arrays[0].shape, name, False)
     out = [
-        _finish(_strip_end_padding(arr, f"{name}[{i}]"), resolved,
-                quaternion_order, f"{name}[{i}]", max_abs)
-        for i, arr in enumerate(arrays)
+        _finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
+        for i, arr in enumerate(stripped)
     ]
     return out, resolved
 
 
 def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
-                     copy=True, max_abs=MAX_ABS_VALUE):
+                     copy=True, max_abs=MAX_ABS_VALUE, weights=False):
     """Validate one trajectory and convert it to the internal form.
 
     Parameters
@@ -523,6 +699,9 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
         copy; for arrays the caller owns and does not need again.
     max_abs : float or None, default=MAX_ABS_VALUE
         As in :func:`check_trajectories`.
+    weights : bool, default=False
+        As in :func:`check_trajectories` (RBF weights: ``"auto"`` by the
+        channel count alone).
 
     Returns
     -------
@@ -554,8 +733,9 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
         raise ValueError(f"{name} is empty (no samples).")
     if arr.shape[1] == 0:
         raise ValueError(f"{name} has no channels (shape {arr.shape}).")
-    resolved = resolve_layout(arr.shape[1], layout)
     traj = _strip_end_padding(arr, name)
+    resolved = _resolve_layout(arr.shape[1], layout, None if weights else [traj],
+                               name, single=True)
     return _finish(traj, resolved, quaternion_order, name, max_abs), resolved
 
 

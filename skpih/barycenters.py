@@ -92,8 +92,9 @@ def mean_trajectory(
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the RBF encoding, see :func:`skpih.rbf.rbf_encode`.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose (position and
-        unit quaternion) and 3 as a position.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose (position and unit quaternion) if channels 3 to 6 are unit
+        quaternions at every sample (see :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of poses, in ``X`` and in the
         result.
@@ -234,8 +235,9 @@ def dba(
         Weight of the squared geodesic angle in the QDTW local cost (only
         used with ``orientation="qdtw"``).
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose and 3 as a
-        position.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose if channels 3 to 6 are unit quaternions at every sample (see
+        :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of poses, in ``X``, in an
         ``init`` array and in the result.

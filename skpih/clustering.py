@@ -124,7 +124,9 @@ def dtw_kmeans(
         Weight of the angle in QDTW (``metric="qdtw"`` and
         ``orientation="qdtw"``).
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose if channels 3 to 6 are unit quaternions (see
+        :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of poses, in ``X`` and in the
         centroids.

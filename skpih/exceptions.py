@@ -1,6 +1,6 @@
 """Warnings and errors that users of skpih may want to catch."""
 
-__all__ = ["InconsistentVersionWarning"]
+__all__ = ["InconsistentVersionWarning", "AxisOrderWarning", "LayoutWarning"]
 
 
 class InconsistentVersionWarning(UserWarning):
@@ -40,3 +40,55 @@ class InconsistentVersionWarning(UserWarning):
 
     def __str__(self):
         return self.args[0]
+
+
+class AxisOrderWarning(UserWarning):
+    """Warning raised when a 3-D array may hold its axes in aeon's order.
+
+    skpih reads a 3-D array as ``(n_trajectories, n_samples, n_channels)``
+    (tslearn's layout); aeon and sktime store ``(n_cases, n_channels,
+    n_timepoints)``. Given such an array, skpih would read every time step
+    as a channel without an error, so a 3-D array (or a list of equally
+    shaped 2-D arrays) with fewer time steps than channels raises this
+    warning, which shows both readings and the fix: ``X.transpose(0, 2, 1)``
+    or :func:`skpih.datasets.from_aeon`. Poses (7 channels whose channels 3
+    to 6 are unit quaternions) are not warned about.
+
+    Silence it, for data that really have fewer samples than channels, with
+    ``warnings.filterwarnings("ignore", category=AxisOrderWarning)``.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import numpy as np
+    >>> from skpih._validation import check_trajectories
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     _ = check_trajectories(np.zeros((20, 3, 100)))
+    >>> caught[0].category.__name__
+    'AxisOrderWarning'
+    """
+
+
+class LayoutWarning(UserWarning):
+    """Warning raised when ``layout="auto"`` does not read 7 channels as a pose.
+
+    ``layout="auto"`` reads 7 channels as a pose only when channels 3 to 6
+    are unit quaternions at every sample (within
+    ``skpih._params.QUATERNION_UNIT_TOL``); otherwise it reads generic
+    channels and raises this warning, naming the first trajectory and sample
+    whose quaternion norm is off. Pass ``layout="pose"`` to read (and
+    normalise) the data as poses anyway, or ``layout="generic"`` to read
+    generic channels without the warning.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import numpy as np
+    >>> from skpih._validation import check_trajectories
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     _, layout = check_trajectories([np.ones((5, 7))])
+    >>> layout, caught[0].category.__name__
+    ('generic', 'LayoutWarning')
+    """

@@ -146,7 +146,9 @@ class RBFResampler(_StatelessTransformer):
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the samples, see :func:`skpih.rbf.rbf_encode`.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose if channels 3 to 6 are unit quaternions at every sample (see
+        :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components, in the input and the output.
 
@@ -219,7 +221,9 @@ class RBFWeightEncoder(_StatelessTransformer):
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the samples, see :func:`skpih.rbf.rbf_encode`.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose if channels 3 to 6 are unit quaternions at every sample (see
+        :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components, in the input and the weights.
 
@@ -294,7 +298,9 @@ class QuaternionHemisphere(_TrajectoryTransformer):
         Order of the quaternion components, in the input, ``reference`` and
         the output.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose if channels 3 to 6 are unit quaternions at every sample (see
+        :ref:`data_model`).
 
     Attributes
     ----------

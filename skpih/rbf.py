@@ -71,8 +71,9 @@ def rbf_encode(
         motionless trajectory has no arc length: ``"time"`` is used and a
         ``UserWarning`` is issued.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose and 3 as a
-        position.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose if channels 3 to 6 are unit quaternions at every sample (see
+        :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of a pose, in the input and in
         the returned weights.
@@ -130,7 +131,9 @@ def rbf_decode(weights, n_waypoints=150, layout="auto", quaternion_order="wxyz")
         Number of waypoints ``M``, at the path parameters ``j / (M - 1)``
         (a single waypoint sits at parameter 0).
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose.
+        Channel layout; ``"auto"`` reads 7 channels as a pose and 3 as a
+        position by their count alone (RBF weights of unit quaternions are
+        not unit); pass ``"generic"`` for weights of 7 generic channels.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion weights of a pose and of the returned
         quaternions.

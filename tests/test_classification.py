@@ -688,9 +688,11 @@ def _flip_quaternions(X):
        k=st.sampled_from([1, 2]))
 def test_random_valid_sets(Classifier, data, novelty, k):
     X, y = data
+    # quaternions of random norms: read as poses only when declared
+    layout = "pose" if X[0].shape[1] == 7 else "auto"
     clf = Classifier(n_kernels=5, n_waypoints=20, max_iter=3,
                      novelty_threshold=novelty, n_prototypes_per_class=k,
-                     random_state=0)
+                     random_state=0, layout=layout)
     if novelty == "auto" and not np.any(np.bincount(y) > 1):
         with pytest.raises(ValueError, match="needs a class with two or more"):
             clf.fit(X, y)

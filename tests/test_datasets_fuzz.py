@@ -79,7 +79,7 @@ def test_every_valid_save_loads_back_exactly(db, bom, crlf, extra):
                                   quaternion_order=order)
         _rewrite_manifest(root, bom, crlf, extra)
         back = load_trajectory_directory(root, quaternion_order=order)
-    expected, _ = check_trajectories(X, quaternion_order=order)
+    expected, _ = check_trajectories(X, layout="pose", quaternion_order=order)
     corrections = [i for i, k in enumerate(kinds) if k == "correction"]
     assert back.target.tolist() == [labels[i] for i in corrections]
     for a, i in zip(back.data, corrections):

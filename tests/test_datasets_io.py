@@ -124,7 +124,7 @@ def test_round_trip_is_exact_for_any_values_labels_and_order(seed, file_format, 
     with tempfile.TemporaryDirectory() as tmp:
         save_trajectory_directory(tmp, X, labels, format=file_format, quaternion_order=order)
         back = load_trajectory_directory(tmp, quaternion_order=order)
-    expected, _ = check_trajectories(X, quaternion_order=order)
+    expected, _ = check_trajectories(X, layout="pose", quaternion_order=order)
     for a, b in zip(back.data, expected):
         np.testing.assert_array_equal(a, to_user_order(b, order))
     assert back.target.tolist() == labels
@@ -140,7 +140,7 @@ def test_padded_3d_input_and_kind_list(tmp_path):
     back = load_trajectory_directory(tmp_path)
     assert back.target.tolist() == ["a", "c"]
     assert list(back.error_trajectories) == ["b"]
-    np.testing.assert_array_equal(back.error_trajectories["b"], check_trajectories(X)[0][1])
+    np.testing.assert_array_equal(back.error_trajectories["b"], check_trajectories(X, layout="pose")[0][1])
 
 
 def test_save_refuses_to_overwrite_unless_asked_and_cleans_its_old_files(tmp_path):
@@ -190,7 +190,7 @@ def test_quaternions_are_normalised_by_the_one_converter(tmp_path):
     _write_csv(tmp_path / "a.csv", rows)
     _write_manifest(tmp_path, [("a.csv", "A", "correction")])
     back = load_trajectory_directory(tmp_path)
-    np.testing.assert_array_equal(back.data[0], check_trajectories([rows[:, 1:]])[0][0])
+    np.testing.assert_array_equal(back.data[0], check_trajectories([rows[:, 1:]], layout="pose")[0][0])
     xyzw = load_trajectory_directory(tmp_path, quaternion_order="xyzw")
     np.testing.assert_array_equal(xyzw.data[0][:, 3:], back.data[0][:, [4, 5, 6, 3]])
 
@@ -563,7 +563,7 @@ def test_from_dataframe_orders_by_time_and_keeps_first_appearance_order():
     shuffled = df.sample(frac=1.0, random_state=0)
     first_ids = list(dict.fromkeys(shuffled["id"]))
     Xb, yb = from_dataframe(shuffled)
-    expected, _ = check_trajectories(X)
+    expected, _ = check_trajectories(X, layout="pose")
     by_id = {10 - i: (e, f"L{i % 2}") for i, e in enumerate(expected)}
     for traj, label, key in zip(Xb, yb, first_ids):
         np.testing.assert_array_equal(traj, by_id[key][0])

@@ -50,7 +50,9 @@ def test_qdtw_of_quaternions_scaled_by_1e300_equals_the_unit_result():
     big_a[:, 3:] *= 1e300
     big_b[:, 3:] *= -1e300
     assert qdtw(big_a, big_b) == pytest.approx(qdtw(a, b), rel=1e-14)
-    assert dtw_per_axis(big_a, big_b) == pytest.approx(dtw_per_axis(a, b), rel=1e-14)
+    # not unit quaternions: read as poses only when asked
+    assert dtw_per_axis(big_a, big_b, layout="pose") == pytest.approx(
+        dtw_per_axis(a, b), rel=1e-14)
     # dependent DTW compares the raw channels: there 1e300 is a value too large
     with pytest.raises(ValueError, match="a has the value .* at sample 0, channel 3"):
         dtw(big_a, big_b)
@@ -129,8 +131,8 @@ def test_distances_of_accepted_input_are_finite(seed, log_scale, log_q_scale):
         p[:, :3] = np.clip(p[:, :3] * 10.0**log_scale, -MAX_ABS_VALUE, MAX_ABS_VALUE)
         p[:, 3:] *= 10.0**log_q_scale
     with np.errstate(under="ignore"):  # subnormal squares are finite
-        for func in (qdtw, dtw_per_axis):
-            assert np.isfinite(func(a, b))
+        assert np.isfinite(qdtw(a, b))
+        assert np.isfinite(dtw_per_axis(a, b, layout="pose"))
         assert np.isfinite(dtw(a[:, :3], b[:, :3]))
 
 

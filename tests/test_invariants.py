@@ -46,7 +46,17 @@ pytestmark = pytest.mark.filterwarnings(
     "ignore:The trajectory has zero:UserWarning"
 )
 
-PAIR_FUNCTIONS = {"dtw": dtw, "dtw_per_axis": dtw_per_axis, "qdtw": qdtw}
+PAIR_FUNCTIONS = {
+    "dtw": lambda a, b, layout, **kw: dtw(a, b, **kw),
+    "dtw_per_axis": dtw_per_axis,
+    "qdtw": lambda a, b, layout, **kw: qdtw(a, b, **kw),
+}
+
+
+def _layout(X):
+    """The quaternions of trajectory_sets have random norms: layout="auto"
+    reads them as generic channels, so 7 channels are declared poses."""
+    return "pose" if X[0].shape[1] == 7 else "auto"
 
 
 def _metrics(X):
@@ -90,28 +100,30 @@ def _check_path(path, distance, a, b, window):
 def test_dtw_family_on_random_sets(X, window, seed):
     flipped = flip_signs(X, seed)
     padded = nan_padded(X)
+    layout = _layout(X)
     for metric in _metrics(X):
-        D = cdist_dtw(X, metric=metric, window=window)
+        D = cdist_dtw(X, metric=metric, window=window, layout=layout)
         assert D.shape == (len(X), len(X))
         assert np.isfinite(D).all() and (D >= 0).all()
         assert_array_equal(D, D.T)
         assert_array_equal(np.diag(D), 0.0)
-        assert_array_equal(cdist_dtw(padded, metric=metric, window=window), D)
-        full = cdist_dtw(X, X, metric=metric, window=window)
+        assert_array_equal(cdist_dtw(padded, metric=metric, window=window,
+                                     layout=layout), D)
+        full = cdist_dtw(X, X, metric=metric, window=window, layout=layout)
         assert_allclose(full, D, rtol=1e-12, atol=0)
         function = PAIR_FUNCTIONS[metric]
         for i, a in enumerate(X):
             for j, b in enumerate(X):
-                assert function(a, b, window=window) == full[i, j]
+                assert function(a, b, window=window, layout=layout) == full[i, j]
         if metric != "dtw":  # raw dtw compares quaternion components as numbers
-            assert_allclose(cdist_dtw(flipped, metric=metric, window=window), D,
-                            rtol=1e-12, atol=0)
+            assert_allclose(cdist_dtw(flipped, metric=metric, window=window,
+                                      layout=layout), D, rtol=1e-12, atol=0)
 
         # nearest prototype: pruning changes nothing, ties go to the lowest index
         indices, distances = nearest_prototypes(X, X, metric=metric,
-                                                window=window)
+                                                window=window, layout=layout)
         exhaustive = nearest_prototypes(X, X, metric=metric, window=window,
-                                        prune=False)
+                                        prune=False, layout=layout)
         assert_array_equal(indices, exhaustive[0])
         assert_array_equal(distances, exhaustive[1])
         assert_array_equal(indices, np.argmin(full, axis=1))
@@ -151,24 +163,27 @@ def test_rbf_encoding_on_random_trajectories(X, n_kernels, n_waypoints,
                                              parametrization, seed):
     a, b = X
     pose = a.shape[1] == 7
-    weights = rbf_encode(a, n_kernels=n_kernels, parametrization=parametrization)
+    layout = _layout(X)
+    weights = rbf_encode(a, n_kernels=n_kernels, parametrization=parametrization,
+                         layout=layout)
     assert weights.shape == (n_kernels, a.shape[1]) and np.isfinite(weights).all()
     assert_array_equal(
         rbf_encode(nan_padded([a])[0], n_kernels=n_kernels,
-                   parametrization=parametrization), weights)
+                   parametrization=parametrization, layout=layout), weights)
     path = rbf_decode(weights, n_waypoints=n_waypoints)
     assert path.shape == (n_waypoints, a.shape[1]) and np.isfinite(path).all()
     if pose:
         assert_allclose(np.linalg.norm(path[:, 3:], axis=1), 1.0, rtol=1e-12)
         # a flip of signs flips the weights of all kernels at once, or none
         flipped = rbf_encode(flip_signs([a], seed)[0], n_kernels=n_kernels,
-                             parametrization=parametrization)
+                             parametrization=parametrization, layout=layout)
         assert_array_equal(flipped[:, :3], weights[:, :3])
         sign = np.sign(np.sum(flipped[:, 3:] * weights[:, 3:]))
         assert_allclose(flipped[:, 3:], sign * weights[:, 3:], rtol=1e-9,
                         atol=1e-12 * np.abs(weights[:, 3:]).max())
 
-    wb = rbf_encode(b, n_kernels=n_kernels, parametrization=parametrization)
+    wb = rbf_encode(b, n_kernels=n_kernels, parametrization=parametrization,
+                    layout=layout)
     distance = rbf_weight_distance(weights, wb)
     assert np.isfinite(distance) and distance >= 0
     assert distance == pytest.approx(rbf_weight_distance(wb, weights), rel=1e-12)
@@ -177,7 +192,7 @@ def test_rbf_encoding_on_random_trajectories(X, n_kernels, n_waypoints,
     assert_allclose(matrix, [[0.0, distance], [distance, 0.0]], rtol=1e-12)
     if pose:
         wf = rbf_encode(flip_signs([b], seed)[0], n_kernels=n_kernels,
-                        parametrization=parametrization)
+                        parametrization=parametrization, layout=layout)
         assert rbf_weight_distance(weights, wf) == pytest.approx(distance,
                                                                 rel=1e-9)
 
@@ -199,7 +214,7 @@ def _check_average(average, X, n_waypoints):
 def test_barycenters_on_random_sets(X, window, seed):
     pose = X[0].shape[1] == 7
     atol = 1e-9 * _scale(X)
-    params = dict(n_kernels=5, n_waypoints=9)
+    params = dict(n_kernels=5, n_waypoints=9, layout=_layout(X))
     averages = {"mean": lambda Z: mean_trajectory(Z, **params)}
     for orientation in ("markley", "qdtw") if pose else ("markley",):
         averages[orientation] = lambda Z, o=orientation: dba(
@@ -218,7 +233,7 @@ def test_barycenters_on_random_sets(X, window, seed):
        st.integers(0, 2**32 - 1))
 def test_dba_does_not_depend_on_the_order_of_the_trajectories(X, seed):
     order = np.random.default_rng(seed).permutation(len(X))
-    params = dict(max_iter=5, n_kernels=5, n_waypoints=9)
+    params = dict(max_iter=5, n_kernels=5, n_waypoints=9, layout=_layout(X))
     assert_allclose(dba([X[i] for i in order], **params), dba(X, **params),
                     rtol=1e-7, atol=1e-7 * _scale(X))
 
@@ -253,6 +268,7 @@ def classifiers(draw, n_classes, pose):
     )
     if pose:
         params["orientation"] = draw(st.sampled_from(["markley", "qdtw"]))
+        params["layout"] = "pose"  # quaternions of random norms
     if Classifier is DBAPrototypeClassifier:
         params["metric"] = draw(st.sampled_from(
             ["dtw_per_axis", "dtw", "qdtw"] if pose else ["dtw_per_axis", "dtw"]))

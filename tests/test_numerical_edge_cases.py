@@ -71,7 +71,7 @@ def test_identical_rotations_give_exactly_zero_angle(pair):
     a = np.hstack([np.zeros((3, 3)), np.tile(p, (3, 1))])
     b = np.hstack([np.zeros((2, 3)), np.tile(q, (2, 1))])
     for value in (qdtw(a, b), rbf_weight_distance(a[:2], b),
-                  cdist_dtw([a, b], metric="qdtw")[0, 1]):
+                  cdist_dtw([a, b], metric="qdtw", layout="pose")[0, 1]):
         assert np.isfinite(value) and 0.0 <= value < 1e-7
 
 
@@ -270,11 +270,11 @@ def test_read_only_pose_input_is_not_normalised_in_place():
         t.flags.writeable = False
     before = [t.copy() for t in X]
     qdtw(X[0], X[1])
-    cdist_dtw(X, metric="qdtw")
-    dba(X, orientation="qdtw", **FAST)
-    QuaternionHemisphere().fit_transform(X)
-    DBAPrototypeClassifier(metric="qdtw", novelty_threshold=1.0, **FAST).fit(
-        X, [0, 0]).predict(X)
+    cdist_dtw(X, metric="qdtw", layout="pose")
+    dba(X, orientation="qdtw", layout="pose", **FAST)
+    QuaternionHemisphere(layout="pose").fit_transform(X)
+    DBAPrototypeClassifier(metric="qdtw", novelty_threshold=1.0, layout="pose",
+                           **FAST).fit(X, [0, 0]).predict(X)
     for t, b in zip(X, before):
         assert_array_equal(t, b)
 
@@ -346,7 +346,9 @@ _BOUNDSCHECK_SCRIPT = textwrap.dedent("""
     rng = np.random.default_rng(0)
 
     def pose(n):
-        return np.hstack([rng.normal(size=(n, 3)), rng.normal(size=(n, 4))])
+        q = rng.normal(size=(n, 4))
+        return np.hstack([rng.normal(size=(n, 3)),
+                          q / np.linalg.norm(q, axis=1, keepdims=True)])
 
     for n, m in [(1, 1), (1, 1000), (1000, 1), (2, 300), (7, 5)]:
         for window in (None, 0, 1, 0.5, 5000):

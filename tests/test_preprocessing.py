@@ -329,16 +329,20 @@ def test_random_sets_give_finite_outputs_independent_of_padding(X, parametrizati
     padded = np.full((len(X), max(len(t) for t in X) + 2, X[0].shape[1]), np.nan)
     for i, t in enumerate(X):
         padded[i, : len(t)] = t
+    # the quaternions of trajectory_sets have random norms: poses when asked
+    layout = "pose" if X[0].shape[1] == 7 else "auto"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # motionless fallback
         for transformer in (
-            RBFResampler(n_waypoints=20, parametrization=parametrization),
-            RBFWeightEncoder(n_kernels=10, parametrization=parametrization),
+            RBFResampler(n_waypoints=20, parametrization=parametrization,
+                         layout=layout),
+            RBFWeightEncoder(n_kernels=10, parametrization=parametrization,
+                             layout=layout),
         ):
             out = transformer.fit_transform(X)
             assert np.isfinite(out).all()
             np.testing.assert_array_equal(transformer.transform(padded), out)
-    hemi = QuaternionHemisphere().fit(X)
+    hemi = QuaternionHemisphere(layout=layout).fit(X)
     out = hemi.transform(padded)
     assert out.shape == padded.shape
     assert np.isfinite(np.concatenate(hemi.transform(X))).all()

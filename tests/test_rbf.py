@@ -323,7 +323,7 @@ def test_encode_bad_trajectories():
     with pytest.raises(ValueError, match="trajectory is empty"):
         rbf_encode(np.zeros((0, 3)))
     with pytest.raises(ValueError, match="zero-norm quaternion at sample 0"):
-        rbf_encode(np.zeros((4, 7)))
+        rbf_encode(np.zeros((4, 7)), layout="pose")
 
 
 def test_decode_bad_input():

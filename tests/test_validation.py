@@ -65,7 +65,7 @@ def test_non_contiguous_and_read_only_input_is_not_modified():
     view = base[::2]
     view.flags.writeable = False
     before = view.copy()
-    out, _ = check_trajectories([view])
+    out, _ = check_trajectories([view], layout="pose")
     np.testing.assert_array_equal(view, before)
     np.testing.assert_allclose(np.linalg.norm(out[0][:, 3:], axis=1), 1.0)
 
@@ -93,7 +93,7 @@ def test_quaternions_are_unit_scalar_first_and_continuous():
     p = random_pose(rng, 50)
     signs = rng.choice([-1.0, 1.0], size=50)
     p[:, 3:] *= (signs * rng.uniform(0.5, 2.0, size=50))[:, None]
-    out, layout = check_trajectories([p])
+    out, layout = check_trajectories([p], layout="pose")
     q = out[0][:, 3:]
     assert layout == "pose"
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0)
@@ -174,7 +174,8 @@ def test_zero_norm_quaternion_names_trajectory_and_sample():
     p[:, 3] = 1.0
     p[2, 3:] = 0.0
     with pytest.raises(ValueError, match=r"X\[1\] has a zero-norm quaternion at sample 2"):
-        check_trajectories([np.hstack([np.zeros((3, 3)), np.tile([1.0, 0, 0, 0], (3, 1))]), p])
+        check_trajectories([np.hstack([np.zeros((3, 3)), np.tile([1.0, 0, 0, 0], (3, 1))]), p],
+                           layout="pose")
 
 
 def test_bad_quaternion_order_and_minimum_count():
@@ -263,7 +264,7 @@ def test_quaternions_of_any_finite_magnitude_are_normalised(scale):
     big = p.copy()
     big[:, 3:] *= scale
     with np.errstate(all="raise"):  # no overflow, underflow or 0/0 on the way
-        out, _ = check_trajectories([big])
+        out, _ = check_trajectories([big], layout="pose")
     expected, _ = check_trajectories([p])
     np.testing.assert_allclose(out[0], expected[0], rtol=0, atol=4e-16)
     np.testing.assert_allclose(np.linalg.norm(out[0][:, 3:], axis=1), 1.0,
@@ -274,7 +275,7 @@ def test_tiny_quaternion_is_still_a_zero_norm_quaternion():
     p = random_pose(np.random.default_rng(4), 3)
     p[1, 3:] = [1e-200, 0.0, -1e-200, 0.0]
     with pytest.raises(ValueError, match="zero-norm quaternion at sample 1"):
-        check_trajectories([p])
+        check_trajectories([p], layout="pose")
 
 
 def test_unit_quaternions_stay_bit_identical():
@@ -305,4 +306,4 @@ def test_values_whose_squares_could_overflow_are_refused(layout, channel):
 def test_huge_quaternion_components_are_not_refused_as_large_values():
     p = random_pose(np.random.default_rng(7), 4)
     p[:, 3:] *= 1e300
-    check_trajectory(p)
+    check_trajectory(p, layout="pose")

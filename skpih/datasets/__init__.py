@@ -6,12 +6,14 @@
   (fixed seed).
 * :func:`load_trajectory_directory` / :func:`save_trajectory_directory` read
   and write a directory of trajectory files with a ``manifest.csv``;
-  :func:`from_dataframe` converts long-format pandas data.
+  :func:`from_dataframe` converts long-format pandas data, :func:`from_aeon`
+  aeon/sktime collections (channels before time).
 * :func:`load_rosbag` reads a pose trajectory from a ROS 1 or ROS 2 bag
   (``PoseStamped``, ``TransformStamped``, ``TFMessage``, ``FrankaState``);
   it needs the optional ``rosbags`` package (``pip install 'skpih[ros]'``).
 """
 
+from ._aeon import from_aeon
 from ._frames import from_dataframe
 from ._readers import load_trajectory_directory
 from ._rosbag import load_rosbag
@@ -42,6 +44,7 @@ __all__ = [
     "START_HEIGHT",
     "SimulatorPreset",
     "error_type_label",
+    "from_aeon",
     "from_dataframe",
     "load_peg_in_hole",
     "load_rosbag",

@@ -32,6 +32,7 @@ error naming the file; nothing is skipped silently.
 import math
 import os
 import struct
+import tokenize
 import warnings
 import zipfile
 import zlib
@@ -55,9 +56,11 @@ from ._parsing import read_number_table
 __all__ = ["load_trajectory_directory"]
 
 _UNLISTED = ("raise", "warn", "ignore")
-# what numpy and zipfile raise for corrupted files
+# what numpy and zipfile raise for corrupted files (numpy's header parser
+# falls back to tokenize, which raises TokenError on a damaged header)
 _ARRAY_ERRORS = (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError,
-                 NotImplementedError, RuntimeError, struct.error, OverflowError)
+                 NotImplementedError, RuntimeError, struct.error, OverflowError,
+                 SyntaxError, tokenize.TokenError)
 _NPY_MAGIC = b"\x93NUMPY"
 _ZIP_MAGIC = b"PK"
 

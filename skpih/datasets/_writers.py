@@ -146,7 +146,8 @@ def save_trajectory_directory(
     if not (np.isfinite(sampling_rate) and sampling_rate > 0):
         raise ValueError(f"sampling_rate must be finite and > 0, got {sampling_rate}.")
     check_trajectories(X, layout="pose", quaternion_order=quaternion_order)
-    raw, _ = check_trajectories(X, layout="generic", name="X", max_abs=None)
+    raw, _ = check_trajectories(X, layout="generic", name="X", max_abs=None,
+                                check_axes=False)
     labels = check_labels(y, len(raw), "y")
     kinds = [kind] * len(raw) if isinstance(kind, str) else list(kind)
     if len(kinds) != len(raw):
@@ -168,7 +169,8 @@ def save_trajectory_directory(
             check_trajectories(arrays, layout="pose", quaternion_order=quaternion_order,
                                name="error_trajectories")
             error_raw, _ = check_trajectories(arrays, layout="generic",
-                                              name="error_trajectories", max_abs=None)
+                                              name="error_trajectories", max_abs=None,
+                                              check_axes=False)
             items += [(a, label, "error") for a, label in zip(error_raw, error_labels)]
     taken = [label for _, label, k in items if k == "error"]
     duplicated = sorted({label for label in taken if taken.count(label) > 1})

@@ -12,6 +12,7 @@ from .._core.distances import metric_channels
 from .._params import METRICS, needs_poses
 from .._validation import (
     QUATERNION_ORDERS,
+    as_float_array,
     check_trajectories,
     check_trajectory,
     resolve_layout,
@@ -57,7 +58,8 @@ def validate_set(X, metric, layout, quaternion_order, name):
     if metric == "dtw":
         # dependent DTW compares raw channels: no quaternion processing
         trajectories, _ = check_trajectories(X, layout="generic", name=name)
-        resolved = resolve_layout(trajectories[0].shape[1], layout)
+        resolved = resolve_layout(trajectories[0].shape[1], layout,
+                                  trajectories, name)
     else:
         trajectories, resolved = check_trajectories(
             X, layout=layout, quaternion_order=quaternion_order, name=name)
@@ -69,11 +71,18 @@ def validate_set(X, metric, layout, quaternion_order, name):
             n_channels)
 
 
+def _as_pose(x, quaternion_order, name):
+    """``x`` validated, as a pose if it has 7 channels: a pose-only distance
+    reads them as a pose (quaternions normalised) whatever their norms."""
+    arr = as_float_array(x, name)
+    layout = "pose" if arr.ndim == 2 and arr.shape[1] == 7 else "auto"
+    return check_trajectory(arr, layout=layout, quaternion_order=quaternion_order,
+                            name=name, copy=False)
+
+
 def pose_pair(a, b, quaternion_order):
-    a, la = check_trajectory(a, layout="auto",
-                             quaternion_order=quaternion_order, name="a")
-    b, lb = check_trajectory(b, layout="auto",
-                             quaternion_order=quaternion_order, name="b")
+    a, la = _as_pose(a, quaternion_order, "a")
+    b, lb = _as_pose(b, quaternion_order, "b")
     for arr, lay, name in ((a, la, "a"), (b, lb, "b")):
         if lay != "pose":
             raise ValueError(

@@ -68,7 +68,8 @@ def rbf_weight_distance(
         with weight 1.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
         Channel layout; ``"auto"`` reads 7 channels as a pose and 3 as a
-        position.
+        position by their count alone (quaternion weights are not unit);
+        pass ``"generic"`` for weights of 7 generic channels.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion weights of a pose.
 
@@ -96,10 +97,12 @@ def rbf_weight_distance(
     2.0
     """
     a, layout_a = check_trajectory(
-        wa, layout=layout, quaternion_order=quaternion_order, name="wa"
+        wa, layout=layout, quaternion_order=quaternion_order, name="wa",
+        weights=True,
     )
     b, _ = check_trajectory(
-        wb, layout=layout, quaternion_order=quaternion_order, name="wb"
+        wb, layout=layout, quaternion_order=quaternion_order, name="wb",
+        weights=True,
     )
     if a.shape != b.shape or a.shape[0] != np.shape(wa)[0] or (
         b.shape[0] != np.shape(wb)[0]
@@ -114,7 +117,8 @@ def rbf_weight_distance(
 def _check_weight_set(W, layout, quaternion_order, name):
     """Validated (n, N, d) array of internal weights and its layout."""
     weights, layout = check_trajectories(
-        W, layout=layout, quaternion_order=quaternion_order, name=name
+        W, layout=layout, quaternion_order=quaternion_order, name=name,
+        weights=True,
     )
     shapes = {w.shape for w in weights}
     if isinstance(W, np.ndarray):
