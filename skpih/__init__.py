@@ -5,7 +5,8 @@ The public names most users need are importable from the top level:
 * classifiers: :class:`DBAPrototypeClassifier`, :class:`RBFWeightClassifier`;
 * transformers: :class:`RBFResampler`, :class:`RBFWeightEncoder`,
   :class:`QuaternionHemisphere`;
-* averaging: :func:`mean_trajectory`, :func:`dba`, :func:`dtw_kmeans`.
+* averaging and clustering: :func:`mean_trajectory`, :func:`dba`,
+  :func:`dtw_kmeans`, :class:`DTWKMeans`.
 
 The distances are in :mod:`skpih.metrics`, quaternion tools in
 :mod:`skpih.quaternion`, the RBF path encoding in :mod:`skpih.rbf`, data sets
@@ -18,11 +19,12 @@ __version__ = "0.1.0"
 
 from .barycenters import dba, mean_trajectory
 from .classification import DBAPrototypeClassifier, RBFWeightClassifier
-from .clustering import dtw_kmeans
+from .clustering import DTWKMeans, dtw_kmeans
 from .preprocessing import QuaternionHemisphere, RBFResampler, RBFWeightEncoder
 
 __all__ = [
     "DBAPrototypeClassifier",
+    "DTWKMeans",
     "QuaternionHemisphere",
     "RBFResampler",
     "RBFWeightClassifier",

@@ -72,6 +72,34 @@ RESAMPLING = {
     "parametrization": PARAMETRIZATION,
 }
 
+#: Constraints of the RBF resampling parameters where resampling can be
+#: turned off (``n_kernels=None`` and ``n_waypoints=None`` together, see
+#: :func:`check_resampling`).
+OPTIONAL_RESAMPLING = {
+    "n_kernels": [None, *POSITIVE_INT],
+    "n_waypoints": [None, *POSITIVE_INT],
+    "parametrization": PARAMETRIZATION,
+}
+
+
+def check_resampling(n_kernels, n_waypoints):
+    """Whether RBF resampling is on: ``n_kernels`` and ``n_waypoints`` are
+    both integers (on) or both None (off); one of each is an error.
+
+    Examples
+    --------
+    >>> check_resampling(25, 150), check_resampling(None, None)
+    (True, False)
+    """
+    if (n_kernels is None) != (n_waypoints is None):
+        raise ValueError(
+            "n_kernels and n_waypoints turn RBF resampling off together: pass "
+            "both as None (no resampling) or both as integers, got "
+            f"n_kernels={n_kernels!r} and n_waypoints={n_waypoints!r}."
+        )
+    return n_kernels is not None
+
+
 #: Constraints of the channel layout parameters.
 CHANNELS = {"layout": LAYOUT, "quaternion_order": QUATERNION_ORDER}
 

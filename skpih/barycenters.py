@@ -10,7 +10,10 @@ correction trajectories, computed in one of two ways:
   trajectories, normalised afterwards to the same waypoints by RBF.
 
 Both return the average as ``(n_waypoints, n_channels)``, poses with their
-quaternions in the user's ``quaternion_order``. The sign of a quaternion
+quaternions in the user's ``quaternion_order``. ``n_kernels=None`` with
+``n_waypoints=None`` turns the RBF resampling off: DBA then returns its
+barycenter at the length of the initial barycenter (as tslearn does), the
+mean averages trajectories of one length sample by sample. The sign of a quaternion
 average is canonical (see :func:`mean_trajectory`), so flipping the sign of
 an input's quaternions leaves the result unchanged.
 """
@@ -19,7 +22,7 @@ from numbers import Integral
 
 import numpy as np
 
-from ._core.averaging import AveragingSpec
+from ._core.averaging import AveragingSpec, check_equal_lengths
 from ._core.averaging import dba as _dba_internal
 from ._core.averaging import mean_trajectory as _mean_internal
 from ._params import (
@@ -27,12 +30,13 @@ from ._params import (
     NON_NEGATIVE_REAL,
     ORIENTATION,
     ORIENTATIONS,
+    OPTIONAL_RESAMPLING,
     POSITIVE_INT,
     RANDOM_STATE,
-    RESAMPLING,
     BOOLEAN,
     Interval,
     StrOptions,
+    check_resampling,
     validate_params,
 )
 from ._validation import (
@@ -44,7 +48,7 @@ from ._validation import (
 
 __all__ = ["mean_trajectory", "dba", "ORIENTATIONS"]
 
-_RESAMPLING_CONSTRAINTS = {**RESAMPLING, **CHANNELS}
+_RESAMPLING_CONSTRAINTS = {**OPTIONAL_RESAMPLING, **CHANNELS}
 
 
 # ---------------------------------------------------------------------------
@@ -85,10 +89,13 @@ def mean_trajectory(
             (n_trajectories, n_samples)
         The trajectories, of any lengths (3-D and 2-D arrays may be padded
         at the end with NaN).
-    n_kernels : int, default=25
-        Number of RBF kernels of the resampling (the paper uses 25).
-    n_waypoints : int, default=150
-        Number of waypoints of the result (the paper uses 150).
+    n_kernels : int or None, default=25
+        Number of RBF kernels of the resampling (the paper uses 25). ``None``
+        (with ``n_waypoints=None``): no resampling, the trajectories must
+        have one length and are averaged sample by sample.
+    n_waypoints : int or None, default=150
+        Number of waypoints of the result (the paper uses 150); ``None``
+        with ``n_kernels=None``.
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the RBF encoding, see :func:`skpih.rbf.rbf_encode`.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
@@ -102,7 +109,8 @@ def mean_trajectory(
     Returns
     -------
     mean : ndarray of shape (n_waypoints, n_channels)
-        The average trajectory. For poses, the quaternions are unit,
+        The average trajectory (``n_waypoints`` is the trajectories' length
+        without resampling). For poses, the quaternions are unit,
         sign-continuous, and the first non-zero component of the first one
         (in scalar-first order) is positive, whatever the signs of the
         input quaternions.
@@ -122,9 +130,12 @@ def mean_trajectory(
     >>> np.round(mean[-1], 2)
     array([1. , 1.5, 2. ])
     """
+    check_resampling(n_kernels, n_waypoints)
     trajectories, layout = check_trajectories(
         X, layout=layout, quaternion_order=quaternion_order
     )
+    if n_kernels is None:
+        check_equal_lengths(trajectories, "mean_trajectory", name="X")
     mean = _mean_internal(trajectories, layout, n_kernels, n_waypoints,
                           parametrization)
     return _to_user(mean, layout, quaternion_order)
@@ -188,7 +199,9 @@ def dba(
     of squared DTW distances, and is repeated until that cost stops
     decreasing. The result, as long as the initial barycenter, is then
     normalised to ``n_waypoints`` waypoints by RBF resampling (the paper's
-    section 2.2).
+    section 2.2), or, with ``n_kernels=None`` and ``n_waypoints=None``,
+    returned at that length (as tslearn's
+    ``dtw_barycenter_averaging``).
 
     Parameters
     ----------
@@ -224,10 +237,14 @@ def dba(
         averaged arithmetically and aligned quaternions by Markley's method.
         Generic and position data are averaged by DBA over all channels;
         ``"qdtw"`` needs poses.
-    n_kernels : int, default=25
-        Number of RBF kernels of the final normalisation.
-    n_waypoints : int, default=150
-        Number of waypoints of the result.
+    n_kernels : int or None, default=25
+        Number of RBF kernels of the final normalisation. ``None`` (with
+        ``n_waypoints=None``): no normalisation, the barycenter keeps the
+        length of the initial one; poses with ``orientation="markley"``
+        then get, at each barycenter sample, the Markley mean of the
+        quaternions that the positions' final alignment maps to it.
+    n_waypoints : int or None, default=150
+        Number of waypoints of the result; ``None`` with ``n_kernels=None``.
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the RBF normalisation, see
         :func:`skpih.rbf.rbf_encode`.
@@ -249,8 +266,9 @@ def dba(
     Returns
     -------
     barycenter : ndarray of shape (n_waypoints, n_channels)
-        The average trajectory; pose quaternions are unit, sign-continuous
-        and canonically signed as in :func:`mean_trajectory`.
+        The average trajectory (without resampling: as long as the initial
+        barycenter); pose quaternions are unit, sign-continuous and
+        canonically signed as in :func:`mean_trajectory`.
     costs : list of float
         Only with ``return_cost=True``: the sum of squared DTW (QDTW)
         distances of the trajectories to the barycenter before RBF
@@ -289,6 +307,7 @@ def dba(
     >>> bool(costs[-1] < costs[0])
     True
     """
+    check_resampling(n_kernels, n_waypoints)
     trajectories, layout = check_trajectories(
         X, layout=layout, quaternion_order=quaternion_order
     )

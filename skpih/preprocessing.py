@@ -2,9 +2,13 @@
 
 All three follow scikit-learn's transformer API and accept every input of the
 package's data model (a list of ``(n_samples_i, n_channels)`` arrays, a
-NaN-end-padded 3-D array, or a 2-D array of univariate series). A 2-D input
-``(n_trajectories, n_samples)`` gives a 2-D output, so they also fit
-ordinary scikit-learn pipelines on tabular univariate series.
+NaN-end-padded 3-D array, or a 2-D array of univariate series). A *table*
+of univariate series - a 2-D input ``(n_trajectories, n_samples)``, or a list
+of 1-D series of one length, what scikit-learn calls 2-D data - gives a 2-D
+output and sets ``n_features_in_`` (its number of columns, as the
+classifiers do), so they also fit ordinary scikit-learn pipelines on tabular
+univariate series. ``RBFWeightEncoder(flatten=True)`` gives 2-D output for
+any input, for tabular estimators.
 """
 
 import numpy as np
@@ -13,21 +17,26 @@ from sklearn.utils.validation import check_is_fitted
 
 from ._core.quaternion import markley_mean, unit
 from ._core.rbf import encode, resample
-from ._params import CHANNELS, PARAMETRIZATION, POSITIVE_INT
+from ._params import (
+    BOOLEAN,
+    CHANNELS,
+    OPTIONAL_RESAMPLING,
+    PARAMETRIZATION,
+    POSITIVE_INT,
+    check_resampling,
+)
 from ._validation import (
     QUATERNION,
     check_quaternions,
     check_trajectories,
+    table_width,
+    to_nan_padded,
     to_user_order,
     unwrap_array_like,
 )
 from .quaternion import from_scipy_order, to_scipy_order
 
 __all__ = ["RBFResampler", "RBFWeightEncoder", "QuaternionHemisphere"]
-
-
-def _is_univariate_table(X):
-    return isinstance(X, np.ndarray) and X.ndim == 2
 
 
 class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
@@ -40,18 +49,33 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
     def _check_X(self, X, reset):
         """Validated internal trajectories and their layout.
 
-        ``reset=True`` (fit) records ``n_channels_in_``, ``n_features_in_``
-        and ``layout_``; otherwise the channel count is checked against them
-        when the transformer is fitted.
+        ``reset=True`` (fit) records ``n_channels_in_``, ``layout_`` and,
+        for a 2-D array of univariate series only, ``n_features_in_`` (its
+        number of columns, as the classifiers); otherwise, when fitted, the
+        channel count and the width of a 2-D array are checked against them.
         """
+        if (not reset and hasattr(self, "n_features_in_")
+                and isinstance(X, np.ndarray) and X.ndim == 2
+                and X.shape[1] != self.n_features_in_):
+            raise ValueError(
+                f"X has {X.shape[1]} features, but {type(self).__name__} is "
+                f"expecting {self.n_features_in_} features as input (fit got "
+                "a 2-D array of univariate series of that length; for series "
+                "of other lengths pass a list of series, or pad the array "
+                "with NaN to that width)."
+            )
         trajectories, layout = check_trajectories(
             X, layout=self.layout, quaternion_order=self.quaternion_order
         )
         n_channels = trajectories[0].shape[1]
         if reset:
             self.n_channels_in_ = n_channels
-            self.n_features_in_ = n_channels
             self.layout_ = layout
+            width = table_width(X, trajectories)
+            if width is not None:
+                self.n_features_in_ = width
+            elif hasattr(self, "n_features_in_"):
+                del self.n_features_in_
         elif hasattr(self, "n_channels_in_") and n_channels != self.n_channels_in_:
             raise ValueError(
                 f"X has {n_channels} channels, but {type(self).__name__} was "
@@ -86,8 +110,12 @@ class _StatelessTransformer(_TrajectoryTransformer):
         self : object
             The transformer.
         """
+        self._check_params()
         self._check_X(unwrap_array_like(X), reset=True)
         return self
+
+    def _check_params(self):
+        """Checks of parameter combinations (after ``_validate_params``)."""
 
     def transform(self, X):
         """Transform each trajectory.
@@ -103,20 +131,29 @@ class _StatelessTransformer(_TrajectoryTransformer):
         Returns
         -------
         Xt : ndarray of shape (n_trajectories, n_out, n_channels), or \
-                (n_trajectories, n_out) for a 2-D input
+                (n_trajectories, n_out) for a table of univariate series, \
+                or (n_trajectories, n_kernels * n_channels) when flattened
             One row per trajectory; ``n_out`` is ``n_waypoints``
-            (:class:`RBFResampler`) or ``n_kernels``
+            (:class:`RBFResampler`; without resampling the longest length,
+            shorter trajectories NaN padded at the end) or ``n_kernels``
             (:class:`RBFWeightEncoder`). Poses are returned with their
             quaternions in ``quaternion_order``.
         """
-        if not hasattr(self, "n_channels_in_"):
-            self._validate_params()
+        # parameters are validated at every use (set_params after fit too)
+        self._validate_params()
+        self._check_params()
         X = unwrap_array_like(X)
         trajectories, layout = self._check_X(X, reset=False)
-        out = np.stack([self._transform_one(t, layout) for t in trajectories])
+        results = [self._transform_one(t, layout) for t in trajectories]
+        if len({r.shape[0] for r in results}) == 1:
+            out = np.stack(results)
+        else:
+            out = to_nan_padded(results)
         if layout == "pose":
             out = to_user_order(out, self.quaternion_order)
-        return out[..., 0] if _is_univariate_table(X) else out
+        if getattr(self, "flatten", False):
+            return out.reshape(out.shape[0], -1)
+        return out[..., 0] if table_width(X, trajectories) is not None else out
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
@@ -139,10 +176,15 @@ class RBFResampler(_StatelessTransformer):
 
     Parameters
     ----------
-    n_kernels : int, default=25
-        Number of kernels.
-    n_waypoints : int, default=150
-        Number of waypoints of every output trajectory.
+    n_kernels : int or None, default=25
+        Number of kernels. ``None`` with ``n_waypoints=None``: no
+        resampling, ``transform`` returns the validated trajectories
+        (quaternions normalised, in ``quaternion_order``) as a NaN-padded
+        array, so a pipeline can switch resampling off (e.g. in a grid
+        search).
+    n_waypoints : int or None, default=150
+        Number of waypoints of every output trajectory; ``None`` with
+        ``n_kernels=None``.
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the samples, see :func:`skpih.rbf.rbf_encode`.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
@@ -157,8 +199,11 @@ class RBFResampler(_StatelessTransformer):
     n_channels_in_ : int
         Number of channels seen in ``fit``.
     n_features_in_ : int
-        Same as ``n_channels_in_``: the channels are the features (the time
-        axis of a 2-D input is not).
+        Only when ``fit`` got a 2-D array (a set of univariate series): its
+        number of columns, as in the classifiers. A 2-D array given to
+        ``transform`` afterwards must have as many columns (pad it with NaN,
+        or pass a list, for other lengths); lists and 3-D arrays may hold
+        series of any length.
     layout_ : {"pose", "position", "generic"}
         Resolved layout of the data seen in ``fit``.
 
@@ -177,9 +222,7 @@ class RBFResampler(_StatelessTransformer):
 
     _parameter_constraints = {
         **_TrajectoryTransformer._parameter_constraints,
-        "n_kernels": POSITIVE_INT,
-        "n_waypoints": POSITIVE_INT,
-        "parametrization": PARAMETRIZATION,
+        **OPTIONAL_RESAMPLING,
     }
 
     def __init__(
@@ -196,7 +239,12 @@ class RBFResampler(_StatelessTransformer):
         self.layout = layout
         self.quaternion_order = quaternion_order
 
+    def _check_params(self):
+        check_resampling(self.n_kernels, self.n_waypoints)
+
     def _transform_one(self, traj, layout):
+        if self.n_kernels is None:
+            return traj
         return resample(
             traj, self.n_kernels, self.n_waypoints, self.parametrization, layout
         )
@@ -209,6 +257,11 @@ class RBFWeightEncoder(_StatelessTransformer):
     weights of :func:`skpih.rbf.rbf_encode`; trajectories of any lengths
     give comparable weights (compare them with
     :func:`skpih.metrics.rbf_weight.cdist_rbf_weight`).
+
+    With ``flatten=True`` the weights of a trajectory become one row of
+    ``n_kernels * n_channels`` numbers (kernel by kernel, the channels of a
+    kernel together), an ordinary 2-D feature matrix for tabular estimators
+    (``StandardScaler``, ``LogisticRegression``, ...) in a ``Pipeline``.
 
     The transformer is stateless: ``transform`` works without ``fit``;
     ``fit`` validates and records the channel count, then checked by
@@ -226,13 +279,21 @@ class RBFWeightEncoder(_StatelessTransformer):
         :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components, in the input and the weights.
+    flatten : bool, default=False
+        Return ``(n_trajectories, n_kernels * n_channels)``: column
+        ``k * n_channels + c`` is the weight of kernel ``k`` for channel
+        ``c`` (see :meth:`get_feature_names_out`).
 
     Attributes
     ----------
     n_channels_in_ : int
         Number of channels seen in ``fit``.
     n_features_in_ : int
-        Same as ``n_channels_in_``.
+        Only when ``fit`` got a 2-D array (a set of univariate series): its
+        number of columns, as in the classifiers. A 2-D array given to
+        ``transform`` afterwards must have as many columns (pad it with NaN,
+        or pass a list, for other lengths); lists and 3-D arrays may hold
+        series of any length.
     layout_ : {"pose", "position", "generic"}
         Resolved layout of the data seen in ``fit``.
 
@@ -250,12 +311,18 @@ class RBFWeightEncoder(_StatelessTransformer):
     >>> poses = [np.tile([0.0, 0, 0, 1, 0, 0, 0], (n, 1)) for n in (30, 60)]
     >>> RBFWeightEncoder().fit_transform(poses).shape
     (2, 25, 7)
+    >>> encoder = RBFWeightEncoder(n_kernels=2, flatten=True).fit(poses)
+    >>> encoder.transform(poses).shape
+    (2, 14)
+    >>> encoder.get_feature_names_out()[:4].tolist()
+    ['w0_x', 'w0_y', 'w0_z', 'w0_qw']
     """
 
     _parameter_constraints = {
         **_TrajectoryTransformer._parameter_constraints,
         "n_kernels": POSITIVE_INT,
         "parametrization": PARAMETRIZATION,
+        "flatten": BOOLEAN,
     }
 
     def __init__(
@@ -264,14 +331,62 @@ class RBFWeightEncoder(_StatelessTransformer):
         parametrization="time",
         layout="auto",
         quaternion_order="wxyz",
+        flatten=False,
     ):
         self.n_kernels = n_kernels
         self.parametrization = parametrization
         self.layout = layout
         self.quaternion_order = quaternion_order
+        self.flatten = flatten
 
     def _transform_one(self, traj, layout):
         return encode(traj, self.n_kernels, self.parametrization, layout)
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output columns of a 2-D output.
+
+        ``w{k}_{channel}``: the weight of kernel ``k`` for ``channel``
+        (``x, y, z`` and the quaternion components in ``quaternion_order``
+        for poses, ``x, y, z`` for positions, ``c0, c1, ...`` otherwise).
+        Defined when the output is 2-D: with ``flatten=True``, or after
+        ``fit`` on a table of univariate series.
+
+        Parameters
+        ----------
+        input_features : array-like of str or None, default=None
+            Only checked: after ``fit`` on a table, ``n_features_in_`` names
+            (the time steps of the series, which do not name the outputs).
+
+        Returns
+        -------
+        feature_names_out : ndarray of str
+        """
+        check_is_fitted(self)
+        if input_features is not None:
+            n_in = getattr(self, "n_features_in_", None)
+            if n_in is None or len(input_features) != n_in:
+                raise ValueError(
+                    f"input_features has {len(input_features)} names, but "
+                    f"{type(self).__name__} was fitted on "
+                    + (f"{n_in} features." if n_in is not None
+                       else "trajectories, not a table of features.")
+                )
+        if not self.flatten and self.n_channels_in_ != 1:
+            raise ValueError(
+                f"{type(self).__name__}(flatten=False) gives a 3-D output "
+                f"(n_trajectories, {self.n_kernels}, {self.n_channels_in_}), "
+                "whose columns have no names; use flatten=True."
+            )
+        if self.layout_ == "pose":
+            quaternion = (["qw", "qx", "qy", "qz"] if self.quaternion_order == "wxyz"
+                          else ["qx", "qy", "qz", "qw"])
+            channels = ["x", "y", "z"] + quaternion
+        elif self.layout_ == "position":
+            channels = ["x", "y", "z"]
+        else:
+            channels = [f"c{c}" for c in range(self.n_channels_in_)]
+        return np.array([f"w{k}_{c}" for k in range(self.n_kernels)
+                         for c in channels], dtype=object)
 
 
 class QuaternionHemisphere(_TrajectoryTransformer):
@@ -310,7 +425,11 @@ class QuaternionHemisphere(_TrajectoryTransformer):
     n_channels_in_ : int
         Number of channels seen in ``fit``.
     n_features_in_ : int
-        Same as ``n_channels_in_``.
+        Only when ``fit`` got a 2-D array (a set of univariate series): its
+        number of columns, as in the classifiers. A 2-D array given to
+        ``transform`` afterwards must have as many columns (pad it with NaN,
+        or pass a list, for other lengths); lists and 3-D arrays may hold
+        series of any length.
     layout_ : {"pose", "position", "generic"}
         Resolved layout of the data seen in ``fit``.
 
@@ -392,7 +511,9 @@ class QuaternionHemisphere(_TrajectoryTransformer):
         Xt : list of ndarray of shape (n_samples_i, n_channels), or ndarray \
                 of the shape of ``X``
             The same container kind as ``X``: a list for a list (or tuple),
-            an array of the shape of ``X`` (NaN padding kept) for an array.
+            an array of the shape of ``X`` (NaN padding kept) for an array,
+            and a 2-D array for a list of 1-D series of one length (a table,
+            as scikit-learn reads it).
             Quaternions unit, continuous and in ``quaternion_order``.
         """
         check_is_fitted(self)
@@ -406,9 +527,14 @@ class QuaternionHemisphere(_TrajectoryTransformer):
             trajectories = [
                 to_user_order(t, self.quaternion_order) for t in trajectories
             ]
-        if not isinstance(X, np.ndarray) or X.ndim not in (2, 3):
+        width = table_width(X, trajectories)
+        if isinstance(X, np.ndarray) and X.ndim == 3:
+            shape = X.shape
+        elif width is not None:  # a table of univariate series
+            shape = (len(trajectories), width, 1)
+        else:
             return trajectories
-        out = np.full(X.shape if X.ndim == 3 else X.shape + (1,), np.nan)
+        out = np.full(shape, np.nan)
         for i, traj in enumerate(trajectories):
             out[i, : traj.shape[0]] = traj
-        return out[..., 0] if X.ndim == 2 else out
+        return out if len(shape) == 3 and width is None else out[..., 0]

@@ -17,29 +17,11 @@ from sklearn.utils.estimator_checks import parametrize_with_checks
 from skpih.preprocessing import QuaternionHemisphere, RBFResampler, RBFWeightEncoder
 from skpih.rbf import rbf_decode, rbf_encode
 
-# The time axis of a 2-D input (n_trajectories, n_samples) is not a feature
-# axis: series of any length are valid, so checks that expect n_features_in_
-# == X.shape[1] or a fixed width at transform cannot pass.
-_COMMON_XFAIL = {
-    "check_n_features_in": "n_features_in_ counts channels, not time steps",
-    "check_n_features_in_after_fitting": "series of any length are accepted",
-}
-_HEMISPHERE_XFAIL = {
-    **_COMMON_XFAIL,
-    "check_transformer_data_not_an_array": "a list input gives a list output",
-    "check_transformer_general": "series of any length are accepted",
-}
-
-
-def _expected_failures(estimator):
-    if isinstance(estimator, QuaternionHemisphere):
-        return _HEMISPHERE_XFAIL
-    return _COMMON_XFAIL
-
-
+# The full suite, no expected failure: a 2-D input is a table of univariate
+# series, its width is n_features_in_ (checked by transform after fit).
 @parametrize_with_checks(
-    [RBFResampler(), RBFWeightEncoder(), QuaternionHemisphere()],
-    expected_failed_checks=_expected_failures,
+    [RBFResampler(), RBFWeightEncoder(), RBFWeightEncoder(flatten=True),
+     QuaternionHemisphere()],
 )
 def test_sklearn_compatible_transformer(estimator, check):
     check(estimator)
@@ -104,7 +86,10 @@ def test_input_kinds():
     assert out.shape == (5, 20)
     np.testing.assert_allclose(out[2], rbf_decode(rbf_encode(series[2]), 20)[:, 0])
     assert RBFWeightEncoder(n_kernels=8).transform(series).shape == (5, 8)
-    assert resampler.transform(list(series)).shape == (5, 20, 1)
+    # a list of 1-D series of one length is a table too (scikit-learn's 2-D
+    # data); of different lengths, a set of univariate trajectories
+    assert resampler.transform(list(series)).shape == (5, 20)
+    assert resampler.transform([series[0], series[1, :40]]).shape == (2, 20, 1)
 
 
 def test_scalar_last_order_in_and_out():
@@ -128,7 +113,8 @@ def test_stateless_transformers_check_channels_after_fit(transformer):
     X = pose_set(6)
     transformer.transform(X)  # no fit needed
     transformer.fit(X)
-    assert transformer.n_channels_in_ == transformer.n_features_in_ == 7
+    assert transformer.n_channels_in_ == 7
+    assert not hasattr(transformer, "n_features_in_")  # not a table
     assert transformer.layout_ == "pose"
     with pytest.raises(ValueError, match="X has 3 channels, but .* on 7 channels"):
         transformer.transform([t[:, :3] for t in X])

@@ -37,7 +37,11 @@ class AveragingSpec:
 
     The parameters of :func:`skpih.barycenters.dba` and
     :func:`skpih.barycenters.mean_trajectory` (see there); a frozen value, so
-    it hashes (and caches) as the set of its fields.
+    it hashes (and caches) as the set of its fields. ``n_kernels`` and
+    ``n_waypoints`` both ``None`` turn the RBF resampling off: DBA then
+    returns the barycenter at the length of its initial barycenter, the mean
+    needs trajectories of one length (the public functions check that the two
+    are None together).
     """
 
     averaging: str = "dba"
@@ -50,27 +54,63 @@ class AveragingSpec:
     parametrization: str = "time"
     orientation_weight: float = 1.0
 
-    def average(self, trajectories, layout, memory=None):
+    @property
+    def resampling(self):
+        """Whether the average is RBF-resampled to ``n_waypoints``."""
+        return self.n_kernels is not None
+
+    def average(self, trajectories, layout, memory=None, init=None):
         """The average ``(n_waypoints, d)`` of ``trajectories``, internal order.
 
         The mean, or DBA from the medoid (deterministic: no seed) through
         ``memory`` (an object with the ``joblib.Memory`` interface, or None).
+        ``init``: DBA from this validated barycenter instead of the medoid
+        (not cached); ignored by the mean. Without resampling the result has
+        the length of the medoid (or of ``init``), or for the mean the
+        common length of the trajectories.
         """
         if self.averaging == "mean":
             return mean_trajectory(trajectories, layout, self.n_kernels,
                                    self.n_waypoints, self.parametrization)
+        if init is not None:
+            return dba(trajectories, layout, self, init)[0]
         if memory is None:
             return medoid_dba(trajectories, layout, self)
         return memory.cache(medoid_dba)(trajectories, layout, self)
 
 
+def check_equal_lengths(trajectories, what="averaging='mean'", name=None):
+    """Refuse trajectories of different lengths (no resampling to align them);
+    the error names them ``name[i]`` (default: "trajectory i")."""
+    n = trajectories[0].shape[0]
+    for i, t in enumerate(trajectories):
+        if t.shape[0] != n:
+            first, other = ((f"{name}[0]", f"{name}[{i}]") if name is not None
+                            else ("trajectory 0", f"trajectory {i}"))
+            raise ValueError(
+                f"{what} without RBF resampling (n_kernels=None, "
+                f"n_waypoints=None) averages sample by sample, so it needs "
+                f"trajectories of one length: {first} has {n} samples, "
+                f"{other} has {t.shape[0]}. Resample them (integer "
+                "n_kernels and n_waypoints) or use averaging='dba'."
+            )
+
+
 def mean_trajectory(trajectories, layout, n_kernels, n_waypoints,
                     parametrization):
-    """Mean trajectory of validated internal trajectories (internal order)."""
-    resampled = np.stack([
-        resample(t, n_kernels, n_waypoints, parametrization, layout)
-        for t in trajectories
-    ])
+    """Mean trajectory of validated internal trajectories (internal order).
+
+    ``n_kernels=None`` (no resampling): the mean sample by sample of
+    trajectories of one length.
+    """
+    if n_kernels is None:
+        check_equal_lengths(trajectories)
+        resampled = np.stack(trajectories)
+    else:
+        resampled = np.stack([
+            resample(t, n_kernels, n_waypoints, parametrization, layout)
+            for t in trajectories
+        ])
     mean = resampled.mean(axis=0)
     if layout == "pose":
         mean[:, QUATERNION] = mean_orientation(resampled[:, :, QUATERNION])
@@ -291,6 +331,9 @@ def dba(trajectories, layout, spec, init, random_state=None):
     )
     n_kernels, n_waypoints = spec.n_kernels, spec.n_waypoints
     parametrization = spec.parametrization
+    if not spec.resampling:
+        return unresampled(barycenter, trajectories, channels, radii, layout,
+                           qdtw), costs
     if qdtw:
         barycenter[:, QUATERNION] = make_continuous(barycenter[:, QUATERNION])
         result = resample(barycenter, n_kernels, n_waypoints, parametrization,
@@ -310,3 +353,30 @@ def dba(trajectories, layout, spec, init, random_state=None):
         result = resample(barycenter, n_kernels, n_waypoints, parametrization,
                           layout)
     return result, costs
+
+
+def unresampled(barycenter, trajectories, channels, radii, layout, qdtw):
+    """DBA's result without RBF resampling, at the barycenter's length.
+
+    Poses averaged with ``orientation="markley"`` (DBA of the positions) get
+    the Markley mean of the quaternions aligned to each barycenter sample by
+    the positions' final alignment; quaternions are then made continuous
+    and canonically signed, as with resampling.
+    """
+    if layout != "pose":
+        return barycenter
+    if qdtw:
+        result = barycenter.copy()
+    else:
+        step = Aligner(channels, np.asarray(radii, dtype=np.int64),
+                       barycenter.shape[0])
+        step._align(barycenter)
+        _, quaternions, weights = accumulate_pose_barycenter(
+            barycenter.shape[0], np.ascontiguousarray(np.concatenate(trajectories)),
+            step.offsets, step.paths, step.n_steps,
+        )
+        result = np.empty((barycenter.shape[0], 7))
+        result[:, POSITION] = barycenter
+        result[:, QUATERNION] = markley_mean(unit(quaternions, "q"), weights)
+    result[:, QUATERNION] = canonical_sign(make_continuous(result[:, QUATERNION]))
+    return result

@@ -5,6 +5,8 @@ centroids averaged by an :class:`~skpih._core.averaging.AveragingSpec` (see
 :func:`skpih.clustering.dtw_kmeans` for the algorithm and its guarantees).
 """
 
+from typing import NamedTuple
+
 import numpy as np
 from sklearn.utils import check_random_state
 
@@ -61,15 +63,69 @@ def reseed_empty(labels, own_distance, n_clusters):
     return labels
 
 
+class KMeansResult(NamedTuple):
+    """The outcome of :func:`kmeans_run`.
+
+    ``labels``: the members of each centroid; ``centroids``: list of internal
+    arrays (lengths may differ without resampling); ``distances``: ``(n,
+    n_clusters)`` distances of every trajectory to the final centroids;
+    ``inertia``: sum of squared distances to the own centroid; ``n_iter``:
+    assignment rounds run.
+    """
+
+    labels: np.ndarray
+    centroids: list
+    distances: np.ndarray
+    inertia: float
+    n_iter: int
+
+
 def kmeans(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
            n_init=1, random_state=None, window=None, orientation_weight=1.0,
            n_jobs=None, memory=None):
     """DTW k-means of validated trajectories: ``(labels, centroids)``.
 
     Centroids in internal order, ``min(n_clusters, len(trajectories))`` of
-    them; ``window`` and ``orientation_weight`` are those of ``metric``.
+    them, stacked (they need one length: resampling on, or trajectories of
+    one length); ``window`` and ``orientation_weight`` are those of
+    ``metric``. See :func:`kmeans_run` for more.
     """
-    def average(members):
+    result = kmeans_run(
+        trajectories, layout, n_clusters, metric, spec, max_iter=max_iter,
+        n_init=n_init, random_state=random_state, window=window,
+        orientation_weight=orientation_weight, n_jobs=n_jobs, memory=memory,
+    )
+    return result.labels, np.stack(result.centroids)
+
+
+def kmeans_run(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
+               n_init=1, random_state=None, window=None, orientation_weight=1.0,
+               n_jobs=None, memory=None, init="k-means++",
+               centroid_init="medoid", progress=None):
+    """DTW k-means of validated trajectories, with everything it found.
+
+    Parameters as :func:`kmeans`, and
+
+    init : "k-means++" or list of ndarray
+        Seeding by k-means++ under ``metric``, or ``n_clusters`` validated
+        initial centroids (internal order): the first assignment is to them
+        (every init then gives the same run, ``n_init`` is not used).
+    centroid_init : {"medoid", "previous"}
+        Where each centroid's DBA starts: from its members' medoid (a
+        function of the members only, so ``memory`` caches it), or from the
+        cluster's previous centroid (the seed, or the ``init`` centroid, in
+        the first round), as tslearn's ``TimeSeriesKMeans``. Not used by the
+        mean.
+    progress : callable or None
+        Called with no argument after every assignment round.
+
+    Returns
+    -------
+    result : KMeansResult
+    """
+    def average(members, previous):
+        if centroid_init == "previous" and spec.averaging == "dba":
+            return spec.average(members, layout, memory, init=previous)
         return spec.average(members, layout, memory)
 
     def distances(Y=None):
@@ -77,32 +133,46 @@ def kmeans(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
                      orientation_weight, n_jobs)
 
     n = len(trajectories)
-    if n < n_clusters:
-        return np.arange(n), np.stack([average([t]) for t in trajectories])
+    if isinstance(init, str) and n < n_clusters:
+        centroids = [average([t], t) for t in trajectories]
+        current = distances(centroids)
+        if progress is not None:
+            progress()
+        return KMeansResult(np.arange(n), centroids, current,
+                            float((np.diag(current) ** 2).sum()), 1)
     rng = check_random_state(random_state)
-    pairwise = distances()
+    pairwise = distances() if isinstance(init, str) else None
     best = None
-    for _ in range(n_init):
-        seeds = kmeans_plusplus(pairwise, n_clusters, rng)
-        current = pairwise[:, seeds]
-        labels = np.argmin(current, axis=1)
-        labels[seeds] = np.arange(n_clusters)
+    for _ in range(n_init if isinstance(init, str) else 1):
+        if isinstance(init, str):
+            seeds = kmeans_plusplus(pairwise, n_clusters, rng)
+            centroids = [trajectories[i] for i in seeds]
+            current = pairwise[:, seeds]
+            labels = np.argmin(current, axis=1)
+            labels[seeds] = np.arange(n_clusters)
+        else:
+            centroids = list(init)
+            current = distances(centroids)
+            labels = np.argmin(current, axis=1)
         for iteration in range(max_iter):
             labels = reseed_empty(
                 labels, current[np.arange(n), labels], n_clusters
             )
-            centroids = np.stack([
-                average([t for t, c in zip(trajectories, labels) if c == k])
+            centroids = [
+                average([t for t, c in zip(trajectories, labels) if c == k],
+                        centroids[k])
                 for k in range(n_clusters)
-            ])
-            current = distances(list(centroids))
+            ]
+            current = distances(centroids)
             new_labels = assign(current, labels)
+            if progress is not None:
+                progress()
             if (np.array_equal(new_labels, labels)
                     or iteration == max_iter - 1):
                 break
             labels = new_labels
         inertia = float((current[np.arange(n), labels] ** 2).sum())
-        if best is None or inertia < best[0]:
-            best = (inertia, labels, centroids)
-    _, labels, centroids = best
-    return labels, centroids
+        if best is None or inertia < best.inertia:
+            best = KMeansResult(labels, centroids, current, inertia,
+                                iteration + 1)
+    return best
