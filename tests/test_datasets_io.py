@@ -347,7 +347,10 @@ def test_bad_reader_arguments_are_named(simple_dir, kwargs, error, match):
     "kwargs, error, match",
     [
         ({"X": "abc"}, TypeError, "X must be a list"),
-        ({"X": [np.zeros((3, 3))]}, ValueError, "layout='pose' needs 7 channels"),
+        ({"X": [np.zeros((3, 5))]}, ValueError,
+         "X has 5 channels: the directory format holds poses"),
+        ({"X": [np.zeros((3, 3))], "error_trajectories": {"a": np.zeros((3, 7))}},
+         ValueError, "error_trajectories have 7 channels, X has 3"),
         ({"y": ["a", "b"]}, ValueError, "y has 2 labels but X has 1"),
         ({"y": "a"}, TypeError, "y must be a sequence of labels"),
         ({"y": [" a"]}, ValueError, "surrounding whitespace"),

@@ -245,8 +245,8 @@ RBF_QUATERNION_CASES = {
                                      _exact("X is empty: it holds no trajectory.")),
     "RBFResampler n_waypoints": (
         lambda: RBFResampler(n_waypoints=0).fit(X4), ValueError,
-        _exact("The 'n_waypoints' parameter of RBFResampler must be an int in the "
-               "range [1, inf). Got 0 instead.")),
+        _exact("The 'n_waypoints' parameter of RBFResampler must be None or an int "
+               "in the range [1, inf). Got 0 instead.")),
     "RBFWeightEncoder layout": (
         lambda: RBFWeightEncoder(layout="joint").fit(X4), ValueError,
         _prefix("The 'layout' parameter of RBFWeightEncoder must be a str among {")),

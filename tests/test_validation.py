@@ -218,8 +218,8 @@ def test_conversion_is_idempotent(seed, scale):
     rng = np.random.default_rng(seed)
     p = random_pose(rng, 20)
     p[:, 3:] *= scale
-    once, _ = check_trajectories([p])
-    twice, _ = check_trajectories(once)
+    once, _ = check_trajectories([p], layout="pose")
+    twice, _ = check_trajectories(once)  # unit now: auto reads a pose
     np.testing.assert_array_equal(once[0], twice[0])
 
 

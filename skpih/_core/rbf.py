@@ -67,6 +67,31 @@ def grid_solver(n_kernels, n_samples):
     return solver
 
 
+@lru_cache(maxsize=128)
+def underdetermined_solver(n_kernels, n_samples):
+    """Read-only ``(n_kernels, n_samples)`` operator of the ``"time"`` fit
+    with more kernels than samples.
+
+    The weights :func:`encode` computes there, ``prior + pinv(B) (y - B
+    prior)`` with ``prior = P y`` the linear interpolation of the samples at
+    the kernel centres, are linear in the samples ``y``: ``(P + pinv(B) (I -
+    B P)) y``. One pseudo-inverse per length (``numpy.linalg.pinv``, the
+    cut-off of ``lstsq(rcond=None)``), then one matrix product per
+    trajectory, as fast as the overdetermined case.
+    """
+    s = np.linspace(0.0, 1.0, n_samples)
+    centres = np.linspace(0.0, 1.0, n_kernels)
+    basis = grid_basis(n_kernels, n_samples)
+    eye = np.eye(n_samples)
+    interpolation = np.stack([np.interp(centres, s, eye[:, j])
+                              for j in range(n_samples)], axis=1)
+    rtol = np.finfo(np.float64).eps * max(basis.shape)  # lstsq(rcond=None)
+    solver = interpolation + np.linalg.pinv(basis, rcond=rtol) @ (
+        eye - basis @ interpolation)
+    solver.flags.writeable = False
+    return solver
+
+
 def path_parameter(traj, parametrization, layout):
     """Path parameter in [0, 1] of each sample of an internal trajectory.
 
@@ -100,8 +125,9 @@ def path_parameter(traj, parametrization, layout):
 def encode(traj, n_kernels, parametrization, layout):
     """RBF weights (n_kernels, d) of an internal trajectory.
 
-    Least squares: a cached operator for ``"time"`` with at least as many
-    samples as kernels, :func:`numpy.linalg.lstsq` otherwise. When the
+    Least squares: a cached operator for ``"time"`` (one for at least as
+    many samples as kernels, :func:`underdetermined_solver` for fewer),
+    :func:`numpy.linalg.lstsq` for ``"arc_length"``. When the
     samples do not determine all weights (fewer distinct parameters than
     kernels), the minimum-norm correction of the weights interpolating the
     samples linearly at the kernel centres is taken, so unconstrained
@@ -114,8 +140,8 @@ def encode(traj, n_kernels, parametrization, layout):
     if parametrization == "time":
         if n >= n_kernels:  # full column rank: the plain least-squares fit
             return grid_solver(n_kernels, n) @ traj
-        basis = grid_basis(n_kernels, n)
-        s = np.linspace(0.0, 1.0, n)
+        # more kernels than samples: the same fit, a cached linear operator
+        return underdetermined_solver(n_kernels, n) @ traj
     else:
         s = path_parameter(traj, parametrization, layout)
         basis = kernel_matrix(s, n_kernels)

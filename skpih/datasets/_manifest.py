@@ -2,15 +2,21 @@
 
 import os
 from pathlib import Path
+from typing import NamedTuple
 
-from ._parsing import column_indices, read_text_table
+from ._parsing import NUMBER, column_indices, read_text_table
 
 __all__ = [
     "MANIFEST",
     "TRAJECTORY_COLUMNS",
+    "POSITION_COLUMNS",
+    "QUATERNION_COLUMNS",
     "KINDS",
     "FORMATS",
     "MANIFEST_COLUMNS",
+    "BAG_COLUMNS",
+    "FRAME_COLUMNS",
+    "ManifestEntry",
     "check_path",
     "read_manifest",
     "resolve_inside",
@@ -23,12 +29,38 @@ __all__ = [
 MANIFEST = "manifest.csv"
 #: Canonical columns of a trajectory file (time, position, quaternion wxyz).
 TRAJECTORY_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
+#: Columns of a position-only trajectory file (no quaternion columns).
+POSITION_COLUMNS = TRAJECTORY_COLUMNS[:4]
+#: The quaternion columns of a trajectory file.
+QUATERNION_COLUMNS = TRAJECTORY_COLUMNS[4:]
 #: Accepted values of the manifest's ``kind`` column.
 KINDS = ("error", "correction")
 #: File formats of trajectory files (their extensions without the dot).
 FORMATS = ("csv", "npy", "npz")
 #: Columns every manifest has.
 MANIFEST_COLUMNS = ("file", "label", "kind")
+#: Optional manifest columns that select what is read from a ROS bag entry
+#: (the arguments of :func:`skpih.datasets.load_rosbag`); empty cells are
+#: ``None``, and they must be empty for the rows of other files.
+BAG_COLUMNS = ("topic", "frame_id", "child_frame_id", "start", "end")
+#: Columns of the returned ``frame`` computed by the reader (a manifest
+#: column may not have one of these names).
+FRAME_COLUMNS = ("file", "label", "n_samples", "duration_s")
+
+
+class ManifestEntry(NamedTuple):
+    """One manifest row: its line, ``file``, ``label``, ``kind`` and the
+    cells of the other columns (``extra``: column name -> stripped text)."""
+
+    line: int
+    file: str
+    label: str
+    kind: str
+    extra: dict
+
+    def bag_cells(self):
+        """The (stripped) cells of :data:`BAG_COLUMNS`, ``""`` if absent."""
+        return tuple(self.extra.get(name, "") for name in BAG_COLUMNS)
 
 
 def check_path(path, name="path"):
@@ -40,9 +72,24 @@ def check_path(path, name="path"):
 
 
 def read_manifest(root, where):
-    """Entries ``(line, file, label, kind)`` of ``root/manifest.csv``, checked."""
+    """Entries of ``root/manifest.csv`` (:class:`ManifestEntry`), checked,
+    and the names of its extra columns (beyond ``file, label, kind``).
+
+    A ``file`` may be listed twice only as a ROS bag with different
+    selections (:data:`BAG_COLUMNS`): several demonstrations cut from one
+    recording.
+    """
     header, rows = read_text_table(root / MANIFEST, where)
     idx = column_indices(header, MANIFEST_COLUMNS, where)
+    extra_names = [name for name in header if name not in MANIFEST_COLUMNS]
+    clashing = [name for name in extra_names if name in FRAME_COLUMNS]
+    if clashing:
+        raise ValueError(
+            f"{where}: the column(s) {clashing} clash with the columns the "
+            f"reader computes for the returned frame ({', '.join(FRAME_COLUMNS)}); "
+            "rename them."
+        )
+    extra_idx = [header.index(name) for name in extra_names]
     if not rows:
         raise ValueError(f"{where}: the manifest lists no trajectory.")
     entries, seen = [], {}
@@ -57,13 +104,37 @@ def read_manifest(root, where):
                 f"{where}: line {lineno} ({file!r}) has kind {kind!r}; kind "
                 f"must be one of {KINDS}."
             )
-        if file in seen:
+        entry = ManifestEntry(lineno, file, label, kind,
+                              {name: row[i].strip() for name, i in zip(extra_names, extra_idx)})
+        key = (file, entry.bag_cells())
+        if key in seen:
             raise ValueError(
-                f"{where}: {file!r} is listed twice (lines {seen[file]} and {lineno})."
+                f"{where}: {file!r} is listed twice (lines {seen[key]} and {lineno})."
             )
-        seen[file] = lineno
-        entries.append((lineno, file, label, kind))
-    return entries
+        seen[key] = lineno
+        entries.append(entry)
+    return entries, extra_names
+
+
+def _bag_selection(entry, at):
+    """The ``read_bag_entry`` arguments of a bag entry's manifest cells."""
+    topic, frame_id, child_frame_id, start, end = entry.bag_cells()
+    if not topic:
+        raise ValueError(
+            f"{at}: {entry.file!r} is a ROS bag, so the row needs a 'topic' "
+            "(a manifest column) naming the topic to read, e.g. /pose."
+        )
+    times = {}
+    for name, cell in (("start", start), ("end", end)):
+        if cell and NUMBER.fullmatch(cell) is None:
+            raise ValueError(
+                f"{at}, column {name!r}: cannot parse {cell!r} as a time in "
+                "seconds (a plain decimal number such as 1718000012.5; leave "
+                "the cell empty for no bound)."
+            )
+        times[name] = float(cell) if cell else None
+    return {"topic": topic, "frame_id": frame_id or None,
+            "child_frame_id": child_frame_id or None, **times}
 
 
 def resolve_inside(root_resolved, entry, where):
@@ -79,31 +150,68 @@ def resolve_inside(root_resolved, entry, where):
     return target
 
 
+def is_bag(target):
+    """A ROS 1 bag file (``.bag``) or a directory (a ROS 2 bag)."""
+    return target.is_dir() or (target.is_file() and target.suffix.lower() == ".bag")
+
+
 def resolve_entries(root, entries, where):
-    """Resolved paths and formats of the manifest entries, before any read.
+    """Resolved paths, formats and bag selections of the manifest entries,
+    before any read.
 
     Every entry must resolve inside ``root`` to an existing file with a
-    trajectory extension, and no two entries may name the same file (by
-    any spelling: ``./f.csv``, ``x/../f.csv``, a symbolic or hard link);
-    the error names both manifest lines.
+    trajectory extension, or to a ROS bag (a ``.bag`` file, or a ROS 2 bag
+    directory: it must hold ``metadata.yaml``); no two entries may name the
+    same file (by any spelling: ``./f.csv``, ``x/../f.csv``, a symbolic or
+    hard link), except a bag with different selections; the error names both
+    manifest lines. Returns ``(target, format, selection)`` per entry:
+    ``format`` is an extension of :data:`FORMATS` or ``"bag"``,
+    ``selection`` the ``read_bag_entry`` arguments of a bag (else None).
     """
     root_resolved = root.resolve()
     targets, identities = [], {}
-    for lineno, file, _label, _kind in entries:
+    for entry in entries:
+        lineno, file = entry.line, entry.file
         at = f"{where}, line {lineno}"
         target = resolve_inside(root_resolved, file, at)
-        if not target.is_file():
+        if not target.exists():
             raise FileNotFoundError(
-                f"{at}: the listed file {file!r} does not exist (or is not a file)."
+                f"{at}: the listed file {file!r} does not exist."
             )
-        suffix = target.suffix.lower().lstrip(".")
-        if suffix not in FORMATS:
-            raise ValueError(
-                f"{at}: the file {file!r} has extension {target.suffix!r}; "
-                f"supported: {', '.join('.' + f for f in FORMATS)}."
+        if is_bag(target):
+            if target.is_dir() and not (target / "metadata.yaml").is_file():
+                raise ValueError(
+                    f"{at}: {file!r} is a directory without metadata.yaml; a "
+                    "listed directory must be a ROS 2 bag (trajectory files "
+                    f"are {', '.join('.' + f for f in FORMATS)}, ROS 1 bags .bag)."
+                )
+            suffix, selection = "bag", _bag_selection(entry, at)
+        elif target.is_file():
+            suffix = target.suffix.lower().lstrip(".")
+            if suffix not in FORMATS:
+                raise ValueError(
+                    f"{at}: the file {file!r} has extension {target.suffix!r}; "
+                    f"supported: {', '.join('.' + f for f in FORMATS)}, and ROS "
+                    "bags (.bag files, ROS 2 bag directories)."
+                )
+            given = [(name, cell) for name, cell in zip(BAG_COLUMNS, entry.bag_cells())
+                     if cell]
+            if given:
+                name, cell = given[0]
+                raise ValueError(
+                    f"{at}: {file!r} is not a ROS bag, but the row has "
+                    f"{name}={cell!r}; the columns {', '.join(BAG_COLUMNS)} "
+                    "select what is read from a bag and must be empty for "
+                    "other files."
+                )
+            selection = None
+        else:
+            raise FileNotFoundError(
+                f"{at}: the listed file {file!r} is not a file."
             )
         info = os.stat(target)
-        identity = (info.st_dev, info.st_ino)
+        identity = (info.st_dev, info.st_ino,
+                    None if selection is None else tuple(selection.values()))
         if identity in identities:
             first_line, first_file = identities[identity]
             raise ValueError(
@@ -112,7 +220,7 @@ def resolve_entries(root, entries, where):
                 "listed once (it would load as two trajectories)."
             )
         identities[identity] = (lineno, file)
-        targets.append((target, suffix))
+        targets.append((target, suffix, selection))
     return targets
 
 

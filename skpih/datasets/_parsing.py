@@ -27,7 +27,8 @@ from array import array
 import numpy as np
 import pandas as pd
 
-__all__ = ["NUMBER", "read_text_table", "read_number_table", "strict_number_table"]
+__all__ = ["NUMBER", "read_header", "read_text_table", "read_number_table",
+           "strict_number_table"]
 
 #: A number cell, as a regular expression (to be matched in full).
 NUMBER = re.compile(r"[ \t]*[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?[ \t]*")
@@ -61,6 +62,21 @@ def column_indices(header, wanted, where):
             f"header is {', '.join(map(repr, header))}."
         )
     return [header.index(name) for name in wanted]
+
+
+def read_header(path, where):
+    """The column names (stripped) of a CSV file's first line, or None if
+    the file has none (the readers then name the problem)."""
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as handle:
+            first = handle.readline(1 << 20)
+    except UnicodeDecodeError:
+        raise _decode_error(where) from None
+    try:
+        row = next(csv.reader([first]), None)
+    except csv.Error:
+        return None
+    return None if not row else [name.strip() for name in row]
 
 
 def read_text_table(path, where):

@@ -3,20 +3,34 @@
 On-disk format (a directory)
 ----------------------------
 ``manifest.csv``
-    A CSV file with the header ``file,label,kind`` (extra columns are
-    ignored) and one row per trajectory: ``file`` is the trajectory file's
-    path relative to the directory, ``label`` its error type, ``kind`` either
-    ``error`` (the robot's error trajectory of that type, at most one per
-    label) or ``correction`` (a demonstrated correction). Whitespace around
-    the cells is ignored.
+    A CSV file with the header ``file,label,kind`` and one row per
+    trajectory: ``file`` is the trajectory file's path relative to the
+    directory, ``label`` its error type, ``kind`` either ``error`` (the
+    robot's error trajectory of that type, at most one per label) or
+    ``correction`` (a demonstrated correction). Whitespace around the cells
+    is ignored. Other columns (a user's ``split``, ``operator``, ...) are
+    returned in ``frame``; the columns ``topic, frame_id, child_frame_id,
+    start, end`` select what a ROS bag entry reads (see below).
 Trajectory files, by extension:
     ``.csv``: header ``t,x,y,z,qw,qx,qy,qz`` (any order, extra columns
-    ignored; other names through ``columns``), one sample per line.
+    ignored; other names through ``columns``), one sample per line; a file
+    without any of the quaternion columns holds positions ``t,x,y,z``.
     ``.npy``: a numeric array ``(n, 8)`` with the columns
-    ``t, x, y, z, qw, qx, qy, qz``, or ``(n, 7)`` without the time column.
+    ``t, x, y, z, qw, qx, qy, qz``, or ``(n, 7)`` without the time column;
+    positions ``(n, 4)`` (``t, x, y, z``) or ``(n, 3)``.
     ``.npz``: the arrays ``t`` ``(n,)`` and ``pose`` ``(n, 7)``
-    (``x, y, z, qw, qx, qy, qz``). Arrays are read with
-    ``allow_pickle=False``; quaternions on disk are always scalar first.
+    (``x, y, z, qw, qx, qy, qz``) or ``position`` ``(n, 3)``. Arrays are
+    read with ``allow_pickle=False``; quaternions on disk are always scalar
+    first.
+ROS bags:
+    ``file`` may name a ROS 1 ``.bag`` file or a ROS 2 bag directory (with
+    ``metadata.yaml``); the row's ``topic`` cell (required) and its
+    ``frame_id``, ``child_frame_id``, ``start``, ``end`` cells (optional,
+    empty for none) are the arguments of :func:`~skpih.datasets.load_rosbag`.
+    One bag may be listed on several rows with different selections (e.g.
+    time ranges). These cells must be empty on the rows of other files.
+
+All trajectories of a directory have one layout: poses or positions.
 
 Positions are in metres; time stamps in seconds and strictly increasing.
 CSV files are UTF-8 (a byte order mark is accepted) and end with a line end
@@ -43,7 +57,10 @@ from sklearn.utils import Bunch
 
 from .._validation import QUATERNION_ORDERS, check_trajectory, to_user_order
 from ._manifest import (
+    FRAME_COLUMNS,
     MANIFEST,
+    POSITION_COLUMNS,
+    QUATERNION_COLUMNS,
     TRAJECTORY_COLUMNS,
     check_path,
     read_manifest,
@@ -51,7 +68,8 @@ from ._manifest import (
     resolve_entries,
     unlisted_files,
 )
-from ._parsing import read_number_table
+from ._parsing import read_header, read_number_table
+from ._rosbag import read_bag_entry
 
 __all__ = ["load_trajectory_directory"]
 
@@ -66,9 +84,13 @@ _ZIP_MAGIC = b"PK"
 
 
 def read_csv_trajectory(path, columns, where):
-    """Time stamps and poses of a CSV trajectory file (columns by name)."""
+    """Time stamps and poses (or positions) of a CSV trajectory file
+    (columns by name): without any quaternion column, positions."""
     names = [columns.get(name, name) for name in TRAJECTORY_COLUMNS]
-    t, pose = read_number_table(path, names, where, widths=(1, 7))
+    header = read_header(path, where)
+    if header is not None and not any(name in header for name in names[4:]):
+        names = names[:4]  # position only: x, y, z
+    t, pose = read_number_table(path, names, where, widths=(1, len(names) - 1))
     return t[:, 0], pose, "line", 2
 
 
@@ -123,12 +145,13 @@ def read_npy_trajectory(path, where):
     except _ARRAY_ERRORS as exc:
         raise ValueError(f"{where}: cannot read the .npy file ({exc}).") from None
     arr = numeric_array(loaded, "the array", where)
-    if arr.ndim != 2 or arr.shape[1] not in (7, 8) or arr.shape[0] == 0:
+    if arr.ndim != 2 or arr.shape[1] not in (3, 4, 7, 8) or arr.shape[0] == 0:
         raise ValueError(
             f"{where}: the array must have shape (n, 8) (t, x, y, z, qw, qx, "
-            f"qy, qz) or (n, 7) (no time) with n >= 1, got {arr.shape}."
+            f"qy, qz), (n, 7) (no time), (n, 4) (t, x, y, z: positions) or "
+            f"(n, 3) (x, y, z) with n >= 1, got {arr.shape}."
         )
-    if arr.shape[1] == 7:
+    if arr.shape[1] in (3, 7):
         return None, arr, "sample", 0
     return arr[:, 0], arr[:, 1:], "sample", 0
 
@@ -141,29 +164,37 @@ def read_npz_trajectory(path, where):
     try:
         with zipfile.ZipFile(path) as archive:
             names = archive.namelist()
-            missing = [key for key in ("t", "pose") if f"{key}.npy" not in names]
+            held = [n[:-4] if n.endswith(".npy") else n for n in names]
+            if "pose.npy" in names and "position.npy" in names:
+                raise ValueError(
+                    "it holds both 'pose' and 'position'; an archive holds one "
+                    "trajectory, poses or positions"
+                )
+            data_key = "position" if "position.npy" in names else "pose"
+            missing = [key for key in ("t", data_key) if f"{key}.npy" not in names]
             if missing:
-                held = [n[:-4] if n.endswith(".npy") else n for n in names]
                 raise ValueError(
                     f"missing array(s) {', '.join(map(repr, missing))}; the "
                     f"archive holds {held}"
                 )
-            for key in ("t", "pose"):
+            for key in ("t", data_key):
                 info = archive.getinfo(f"{key}.npy")
                 arrays[key] = _read_array(lambda: archive.open(info), info.file_size,
                                           f"array {key!r}")
     except _ARRAY_ERRORS as exc:
         raise ValueError(f"{where}: cannot read the .npz file ({exc}).") from None
     t = numeric_array(arrays["t"], "array 't'", where)
-    pose = numeric_array(arrays["pose"], "array 'pose'", where)
-    if pose.ndim != 2 or pose.shape[1] != 7 or pose.shape[0] == 0:
+    width = 7 if data_key == "pose" else 3
+    pose = numeric_array(arrays[data_key], f"array {data_key!r}", where)
+    if pose.ndim != 2 or pose.shape[1] != width or pose.shape[0] == 0:
         raise ValueError(
-            f"{where}: array 'pose' must have shape (n, 7) with n >= 1, got {pose.shape}."
+            f"{where}: array {data_key!r} must have shape (n, {width}) with n >= 1, "
+            f"got {pose.shape}."
         )
     if t.shape != (pose.shape[0],):
         raise ValueError(
             f"{where}: array 't' must have shape ({pose.shape[0]},) to match "
-            f"'pose', got {t.shape}."
+            f"{data_key!r}, got {t.shape}."
         )
     return t, pose, "sample", 0
 
@@ -204,8 +235,9 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
     """Load a recorded trajectory database from a directory.
 
     The format is described in the module documentation: a ``manifest.csv``
-    (``file, label, kind``) and one ``.csv``, ``.npy`` or ``.npz`` file per
-    trajectory. Every manifest entry is checked to lie inside ``path``, and
+    (``file, label, kind``, other columns kept in ``frame``) and one
+    ``.csv``, ``.npy`` or ``.npz`` file (poses, or positions without
+    quaternion columns) or ROS bag entry per trajectory. Every manifest entry is checked to lie inside ``path``, and
     to name a file no other entry names, before any trajectory file is
     opened; every trajectory goes through the package's input converter
     (unit, sign-continuous quaternions).
@@ -236,12 +268,14 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
     Returns
     -------
     data : sklearn.utils.Bunch
-        ``data``: list of ``(n_i, 7)`` correction trajectories in manifest
-        order; ``target``: array of their labels (str); ``times``: list of
-        their time stamps (``None`` for an ``(n, 7)`` ``.npy`` file);
-        ``error_trajectories``: dict label -> ``(n, 7)`` array;
-        ``frame``: DataFrame, one row per correction (``file, label,
-        n_samples, duration_s``); ``DESCR``.
+        ``data``: list of ``(n_i, 7)`` correction trajectories (or ``(n_i,
+        3)`` positions) in manifest order; ``target``: array of their labels
+        (str); ``times``: list of their time stamps (``None`` for an ``.npy``
+        file without a time column; header stamps for a bag);
+        ``error_trajectories``: dict label -> array; ``frame``: DataFrame,
+        one row per correction (``file, label, n_samples, duration_s``, then
+        the manifest's other columns as text, in its order); ``layout``:
+        ``"pose"`` or ``"position"``; ``DESCR``.
 
     Raises
     ------
@@ -283,10 +317,10 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
             f"{MANIFEST} with the columns file, label, kind."
         )
     resolve_inside(root.resolve(), MANIFEST, manifest_where)
-    entries = read_manifest(root, manifest_where)
+    entries, extra_columns = read_manifest(root, manifest_where)
     targets = resolve_entries(root, entries, manifest_where)
     if unlisted != "ignore":
-        extra = unlisted_files(root, {target for target, _ in targets})
+        extra = unlisted_files(root, {target for target, _, _ in targets})
         if extra:
             message = (
                 f"{manifest_where}: the directory holds trajectory file(s) the "
@@ -297,18 +331,33 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
                 raise ValueError(message)
             warnings.warn(message, UserWarning, stacklevel=2)
     data, target_labels, times, rows, errors, error_files = [], [], [], [], {}, {}
-    for (lineno, file, label, kind), (target, suffix) in zip(entries, targets):
+    layout, first_file = None, None
+    for entry, (target, suffix, selection) in zip(entries, targets):
+        file, label, kind = entry.file, entry.label, entry.kind
         where = f"trajectory file {file!r} in {str(root)!r}"
-        if suffix == "csv":
-            t, pose, unit, first = read_csv_trajectory(target, columns, where)
-        elif suffix == "npy":
-            t, pose, unit, first = read_npy_trajectory(target, where)
+        if suffix == "bag":
+            t, pose = read_bag_entry(target, **selection)
         else:
-            t, pose, unit, first = read_npz_trajectory(target, where)
-        if t is not None:
-            check_times(t, unit, first, where)
-        pose, _ = check_trajectory(pose, layout="pose", name=where, copy=False)
-        if quaternion_order != "wxyz":
+            if suffix == "csv":
+                t, pose, unit, first = read_csv_trajectory(target, columns, where)
+            elif suffix == "npy":
+                t, pose, unit, first = read_npy_trajectory(target, where)
+            else:
+                t, pose, unit, first = read_npz_trajectory(target, where)
+            if t is not None:
+                check_times(t, unit, first, where)
+        this = "pose" if pose.shape[1] == 7 else "position"
+        if layout is None:
+            layout, first_file = this, file
+        elif this != layout:
+            raise ValueError(
+                f"{manifest_where}: {file!r} (line {entry.line}) holds "
+                f"{this}s ({pose.shape[1]} columns), but {first_file!r} holds "
+                f"{layout}s: all trajectories of a directory have one layout "
+                "(poses x, y, z, qw, qx, qy, qz, or positions x, y, z)."
+            )
+        pose, _ = check_trajectory(pose, layout=layout, name=where, copy=False)
+        if layout == "pose" and quaternion_order != "wxyz":
             pose = to_user_order(pose, quaternion_order)
         if kind == "error":
             if label in errors:
@@ -323,21 +372,22 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         target_labels.append(label)
         times.append(t)
         rows.append((file, label, pose.shape[0],
-                     float(t[-1] - t[0]) if t is not None else math.nan))
+                     float(t[-1] - t[0]) if t is not None else math.nan,
+                     *(entry.extra[name] for name in extra_columns)))
     if not data:
         raise ValueError(f"{manifest_where}: the manifest lists no correction trajectory.")
+    channels = (f"Poses x, y, z, then the quaternion in {quaternion_order!r} order."
+                if layout == "pose" else "Positions x, y, z (no orientation).")
     return Bunch(
         data=data,
         target=np.array(target_labels, dtype=str),
         times=times,
         error_trajectories=errors,
-        frame=pd.DataFrame(rows, columns=["file", "label", "n_samples", "duration_s"]),
+        frame=pd.DataFrame(rows, columns=[*FRAME_COLUMNS, *extra_columns]),
+        layout=layout,
         DESCR=(
             f"Recorded trajectory database read from {str(root)!r}: "
             f"{len(data)} corrections of {len(set(target_labels))} error "
-            f"types, {len(errors)} error trajectories. Poses x, y, z, then "
-            f"the quaternion in {quaternion_order!r} order."
+            f"types, {len(errors)} error trajectories. {channels}"
         ),
     )
-
-

@@ -21,6 +21,7 @@ from ._manifest import (
     KINDS,
     MANIFEST,
     MANIFEST_COLUMNS,
+    POSITION_COLUMNS,
     TRAJECTORY_COLUMNS,
     check_path,
     previous_set,
@@ -71,9 +72,10 @@ def save_trajectory_directory(
     ----------
     path : str or path-like
         The directory; created if needed.
-    X : list of array-like of shape (n_samples_i, 7)
+    X : list of array-like of shape (n_samples_i, 7) or (n_samples_i, 3)
         Pose trajectories (``x, y, z`` and a quaternion in
-        ``quaternion_order``), or a NaN-padded 3-D array.
+        ``quaternion_order``) or positions (``x, y, z``, written without
+        quaternion columns), or a NaN-padded 3-D array.
     y : array-like of shape (n_trajectories,)
         Their labels (written with ``str``).
     kind : {"correction", "error"} or list of them, default="correction"
@@ -82,8 +84,8 @@ def save_trajectory_directory(
         Time stamps are ``arange(n_samples) / sampling_rate`` (> 0; they
         must come out finite and strictly increasing).
     error_trajectories : dict, default=None
-        Label -> pose trajectory of that type's error trajectory, written
-        with kind ``error``.
+        Label -> trajectory (the layout of ``X``) of that type's error
+        trajectory, written with kind ``error``.
     format : {"csv", "npy", "npz"}, default="csv"
         File format of the trajectory files.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
@@ -145,9 +147,10 @@ def save_trajectory_directory(
         )
     if not (np.isfinite(sampling_rate) and sampling_rate > 0):
         raise ValueError(f"sampling_rate must be finite and > 0, got {sampling_rate}.")
-    check_trajectories(X, layout="pose", quaternion_order=quaternion_order)
     raw, _ = check_trajectories(X, layout="generic", name="X", max_abs=None,
                                 check_axes=False)
+    layout = _layout_of(raw[0].shape[1], "X")
+    check_trajectories(X, layout=layout, quaternion_order=quaternion_order)
     labels = check_labels(y, len(raw), "y")
     kinds = [kind] * len(raw) if isinstance(kind, str) else list(kind)
     if len(kinds) != len(raw):
@@ -166,11 +169,16 @@ def save_trajectory_directory(
         error_labels = check_labels(names, len(names), "error_trajectories keys")
         if error_labels:
             arrays = [error_trajectories[key] for key in names]
-            check_trajectories(arrays, layout="pose", quaternion_order=quaternion_order,
-                               name="error_trajectories")
             error_raw, _ = check_trajectories(arrays, layout="generic",
                                               name="error_trajectories", max_abs=None,
                                               check_axes=False)
+            if error_raw[0].shape[1] != raw[0].shape[1]:
+                raise ValueError(
+                    f"error_trajectories have {error_raw[0].shape[1]} channels, X "
+                    f"has {raw[0].shape[1]}: a directory holds one layout."
+                )
+            check_trajectories(arrays, layout=layout, quaternion_order=quaternion_order,
+                               name="error_trajectories")
             items += [(a, label, "error") for a, label in zip(error_raw, error_labels)]
     taken = [label for _, label, k in items if k == "error"]
     duplicated = sorted({label for label in taken if taken.count(label) > 1})
@@ -189,8 +197,9 @@ def save_trajectory_directory(
     replaced = writable_names(root, [MANIFEST] + [e[0] for e in entries], overwrite)
     with replace_directory(root, replaced, name="path") as staging:
         for (pose, _, _), (name, _, _) in zip(items, entries):
-            write_trajectory(staging / name, t[:pose.shape[0]],
-                             to_internal_order(pose, quaternion_order), format)
+            if layout == "pose":
+                pose = to_internal_order(pose, quaternion_order)
+            write_trajectory(staging / name, t[:pose.shape[0]], pose, format)
         with open(staging / MANIFEST, "x", newline="", encoding="utf-8") as handle:
             writer = csv.writer(handle, lineterminator="\n")
             writer.writerow(MANIFEST_COLUMNS)
@@ -248,12 +257,22 @@ def writable_names(root, names, overwrite):
     return old
 
 
+def _layout_of(n_channels, name):
+    if n_channels not in (3, 7):
+        raise ValueError(
+            f"{name} has {n_channels} channels: the directory format holds poses "
+            "(7 channels: x, y, z, qw, qx, qy, qz) or positions (3: x, y, z)."
+        )
+    return "pose" if n_channels == 7 else "position"
+
+
 def write_trajectory(target, t, pose, file_format):
     """Write one trajectory file (a new file: never over an existing one)."""
     values = np.column_stack([t, pose])
+    columns = TRAJECTORY_COLUMNS if pose.shape[1] == 7 else POSITION_COLUMNS
     if file_format == "csv":
         with open(target, "x", encoding="utf-8", newline="") as handle:
-            handle.write(",".join(TRAJECTORY_COLUMNS) + "\n")
+            handle.write(",".join(columns) + "\n")
             for start in range(0, values.shape[0], _CSV_ROWS_PER_WRITE):
                 rows = values[start:start + _CSV_ROWS_PER_WRITE].tolist()
                 handle.write("".join(",".join(map(repr, row)) + "\n" for row in rows))
@@ -262,4 +281,4 @@ def write_trajectory(target, t, pose, file_format):
             if file_format == "npy":
                 np.save(handle, values)
             else:
-                np.savez(handle, t=t, pose=pose)
+                np.savez(handle, t=t, **{"pose" if pose.shape[1] == 7 else "position": pose})
