@@ -208,6 +208,11 @@ def _warn(message, category):
     warnings.warn(message, category, stacklevel=level)
 
 
+def _count(k, singular, plural=None):
+    """``k`` and the noun in the right number: ``1 sample``, ``2 samples``."""
+    return f"{k} {singular if k == 1 else plural or singular + 's'}"
+
+
 def _check_axis_order(shape, name, is_array):
     """Warn that a stack of ``shape`` (n, n_steps, n_channels) with fewer
     steps than channels may be in aeon's layout (n_cases, n_channels,
@@ -216,15 +221,17 @@ def _check_axis_order(shape, name, is_array):
     if is_array:
         kind, fix = f"a 3-D array of shape {tuple(shape)}", f"{name}.transpose(0, 2, 1)"
     else:
-        kind = f"a list of {n} arrays of shape {tuple(shape[1:])}"
+        kind = f"a list of {_count(n, 'array')} of shape {tuple(shape[1:])}"
         fix = f"[x.T for x in {name}]"
+    cases = _count(n, "trajectory", "trajectories")
     _warn(
         f"{name}, {kind}, has fewer time steps than channels. skpih reads it "
-        f"as (n_trajectories, n_samples, n_channels): {n} trajectories of "
-        f"{steps} samples and {channels} channels. In aeon/sktime's layout "
-        f"(n_cases, n_channels, n_timepoints) it would be {n} trajectories of "
-        f"{channels} samples and {steps} channels; if that is meant, pass "
-        f"{fix} (or skpih.datasets.from_aeon({name})).",
+        f"as (n_trajectories, n_samples, n_channels): {cases} of "
+        f"{_count(steps, 'sample')} and {_count(channels, 'channel')}. In "
+        "aeon/sktime's layout (n_cases, n_channels, n_timepoints) it would be "
+        f"{cases} of {_count(channels, 'sample')} and "
+        f"{_count(steps, 'channel')}; if that is meant, pass {fix} (or "
+        f"skpih.datasets.from_aeon({name})).",
         AxisOrderWarning,
     )
 

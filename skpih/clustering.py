@@ -77,20 +77,20 @@ def _check_init(init, n_clusters, layout, quaternion_order, n_channels):
     """``"k-means++"`` or the validated initial centroids (internal order)."""
     if isinstance(init, str):
         return init
-    centres, _ = check_trajectories(init, layout=layout,
-                                    quaternion_order=quaternion_order,
-                                    name="init", check_axes=False)
-    if len(centres) != n_clusters:
+    raw, _ = check_trajectories(init, layout="generic", name="init",
+                                check_axes=False)
+    if len(raw) != n_clusters:
         raise ValueError(
-            f"init holds {len(centres)} initial centroids, but n_clusters="
+            f"init holds {len(raw)} initial centroids, but n_clusters="
             f"{n_clusters}: give one per cluster."
         )
-    if centres[0].shape[1] != n_channels:
+    if raw[0].shape[1] != n_channels:
         raise ValueError(
-            f"init has {centres[0].shape[1]} channels, X has {n_channels}: "
+            f"init has {raw[0].shape[1]} channels, X has {n_channels}: "
             "initial centroids need the channels of the data."
         )
-    return centres
+    return check_trajectories(init, layout=layout, quaternion_order=quaternion_order,
+                              name="init", check_axes=False)[0]
 
 
 def _progress_bar(verbose, total):

@@ -598,3 +598,115 @@ def test_bad_trajectory_is_named(walks):
     walks[1][3, 0] = np.inf
     with pytest.raises(ValueError, match=r"X\[1\]"):
         dba(walks)
+
+
+# ---------------------------------------------------------------------------
+# resampling off: n_kernels=None, n_waypoints=None
+# ---------------------------------------------------------------------------
+
+OFF = dict(n_kernels=None, n_waypoints=None)
+
+
+def _tslearn_medoid(X, radius=None):
+    """Index of the smallest sum of squared DTW distances, by tslearn."""
+    sums = [_tslearn_cost(x, X, radius) for x in X]
+    return int(np.argmin(sums))
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), d=st.sampled_from([1, 2, 5]),
+       radius=st.sampled_from([None, 3]), max_iter=st.sampled_from([1, 5, 30]))
+def test_dba_without_resampling_from_the_medoid_is_tslearns_dba(seed, d, radius,
+                                                                max_iter):
+    rng = np.random.default_rng(seed)
+    X = [walk(rng, int(n), d) for n in rng.integers(15, 40, size=5)]
+    medoid = _tslearn_medoid(X, radius)
+    params = {} if radius is None else {
+        "global_constraint": GLOBAL_CONSTRAINT_CODE["sakoe_chiba"],
+        "sakoe_chiba_radius": radius}
+    expected = dtw_barycenter_averaging(
+        to_time_series_dataset(X), init_barycenter=X[medoid], max_iter=max_iter,
+        tol=0.0, metric_params=params)
+    result = dba(X, max_iter=max_iter, tol=0.0, window=radius, **OFF)
+    assert result.shape == X[medoid].shape  # the initial barycenter's length
+    np.testing.assert_allclose(result, expected, rtol=1e-12, atol=1e-12)
+
+
+def test_dba_without_resampling_keeps_the_length_of_an_init_array():
+    rng = np.random.default_rng(11)
+    X = [walk(rng, n, 2) for n in (30, 34, 27)]
+    init = walk(rng, 45, 2)
+    expected = dtw_barycenter_averaging(to_time_series_dataset(X),
+                                        init_barycenter=init, max_iter=6, tol=0.0)
+    result = dba(X, init=init, max_iter=6, tol=0.0, **OFF)
+    assert result.shape == (45, 2)
+    np.testing.assert_allclose(result, expected, rtol=1e-12, atol=1e-12)
+
+
+def test_markley_dba_without_resampling_averages_the_aligned_quaternions():
+    """Positions: tslearn's DBA of the positions. Quaternions: at each
+    barycenter sample, scipy's mean of the rotations that tslearn's path of
+    the positions aligns to it."""
+    from tslearn.metrics import dtw_path
+
+    rng = np.random.default_rng(12)
+    X = [curved_pose(rng, n) for n in (26, 31, 22, 28)]
+    positions = [x[:, :3] for x in X]
+    medoid = _tslearn_medoid(positions)
+    expected = dtw_barycenter_averaging(to_time_series_dataset(positions),
+                                        init_barycenter=positions[medoid],
+                                        max_iter=30, tol=0.0)
+    result = dba(X, max_iter=30, tol=0.0, **OFF)
+    np.testing.assert_allclose(result[:, :3], expected, rtol=1e-12, atol=1e-12)
+    aligned = [[] for _ in range(len(expected))]
+    for x in X:
+        path, _ = dtw_path(expected, x[:, :3])
+        for i, j in path:
+            aligned[i].append(x[j, 3:])
+    for i, quaternions in enumerate(aligned):
+        mean = Rotation.from_quat(np.array(quaternions), scalar_first=True).mean()
+        got = Rotation.from_quat(result[i, 3:], scalar_first=True)
+        assert (mean.inv() * got).magnitude() < 1e-9
+    q = result[:, 3:]
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, rtol=1e-14)
+    assert np.all(np.einsum("ij,ij->i", q[1:], q[:-1]) >= 0)  # continuous
+
+
+def test_qdtw_dba_without_resampling_has_the_medoid_length():
+    rng = np.random.default_rng(13)
+    X = [curved_pose(rng, n) for n in (26, 31, 22)]
+    result, costs = dba(X, orientation="qdtw", return_cost=True, **OFF)
+    assert result.shape[1] == 7 and result.shape[0] in {len(x) for x in X}
+    np.testing.assert_allclose(np.linalg.norm(result[:, 3:], axis=1), 1.0, rtol=1e-14)
+    assert costs[-1] <= costs[0]
+
+
+def test_mean_without_resampling_is_the_sample_by_sample_mean():
+    rng = np.random.default_rng(14)
+    X = [walk(rng, 20, 3) for _ in range(4)]
+    np.testing.assert_allclose(mean_trajectory(X, **OFF), np.mean(X, axis=0),
+                               rtol=1e-15)
+    poses = [curved_pose(rng, 15) for _ in range(5)]
+    mean = mean_trajectory(poses, **OFF)
+    np.testing.assert_allclose(mean[:, :3], np.mean([p[:, :3] for p in poses], axis=0),
+                               rtol=1e-15)
+    for i in range(15):
+        expected = Rotation.from_quat(np.array([p[i, 3:] for p in poses]),
+                                      scalar_first=True).mean()
+        got = Rotation.from_quat(mean[i, 3:], scalar_first=True)
+        assert (expected.inv() * got).magnitude() < 1e-9
+
+
+def test_mean_without_resampling_refuses_different_lengths():
+    rng = np.random.default_rng(15)
+    X = [walk(rng, 20), walk(rng, 20), walk(rng, 17)]
+    with pytest.raises(ValueError, match=r"X\[0\] has 20 samples, X\[2\] has 17"):
+        mean_trajectory(X, **OFF)
+
+
+@pytest.mark.parametrize("off", [dict(n_kernels=None), dict(n_waypoints=None)])
+@pytest.mark.parametrize("function", [dba, mean_trajectory])
+def test_resampling_is_turned_off_by_both_parameters_together(walks, function, off):
+    with pytest.raises(ValueError, match="n_kernels and n_waypoints turn RBF "
+                                         "resampling off together"):
+        function(walks, **off)

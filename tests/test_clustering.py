@@ -1,12 +1,23 @@
-"""DTW k-means: recovery of separated groups, determinism, small sets, errors."""
+"""DTW k-means: recovery of separated groups, determinism, small sets, errors;
+the DTWKMeans estimator: scikit-learn's checks, tslearn's objective."""
+
+import warnings
 
 import numpy as np
 import pytest
 from sklearn.metrics import adjusted_rand_score
+from sklearn.utils.estimator_checks import parametrize_with_checks
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
+    from tslearn.clustering import TimeSeriesKMeans
+    from tslearn.metrics import cdist_dtw as tslearn_cdist_dtw
+    from tslearn.metrics import dtw as tslearn_dtw
+    from tslearn.utils import to_time_series_dataset
 
 from skpih.barycenters import dba, mean_trajectory
 from skpih._core.kmeans import kmeans_plusplus, reseed_empty
-from skpih.clustering import dtw_kmeans
+from skpih.clustering import DTWKMeans, dtw_kmeans
 
 FAST = dict(n_kernels=8, n_waypoints=20)
 
@@ -159,3 +170,162 @@ def test_qdtw_needs_poses():
 def test_empty_set():
     with pytest.raises(ValueError, match="X is empty"):
         dtw_kmeans([], 2)
+
+
+# --------------------------------------------------------------------------
+# DTWKMeans
+# --------------------------------------------------------------------------
+
+OFF = dict(n_kernels=None, n_waypoints=None)
+
+
+# the full suite, no expected failure (2-D input: a set of univariate series)
+@parametrize_with_checks([
+    DTWKMeans(n_clusters=3, **OFF),
+    DTWKMeans(n_clusters=2, n_kernels=6, n_waypoints=12, averaging="mean"),
+    DTWKMeans(n_clusters=2, metric="dtw", centroid_init="previous", n_init=2, **OFF),
+])
+def test_sklearn_compatible_clusterer(estimator, check):
+    check(estimator)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_same_objective_as_tslearn_from_the_same_initial_centres(seed):
+    """With resampling off, tslearn's DBA start (the previous centroid) and
+    the same initial centres, the k-means objective (sum of squared DTW
+    distances to the own centroid, recomputed with tslearn's dtw) is
+    tslearn's TimeSeriesKMeans(metric="dtw")'s, and so are labels and
+    centres."""
+    rng = np.random.default_rng(seed)
+    X, _ = _groups(rng, (4, 5, 4), length_range=(25, 40), d=2)
+    length = min(len(X[1]), len(X[6]), len(X[11]))
+    init = np.stack([X[1][:length], X[6][:length], X[11][:length]])
+    reference = TimeSeriesKMeans(n_clusters=3, metric="dtw", init=init.copy(),
+                                 max_iter=50, tol=1e-12).fit(to_time_series_dataset(X))
+    objective = sum(tslearn_dtw(x, reference.cluster_centers_[k]) ** 2
+                    for x, k in zip(X, reference.labels_))
+    km = DTWKMeans(n_clusters=3, metric="dtw", init=init, centroid_init="previous",
+                   max_iter_barycenter=300, tol=0.0, max_iter=50, **OFF).fit(X)
+    assert km.inertia_ == pytest.approx(objective, rel=1e-6)
+    np.testing.assert_array_equal(km.labels_, reference.labels_)
+    np.testing.assert_allclose(km.cluster_centers_, reference.cluster_centers_,
+                               rtol=0, atol=1e-9)
+    # tslearn's inertia_ is the mean of the same squared distances
+    assert km.inertia_ / len(X) == pytest.approx(reference.inertia_, rel=1e-6)
+
+
+def test_fitted_attributes_follow_scikit_learns_conventions():
+    rng = np.random.default_rng(20)
+    X, truth = _groups(rng, (4, 5, 4), d=2)
+    km = DTWKMeans(n_clusters=3, metric="dtw", random_state=0, **OFF).fit(X)
+    assert adjusted_rand_score(truth, km.labels_) == 1.0
+    # distances to the centroids: tslearn's DTW to the (unpadded) centres
+    centres = [c[~np.isnan(c).any(axis=1)] for c in km.cluster_centers_]
+    expected = np.array([[tslearn_dtw(x, c) for c in centres] for x in X])
+    np.testing.assert_allclose(km.transform(X), expected, rtol=1e-12)
+    np.testing.assert_array_equal(km.labels_, np.argmin(expected, axis=1))
+    np.testing.assert_array_equal(km.predict(X), km.labels_)
+    np.testing.assert_array_equal(km.fit_predict(X), km.labels_)
+    assert km.inertia_ == pytest.approx((expected.min(axis=1) ** 2).sum(), rel=1e-12)
+    assert km.score(X) == pytest.approx(-km.inertia_, rel=1e-12)
+    assert km.n_iter_ >= 1 and km.n_channels_in_ == 2 and km.layout_ == "generic"
+    assert not hasattr(km, "n_features_in_")  # a list of trajectories, not a table
+    # without resampling the centres keep their DBA start's length: NaN padded
+    lengths = {len(c) for c in centres}
+    assert km.cluster_centers_.shape[1] == max(lengths)
+
+
+def test_centres_without_resampling_are_dba_of_their_members_from_the_medoid():
+    rng = np.random.default_rng(21)
+    X, _ = _groups(rng, (4, 5), d=3)
+    km = DTWKMeans(n_clusters=2, random_state=1, **OFF).fit(X)
+    for k, centre in enumerate(km.cluster_centers_):
+        members = [x for x, c in zip(X, km.labels_) if c == k]
+        expected = dba(members, **OFF)
+        np.testing.assert_allclose(centre[: len(expected)], expected, rtol=1e-12)
+        assert np.isnan(centre[len(expected):]).all()
+
+
+def test_function_returns_inertia_and_iterations_on_request():
+    rng = np.random.default_rng(22)
+    X, _ = _groups(rng, (3, 3))
+    labels, centroids, inertia, n_iter = dtw_kmeans(
+        X, 2, random_state=0, return_inertia=True, return_n_iter=True, **FAST)
+    km = DTWKMeans(n_clusters=2, random_state=0, **FAST).fit(X)
+    np.testing.assert_array_equal(labels, km.labels_)
+    np.testing.assert_array_equal(centroids, km.cluster_centers_)
+    assert inertia == pytest.approx(km.inertia_, rel=1e-12) and n_iter == km.n_iter_
+    assert len(dtw_kmeans(X, 2, random_state=0, **FAST)) == 2
+
+
+def test_a_table_sets_n_features_in_and_fixes_the_width():
+    rng = np.random.default_rng(23)
+    X = np.cumsum(rng.normal(size=(12, 30)), axis=1)
+    km = DTWKMeans(n_clusters=2, random_state=0, **OFF).fit(X)
+    assert km.n_features_in_ == 30 and km.cluster_centers_.shape == (2, 30, 1)
+    with pytest.raises(ValueError, match="X has 20 features, but DTWKMeans is "
+                                         "expecting 30 features"):
+        km.predict(X[:, :20])
+    km.predict(list(X[:, :20]) + [X[0]])  # series of other lengths: a list
+
+
+def test_verbose_shows_a_progress_bar_over_the_rounds(capsys):
+    rng = np.random.default_rng(24)
+    X, _ = _groups(rng, (3, 3))
+    DTWKMeans(n_clusters=2, random_state=0, verbose=True, **FAST).fit(X)
+    err = capsys.readouterr().err
+    assert "DTW k-means" in err and "round" in err
+    DTWKMeans(n_clusters=2, random_state=0, **FAST).fit(X)
+    assert capsys.readouterr().err == ""
+
+
+def test_memory_caches_centroids_and_changes_nothing(tmp_path):
+    rng = np.random.default_rng(25)
+    X, _ = _groups(rng, (3, 4))
+    plain = DTWKMeans(n_clusters=2, random_state=0, **FAST).fit(X)
+    cached = DTWKMeans(n_clusters=2, random_state=0, memory=str(tmp_path), **FAST)
+    np.testing.assert_array_equal(cached.fit(X).cluster_centers_, plain.cluster_centers_)
+    assert any(tmp_path.rglob("*.pkl"))
+    np.testing.assert_array_equal(cached.fit(X).cluster_centers_, plain.cluster_centers_)
+
+
+def test_poses_in_scalar_last_order():
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(26)
+    X, _ = _groups(rng, (3, 3))
+    poses = [np.hstack([x, Rotation.from_rotvec(np.outer(np.linspace(0, 1, len(x)),
+                                                        [0, 0, 0.5 + k // 3])).as_quat()])
+             for k, x in enumerate(X)]
+    km = DTWKMeans(n_clusters=2, metric="qdtw", quaternion_order="xyzw", random_state=0,
+                   **FAST).fit(poses)
+    assert km.layout_ == "pose"
+    np.testing.assert_allclose(np.linalg.norm(km.cluster_centers_[..., 3:], axis=-1), 1.0)
+    with pytest.raises(ValueError, match=r"X has 3 channels \(layout 'position'\)"):
+        km.predict(X)
+
+
+@pytest.mark.parametrize("params, X_size, match", [
+    (dict(n_clusters=5), 4, "n_samples=4 should be >= n_clusters=5"),
+    (dict(n_clusters=2, n_kernels=None), 6, "turn RBF resampling off together"),
+    (dict(n_clusters=2, init=np.zeros((3, 10, 3))), 6,
+     "init holds 3 initial centroids, but n_clusters=2"),
+    (dict(n_clusters=2, init=np.zeros((2, 10, 2))), 6, "init has 2 channels, X has 3"),
+    (dict(n_clusters=2, centroid_init="mean"), 6, "'centroid_init' parameter"),
+    (dict(n_clusters=2, averaging="mean", **OFF), 6,
+     "averaging='mean' without RBF resampling"),
+    (dict(n_clusters=2, window=-1), 6, "window"),
+])
+def test_bad_parameters_of_the_estimator_are_named(params, X_size, match):
+    rng = np.random.default_rng(27)
+    X, _ = _groups(rng, (X_size // 2, X_size - X_size // 2))
+    with pytest.raises(ValueError, match=match):
+        DTWKMeans(**params).fit(X)
+
+
+def test_parameters_are_validated_at_fit_after_set_params():
+    rng = np.random.default_rng(28)
+    X, _ = _groups(rng, (3, 3))
+    km = DTWKMeans(n_clusters=2, **FAST).fit(X)
+    with pytest.raises(ValueError, match="'n_kernels' parameter of DTWKMeans"):
+        km.set_params(n_kernels=-1).fit(X)

@@ -335,3 +335,98 @@ def test_random_sets_give_finite_outputs_independent_of_padding(X, parametrizati
     if X[0].shape[1] == 7:
         for t in hemi.transform(X):
             np.testing.assert_allclose(np.linalg.norm(t[:, 3:], axis=1), 1.0)
+
+
+# -- flat RBF weights for tabular estimators ------------------------------------
+
+
+def test_flatten_gives_the_weights_kernel_by_kernel():
+    X = pose_set(5)
+    W = RBFWeightEncoder(n_kernels=6).fit_transform(X)
+    flat = RBFWeightEncoder(n_kernels=6, flatten=True).fit(X)
+    Wf = flat.transform(X)
+    assert Wf.shape == (3, 6 * 7)
+    for i, x in enumerate(X):  # column k * 7 + c: kernel k, channel c
+        np.testing.assert_array_equal(Wf[i].reshape(6, 7), rbf_encode(x, n_kernels=6))
+    np.testing.assert_array_equal(Wf, W.reshape(3, -1))
+    names = flat.get_feature_names_out()
+    assert names.tolist()[:8] == ["w0_x", "w0_y", "w0_z", "w0_qw", "w0_qx", "w0_qy",
+                                  "w0_qz", "w1_x"]
+    assert len(names) == Wf.shape[1]
+    scalar_last = RBFWeightEncoder(n_kernels=2, flatten=True, quaternion_order="xyzw")
+    xyzw = [t[:, [0, 1, 2, 4, 5, 6, 3]] for t in X]
+    assert scalar_last.fit(xyzw).get_feature_names_out()[3] == "w0_qx"
+    with pytest.raises(ValueError, match="use flatten=True"):
+        RBFWeightEncoder().fit(X).get_feature_names_out()
+
+
+def test_flat_weights_feed_a_scaler_and_a_logistic_regression():
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.model_selection import cross_val_score
+    from sklearn.pipeline import Pipeline
+    from sklearn.preprocessing import StandardScaler
+
+    from skpih.datasets import load_peg_in_hole
+
+    data = load_peg_in_hole()
+    X, y = data.data[:40], data.target[:40]
+    pipe = Pipeline([
+        ("hemisphere", QuaternionHemisphere()),
+        ("weights", RBFWeightEncoder(n_kernels=8, flatten=True)),
+        ("scale", StandardScaler()),
+        ("logistic", LogisticRegression(max_iter=2000)),
+    ])
+    pipe.fit(X, y)
+    assert pipe.named_steps["scale"].n_features_in_ == 8 * 7
+    assert pipe.predict(X).shape == (40,)
+    # the reference: the same columns built by hand, then the same estimators
+    W = np.stack([rbf_encode(t, n_kernels=8).ravel()
+                  for t in QuaternionHemisphere().fit_transform(X)])
+    reference = make_pipeline(StandardScaler(), LogisticRegression(max_iter=2000))
+    np.testing.assert_allclose(pipe.predict_proba(X), reference.fit(W, y).predict_proba(W),
+                               rtol=1e-9, atol=1e-12)
+    scores = cross_val_score(pipe, X, y, cv=2)
+    assert np.isfinite(scores).all()
+
+
+# -- RBFResampler without resampling -------------------------------------------
+
+
+def test_resampler_off_returns_the_validated_trajectories_padded():
+    from skpih._validation import check_trajectories, to_nan_padded
+
+    X = pose_set(6)
+    X[1] = X[1] * [1, 1, 1, -2, -2, -2, -2]  # not unit: the converter's job
+    off = RBFResampler(n_kernels=None, n_waypoints=None, layout="pose")
+    expected = to_nan_padded(check_trajectories(X, layout="pose")[0])
+    np.testing.assert_array_equal(off.fit_transform(X), expected)
+    series = np.random.default_rng(8).normal(size=(4, 25))
+    np.testing.assert_array_equal(
+        RBFResampler(n_kernels=None, n_waypoints=None).fit_transform(series), series)
+    with pytest.raises(ValueError, match="turn RBF resampling off together"):
+        RBFResampler(n_kernels=None).transform(X)
+
+
+def test_parameters_are_validated_at_every_transform():
+    X = pose_set(7)
+    resampler = RBFResampler().fit(X)
+    resampler.set_params(n_kernels=-1)
+    with pytest.raises(ValueError, match="'n_kernels' parameter of RBFResampler"):
+        resampler.transform(X)
+
+
+def test_n_features_in_is_the_width_of_a_table_as_in_the_classifiers():
+    from skpih import DBAPrototypeClassifier
+
+    series = np.random.default_rng(9).normal(size=(6, 40))
+    y = np.repeat([0, 1], 3)
+    for transformer in (RBFResampler(n_waypoints=10), RBFWeightEncoder(n_kernels=5),
+                        QuaternionHemisphere()):
+        transformer.fit(series)
+        classifier = DBAPrototypeClassifier(n_kernels=5, n_waypoints=10, max_iter=2)
+        assert transformer.n_features_in_ == classifier.fit(series, y).n_features_in_ == 40
+        with pytest.raises(ValueError, match="X has 30 features, but .* is expecting 40"):
+            transformer.transform(series[:, :30])
+        transformer.transform([series[0, :30], series[1]])  # a list: any lengths
+        transformer.fit(pose_set(8))  # trajectories: no n_features_in_
+        assert not hasattr(transformer, "n_features_in_")

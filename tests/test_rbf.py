@@ -337,3 +337,25 @@ def test_decode_bad_input():
         rbf_decode(np.ones((5, 7)), layout="position")
     with pytest.raises(TypeError, match="weights must be array-like of numbers"):
         rbf_decode({"w": 1})
+
+
+@settings(max_examples=30, deadline=None)
+@given(n=st.integers(2, 160), extra=st.integers(1, 200), seed=st.integers(0, 10_000))
+def test_more_kernels_than_samples_is_the_minimum_norm_correction(n, extra, seed):
+    """The weights of the cached operator are the closed form of the
+    documented fit: the linear interpolation of the samples at the kernel
+    centres plus the minimum-norm correction that makes the path pass
+    through the samples (LAPACK's gelsy, a solver other than numpy's)."""
+    from scipy.linalg import lstsq
+
+    n_kernels = n + extra
+    traj = np.random.default_rng(seed).normal(size=(n, 2))
+    s = np.linspace(0.0, 1.0, n)
+    basis = referencekernel_matrix(s, n_kernels)
+    centres = np.linspace(0.0, 1.0, n_kernels)
+    prior = np.column_stack([np.interp(centres, s, traj[:, j]) for j in range(2)])
+    correction = lstsq(basis, traj - basis @ prior, lapack_driver="gelsy")[0]
+    w = rbf_encode(traj, n_kernels=n_kernels)
+    scale = np.abs(prior).max() + np.abs(correction).max()
+    np.testing.assert_allclose(w, prior + correction, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(basis @ w, traj, rtol=0, atol=1e-9 * np.abs(traj).max())

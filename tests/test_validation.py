@@ -307,3 +307,190 @@ def test_huge_quaternion_components_are_not_refused_as_large_values():
     p = random_pose(np.random.default_rng(7), 4)
     p[:, 3:] *= 1e300
     check_trajectory(p, layout="pose")
+
+
+# --------------------------------------------------------------------------
+# layout="auto" on 7 channels: a pose only if channels 3-6 are unit quaternions
+# --------------------------------------------------------------------------
+
+from skpih._params import QUATERNION_UNIT_TOL  # noqa: E402
+from skpih.exceptions import AxisOrderWarning, LayoutWarning  # noqa: E402
+
+
+def _unit_poses(seed, lengths=(9, 12, 7)):
+    """Pose trajectories with scipy's random unit quaternions (scalar first)."""
+    rng = np.random.default_rng(seed)
+    return [np.hstack([rng.normal(size=(n, 3)),
+                       Rotation.random(n, random_state=rng).as_quat(scalar_first=True)])
+            for n in lengths]
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1),
+       order=st.sampled_from(["wxyz", "xyzw"]),
+       # a norm error inside the tolerance: float32 storage, 4-decimal rounding
+       wobble=st.sampled_from([0.0, 1e-7, 2e-4, 0.9 * QUATERNION_UNIT_TOL]))
+def test_unit_quaternions_within_the_tolerance_read_as_poses(seed, order, wobble):
+    import warnings
+
+    X = _unit_poses(seed)
+    rng = np.random.default_rng(seed)
+    for t in X:
+        t[:, 3:] *= 1.0 + wobble * rng.choice([-1.0, 1.0], (len(t), 1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no LayoutWarning, no AxisOrderWarning
+        out, layout = check_trajectories(X, quaternion_order=order)
+    assert layout == "pose"
+    for t in out:
+        np.testing.assert_allclose(np.linalg.norm(t[:, 3:], axis=1), 1.0, rtol=1e-15)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), which=st.integers(0, 2),
+       sample=st.integers(0, 6), excess=st.sampled_from([1.1, 2.0, 1e3]))
+def test_a_norm_off_by_more_than_the_tolerance_reads_as_generic_and_is_named(
+        seed, which, sample, excess):
+    X = _unit_poses(seed)
+    scale = 1.0 + excess * QUATERNION_UNIT_TOL * (1 if seed % 2 else -1)
+    X[which][sample, 3:] *= scale
+    norm = np.linalg.norm(X[which][sample, 3:])  # the reference: numpy's norm
+    with pytest.warns(LayoutWarning) as record:
+        out, layout = check_trajectories(X)
+    assert layout == "generic"
+    message = str(record[0].message)
+    assert f"X[{which}] has a quaternion of norm {norm:.6g} at sample {sample}" in message
+    assert "layout='pose'" in message and "layout='generic'" in message
+    for a, b in zip(out, X):  # generic: the numbers as given
+        np.testing.assert_array_equal(a, b)
+
+
+def test_the_first_trajectory_and_sample_off_are_named():
+    X = _unit_poses(0)
+    X[1][4, 3:] *= 3.0
+    X[1][6, 3:] *= 3.0
+    X[2][0, 3:] *= 3.0
+    with pytest.warns(LayoutWarning, match=r"X\[1\] has a quaternion of norm .* at sample 4"):
+        check_trajectories(X)
+    with pytest.warns(LayoutWarning, match=r"^b has a quaternion of norm .* at sample 4"):
+        check_trajectory(X[1], name="b")
+
+
+def test_explicit_layouts_are_obeyed_without_warning():
+    import warnings
+
+    X = _unit_poses(1)
+    X[0][:, 3:] *= 5.0  # not unit
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        poses, layout = check_trajectories(X, layout="pose")
+        generic, other = check_trajectories(X, layout="generic")
+    assert layout == "pose" and other == "generic"
+    np.testing.assert_allclose(np.linalg.norm(poses[0][:, 3:], axis=1), 1.0)
+    np.testing.assert_array_equal(generic[0], X[0])
+    with pytest.warns(LayoutWarning):
+        assert resolve_layout(7, trajectories=X) == "generic"
+    assert resolve_layout(7) == "pose"  # no data to look at: by the count
+
+
+def test_seven_generic_channels_are_not_normalised_by_any_estimator():
+    """The reported misread: seven generic channels read as a pose had their
+    quaternion columns normalised; now every public function reads them as
+    given (through the one converter), with the warning."""
+    from skpih import DTWKMeans, RBFResampler, dba, mean_trajectory
+    from skpih.metrics import cdist_dtw, dtw_per_axis
+
+    rng = np.random.default_rng(2)
+    X = [rng.normal(size=(30, 7)) for _ in range(4)]
+    calls = {
+        "mean_trajectory": lambda: mean_trajectory(X, n_kernels=30, n_waypoints=30),
+        "dba": lambda: dba(X, n_kernels=None, n_waypoints=None),
+        "RBFResampler": lambda: RBFResampler(n_kernels=30, n_waypoints=30).fit_transform(X),
+        "dtw_per_axis": lambda: dtw_per_axis(X[0], X[1]),
+        "cdist_dtw": lambda: cdist_dtw(X, metric="dtw_per_axis"),
+        "DTWKMeans": lambda: DTWKMeans(n_clusters=2, n_kernels=None,
+                                       n_waypoints=None).fit(X),
+    }
+    for name, call in calls.items():
+        with pytest.warns(LayoutWarning):
+            call()
+    # generic: per-axis DTW sums all seven channels (a pose would use x, y, z)
+    with pytest.warns(LayoutWarning):
+        per_axis = dtw_per_axis(X[0], X[1])
+    assert per_axis == pytest.approx(dtw_per_axis(X[0], X[1], layout="generic"))
+    # the mean of identical lengths without resampling is numpy's mean
+    with pytest.warns(LayoutWarning):
+        mean = mean_trajectory(X, n_kernels=None, n_waypoints=None)
+    np.testing.assert_allclose(mean, np.mean(X, axis=0), rtol=1e-15)
+
+
+def test_embedded_and_round_tripped_data_read_as_poses(tmp_path):
+    import warnings
+
+    from skpih.datasets import (
+        load_peg_in_hole,
+        load_trajectory_directory,
+        save_trajectory_directory,
+    )
+
+    data = load_peg_in_hole()
+    save_trajectory_directory(tmp_path / "db", data.data[:12], data.target[:12])
+    back = load_trajectory_directory(tmp_path / "db")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert check_trajectories(data.data)[1] == "pose"
+        assert check_trajectories(back.data)[1] == "pose"
+        assert check_trajectories(
+            [to_user_order(t, "xyzw") for t in data.data[:5]], quaternion_order="xyzw"
+        )[1] == "pose"
+
+
+# --------------------------------------------------------------------------
+# aeon's (n_cases, n_channels, n_timepoints) layout
+# --------------------------------------------------------------------------
+
+
+def test_a_3d_array_with_fewer_time_steps_than_channels_warns_with_both_readings():
+    X = np.random.default_rng(3).normal(size=(20, 3, 100))
+    with pytest.warns(AxisOrderWarning) as record:
+        out, layout = check_trajectories(X)
+    message = str(record[0].message)
+    assert "20 trajectories of 3 samples and 100 channels" in message
+    assert "20 trajectories of 100 samples and 3 channels" in message
+    assert "X.transpose(0, 2, 1)" in message
+    assert [t.shape for t in out] == [(3, 100)] * 20  # read as said, not changed
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fixed, _ = check_trajectories(X.transpose(0, 2, 1))
+    assert [t.shape for t in fixed] == [(100, 3)] * 20
+
+
+def test_a_list_of_equally_shaped_arrays_in_aeon_layout_warns():
+    X = list(np.random.default_rng(4).normal(size=(5, 2, 40)))
+    with pytest.warns(AxisOrderWarning, match=r"\[x\.T for x in X\]"):
+        check_trajectories(X)
+
+
+def test_no_axis_warning_for_poses_long_series_or_lists_of_several_lengths():
+    import warnings
+
+    rng = np.random.default_rng(5)
+    poses = np.stack(_unit_poses(6, lengths=(4, 4, 4)))  # 4 samples < 7 channels
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert check_trajectories(poses)[1] == "pose"
+        check_trajectories(rng.normal(size=(3, 10, 10)))  # as many steps as channels
+        check_trajectories([rng.normal(size=(2, 5)), rng.normal(size=(3, 5))])
+        check_trajectories(rng.normal(size=(4, 3)))  # 2-D: univariate series
+
+
+def test_estimators_warn_about_aeon_layout_through_the_converter():
+    from skpih import DBAPrototypeClassifier, DTWKMeans
+
+    X = np.random.default_rng(7).normal(size=(12, 3, 100))
+    y = np.repeat([0, 1], 6)
+    with pytest.warns(AxisOrderWarning):
+        DBAPrototypeClassifier(n_kernels=3, n_waypoints=3, max_iter=2).fit(X, y)
+    with pytest.warns(AxisOrderWarning):
+        DTWKMeans(n_clusters=2, n_kernels=3, n_waypoints=3, max_iter=2).fit(X)

@@ -35,12 +35,16 @@ def from_dataframe(
         Position columns (three for poses; any number without quaternions).
     quaternion_cols : sequence of 4 str or None, default=("qw", "qx", "qy", "qz")
         Quaternion columns, scalar first; ``None`` for position-only data.
+        A ``df`` that has none of these columns is read as position-only
+        data too (layout ``"position"`` for three position columns); one
+        that has only some of them is an error.
 
     Returns
     -------
     X : list of ndarray of shape (n_samples_i, n_channels)
         7 channels (``x, y, z, qw, qx, qy, qz``; unit, sign-continuous
-        quaternions) or the position columns only.
+        quaternions) or the position columns only (3 channels: layout
+        ``"position"``).
     y : ndarray of shape (n_trajectories,)
         One label per trajectory.
 
@@ -61,6 +65,9 @@ def from_dataframe(
     channels = list(position_cols)
     if quaternion_cols is not None:
         quaternion_cols = check_names(quaternion_cols, "quaternion_cols")
+        if not any(name in df.columns for name in quaternion_cols):
+            quaternion_cols = None  # position-only data
+    if quaternion_cols is not None:
         if len(quaternion_cols) != 4 or len(position_cols) != 3:
             raise ValueError(
                 "a pose needs 3 position_cols and 4 quaternion_cols, got "
@@ -80,7 +87,8 @@ def from_dataframe(
         if df[name].isna().any():
             row = df.index[df[name].isna().to_numpy()][0]
             raise ValueError(f"df column {name!r} has a missing value at row {row!r}.")
-    layout = "pose" if quaternion_cols is not None else "auto"
+    layout = ("pose" if quaternion_cols is not None
+              else "position" if len(position_cols) == 3 else "generic")
     X, y = [], []
     for key, group in df.groupby(id_col, sort=False):
         what = f"trajectory {id_col}={key!r}"

@@ -59,8 +59,6 @@ from .._validation import QUATERNION_ORDERS, check_trajectory, to_user_order
 from ._manifest import (
     FRAME_COLUMNS,
     MANIFEST,
-    POSITION_COLUMNS,
-    QUATERNION_COLUMNS,
     TRAJECTORY_COLUMNS,
     check_path,
     read_manifest,
@@ -74,6 +72,7 @@ from ._rosbag import read_bag_entry
 __all__ = ["load_trajectory_directory"]
 
 _UNLISTED = ("raise", "warn", "ignore")
+_LAYOUTS = ("auto", "pose", "position")
 # what numpy and zipfile raise for corrupted files (numpy's header parser
 # falls back to tokenize, which raises TokenError on a damaged header)
 _ARRAY_ERRORS = (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError,
@@ -83,13 +82,15 @@ _NPY_MAGIC = b"\x93NUMPY"
 _ZIP_MAGIC = b"PK"
 
 
-def read_csv_trajectory(path, columns, where):
+def read_csv_trajectory(path, columns, where, layout=None):
     """Time stamps and poses (or positions) of a CSV trajectory file
-    (columns by name): without any quaternion column, positions."""
+    (columns by name): without any quaternion column, or with
+    ``layout="position"``, positions; ``layout="pose"`` needs quaternions."""
     names = [columns.get(name, name) for name in TRAJECTORY_COLUMNS]
     header = read_header(path, where)
-    if header is not None and not any(name in header for name in names[4:]):
-        names = names[:4]  # position only: x, y, z
+    if layout == "position" or (layout is None and header is not None
+                                and not any(name in header for name in names[4:])):
+        names = names[:4]  # position only: t, x, y, z
     t, pose = read_number_table(path, names, where, widths=(1, len(names) - 1))
     return t[:, 0], pose, "line", 2
 
@@ -231,7 +232,7 @@ def check_columns(columns):
 
 
 def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
-                              unlisted="raise"):
+                              unlisted="raise", layout="auto"):
     """Load a recorded trajectory database from a directory.
 
     The format is described in the module documentation: a ``manifest.csv``
@@ -264,6 +265,13 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         (or its subdirectories) that the manifest does not list - a sign of
         a missing manifest row. Use ``"ignore"`` if the directory also holds
         other data (e.g. force recordings).
+    layout : {"auto", "pose", "position"}, default="auto"
+        ``"auto"``: poses, or positions for files without any quaternion
+        column (CSV) or array (``.npy`` of 3 or 4 columns, ``.npz`` with
+        ``position``); all files of the directory must agree. ``"pose"``:
+        every file must hold poses (a file without quaternions is an error).
+        ``"position"``: positions only, the quaternions of pose files are
+        not read.
 
     Returns
     -------
@@ -308,6 +316,9 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         )
     if unlisted not in _UNLISTED:
         raise ValueError(f"unlisted must be one of {_UNLISTED}, got {unlisted!r}.")
+    if layout not in _LAYOUTS:
+        raise ValueError(f"layout must be one of {_LAYOUTS}, got {layout!r}.")
+    wanted = None if layout == "auto" else layout
     if not root.is_dir():
         raise FileNotFoundError(f"path {str(root)!r} is not an existing directory.")
     manifest_where = f"manifest {str(root / MANIFEST)!r}"
@@ -331,7 +342,7 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
                 raise ValueError(message)
             warnings.warn(message, UserWarning, stacklevel=2)
     data, target_labels, times, rows, errors, error_files = [], [], [], [], {}, {}
-    layout, first_file = None, None
+    first_file = None
     for entry, (target, suffix, selection) in zip(entries, targets):
         file, label, kind = entry.file, entry.label, entry.kind
         where = f"trajectory file {file!r} in {str(root)!r}"
@@ -339,7 +350,8 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
             t, pose = read_bag_entry(target, **selection)
         else:
             if suffix == "csv":
-                t, pose, unit, first = read_csv_trajectory(target, columns, where)
+                t, pose, unit, first = read_csv_trajectory(target, columns, where,
+                                                           wanted)
             elif suffix == "npy":
                 t, pose, unit, first = read_npy_trajectory(target, where)
             else:
@@ -347,7 +359,14 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
             if t is not None:
                 check_times(t, unit, first, where)
         this = "pose" if pose.shape[1] == 7 else "position"
-        if layout is None:
+        if wanted == "position" and this == "pose":
+            pose, this = np.ascontiguousarray(pose[:, :3]), "position"
+        elif wanted == "pose" and this == "position":
+            raise ValueError(
+                f"{where}: holds positions (no quaternion columns), but "
+                "layout='pose' was asked for."
+            )
+        if first_file is None:
             layout, first_file = this, file
         elif this != layout:
             raise ValueError(
