@@ -238,3 +238,114 @@ def test_an_array_header_declaring_more_data_than_the_file_holds_is_refused(
     with pytest.raises(ValueError, match="header declares shape \\(3000000000000, 8\\)"):
         load_trajectory_directory(root)
     np.testing.assert_array_equal(np.load(io.BytesIO(_npy_bytes(values))), values)
+
+
+def test_a_damaged_array_header_is_a_value_error_naming_the_file(tmp_path):
+    """numpy's header parser falls back to tokenize on a header that is not
+    a literal; a NUL byte in it made tokenize's own error escape."""
+    data = bytearray(_npy_bytes(np.array(ROWS)))
+    data[data.index(b"}")] = 0
+    root = _directory(tmp_path / "db", {"f.npy": bytes(data)})
+    with pytest.raises(ValueError, match="'f.npy' .* cannot read the .npy file"):
+        load_trajectory_directory(root)
+
+
+# ------------------------------------------- positions only, manifest columns
+POSITIONS = [[0.0, 0.4, 0.0, 0.2], [0.01, 0.41, -1e-3, 0.2], [0.02, 0.42, 0.0, 0.25]]
+
+
+def test_files_without_quaternion_columns_are_positions(tmp_path):
+    import warnings
+
+    from skpih._validation import check_trajectories
+
+    values = np.array(POSITIONS)
+    archive = io.BytesIO()
+    np.savez(archive, t=values[:, 0], position=values[:, 1:])
+    root = _directory(tmp_path / "db", {
+        "a.csv": _csv_text([r + [9.0] for r in POSITIONS], header="t,x,y,z,force"),
+        "b.npy": _npy_bytes(values),
+        "c.npy": _npy_bytes(np.ascontiguousarray(values[:, 1:])),
+        "d.npz": archive.getvalue(),
+    })
+    back = load_trajectory_directory(root)
+    assert back.layout == "position" and "Positions x, y, z" in back.DESCR
+    for i, trajectory in enumerate(back.data):
+        np.testing.assert_array_equal(trajectory, values[:, 1:])
+    assert back.times[2] is None
+    np.testing.assert_array_equal(back.times[0], values[:, 0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert check_trajectories(back.data)[1] == "position"
+    with pytest.raises(ValueError, match=r"'a.csv' .* missing column\(s\) 'qw'"):
+        load_trajectory_directory(root, layout="pose")
+    (root / "manifest.csv").write_text("file,label,kind\nb.npy,A,correction\n")
+    with pytest.raises(ValueError, match="'b.npy' .* holds positions .* layout='pose'"):
+        load_trajectory_directory(root, layout="pose", unlisted="ignore")
+
+
+def test_poses_and_positions_do_not_mix_unless_positions_are_asked_for(tmp_path):
+    root = _directory(tmp_path / "db", {
+        "a.csv": _csv_text(),
+        "b.csv": _csv_text(POSITIONS, header="t,x,y,z"),
+    })
+    with pytest.raises(ValueError, match=r"'b.csv' \(line 3\) holds positions .* "
+                                         r"but 'a.csv' holds poses"):
+        load_trajectory_directory(root)
+    back = load_trajectory_directory(root, layout="position")
+    np.testing.assert_array_equal(back.data[0], np.array(ROWS)[:, 1:4])
+    np.testing.assert_array_equal(back.data[1], np.array(POSITIONS)[:, 1:])
+
+
+def test_some_quaternion_columns_are_a_missing_column(tmp_path):
+    root = _directory(tmp_path / "db", {"a.csv": _csv_text(
+        [r + [1.0] for r in POSITIONS], header="t,x,y,z,qw")})
+    with pytest.raises(ValueError, match="missing column\\(s\\) 'qx', 'qy', 'qz'"):
+        load_trajectory_directory(root)
+
+
+def test_extra_manifest_columns_are_kept_in_the_frame(tmp_path):
+    files = {"a.csv": _csv_text(), "b.csv": _csv_text(ROWS[:2]), "e.csv": _csv_text()}
+    manifest = ("file,split,label,operator,kind\n"
+                "a.csv,train,A, ana ,correction\n"
+                "b.csv,test,B,,correction\n"
+                "e.csv,train,A,ana,error\n")
+    back = load_trajectory_directory(_directory(tmp_path / "db", files, manifest))
+    assert back.frame.columns.tolist() == ["file", "label", "n_samples", "duration_s",
+                                           "split", "operator"]
+    assert back.frame["split"].tolist() == ["train", "test"]
+    assert back.frame["operator"].tolist() == ["ana", ""]
+    clash = "file,label,kind,n_samples\na.csv,A,correction,3\n"
+    with pytest.raises(ValueError, match=r"column\(s\) \['n_samples'\] clash"):
+        load_trajectory_directory(_directory(tmp_path / "db2", {"a.csv": _csv_text()},
+                                             clash))
+
+
+def test_save_and_load_positions_round_trip_exactly(tmp_path):
+    from skpih.datasets import save_trajectory_directory
+
+    rng = np.random.default_rng(4)
+    X = [rng.normal(size=(n, 3)) * 10.0 ** rng.uniform(-6, 3) for n in (5, 1, 9)]
+    for file_format in ("csv", "npy", "npz"):
+        root = tmp_path / file_format
+        save_trajectory_directory(root, X, ["a", "b", "a"], format=file_format,
+                                  error_trajectories={"b": X[0]})
+        back = load_trajectory_directory(root)
+        assert back.layout == "position"
+        for a, b in zip(back.data, X):
+            np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(back.error_trajectories["b"], X[0])
+
+
+def test_from_dataframe_without_quaternion_columns_reads_positions():
+    import pandas as pd
+
+    from skpih.datasets import from_dataframe
+
+    df = pd.DataFrame({"id": [1, 1, 2], "label": ["a", "a", "b"], "t": [0.0, 1.0, 0.0],
+                       "x": [0.0, 1.0, 2.0], "y": [0.0] * 3, "z": [1.0] * 3})
+    X, y = from_dataframe(df)  # the default quaternion columns are absent
+    assert [t.shape for t in X] == [(2, 3), (1, 3)] and y.tolist() == ["a", "b"]
+    np.testing.assert_array_equal(X[0], df[["x", "y", "z"]].to_numpy()[:2])
+    with pytest.raises(ValueError, match=r"df has no column\(s\) \['qx', 'qy', 'qz'\]"):
+        from_dataframe(df.assign(qw=1.0))

@@ -709,3 +709,98 @@ def test_msg_files_are_declared_package_data():
     extras = config["project"]["optional-dependencies"]
     assert any(req.startswith("rosbags") for req in extras["ros"])
     assert any(req.startswith("rosbags") for req in extras["test"])
+
+
+# --------------------------------------------------------------------------
+# a manifest that lists bags
+
+
+def _bag_manifest(root, rows, extra=()):
+    header = ["file", "label", "kind", "topic", "frame_id", "child_frame_id",
+              "start", "end", *extra]
+    lines = [",".join(header)] + [",".join(map(str, row)) for row in rows]
+    (root / "manifest.csv").write_text("\n".join(lines) + "\n")
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_a_manifest_listing_bags_reads_what_the_csv_path_reads(tmp_path, rng, fmt):
+    tool, camera = random_poses(rng, 30), random_poses(rng, 30)
+    demo = random_poses(rng, 60)
+    root = tmp_path / "db"
+    root.mkdir()
+    tf_bag(root, fmt, tool, camera)
+    tf_name = bag_path(root, fmt).name
+    store = typestore(ros_version(fmt))
+    msgs = [(ns, pose_stamped(store, ns, row, seq=k))
+            for k, (ns, row) in enumerate(zip(stamps(60), demo))]
+    write_bag(bag_path(root, fmt, "recording"), fmt,
+              [("/pose", "geometry_msgs/msg/PoseStamped", msgs)])
+    rec_name = bag_path(root, fmt, "recording").name
+    save_trajectory_directory(tmp_path / "csv", [camera], ["C"])
+    (root / "csv_demo.csv").write_bytes((tmp_path / "csv" / "correction_0000.csv")
+                                        .read_bytes())
+    _bag_manifest(root, [
+        (tf_name, "A", "correction", "/tf", "", "tool", "", "", "ana"),
+        (tf_name, "B", "correction", "/tf", "world", "camera", "", "", "ben"),
+        (rec_name, "D", "correction", "/pose", "", "", "", "0.295", "ana"),
+        (rec_name, "D", "correction", "/pose", "", "", "0.3", "", "ana"),
+        (rec_name, "D", "error", "/pose", "", "", "0.1", "0.2", ""),
+        ("csv_demo.csv", "C", "correction", "", "", "", "", "", "ben"),
+    ], extra=("operator",))
+    back = load_trajectory_directory(root)
+    reference = via_csv(tmp_path, [tool, camera, demo[:30], demo[30:], camera])
+    assert back.target.tolist() == ["A", "B", "D", "D", "C"]
+    for i in range(5):
+        np.testing.assert_array_equal(back.data[i], reference.data[i])
+    all_times = np.array(stamps(60)) / 1e9
+    np.testing.assert_array_equal(back.times[2], all_times[:30])
+    np.testing.assert_array_equal(back.times[3], all_times[30:])
+    np.testing.assert_array_equal(back.error_trajectories["D"],
+                                  via_csv(tmp_path, [demo[10:21]]).data[0])
+    assert back.frame["operator"].tolist() == ["ana", "ben", "ana", "ana", "ben"]
+    assert back.frame["topic"].tolist()[:2] == ["/tf", "/tf"]
+    assert back.frame["n_samples"].tolist() == [30, 30, 30, 30, 30]
+
+
+def test_bag_rows_are_checked_before_any_read(tmp_path, rng):
+    root = tmp_path / "db"
+    root.mkdir()
+    tf_bag(root, "ros1", random_poses(rng, 5), random_poses(rng, 5))
+    name = bag_path(root, "ros1").name
+    (root / "a.csv").write_text("t,x,y,z\n0.0,1.0,2.0,3.0\n")
+    (root / "empty").mkdir()
+    cases = [
+        ([(name, "A", "correction", "", "", "tool", "", "")],
+         "is a ROS bag, so the row needs a 'topic'"),
+        ([("a.csv", "A", "correction", "/tf", "", "", "", "")],
+         "'a.csv' is not a ROS bag, but the row has topic='/tf'"),
+        ([(name, "A", "correction", "/tf", "", "tool", "soon", "")],
+         "column 'start': cannot parse 'soon' as a time in seconds"),
+        ([(name, "A", "correction", "/tf", "", "tool", "", ""),
+          (name, "B", "correction", "/tf", "", "tool", "", "")],
+         r"is listed twice \(lines 2 and 3\)"),
+        ([("empty", "A", "correction", "/tf", "", "", "", "")],
+         "is a directory without metadata.yaml"),
+    ]
+    for rows, match in cases:
+        _bag_manifest(root, rows)
+        with pytest.raises(ValueError, match=match):
+            load_trajectory_directory(root)
+    _bag_manifest(root, [(name, "A", "correction", "/tf", "", "gripper", "", "")])
+    with pytest.raises(ValueError, match="no message matches child_frame_id='gripper'") as info:
+        load_trajectory_directory(root, unlisted="ignore")
+    assert name in str(info.value)
+
+
+def test_bag_poses_and_position_files_do_not_mix(tmp_path, rng):
+    root = tmp_path / "db"
+    root.mkdir()
+    tf_bag(root, "ros1", random_poses(rng, 5), random_poses(rng, 5))
+    name = bag_path(root, "ros1").name
+    (root / "a.csv").write_text("t,x,y,z\n0.0,1.0,2.0,3.0\n")
+    _bag_manifest(root, [(name, "A", "correction", "/tf", "", "tool", "", ""),
+                         ("a.csv", "B", "correction", "", "", "", "", "")])
+    with pytest.raises(ValueError, match="'a.csv' .* holds positions .* holds poses"):
+        load_trajectory_directory(root)
+    positions = load_trajectory_directory(root, layout="position")
+    assert positions.layout == "position" and positions.data[0].shape == (5, 3)
