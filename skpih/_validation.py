@@ -671,6 +671,11 @@ def check_trajectories(
                 for i, arr in enumerate(arrays)]
     resolved = resolve_layout(n_channels, layout,
                               None if weights else stripped, name)
+    out = [
+        _finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
+        for i, arr in enumerate(stripped)
+    ]
+    # valid data only (an error comes first): warn about aeon's axis order
     if resolved != "pose" and check_axes and not weights:
         if isinstance(X, np.ndarray) and X.ndim == 3:
             if X.shape[1] < X.shape[2]:
@@ -678,10 +683,6 @@ def check_trajectories(
         elif len({arr.shape for arr in arrays}) == 1 and \
                 arrays[0].shape[0] < n_channels:
             _check_axis_order((len(arrays),) + arrays[0].shape, name, False)
-    out = [
-        _finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
-        for i, arr in enumerate(stripped)
-    ]
     return out, resolved
 
 
