@@ -11,7 +11,6 @@ from sklearn.utils.estimator_checks import parametrize_with_checks
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
     from tslearn.clustering import TimeSeriesKMeans
-    from tslearn.metrics import cdist_dtw as tslearn_cdist_dtw
     from tslearn.metrics import dtw as tslearn_dtw
     from tslearn.utils import to_time_series_dataset
 

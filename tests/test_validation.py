@@ -1,5 +1,7 @@
 """The one input converter: accepted forms, internal form, and its errors."""
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -17,6 +19,7 @@ from skpih._validation import (
 )
 
 from _data import random_pose  # tests/ is on sys.path
+from skpih.exceptions import AxisOrderWarning, LayoutWarning
 
 
 def test_list_of_variable_lengths_is_returned_as_float64_c_contiguous():
@@ -126,8 +129,11 @@ def test_scalar_last_order_is_converted_and_back():
 def test_padding_round_trip(lengths, d, seed):
     rng = np.random.default_rng(seed)
     X = [rng.normal(size=(n, d)) for n in lengths]
-    from_list, _ = check_trajectories(X)
-    from_padded, _ = check_trajectories(to_nan_padded(X))
+    layout = "pose" if d == 7 else "auto"  # random quaternions: poses when declared
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AxisOrderWarning)  # short series
+        from_list, _ = check_trajectories(X, layout=layout)
+        from_padded, _ = check_trajectories(to_nan_padded(X), layout=layout)
     assert len(from_list) == len(from_padded) == len(X)
     for a, b in zip(from_list, from_padded):
         np.testing.assert_array_equal(a, b)
@@ -314,7 +320,6 @@ def test_huge_quaternion_components_are_not_refused_as_large_values():
 # --------------------------------------------------------------------------
 
 from skpih._params import QUATERNION_UNIT_TOL  # noqa: E402
-from skpih.exceptions import AxisOrderWarning, LayoutWarning  # noqa: E402
 
 
 def _unit_poses(seed, lengths=(9, 12, 7)):
@@ -331,8 +336,6 @@ def _unit_poses(seed, lengths=(9, 12, 7)):
        # a norm error inside the tolerance: float32 storage, 4-decimal rounding
        wobble=st.sampled_from([0.0, 1e-7, 2e-4, 0.9 * QUATERNION_UNIT_TOL]))
 def test_unit_quaternions_within_the_tolerance_read_as_poses(seed, order, wobble):
-    import warnings
-
     X = _unit_poses(seed)
     rng = np.random.default_rng(seed)
     for t in X:
@@ -376,8 +379,6 @@ def test_the_first_trajectory_and_sample_off_are_named():
 
 
 def test_explicit_layouts_are_obeyed_without_warning():
-    import warnings
-
     X = _unit_poses(1)
     X[0][:, 3:] *= 5.0  # not unit
     with warnings.catch_warnings():
@@ -424,8 +425,6 @@ def test_seven_generic_channels_are_not_normalised_by_any_estimator():
 
 
 def test_embedded_and_round_tripped_data_read_as_poses(tmp_path):
-    import warnings
-
     from skpih.datasets import (
         load_peg_in_hole,
         load_trajectory_directory,
@@ -458,8 +457,6 @@ def test_a_3d_array_with_fewer_time_steps_than_channels_warns_with_both_readings
     assert "20 trajectories of 100 samples and 3 channels" in message
     assert "X.transpose(0, 2, 1)" in message
     assert [t.shape for t in out] == [(3, 100)] * 20  # read as said, not changed
-    import warnings
-
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         fixed, _ = check_trajectories(X.transpose(0, 2, 1))
@@ -473,8 +470,6 @@ def test_a_list_of_equally_shaped_arrays_in_aeon_layout_warns():
 
 
 def test_no_axis_warning_for_poses_long_series_or_lists_of_several_lengths():
-    import warnings
-
     rng = np.random.default_rng(5)
     poses = np.stack(_unit_poses(6, lengths=(4, 4, 4)))  # 4 samples < 7 channels
     with warnings.catch_warnings():
