@@ -26,13 +26,38 @@ Accepted inputs for a set of trajectories:
   with NaN (tslearn's convention);
 * a 2-D array ``(n_trajectories, n_samples)``: a set of univariate series,
   possibly NaN padded at the end.
+
+Layout resolution (``layout="auto"``): 3 channels are a position; 7 channels
+are a pose only when channels 3 to 6 are unit quaternions within
+``QUATERNION_UNIT_TOL`` (1e-3) at every sample of every trajectory, otherwise
+generic channels, with a :class:`~skpih.exceptions.LayoutWarning` naming the
+first trajectory and sample whose norm is off; any other count is generic.
+A 3-D array (or a list of equally shaped 2-D arrays) with fewer time steps
+than channels, unless it reads as poses, raises an
+:class:`~skpih.exceptions.AxisOrderWarning`: it may be in aeon's
+``(n_cases, n_channels, n_timepoints)`` layout.
 """
 
 import numpy as np
 from scipy.sparse import issparse
 
 from ._arguments import check_n_jobs, check_window, validate_window  # noqa: F401
-from ._params import LAYOUTS, QUATERNION_NORM_EPS, QUATERNION_ORDERS
+from ._layouts import (  # noqa: F401  (re-exported)
+    POSITION,
+    QUATERNION,
+    resolve_named_layout,
+    check_axis_order,
+    first_non_unit_quaternion,
+    quaternion_norms,
+    resolve_layout,
+    table_width,
+)
+from ._params import (  # noqa: F401  (re-exported)
+    LAYOUTS,
+    QUATERNION_NORM_EPS,
+    QUATERNION_ORDERS,
+    QUATERNION_UNIT_TOL,
+)
 
 __all__ = [
     "LAYOUTS",
@@ -43,6 +68,8 @@ __all__ = [
     "check_trajectories",
     "check_trajectory",
     "resolve_layout",
+    "table_width",
+    "QUATERNION_UNIT_TOL",
     "to_internal_order",
     "to_user_order",
     "to_nan_padded",
@@ -55,10 +82,6 @@ __all__ = [
     "unwrap_array_like",
 ]
 
-#: Channels of the position in a pose or position trajectory.
-POSITION = slice(0, 3)
-#: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
-QUATERNION = slice(3, 7)
 
 #: Largest absolute value accepted in a position or generic channel: the
 #: squared differences that the distances sum along an alignment stay far
@@ -66,50 +89,8 @@ QUATERNION = slice(3, 7)
 #: in memory. Quaternion channels are exempt: they are normalised.
 MAX_ABS_VALUE = 1e100
 
-# magnitudes whose squares neither overflow nor underflow in a 4-norm
-_DIRECT_NORM_RANGE = (1e-150, 1e150)
 # rows per block of the quaternion normalisation (bounds its temporaries)
 _ROWS_PER_BLOCK = 1 << 16
-
-
-def resolve_layout(n_channels, layout="auto"):
-    """Return the channel layout of trajectories with ``n_channels`` channels.
-
-    Parameters
-    ----------
-    n_channels : int
-        Number of channels of the trajectories.
-    layout : {"auto", "pose", "position", "generic"}, default="auto"
-        ``"auto"`` reads 7 channels as a pose (position + unit quaternion),
-        3 channels as a position and anything else as generic Euclidean
-        channels. ``"generic"`` forces generic channels whatever their count
-        (use it for 7 channels that are not a pose).
-
-    Returns
-    -------
-    layout : {"pose", "position", "generic"}
-        The resolved layout.
-
-    Examples
-    --------
-    >>> resolve_layout(7)
-    'pose'
-    >>> resolve_layout(7, layout="generic")
-    'generic'
-    """
-    if layout not in LAYOUTS:
-        raise ValueError(
-            f"layout must be one of {LAYOUTS}, got {layout!r}."
-        )
-    if layout == "auto":
-        return {7: "pose", 3: "position"}.get(int(n_channels), "generic")
-    expected = {"pose": 7, "position": 3}.get(layout)
-    if expected is not None and n_channels != expected:
-        raise ValueError(
-            f"layout={layout!r} needs {expected} channels, the data have "
-            f"{n_channels}."
-        )
-    return layout
 
 
 def _check_quaternion_order(quaternion_order):
@@ -273,27 +254,6 @@ def _strip_end_padding(arr, what):
     return np.ascontiguousarray(arr[:end])
 
 
-def quaternion_norms(q):
-    """Euclidean norms of the rows of ``q``, without overflow or underflow.
-
-    Rows whose largest magnitude lies outside ``[1e-150, 1e150]`` are divided
-    by it before squaring (so ``1e300 * q`` has the norm ``1e300 * |q|``);
-    the others are computed directly, bit-identical to ``np.linalg.norm``.
-    """
-    scale = np.abs(q).max(axis=1)
-    low, high = _DIRECT_NORM_RANGE
-    plain = (scale >= low) & (scale <= high)
-    if plain.all():
-        return np.linalg.norm(q, axis=1)
-    norms = np.zeros(q.shape[0])
-    norms[plain] = np.linalg.norm(q[plain], axis=1)
-    scaled = ~plain & (scale > 0)
-    if scaled.any():
-        s = scale[scaled]
-        norms[scaled] = s * np.linalg.norm(q[scaled] / s[:, None], axis=1)
-    return norms
-
-
 def _normalise_quaternions(traj, what):
     """Normalise the quaternion channels of ``traj`` in place and make their
     signs continuous; ``traj`` must be an array the caller owns.
@@ -361,6 +321,8 @@ def check_trajectories(
     name="X",
     min_trajectories=1,
     max_abs=MAX_ABS_VALUE,
+    weights=False,
+    check_axes=True,
 ):
     """Validate a set of trajectories and convert it to the internal form.
 
@@ -372,7 +334,10 @@ def check_trajectories(
         The trajectories. 3-D and 2-D arrays may be padded at the end of the
         time axis with NaN; a 2-D array is a set of univariate series.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout, see :func:`resolve_layout`.
+        Channel layout, see :func:`resolve_layout`: ``"auto"`` reads 7
+        channels as a pose only if channels 3 to 6 are unit quaternions
+        (within ``QUATERNION_UNIT_TOL``) at every sample of every
+        trajectory.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of pose data: scalar first
         (default) or scalar last (scipy's order).
@@ -385,6 +350,14 @@ def check_trajectories(
         (positions, generic channels; not pose quaternions). ``None``
         accepts any finite value, for callers that compute no distance
         (such as writers of the data).
+    weights : bool, default=False
+        The data are RBF weights (one row per kernel), whose quaternion
+        weights are not unit by nature: ``"auto"`` then reads 7 channels as
+        a pose by their count alone, and no axis-order warning is given.
+    check_axes : bool, default=True
+        Warn (:class:`~skpih.exceptions.AxisOrderWarning`) about a 3-D
+        array with fewer time steps than channels; ``False`` for callers
+        that re-read data already checked.
 
     Returns
     -------
@@ -403,6 +376,16 @@ def check_trajectories(
         magnitude. The message names the trajectory index.
     TypeError
         If the data are not numeric.
+
+    Warns
+    -----
+    LayoutWarning
+        With ``layout="auto"``, 7 channels whose channels 3 to 6 are not unit
+        quaternions at some sample (read as generic channels).
+    AxisOrderWarning
+        A 3-D array (or a list of equally shaped 2-D arrays) with fewer time
+        steps than channels, unless read as poses: it may be in aeon's
+        ``(n_cases, n_channels, n_timepoints)`` layout.
 
     Examples
     --------
@@ -493,17 +476,27 @@ def check_trajectories(
                 f"{name}[{i}] has {arr.shape[1]} channels, but {name}[0] has "
                 f"{n_channels}: all trajectories need the same channel count."
             )
-    resolved = resolve_layout(n_channels, layout)
+    stripped = [_strip_end_padding(arr, f"{name}[{i}]")
+                for i, arr in enumerate(arrays)]
+    resolved = resolve_layout(n_channels, layout,
+                              None if weights else stripped, name)
     out = [
-        _finish(_strip_end_padding(arr, f"{name}[{i}]"), resolved,
-                quaternion_order, f"{name}[{i}]", max_abs)
-        for i, arr in enumerate(arrays)
+        _finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
+        for i, arr in enumerate(stripped)
     ]
+    # valid data only (an error comes first): warn about aeon's axis order
+    if resolved != "pose" and check_axes and not weights:
+        if isinstance(X, np.ndarray) and X.ndim == 3:
+            if X.shape[1] < X.shape[2]:
+                check_axis_order(X.shape, name, True)
+        elif len({arr.shape for arr in arrays}) == 1 and \
+                arrays[0].shape[0] < n_channels:
+            check_axis_order((len(arrays),) + arrays[0].shape, name, False)
     return out, resolved
 
 
 def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
-                     copy=True, max_abs=MAX_ABS_VALUE):
+                     copy=True, max_abs=MAX_ABS_VALUE, weights=False):
     """Validate one trajectory and convert it to the internal form.
 
     Parameters
@@ -523,6 +516,9 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
         copy; for arrays the caller owns and does not need again.
     max_abs : float or None, default=MAX_ABS_VALUE
         As in :func:`check_trajectories`.
+    weights : bool, default=False
+        As in :func:`check_trajectories` (RBF weights: ``"auto"`` by the
+        channel count alone).
 
     Returns
     -------
@@ -554,8 +550,9 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
         raise ValueError(f"{name} is empty (no samples).")
     if arr.shape[1] == 0:
         raise ValueError(f"{name} has no channels (shape {arr.shape}).")
-    resolved = resolve_layout(arr.shape[1], layout)
     traj = _strip_end_padding(arr, name)
+    resolved = resolve_named_layout(arr.shape[1], layout, None if weights else [traj],
+                               name, single=True)
     return _finish(traj, resolved, quaternion_order, name, max_abs), resolved
 
 

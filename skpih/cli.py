@@ -239,13 +239,21 @@ def _load_data(args):
 
 
 def _close_progress_bars():
-    """End a progress bar an interrupt left open (mid-line), if any."""
+    """End a progress bar an interrupt left open (mid-line), if any; True if
+    there was one.
+
+    The interrupt can also cut the bar's own write short (a signal ends the
+    system call), leaving a partial line that closing the bar does not end,
+    so the caller starts its message on a new line then.
+    """
     tqdm = sys.modules.get("tqdm.std")
-    for bar in list(getattr(getattr(tqdm, "tqdm", None), "_instances", ())):
+    bars = list(getattr(getattr(tqdm, "tqdm", None), "_instances", ()))
+    for bar in bars:
         try:
             bar.close()
         except AttributeError:  # pragma: no cover - a bar half made
             pass
+    return bool(bars)
 
 
 def _reproduce(args):
@@ -324,6 +332,6 @@ def main(argv=None):
         _error(exc)
         return 2
     except KeyboardInterrupt:
-        _close_progress_bars()
-        print("skpih: interrupted.", file=sys.stderr)
+        print("\nskpih: interrupted." if _close_progress_bars()
+              else "skpih: interrupted.", file=sys.stderr)
         return 130

@@ -2,52 +2,24 @@
 
 Used for multi-modal classes: a class whose demonstrations solve the error in
 several ways gets one prototype per cluster (the paper's multiple-modes
-problem).
+problem). :func:`dtw_kmeans` is the function, :class:`DTWKMeans` the
+scikit-learn estimator around the same run (``fit``/``predict``/``transform``,
+``cluster_centers_``, ``labels_``, ``inertia_``, ``n_iter_``).
 """
 
-from sklearn.utils.validation import check_memory
+from ._dtw_kmeans import _CONSTRAINTS, CENTROID_INITS, DTWKMeans, _cluster, _stacked
+from ._params import AVERAGINGS, BOOLEAN, METRICS, validate_params
+from ._validation import check_trajectories
 
-from ._core.averaging import AveragingSpec
-from ._core.kmeans import kmeans
-from ._params import (
-    AVERAGING,
-    AVERAGINGS,
-    CHANNELS,
-    MEMORY,
-    METRIC,
-    METRICS,
-    N_JOBS,
-    NON_NEGATIVE_REAL,
-    ORIENTATION,
-    POSITIVE_INT,
-    RANDOM_STATE,
-    RESAMPLING,
-    needs_poses,
-    validate_params,
-)
-from ._validation import check_trajectories, to_user_order, validate_window
-
-__all__ = ["dtw_kmeans", "METRICS", "AVERAGINGS"]
+__all__ = ["DTWKMeans", "dtw_kmeans", "METRICS", "AVERAGINGS", "CENTROID_INITS"]
 
 
 @validate_params(
     {
         "X": "no_validation",
-        "n_clusters": POSITIVE_INT,
-        "metric": METRIC,
-        "averaging": AVERAGING,
-        "max_iter": POSITIVE_INT,
-        "window": "no_validation",
-        "n_init": POSITIVE_INT,
-        "random_state": RANDOM_STATE,
-        "max_iter_barycenter": POSITIVE_INT,
-        "tol": NON_NEGATIVE_REAL,
-        "orientation": ORIENTATION,
-        **RESAMPLING,
-        "orientation_weight": NON_NEGATIVE_REAL,
-        **CHANNELS,
-        "n_jobs": N_JOBS,
-        "memory": MEMORY,
+        **_CONSTRAINTS,
+        "return_inertia": BOOLEAN,
+        "return_n_iter": BOOLEAN,
     },
     prefer_skip_nested_validation=True,
 )
@@ -72,6 +44,11 @@ def dtw_kmeans(
     quaternion_order="wxyz",
     n_jobs=None,
     memory=None,
+    init="k-means++",
+    centroid_init="medoid",
+    verbose=False,
+    return_inertia=False,
+    return_n_iter=False,
 ):
     """Cluster trajectories by k-means under a DTW distance.
 
@@ -85,6 +62,7 @@ def dtw_kmeans(
     trajectory farthest from its own centroid, taken from a cluster that
     keeps other members. With ``n_init > 1`` the run with the smallest
     inertia (sum of squared distances to the own centroid) is kept.
+    :class:`DTWKMeans` is the same algorithm as a scikit-learn estimator.
 
     Parameters
     ----------
@@ -114,17 +92,24 @@ def dtw_kmeans(
         ``tol`` of :func:`~skpih.barycenters.dba`.
     orientation : {"markley", "qdtw"}, default="markley"
         ``orientation`` of :func:`~skpih.barycenters.dba`.
-    n_kernels : int, default=25
-        Number of RBF kernels of the centroids' resampling.
-    n_waypoints : int, default=150
-        Number of waypoints of the centroids.
+    n_kernels : int or None, default=25
+        Number of RBF kernels of the centroids' resampling. ``None`` (with
+        ``n_waypoints=None``): no resampling; a DBA centroid keeps the
+        length of the trajectory its DBA starts from (see
+        ``centroid_init``), ``averaging="mean"`` needs clusters of
+        trajectories of one length.
+    n_waypoints : int or None, default=150
+        Number of waypoints of the centroids; ``None`` with
+        ``n_kernels=None``.
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the centroids' RBF resampling.
     orientation_weight : float, default=1.0
         Weight of the angle in QDTW (``metric="qdtw"`` and
         ``orientation="qdtw"``).
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout; ``"auto"`` reads 7 channels as a pose.
+        Channel layout; ``"auto"`` reads 3 channels as a position and 7 as a
+        pose if channels 3 to 6 are unit quaternions (see
+        :ref:`data_model`).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of poses, in ``X`` and in the
         centroids.
@@ -137,7 +122,26 @@ def dtw_kmeans(
         (in order) and the averaging parameters, so runs on overlapping
         data (other seeds, leave-one-out subsets, other metrics) compute a
         cluster they share once. ``None`` caches nothing; a str is the
-        directory of a ``joblib.Memory``. Results are identical.
+        directory of a ``joblib.Memory``. Results are identical. Only
+        ``centroid_init="medoid"`` centroids are cached.
+    init : "k-means++" or array-like of shape (n_clusters, n_samples, \
+            n_channels), default="k-means++"
+        Seeding by k-means++, or initial centroids (a NaN-padded 3-D array
+        or a list of ``n_clusters`` trajectories, in ``quaternion_order``):
+        the first assignment is then to them, and ``n_init`` is not used.
+    centroid_init : {"medoid", "previous"}, default="medoid"
+        Where each DBA centroid starts: ``"medoid"``, from the medoid of its
+        members (a function of the members alone, so ``memory`` can cache
+        it); ``"previous"``, from the cluster's previous centroid (the seed
+        trajectory, or the ``init`` centroid, in the first round), as
+        tslearn's ``TimeSeriesKMeans`` does. Not used by
+        ``averaging="mean"``.
+    verbose : bool or int, default=False
+        Show a tqdm progress bar over the assignment rounds on stderr.
+    return_inertia : bool, default=False
+        Also return the inertia.
+    return_n_iter : bool, default=False
+        Also return the number of assignment rounds run.
 
     Returns
     -------
@@ -146,7 +150,16 @@ def dtw_kmeans(
         the trajectories ``centroids[k]`` averages (no cluster is empty).
         Once converged, each trajectory's nearest centroid.
     centroids : ndarray of shape (n_found, n_waypoints, n_channels)
-        The cluster averages, ``n_found = min(n_clusters, len(X))``.
+        The cluster averages, ``n_found = min(n_clusters, len(X))``; without
+        resampling, centroids of different lengths are NaN padded at the
+        end (the data model's 3-D arrays).
+    inertia : float
+        Only with ``return_inertia=True``: the sum over the trajectories of
+        the squared distance to the centroid of their cluster (scikit-learn's
+        convention; tslearn's ``inertia_`` is the mean).
+    n_iter : int
+        Only with ``return_n_iter=True``: assignment rounds run (of the kept
+        run).
 
     Examples
     --------
@@ -166,23 +179,12 @@ def dtw_kmeans(
     trajectories, layout = check_trajectories(
         X, layout=layout, quaternion_order=quaternion_order
     )
-    if metric == "qdtw" and layout != "pose":
-        raise needs_poses("metric='qdtw'", layout)
-    if averaging == "dba" and orientation == "qdtw" and layout != "pose":
-        raise needs_poses("orientation='qdtw'", layout)
-    validate_window(window)
-    spec = AveragingSpec(
-        averaging=averaging, max_iter=max_iter_barycenter, tol=tol,
-        window=window, orientation=orientation, n_kernels=n_kernels,
-        n_waypoints=n_waypoints, parametrization=parametrization,
-        orientation_weight=orientation_weight,
-    )
-    labels, centroids = kmeans(
-        trajectories, layout, n_clusters, metric, spec, max_iter=max_iter,
-        n_init=n_init, random_state=random_state, window=window,
-        orientation_weight=orientation_weight, n_jobs=n_jobs,
-        memory=check_memory(memory),
-    )
-    if layout == "pose":
-        centroids = to_user_order(centroids, quaternion_order)
-    return labels, centroids
+    params = {name: value for name, value in locals().items()
+              if name in _CONSTRAINTS}
+    result = _cluster(trajectories, layout, n_clusters, params)
+    out = (result.labels, _stacked(result.centroids, layout, quaternion_order))
+    if return_inertia:
+        out += (result.inertia,)
+    if return_n_iter:
+        out += (result.n_iter,)
+    return out
