@@ -97,22 +97,25 @@ def class_prototypes(estimator, demos, layout, seed, memory):
 
 
 def prototype_leave_one_out(estimator, demos, layout, prototypes, labels,
-                            supports, queries):
+                            supports, queries, memory=None):
     """Each demonstration's distance to its class's prototypes with its own
     cluster averaged without it.
 
     The other clusters keep their prototypes; the own cluster's is averaged
     again from its other members (the mean exactly; DBA warm-started from
     the cluster's prototype, or its support where known), or dropped if the
-    demonstration was its only member.
+    demonstration was its only member. The averages are cached through
+    ``memory`` (classifiers with the same averaging share them).
     """
     spec = estimator._averaging_spec()
     scores = np.empty(len(demos))
     for c in range(prototypes.shape[0]):
         members = np.flatnonzero(labels == c)
         others = np.delete(prototypes, c, axis=0)
-        averages = (leave_one_out_averages(spec, [demos[i] for i in members],
-                                           layout, (prototypes[c], supports[c]))
+        loo_averages = (leave_one_out_averages if memory is None
+                        else memory.cache(leave_one_out_averages))
+        averages = (loo_averages(spec, [demos[i] for i in members], layout,
+                                 (prototypes[c], supports[c]))
                     if members.size > 1 else [None])
         for i, average in zip(members, averages):
             held_out = others if average is None else np.concatenate(
@@ -199,7 +202,8 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
     state.loo = {}
     if "prototype" in leave_one_out:
         state.loo["prototype"] = prototype_leave_one_out(
-            estimator, demos, layout, prototypes, labels, supports, queries)
+            estimator, demos, layout, prototypes, labels, supports, queries,
+            memory)
     if "neighbors" in leave_one_out:
         within = estimator._pairwise(queries, queries, layout)
         np.fill_diagonal(within, np.inf)

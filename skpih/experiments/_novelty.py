@@ -49,10 +49,14 @@ def _novelty(estimator, X_train, y_train, X_query, y_query, is_test, held_out):
     novel = novel[rows]
     scores = -estimator.score_samples(queries)
     p = None
-    if hasattr(estimator, "novelty_pvalues"):
-        # predict flags a query exactly when its p-value is at most
-        # novelty_alpha_ (documented and tested): one scoring serves both
-        p = estimator.novelty_pvalues(queries)
+    if hasattr(estimator, "calibration_scores_"):
+        # the documented p-value of a normalised score against the public
+        # calibration set, and predict flags a query exactly when it is at
+        # most novelty_alpha_ (both tested): one scoring serves all three
+        calibration = estimator.calibration_scores_
+        p = (1.0 + calibration.size - np.searchsorted(calibration, scores,
+                                                      side="left")) / (
+            calibration.size + 1.0)
         flagged = p <= estimator.novelty_alpha_
     else:
         flagged = np.asarray(estimator.predict(queries)
