@@ -45,14 +45,23 @@ def _read(path):
     return read_csv_exact(path)
 
 
+def _as_read(frame):
+    """``frame`` as a CSV file reads back: a column mixing numbers and
+    strings (``n_prototypes_per_class``: 1, 2, "auto") reads as strings."""
+    mixed = [c for c in frame if frame[c].dtype == object
+             and len({type(v) for v in frame[c]}) > 1]
+    return frame.astype({c: str for c in mixed})
+
+
 def _check_outputs(out, expected):
     for name in OUTPUTS:
         assert (out / name).stat().st_size > 0, name
     assert (out / "figure2.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     pd.testing.assert_frame_equal(_read(out / "results.csv"),
-                                  expected["summary"], check_dtype=False)
+                                  _as_read(expected["summary"]),
+                                  check_dtype=False)
     pd.testing.assert_frame_equal(_read(out / "classification_runs.csv"),
-                                  expected["classification"],
+                                  _as_read(expected["classification"]),
                                   check_dtype=False)
     novelty = _read(out / "novelty_runs.csv")
     np.testing.assert_array_equal(novelty["auc"], expected["novelty"]["auc"])
@@ -172,7 +181,8 @@ def test_unlisted_files_are_an_error_unless_told(data_dir, expected,
     out = tmp_path / "b"
     assert main(argv + ["--out", str(out), "--unlisted", "ignore"]) == 0
     pd.testing.assert_frame_equal(_read(out / "results.csv"),
-                                  expected["summary"], check_dtype=False)
+                                  _as_read(expected["summary"]),
+                                  check_dtype=False)
 
 
 # ------------------------------------------- checked before any computation

@@ -116,7 +116,7 @@ def test_every_configuration_and_repeat_is_present(classification,
     frame, _ = classification
     assert list(configurations) == [
         "mean-rbf", "dba-rbf", "mean-dtw", "dba-dtw", "dba-qdtw",
-        "dba-dtw-k2"]
+        "dba-dtw-k2", "dba-dtw-auto"]
     pairs = set(zip(frame["configuration"], frame["repeat"]))
     assert pairs == {(c, r) for c in configurations for r in range(3)}
     assert len(frame) == len(pairs)
@@ -163,7 +163,8 @@ def test_same_seed_same_results_other_seed_other_splits(data,
         random_state=1, return_splits=True)
     expected = frame[frame["configuration"] == "mean-dtw"].reset_index(
         drop=True)
-    pd.testing.assert_frame_equal(again, expected)
+    # the full frame's n_prototypes_per_class holds "auto" too (object dtype)
+    pd.testing.assert_frame_equal(again, expected, check_dtype=False)
     for (a, b), (c, d) in zip(splits, again_splits):
         np.testing.assert_array_equal(a, c)
         np.testing.assert_array_equal(b, d)
@@ -181,7 +182,7 @@ def test_parallel_equals_sequential(data, configurations, classification):
                                   n_jobs=2)
     expected = frame[frame["configuration"] == "dba-dtw-k2"].reset_index(
         drop=True)
-    pd.testing.assert_frame_equal(parallel, expected)
+    pd.testing.assert_frame_equal(parallel, expected, check_dtype=False)
 
 
 def test_a_process_backend_gives_the_same_results(data, configurations,
@@ -199,7 +200,7 @@ def test_a_process_backend_gives_the_same_results(data, configurations,
                                       n_jobs=2)
     expected = frame[frame["configuration"].isin(list(subset))].reset_index(
         drop=True)
-    pd.testing.assert_frame_equal(parallel, expected)
+    pd.testing.assert_frame_equal(parallel, expected, check_dtype=False)
 
 
 def test_configuration_names_select_defaults(data):
@@ -420,3 +421,37 @@ def test_bad_results_tables():
         format_markdown("abc")
     with pytest.raises(ValueError, match="results lacks the keys"):
         format_markdown({})
+
+
+# ------------------------------------------------------------ prototypes
+def test_classification_rows_count_the_prototypes(classification):
+    frame, _ = classification
+    per_config = frame.groupby("configuration")["n_prototypes_mean"]
+    assert (per_config.get_group("dba-dtw") == 1.0).all()
+    assert (per_config.get_group("dba-dtw-k2") == 2.0).all()
+    # three training corrections per type: "auto" has room for one mode only
+    assert (per_config.get_group("dba-dtw-auto") == 1.0).all()
+
+
+def test_reproduce_reports_the_prototypes_chosen_per_type(configurations):
+    data = make_peg_in_hole(n_corrections=9, error_types=LABELS[:3],
+                            random_state=0, preset="adverse")
+    subset = {"dba-dtw-auto": configurations["dba-dtw-auto"],
+              "dba-dtw": configurations["dba-dtw"]}
+    results = reproduce(data, n_repeats=2, train_size=6, configurations=subset,
+                        random_state=0, progress=False)
+    chosen = results["prototypes"]
+    assert list(chosen.columns) == ["configuration", "repeat", "error_type",
+                                    "n_prototypes"]
+    assert set(chosen["configuration"]) == {"dba-dtw-auto"}  # int k: not listed
+    assert len(chosen) == 2 * 3
+    assert chosen["n_prototypes"].between(1, 3).all()
+    runs = results["classification"].set_index(["configuration", "repeat"])
+    for repeat, rows in chosen.groupby("repeat"):
+        assert runs.loc[("dba-dtw-auto", repeat), "n_prototypes_mean"] == \
+            rows["n_prototypes"].mean()
+    text = format_markdown(results)
+    assert "## Prototypes per error type" in text
+    for label, rows in chosen.groupby("error_type"):
+        k = rows["n_prototypes"]
+        assert f"| {label} | {k.mean():.2f} (" in text

@@ -164,6 +164,7 @@ def test_signatures_keep_the_documented_order():
         "novelty_label", "temperature", "resample_queries",
         "orientation_weight", "prune", "layout", "quaternion_order", "n_jobs",
         "random_state", "memory", "novelty_score", "novelty_alpha",
+        "max_prototypes_per_class",
     ]
     rbf_names = list(inspect.signature(RBFWeightClassifier).parameters)
     assert rbf_names == [
@@ -172,7 +173,7 @@ def test_signatures_keep_the_documented_order():
         "n_prototypes_per_class", "novelty_threshold", "novelty_quantile",
         "novelty_margin", "novelty_label", "temperature", "layout",
         "quaternion_order", "n_jobs", "random_state", "memory",
-        "novelty_score", "novelty_alpha",
+        "novelty_score", "novelty_alpha", "max_prototypes_per_class",
     ]
     defaults = DBAPrototypeClassifier().get_params()
     assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"

@@ -88,7 +88,8 @@ class _PrototypeClassifier(_PrototypeQueries, _NoveltyDetection, _VersionedPickl
         "max_iter": POSITIVE_INT,
         "tol": NON_NEGATIVE_REAL,
         "orientation": ORIENTATION,
-        "n_prototypes_per_class": POSITIVE_INT,
+        "n_prototypes_per_class": [*POSITIVE_INT, StrOptions({"auto"})],
+        "max_prototypes_per_class": POSITIVE_INT,
         "novelty_threshold": [
             None,
             StrOptions({"auto"}),
@@ -319,6 +320,7 @@ class _PrototypeClassifier(_PrototypeQueries, _NoveltyDetection, _VersionedPickl
         """Fitted attributes from the per-class state, in classes_ order."""
         parts = [self._class_state[label].prototypes for label in self.classes_]
         counts = np.array([p.shape[0] for p in parts])
+        self.n_prototypes_ = counts
         prototypes = np.concatenate(parts)
         self._prototype_class = np.repeat(np.arange(self.classes_.size), counts)
         self._class_starts = np.concatenate(([0], np.cumsum(counts)[:-1]))

@@ -25,12 +25,21 @@ _AVERAGING_PARAMETERS = """
     orientation : {"markley", "qdtw"}, default="markley"
         How DBA treats orientations (poses only):
         see :func:`skpih.barycenters.dba`. ``"qdtw"`` needs poses.
-    n_prototypes_per_class : int, default=1
+    n_prototypes_per_class : int or "auto", default=1
         Prototypes per class. With ``k > 1`` each class is clustered by DTW
         k-means with DBA (or mean) centroids and k-means++ initialisation
         (:func:`skpih.clustering.dtw_kmeans`), one prototype per cluster; a
         class with at most ``k`` demonstrations gets one prototype per
-        demonstration (that demonstration, resampled).
+        demonstration (that demonstration, resampled). ``"auto"``: each
+        class gets its own number, from 1 to ``max_prototypes_per_class``
+        and at most half its demonstrations, chosen from the distances
+        between its demonstrations (as queries are compared): the k-medoids
+        partition of each k >= 2 whose clusters all hold two
+        demonstrations or more is scored by its mean silhouette, and the
+        best is taken if that is at least 0.5 (else one prototype). The
+        k-means of the chosen k starts from that partition's medoids. The
+        numbers chosen are ``n_prototypes_``; see the user guide's section
+        on the multiple-modes problem.
     novelty_threshold : None, "auto" or float > 0, default=None
         Novelty detection. ``None``: off, every query gets a known label.
         ``"auto"``: a conformal threshold at the false-alarm rate
@@ -113,7 +122,11 @@ _LAYOUT_PARAMETERS = """
         corrections of known types. With ``n`` calibration scores it must be
         at least ``1 / (n + 1)``; below that, ``1 / (n + 1)`` is used
         (``novelty_alpha_``) and a
-        :class:`~skpih.exceptions.CalibrationWarning` says so."""
+        :class:`~skpih.exceptions.CalibrationWarning` says so.
+    max_prototypes_per_class : int, default=3
+        Largest number of prototypes ``"auto"`` gives a class.
+        (``n_prototypes_per_class="auto"``); an int sets no limit on a fixed
+        ``n_prototypes_per_class``."""
 
 _SHARED_ATTRIBUTES = """
     classes_ : ndarray of shape (n_classes,)
@@ -132,6 +145,10 @@ _SHARED_ATTRIBUTES = """
         and 3-D arrays may hold series of any length.
     layout_ : {"pose", "position", "generic"}
         Resolved channel layout.
+    n_prototypes_ : ndarray of shape (n_classes,)
+        Number of prototypes of each class (chosen by
+        ``n_prototypes_per_class="auto"``, or the fixed number, fewer for a
+        class with fewer demonstrations).
     thresholds_ : ndarray of shape (n_classes,)
         Novelty threshold of each class in raw score units; only with
         novelty detection on (with ``"auto"``: ``novelty_threshold_`` times

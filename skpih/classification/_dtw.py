@@ -111,6 +111,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         *,
         novelty_score="neighbors",
         novelty_alpha=0.05,
+        max_prototypes_per_class=3,
     ):
         self.averaging = averaging
         self.metric = metric
@@ -125,6 +126,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         self.novelty_threshold = novelty_threshold
         self.novelty_score = novelty_score
         self.novelty_alpha = novelty_alpha
+        self.max_prototypes_per_class = max_prototypes_per_class
         self.novelty_quantile = novelty_quantile
         self.novelty_margin = novelty_margin
         self.novelty_label = novelty_label

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._core.averaging import leave_one_out_averages
-from .._core.kmeans import kmeans
+from .._core.kmeans import kmeans_run
+from .._core.modes import choose_n_modes
 
 
 @dataclass
@@ -69,7 +70,7 @@ def append_label(classes, label):
     return np.concatenate([classes.astype(object), np.array([label], dtype=object)])
 
 
-def class_prototypes(estimator, demos, layout, seed, memory):
+def class_prototypes(estimator, demos, layout, seed, memory, within=None):
     """``(prototypes, labels, supports)`` of one class: its internal
     prototypes ``(k, n_waypoints, d)``, the prototype each demonstration
     was averaged into and, where known, each prototype's DBA support
@@ -77,23 +78,31 @@ def class_prototypes(estimator, demos, layout, seed, memory):
     None).
 
     One average; or, with ``k = n_prototypes_per_class > 1``, one per
-    demonstration when there are at most ``k``, else DTW k-means clusters.
+    demonstration when there are at most ``k``, else DTW k-means clusters
+    seeded by k-means++. With ``"auto"``, ``k`` is
+    :func:`~skpih._core.modes.choose_n_modes` of ``within``, the distances
+    between the demonstrations as queries, and the k-means starts from the
+    medoids of its partition.
     """
     spec = estimator._averaging_spec()
     k = estimator.n_prototypes_per_class
+    init = "k-means++"
+    if k == "auto":
+        k, medoids, _ = choose_n_modes(within, estimator.max_prototypes_per_class)
+        init = [demos[i] for i in medoids]
     if k == 1:
         average, support = spec.average_and_support(demos, layout, memory)
         return average[None], np.zeros(len(demos), int), [support]
     if k >= len(demos):
         return (np.stack([spec.average([t], layout, memory) for t in demos]),
                 np.arange(len(demos)), [None] * len(demos))
-    metric = estimator._clustering_metric(layout)
-    labels, centroids = kmeans(
-        demos, layout, k, metric, spec, random_state=seed,
-        window=estimator.window, orientation_weight=estimator.orientation_weight,
-        n_jobs=estimator.n_jobs, memory=memory,
+    result = kmeans_run(
+        demos, layout, k, estimator._clustering_metric(layout), spec,
+        random_state=seed, window=estimator.window,
+        orientation_weight=estimator.orientation_weight,
+        n_jobs=estimator.n_jobs, memory=memory, init=init,
     )
-    return centroids, labels, [None] * len(centroids)
+    return np.stack(result.centroids), result.labels, [None] * k
 
 
 def prototype_leave_one_out(estimator, demos, layout, prototypes, labels,
@@ -189,9 +198,13 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
     (:func:`prototype_leave_one_out`), or to its nearest other
     demonstration.
     """
-    prototypes, labels, supports = class_prototypes(estimator, demos, layout,
-                                                    seed, memory)
     queries = estimator._embed_queries(demos, layout)
+    within = None
+    if estimator.n_prototypes_per_class == "auto" or "neighbors" in leave_one_out:
+        within = estimator._pairwise(queries, queries, layout)
+        np.fill_diagonal(within, 0.0)
+    prototypes, labels, supports = class_prototypes(estimator, demos, layout,
+                                                    seed, memory, within)
     distances = estimator._pairwise(
         queries, estimator._embed_prototypes(prototypes, layout), layout
     )
@@ -205,7 +218,6 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
             estimator, demos, layout, prototypes, labels, supports, queries,
             memory)
     if "neighbors" in leave_one_out:
-        within = estimator._pairwise(queries, queries, layout)
-        np.fill_diagonal(within, np.inf)
-        state.loo["neighbors"] = within.min(axis=1)
+        others = within + np.diag(np.full(len(demos), np.inf))
+        state.loo["neighbors"] = others.min(axis=1)
     return state

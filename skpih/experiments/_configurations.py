@@ -26,6 +26,9 @@ _CONFIGURATIONS = (
     ("dba-dtw-k2", DBAPrototypeClassifier,
      {"averaging": "dba", "metric": "dtw_per_axis",
       "n_prototypes_per_class": 2}),
+    ("dba-dtw-auto", DBAPrototypeClassifier,
+     {"averaging": "dba", "metric": "dtw_per_axis",
+      "n_prototypes_per_class": "auto"}),
 )
 
 #: How the reports name each similarity measure (the ``similarity`` column
@@ -58,7 +61,9 @@ def default_configurations(**params):
         Unfitted classifiers by name: ``"mean-rbf"``, ``"dba-rbf"``
         (:class:`~skpih.classification.RBFWeightClassifier`, Eq. 1 + 2),
         ``"mean-dtw"``, ``"dba-dtw"`` (per-axis DTW, Eq. 3), ``"dba-qdtw"``
-        (QDTW) and ``"dba-dtw-k2"`` (two prototypes per error type), all
+        (QDTW), ``"dba-dtw-k2"`` (two prototypes per error type) and
+        ``"dba-dtw-auto"`` (the number of prototypes chosen per error type,
+        ``n_prototypes_per_class="auto"``), all
         :class:`~skpih.classification.DBAPrototypeClassifier` but the first
         two.
 
@@ -66,7 +71,8 @@ def default_configurations(**params):
     --------
     >>> configurations = default_configurations(n_waypoints=50)
     >>> list(configurations)
-    ['mean-rbf', 'dba-rbf', 'mean-dtw', 'dba-dtw', 'dba-qdtw', 'dba-dtw-k2']
+    ['mean-rbf', 'dba-rbf', 'mean-dtw', 'dba-dtw', 'dba-qdtw', 'dba-dtw-k2',
+     'dba-dtw-auto']
     >>> configurations["dba-qdtw"].get_params()["metric"]
     'qdtw'
     """

@@ -175,9 +175,13 @@ def seeded(estimator, seed, memory):
 
 
 def _classify(estimator, X_train, y_train, X_test, y_test):
-    """Fit on the training split; return the number of correct predictions."""
+    """Fit on the training split: ``(n_correct, {type: n_prototypes})``
+    (the second None for an estimator without ``n_prototypes_``)."""
     predicted = estimator.fit(X_train, y_train).predict(X_test)
-    return int(np.sum(np.asarray(predicted) == y_test))
+    counts = getattr(estimator, "n_prototypes_", None)
+    if counts is not None:
+        counts = dict(zip(estimator.classes_.tolist(), counts.tolist()))
+    return int(np.sum(np.asarray(predicted) == y_test)), counts
 
 
 def classification_tasks(X, y, configurations, splits, seeds, memory):
@@ -200,11 +204,28 @@ def classification_tasks(X, y, configurations, splits, seeds, memory):
     return tasks, rows
 
 
-def classification_frame(rows, n_correct):
+def classification_frame(rows, outcomes):
     frame = pd.DataFrame(rows)
-    frame["n_correct"] = n_correct
+    frame["n_correct"] = [n for n, _ in outcomes]
     frame["accuracy"] = frame["n_correct"] / frame["n_test"]
+    frame["n_prototypes_mean"] = [np.nan if k is None else float(np.mean(list(k.values())))
+                                  for _, k in outcomes]
     return frame
+
+
+def prototypes_frame(rows, outcomes):
+    """The number of prototypes of every error type in every fit of a
+    configuration with ``n_prototypes_per_class="auto"``: one row per
+    configuration, repeat and error type."""
+    records = [
+        {"configuration": row["configuration"], "repeat": row["repeat"],
+         "error_type": label, "n_prototypes": k}
+        for row, (_, counts) in zip(rows, outcomes)
+        if counts is not None and row["n_prototypes_per_class"] == "auto"
+        for label, k in counts.items()
+    ]
+    return pd.DataFrame(records, columns=["configuration", "repeat",
+                                          "error_type", "n_prototypes"])
 
 
 def _run_task(task):
@@ -302,7 +323,10 @@ def run_classification(data=None, n_repeats=20, train_size=7,
     results : pandas.DataFrame
         One row per configuration and repeat: ``configuration``,
         ``averaging``, ``similarity``, ``n_prototypes_per_class``,
-        ``repeat``, ``n_train``, ``n_test``, ``n_correct``, ``accuracy``.
+        ``repeat``, ``n_train``, ``n_test``, ``n_correct``, ``accuracy``,
+        ``n_prototypes_mean`` (the mean number of prototypes per error type
+        of the fit, from the classifier's ``n_prototypes_``; NaN for an
+        estimator without it).
     splits : list of (ndarray, ndarray)
         Only if ``return_splits``: the ``(train, test)`` indices of every
         repeat (see :func:`stratified_splits`).

@@ -21,6 +21,7 @@ from ._novelty import (
 )
 from ._protocol import (
     classification_frame,
+    prototypes_frame,
     classification_tasks,
     draw_seeds,
     execute,
@@ -58,7 +59,9 @@ def format_markdown(results):
     -------
     text : str
         A markdown document: the data source and settings, the accuracy
-        table next to the paper's values and the novelty table.
+        table next to the paper's values, the novelty table and, if the
+        results have ``"prototypes"`` rows, the number of prototypes chosen
+        per error type.
 
     Examples
     --------
@@ -131,7 +134,32 @@ def format_markdown(results):
         ),
         "",
     ]
+    prototypes = results.get("prototypes")
+    if prototypes is not None and len(prototypes):
+        lines += _prototypes_section(prototypes, settings["n_repeats"])
     return "\n".join(lines)
+
+
+def _prototypes_section(prototypes, n_repeats):
+    """Markdown lines: the number of prototypes chosen per error type."""
+    names = list(dict.fromkeys(prototypes["configuration"]))
+    table = {}
+    for (name, label), rows in prototypes.groupby(
+            ["configuration", "error_type"], sort=False):
+        k = rows["n_prototypes"]
+        spread = f"{k.min()}" if k.min() == k.max() else f"{k.min()}-{k.max()}"
+        table.setdefault(label, {})[name] = f"{k.mean():.2f} ({spread})"
+    return [
+        "## Prototypes per error type (`n_prototypes_per_class=\"auto\"`)",
+        "",
+        f"Number of prototypes chosen for each error type: mean over the "
+        f"{n_repeats} splits (range).",
+        "",
+        _markdown_table(["error type", *names],
+                        [[label, *(cells.get(n, "-") for n in names)]
+                         for label, cells in sorted(table.items())]),
+        "",
+    ]
 
 
 def _summary(classification_summary, novelty_summary):
@@ -195,7 +223,10 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     results : dict
         ``"classification"`` (:func:`run_classification`),
         ``"classification_summary"`` (:func:`summarize_classification`),
-        ``"novelty"`` (:func:`run_novelty`), ``"novelty_summary"``
+        ``"prototypes"`` (the number of prototypes of every error type in
+        every fit of a configuration with ``n_prototypes_per_class="auto"``:
+        columns ``configuration``, ``repeat``, ``error_type``,
+        ``n_prototypes``), ``"novelty"`` (:func:`run_novelty`), ``"novelty_summary"``
         (:func:`summarize_novelty`), ``"summary"`` (both summaries, one row
         per configuration) and ``"settings"`` (a pandas Series: data source,
         n_repeats, train_size, n_test, random_state).
@@ -234,6 +265,7 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     classification = classification_frame(cls_rows, done[len(nov_rows):])
     results = {
         "classification": classification,
+        "prototypes": prototypes_frame(cls_rows, done[len(nov_rows):]),
         "classification_summary": summarize_classification(classification),
         "novelty": novelty,
         "novelty_summary": summarize_novelty(novelty),
