@@ -5,9 +5,11 @@ One error type, two correction strategies
 Human demonstrations of one error type can differ a lot: one operator lifts
 the peg over the hole, another slides it along the surface (the
 *multiple-modes problem* of the paper). One average cannot follow two
-frequent strategies. With ``n_prototypes_per_class=2`` the classifier clusters
-each class's corrections by DTW k-means with DBA centroids and keeps one
-prototype per cluster.
+frequent strategies. With ``n_prototypes_per_class="auto"`` the classifier
+chooses, for every class, how many ways its corrections take (from the
+distances between them: the silhouette of their k-medoids partitions), then
+clusters them by DTW k-means with DBA centroids and keeps one prototype per
+cluster. A fixed ``n_prototypes_per_class=k`` gives every class ``k``.
 """
 
 import matplotlib.pyplot as plt
@@ -32,14 +34,17 @@ bimodal = y == "x+10_y-10_rx0_ry0_rz0"
 print(data.frame["mode"][bimodal].value_counts().to_dict())
 
 # %%
-# One prototype versus two
-# ------------------------
+# One prototype versus "auto"
+# ---------------------------
+# ``n_prototypes_`` holds the number chosen for each class (in the order of
+# ``classes_``).
 one = DBAPrototypeClassifier(random_state=0).fit(X, y)
-two = DBAPrototypeClassifier(n_prototypes_per_class=2, random_state=0).fit(X, y)
-print(one.prototypes_.shape, two.prototypes_.shape, two.prototype_labels_)
+two = DBAPrototypeClassifier(n_prototypes_per_class="auto", random_state=0).fit(X, y)
+print({str(c): int(k) for c, k in zip(two.classes_, two.n_prototypes_)})
 
 fig = plt.figure(figsize=(11, 5))
-for k, (clf, title) in enumerate(((one, "one prototype"), (two, "two prototypes"))):
+for k, (clf, title) in enumerate(((one, "one prototype"),
+                                  (two, 'n_prototypes_per_class="auto"'))):
     ax = fig.add_subplot(1, 2, k + 1, projection="3d")
     for traj, mode in zip(np.array(X, dtype=object)[bimodal], modes[bimodal]):
         ax.plot(*traj[:, :3].T, linewidth=0.8,
@@ -70,26 +75,32 @@ cluster = two.transform(queries)[:, own(two)].argmin(axis=1)
 fig, ax = plt.subplots(figsize=(6, 3.2))
 order = np.argsort(modes[bimodal])
 ax.plot(1e3 * d_one[order], "o-", label="one prototype")
-ax.plot(1e3 * d_two[order], "s-", label="two prototypes")
+ax.plot(1e3 * d_two[order], "s-", label='"auto"')
 ax.set_xticks(range(len(order)), modes[bimodal][order], rotation=45)
 ax.set(ylabel="distance to own class (mm)", title="per-axis DTW (Eq. 3)")
 ax.legend()
 fig.tight_layout()
 
-agreement = max(np.mean(cluster == (modes[bimodal] == "lift")),
-                np.mean(cluster != (modes[bimodal] == "lift")))
-print(f"clusters agree with the simulated strategies for {agreement:.0%} "
-      "of the corrections")
+lift = np.array([t[:, 2].max() - t[0, 2] for t in queries])  # raise (m)
+for c in np.unique(cluster):
+    members = cluster == c
+    print(f"prototype {c}: {', '.join(sorted(set(modes[bimodal][members])))}, "
+          f"raised {1e3 * lift[members].min():.0f}-{1e3 * lift[members].max():.0f} mm")
 print(f"mean distance to the own class: one prototype {1e3 * d_one.mean():.1f} mm, "
-      f"two prototypes {1e3 * d_two.mean():.1f} mm")
+      f"'auto' {1e3 * d_two.mean():.1f} mm")
 
 # %%
 # With one prototype, the DBA average follows one of the lifts and stays far
-# from all the slides. With two, k-means separates the lifts from the slides
-# (the agreement printed above) and each strategy gets its own average: the
-# slides are then almost on their prototype, and the mean distance of the
-# class's corrections to their nearest prototype drops sharply. The lifts
-# stay the farthest, because the operator lifts the peg to different heights,
-# which no single path matches; a lift that happened to lie close to the one
-# prototype can end up a little farther from the lift prototype, which
-# averages all of them.
+# from all the slides. ``"auto"`` finds that this class takes three ways:
+# the slides, and lifts of two heights (the simulator draws the raise from
+# 1 to 6 cm). Its partition into three clusters has the highest mean
+# silhouette (how much closer each correction is to its own cluster than to
+# the next), above 0.5, the level at which clusters are "reasonable
+# structure"; every cluster holds at least two corrections. k-means from
+# that partition gives each way its own average, and the mean distance of
+# the class's corrections to their nearest prototype drops sharply. The
+# second type gets two prototypes. A class whose corrections take one way
+# keeps one: its partitions have no clear structure, and splitting it would
+# only halve the corrections each average rests on. When the number of ways
+# is known, or several classes share it, a fixed ``n_prototypes_per_class``
+# is the simpler choice.
