@@ -18,7 +18,7 @@ from scipy.spatial.distance import cdist
 from sklearn.utils._param_validation import InvalidParameterError
 
 from skpih.barycenters import dba
-from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+from skpih.classification import DBAPrototypeClassifier
 from skpih._core.modes import SILHOUETTE_THRESHOLD, choose_n_modes, k_medoids
 
 from _data import CLASSIFIERS, FAST, make_set  # tests/ is on sys.path

@@ -24,7 +24,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 from scipy.stats import binom
 from sklearn.utils._param_validation import InvalidParameterError
 
-from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+from skpih.classification import DBAPrototypeClassifier
 from skpih.exceptions import CalibrationWarning
 from skpih.rbf import rbf_decode, rbf_encode
 

@@ -17,11 +17,10 @@ Reference values come from other public functions or from the definitions
 (band, path cost), never from the function under test itself.
 """
 
-import warnings
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
