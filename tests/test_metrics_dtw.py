@@ -248,6 +248,43 @@ def test_qdtw_angle_is_accurate(angle):
     assert qdtw(a, b) == pytest.approx(angle, rel=1e-7)
 
 
+def _unit_rows(x):
+    return x / np.linalg.norm(x, axis=-1, keepdims=True)
+
+
+def _rotated(q, angles, rng):
+    """``q`` (k, 4) rotated by ``angles`` about random axes, random sign."""
+    axes = _unit_rows(rng.normal(size=(len(angles), 3)))
+    dq = np.hstack([np.cos(angles / 2)[:, None],
+                    np.sin(angles / 2)[:, None] * axes])
+    w0, v0, w1, v1 = q[:, :1], q[:, 1:], dq[:, :1], dq[:, 1:]
+    out = np.hstack([w1 * w0 - np.sum(v1 * v0, axis=1, keepdims=True),
+                     w1 * v0 + w0 * v1 + np.cross(v1, v0)])
+    return _unit_rows(out) * rng.choice([-1.0, 1.0], size=(len(angles), 1))
+
+
+def test_orientation_term_is_the_squared_geodesic_angle():
+    # the kernels' orientation term against the oracle's arctan2 of the
+    # chords, at every scale of angle: random rotations, tiny angles and
+    # angles near pi, each quaternion in either hemisphere
+    from skpih._kernels.cost import pose_angle_sq
+
+    rng = np.random.default_rng(11)
+    k = 600
+    q = _unit_rows(rng.normal(size=(3 * k, 4)))
+    others = np.vstack([
+        _unit_rows(rng.normal(size=(k, 4))),
+        _rotated(q[k:2 * k], 10.0 ** rng.uniform(-9, 0, k), rng),
+        _rotated(q[2 * k:], np.pi - 10.0 ** rng.uniform(-8, -1, k), rng),
+    ])
+    got = np.array([pose_angle_sq(*a, *b) for a, b in zip(q, others)])
+    expected = np.array([oracle.quaternion_angle(a, b) ** 2
+                         for a, b in zip(q, others)])
+    np.testing.assert_allclose(got, expected, rtol=1e-14, atol=0)
+    for a in q[:20]:
+        assert pose_angle_sq(*a, *a) == 0.0 and pose_angle_sq(*a, *-a) == 0.0
+
+
 @pytest.mark.parametrize("metric", ["dtw_per_axis", "qdtw"])
 def test_cdist_other_metrics_match_pairwise(metric):
     rng = np.random.default_rng(2)

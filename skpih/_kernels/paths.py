@@ -20,7 +20,7 @@ new optimum, and the cells above that bound are pruned (exactly: see
 import numpy as np
 from numba import njit
 
-from .cost import DEPENDENT, INF, PER_CHANNEL, cell_cost, diagonal_costs, squared_costs
+from .cost import DEPENDENT, INF, PER_CHANNEL, cell_cost, pose_costs, squared_costs
 from .sweep import diagonal_rows, lane_layouts
 
 DIAG, UP, LEFT = 0, 1, 2
@@ -159,8 +159,7 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
                 squared_costs(at, br, np.uint64(ilo), np.uint64(m - 1 - k + ilo),
                               np.uint64(cnt), c)
             else:
-                diagonal_costs(kind, at, br, ilo, cnt, m - 1 - k + ilo, weight,
-                               c)
+                pose_costs(at, br, ilo, cnt, m - 1 - k + ilo, weight, c)
             relax_diagonal_codes(c, d0, d1, d2, cells, np.uint64(k),
                                  np.uint64(ilo), np.uint64(cnt), swap, bound)
             lo1, hi1 = ilo, ihi

@@ -18,7 +18,7 @@ channels of per-axis DTW.
 import numpy as np
 from numba import njit
 
-from .cost import DEPENDENT, INF, PER_CHANNEL, diagonal_costs, squared_costs
+from .cost import DEPENDENT, INF, PER_CHANNEL, pose_cost, squared_costs
 
 
 @njit(cache=True, nogil=True)
@@ -64,6 +64,35 @@ def relax_diagonal_univariate(at, br, d0, d1, d2, lo, off, lanes, cnt):
         u = u if u < w else w
         diff = at[0, lo + t] - br[0, off + t]
         d2[lo + lanes + t] = diff * diff + u
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def relax_diagonal_pose(at, br, d0, d1, d2, lo, off, lanes, cnt, weight):
+    """:func:`~skpih._kernels.cost.pose_cost` and :func:`relax_diagonal` in
+    one loop (QDTW): the local costs are not stored.
+
+    The same operations as the two apart; slices, as in
+    :func:`~skpih._kernels.cost.pose_costs`, so that the loop vectorises.
+    """
+    ax, ay, az = at[0, lo:lo + cnt], at[1, lo:lo + cnt], at[2, lo:lo + cnt]
+    aw, ai = at[3, lo:lo + cnt], at[4, lo:lo + cnt]
+    aj, ak = at[5, lo:lo + cnt], at[6, lo:lo + cnt]
+    bx, by = br[0, off:off + cnt], br[1, off:off + cnt]
+    bz, bw = br[2, off:off + cnt], br[3, off:off + cnt]
+    bi, bj, bk = br[4, off:off + cnt], br[5, off:off + cnt], br[6, off:off + cnt]
+    diag = d0[lo:lo + cnt]
+    up = d1[lo:lo + cnt]
+    left = d1[lo + lanes:lo + lanes + cnt]
+    out = d2[lo + lanes:lo + lanes + cnt]
+    for t in range(cnt):
+        x = diag[t]
+        y = up[t]
+        z = left[t]
+        x = x if x < y else y
+        x = x if x < z else z
+        out[t] = pose_cost(ax[t], ay[t], az[t], aw[t], ai[t], aj[t], ak[t],
+                           bx[t], by[t], bz[t], bw[t], bi[t], bj[t], bk[t],
+                           weight) + x
 
 
 @njit(cache=True, nogil=True)
@@ -121,10 +150,11 @@ def wavefront(at, br, n, m, lanes, radius, threshold, kind, weight, group):
             if kind == DEPENDENT:
                 squared_costs(at, br, np.uint64(lo), np.uint64(off),
                               np.uint64(cnt), c)
+                relax_diagonal(c, d0, d1, d2, np.uint64(lo), np.uint64(L),
+                               np.uint64(cnt))
             else:
-                diagonal_costs(kind, at, br, lo, cnt, off, weight, c)
-            relax_diagonal(c, d0, d1, d2, np.uint64(lo), np.uint64(L),
-                           np.uint64(cnt))
+                relax_diagonal_pose(at, br, d0, d1, d2, lo, off, L, cnt,
+                                    weight)
         if abandon and (k & 3) == 3:
             lo1, hi1 = diagonal_rows(k - 1, n, m, radius)
             mins[:] = INF
