@@ -37,6 +37,8 @@ _ANGLE_P = (4.386490844928604, -4.050888622063629, 1.3897608459482511,
 _ANGLE_Q = (1.0, -1.0261496583228067, 0.40464027664414,
             -0.07664077036860477, 0.007086942688486823,
             -0.0002847914664879306, 3.4249259670002417e-06)
+# the largest angle, a half turn: sqrt(_PI_SQ) is exactly np.pi
+_PI_SQ = np.pi * np.pi
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -49,7 +51,8 @@ def angle_sq_from_chord(z):
     ``z = 0``; relative error a few ulp (rounding of the Horner schemes, the
     approximation's own error being 4e-18), as small for tiny angles as for
     large ones: ``z`` keeps its relative precision and the rational factor
-    is near 4 there.
+    is near 4 there. At most ``pi**2`` (rounded), whose square root is
+    ``np.pi``: no angle exceeds a half turn.
     """
     x = z - 1.0
     p = ((((((_ANGLE_P[6] * x + _ANGLE_P[5]) * x + _ANGLE_P[4]) * x
@@ -58,7 +61,8 @@ def angle_sq_from_chord(z):
     q = ((((((_ANGLE_Q[6] * x + _ANGLE_Q[5]) * x + _ANGLE_Q[4]) * x
             + _ANGLE_Q[3]) * x + _ANGLE_Q[2]) * x + _ANGLE_Q[1]) * x
          + _ANGLE_Q[0])
-    return z * (p / q)
+    theta_sq = z * (p / q)
+    return theta_sq if theta_sq < _PI_SQ else _PI_SQ
 
 
 @njit(cache=True, nogil=True)

@@ -19,6 +19,7 @@ import numpy as np
 from numba import njit
 
 from .cost import DEPENDENT, INF, PER_CHANNEL, pose_cost, squared_costs
+from .rows import band_rows, rows_are_faster
 
 
 @njit(cache=True, nogil=True)
@@ -243,14 +244,55 @@ def dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
 
 @njit(cache=True, nogil=True, inline="always")
 def pair_cost(a, b, radius, threshold, kind, weight):
-    """Accumulated cost of one pair (per-channel costs summed), see
-    :func:`wavefront`."""
+    """Accumulated cost of one pair (per-channel costs summed).
+
+    The wavefront (:func:`wavefront`), or row by row
+    (:func:`skpih._kernels.rows.band_rows`) where the band is narrow enough
+    for that to be faster (:func:`skpih._kernels.rows.rows_are_faster`):
+    the same result bit for bit. ``threshold``: early abandoning, see
+    either kernel (``np.inf``: none).
+    """
+    if rows_are_faster(a.shape[0], b.shape[0], radius, kind):
+        return band_rows(a, b, radius, threshold, kind)
     c = dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
                   threshold, kind, weight)
     total = 0.0
     for r in range(c.shape[0]):
         total += c[r, 0]
     return total
+
+
+@njit(cache=True, nogil=True)
+def screened_pair_cost(a, b, window, kind, weight, max_abs):
+    """:func:`pair_cost` of arrays that need no conversion, else NaN.
+
+    The public functions' fast path: ``a`` and ``b`` are 2-D float64
+    C-contiguous arrays straight from the user, ``window`` an int radius
+    (``-1``: none; clipped to the longer length as
+    :func:`skpih._validation.check_window` does). If both are non-empty
+    with the same channels and every value is finite and at most
+    ``max_abs`` in magnitude (what the validation checks before it passes
+    such arrays on unchanged), the accumulated cost; otherwise NaN, and the
+    caller validates (strips the padding, or raises the error that names
+    the problem). The screen compares the bits of ``|x|`` as integers: for
+    IEEE doubles their order is the order of the magnitudes, with inf and
+    NaN above every finite value, so one integer maximum per array (a loop
+    that vectorises) decides.
+    """
+    if a.size == 0 or b.size == 0 or a.shape[1] != b.shape[1]:
+        return np.nan
+    limit = np.array([max_abs]).view(np.uint64)[0]
+    magnitude = np.uint64(0x7FFFFFFFFFFFFFFF)
+    for x in (a, b):
+        bits = x.reshape(x.size).view(np.uint64)
+        worst = np.uint64(0)
+        for t in range(bits.shape[0]):
+            v = bits[t] & magnitude
+            worst = v if v > worst else worst
+        if worst > limit:
+            return np.nan
+    radius = min(window, max(a.shape[0], b.shape[0])) if window >= 0 else -1
+    return pair_cost(a, b, radius, INF, kind, weight)
 
 
 @njit(cache=True, nogil=True)

@@ -17,6 +17,36 @@ from .._validation import (
     resolve_layout,
 )
 
+_FLOAT64 = np.dtype(np.float64)
+_NDARRAY = np.ndarray
+_LARGE = 2**62  # int windows below it fit an int64 (any larger is clipped)
+
+
+def plain_pair(a, b):
+    """Whether ``a`` and ``b`` can go to the kernels as they are.
+
+    2-D float64 arrays, C-contiguous, aligned and writeable
+    (``flags.carray``): the one array type the kernels are compiled for.
+    The validation passes such arrays on unchanged if they are non-empty,
+    have the same channels and hold finite values within bounds, which the
+    screening kernel checks (:func:`skpih._kernels.sweep.screened_pair_cost`).
+    Anything else takes the validation. Written for speed: on short series
+    it is a good part of the fast path's time.
+    """
+    return (type(a) is _NDARRAY and type(b) is _NDARRAY
+            and a.dtype is _FLOAT64 and b.dtype is _FLOAT64
+            and a.ndim == 2 and b.ndim == 2 and a.flags.carray
+            and b.flags.carray)
+
+
+def plain_window(window):
+    """``window`` as the int the screening kernel takes (``-1``: None), or
+    None if it is not None or an int in ``[0, 2**62)``."""
+    if window is None:
+        return -1
+    if type(window) is int and 0 <= window < _LARGE:
+        return window
+    return None
 
 
 def check_metric(metric):

@@ -14,6 +14,8 @@ the accumulated cost, tslearn's convention.
 * :func:`lb_keogh`: the LB_Keogh lower bound of :func:`dtw`.
 """
 
+import math
+
 import numpy as np
 
 from .._core.distances import (
@@ -27,6 +29,8 @@ from ._checks import (
     check_orientation_weight,
     check_same_channels,
     generic_pair,
+    plain_pair,
+    plain_window,
     pose_pair,
     validate_set,
 )
@@ -34,7 +38,13 @@ from .._kernels import bounds as _bounds
 from .._kernels import paths as _paths
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
-from .._validation import check_n_jobs, check_trajectory, check_window
+from .._validation import (
+    MAX_ABS_VALUE,
+    QUATERNION_ORDERS,
+    check_n_jobs,
+    check_trajectory,
+    check_window,
+)
 
 __all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
 
@@ -79,6 +89,13 @@ def dtw(a, b, window=None):
     >>> dtw([0.0, 1.0, 2.0], [1.0, 2.0, 3.0], window=0)  # Euclidean distance
     1.7320508075688772
     """
+    w = plain_window(window)
+    if w is not None and plain_pair(a, b):
+        # the fast path: arrays the validation would pass on unchanged
+        cost = _sweep.screened_pair_cost(a, b, w, DEPENDENT, 0.0,
+                                         MAX_ABS_VALUE)
+        if cost == cost:
+            return math.sqrt(cost)
     a, b = generic_pair(a, b)
     radius = check_window(window, a.shape[0], b.shape[0])
     return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, DEPENDENT,
@@ -165,6 +182,15 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
     >>> round(dtw_per_axis(a, b), 6)  # x: 1, y: 0, z: 3 per sample
     5.291503
     """
+    w = plain_window(window)
+    if (w is not None and plain_pair(a, b)
+            and quaternion_order in QUATERNION_ORDERS
+            and _compares_all_channels(a.shape[1], layout)):
+        # the fast path, as in dtw
+        cost = _sweep.screened_pair_cost(a, b, w, PER_CHANNEL, 0.0,
+                                         MAX_ABS_VALUE)
+        if cost == cost:
+            return math.sqrt(cost)
     a, la = check_trajectory(a, layout=layout,
                              quaternion_order=quaternion_order, name="a")
     b, lb = check_trajectory(b, layout=layout,
@@ -174,6 +200,14 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
     radius = check_window(window, a.shape[0], b.shape[0])
     return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, PER_CHANNEL,
                                           0.0)))
+
+
+def _compares_all_channels(n_channels, layout):
+    """Whether per-axis DTW compares all ``n_channels`` as they are: a
+    position or generic layout (no quaternion to validate), and one that
+    the validation accepts."""
+    return (layout == "generic" or (layout == "auto" and n_channels != 7)
+            or (layout == "position" and n_channels == 3))
 
 
 def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
