@@ -107,3 +107,70 @@ def test_rows_abandon_only_above_the_threshold(n, m, kind, radius, seed,
             assert got == exact
         else:
             assert got == exact or got == np.inf
+
+
+# ---------------------------------------------------------------------------
+# the fast path of single pairs (no validation for plain float64 arrays)
+# ---------------------------------------------------------------------------
+
+
+def _validated(func, a, b, **kwargs):
+    """``func`` through the validation: the arrays wrapped in lists."""
+    return func(a.tolist(), b.tolist(), **kwargs)
+
+
+@pytest.mark.parametrize("window", [None, 0, 1, 4, 30, 2**70])
+def test_fast_path_equals_the_validated_path(window):
+    from skpih.metrics import dtw, dtw_per_axis
+
+    rng = np.random.default_rng(5)
+    for n, m, d in ((12, 12, 3), (9, 15, 2), (20, 6, 1), (8, 8, 7)):
+        a, b = _walks(rng, n, m, d)
+        assert dtw(a, b, window=window) == _validated(dtw, a, b,
+                                                      window=window)
+        assert dtw_per_axis(a, b, window=window, layout="generic") == \
+            _validated(dtw_per_axis, a, b, window=window, layout="generic")
+
+
+def test_fast_path_hands_padding_and_bad_values_to_the_validation():
+    from skpih.metrics import dtw, dtw_per_axis
+
+    rng = np.random.default_rng(6)
+    a, b = _walks(rng, 10, 12, 3)
+    padded = np.vstack([a, np.full((3, 3), np.nan)])
+    for func in (dtw, dtw_per_axis):
+        assert func(padded, b, window=2) == func(a, b, window=2)
+    for bad, match in ((np.inf, "NaN or inf at sample 4"),
+                       (np.nan, "NaN or inf at sample 4"),
+                       (1e101, "absolute values above 1e\\+100")):
+        x = a.copy()
+        x[4, 1] = bad
+        for func in (dtw, dtw_per_axis):
+            with pytest.raises(ValueError, match=match):
+                func(x, b)
+            with pytest.raises(ValueError, match=match):
+                func(b, x, window=3)
+    with pytest.raises(ValueError, match="same channel count"):
+        dtw(a, b[:, :2])
+    with pytest.raises(ValueError, match="is empty"):
+        dtw(a[:0], b)
+    with pytest.raises(ValueError, match="must be >= 0"):
+        dtw(a, b, window=-1)
+
+
+def test_fast_path_compiles_one_signature():
+    # read-only, strided, Fortran-ordered, float32 and 1-D inputs go
+    # through the validation (copies), never to a new specialisation
+    from skpih._kernels.sweep import screened_pair_cost
+    from skpih.metrics import dtw
+
+    rng = np.random.default_rng(7)
+    a, b = _walks(rng, 10, 12, 2)
+    expected = dtw(a, b)
+    ro = a.copy()
+    ro.flags.writeable = False
+    for x in (ro, np.asfortranarray(a), a.astype(np.float32), a[::1, :],
+              np.hstack([a, a])[:, :2]):
+        assert dtw(x, b) == pytest.approx(expected, rel=1e-6)
+    assert dtw(a[:, 0], b[:, 0]) == dtw(a[:, :1].copy(), b[:, :1].copy())
+    assert len(screened_pair_cost.signatures) == 1

@@ -97,6 +97,29 @@ def relax_diagonal_pose(at, br, d0, d1, d2, lo, off, lanes, cnt, weight):
 
 
 @njit(cache=True, nogil=True)
+def relax_diagonal_positions(at, br, d0, d1, d2, lo, off, lanes, cnt):
+    """:func:`~skpih._kernels.cost.squared_costs` of three channels and
+    :func:`relax_diagonal` in one loop (the local costs are not stored).
+
+    The same operations, in the same order (``0.0 + x`` is ``x``); three
+    channels, the positions, are the common multivariate case.
+    """
+    for t in range(cnt):
+        u = d0[lo + t]
+        v = d1[lo + t]
+        w = d1[lo + lanes + t]
+        u = u if u < v else v
+        u = u if u < w else w
+        e0 = at[0, lo + t] - br[0, off + t]
+        e1 = at[1, lo + t] - br[1, off + t]
+        e2 = at[2, lo + t] - br[2, off + t]
+        c = e0 * e0
+        c += e1 * e1
+        c += e2 * e2
+        d2[lo + lanes + t] = c + u
+
+
+@njit(cache=True, nogil=True)
 def lane_minima(x, lanes, mins):
     """``mins[l] = min(mins[l], x[t])`` over the cells ``t`` of lane ``l``."""
     for p in range(x.shape[0] // lanes):
@@ -131,6 +154,7 @@ def wavefront(at, br, n, m, lanes, radius, threshold, kind, weight, group):
     for t in range(L):
         d0[t] = 0.0
     univariate = kind == DEPENDENT and at.shape[0] == 1
+    positions = kind == DEPENDENT and at.shape[0] == 3
     abandon = threshold < INF
     abandoned = False
     mins = np.empty(L)
@@ -147,6 +171,10 @@ def wavefront(at, br, n, m, lanes, radius, threshold, kind, weight, group):
             relax_diagonal_univariate(at, br, d0, d1, d2, np.uint64(lo),
                                       np.uint64(off), np.uint64(L),
                                       np.uint64(cnt))
+        elif positions:
+            relax_diagonal_positions(at, br, d0, d1, d2, np.uint64(lo),
+                                     np.uint64(off), np.uint64(L),
+                                     np.uint64(cnt))
         else:
             if kind == DEPENDENT:
                 squared_costs(at, br, np.uint64(lo), np.uint64(off),
