@@ -61,6 +61,36 @@ def relax_diagonal_codes(c, d0, d1, d2, cells, k, lo, cnt, swap, bound):
         d2[lo + one + t] = value if value <= bound else INF
 
 
+@njit(cache=True, nogil=True)
+def relax_diagonal_codes_positions(at, br, off, d0, d1, d2, cells, k, lo, cnt,
+                                   swap, bound):
+    """:func:`relax_diagonal_codes` with the local costs of three channels
+    (:func:`skpih._kernels.cost.squared_costs`, the same operations)
+    computed in its loop, not stored: the common case of DBA, positions.
+    """
+    one = np.uint64(1)
+    up = lo + one if swap else lo
+    left = lo if swap else lo + one
+    for t in range(cnt):
+        e0 = at[0, lo + t] - br[0, off + t]
+        e1 = at[1, lo + t] - br[1, off + t]
+        e2 = at[2, lo + t] - br[2, off + t]
+        c = e0 * e0
+        c += e1 * e1
+        c += e2 * e2
+        x = d0[lo + t]
+        y = d1[up + t]
+        z = d1[left + t]
+        take_up = y < x
+        best = y if take_up else x
+        code = np.int8(UP) if take_up else np.int8(DIAG)
+        take_left = z < best
+        best = z if take_left else best
+        cells[k, lo + t] = np.int8(LEFT) if take_left else code
+        value = c + best
+        d2[lo + one + t] = value if value <= bound else INF
+
+
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def path_cost(a, b, path, n_steps, kind, weight):
     """Sum of the local costs of ``a`` against ``b`` along ``path[:n_steps]``
@@ -125,6 +155,7 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
         n, m = a.shape[0], b.shape[0]
         at, br = lane_layouts(a, one, n, b, one, m, per_channel)
     cells = codes[:(n + m - 1) * n].reshape((n + m - 1, n))
+    positions = kind == DEPENDENT and at.shape[0] == 3
     c = np.empty(n + 1)
     total = INF
     n_cells = 0
@@ -155,13 +186,19 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
             n_cells += cnt
             d2[ilo] = INF
             d2[ihi + 2] = INF
-            if kind == DEPENDENT:
-                squared_costs(at, br, np.uint64(ilo), np.uint64(m - 1 - k + ilo),
-                              np.uint64(cnt), c)
+            if positions:
+                relax_diagonal_codes_positions(
+                    at, br, np.uint64(m - 1 - k + ilo), d0, d1, d2, cells,
+                    np.uint64(k), np.uint64(ilo), np.uint64(cnt), swap, bound)
             else:
-                pose_costs(at, br, ilo, cnt, m - 1 - k + ilo, weight, c)
-            relax_diagonal_codes(c, d0, d1, d2, cells, np.uint64(k),
-                                 np.uint64(ilo), np.uint64(cnt), swap, bound)
+                if kind == DEPENDENT:
+                    squared_costs(at, br, np.uint64(ilo),
+                                  np.uint64(m - 1 - k + ilo), np.uint64(cnt), c)
+                else:
+                    pose_costs(at, br, ilo, cnt, m - 1 - k + ilo, weight, c)
+                relax_diagonal_codes(c, d0, d1, d2, cells, np.uint64(k),
+                                     np.uint64(ilo), np.uint64(cnt), swap,
+                                     bound)
             lo1, hi1 = ilo, ihi
             while lo1 <= hi1 and d2[lo1 + 1] == INF:
                 lo1 += 1
