@@ -32,7 +32,13 @@ import numpy as np
 from scipy.sparse import issparse
 
 from ._arguments import check_n_jobs, check_window, validate_window  # noqa: F401
-from ._params import LAYOUTS, QUATERNION_NORM_EPS, QUATERNION_ORDERS
+from ._params import LAYOUTS, QUATERNION_ORDERS
+from ._unit_quaternions import (
+    ROWS_PER_BLOCK,
+    normalise_quaternions,
+    quaternion_norms,
+    unit_continuous,
+)
 
 __all__ = [
     "LAYOUTS",
@@ -66,10 +72,6 @@ QUATERNION = slice(3, 7)
 #: in memory. Quaternion channels are exempt: they are normalised.
 MAX_ABS_VALUE = 1e100
 
-# magnitudes whose squares neither overflow nor underflow in a 4-norm
-_DIRECT_NORM_RANGE = (1e-150, 1e150)
-# rows per block of the quaternion normalisation (bounds its temporaries)
-_ROWS_PER_BLOCK = 1 << 16
 
 
 def resolve_layout(n_channels, layout="auto"):
@@ -273,59 +275,6 @@ def _strip_end_padding(arr, what):
     return np.ascontiguousarray(arr[:end])
 
 
-def quaternion_norms(q):
-    """Euclidean norms of the rows of ``q``, without overflow or underflow.
-
-    Rows whose largest magnitude lies outside ``[1e-150, 1e150]`` are divided
-    by it before squaring (so ``1e300 * q`` has the norm ``1e300 * |q|``);
-    the others are computed directly, bit-identical to ``np.linalg.norm``.
-    """
-    scale = np.abs(q).max(axis=1)
-    low, high = _DIRECT_NORM_RANGE
-    plain = (scale >= low) & (scale <= high)
-    if plain.all():
-        return np.linalg.norm(q, axis=1)
-    norms = np.zeros(q.shape[0])
-    norms[plain] = np.linalg.norm(q[plain], axis=1)
-    scaled = ~plain & (scale > 0)
-    if scaled.any():
-        s = scale[scaled]
-        norms[scaled] = s * np.linalg.norm(q[scaled] / s[:, None], axis=1)
-    return norms
-
-
-def _normalise_quaternions(traj, what):
-    """Normalise the quaternion channels of ``traj`` in place and make their
-    signs continuous; ``traj`` must be an array the caller owns.
-
-    Works in blocks of rows, so that its temporaries stay small for long
-    trajectories; the result does not depend on the block size.
-    """
-    parity, last = False, None
-    for start in range(0, traj.shape[0], _ROWS_PER_BLOCK):
-        q = traj[start:start + _ROWS_PER_BLOCK, QUATERNION]
-        norms = quaternion_norms(q)
-        bad = np.flatnonzero(norms < QUATERNION_NORM_EPS)
-        if bad.size:
-            raise ValueError(
-                f"{what} has a zero-norm quaternion at sample {start + int(bad[0])}."
-            )
-        # leave already-unit quaternions bit-identical: conversion is idempotent
-        norms[np.abs(norms - 1.0) <= 4 * np.finfo(np.float64).eps] = 1.0
-        q = q / norms[:, None]
-        # sign continuity: flip every quaternion whose dot product with its
-        # (unflipped) predecessor is negative an odd number of times so far
-        negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
-        if last is not None:
-            parity ^= bool(np.dot(q[0], last) < 0)
-        last = q[-1].copy()
-        flips = np.concatenate(([parity], parity ^ (np.cumsum(negative) % 2 == 1)))
-        parity = bool(flips[-1])
-        q[flips] *= -1.0
-        traj[start:start + _ROWS_PER_BLOCK, QUATERNION] = q
-    return traj
-
-
 def _check_magnitude(traj, layout, what, max_abs):
     """Refuse values above ``max_abs`` in the channels that distances square
     (all but the quaternion of a pose, which is normalised)."""
@@ -349,8 +298,43 @@ def _finish(traj, layout, quaternion_order, what, max_abs=MAX_ABS_VALUE):
     if layout == "pose":
         if quaternion_order == "xyzw":
             traj[:, QUATERNION] = traj[:, [6, 3, 4, 5]]
-        traj = _normalise_quaternions(traj, what)
+        traj = normalise_quaternions(traj, what)
     return np.ascontiguousarray(traj, dtype=np.float64)
+
+
+def _finish_set(arrays, layout, quaternion_order, max_abs):
+    """:func:`_finish` of every array of a set at once, or None.
+
+    The arrays (the caller's own copies, modified in place) are checked and
+    normalised together, row by row with the same operations as one by one
+    (norms and dot products are per row; signs are made continuous within
+    each trajectory, never across two), which spares the numpy calls per
+    trajectory. None when a trajectory has padding or a value the checks
+    refuse, or is longer than one block of the quaternion normalisation:
+    then each goes through :func:`_strip_end_padding` and :func:`_finish`,
+    which strip the padding or raise the error that names it.
+    """
+    lengths = np.array([a.shape[0] for a in arrays])
+    if lengths.max() > ROWS_PER_BLOCK:
+        return None
+    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
+    if not np.isfinite(rows).all():
+        return None
+    values = rows[:, POSITION] if layout == "pose" else rows
+    if max_abs is not None and max(float(values.max()),
+                                   -float(values.min())) > max_abs:
+        return None
+    if layout == "pose":
+        q = rows[:, QUATERNION]
+        if quaternion_order == "xyzw":
+            q = q[:, [3, 0, 1, 2]]
+        starts = np.concatenate(([0], np.cumsum(lengths)[:-1]))
+        q = unit_continuous(q, starts, lengths)
+        if q is None:
+            return None
+        for a, start in zip(arrays, starts):
+            a[:, QUATERNION] = q[start:start + a.shape[0]]
+    return arrays
 
 
 def check_trajectories(
@@ -494,11 +478,13 @@ def check_trajectories(
                 f"{n_channels}: all trajectories need the same channel count."
             )
     resolved = resolve_layout(n_channels, layout)
-    out = [
-        _finish(_strip_end_padding(arr, f"{name}[{i}]"), resolved,
-                quaternion_order, f"{name}[{i}]", max_abs)
-        for i, arr in enumerate(arrays)
-    ]
+    out = _finish_set(arrays, resolved, quaternion_order, max_abs)
+    if out is None:
+        out = [
+            _finish(_strip_end_padding(arr, f"{name}[{i}]"), resolved,
+                    quaternion_order, f"{name}[{i}]", max_abs)
+            for i, arr in enumerate(arrays)
+        ]
     return out, resolved
 
 

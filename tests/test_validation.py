@@ -306,3 +306,27 @@ def test_huge_quaternion_components_are_not_refused_as_large_values():
     p = random_pose(np.random.default_rng(7), 4)
     p[:, 3:] *= 1e300
     check_trajectory(p)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from(["wxyz", "xyzw"]),
+       st.sampled_from([1.0, 3.0, 1e-6, 1e200]), st.booleans())
+def test_a_set_is_converted_as_each_trajectory_alone(seed, order, scale,
+                                                     generic):
+    # sets are checked and normalised all at once; the result must be,
+    # bit for bit, that of each trajectory converted on its own
+    rng = np.random.default_rng(seed)
+    scale = 1.0 if generic else scale  # generic channels: no huge values
+    X = []
+    for n in rng.integers(1, 40, size=rng.integers(1, 8)):
+        x = random_pose(rng, n)
+        x[:, 3:] *= scale * rng.choice([-1.0, 1.0], size=(n, 1))
+        X.append(x)
+    layout = "generic" if generic else "auto"
+    got, resolved = check_trajectories(X, layout=layout,
+                                       quaternion_order=order)
+    for x, t in zip(X, got):
+        alone, lay = check_trajectory(x, layout=layout, quaternion_order=order)
+        assert lay == resolved
+        assert t.flags.c_contiguous and t.dtype == np.float64
+        np.testing.assert_array_equal(t.view(np.uint64), alone.view(np.uint64))

@@ -13,8 +13,8 @@ class SharedMemory:
     classifiers' ``memory`` parameter): configurations that differ only in
     the similarity measure, the leave-one-out fits of the novelty
     thresholds and k-means clusters that recur across splits compute each
-    barycenter once. Entries are keyed by a ``joblib.hash`` of the function
-    and its arguments; a thread asking for an entry that another thread is
+    barycenter once. Entries are keyed by a ``joblib.hash`` (sha1) of the
+    function and its arguments; a thread asking for an entry that another thread is
     computing waits for it instead of computing it again. Every call
     returns a copy, as ``joblib.Memory`` returns a fresh load.
 
@@ -39,8 +39,10 @@ class SharedMemory:
 
     def cache(self, func):
         def cached(*args, **kwargs):
+            # sha1: twice md5's throughput on the arrays' bytes, which are
+            # most of a key's cost (the keys never leave the process)
             key = joblib.hash((func.__module__, func.__qualname__, args,
-                               kwargs))
+                               kwargs), hash_name="sha1")
             with self._guard:
                 lock = self._locks.setdefault(key, threading.Lock())
             with lock:

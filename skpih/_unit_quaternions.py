@@ -1,0 +1,98 @@
+"""Unit, sign-continuous quaternion channels (private; for the converter).
+
+:func:`quaternion_norms` computes norms without overflow or underflow;
+:func:`normalise_quaternions` normalises the quaternion channels of one
+pose trajectory and makes their signs continuous (raising on a zero-norm
+quaternion), :func:`unit_continuous` does the same for the quaternions of
+several trajectories at once, with the same operations row by row. Used by
+:mod:`skpih._validation`, the one input converter.
+"""
+
+import numpy as np
+
+from ._params import QUATERNION_NORM_EPS
+
+#: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
+QUATERNION = slice(3, 7)
+#: Rows per block of the quaternion normalisation (bounds its temporaries).
+ROWS_PER_BLOCK = 1 << 16
+# magnitudes whose squares neither overflow nor underflow in a 4-norm
+_DIRECT_NORM_RANGE = (1e-150, 1e150)
+_UNIT_TOLERANCE = 4 * np.finfo(np.float64).eps
+
+
+def quaternion_norms(q):
+    """Euclidean norms of the rows of ``q``, without overflow or underflow.
+
+    Rows whose largest magnitude lies outside ``[1e-150, 1e150]`` are divided
+    by it before squaring (so ``1e300 * q`` has the norm ``1e300 * |q|``);
+    the others are computed directly, bit-identical to ``np.linalg.norm``.
+    """
+    scale = np.abs(q).max(axis=1)
+    low, high = _DIRECT_NORM_RANGE
+    plain = (scale >= low) & (scale <= high)
+    if plain.all():
+        return np.linalg.norm(q, axis=1)
+    norms = np.zeros(q.shape[0])
+    norms[plain] = np.linalg.norm(q[plain], axis=1)
+    scaled = ~plain & (scale > 0)
+    if scaled.any():
+        s = scale[scaled]
+        norms[scaled] = s * np.linalg.norm(q[scaled] / s[:, None], axis=1)
+    return norms
+
+
+def normalise_quaternions(traj, what):
+    """Normalise the quaternion channels of ``traj`` in place and make their
+    signs continuous; ``traj`` must be an array the caller owns.
+
+    Works in blocks of rows, so that its temporaries stay small for long
+    trajectories; the result does not depend on the block size.
+    """
+    parity, last = False, None
+    for start in range(0, traj.shape[0], ROWS_PER_BLOCK):
+        q = traj[start:start + ROWS_PER_BLOCK, QUATERNION]
+        norms = quaternion_norms(q)
+        bad = np.flatnonzero(norms < QUATERNION_NORM_EPS)
+        if bad.size:
+            raise ValueError(
+                f"{what} has a zero-norm quaternion at sample {start + int(bad[0])}."
+            )
+        # leave already-unit quaternions bit-identical: conversion is idempotent
+        norms[np.abs(norms - 1.0) <= _UNIT_TOLERANCE] = 1.0
+        q = q / norms[:, None]
+        # sign continuity: flip every quaternion whose dot product with its
+        # (unflipped) predecessor is negative an odd number of times so far
+        negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+        if last is not None:
+            parity ^= bool(np.dot(q[0], last) < 0)
+        last = q[-1].copy()
+        flips = np.concatenate(([parity], parity ^ (np.cumsum(negative) % 2 == 1)))
+        parity = bool(flips[-1])
+        q[flips] *= -1.0
+        traj[start:start + ROWS_PER_BLOCK, QUATERNION] = q
+    return traj
+
+
+def unit_continuous(q, starts, lengths):
+    """Normalised, sign-continuous quaternions of consecutive trajectories.
+
+    ``q`` (N, 4) holds the quaternions of trajectories of ``lengths`` rows
+    starting at rows ``starts``, each at most :data:`ROWS_PER_BLOCK` long.
+    The result is, row for row, what :func:`normalise_quaternions` gives
+    for each trajectory alone (norms and dot products are per row, numpy's
+    results for a row do not depend on the rows around it, and no sign is
+    carried from one trajectory to the next); None if a quaternion has zero
+    norm (that function raises the error).
+    """
+    norms = quaternion_norms(q)
+    if (norms < QUATERNION_NORM_EPS).any():
+        return None
+    norms[np.abs(norms - 1.0) <= _UNIT_TOLERANCE] = 1.0
+    q = q / norms[:, None]
+    negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+    negative[starts[1:] - 1] = False  # first rows: no predecessor
+    count = np.concatenate(([0], np.cumsum(negative)))
+    flips = (count - np.repeat(count[starts], lengths)) % 2 == 1
+    q[flips] *= -1.0
+    return q
