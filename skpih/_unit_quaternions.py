@@ -21,6 +21,17 @@ _DIRECT_NORM_RANGE = (1e-150, 1e150)
 _UNIT_TOLERANCE = 4 * np.finfo(np.float64).eps
 
 
+def _row_norms(q):
+    """``np.linalg.norm(q, axis=1)`` of 4 columns, bit for bit.
+
+    The same squares summed in the same order (numpy reduces a row of 4 one
+    element after the other), but column by column: numpy's reductions
+    along a short axis cost far more per row.
+    """
+    s = q * q
+    return np.sqrt(((s[:, 0] + s[:, 1]) + s[:, 2]) + s[:, 3])
+
+
 def quaternion_norms(q):
     """Euclidean norms of the rows of ``q``, without overflow or underflow.
 
@@ -28,17 +39,18 @@ def quaternion_norms(q):
     by it before squaring (so ``1e300 * q`` has the norm ``1e300 * |q|``);
     the others are computed directly, bit-identical to ``np.linalg.norm``.
     """
-    scale = np.abs(q).max(axis=1)
+    a = np.abs(q)
+    scale = np.maximum(np.maximum(a[:, 0], a[:, 1]), np.maximum(a[:, 2], a[:, 3]))
     low, high = _DIRECT_NORM_RANGE
     plain = (scale >= low) & (scale <= high)
     if plain.all():
-        return np.linalg.norm(q, axis=1)
+        return _row_norms(q)
     norms = np.zeros(q.shape[0])
-    norms[plain] = np.linalg.norm(q[plain], axis=1)
+    norms[plain] = _row_norms(q[plain])
     scaled = ~plain & (scale > 0)
     if scaled.any():
         s = scale[scaled]
-        norms[scaled] = s * np.linalg.norm(q[scaled] / s[:, None], axis=1)
+        norms[scaled] = s * _row_norms(q[scaled] / s[:, None])
     return norms
 
 

@@ -330,3 +330,14 @@ def test_a_set_is_converted_as_each_trajectory_alone(seed, order, scale,
         assert lay == resolved
         assert t.flags.c_contiguous and t.dtype == np.float64
         np.testing.assert_array_equal(t.view(np.uint64), alone.view(np.uint64))
+
+
+def test_quaternion_norms_are_numpys_norms_bit_for_bit():
+    from skpih._validation import quaternion_norms
+
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(5000, 4)) * 10.0 ** rng.uniform(-140, 140, (5000, 1))
+    q[rng.random(5000) < 0.2, 1] = 0.0
+    expected = np.linalg.norm(q, axis=1)
+    np.testing.assert_array_equal(quaternion_norms(q).view(np.uint64),
+                                  expected.view(np.uint64))
