@@ -1,5 +1,5 @@
 """Cases on the DTW kernels: (1) pairwise, (2) single pair, (3) per-axis,
-(4) QDTW, (7) window curve, (9) n_jobs speed-up.
+(4) QDTW, (7) window curves, (9) n_jobs speed-up.
 
 Every case function takes ``(cfg, peers)`` and returns a list of
 :class:`harness.Row`.
@@ -39,11 +39,15 @@ def _kernel_only(a, b, radius):
     """skpih's DTW kernel without the public function's validation
     (``skpih._kernels.sweep.pair_cost``, the no-validation entry point
     documented in ``skpih._kernels``)."""
+    r = -1 if radius is None else radius
+
+    def build(f):
+        kind = _kernel_kind()
+        return (lambda: f(a, b, r, np.inf, kind, 0.0)), lambda v: float(np.sqrt(v))
+
     return skpih_impl(
         "skpih kernel only (no validation)", "reference", "skpih._kernels.sweep",
-        "pair_cost",
-        lambda f: ((lambda: f(a, b, -1 if radius is None else radius, np.inf,
-                              _kernel_kind(), 0.0)), lambda r: float(np.sqrt(r))),
+        "pair_cost", build,
         note="the kernel alone: the cost of the public call's input checks")
 
 
@@ -89,38 +93,50 @@ def case_per_axis(cfg, peers):
 
 
 def case_qdtw(cfg, peers):
-    """(4) ``qdtw`` on 7-channel poses; no peer has it (``dtw`` on the same
-    7 raw channels for reference)."""
+    """(4) ``qdtw`` on 7-channel poses; no peer has it. For reference, skpih's
+    ``dtw`` on the same pair: its 7 raw channels (the same data, the
+    target's reference: at most 2.5x), and its 3 positions."""
     n = cfg.pose_length
     rng = _rng(cfg, 4)
     a, b = random_poses(rng, n), random_poses(rng, n)
+    pa, pb = np.ascontiguousarray(a[:, :3]), np.ascontiguousarray(b[:, :3])
     impls = [
         skpih_impl("skpih qdtw", "skpih", _METRICS, "qdtw",
                    lambda f: ((lambda: f(a, b)), float)),
         skpih_impl("skpih dtw (7 raw channels)", "reference", _METRICS, "dtw",
                    lambda f: ((lambda: f(a, b)), None),
-                   note="not orientation-aware; cost reference"),
+                   note="the same pair, not orientation-aware: the target's "
+                        "reference"),
+        skpih_impl("skpih dtw (3 positions)", "reference", _METRICS, "dtw",
+                   lambda f: ((lambda: f(pa, pb)), None),
+                   note="the positions of the same pair"),
     ]
     impls += peer_impls(peers, {})
     return measure("qdtw", f"{n} x {n} x 7 (poses)", impls, cfg, n_cells=n * n)
 
 
 def case_window(cfg, peers):
-    """(7) cost of one pair against the Sakoe-Chiba radius r (O(n r))."""
-    n = cfg.window_length
-    a, b = _pair(cfg, n, offset=7)
+    """(7) cost of one pair against the Sakoe-Chiba radius r (O(n r)), at
+    each pair length; radii from 0 to the full band (no window)."""
     rows = []
-    for radius in cfg.window_radii:
-        label = "none" if radius is None else str(radius)
-        impls = [skpih_impl("skpih", "skpih", _METRICS, "dtw",
-                            lambda f, r=radius: ((lambda: f(a, b, window=r)), float)),
-                 _kernel_only(a, b, radius)]
-        impls += peer_impls(peers, P.PAIR, a, b, radius)
-        group_rows = measure("window", f"{n} x {n} x 3, r = {label}", impls, cfg,
-                             group=f"r={label}", n_cells=band_cells(n, n, radius))
-        for row in group_rows:
-            row.extra["radius"] = radius
-        rows += group_rows
+    for n in cfg.window_lengths:
+        a, b = _pair(cfg, n, offset=7)
+        for radius in cfg.window_radii:
+            if radius is not None and radius >= n:
+                continue
+            label = "none" if radius is None else str(radius)
+            impls = [skpih_impl("skpih", "skpih", _METRICS, "dtw",
+                                lambda f, r=radius: ((lambda: f(a, b, window=r)),
+                                                     float)),
+                     _kernel_only(a, b, radius)]
+            impls += peer_impls(peers, P.PAIR, a, b, radius)
+            group_rows = measure("window", f"{n} x {n} x 3, r = {label}", impls,
+                                 cfg, group=f"n={n}, r={label}",
+                                 n_cells=band_cells(n, n, radius))
+            for row in group_rows:
+                row.extra["radius"] = radius
+                row.extra["length"] = n
+            rows += group_rows
     return rows
 
 

@@ -1,4 +1,5 @@
-"""Cases on the models: (5) DBA, (6) end to end, (8) nearest-prototype pruning.
+"""Cases on the models: (5) DBA, (6) end to end, (8) nearest-prototype pruning,
+(12) scaling with the number of demonstrations.
 
 Every case function takes ``(cfg, peers)`` and returns a list of
 :class:`harness.Row`.
@@ -202,3 +203,66 @@ def case_pruning(cfg, peers):
                                 "unpruned; " + ("identical results" if same else
                                                 "RESULTS DIFFER from unpruned"))
     return rows
+
+
+def _class_demonstrations(rng, n_classes, per_class, length):
+    """``per_class`` warped noisy copies of each of ``n_classes`` random-walk
+    prototypes (see :func:`config.warped_copies`), and their labels."""
+    protos = random_walks(rng, n_classes, length, 3)
+    X = np.concatenate([warped_copies(rng, protos[c:c + 1], per_class)[0]
+                        for c in range(n_classes)])
+    return X, np.repeat(np.arange(n_classes), per_class), protos
+
+
+def log_log_slope(sizes, seconds):
+    """Least-squares slope of ``log(seconds)`` against ``log(sizes)``."""
+    return float(np.polyfit(np.log(sizes), np.log(seconds), 1)[0])
+
+
+def case_scaling(cfg, peers):
+    """(12) time against the number of demonstrations N, 10 per class (the
+    paper's 10 corrections per error type: N / 10 classes, at least 2), random walks
+    time-warped with noise: `DBAPrototypeClassifier().fit` with its defaults,
+    and `predict` of a fixed set of queries with the pruned nearest-prototype
+    search (the default `prune=True`) against its N / 10 prototypes. The
+    slope of the log-log line fitted to each series says how the cost grows:
+    1 is linear in N."""
+    cls, reason = import_skpih_attr("skpih.classification", "DBAPrototypeClassifier")
+    L, Q = cfg.scaling_length, cfg.scaling_queries
+    if cls is None:
+        return [missing_row("scaling", "skpih fit", "skpih", "", reason)]
+    rng = np.random.default_rng(cfg.seed + 12)
+    small_X, small_y, _ = _class_demonstrations(rng, 2, 3, L)
+    rows = {"fit": [], "predict": []}
+    for N in cfg.scaling_sizes:
+        n_classes = max(2, N // 10)
+        X, y, protos = _class_demonstrations(rng, n_classes, N // n_classes, L)
+        queries = warped_copies(rng, protos, Q)[0]
+        size = f"N = {N} demonstrations ({n_classes} classes), {L} x 3"
+        group = f"N={N}"
+        fit_row, clf = timed_row(
+            "scaling", "skpih fit", "skpih", size, lambda X=X, y=y: cls().fit(X, y),
+            cfg.repeats, group=group, warmup=lambda: cls().fit(small_X, small_y),
+            budget_s=cfg.budget_s, clock=cfg.clock)
+        rows["fit"].append(fit_row)
+        if clf is None:
+            continue
+        predict_row, _ = timed_row(
+            "scaling", "skpih predict (pruned)", "skpih",
+            f"{Q} queries against {n_classes} prototypes",
+            lambda clf=clf: clf.predict(queries), cfg.repeats, group=group,
+            warmup=lambda clf=clf: clf.predict(queries[:2]),
+            budget_s=cfg.budget_s, clock=cfg.clock)
+        rows["predict"].append(predict_row)
+        for r, series in ((fit_row, "fit"), (predict_row, "predict")):
+            r.extra.update(N=N, series=series)
+    for series, series_rows in rows.items():
+        ok = [r for r in series_rows if r.ok and r.median_s > 0]
+        if len(ok) >= 2:
+            slope = log_log_slope([r.extra["N"] for r in ok],
+                                  [r.median_s for r in ok])
+            for r in ok:
+                r.extra["slope"] = slope
+            ok[-1].note = f"log-log slope over N: {slope:.2f}"
+    return [r for pair in zip(rows["fit"], rows["predict"]) for r in pair] + \
+        rows["fit"][len(rows["predict"]):]

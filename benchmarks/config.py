@@ -34,9 +34,11 @@ class Config:
     #: and DBA iterations of both protocols (tol=0, so both run them all)
     e2e_types: object = None
     e2e_max_iter: int = 30
-    #: (7): pair length and Sakoe-Chiba radii (None = no window)
-    window_length: int = 1000
-    window_radii: tuple = (0, 5, 10, 25, 50, 100, 200, 400, None)
+    #: (7): pair lengths and Sakoe-Chiba radii (None = no window; radii of at
+    #: least the length are left out); 17 is the widest radius skpih's
+    #: row-by-row kernel takes at equal lengths
+    window_lengths: tuple = (1000, 150)
+    window_radii: tuple = (0, 1, 2, 5, 10, 17, 18, 25, 50, 100, 200, 400, None)
     #: (8): queries, prototype counts, series length, metric, windows
     pruning_queries: int = 1000
     pruning_prototypes: tuple = (10, 100, 1000)
@@ -47,6 +49,16 @@ class Config:
     #: first process with an empty numba cache measures the real compile time
     compile_length: int = 100
     compile_cold: bool = True
+    #: (11): ``skpih reproduce`` with its defaults: the command (None: this
+    #: Python's ``-m skpih reproduce``), a first run with an empty numba
+    #: cache (reproduce_cold) and this many warm runs
+    reproduce_command: object = None
+    reproduce_cold: bool = True
+    reproduce_warm_runs: int = 3
+    #: (12): numbers of demonstrations (10 per class), queries, length
+    scaling_sizes: tuple = (10, 30, 100, 300, 1000, 3000, 10000)
+    scaling_queries: int = 200
+    scaling_length: int = 100
     quick_mode: bool = False
 
     @classmethod
@@ -55,9 +67,11 @@ class Config:
         params = dict(
             repeats=1, budget_s=5.0, pairwise_shape=(20, 60, 3), pair_length=200,
             pose_length=200, dba_shape=(4, 80, 3), dba_iter=2, e2e_types=3,
-            e2e_max_iter=3, window_length=200, window_radii=(0, 10, 50, None),
+            e2e_max_iter=3, window_lengths=(200, 50), window_radii=(0, 10, 50, None),
             pruning_queries=40, pruning_prototypes=(5, 20), pruning_length=40,
             pruning_windows=(None,), compile_length=50, compile_cold=False,
+            reproduce_cold=False, reproduce_warm_runs=1,
+            scaling_sizes=(10, 30, 100), scaling_queries=20, scaling_length=40,
             quick_mode=True,
         )
         params.update(overrides)

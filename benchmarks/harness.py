@@ -77,19 +77,29 @@ Timing = collections.namedtuple(
     "Timing", "first_call_s median_wall_s median_cpu_s n_timed result")
 
 
-def time_call(fn, repeats, warmup=None, budget_s=float("inf")):
+#: Calls shorter than this are timed in batches that take about this long.
+MIN_BATCH_S = 2e-3
+
+
+def time_call(fn, repeats, warmup=None, budget_s=float("inf"),
+              min_batch_s=MIN_BATCH_S):
     """Time ``fn()``: first call, then up to ``repeats`` timed calls.
 
     Wall-clock time (``time.perf_counter``) and the process's CPU time
     (``time.process_time``: all threads of the process, robust to other
-    processes' load on a shared machine) are both measured.
+    processes' load on a shared machine) are both measured. A call shorter
+    than ``min_batch_s`` is timed in batches of ``k`` calls that take about
+    that long, and each measurement is the batch's time divided by ``k``
+    (as ``timeit`` does): the clocks' resolution and the cost of reading
+    them no longer weigh on calls of a few microseconds.
 
     Parameters
     ----------
     fn : callable
         The call to time (no arguments).
     repeats : int
-        Number of timed calls after the first one; the median is reported.
+        Number of timed calls (or batches) after the first one; the median
+        is reported.
     warmup : callable or None
         If given, called once instead of ``fn`` as the first (compile) call,
         e.g. the same function on a tiny input when one full call is long.
@@ -97,24 +107,38 @@ def time_call(fn, repeats, warmup=None, budget_s=float("inf")):
     budget_s : float
         Stop repeating once the timed calls have taken this long (wall clock;
         at least one timed call is always made).
+    min_batch_s : float
+        Calls shorter than this are timed in batches (0: never).
 
     Returns
     -------
     Timing
         ``(first_call_s, median_wall_s, median_cpu_s, n_timed, result)``;
-        ``result`` is the value of the last call of ``fn``.
+        ``result`` is the value of the last call of ``fn``; ``n_timed``
+        counts the timed calls or batches.
     """
     t0 = time.perf_counter()
     result = (warmup or fn)()
     first = time.perf_counter() - t0
-    wall, cpu = [], []
-    for _ in range(max(1, int(repeats))):
+    batch, wall, cpu = 1, [], []
+    if warmup is None:
+        # the second call sizes the batches (the first may have compiled);
+        # a call long enough is the first measurement
         c0, t0 = time.process_time(), time.perf_counter()
         result = fn()
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
-        if sum(wall) >= budget_s:
-            break
+        single, single_cpu = time.perf_counter() - t0, time.process_time() - c0
+        if single >= min_batch_s:
+            wall.append(single)
+            cpu.append(single_cpu)
+        else:
+            batch = max(1, int(min_batch_s / max(single, 1e-9)))
+    while len(wall) < max(1, int(repeats)) and not (
+            wall and sum(wall) * batch >= budget_s):
+        c0, t0 = time.process_time(), time.perf_counter()
+        for _ in range(batch):
+            result = fn()
+        wall.append((time.perf_counter() - t0) / batch)
+        cpu.append((time.process_time() - c0) / batch)
     return Timing(first, statistics.median(wall), statistics.median(cpu), len(wall),
                   result)
 

@@ -60,6 +60,7 @@ def plot_speedups(rows, path):
     items = []
     for r in rows:
         if r.ok and r.kind == "skpih" and "speedup" in r.extra and r.case != "window":
+            # (the window curves have their own plot)
             items.append((f"{r.case}: {r.impl}", r.extra["speedup"],
                           r.extra.get("fastest_peer", "")))
     if not items:
@@ -80,32 +81,75 @@ def plot_speedups(rows, path):
 
 
 def plot_window_curve(rows, path):
-    """Against the Sakoe-Chiba radius: time per pair and ns per band cell."""
+    """Against the Sakoe-Chiba radius, per pair length: time per pair and ns
+    per band cell."""
     wrows = [r for r in rows if r.case == "window" and r.ok]
     if not wrows:
         return False
     plt = _pyplot()
-    radii = [r.extra["radius"] for r in wrows if r.extra["radius"] is not None]
-    full_at = 2 * max(radii) if radii else 1
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4))
-    for impl in dict.fromkeys(r.impl for r in wrows):
-        pts = sorted((full_at if r.extra["radius"] is None else r.extra["radius"],
-                      r.median_s * 1e3, r.ns_per_cell) for r in wrows if r.impl == impl)
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=impl,
-                color=_color(impl))
-        ax2.plot([max(p[0], 0.5) for p in pts], [p[2] for p in pts], "o-", label=impl,
-                 color=_color(impl))
-    ax.set_xlabel(f"radius r (rightmost point: no window, drawn at r={full_at})")
-    ax.set_ylabel("ms per pair")
-    ax.set_title(f"Time per pair ({wrows[0].size.split(',')[0]})", fontsize=10)
-    ax2.set_xscale("log")
-    ax2.set_yscale("log")
-    ax2.set_xlabel("radius r (log; r=0 drawn at 0.5)")
-    ax2.set_ylabel("ns per cell of the band (flat = O(n r))")
-    ax2.set_title("Cost per band cell", fontsize=10)
-    for a in (ax, ax2):
-        a.legend(fontsize=8)
-        a.grid(alpha=0.3, which="both")
+    lengths = list(dict.fromkeys(r.extra.get("length") for r in wrows))
+    fig, axes = plt.subplots(len(lengths), 2, figsize=(10, 4 * len(lengths)),
+                             squeeze=False)
+    for (ax, ax2), n in zip(axes, lengths):
+        at_n = [r for r in wrows if r.extra.get("length") == n]
+        radii = [r.extra["radius"] for r in at_n if r.extra["radius"] is not None]
+        full_at = 2 * max(radii) if radii else 1
+        for impl in dict.fromkeys(r.impl for r in at_n):
+            pts = sorted((full_at if r.extra["radius"] is None else r.extra["radius"],
+                          r.median_s * 1e3, r.ns_per_cell)
+                         for r in at_n if r.impl == impl)
+            reference = any(r.kind == "reference" for r in at_n if r.impl == impl)
+            style = "o--" if reference else "o-"
+            ax.plot([max(p[0], 0.5) for p in pts], [p[1] for p in pts], style,
+                    label=impl, color=_color(impl), ms=4)
+            ax2.plot([max(p[0], 0.5) for p in pts], [p[2] for p in pts], style,
+                     label=impl, color=_color(impl), ms=4)
+        size = at_n[0].size.split(",")[0]
+        ax.set_title(f"Time per pair ({size})", fontsize=10)
+        ax.set_ylabel("ms per pair")
+        ax2.set_title(f"Cost per band cell ({size})", fontsize=10)
+        ax2.set_ylabel("ns per cell of the band (flat = O(n r))")
+        for a in (ax, ax2):
+            a.set_xscale("log")
+            a.set_yscale("log")
+            a.set_xlabel(f"radius r (log; r=0 drawn at 0.5, no window at r={full_at})")
+            a.legend(fontsize=7)
+            a.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def plot_scaling(rows, path):
+    """Log-log: fit and pruned predict time against the number of
+    demonstrations, with the fitted lines and their slopes."""
+    srows = [r for r in rows if r.case == "scaling" and r.ok and "N" in r.extra]
+    if not srows:
+        return False
+    import numpy as np
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for series, style in (("fit", "o"), ("predict", "s")):
+        pts = sorted((r.extra["N"], r.median_s) for r in srows
+                     if r.extra.get("series") == series)
+        if len(pts) < 2:
+            continue
+        n, t = np.array(pts, dtype=float).T
+        slope, intercept = np.polyfit(np.log(n), np.log(t), 1)
+        impl = next(r.impl for r in srows if r.extra.get("series") == series)
+        line, = ax.plot(n, t, style, label=f"{impl}: slope {slope:.2f}")
+        ax.plot(n, np.exp(intercept) * n ** slope, "-", color=line.get_color(),
+                lw=1, alpha=0.7)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("number of demonstrations N (10 per class)")
+    ax.set_ylabel("seconds")
+    ax.set_title("DBAPrototypeClassifier: fit, and predict with pruning "
+                 "(lines: least-squares fits)", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -150,7 +194,8 @@ def plot_pruning(rows, path):
 
 
 PLOTS = {"ns_per_cell.png": plot_ns_per_cell, "speedup.png": plot_speedups,
-         "window_curve.png": plot_window_curve, "pruning.png": plot_pruning}
+         "window_curve.png": plot_window_curve, "pruning.png": plot_pruning,
+         "scaling.png": plot_scaling}
 
 
 def write_plots(rows, directory):

@@ -71,7 +71,7 @@ def _verdict(value, target, higher_is_better=True):
 
 
 def summary_lines(rows):
-    """Issue 5's targets, read off the rows (only those that ran)."""
+    """The targets, read off the rows (only those of cases that ran)."""
     out = []
 
     def speedup_line(case, impl, label, target):
@@ -85,7 +85,7 @@ def summary_lines(rows):
                       else "")
                    + (f"; target >= {target}x: {_verdict(s, target)}" if target else ""))
 
-    speedup_line("pairwise", "skpih", "(1) pairwise `cdist_dtw`", 2)
+    speedup_line("pairwise", "skpih", "(1) pairwise `cdist_dtw`", 5)
     speedup_line("single", "skpih", "(2) single pair `dtw`", None)
     speedup_line("per_axis", "skpih dtw_per_axis",
                  "(3) `dtw_per_axis` vs three 1-D DTWs", None)
@@ -97,11 +97,24 @@ def summary_lines(rows):
                    f"`dtw` on the same pair; target <= 1.5x: "
                    f"{_verdict(ratio, 1.5, higher_is_better=False)}")
     q = _first(rows, "qdtw", impl="skpih qdtw")
-    if q:
+    raw = _first(rows, "qdtw", impl="skpih dtw (7 raw channels)")
+    positions = _first(rows, "qdtw", impl="skpih dtw (3 positions)")
+    if q and raw:
+        ratio = q.median_s / raw.median_s
+        line = (f"- (4) `qdtw` takes {ratio:.2f}x the time per cell of `dtw` on the "
+                f"same pair ({q.ns_per_cell:.2f} against {raw.ns_per_cell:.2f} ns, "
+                f"its 7 raw channels); target <= 2.5x: "
+                f"{_verdict(ratio, 2.5, higher_is_better=False)}")
+        if positions:
+            line += (f"; {q.median_s / positions.median_s:.2f}x `dtw` on its 3 "
+                     "positions")
+        out.append(line)
+    elif q:
         out.append(f"- (4) `qdtw`: {q.ns_per_cell:.2f} ns per cell (no peer)")
     speedup_line("dba", "skpih dba", "(5) public `dba`", 3)
     speedup_line("dba", "skpih DBA loop", "(5) DBA loop (no validation)", 3)
     speedup_line("end_to_end", "skpih", "(6) end to end fit + predict", None)
+    out += _window_lines(rows)
     for r in rows:
         if r.case == "pruning" and r.ok and r.extra.get("prune"):
             line = (f"- (8) {r.group}: pruning runs the DTW recurrence on "
@@ -122,6 +135,64 @@ def summary_lines(rows):
                       f"COMPILES {len(compiled)} kernels at import")
                    + (f"; first `dtw` call with an empty cache: {fmt_time(cold.median_s)}"
                       if cold else ""))
+    out += _reproduce_lines(rows)
+    out += _scaling_lines(rows)
+    return out
+
+
+def _window_lines(rows):
+    """(7): the smallest speed-up of ``dtw`` over the peers, per pair length."""
+    out = []
+    skpih = [r for r in rows if r.case == "window" and r.ok and r.kind == "skpih"
+             and "speedup" in r.extra]
+    for n in dict.fromkeys(r.extra.get("length") for r in skpih):
+        at_n = [r for r in skpih if r.extra.get("length") == n]
+        worst = min(at_n, key=lambda r: r.extra["speedup"])
+        radius = worst.extra["radius"]
+        out.append(f"- (7) windowed `dtw`, {n} x {n}: faster than the fastest peer "
+                   f"at every radius from 0 to the full band ({len(at_n)} radii): "
+                   + ("met" if worst.extra["speedup"] > 1 else "NOT met")
+                   + f"; smallest speed-up {worst.extra['speedup']:.2f}x at r = "
+                   + ("none" if radius is None else str(radius))
+                   + f" (vs {worst.extra['fastest_peer']})")
+    return out
+
+
+def _reproduce_lines(rows):
+    """(11): warm and first-run times of ``skpih reproduce``."""
+    runs = {r.impl: r for r in rows if r.case == "reproduce" and r.ok}
+    warm = runs.get("warm run")
+    if warm is None:
+        return []
+    first = runs.get("first run after installation")
+    compile_row = runs.get("compile (first minus warm)")
+    line = (f"- (11) `skpih reproduce`: warm {warm.median_wall_s:.1f} s (target "
+            f"<= 20 s: {_verdict(warm.median_wall_s, 20, higher_is_better=False)}, "
+            f"{warm.median_wall_s / 20:.2f}x the target)")
+    if first is not None:
+        line += (f", first run after installation {first.median_wall_s:.1f} s "
+                 f"(target <= 35 s: "
+                 f"{_verdict(first.median_wall_s, 35, higher_is_better=False)}, "
+                 f"{first.median_wall_s / 35:.2f}x)")
+    if compile_row is not None:
+        line += f", of which compilation {compile_row.median_wall_s:.1f} s"
+    line += ("; tables identical in every run" if warm.extra.get("tables_identical")
+             else "; TABLES DIFFER between runs")
+    return [line]
+
+
+def _scaling_lines(rows):
+    """(12): the log-log slopes of fit and pruned predict."""
+    out = []
+    for series, label in (("fit", "`fit`"), ("predict", "pruned `predict`")):
+        pts = [r for r in rows if r.case == "scaling" and r.ok
+               and r.extra.get("series") == series and "slope" in r.extra]
+        if pts:
+            sizes = [r.extra["N"] for r in pts]
+            out.append(f"- (12) {label} from {min(sizes):,} to {max(sizes):,} "
+                       f"demonstrations: time grows as N^{pts[0].extra['slope']:.2f} "
+                       f"(log-log slope; {fmt_time(pts[0].median_s)} to "
+                       f"{fmt_time(pts[-1].median_s)})")
     return out
 
 

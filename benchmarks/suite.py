@@ -7,7 +7,8 @@ import time
 from .cases_compile import case_compile
 from .cases_dtw import (case_n_jobs, case_pairwise, case_per_axis, case_qdtw,
                         case_single, case_window)
-from .cases_models import case_dba, case_end_to_end, case_pruning
+from .cases_models import case_dba, case_end_to_end, case_pruning, case_scaling
+from .cases_reproduce import case_reproduce
 from .harness import DEFAULT_PEERS, fill_speedups, missing_row
 
 #: name -> (case number, title, function(cfg, peers) -> rows)
@@ -24,6 +25,10 @@ CASES = {
                    "(`nearest_prototypes`)", case_pruning),
     "n_jobs": (9, "Threads: `cdist_dtw` with n_jobs=1 and 2", case_n_jobs),
     "compile": (10, "Import and first-call compile time", case_compile),
+    "reproduce": (11, "`skpih reproduce` with its defaults: first and warm runs",
+                  case_reproduce),
+    "scaling": (12, "Scaling: time against the number of demonstrations",
+                case_scaling),
 }
 
 

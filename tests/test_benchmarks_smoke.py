@@ -30,10 +30,15 @@ BOGUS = "skpih_no_such_peer_module"
 def tiny_config():
     return Config.quick(
         pairwise_shape=(4, 12, 3), pair_length=16, pose_length=12, dba_shape=(3, 10, 3),
-        dba_iter=1, e2e_types=2, e2e_max_iter=1, window_length=16,
+        dba_iter=1, e2e_types=2, e2e_max_iter=1, window_lengths=(16, 6),
         window_radii=(0, 3, None), pruning_queries=5, pruning_prototypes=(2, 3),
         pruning_length=10, compile_length=8, compile_cold=False,
+        scaling_sizes=(10, 20), scaling_queries=3, scaling_length=12,
     )
+
+
+# the cases that time fresh processes run apart (their own tests below)
+IN_PROCESS = [name for name in CASES if name not in ("compile", "reproduce")]
 
 
 def reference_dtw(a, b, radius=None):
@@ -54,13 +59,13 @@ def check_table(text):
 
 @pytest.fixture(scope="module")
 def tiny_run():
-    cases = [name for name in CASES if name != "compile"]
-    return run_cases(tiny_config(), cases=cases, peers=("dtaidistance", BOGUS), log=None)
+    return run_cases(tiny_config(), cases=IN_PROCESS, peers=("dtaidistance", BOGUS),
+                     log=None)
 
 
 def test_every_case_reports_rows_and_a_bogus_peer_is_not_installed(tiny_run):
     rows, durations = tiny_run
-    assert set(durations) == set(CASES) - {"compile"}
+    assert set(durations) == set(IN_PROCESS)
     assert {r.case for r in rows} == set(durations)
     bogus = [r for r in rows if r.impl == BOGUS]
     assert bogus and all(r.status == "not installed" for r in bogus)
@@ -118,6 +123,38 @@ def test_merge_into_replaces_the_rerun_case_only(tmp_path):
     assert "case qdtw rerun" in after["machine"]
 
 
+def test_scaling_rows_have_sizes_and_slopes(tiny_run):
+    rows, _ = tiny_run
+    scaling = [r for r in rows if r.case == "scaling"]
+    assert {r.extra["series"] for r in scaling} == {"fit", "predict"}
+    assert sorted({r.extra["N"] for r in scaling}) == [10, 20]
+    assert all("slope" in r.extra for r in scaling if r.ok)
+
+
+def test_reproduce_case_times_runs_and_compares_their_tables(tmp_path):
+    # a stand-in for `python -m skpih reproduce`: writes a results.md into
+    # --out, the same each time (and a different one with a marker file)
+    script = tmp_path / "fake_reproduce.py"
+    script.write_text(
+        "import pathlib, sys\n"
+        "out = pathlib.Path(sys.argv[sys.argv.index('--out') + 1])\n"
+        "out.mkdir(parents=True)\n"
+        f"marker = pathlib.Path({str(tmp_path / 'differ')!r})\n"
+        "text = '| table |' + ('x' if marker.exists() else '')\n"
+        "marker.touch()\n"
+        "(out / 'results.md').write_text(text)\n", encoding="utf-8")
+    cfg = tiny_config()
+    cfg.reproduce_command = [sys.executable, str(script)]
+    cfg.reproduce_cold, cfg.reproduce_warm_runs = True, 2
+    rows, _ = run_cases(cfg, cases=["reproduce"], peers=(), log=None)
+    assert [r.impl for r in rows] == ["first run after installation", "warm run",
+                                      "compile (first minus warm)"]
+    assert all(r.ok and r.median_wall_s >= 0 or r.impl.startswith("compile")
+               for r in rows)
+    assert rows[1].repeats == 2 and not rows[1].extra["tables_identical"]
+    assert "TABLES DIFFER" in rows[1].note
+
+
 def test_compile_case_runs_in_a_fresh_process():
     rows, _ = run_cases(tiny_config(), cases=["compile"], peers=(), log=None)
     assert rows and all(r.case == "compile" for r in rows)
@@ -132,9 +169,18 @@ def test_resolve_cases_by_name_and_number():
 
 def test_time_call_budget_limits_repeats():
     calls = []
-    timing = time_call(lambda: calls.append(1) or len(calls), 5, budget_s=0.0)
+    timing = time_call(lambda: calls.append(1) or len(calls), 5, budget_s=0.0,
+                       min_batch_s=0.0)
     assert timing.n_timed == 1 and timing.result == 2 and len(calls) == 2
     assert timing.median_wall_s >= 0 and timing.median_cpu_s >= 0
+
+
+def test_time_call_times_short_calls_in_batches():
+    calls = []
+    timing = time_call(lambda: calls.append(1), 3, min_batch_s=1e-3)
+    # first call, sizing call, then 3 batches of several calls each
+    assert timing.n_timed == 3 and len(calls) > 2 + 3
+    assert 0 <= timing.median_wall_s < 1e-3
 
 
 def test_fill_speedups_uses_the_fastest_peer():
