@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from .cost import INF, PER_CHANNEL
-from .sweep import pair_cost
+from .sweep import wavefront_pair_cost
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -118,8 +118,8 @@ def nearest_block(qflat, qoff, pflat, poff, radii, lb, order, prune, kind,
             if prune and lb[s, c] > bc:
                 break
             b = pflat[poff[c]:poff[c + 1]]
-            cost = pair_cost(a, b, radii[c], bc if prune else INF, kind,
-                             weight)
+            cost = wavefront_pair_cost(a, b, radii[c], bc if prune else INF,
+                                       kind, weight)
             n_runs[s] += 1
             if bi < 0 or cost < bc or (cost == bc and c < bi):
                 bi = c

@@ -71,20 +71,9 @@ def squared_costs(at, br, lo, off, cnt, c):
 
     Unsigned indices: with no negative-index wraparound to handle, the loops
     vectorise on the whole arrays, without a slice (and its reference
-    counting) per diagonal, which dominates short diagonals. Three channels
-    (positions, the common case) in one pass that writes ``c`` once: the
-    same operations (``0.0 + x`` is ``x``).
+    counting) per diagonal, which dominates short diagonals. (The sweeps
+    compute one and three channels in their recurrence loops instead.)
     """
-    if at.shape[0] == 3:
-        for t in range(cnt):
-            e0 = at[0, lo + t] - br[0, off + t]
-            e1 = at[1, lo + t] - br[1, off + t]
-            e2 = at[2, lo + t] - br[2, off + t]
-            v = e0 * e0
-            v += e1 * e1
-            v += e2 * e2
-            c[t] = v
-        return
     for t in range(cnt):
         c[t] = 0.0
     for ch in range(at.shape[0]):

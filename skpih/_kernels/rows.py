@@ -26,12 +26,11 @@ from .cost import INF, PER_CHANNEL
 
 #: Widest band (``|m - n| + 2 r + 1`` cells per row) that :func:`band_rows`
 #: computes faster than the wavefront, per local cost kind (DEPENDENT,
-#: PER_CHANNEL; none for POSE): where the two take the same time on
-#: 1000 x 1000 pairs of 3 channels (radius 17 and 2; on 150 x 150 the
-#: wavefront catches up later). Per-axis DTW runs its channels one after
-#: the other here but side by side in the wavefront. The results do not
-#: depend on it.
-ROW_WIDTH = (35, 5, 0)
+#: PER_CHANNEL; none for POSE): where the two take about the same time on
+#: 1000 x 1000 and 150 x 150 pairs of 3 channels (radius 17, and 1:
+#: per-axis DTW runs its channels one after the other here but side by side
+#: in the wavefront). The results do not depend on it.
+ROW_WIDTH = (35, 3, 0)
 
 # local costs of the row loops
 ALL_CHANNELS, ONE_CHANNEL, POSITIONS = 0, 1, 3
@@ -159,16 +158,17 @@ def band_rows(a, b, radius, threshold, kind):
             cur[min(jhi + 2, m + 1)] = INF
             diag = first if jlo > jlo_prev else INF
             jlo_prev = jlo
-            # one call per local cost, with a constant cost
+            # one call per local cost, each with a constant (np.int64, not
+            # a literal: numba compiles relax_row once, LLVM specialises it)
             if cost == POSITIONS:
                 first, lowest = relax_row(a, b, i, jlo, jhi, diag, prev, cur,
-                                          ch, POSITIONS)
+                                          ch, np.int64(POSITIONS))
             elif cost == ONE_CHANNEL:
                 first, lowest = relax_row(a, b, i, jlo, jhi, diag, prev, cur,
-                                          ch, ONE_CHANNEL)
+                                          ch, np.int64(ONE_CHANNEL))
             else:
                 first, lowest = relax_row(a, b, i, jlo, jhi, diag, prev, cur,
-                                          ch, ALL_CHANNELS)
+                                          ch, np.int64(ALL_CHANNELS))
             prev, cur = cur, prev
             if abandon and total + lowest > threshold:
                 return INF

@@ -271,10 +271,25 @@ def dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
 
 
 @njit(cache=True, nogil=True, inline="always")
+def wavefront_pair_cost(a, b, radius, threshold, kind, weight):
+    """Accumulated cost of one pair by :func:`wavefront` (per-channel costs
+    summed in channel order); ``threshold``: early abandoning (``np.inf``:
+    none). The nearest-prototype search takes it at every band width: the
+    row kernel would add its compilation to every first prediction, for
+    narrow windows only."""
+    c = dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
+                  threshold, kind, weight)
+    total = 0.0
+    for r in range(c.shape[0]):
+        total += c[r, 0]
+    return total
+
+
+@njit(cache=True, nogil=True, inline="always")
 def pair_cost(a, b, radius, threshold, kind, weight):
     """Accumulated cost of one pair (per-channel costs summed).
 
-    The wavefront (:func:`wavefront`), or row by row
+    :func:`wavefront_pair_cost`, or row by row
     (:func:`skpih._kernels.rows.band_rows`) where the band is narrow enough
     for that to be faster (:func:`skpih._kernels.rows.rows_are_faster`):
     the same result bit for bit. ``threshold``: early abandoning, see
@@ -282,12 +297,7 @@ def pair_cost(a, b, radius, threshold, kind, weight):
     """
     if rows_are_faster(a.shape[0], b.shape[0], radius, kind):
         return band_rows(a, b, radius, threshold, kind)
-    c = dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
-                  threshold, kind, weight)
-    total = 0.0
-    for r in range(c.shape[0]):
-        total += c[r, 0]
-    return total
+    return wavefront_pair_cost(a, b, radius, threshold, kind, weight)
 
 
 @njit(cache=True, nogil=True)
