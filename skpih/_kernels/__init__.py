@@ -5,7 +5,10 @@ One package, one job per module, plain names inside:
 * :mod:`.cost` - the local costs of the DTW family (squared Euclidean and
   QDTW's position plus geodesic angle, one definition of each);
 * :mod:`.sweep` - the anti-diagonal wavefront of DTW over interleaved lanes,
-  one pair or a block of a distance matrix;
+  one pair or a block of a distance matrix, and the single-pair entry
+  points;
+* :mod:`.rows` - DTW of one pair row by row, for narrow Sakoe-Chiba bands
+  (chosen automatically, the same results bit for bit);
 * :mod:`.paths` - optimal alignment paths through one-byte direction codes,
   with exact pruning by an upper bound (DBA's alignments, ``dtw_path``);
 * :mod:`.bounds` - LB_Kim and LB_Keogh lower bounds and the pruned
@@ -41,5 +44,9 @@ weight)`` with float64 C-contiguous ``(n, d)`` arrays, ``radius`` from
 :func:`skpih._validation.check_window`, ``threshold=np.inf`` and ``kind`` one
 of :data:`.cost.DEPENDENT`, :data:`.cost.PER_CHANNEL` or :data:`.cost.POSE`
 (internal scalar-first quaternions); it returns the accumulated (squared)
-cost. DBA without validation is :func:`skpih._core.averaging.dba_core`.
+cost, from the row kernel for narrow bands and the wavefront otherwise.
+:func:`skpih._kernels.sweep.screened_pair_cost` is the same behind the
+public single-pair functions' fast path (arrays straight from the user,
+screened for what the validation would refuse). DBA without validation is
+:func:`skpih._core.averaging.dba_core`.
 """
