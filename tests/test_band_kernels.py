@@ -174,3 +174,22 @@ def test_fast_path_compiles_one_signature():
         assert dtw(x, b) == pytest.approx(expected, rel=1e-6)
     assert dtw(a[:, 0], b[:, 0]) == dtw(a[:, :1].copy(), b[:, :1].copy())
     assert len(screened_pair_cost.signatures) == 1
+
+
+@pytest.mark.parametrize("radius", [-1, 40])
+def test_long_per_axis_pairs_sweep_their_channels_one_at_a_time(radius):
+    # above CHANNEL_LANES_MAX cells per diagonal the channels are swept one
+    # after the other: the same costs as side by side, bit for bit, and the
+    # sum of the channels' own DTWs in channel order
+    from skpih._kernels.sweep import CHANNEL_LANES_MAX
+
+    rng = np.random.default_rng(9)
+    n = CHANNEL_LANES_MAX // 3 + 20
+    a, b = _walks(rng, n, n + 7, 3)
+    side_by_side = _wavefront_cost(a, b, radius, PER_CHANNEL)
+    total = 0.0
+    for k in range(3):
+        x, y = a[:, k:k + 1].copy(), b[:, k:k + 1].copy()
+        total += _wavefront_cost(x, y, radius, DEPENDENT)
+    assert pair_cost(a, b, radius, np.inf, PER_CHANNEL, 0.0) == side_by_side
+    assert side_by_side == total

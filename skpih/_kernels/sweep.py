@@ -270,13 +270,36 @@ def dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
     return out
 
 
+#: Per-axis DTW of a pair sweeps its channels one at a time above this many
+#: cells per diagonal (shorter length x channels): side by side, its buffers
+#: would outgrow the L1 cache.
+CHANNEL_LANES_MAX = 1024
+
+
 @njit(cache=True, nogil=True, inline="always")
 def wavefront_pair_cost(a, b, radius, threshold, kind, weight):
     """Accumulated cost of one pair by :func:`wavefront` (per-channel costs
     summed in channel order); ``threshold``: early abandoning (``np.inf``:
     none). The nearest-prototype search takes it at every band width: the
     row kernel would add its compilation to every first prediction, for
-    narrow windows only."""
+    narrow windows only.
+
+    Per-axis DTW of long series without a threshold sweeps one channel
+    after the other (each channel's recurrence is the same either way, and
+    the costs are summed in the same order): the channels side by side
+    would not fit the L1 cache (:data:`CHANNEL_LANES_MAX`).
+    """
+    d = a.shape[1]
+    if (kind == PER_CHANNEL and threshold == INF and d > 1
+            and min(a.shape[0], b.shape[0]) * d > CHANNEL_LANES_MAX):
+        total = 0.0
+        for ch in range(d):
+            x = np.ascontiguousarray(a[:, ch:ch + 1])
+            y = np.ascontiguousarray(b[:, ch:ch + 1])
+            c = dtw_lanes(x, y, np.zeros(1, dtype=np.int64), y.shape[0],
+                          radius, INF, DEPENDENT, weight)
+            total += c[0, 0]
+        return total
     c = dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
                   threshold, kind, weight)
     total = 0.0
