@@ -35,10 +35,10 @@ class Config:
     e2e_types: object = None
     e2e_max_iter: int = 30
     #: (7): pair lengths and Sakoe-Chiba radii (None = no window; radii of at
-    #: least the length are left out); 17 is the widest radius skpih's
-    #: row-by-row kernel takes at equal lengths
+    #: least the length are left out); 14 is the widest radius skpih's
+    #: row-by-row kernel takes for 3 channels at equal lengths
     window_lengths: tuple = (1000, 150)
-    window_radii: tuple = (0, 1, 2, 5, 10, 17, 18, 25, 50, 100, 200, 400, None)
+    window_radii: tuple = (0, 1, 2, 5, 10, 14, 15, 25, 50, 100, 200, 400, None)
     #: (8): queries, prototype counts, series length, metric, windows
     pruning_queries: int = 1000
     pruning_prototypes: tuple = (10, 100, 1000)

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import _oracles as oracle  # tests/ is on sys.path
 from skpih._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
-from skpih._kernels.rows import ROW_WIDTH, band_rows, rows_are_faster
+from skpih._kernels.rows import band_rows, rows_are_faster, widest_row_band
 from skpih._kernels.sweep import dtw_lanes, pair_cost
 
 
@@ -63,21 +63,23 @@ def test_both_kernels_equal_the_oracle_at_every_radius(n, m, d, kind, radius,
 
 
 @pytest.mark.parametrize("kind", [DEPENDENT, PER_CHANNEL])
+@pytest.mark.parametrize("d", [2, 3])
 @pytest.mark.parametrize("n, m", [(150, 150), (300, 300), (120, 131)])
-def test_switch_over_width(kind, n, m):
+def test_switch_over_width(kind, d, n, m):
     # pair_cost changes kernel exactly at the documented band width, and
     # the result is the oracle's on both sides of it
-    rng = np.random.default_rng(n + m + kind)
-    a, b = _walks(rng, n, m, 3)
-    switch = (ROW_WIDTH[kind] - abs(m - n) - 1) // 2  # widest radius by rows
+    rng = np.random.default_rng(n + m + kind + d)
+    a, b = _walks(rng, n, m, d)
+    widest = widest_row_band(d, kind)
+    switch = (widest - abs(m - n) - 1) // 2  # widest radius by rows
     for radius in range(max(switch - 1, 0), switch + 3):
         width = abs(m - n) + 2 * radius + 1
-        assert rows_are_faster(n, m, radius, kind) == (width <= ROW_WIDTH[kind])
+        assert rows_are_faster(n, m, d, radius, kind) == (width <= widest)
         expected = _oracle_cost(a, b, radius, kind)
         assert pair_cost(a, b, radius, np.inf, kind, 0.0) == expected
         assert band_rows(a, b, radius, np.inf, kind) == expected
-    assert not rows_are_faster(n, m, -1, kind)
-    assert not rows_are_faster(n, m, 0, POSE)
+    assert not rows_are_faster(n, m, d, -1, kind)
+    assert not rows_are_faster(n, m, 7, 0, POSE)
 
 
 @pytest.mark.parametrize("kind", [DEPENDENT, PER_CHANNEL])

@@ -22,27 +22,39 @@ same band, and per-axis DTW's channels summed in the same order.
 import numpy as np
 from numba import njit
 
-from .cost import INF, PER_CHANNEL
+from .cost import DEPENDENT, INF, PER_CHANNEL
 
 #: Widest band (``|m - n| + 2 r + 1`` cells per row) that :func:`band_rows`
 #: computes faster than the wavefront, per local cost kind (DEPENDENT,
 #: PER_CHANNEL; none for POSE): where the two take about the same time on
-#: 1000 x 1000 and 150 x 150 pairs of 3 channels (radius 17, and 1:
-#: per-axis DTW runs its channels one after the other here but side by side
-#: in the wavefront). The results do not depend on it.
-ROW_WIDTH = (35, 3, 0)
+#: 1000 x 1000 and 150 x 150 pairs (radius 7 for 2 and 7 channels; radius 1
+#: for per-axis DTW, whose channels run one after the other here but side
+#: by side in the wavefront). Three channels have their own width,
+#: :data:`POSITIONS_ROW_WIDTH`. The results do not depend on either.
+ROW_WIDTH = (15, 3, 0)
+#: The same for dependent DTW of three channels (radius 14): both kernels
+#: have the positions' local cost written out.
+POSITIONS_ROW_WIDTH = 29
 
 # local costs of the row loops
 ALL_CHANNELS, ONE_CHANNEL, POSITIONS = 0, 1, 3
 
 
 @njit(cache=True, nogil=True)
-def rows_are_faster(n, m, radius, kind):
+def widest_row_band(n_channels, kind):
+    """The widest band :func:`band_rows` takes for ``kind`` and channels."""
+    if kind == DEPENDENT and n_channels == 3:
+        return POSITIONS_ROW_WIDTH
+    return ROW_WIDTH[kind]
+
+
+@njit(cache=True, nogil=True)
+def rows_are_faster(n, m, n_channels, radius, kind):
     """Whether :func:`band_rows` beats the wavefront on this band."""
     if radius < 0:
         return False
     width = abs(m - n) + 2 * radius + 1
-    return width < min(n, m) and width <= ROW_WIDTH[kind]
+    return width < min(n, m) and width <= widest_row_band(n_channels, kind)
 
 
 @njit(cache=True, nogil=True, inline="always")

@@ -318,7 +318,7 @@ def pair_cost(a, b, radius, threshold, kind, weight):
     the same result bit for bit. ``threshold``: early abandoning, see
     either kernel (``np.inf``: none).
     """
-    if rows_are_faster(a.shape[0], b.shape[0], radius, kind):
+    if rows_are_faster(a.shape[0], b.shape[0], a.shape[1], radius, kind):
         return band_rows(a, b, radius, threshold, kind)
     return wavefront_pair_cost(a, b, radius, threshold, kind, weight)
 
