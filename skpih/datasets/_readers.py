@@ -32,6 +32,7 @@ error naming the file; nothing is skipped silently.
 import math
 import os
 import struct
+import tokenize
 import warnings
 import zipfile
 import zlib
@@ -57,7 +58,8 @@ __all__ = ["load_trajectory_directory"]
 _UNLISTED = ("raise", "warn", "ignore")
 # what numpy and zipfile raise for corrupted files
 _ARRAY_ERRORS = (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError,
-                 NotImplementedError, RuntimeError, struct.error, OverflowError)
+                 NotImplementedError, RuntimeError, struct.error, OverflowError,
+                 tokenize.TokenError)  # numpy tokenizes an old-style .npy header
 _NPY_MAGIC = b"\x93NUMPY"
 _ZIP_MAGIC = b"PK"
 
