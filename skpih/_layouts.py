@@ -15,6 +15,7 @@ import warnings
 import numpy as np
 
 from ._params import LAYOUTS, QUATERNION_UNIT_TOL
+from ._unit_quaternions import QUATERNION, ROWS_PER_BLOCK, quaternion_norms
 from .exceptions import AxisOrderWarning, LayoutWarning
 
 __all__ = [
@@ -31,13 +32,6 @@ __all__ = [
 
 #: Channels of the position in a pose or position trajectory.
 POSITION = slice(0, 3)
-#: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
-QUATERNION = slice(3, 7)
-
-# magnitudes whose squares neither overflow nor underflow in a 4-norm
-_DIRECT_NORM_RANGE = (1e-150, 1e150)
-# rows per block of the quaternion normalisation (bounds its temporaries)
-_ROWS_PER_BLOCK = 1 << 16
 
 
 def resolve_layout(n_channels, layout="auto", trajectories=None, name="X"):
@@ -135,9 +129,20 @@ def first_non_unit_quaternion(trajectories, tol=QUATERNION_UNIT_TOL):
     -------
     off : tuple of (int, int, float) or None
     """
+    lengths = np.array([t.shape[0] for t in trajectories])
+    if lengths.sum() <= ROWS_PER_BLOCK:  # one concatenation, one numpy pass
+        starts = np.concatenate(([0], np.cumsum(lengths)[:-1]))
+        q = np.concatenate([t[:, QUATERNION] for t in trajectories])
+        norms = quaternion_norms(q)
+        bad = np.flatnonzero(~(np.abs(norms - 1.0) <= tol))
+        if not bad.size:
+            return None
+        k = int(bad[0])
+        i = int(np.searchsorted(starts, k, side="right")) - 1
+        return i, k - int(starts[i]), float(norms[k])
     for i, traj in enumerate(trajectories):
-        for start in range(0, traj.shape[0], _ROWS_PER_BLOCK):
-            norms = quaternion_norms(traj[start:start + _ROWS_PER_BLOCK, QUATERNION])
+        for start in range(0, traj.shape[0], ROWS_PER_BLOCK):
+            norms = quaternion_norms(traj[start:start + ROWS_PER_BLOCK, QUATERNION])
             bad = np.flatnonzero(~(np.abs(norms - 1.0) <= tol))
             if bad.size:
                 k = int(bad[0])
@@ -208,24 +213,3 @@ def table_width(X, trajectories):
     if len(shapes) == 1 and len(shape := shapes.pop()) == 1:
         return shape[0]
     return None
-
-
-def quaternion_norms(q):
-    """Euclidean norms of the rows of ``q``, without overflow or underflow.
-
-    Rows whose largest magnitude lies outside ``[1e-150, 1e150]`` are divided
-    by it before squaring (so ``1e300 * q`` has the norm ``1e300 * |q|``);
-    the others are computed directly, bit-identical to ``np.linalg.norm``.
-    """
-    scale = np.abs(q).max(axis=1)
-    low, high = _DIRECT_NORM_RANGE
-    plain = (scale >= low) & (scale <= high)
-    if plain.all():
-        return np.linalg.norm(q, axis=1)
-    norms = np.zeros(q.shape[0])
-    norms[plain] = np.linalg.norm(q[plain], axis=1)
-    scaled = ~plain & (scale > 0)
-    if scaled.any():
-        s = scale[scaled]
-        norms[scaled] = s * np.linalg.norm(q[scaled] / s[:, None], axis=1)
-    return norms

@@ -48,7 +48,6 @@ from ._layouts import (  # noqa: F401  (re-exported)
     resolve_named_layout,
     check_axis_order,
     first_non_unit_quaternion,
-    quaternion_norms,
     resolve_layout,
     table_width,
 )
@@ -57,6 +56,12 @@ from ._params import (  # noqa: F401  (re-exported)
     QUATERNION_NORM_EPS,
     QUATERNION_ORDERS,
     QUATERNION_UNIT_TOL,
+)
+from ._unit_quaternions import (  # noqa: F401  (re-exported)
+    ROWS_PER_BLOCK,
+    normalise_quaternions,
+    quaternion_norms,
+    unit_continuous,
 )
 
 __all__ = [
@@ -89,8 +94,6 @@ __all__ = [
 #: in memory. Quaternion channels are exempt: they are normalised.
 MAX_ABS_VALUE = 1e100
 
-# rows per block of the quaternion normalisation (bounds its temporaries)
-_ROWS_PER_BLOCK = 1 << 16
 
 
 def _check_quaternion_order(quaternion_order):
@@ -254,38 +257,6 @@ def _strip_end_padding(arr, what):
     return np.ascontiguousarray(arr[:end])
 
 
-def _normalise_quaternions(traj, what):
-    """Normalise the quaternion channels of ``traj`` in place and make their
-    signs continuous; ``traj`` must be an array the caller owns.
-
-    Works in blocks of rows, so that its temporaries stay small for long
-    trajectories; the result does not depend on the block size.
-    """
-    parity, last = False, None
-    for start in range(0, traj.shape[0], _ROWS_PER_BLOCK):
-        q = traj[start:start + _ROWS_PER_BLOCK, QUATERNION]
-        norms = quaternion_norms(q)
-        bad = np.flatnonzero(norms < QUATERNION_NORM_EPS)
-        if bad.size:
-            raise ValueError(
-                f"{what} has a zero-norm quaternion at sample {start + int(bad[0])}."
-            )
-        # leave already-unit quaternions bit-identical: conversion is idempotent
-        norms[np.abs(norms - 1.0) <= 4 * np.finfo(np.float64).eps] = 1.0
-        q = q / norms[:, None]
-        # sign continuity: flip every quaternion whose dot product with its
-        # (unflipped) predecessor is negative an odd number of times so far
-        negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
-        if last is not None:
-            parity ^= bool(np.dot(q[0], last) < 0)
-        last = q[-1].copy()
-        flips = np.concatenate(([parity], parity ^ (np.cumsum(negative) % 2 == 1)))
-        parity = bool(flips[-1])
-        q[flips] *= -1.0
-        traj[start:start + _ROWS_PER_BLOCK, QUATERNION] = q
-    return traj
-
-
 def _check_magnitude(traj, layout, what, max_abs):
     """Refuse values above ``max_abs`` in the channels that distances square
     (all but the quaternion of a pose, which is normalised)."""
@@ -309,8 +280,52 @@ def _finish(traj, layout, quaternion_order, what, max_abs=MAX_ABS_VALUE):
     if layout == "pose":
         if quaternion_order == "xyzw":
             traj[:, QUATERNION] = traj[:, [6, 3, 4, 5]]
-        traj = _normalise_quaternions(traj, what)
+        traj = normalise_quaternions(traj, what)
     return np.ascontiguousarray(traj, dtype=np.float64)
+
+
+def _all_finite(arrays):
+    """Whether every value of every array is finite (no padding, no NaN),
+    checked on one concatenation for short trajectories."""
+    if max(a.shape[0] for a in arrays) > ROWS_PER_BLOCK:
+        return all(np.isfinite(a).all() for a in arrays)
+    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
+    return bool(np.isfinite(rows).all())
+
+
+def _finish_set(arrays, layout, quaternion_order, max_abs):
+    """:func:`_finish` of every array of a set at once, or None.
+
+    The arrays (the caller's own copies, modified in place) are checked and
+    normalised together, row by row with the same operations as one by one
+    (norms and dot products are per row; signs are made continuous within
+    each trajectory, never across two), which spares the numpy calls per
+    trajectory. None when a trajectory has padding or a value the checks
+    refuse, or is longer than one block of the quaternion normalisation:
+    then each goes through :func:`_strip_end_padding` and :func:`_finish`,
+    which strip the padding or raise the error that names it.
+    """
+    lengths = np.array([a.shape[0] for a in arrays])
+    if lengths.max() > ROWS_PER_BLOCK:
+        return None
+    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
+    if not np.isfinite(rows).all():
+        return None
+    values = rows[:, POSITION] if layout == "pose" else rows
+    if max_abs is not None and max(float(values.max()),
+                                   -float(values.min())) > max_abs:
+        return None
+    if layout == "pose":
+        q = rows[:, QUATERNION]
+        if quaternion_order == "xyzw":
+            q = q[:, [3, 0, 1, 2]]
+        starts = np.concatenate(([0], np.cumsum(lengths)[:-1]))
+        q = unit_continuous(q, starts, lengths)
+        if q is None:
+            return None
+        for a, start in zip(arrays, starts):
+            a[:, QUATERNION] = q[start:start + a.shape[0]]
+    return arrays
 
 
 def check_trajectories(
@@ -476,22 +491,25 @@ def check_trajectories(
                 f"{name}[{i}] has {arr.shape[1]} channels, but {name}[0] has "
                 f"{n_channels}: all trajectories need the same channel count."
             )
-    stripped = [_strip_end_padding(arr, f"{name}[{i}]")
-                for i, arr in enumerate(arrays)]
+    shapes = {arr.shape for arr in arrays}  # as given (before any stripping)
+    if not _all_finite(arrays):
+        arrays = [_strip_end_padding(arr, f"{name}[{i}]")
+                  for i, arr in enumerate(arrays)]
     resolved = resolve_layout(n_channels, layout,
-                              None if weights else stripped, name)
-    out = [
-        _finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
-        for i, arr in enumerate(stripped)
-    ]
+                              None if weights else arrays, name)
+    out = _finish_set(arrays, resolved, quaternion_order, max_abs)
+    if out is None:
+        out = [
+            _finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
+            for i, arr in enumerate(arrays)
+        ]
     # valid data only (an error comes first): warn about aeon's axis order
     if resolved != "pose" and check_axes and not weights:
         if isinstance(X, np.ndarray) and X.ndim == 3:
             if X.shape[1] < X.shape[2]:
                 check_axis_order(X.shape, name, True)
-        elif len({arr.shape for arr in arrays}) == 1 and \
-                arrays[0].shape[0] < n_channels:
-            check_axis_order((len(arrays),) + arrays[0].shape, name, False)
+        elif len(shapes) == 1 and (shape := next(iter(shapes)))[0] < n_channels:
+            check_axis_order((len(out),) + shape, name, False)
     return out, resolved
 
 

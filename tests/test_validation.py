@@ -489,3 +489,38 @@ def test_estimators_warn_about_aeon_layout_through_the_converter():
         DBAPrototypeClassifier(n_kernels=3, n_waypoints=3, max_iter=2).fit(X, y)
     with pytest.warns(AxisOrderWarning):
         DTWKMeans(n_clusters=2, n_kernels=3, n_waypoints=3, max_iter=2).fit(X)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from(["wxyz", "xyzw"]),
+       st.sampled_from([1.0, 3.0, 1e-6, 1e200]), st.booleans())
+def test_a_set_is_converted_as_each_trajectory_alone(seed, order, scale,
+                                                     generic):
+    # sets are checked and normalised all at once; the result must be,
+    # bit for bit, that of each trajectory converted on its own
+    rng = np.random.default_rng(seed)
+    scale = 1.0 if generic else scale  # generic channels: no huge values
+    X = []
+    for n in rng.integers(1, 40, size=rng.integers(1, 8)):
+        x = random_pose(rng, n)
+        x[:, 3:] *= scale * rng.choice([-1.0, 1.0], size=(n, 1))
+        X.append(x)
+    layout = "generic" if generic else "pose"
+    got, resolved = check_trajectories(X, layout=layout,
+                                       quaternion_order=order)
+    for x, t in zip(X, got):
+        alone, lay = check_trajectory(x, layout=layout, quaternion_order=order)
+        assert lay == resolved
+        assert t.flags.c_contiguous and t.dtype == np.float64
+        np.testing.assert_array_equal(t.view(np.uint64), alone.view(np.uint64))
+
+
+def test_quaternion_norms_are_numpys_norms_bit_for_bit():
+    from skpih._validation import quaternion_norms
+
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(5000, 4)) * 10.0 ** rng.uniform(-140, 140, (5000, 1))
+    q[rng.random(5000) < 0.2, 1] = 0.0
+    expected = np.linalg.norm(q, axis=1)
+    np.testing.assert_array_equal(quaternion_norms(q).view(np.uint64),
+                                  expected.view(np.uint64))

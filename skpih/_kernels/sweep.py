@@ -18,7 +18,8 @@ channels of per-axis DTW.
 import numpy as np
 from numba import njit
 
-from .cost import DEPENDENT, INF, PER_CHANNEL, diagonal_costs, squared_costs
+from .cost import DEPENDENT, INF, PER_CHANNEL, pose_cost, squared_costs
+from .rows import band_rows, rows_are_faster
 
 
 @njit(cache=True, nogil=True)
@@ -66,6 +67,58 @@ def relax_diagonal_univariate(at, br, d0, d1, d2, lo, off, lanes, cnt):
         d2[lo + lanes + t] = diff * diff + u
 
 
+@njit(cache=True, nogil=True, error_model="numpy")
+def relax_diagonal_pose(at, br, d0, d1, d2, lo, off, lanes, cnt, weight):
+    """:func:`~skpih._kernels.cost.pose_cost` and :func:`relax_diagonal` in
+    one loop (QDTW): the local costs are not stored.
+
+    The same operations as the two apart; slices, as in
+    :func:`~skpih._kernels.cost.pose_costs`, so that the loop vectorises.
+    """
+    ax, ay, az = at[0, lo:lo + cnt], at[1, lo:lo + cnt], at[2, lo:lo + cnt]
+    aw, ai = at[3, lo:lo + cnt], at[4, lo:lo + cnt]
+    aj, ak = at[5, lo:lo + cnt], at[6, lo:lo + cnt]
+    bx, by = br[0, off:off + cnt], br[1, off:off + cnt]
+    bz, bw = br[2, off:off + cnt], br[3, off:off + cnt]
+    bi, bj, bk = br[4, off:off + cnt], br[5, off:off + cnt], br[6, off:off + cnt]
+    diag = d0[lo:lo + cnt]
+    up = d1[lo:lo + cnt]
+    left = d1[lo + lanes:lo + lanes + cnt]
+    out = d2[lo + lanes:lo + lanes + cnt]
+    for t in range(cnt):
+        x = diag[t]
+        y = up[t]
+        z = left[t]
+        x = x if x < y else y
+        x = x if x < z else z
+        out[t] = pose_cost(ax[t], ay[t], az[t], aw[t], ai[t], aj[t], ak[t],
+                           bx[t], by[t], bz[t], bw[t], bi[t], bj[t], bk[t],
+                           weight) + x
+
+
+@njit(cache=True, nogil=True)
+def relax_diagonal_positions(at, br, d0, d1, d2, lo, off, lanes, cnt):
+    """:func:`~skpih._kernels.cost.squared_costs` of three channels and
+    :func:`relax_diagonal` in one loop (the local costs are not stored).
+
+    The same operations, in the same order (``0.0 + x`` is ``x``); three
+    channels, the positions, are the common multivariate case.
+    """
+    for t in range(cnt):
+        u = d0[lo + t]
+        v = d1[lo + t]
+        w = d1[lo + lanes + t]
+        u = u if u < v else v
+        u = u if u < w else w
+        e0 = at[0, lo + t] - br[0, off + t]
+        e1 = at[1, lo + t] - br[1, off + t]
+        e2 = at[2, lo + t] - br[2, off + t]
+        c = e0 * e0
+        c += e1 * e1
+        c += e2 * e2
+        d2[lo + lanes + t] = c + u
+
+
 @njit(cache=True, nogil=True)
 def lane_minima(x, lanes, mins):
     """``mins[l] = min(mins[l], x[t])`` over the cells ``t`` of lane ``l``."""
@@ -101,6 +154,7 @@ def wavefront(at, br, n, m, lanes, radius, threshold, kind, weight, group):
     for t in range(L):
         d0[t] = 0.0
     univariate = kind == DEPENDENT and at.shape[0] == 1
+    positions = kind == DEPENDENT and at.shape[0] == 3
     abandon = threshold < INF
     abandoned = False
     mins = np.empty(L)
@@ -117,14 +171,19 @@ def wavefront(at, br, n, m, lanes, radius, threshold, kind, weight, group):
             relax_diagonal_univariate(at, br, d0, d1, d2, np.uint64(lo),
                                       np.uint64(off), np.uint64(L),
                                       np.uint64(cnt))
+        elif positions:
+            relax_diagonal_positions(at, br, d0, d1, d2, np.uint64(lo),
+                                     np.uint64(off), np.uint64(L),
+                                     np.uint64(cnt))
         else:
             if kind == DEPENDENT:
                 squared_costs(at, br, np.uint64(lo), np.uint64(off),
                               np.uint64(cnt), c)
+                relax_diagonal(c, d0, d1, d2, np.uint64(lo), np.uint64(L),
+                               np.uint64(cnt))
             else:
-                diagonal_costs(kind, at, br, lo, cnt, off, weight, c)
-            relax_diagonal(c, d0, d1, d2, np.uint64(lo), np.uint64(L),
-                           np.uint64(cnt))
+                relax_diagonal_pose(at, br, d0, d1, d2, lo, off, L, cnt,
+                                    weight)
         if abandon and (k & 3) == 3:
             lo1, hi1 = diagonal_rows(k - 1, n, m, radius)
             mins[:] = INF
@@ -211,16 +270,90 @@ def dtw_lanes(a, flat, starts, m, radius, threshold, kind, weight):
     return out
 
 
+#: Per-axis DTW of a pair sweeps its channels one at a time above this many
+#: cells per diagonal (shorter length x channels): side by side, its buffers
+#: would outgrow the L1 cache.
+CHANNEL_LANES_MAX = 1024
+
+
 @njit(cache=True, nogil=True, inline="always")
-def pair_cost(a, b, radius, threshold, kind, weight):
-    """Accumulated cost of one pair (per-channel costs summed), see
-    :func:`wavefront`."""
+def wavefront_pair_cost(a, b, radius, threshold, kind, weight):
+    """Accumulated cost of one pair by :func:`wavefront` (per-channel costs
+    summed in channel order); ``threshold``: early abandoning (``np.inf``:
+    none). The nearest-prototype search takes it at every band width: the
+    row kernel would add its compilation to every first prediction, for
+    narrow windows only.
+
+    Per-axis DTW of long series without a threshold sweeps one channel
+    after the other (each channel's recurrence is the same either way, and
+    the costs are summed in the same order): the channels side by side
+    would not fit the L1 cache (:data:`CHANNEL_LANES_MAX`).
+    """
+    d = a.shape[1]
+    if (kind == PER_CHANNEL and threshold == INF and d > 1
+            and min(a.shape[0], b.shape[0]) * d > CHANNEL_LANES_MAX):
+        total = 0.0
+        for ch in range(d):
+            x = np.ascontiguousarray(a[:, ch:ch + 1])
+            y = np.ascontiguousarray(b[:, ch:ch + 1])
+            c = dtw_lanes(x, y, np.zeros(1, dtype=np.int64), y.shape[0],
+                          radius, INF, DEPENDENT, weight)
+            total += c[0, 0]
+        return total
     c = dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
                   threshold, kind, weight)
     total = 0.0
     for r in range(c.shape[0]):
         total += c[r, 0]
     return total
+
+
+@njit(cache=True, nogil=True, inline="always")
+def pair_cost(a, b, radius, threshold, kind, weight):
+    """Accumulated cost of one pair (per-channel costs summed).
+
+    :func:`wavefront_pair_cost`, or row by row
+    (:func:`skpih._kernels.rows.band_rows`) where the band is narrow enough
+    for that to be faster (:func:`skpih._kernels.rows.rows_are_faster`):
+    the same result bit for bit. ``threshold``: early abandoning, see
+    either kernel (``np.inf``: none).
+    """
+    if rows_are_faster(a.shape[0], b.shape[0], a.shape[1], radius, kind):
+        return band_rows(a, b, radius, threshold, kind)
+    return wavefront_pair_cost(a, b, radius, threshold, kind, weight)
+
+
+@njit(cache=True, nogil=True)
+def screened_pair_cost(a, b, window, kind, weight, max_abs):
+    """:func:`pair_cost` of arrays that need no conversion, else NaN.
+
+    The public functions' fast path: ``a`` and ``b`` are 2-D float64
+    C-contiguous arrays straight from the user, ``window`` an int radius
+    (``-1``: none; clipped to the longer length as
+    :func:`skpih._validation.check_window` does). If both are non-empty
+    with the same channels and every value is finite and at most
+    ``max_abs`` in magnitude (what the validation checks before it passes
+    such arrays on unchanged), the accumulated cost; otherwise NaN, and the
+    caller validates (strips the padding, or raises the error that names
+    the problem). The screen compares the bits of ``|x|`` as integers: for
+    IEEE doubles their order is the order of the magnitudes, with inf and
+    NaN above every finite value, so one integer maximum per array (a loop
+    that vectorises) decides.
+    """
+    if a.size == 0 or b.size == 0 or a.shape[1] != b.shape[1]:
+        return np.nan
+    limit = np.array([max_abs]).view(np.uint64)[0]
+    magnitude = np.uint64(0x7FFFFFFFFFFFFFFF)
+    for x in (a, b):
+        bits = x.reshape(x.size).view(np.uint64)
+        worst = np.uint64(0)
+        for t in range(bits.shape[0]):
+            v = bits[t] & magnitude
+            worst = v if v > worst else worst
+        if worst > limit:
+            return np.nan
+    radius = min(window, max(a.shape[0], b.shape[0])) if window >= 0 else -1
+    return pair_cost(a, b, radius, INF, kind, weight)
 
 
 @njit(cache=True, nogil=True)
