@@ -85,11 +85,15 @@ def _image_path(path, md_dir, src_dir):
         return path
 
 
-def markdown_to_rst(text, md_dir, src_dir):
-    """Convert the benchmark Markdown to reST lines; return (lines, images)."""
+def markdown_to_rst(text, md_dir, src_dir, adornments=_ADORNMENTS):
+    """Convert the benchmark Markdown to reST lines; return (lines, images).
+
+    The Markdown's heading levels, shallowest first, take the underline
+    characters of ``adornments`` in order (the last repeats).
+    """
     lines = text.splitlines()
     levels = sorted({len(m.group(1)) for m in map(_HEADING.match, lines) if m})
-    adornment = {lvl: _ADORNMENTS[min(i, len(_ADORNMENTS) - 1)]
+    adornment = {lvl: adornments[min(i, len(adornments) - 1)]
                  for i, lvl in enumerate(levels)}
     out, images, i = [], [], 0
     while i < len(lines):
@@ -138,7 +142,8 @@ class MarkdownInclude(Directive):
     """Render a benchmark Markdown file (and optionally extra plots)."""
 
     required_arguments = 1
-    option_spec = {"images": directives.unchanged}
+    option_spec = {"images": directives.unchanged,
+                   "adornments": directives.unchanged}
 
     def run(self):
         env = self.state.document.settings.env
@@ -153,7 +158,8 @@ class MarkdownInclude(Directive):
             return [nodes.note("", para)]
         env.note_dependency(rel)
         rst, images = markdown_to_rst(
-            path.read_text(encoding="utf-8"), path.parent, src_dir)
+            path.read_text(encoding="utf-8"), path.parent, src_dir,
+            self.options.get("adornments", _ADORNMENTS).strip() or _ADORNMENTS)
         pattern = self.options.get("images")
         if pattern:
             for extra in sorted(src_dir.glob(pattern.lstrip("/"))):
