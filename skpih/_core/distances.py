@@ -199,3 +199,29 @@ def nearest(queries, protos, metric, window, prune, n_jobs, weight):
             costs[block] = cost
             n_runs[block] = runs
     return indices, costs, n_runs
+
+
+def open_end_radii(window, x_lengths, y_lengths):
+    """``(n_x, n_y)`` Sakoe-Chiba radii of open-end pairs
+    (:func:`~skpih._validation.check_window` of each pair's lengths)."""
+    table, x_ids, y_ids = radius_table(window, x_lengths, y_lengths)
+    return np.ascontiguousarray(table[np.ix_(x_ids, y_ids)])
+
+
+def open_end_cdist(x_tr, y_tr, window, kind, weight, n_jobs):
+    """Open-end accumulated costs ``(n_x, n_y)``: every ``x_tr[i]`` as a
+    whole against the best prefix of ``y_tr[j]``
+    (:mod:`skpih._kernels.open_end`)."""
+    from .._kernels.open_end import open_end_block
+
+    weight = float(weight)  # one kernel signature
+    xflat, xoff, xlen = pack(x_tr)
+    yflat, yoff, ylen = pack(y_tr)
+    radii = open_end_radii(window, xlen, ylen)
+    n_eff = effective_n_jobs(n_jobs)
+    blocks = row_blocks(xlen * ylen.sum(), 1 if n_eff == 1 else 4 * n_eff)
+    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
+        delayed(open_end_block)(xflat, xoff, yflat, yoff, radii, start, stop,
+                                kind, weight)
+        for start, stop in blocks)
+    return np.concatenate(parts) if parts else np.zeros((0, ylen.size))

@@ -12,6 +12,10 @@ the accumulated cost, tslearn's convention.
 * :func:`qdtw`: DTW on poses with a position plus geodesic-angle local cost;
 * :func:`cdist_dtw`: pairwise matrices of any of the three, in parallel;
 * :func:`lb_keogh`: the LB_Keogh lower bound of :func:`dtw`.
+
+``open_end=True`` (all but :func:`dtw_path` and :func:`lb_keogh`) aligns the
+whole first series with the best prefix of the second: the distance of an
+unfinished trajectory to a complete one.
 """
 
 import math
@@ -23,6 +27,7 @@ from .._core.distances import (
     accumulated_cdist,
     band_envelopes,
     metric_channels,
+    open_end_cdist,
 )
 from ._checks import (
     check_metric,
@@ -35,6 +40,7 @@ from ._checks import (
     validate_set,
 )
 from .._kernels import bounds as _bounds
+from .._kernels import open_end as _open_end
 from .._kernels import paths as _paths
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
@@ -54,7 +60,7 @@ __all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
 # ---------------------------------------------------------------------------
 
 
-def dtw(a, b, window=None):
+def dtw(a, b, window=None, *, open_end=False):
     """Dependent multivariate DTW distance.
 
     The local cost of aligning ``a[i]`` with ``b[j]`` is the squared
@@ -75,6 +81,13 @@ def dtw(a, b, window=None):
         or a float in [0, 1], a fraction of the longer length. For unequal
         lengths the band widens as tslearn's ``sakoe_chiba_mask`` does, so an
         alignment always exists.
+    open_end : bool, default=False
+        Open-end DTW: the whole of ``a`` aligned with the best prefix
+        ``b[:j + 1]`` of ``b`` (the minimum over ``j`` of the DTW distance
+        to that prefix), for a query that is the beginning of a trajectory
+        like ``b``. The band is then ``|i - j| <= r`` (widened by
+        ``len(a) - len(b)`` if ``b`` is the shorter, so that an alignment
+        exists), the radius ``r`` from ``window`` as above.
 
     Returns
     -------
@@ -88,8 +101,14 @@ def dtw(a, b, window=None):
     1.0
     >>> dtw([0.0, 1.0, 2.0], [1.0, 2.0, 3.0], window=0)  # Euclidean distance
     1.7320508075688772
+    >>> dtw([1.0, 2.0], [1.0, 2.0, 3.0, 4.0], open_end=True)  # a prefix
+    0.0
     """
+    open_end = _check_open_end(open_end)
     w = plain_window(window)
+    if open_end:
+        a, b = generic_pair(a, b)
+        return _open_end_pair(a, b, window, DEPENDENT, 0.0)
     if w is not None and plain_pair(a, b):
         # the fast path: arrays the validation would pass on unchanged
         cost = _sweep.screened_pair_cost(a, b, w, DEPENDENT, 0.0,
@@ -145,7 +164,8 @@ def dtw_path(a, b, window=None):
     return path, float(np.sqrt(cost[0]))
 
 
-def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
+def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz", *,
+                 open_end=False):
     """Per-axis DTW similarity measure (Eq. 3 of the paper).
 
     One 1-D DTW per positional axis, combined as
@@ -167,6 +187,12 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Quaternion order of pose input (validated; orientations are not
         compared).
+    open_end : bool, default=False
+        Open-end DTW (see :func:`dtw`): the whole of ``a`` against the best
+        prefix of ``b``, one prefix for all axes (each axis keeps its own
+        alignment, but all of them end at the same sample of ``b``: the
+        time the query has reached); the minimum over ``j`` of
+        ``sum_k D_k[n - 1, j]``.
 
     Returns
     -------
@@ -182,8 +208,9 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
     >>> round(dtw_per_axis(a, b), 6)  # x: 1, y: 0, z: 3 per sample
     5.291503
     """
+    open_end = _check_open_end(open_end)
     w = plain_window(window)
-    if (w is not None and plain_pair(a, b)
+    if (not open_end and w is not None and plain_pair(a, b)
             and quaternion_order in QUATERNION_ORDERS
             and _compares_all_channels(a.shape[1], layout)):
         # the fast path, as in dtw
@@ -197,6 +224,8 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz"):
                              quaternion_order=quaternion_order, name="b")
     check_same_channels(a, b, "a", "b")
     a, b = metric_channels([a, b], "dtw_per_axis", la)
+    if open_end:
+        return _open_end_pair(a, b, window, PER_CHANNEL, 0.0)
     radius = check_window(window, a.shape[0], b.shape[0])
     return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, PER_CHANNEL,
                                           0.0)))
@@ -210,7 +239,8 @@ def _compares_all_channels(n_channels, layout):
             or (layout == "position" and n_channels == 3))
 
 
-def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
+def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz", *,
+         open_end=False):
     """Quaternion DTW between two pose trajectories.
 
     The local cost of aligning pose ``a[i]`` with ``b[j]`` is
@@ -235,6 +265,9 @@ def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
         radian).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components.
+    open_end : bool, default=False
+        Open-end QDTW: the whole of ``a`` against the best prefix of ``b``,
+        see :func:`dtw`.
 
     Returns
     -------
@@ -251,10 +284,27 @@ def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz"):
     >>> round(qdtw(a, -half_turn_z, orientation_weight=0.25) / np.pi, 6)
     0.5
     """
+    open_end = _check_open_end(open_end)
     w = check_orientation_weight(orientation_weight)
     a, b = pose_pair(a, b, quaternion_order)
+    if open_end:
+        return _open_end_pair(a, b, window, POSE, w)
     radius = check_window(window, a.shape[0], b.shape[0])
     return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, POSE, w)))
+
+
+def _check_open_end(open_end):
+    if not isinstance(open_end, (bool, np.bool_)):
+        raise TypeError(
+            f"open_end must be True or False, got {type(open_end).__name__}.")
+    return bool(open_end)
+
+
+def _open_end_pair(a, b, window, kind, weight):
+    """Open-end distance of one validated pair."""
+    radius = check_window(window, a.shape[0], b.shape[0])
+    row = _open_end.open_end_row(a, b, radius, kind, float(weight))
+    return float(np.sqrt(row.min()))
 
 
 def lb_keogh(query, candidate, window=None):
@@ -303,7 +353,8 @@ def lb_keogh(query, candidate, window=None):
 
 
 def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
-              orientation_weight=1.0, layout="auto", quaternion_order="wxyz"):
+              orientation_weight=1.0, layout="auto", quaternion_order="wxyz",
+              *, open_end=False):
     """Pairwise DTW-family distances between two sets of trajectories.
 
     Parameters
@@ -333,6 +384,10 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
         compares all channels raw and ignores it).
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Quaternion order of pose data.
+    open_end : bool, default=False
+        Open-end distances (see :func:`dtw`): ``X[i]`` as a whole against
+        the best prefix of ``Y[j]``. Not symmetric: with ``Y=None`` the
+        whole matrix is computed (its diagonal is zero).
 
     Returns
     -------
@@ -351,6 +406,7 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
     array([[1.    ],
            [1.7321]])
     """
+    open_end = _check_open_end(open_end)
     n_jobs = check_n_jobs(n_jobs)
     metric = check_metric(metric)
     weight = check_orientation_weight(orientation_weight)
@@ -365,6 +421,10 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
             raise ValueError(
                 f"X has {x_ch} channels but Y has {y_ch}: both sets need "
                 "the same channel count.")
+    if open_end:
+        check_window(window, 1, 1)  # the argument's errors, before any work
+        return np.sqrt(open_end_cdist(x_tr, y_tr, window, KIND[metric], weight,
+                                      n_jobs))
     acc = accumulated_cdist(x_tr, y_tr, symmetric, window, KIND[metric],
                             weight, n_jobs)
     return np.sqrt(acc)
