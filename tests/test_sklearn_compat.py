@@ -164,7 +164,7 @@ def test_signatures_keep_the_documented_order():
         "novelty_label", "temperature", "resample_queries",
         "orientation_weight", "prune", "layout", "quaternion_order", "n_jobs",
         "random_state", "memory", "novelty_score", "novelty_alpha",
-        "max_prototypes_per_class",
+        "max_prototypes_per_class", "sampling_rate",
     ]
     rbf_names = list(inspect.signature(RBFWeightClassifier).parameters)
     assert rbf_names == [
@@ -174,6 +174,7 @@ def test_signatures_keep_the_documented_order():
         "novelty_margin", "novelty_label", "temperature", "layout",
         "quaternion_order", "n_jobs", "random_state", "memory",
         "novelty_score", "novelty_alpha", "max_prototypes_per_class",
+        "sampling_rate",
     ]
     defaults = DBAPrototypeClassifier().get_params()
     assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"

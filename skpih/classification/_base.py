@@ -49,6 +49,7 @@ from ._novelty import (
     resolve_novelty_label,
 )
 from ._persistence import _VersionedPickle
+from ._prefix import _PrefixQueries
 from ._queries import _PrototypeQueries
 from ._state import append_label, cached_fit_class, class_seed, is_string_labels
 
@@ -68,7 +69,8 @@ def _table_width(X, trajectories):
     return None
 
 
-class _PrototypeClassifier(_PrototypeQueries, _NoveltyDetection, _VersionedPickle,
+class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
+                           _VersionedPickle,
                            ClassifierMixin, TransformerMixin, BaseEstimator):
     """Nearest-prototype classifier of trajectories (shared implementation).
 
@@ -90,6 +92,7 @@ class _PrototypeClassifier(_PrototypeQueries, _NoveltyDetection, _VersionedPickl
         "orientation": ORIENTATION,
         "n_prototypes_per_class": [*POSITIVE_INT, StrOptions({"auto"})],
         "max_prototypes_per_class": POSITIVE_INT,
+        "sampling_rate": POSITIVE_REAL,
         "novelty_threshold": [
             None,
             StrOptions({"auto"}),
@@ -333,6 +336,8 @@ class _PrototypeClassifier(_PrototypeQueries, _NoveltyDetection, _VersionedPickl
             if self.layout_ == "pose" else prototypes
         )
         self.prototype_labels_ = self.classes_[self._prototype_class]
+        self.prototype_times_ = [t.copy() for label in self.classes_
+                                 for t in self._class_state[label].times]
         self._fit_novelty()
         if self.novelty_threshold is None:
             self._output_labels = self.classes_

@@ -126,7 +126,13 @@ _LAYOUT_PARAMETERS = """
     max_prototypes_per_class : int, default=3
         Largest number of prototypes ``"auto"`` gives a class.
         (``n_prototypes_per_class="auto"``); an int sets no limit on a fixed
-        ``n_prototypes_per_class``."""
+        ``n_prototypes_per_class``.
+    sampling_rate : float, default=100.0
+        Sampling rate of the demonstrations and queries in Hz (the paper
+        records at 100 Hz): sample ``i`` is at ``i / sampling_rate`` seconds
+        from the start. It sets the time axes of the prototypes
+        (``prototype_times_``) and the sampling at which
+        :meth:`predict_prefix` compares unfinished corrections."""
 
 _SHARED_ATTRIBUTES = """
     classes_ : ndarray of shape (n_classes,)
@@ -136,6 +142,13 @@ _SHARED_ATTRIBUTES = """
         poses in ``quaternion_order``.
     prototype_labels_ : ndarray of shape (n_prototypes,)
         Class of each prototype.
+    prototype_times_ : list of ndarray of shape (n_waypoints,)
+        Time axis of each prototype in seconds from its start, strictly
+        increasing: the mean time at which its member demonstrations reach
+        each waypoint (a mean: at the waypoint's path parameter; DBA: the
+        mean time of the samples DTW aligns with it). Replay a prototype by
+        sending waypoint ``k`` at ``prototype_times_[i][k]``; see
+        :func:`skpih.datasets.save_trajectory_directory` (``times=``).
     n_channels_in_ : int
         Number of channels seen in fit.
     n_features_in_ : int

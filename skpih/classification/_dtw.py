@@ -112,6 +112,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         novelty_score="neighbors",
         novelty_alpha=0.05,
         max_prototypes_per_class=3,
+        sampling_rate=100.0,
     ):
         self.averaging = averaging
         self.metric = metric
@@ -127,6 +128,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         self.novelty_score = novelty_score
         self.novelty_alpha = novelty_alpha
         self.max_prototypes_per_class = max_prototypes_per_class
+        self.sampling_rate = sampling_rate
         self.novelty_quantile = novelty_quantile
         self.novelty_margin = novelty_margin
         self.novelty_label = novelty_label
@@ -142,6 +144,9 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
 
     def _pose_only_params(self):
         return [("orientation", "qdtw"), ("metric", "qdtw")]
+
+    def _prefix_metric(self):
+        return self.metric
 
     def _clustering_metric(self, layout):
         return "qdtw" if self._sign_ambiguous(layout) else self.metric

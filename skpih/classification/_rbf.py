@@ -79,6 +79,7 @@ class RBFWeightClassifier(_PrototypeClassifier):
         novelty_score="neighbors",
         novelty_alpha=0.05,
         max_prototypes_per_class=3,
+        sampling_rate=100.0,
     ):
         self.averaging = averaging
         self.n_kernels = n_kernels
@@ -94,6 +95,7 @@ class RBFWeightClassifier(_PrototypeClassifier):
         self.novelty_score = novelty_score
         self.novelty_alpha = novelty_alpha
         self.max_prototypes_per_class = max_prototypes_per_class
+        self.sampling_rate = sampling_rate
         self.novelty_quantile = novelty_quantile
         self.novelty_margin = novelty_margin
         self.novelty_label = novelty_label

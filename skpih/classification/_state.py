@@ -14,6 +14,7 @@ import numpy as np
 from .._core.averaging import leave_one_out_averages
 from .._core.kmeans import kmeans_run
 from .._core.modes import choose_n_modes
+from .._core.timing import prototype_times
 
 
 @dataclass
@@ -31,6 +32,9 @@ class ClassState:
     embedded : list or ndarray
         The demonstrations embedded as queries are (resampled paths or RBF
         weights), for the ``"neighbors"`` novelty score.
+    times : list of ndarray
+        The time axis in seconds of each prototype
+        (:func:`~skpih._core.timing.prototype_times`).
     loo : dict of str to ndarray of shape (n_demos,), or None
         Leave-one-out novelty scores by kind: ``"prototype"``, each
         demonstration's distance to the prototypes computed without it;
@@ -43,6 +47,7 @@ class ClassState:
     distances: np.ndarray
     embedded: object = None
     loo: object = None
+    times: object = None
 
 
 def label_key(label):
@@ -208,8 +213,15 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
     distances = estimator._pairwise(
         queries, estimator._embed_prototypes(prototypes, layout), layout
     )
+    spec = estimator._averaging_spec()
+    times = [prototype_times(spec, prototypes[c],
+                             [demos[i] for i in np.flatnonzero(labels == c)]
+                             or demos,  # an empty k-means cluster: all
+                             layout, float(estimator.sampling_rate))
+             for c in range(prototypes.shape[0])]
     state = ClassState(demos=demos, prototypes=prototypes,
-                       distances=distances.min(axis=1), embedded=queries)
+                       distances=distances.min(axis=1), embedded=queries,
+                       times=times)
     if not leave_one_out or len(demos) < 2:
         return state
     state.loo = {}

@@ -60,6 +60,8 @@ def save_trajectory_directory(
     format="csv",
     quaternion_order="wxyz",
     overwrite=False,
+    *,
+    times=None,
 ):
     """Write trajectories in the directory format of :func:`load_trajectory_directory`.
 
@@ -99,6 +101,12 @@ def save_trajectory_directory(
         cases a name to be written that holds a symbolic link, or a file the
         old manifest does not list, is an error: nothing is written over
         that an earlier save did not write.
+    times : list of array-like of shape (n_samples_i,), default=None
+        The time stamps in seconds of each trajectory of ``X`` (finite,
+        strictly increasing, one per sample), instead of
+        ``arange(n_samples) / sampling_rate``; for example a classifier's
+        ``prototype_times_`` with its ``prototypes_``. Error trajectories
+        keep ``sampling_rate``.
 
     Returns
     -------
@@ -187,6 +195,9 @@ def save_trajectory_directory(
             f"labels {duplicated} get two error trajectories (at most one per label)."
         )
     t = time_stamps(max(pose.shape[0] for pose, _, _ in items), sampling_rate)
+    stamps = [t[:pose.shape[0]] for pose, _, _ in items]
+    if times is not None:
+        stamps[:len(raw)] = check_times(times, raw)
     width = max(4, len(str(len(items))))
     counters = {name: 0 for name in KINDS}
     entries = []
@@ -196,15 +207,45 @@ def save_trajectory_directory(
         counters[entry_kind] += 1
     replaced = writable_names(root, [MANIFEST] + [e[0] for e in entries], overwrite)
     with replace_directory(root, replaced, name="path") as staging:
-        for (pose, _, _), (name, _, _) in zip(items, entries):
+        for (pose, _, _), (name, _, _), stamp in zip(items, entries, stamps):
             if layout == "pose":
                 pose = to_internal_order(pose, quaternion_order)
-            write_trajectory(staging / name, t[:pose.shape[0]], pose, format)
+            write_trajectory(staging / name, stamp, pose, format)
         with open(staging / MANIFEST, "x", newline="", encoding="utf-8") as handle:
             writer = csv.writer(handle, lineterminator="\n")
             writer.writerow(MANIFEST_COLUMNS)
             writer.writerows(entries)
     return root / MANIFEST
+
+
+def check_times(times, trajectories):
+    """``times`` as float arrays, one per trajectory with one stamp per
+    sample, finite and strictly increasing; else a ValueError naming
+    ``times[i]``."""
+    if isinstance(times, (str, bytes, dict)) or not hasattr(times, "__len__"):
+        raise TypeError(
+            "times must be a list of arrays of time stamps, one per trajectory, "
+            f"got {type(times).__name__}.")
+    if len(times) != len(trajectories):
+        raise ValueError(
+            f"times has {len(times)} entries but X has {len(trajectories)} "
+            "trajectories: one array of time stamps per trajectory.")
+    out = []
+    for i, (stamp, traj) in enumerate(zip(times, trajectories)):
+        try:
+            stamp = np.asarray(stamp, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"times[{i}] is not numeric.") from None
+        if stamp.ndim != 1 or stamp.shape[0] != traj.shape[0]:
+            raise ValueError(
+                f"times[{i}] has shape {stamp.shape}, but X[{i}] has "
+                f"{traj.shape[0]} samples: one time stamp per sample.")
+        if not np.isfinite(stamp).all() or not (np.diff(stamp) > 0).all():
+            raise ValueError(
+                f"times[{i}] must be finite and strictly increasing (the "
+                "loader refuses other time columns).")
+        out.append(stamp)
+    return out
 
 
 def time_stamps(n, sampling_rate):
