@@ -9,7 +9,7 @@ import numpy as np
 from ._validation import POSITION, check_trajectories, check_trajectory
 
 __all__ = ["FIGURE2_OFFSETS", "plot_trajectories_3d", "plot_figure2",
-           "plot_novelty_calibration"]
+           "plot_novelty_calibration", "plot_early_recognition"]
 
 #: Offsets of the error type of the paper's Figure 2: peg tip at
 #: x = -10 mm, y = +10 mm, no rotation.
@@ -58,8 +58,46 @@ def _check_averages(averages, labels):
     return list(zip(labels, averages))
 
 
+def _check_frames(frames, frame_length):
+    from numbers import Integral, Real
+
+    if isinstance(frames, (bool, np.bool_)) or not isinstance(frames, Integral) \
+            or frames < 1:
+        raise ValueError(f"frames must be None or an int >= 1, got {frames!r}.")
+    if frame_length is not None and (
+            isinstance(frame_length, (bool, np.bool_))
+            or not isinstance(frame_length, Real)
+            or not np.isfinite(frame_length) or frame_length <= 0):
+        raise ValueError(
+            f"frame_length must be None or a positive number, got {frame_length!r}.")
+    return int(frames)
+
+
+def _draw_frames(ax, poses, every, length):
+    """Coordinate triads of internal poses every ``every`` waypoints."""
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+    from scipy.spatial.transform import Rotation
+
+    segments = [[], [], []]
+    for pose in poses:
+        index = np.unique(np.r_[np.arange(0, pose.shape[0], every),
+                                pose.shape[0] - 1])
+        origin = pose[index, :3]
+        # internal quaternions are scalar first, scipy's scalar last
+        axes = Rotation.from_quat(pose[index][:, [4, 5, 6, 3]]).as_matrix()
+        for k in range(3):
+            tips = origin + length * axes[:, :, k]
+            segments[k] += [np.stack([o, t]) for o, t in zip(origin, tips)]
+    for k, (name, color) in enumerate(zip("xyz", ("tab:red", "tab:green",
+                                                  "tab:blue"))):
+        collection = Line3DCollection(segments[k], colors=color,
+                                      linewidths=1.2, label=f"frames {name}")
+        ax.add_collection3d(collection)
+
+
 def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
-                         average_styles=None, trajectory_kwargs=None):
+                         average_styles=None, trajectory_kwargs=None,
+                         frames=None, frame_length=None):
     """Plot the positions of trajectories and their averages in 3-D.
 
     Parameters
@@ -84,10 +122,20 @@ def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
     trajectory_kwargs : dict or None, default=None
         Line keyword arguments of the trajectories, updating
         ``{"color": "0.5", "linewidth": 0.8, "alpha": 0.8}``.
+    frames : int or None, default=None
+        Draw the orientation as a small coordinate triad (x red, y green,
+        z blue: the columns of the rotation matrix of the quaternion) every
+        ``frames`` waypoints, first and last included: on the averages if
+        any are given, else on the trajectories. Poses only (7 channels).
+    frame_length : float or None, default=None
+        Length of the triads' axes in the data's units; None: 6 % of the
+        largest extent of the plotted positions.
 
     Returns
     -------
     ax : matplotlib 3-D Axes
+        With ``frames``, three ``Line3DCollection`` per triad set (its
+        ``x``, ``y`` and ``z`` axes), labelled ``"frames x"`` etc.
 
     Examples
     --------
@@ -103,12 +151,22 @@ def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
     trajectories, layout = check_trajectories(X)
     positions = _positions(trajectories, layout, "X")
     pairs = _check_averages(averages, labels)
-    checked = []
+    checked, posed = [], []
     for k, (label, average) in enumerate(pairs):
         average, avg_layout = check_trajectory(average, name=f"averages[{k}]")
         checked.append((str(label),
                         _positions([average], avg_layout,
                                    f"averages[{k}]")[0]))
+        posed.append((average, avg_layout, f"averages[{k}]"))
+    if frames is not None:
+        frames = _check_frames(frames, frame_length)
+        if not posed:
+            posed = [(t, layout, "X") for t in trajectories]
+        for pose, pose_layout, name in posed:
+            if pose_layout != "pose":
+                raise ValueError(
+                    f"frames draws orientations, so {name} must hold poses "
+                    f"(7 channels), got layout {pose_layout!r}.")
     if average_styles is None:
         average_styles = [
             _AVERAGE_STYLES[k] if k < len(_AVERAGE_STYLES) else {}
@@ -133,6 +191,11 @@ def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
     for (label, average), kwargs in zip(checked, average_styles):
         ax.plot(average[:, 0], average[:, 1], average[:, 2], label=label,
                 **kwargs)
+    if frames is not None:
+        if frame_length is None:
+            points = np.concatenate(positions + [a for _, a in checked])
+            frame_length = 0.06 * float(np.ptp(points, axis=0).max() or 1.0)
+        _draw_frames(ax, [p for p, _, _ in posed], frames, frame_length)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
@@ -311,4 +374,65 @@ def plot_novelty_calibration(results, ax=None):
            title="Conformal novelty thresholds", xlim=(0, 1.05 * top),
            ylim=(0, None))
     ax.legend(fontsize="x-small", loc="upper left")
+    return ax.figure
+
+
+def plot_early_recognition(results, ax=None):
+    """Plot accuracy against the fraction of each correction seen.
+
+    One line per configuration and method of the ``"early"`` results of
+    :func:`skpih.experiments.reproduce`: ``predict_prefix`` (open-end DTW
+    against the prototypes) and ``predict`` on the same prefix; the mean
+    over the splits with the standard deviation as error bars.
+
+    Parameters
+    ----------
+    results : pandas.DataFrame
+        Columns ``configuration``, ``fraction``, ``method`` and
+        ``accuracy``, one row per split (``reproduce(...)["early"]``).
+    ax : matplotlib Axes or None, default=None
+        Axes to draw on; a new figure if None.
+
+    Returns
+    -------
+    figure : matplotlib Figure
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> results = pd.DataFrame({
+    ...     "configuration": "dba-dtw", "fraction": [0.5, 0.5, 1.0, 1.0],
+    ...     "method": ["predict_prefix", "predict"] * 2,
+    ...     "accuracy": [0.9, 0.4, 1.0, 1.0]})
+    >>> figure = plot_early_recognition(results)
+    >>> [bars.get_label() for bars in figure.axes[0].containers]
+    ['dba-dtw, predict_prefix', 'dba-dtw, predict']
+    """
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    if not isinstance(results, pd.DataFrame):
+        raise TypeError(
+            "results must be the 'early' DataFrame of skpih.experiments."
+            f"reproduce, got {type(results).__name__}."
+        )
+    missing = [c for c in ("configuration", "fraction", "method", "accuracy")
+               if c not in results]
+    if missing:
+        raise ValueError(f"results lacks the columns {missing}.")
+    if ax is None:
+        ax = plt.figure(figsize=(5.5, 4.0)).add_subplot()
+    styles = {"predict_prefix": {"marker": "o", "linestyle": "-"},
+              "predict": {"marker": "s", "linestyle": "--"}}
+    for (name, method), rows in results.groupby(["configuration", "method"],
+                                                sort=False):
+        stats = rows.groupby("fraction")["accuracy"].agg(["mean", "std"])
+        ax.errorbar(100 * stats.index.to_numpy(float),
+                    100 * stats["mean"].to_numpy(float),
+                    yerr=100 * stats["std"].fillna(0.0).to_numpy(float), capsize=3,
+                    label=f"{name}, {method}", **styles.get(method, {}))
+    ax.set(xlabel="part of the correction seen (%)",
+           ylabel="accuracy (%)", ylim=(0, 102),
+           title="Recognising the error type during the correction")
+    ax.legend(fontsize="small", loc="lower right")
     return ax.figure

@@ -339,8 +339,11 @@ def test_reproduce_equals_the_parts(data, configurations, tmp_path):
             novelty[novelty["novelty_score"] == score].set_index(
                 "configuration")["auc_mean"])
     for name in ("results.csv", "results.md", "classification_runs.csv",
-                 "novelty_runs.csv", "figure2.png", "novelty_calibration.png"):
+                 "novelty_runs.csv", "early_runs.csv", "figure2.png",
+                 "novelty_calibration.png", "early.png"):
         assert (tmp_path / name).stat().st_size > 0, name
+    pd.testing.assert_frame_equal(read_csv_exact(tmp_path / "early_runs.csv"),
+                                  results["early"], check_dtype=False)
     written = read_csv_exact(tmp_path / "results.csv")
     pd.testing.assert_frame_equal(written, results["summary"],
                                   check_dtype=False)
@@ -455,3 +458,36 @@ def test_reproduce_reports_the_prototypes_chosen_per_type(configurations):
     for label, rows in chosen.groupby("error_type"):
         k = rows["n_prototypes"]
         assert f"| {label} | {k.mean():.2f} (" in text
+
+
+def test_early_rows_cover_every_split_fraction_and_method(data, configurations):
+    subset = {k: configurations[k] for k in ("mean-rbf", "dba-dtw")}
+    results = reproduce(data, n_repeats=2, train_size=TRAIN_SIZE,
+                        configurations=subset, random_state=3, progress=False)
+    early = results["early"]
+    # only the dba-dtw fits are evaluated on prefixes
+    assert set(early["configuration"]) == {"dba-dtw"}
+    assert len(early) == 2 * 4 * 2
+    assert sorted(set(early["fraction"])) == [0.25, 0.5, 0.75, 1.0]
+    # predict on the whole correction is the classification experiment's
+    cls = results["classification"].set_index(["configuration", "repeat"])
+    whole = early[(early["fraction"] == 1.0) & (early["method"] == "predict")]
+    for row in whole.itertuples():
+        assert row.n_correct == cls.loc[("dba-dtw", row.repeat), "n_correct"]
+    summary = results["early_summary"]
+    np.testing.assert_allclose(
+        summary.set_index(["fraction", "method"]).loc[(0.5, "predict_prefix"),
+                                                       "accuracy_mean"],
+        early[(early.fraction == 0.5)
+              & (early.method == "predict_prefix")]["accuracy"].mean())
+    text = format_markdown(results)
+    assert "## Early recognition (dba-dtw, mean ± std over 2 splits)" in text
+    assert "| predict_prefix |" in text and "| 25% seen |" in text
+
+
+def test_run_classification_does_not_evaluate_prefixes(data, configurations):
+    # early recognition is reproduce's: run_classification's rows stay as
+    # they were (no prefix evaluation cost)
+    results = run_classification(data, n_repeats=1, train_size=TRAIN_SIZE,
+                                 configurations={"dba-dtw": configurations["dba-dtw"]})
+    assert "fraction" not in results.columns

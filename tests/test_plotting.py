@@ -117,3 +117,61 @@ def test_importing_skpih_does_not_import_pyplot():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True,
                          text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_frames_draw_the_rotation_matrix_columns_every_k_waypoints():
+    from scipy.spatial.transform import Rotation
+
+    from skpih.plotting import plot_trajectories_3d
+
+    rng = np.random.default_rng(4)
+    n = 23
+    quats = Rotation.random(n, random_state=5).as_quat()  # scalar last
+    pose = np.hstack([rng.normal(size=(n, 3)), quats[:, [3, 0, 1, 2]]])
+    ax = plot_trajectories_3d([pose], averages={"p": pose}, frames=5,
+                              frame_length=0.5)
+    collections = {c.get_label(): c for c in ax.collections
+                   if c.get_label().startswith("frames")}
+    assert sorted(collections) == ["frames x", "frames y", "frames z"]
+    index = [0, 5, 10, 15, 20, 22]  # every 5, and the last
+    matrices = Rotation.from_quat(quats[index]).as_matrix()
+    for k, name in enumerate("xyz"):
+        segments = collections[f"frames {name}"]._segments3d
+        assert len(segments) == len(index)
+        for seg, i, m in zip(segments, index, matrices):
+            np.testing.assert_allclose(seg[0], pose[i, :3], atol=1e-12)
+            np.testing.assert_allclose(seg[1] - seg[0], 0.5 * m[:, k], atol=1e-12)
+    plt.close("all")
+
+
+def test_frames_need_poses_and_a_valid_step():
+    from skpih.plotting import plot_trajectories_3d
+
+    X = [np.random.default_rng(0).normal(size=(10, 3))]
+    with pytest.raises(ValueError, match="must hold poses"):
+        plot_trajectories_3d(X, frames=2)
+    for bad in (0, 1.5, True):
+        with pytest.raises(ValueError, match="frames must be None or an int"):
+            plot_trajectories_3d(X, frames=bad)
+    plt.close("all")
+
+
+def test_plot_early_recognition_draws_mean_accuracy_per_method():
+    import pandas as pd
+
+    from skpih.plotting import plot_early_recognition
+
+    results = pd.DataFrame({
+        "configuration": "dba-dtw", "repeat": [0, 0, 1, 1] * 2,
+        "fraction": [0.5, 0.5, 0.5, 0.5, 1.0, 1.0, 1.0, 1.0],
+        "method": ["predict_prefix", "predict"] * 4,
+        "accuracy": [0.9, 0.4, 0.7, 0.2, 1.0, 1.0, 1.0, 0.8]})
+    figure = plot_early_recognition(results)
+    lines = {c.get_label(): c.lines[0] for c in figure.axes[0].containers}
+    np.testing.assert_allclose(lines["dba-dtw, predict_prefix"].get_ydata(), [80, 100])
+    np.testing.assert_allclose(lines["dba-dtw, predict"].get_ydata(), [30, 90])
+    with pytest.raises(ValueError, match="lacks the columns"):
+        plot_early_recognition(results.drop(columns="method"))
+    with pytest.raises(TypeError):
+        plot_early_recognition([1, 2])
+    plt.close("all")

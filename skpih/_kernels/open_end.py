@@ -21,12 +21,60 @@ from numba import njit
 from .cost import INF, PER_CHANNEL, cell_cost
 
 
+@njit(cache=True, nogil=True)
+def _three_axes_row(a, b, radius):
+    """:func:`open_end_row` of ``PER_CHANNEL`` on three channels: their
+    three recurrences side by side in one loop (independent chains of
+    ``min`` and ``+`` that the processor overlaps), each channel's
+    operations those of the channel alone."""
+    n, m = a.shape[0], b.shape[0]
+    below = max(0, n - m)
+    prev = np.full((3, m + 1), INF)
+    cur = np.full((3, m + 1), INF)
+    prev[0, 0] = prev[1, 0] = prev[2, 0] = 0.0
+    for i in range(n):
+        if radius < 0:
+            jlo, jhi = 0, m - 1
+        else:
+            jlo = max(0, i - radius - below)
+            jhi = min(m - 1, i + radius)
+        cur[:, max(jlo - 1, 0):min(jhi + 3, m + 1)] = INF
+        x0, x1, x2 = a[i, 0], a[i, 1], a[i, 2]
+        l0, l1, l2 = cur[0, jlo], cur[1, jlo], cur[2, jlo]
+        for j in range(jlo, jhi + 1):
+            d0 = x0 - b[j, 0]
+            d1 = x1 - b[j, 1]
+            d2 = x2 - b[j, 2]
+            u = prev[0, j]
+            v = prev[0, j + 1]
+            u = u if u < v else v
+            l0 = d0 * d0 + (u if u < l0 else l0)
+            cur[0, j + 1] = l0
+            u = prev[1, j]
+            v = prev[1, j + 1]
+            u = u if u < v else v
+            l1 = d1 * d1 + (u if u < l1 else l1)
+            cur[1, j + 1] = l1
+            u = prev[2, j]
+            v = prev[2, j + 1]
+            u = u if u < v else v
+            l2 = d2 * d2 + (u if u < l2 else l2)
+            cur[2, j + 1] = l2
+        prev, cur = cur, prev
+    total = np.empty(m)
+    for j in range(m):
+        total[j] = (prev[0, j + 1] + prev[1, j + 1]) + prev[2, j + 1]
+    return total
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def open_end_row(a, b, radius, kind, weight):
     """``(m,)`` accumulated costs ``D[n - 1, j]`` of ``a`` (n, d) against
     every prefix ``b[:j + 1]`` of ``b`` (m, d); inf outside the band."""
     n, m = a.shape[0], b.shape[0]
     per_channel = kind == PER_CHANNEL
+    if per_channel and a.shape[1] == 3:
+        return _three_axes_row(a, b, radius)
     q = a.shape[1] if per_channel else 1
     below = max(0, n - m)
     total = np.zeros(m)

@@ -174,18 +174,49 @@ def seeded(estimator, seed, memory):
     return estimator
 
 
-def _classify(estimator, X_train, y_train, X_test, y_test):
-    """Fit on the training split: ``(n_correct, {type: n_prototypes})``
-    (the second None for an estimator without ``n_prototypes_``)."""
+#: Fractions of each held-out correction shown to the early-recognition
+#: evaluation (the beginning of the correction, by samples).
+PREFIX_FRACTIONS = (0.25, 0.5, 0.75, 1.0)
+#: Configurations whose fits are also evaluated on unfinished corrections.
+EARLY_CONFIGURATIONS = ("dba-dtw",)
+
+
+def prefix(trajectory, fraction):
+    """The first ``fraction`` of a trajectory's samples (at least two)."""
+    n = trajectory.shape[0]
+    return trajectory[:min(n, max(2, int(round(fraction * n))))]
+
+
+def _early(estimator, X_test, y_test):
+    """``{fraction: (n_correct by predict_prefix, n_correct by predict)}``
+    on the beginnings of the test corrections."""
+    out = {}
+    for fraction in PREFIX_FRACTIONS:
+        prefixes = [prefix(x, fraction) for x in X_test]
+        out[fraction] = (
+            int(np.sum(estimator.predict_prefix(prefixes) == y_test)),
+            int(np.sum(np.asarray(estimator.predict(prefixes)) == y_test)))
+    return out
+
+
+def _classify(estimator, X_train, y_train, X_test, y_test, early=False):
+    """Fit on the training split: ``(n_correct, {type: n_prototypes},
+    early)`` (the second None for an estimator without ``n_prototypes_``;
+    the third, with ``early``, :func:`_early`, else None)."""
     predicted = estimator.fit(X_train, y_train).predict(X_test)
     counts = getattr(estimator, "n_prototypes_", None)
     if counts is not None:
         counts = dict(zip(estimator.classes_.tolist(), counts.tolist()))
-    return int(np.sum(np.asarray(predicted) == y_test)), counts
+    return (int(np.sum(np.asarray(predicted) == y_test)), counts,
+            _early(estimator, X_test, y_test) if early else None)
 
 
-def classification_tasks(X, y, configurations, splits, seeds, memory):
+def classification_tasks(X, y, configurations, splits, seeds, memory,
+                         early=False):
     """One task per repeat: its configurations fitted one after the other.
+
+    ``early``: the fits of :data:`EARLY_CONFIGURATIONS` are also evaluated
+    on the beginnings of the test corrections (:func:`early_frame`).
 
     Configurations of a repeat share barycenters, so one thread computes
     them once and the others never wait for it.
@@ -195,8 +226,10 @@ def classification_tasks(X, y, configurations, splits, seeds, memory):
         X_train, X_test = [X[i] for i in train], [X[i] for i in test]
         tasks.append([
             (_classify, (seeded(estimator, seed, memory), X_train, y[train],
-                         X_test, y[test]))
-            for estimator in configurations.values()
+                         X_test, y[test],
+                         early and name in EARLY_CONFIGURATIONS
+                         and hasattr(estimator, "predict_prefix")))
+            for name, estimator in configurations.items()
         ])
         rows += [{**describe(name, estimator), "repeat": repeat,
                   "n_train": len(train), "n_test": len(test)}
@@ -206,11 +239,41 @@ def classification_tasks(X, y, configurations, splits, seeds, memory):
 
 def classification_frame(rows, outcomes):
     frame = pd.DataFrame(rows)
-    frame["n_correct"] = [n for n, _ in outcomes]
+    frame["n_correct"] = [n for n, _, _ in outcomes]
     frame["accuracy"] = frame["n_correct"] / frame["n_test"]
     frame["n_prototypes_mean"] = [np.nan if k is None else float(np.mean(list(k.values())))
-                                  for _, k in outcomes]
+                                  for _, k, _ in outcomes]
     return frame
+
+
+def early_frame(rows, outcomes):
+    """Accuracy on unfinished corrections: one row per configuration
+    evaluated (:data:`EARLY_CONFIGURATIONS`), repeat, fraction and method
+    (``"predict_prefix"``, or ``"predict"`` on the prefix)."""
+    records = [
+        {"configuration": row["configuration"], "repeat": row["repeat"],
+         "fraction": fraction, "method": method,
+         "n_correct": n, "n_test": row["n_test"], "accuracy": n / row["n_test"]}
+        for row, (_, _, early) in zip(rows, outcomes) if early is not None
+        for fraction, pair in early.items()
+        for method, n in zip(("predict_prefix", "predict"), pair)
+    ]
+    return pd.DataFrame(records, columns=["configuration", "repeat", "fraction",
+                                          "method", "n_correct", "n_test",
+                                          "accuracy"])
+
+
+def summarize_early(early):
+    """Mean and standard deviation of the early accuracies per
+    configuration, fraction and method."""
+    if not len(early):
+        return pd.DataFrame(columns=["configuration", "fraction", "method",
+                                     "accuracy_mean", "accuracy_std",
+                                     "n_repeats"])
+    grouped = early.groupby(["configuration", "fraction", "method"],
+                            sort=False)["accuracy"]
+    return grouped.agg(accuracy_mean="mean", accuracy_std="std",
+                       n_repeats="size").reset_index()
 
 
 def prototypes_frame(rows, outcomes):
@@ -220,7 +283,7 @@ def prototypes_frame(rows, outcomes):
     records = [
         {"configuration": row["configuration"], "repeat": row["repeat"],
          "error_type": label, "n_prototypes": k}
-        for row, (_, counts) in zip(rows, outcomes)
+        for row, (_, counts, _) in zip(rows, outcomes)
         if counts is not None and row["n_prototypes_per_class"] == "auto"
         for label, k in counts.items()
     ]

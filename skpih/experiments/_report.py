@@ -20,8 +20,11 @@ from ._novelty import (
     summarize_novelty,
 )
 from ._protocol import (
+    PREFIX_FRACTIONS,
     classification_frame,
+    early_frame,
     prototypes_frame,
+    summarize_early,
     classification_tasks,
     draw_seeds,
     execute,
@@ -134,10 +137,39 @@ def format_markdown(results):
         ),
         "",
     ]
+    early = results.get("early_summary")
+    if early is not None and len(early):
+        lines += _early_section(early)
     prototypes = results.get("prototypes")
     if prototypes is not None and len(prototypes):
         lines += _prototypes_section(prototypes, settings["n_repeats"])
     return "\n".join(lines)
+
+
+def _early_section(early):
+    """Markdown lines: accuracy on unfinished corrections."""
+    lines = []
+    for name, rows in early.groupby("configuration", sort=False):
+        cells = {(r.fraction, r.method): _percent(r.accuracy_mean, r.accuracy_std)
+                 for r in rows.itertuples()}
+        fractions = [f for f in PREFIX_FRACTIONS
+                     if (f, "predict_prefix") in cells]
+        lines += [
+            f"## Early recognition ({name}, mean ± std over "
+            f"{int(rows['n_repeats'].max())} splits)",
+            "",
+            "Accuracy when only the beginning of each test correction has been "
+            "seen: `predict_prefix` (open-end DTW against the prototypes, the "
+            "prefix sampled at the prototypes' time step) and `predict` on the "
+            "same prefix.",
+            "",
+            _markdown_table(
+                ["method", *(f"{f:.0%} seen" for f in fractions)],
+                [[method, *(cells[(f, method)] for f in fractions)]
+                 for method in ("predict_prefix", "predict")]),
+            "",
+        ]
+    return lines
 
 
 def _prototypes_section(prototypes, n_repeats):
@@ -200,9 +232,10 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         If given, a directory (created if needed) that receives
         ``results.csv`` (the ``"summary"`` table), ``results.md``
         (:func:`format_markdown`), ``classification_runs.csv``,
-        ``novelty_runs.csv``, ``figure2.png``
-        (:func:`skpih.plotting.plot_figure2`) and ``novelty_calibration.png``
-        (:func:`skpih.plotting.plot_novelty_calibration`). It is checked to be writable
+        ``novelty_runs.csv``, ``early_runs.csv``, ``figure2.png``
+        (:func:`skpih.plotting.plot_figure2`), ``novelty_calibration.png``
+        (:func:`skpih.plotting.plot_novelty_calibration`) and ``early.png``
+        (:func:`skpih.plotting.plot_early_recognition`). It is checked to be writable
         before any computation; the files are written as one set (into a
         temporary folder beside it, swapped in by a rename), so a failure
         leaves the previous set. Other files in it are kept.
@@ -226,7 +259,13 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         ``"prototypes"`` (the number of prototypes of every error type in
         every fit of a configuration with ``n_prototypes_per_class="auto"``:
         columns ``configuration``, ``repeat``, ``error_type``,
-        ``n_prototypes``), ``"novelty"`` (:func:`run_novelty`), ``"novelty_summary"``
+        ``n_prototypes``), ``"early"`` (accuracy of the ``dba-dtw``
+        configuration's fits on the first 25, 50, 75 and 100 % of every test
+        correction, by ``predict_prefix`` and by ``predict`` on the prefix:
+        columns ``configuration``, ``repeat``, ``fraction``, ``method``,
+        ``n_correct``, ``n_test``, ``accuracy``), ``"early_summary"`` (their
+        mean and standard deviation), ``"novelty"`` (:func:`run_novelty`),
+        ``"novelty_summary"``
         (:func:`summarize_novelty`), ``"summary"`` (both summaries, one row
         per configuration) and ``"settings"`` (a pandas Series: data source,
         n_repeats, train_size, n_test, random_state).
@@ -254,7 +293,8 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     # one cache: the first split's barycenters serve both experiments
     memory = SharedMemory()
     cls_tasks, cls_rows = classification_tasks(X, y, configurations,
-                                               splits, seeds, memory)
+                                               splits, seeds, memory,
+                                               early=True)
     nov_tasks, nov_rows = novelty_tasks(X, y, configurations, splits[0],
                                         seeds[0], memory)
     # the novelty tasks are the longest: they start first
@@ -266,10 +306,12 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     results = {
         "classification": classification,
         "prototypes": prototypes_frame(cls_rows, done[len(nov_rows):]),
+        "early": early_frame(cls_rows, done[len(nov_rows):]),
         "classification_summary": summarize_classification(classification),
         "novelty": novelty,
         "novelty_summary": summarize_novelty(novelty),
     }
+    results["early_summary"] = summarize_early(results["early"])
     results["summary"] = _summary(results["classification_summary"],
                                   results["novelty_summary"])
     results["settings"] = pd.Series({
@@ -286,7 +328,8 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
 
 #: The files :func:`reproduce` writes to ``out`` (replaced as one set).
 OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
-                "novelty_runs.csv", "figure2.png", "novelty_calibration.png")
+                "novelty_runs.csv", "early_runs.csv", "figure2.png",
+                "novelty_calibration.png", "early.png")
 
 
 def _write(results, X, y, error_types, out):
@@ -294,20 +337,27 @@ def _write(results, X, y, error_types, out):
     into a temporary folder beside it, then swapped in by a rename."""
     import matplotlib.pyplot as plt
 
-    from ..plotting import plot_figure2, plot_novelty_calibration
+    from ..plotting import (
+        plot_early_recognition,
+        plot_figure2,
+        plot_novelty_calibration,
+    )
 
     with replace_directory(out, OUTPUT_FILES, name="out") as stage:
         results["summary"].to_csv(stage / "results.csv", index=False)
         results["classification"].to_csv(stage / "classification_runs.csv",
                                          index=False)
         results["novelty"].to_csv(stage / "novelty_runs.csv", index=False)
+        results["early"].to_csv(stage / "early_runs.csv", index=False)
         (stage / "results.md").write_text(format_markdown(results),
                                           encoding="utf-8")
         for name, draw in (
                 ("figure2.png", lambda: plot_figure2((X, y),
                                                      error_types=error_types)),
                 ("novelty_calibration.png",
-                 lambda: plot_novelty_calibration(results["novelty"]))):
+                 lambda: plot_novelty_calibration(results["novelty"])),
+                ("early.png",
+                 lambda: plot_early_recognition(results["early"]))):
             figure = draw()
             try:
                 figure.savefig(stage / name, dpi=120)
