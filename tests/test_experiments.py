@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from sklearn.base import clone
+from sklearn.base import BaseEstimator, ClassifierMixin, clone
 
 from _data import read_csv_exact  # tests/ is on sys.path
 
@@ -174,6 +174,70 @@ def test_same_seed_same_results_other_seed_other_splits(data,
     assert not np.array_equal(other[0][1], splits[0][1])
 
 
+class _SeedRecorder(ClassifierMixin, BaseEstimator):
+    """Predicts its training set's first label; records its random_state."""
+
+    seen = []
+
+    def __init__(self, random_state=None):
+        self.random_state = random_state
+
+    def fit(self, X, y):
+        self.classes_ = np.unique(y)
+        type(self).seen.append(self.random_state)
+        return self
+
+    def predict(self, X):
+        return np.full(len(X), self.classes_[0])
+
+
+def _recorded_seeds(data, **kwargs):
+    _SeedRecorder.seen = []
+    run_classification(data, train_size=TRAIN_SIZE,
+                       configurations={"recorder": _SeedRecorder()}, **kwargs)
+    return list(_SeedRecorder.seen)
+
+
+def _spawned_seeds(entropy, n_repeats):
+    # numpy's own spawning, independent of the code under test
+    children = np.random.SeedSequence(entropy).spawn(n_repeats)
+    return [int(child.generate_state(1, dtype=np.uint32)[0])
+            for child in children]
+
+
+def test_every_repeat_gets_its_own_seed_independent_of_n_repeats(data):
+    seeds = _recorded_seeds(data, n_repeats=4, random_state=5)
+    assert seeds == _spawned_seeds(5, 4)
+    assert len(set(seeds)) == 4
+    # fewer or more repeats: the shared repeats keep their seeds
+    assert _recorded_seeds(data, n_repeats=2, random_state=5) == seeds[:2]
+    assert _recorded_seeds(data, n_repeats=6, random_state=5)[:4] == seeds
+    assert _recorded_seeds(data, n_repeats=4, random_state=6) != seeds
+
+
+def test_a_random_state_instance_seeds_from_a_copy_of_itself(data):
+    rng = np.random.RandomState(3)
+    seeds = _recorded_seeds(data, n_repeats=3, random_state=rng)
+    entropy = np.random.RandomState(3).randint(np.iinfo(np.int32).max)
+    assert seeds == _spawned_seeds(entropy, 3)
+    # the instance advanced by the splits only
+    reference = np.random.RandomState(3)
+    stratified_splits(data.target, 3, TRAIN_SIZE, reference)
+    assert rng.randint(2 ** 31) == reference.randint(2 ** 31)
+
+
+def test_splits_of_fewer_repeats_are_a_prefix(data):
+    _, five = run_classification(data, n_repeats=5, train_size=TRAIN_SIZE,
+                                 configurations={"r": _SeedRecorder()},
+                                 random_state=2, return_splits=True)
+    _, two = run_classification(data, n_repeats=2, train_size=TRAIN_SIZE,
+                                configurations={"r": _SeedRecorder()},
+                                random_state=2, return_splits=True)
+    for (a, b), (c, d) in zip(two, five):
+        np.testing.assert_array_equal(a, c)
+        np.testing.assert_array_equal(b, d)
+
+
 def test_parallel_equals_sequential(data, configurations, classification):
     subset = {"dba-dtw-k2": configurations["dba-dtw-k2"]}
     frame, _ = classification
@@ -271,9 +335,9 @@ def test_novelty_rows_equal_real_fits_without_the_type(data, configurations,
     # score_samples and predict.
     X, y = data.data, np.asarray(data.target)
     (train, test), = stratified_splits(y, 1, TRAIN_SIZE, 1)
-    seed = np.random.RandomState(1)
-    stratified_splits(y, 1, TRAIN_SIZE, seed)
-    seed = seed.randint(np.iinfo(np.int32).max)
+    # repeat 0's seed: the first child of SeedSequence(1)
+    seed = int(np.random.SeedSequence(1).spawn(1)[0].generate_state(
+        1, dtype=np.uint32)[0])
     for held_out in LABELS:
         fit_on = train[y[train] != held_out]
         known = [X[i] for i in test if y[i] != held_out]

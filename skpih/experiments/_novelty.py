@@ -154,7 +154,9 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
         As in :func:`run_classification`; the classifiers must accept
         ``novelty_threshold="auto"``.
     random_state : int, RandomState instance or None, default=0
-        Seed of the split and of the classifiers' own randomness.
+        Seed of the split and of the classifiers' own randomness: the split
+        and classifier seed of repeat 0 of :func:`run_classification` with
+        the same ``random_state``.
     n_jobs : int or None, default=None
         Number of joblib workers (threads by default); the fits of
         configurations with the same number of prototypes per class form

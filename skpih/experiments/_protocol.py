@@ -1,5 +1,6 @@
 """The paper's classification protocol: data, splits, seeded fits (private)."""
 
+import copy
 import os
 import sys
 from numbers import Integral
@@ -327,11 +328,33 @@ def progress_bar(total, progress):
                 desc="skpih reproduce")
 
 
+def repeat_seed(entropy, repeat):
+    """The classifier seed of repeat ``repeat``: the first 32-bit word of the
+    ``repeat``-th child of ``np.random.SeedSequence(entropy)``."""
+    child = np.random.SeedSequence(entropy, spawn_key=(repeat,))
+    return int(child.generate_state(1, dtype=np.uint32)[0])
+
+
 def draw_seeds(random_state, n_repeats, train_size, y):
-    """Splits and one classifier seed per repeat, from one random stream."""
-    rng = check_random_state(random_state)
-    splits = stratified_splits(y, n_repeats, train_size, rng)
-    seeds = rng.randint(np.iinfo(np.int32).max, size=n_repeats).tolist()
+    """Splits and one classifier seed per repeat.
+
+    The splits are drawn from ``check_random_state(random_state)``, repeat
+    after repeat, so the first ``k`` splits of ``n_repeats`` are those of
+    ``k`` repeats. Repeat ``r``'s classifier seed does not come from that
+    stream: it is :func:`repeat_seed` of an entropy and ``r``, so it depends
+    on the seed and ``r`` only, not on ``n_repeats`` or ``train_size``. The
+    entropy is ``random_state`` itself when it is an int; for a RandomState
+    instance (or None, numpy's global instance) it is one integer drawn from
+    a copy of the instance before the splits (the instance itself advances
+    by the splits only, as it always did).
+    """
+    if isinstance(random_state, Integral) and not isinstance(random_state, bool):
+        entropy = int(random_state)
+    else:
+        rng = check_random_state(random_state)
+        entropy = int(copy.deepcopy(rng).randint(np.iinfo(np.int32).max))
+    splits = stratified_splits(y, n_repeats, train_size, random_state)
+    seeds = [repeat_seed(entropy, repeat) for repeat in range(len(splits))]
     return splits, seeds
 
 
@@ -367,7 +390,16 @@ def run_classification(data=None, n_repeats=20, train_size=7,
         ``None``: all of :func:`default_configurations`; a list: a subset of
         their names; a dict: your own named classifiers.
     random_state : int, RandomState instance or None, default=0
-        Seed of the splits and of the classifiers' own randomness.
+        Seed of the splits and of the classifiers' own randomness. The
+        splits are drawn one repeat after the other from
+        ``check_random_state(random_state)`` (so the first ``k`` splits do
+        not depend on ``n_repeats``). Repeat ``r``'s classifiers get the
+        ``random_state`` ``np.random.SeedSequence(random_state).spawn(r +
+        1)[r].generate_state(1)[0]``, which depends on the seed and ``r``
+        only: a configuration's result in repeat ``r`` is the same whatever
+        ``n_repeats``. For a RandomState instance (or None, numpy's global
+        instance), the entropy of the seed sequence is one integer drawn
+        from a copy of the instance before the splits.
     n_jobs : int or None, default=None
         Number of joblib workers (threads by default; the kernels release
         the GIL); each repeat (all configurations on its split) is one
