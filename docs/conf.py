@@ -32,6 +32,7 @@ version = release = skpih.__version__
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
+    "sphinx.ext.intersphinx",
     "sphinx.ext.mathjax",
     "numpydoc",
     "sphinx_gallery.gen_gallery",
@@ -53,14 +54,41 @@ exclude_patterns = [
     "sg_execution_times.rst",
     "benchmarks_results.md",
     "calibration_results.md",
+    "_inventories",
 ]
 default_role = "py:obj"
-nitpicky = False
+# every cross-reference must resolve (with -W a dangling one fails the build)
+nitpicky = True
+
+# -- intersphinx: local inventories, never the network ------------------------
+# docs/_inventories/*.inv list the objects of other projects that these pages
+# link to, at their real online addresses; they are written by
+# docs/_inventories/make_inventories.py (run it after linking a new name).
+INVENTORIES = HERE / "_inventories"
+intersphinx_mapping = {
+    name: (url, str(INVENTORIES / f"{name}.inv"))
+    for name, url in {
+        "python": "https://docs.python.org/3/",
+        "numpy": "https://numpy.org/doc/stable/",
+        "scipy": "https://docs.scipy.org/doc/scipy/",
+        "sklearn": "https://scikit-learn.org/stable/",
+        "pandas": "https://pandas.pydata.org/docs/",
+        "matplotlib": "https://matplotlib.org/stable/",
+        "joblib": "https://joblib.readthedocs.io/en/stable/",
+        "tslearn": "https://tslearn.readthedocs.io/en/stable/",
+    }.items()
+}
+intersphinx_timeout = 1
+# names that no inventory covers (see docs/_inventories/make_inventories.py)
+nitpick_ignore = []
 
 # -- autodoc / autosummary / numpydoc ---------------------------------------
 autosummary_generate = True
 autosummary_imported_members = True
-autodoc_default_options = {"members": False, "inherited-members": False}
+# members come from the templates (docs/_templates/autosummary): a default
+# given here would override the templates' :members: (autodoc lets a
+# non-string default win over the directive's option)
+autodoc_default_options = {}
 autodoc_typehints = "none"
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False

@@ -75,8 +75,8 @@ class LayoutWarning(UserWarning):
     """Warning raised when ``layout="auto"`` does not read 7 channels as a pose.
 
     ``layout="auto"`` reads 7 channels as a pose only when channels 3 to 6
-    are unit quaternions at every sample (within
-    ``skpih._params.QUATERNION_UNIT_TOL``); otherwise it reads generic
+    are unit quaternions at every sample (``|norm - 1| <= 1e-3``, see
+    :ref:`data_model`); otherwise it reads generic
     channels and raises this warning, naming the first trajectory and sample
     whose quaternion norm is off. Pass ``layout="pose"`` to read (and
     normalise) the data as poses anyway, or ``layout="generic"`` to read

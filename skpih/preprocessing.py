@@ -256,7 +256,7 @@ class RBFWeightEncoder(_StatelessTransformer):
     Each trajectory becomes the ``(n_kernels, n_channels)`` least-squares
     weights of :func:`skpih.rbf.rbf_encode`; trajectories of any lengths
     give comparable weights (compare them with
-    :func:`skpih.metrics.rbf_weight.cdist_rbf_weight`).
+    :func:`skpih.metrics.cdist_rbf_weight`).
 
     With ``flatten=True`` the weights of a trajectory become one row of
     ``n_kernels * n_channels`` numbers (kernel by kernel, the channels of a

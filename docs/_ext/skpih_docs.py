@@ -85,11 +85,25 @@ def _image_path(path, md_dir, src_dir):
         return path
 
 
+def _section_adornments(state):
+    """Underline characters for the sections below the current one.
+
+    reStructuredText ranks title styles by first use, so a Markdown heading
+    must take the style the document already uses one level below the
+    section it is included in (and new styles only below the deepest one).
+    """
+    memo = state.memo
+    used = [style[-1] for style in memo.title_styles]
+    below = used[memo.section_level:]
+    fresh = [c for c in _ADORNMENTS + "`#*_" if c not in used]
+    return below + fresh
+
+
 def markdown_to_rst(text, md_dir, src_dir, adornments=_ADORNMENTS):
     """Convert the benchmark Markdown to reST lines; return (lines, images).
 
-    The Markdown's heading levels, shallowest first, take the underline
-    characters of ``adornments`` in order (the last repeats).
+    ``adornments``: the underline characters of Markdown's heading levels,
+    the highest level first (see :func:`_section_adornments`).
     """
     lines = text.splitlines()
     levels = sorted({len(m.group(1)) for m in map(_HEADING.match, lines) if m})
@@ -142,8 +156,7 @@ class MarkdownInclude(Directive):
     """Render a benchmark Markdown file (and optionally extra plots)."""
 
     required_arguments = 1
-    option_spec = {"images": directives.unchanged,
-                   "adornments": directives.unchanged}
+    option_spec = {"images": directives.unchanged}
 
     def run(self):
         env = self.state.document.settings.env
@@ -159,7 +172,7 @@ class MarkdownInclude(Directive):
         env.note_dependency(rel)
         rst, images = markdown_to_rst(
             path.read_text(encoding="utf-8"), path.parent, src_dir,
-            self.options.get("adornments", _ADORNMENTS).strip() or _ADORNMENTS)
+            _section_adornments(self.state))
         pattern = self.options.get("images")
         if pattern:
             for extra in sorted(src_dir.glob(pattern.lstrip("/"))):
@@ -245,7 +258,8 @@ class ReproduceTables(Directive):
         lines = [line for line in text.splitlines()
                  if not re.match(r"^#\s", line)]
         rst, _ = markdown_to_rst("\n".join(lines), Path(env.srcdir),
-                                 Path(env.srcdir))
+                                 Path(env.srcdir),
+                                 _section_adornments(self.state))
         self.state_machine.insert_input(rst, self.state.document.current_source)
         return []
 
@@ -293,7 +307,8 @@ def check_api_coverage(app):
 
     api_rst = Path(app.srcdir) / "api.rst"
     documented = set()
-    for qualname in _documented_names(api_rst):
+    documented_names = _documented_names(api_rst)
+    for qualname in documented_names:
         try:
             documented.add(id(_resolve(qualname)))
         except (ImportError, AttributeError):
@@ -309,9 +324,157 @@ def check_api_coverage(app):
             if obj is None:
                 logger.warning(f"{module.__name__}.__all__ names {name!r}, "
                                "which the module does not define.")
+            elif name.startswith("__"):
+                continue  # __version__
             elif callable(obj) and id(obj) not in documented:
                 logger.warning(f"{module.__name__}.{name} is public but not "
                                "in the API reference (docs/api.rst).")
+            elif not callable(obj) and (module.__name__, name) not in {
+                    (q.rpartition(".")[0], q.rpartition(".")[2])
+                    for q in documented_names}:
+                logger.warning(f"the constant {module.__name__}.{name} is "
+                               "public but not in the API reference "
+                               "(docs/api.rst).")
+
+
+def _module_comment(modname, attr):
+    """The ``#:`` comment of a constant that ``modname`` re-exports.
+
+    autodoc reads ``#:`` comments from the module a constant is documented
+    in (``skpih.datasets``), but they are written beside the definition in
+    a private submodule (``skpih.datasets._simulator``): search the package's
+    modules for the definition of the same object.
+    """
+    import sys
+
+    from sphinx.pycode import ModuleAnalyzer
+    from sphinx.pycode.parser import PycodeError
+
+    target = getattr(sys.modules.get(modname), attr, None)
+    for name in sorted(sys.modules):
+        if name != modname and not name.startswith(modname.split(".")[0] + "."):
+            continue
+        module = sys.modules[name]
+        if getattr(module, attr, None) is not target:
+            continue
+        try:
+            docs = ModuleAnalyzer.for_module(name).find_attr_docs()
+        except PycodeError:
+            continue
+        if ("", attr) in docs:
+            return list(docs[("", attr)])
+    return None
+
+
+def document_constants(app, what, name, obj, options, lines):
+    """Give a re-exported constant the ``#:`` comment of its definition."""
+    if what != "data" or not name.startswith("skpih."):
+        return
+    modname, _, attr = name.rpartition(".")
+    type_doc = (type(obj).__doc__ or "").strip().splitlines()[:1]
+    if lines and [line.strip() for line in lines[:1]] != type_doc:
+        return
+    comment = _module_comment(modname, attr)
+    if comment:
+        lines[:] = comment
+    else:
+        logger.warning(f"the constant {name} has no #: comment at its "
+                       "definition.")
+
+
+#: sklearn's metadata-routing machinery: not part of skpih's API
+_ROUTING = re.compile(r"^(set_\w+_request|get_metadata_routing)$")
+
+
+def _sklearn_owner(class_path, member):
+    """The public scikit-learn class whose ``member`` the skpih class at
+    ``class_path`` inherits, or None when the member is skpih's own."""
+    module_name, _, class_name = class_path.rpartition(".")
+    try:
+        cls = getattr(importlib.import_module(module_name), class_name)
+    except (ImportError, AttributeError):
+        return None
+    for klass in cls.__mro__:
+        if member in vars(klass):
+            if not klass.__module__.startswith("sklearn"):
+                return None
+            break
+    else:
+        return None
+    for klass in cls.__mro__:
+        if (klass.__module__.startswith("sklearn")
+                and not klass.__name__.startswith("_")
+                and hasattr(klass, member)):
+            return f"{klass.__module__}.{klass.__name__}"
+    return None
+
+
+def skip_sklearn_machinery(app, what, name, obj, skip, options):
+    """Leave scikit-learn's metadata-routing methods off the class pages."""
+    if what == "class" and _ROUTING.match(name):
+        return True
+    return None
+
+
+def link_sklearn_methods(app, what, name, obj, options, lines):
+    """Replace the docstring of a method inherited from scikit-learn by its
+    summary and a link to scikit-learn's documentation of it.
+
+    scikit-learn's docstrings use its own labels, glossary and default role;
+    the link keeps the full text one click away and these pages warning-free.
+    """
+    if what != "method" or not name.startswith("skpih."):
+        return
+    class_path, _, member = name.rpartition(".")
+    owner = _sklearn_owner(class_path, member)
+    if owner is None:
+        return
+    summary = next((line.strip() for line in lines if line.strip()), "")
+    # scikit-learn's markup: :ref:`text <label>` -> text, `x` -> ``x``
+    summary = re.sub(r":\w+:`([^`<]*?)\s*<[^>]*>`", r"\1", summary)
+    summary = re.sub(r":\w+:`~?([^`]*)`", r"``\1``", summary)
+    summary = re.sub(r"(?<![`:])`([^`]+)`(?!`)", r"``\1``", summary)
+    lines[:] = [summary, "",
+                f"Inherited from scikit-learn: see :meth:`{owner}.{member}`."]
+
+
+def resolve_skpih_aliases(app, env, node, contnode):
+    """Resolve a public skpih name documented under another public name.
+
+    skpih re-exports its objects (``skpih.dba`` is
+    ``skpih.barycenters.dba``, ``skpih.metrics.rbf_weight.cdist_rbf_weight``
+    is ``skpih.metrics.cdist_rbf_weight``); a reference to either name links
+    to the one page. A private name (a component starting with ``_``) is not
+    resolved: public documentation must not point at it.
+    """
+    from sphinx.util.nodes import make_refnode
+
+    target = node.get("reftarget", "")
+    if node.get("refdomain") != "py" or not target.startswith("skpih."):
+        return None
+    if any(part.startswith("_") for part in target.split(".")):
+        return None
+    try:
+        obj = _resolve(target)
+    except (ImportError, AttributeError):
+        return None
+    domain = env.get_domain("py")
+    cache = getattr(env, "_skpih_documented_ids", None)
+    if cache is None or cache[0] != len(domain.objects):
+        by_id = {}
+        for name in domain.objects:
+            if name.startswith("skpih."):
+                try:
+                    by_id.setdefault(id(_resolve(name)), name)
+                except (ImportError, AttributeError):
+                    pass
+        cache = env._skpih_documented_ids = (len(domain.objects), by_id)
+    name = cache[1].get(id(obj))
+    if name is None:
+        return None
+    entry = domain.objects[name]
+    return make_refnode(app.builder, node["refdoc"], entry.docname,
+                        entry.node_id, contnode, name)
 
 
 def _preset_value(value):
@@ -361,4 +524,9 @@ def setup(app):
     app.add_directive("error-catalogue", ErrorCatalogue)
     app.add_directive("reproduce-tables", ReproduceTables)
     app.connect("builder-inited", check_api_coverage)
+    app.connect("autodoc-process-docstring", document_constants)
+    # before numpydoc (priority 500) parses the sections
+    app.connect("autodoc-process-docstring", link_sklearn_methods, priority=400)
+    app.connect("autodoc-skip-member", skip_sklearn_machinery)
+    app.connect("missing-reference", resolve_skpih_aliases)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,8 +1,8 @@
 """Dynamic time warping between trajectories.
 
-Thin, documented wrappers around the numba kernels of :mod:`skpih._kernels`
-(through :mod:`skpih._core.distances`): every function validates its input
-with :mod:`skpih._validation`, converts ``window`` to a Sakoe-Chiba radius
+Thin, documented wrappers around the package's numba kernels: every
+function validates its input with the package's one converter (see
+:ref:`data_model`), converts ``window`` to a Sakoe-Chiba radius
 (the band of tslearn's ``sakoe_chiba_mask``) and returns the square root of
 the accumulated cost, tslearn's convention.
 
@@ -183,7 +183,7 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz", *,
     window : None, int or float, default=None
         Sakoe-Chiba constraint, see :func:`dtw`.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout, see :func:`skpih._validation.resolve_layout`.
+        Channel layout, see :ref:`data_model`.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Quaternion order of pose input (validated; orientations are not
         compared).
