@@ -46,7 +46,7 @@ mean = mean_trajectory(X)
 barycenter, costs = dba(X, return_cost=True)
 
 ax = plot_trajectories_3d(X, averages={"arithmetic mean": mean, "DBA": barycenter})
-ax.set_title("x = -10 mm, y = +10 mm: ten corrections and two averages")
+ax.set_title("x = \N{MINUS SIGN}10 mm, y = +10 mm: ten corrections and two averages")
 ax.view_init(elev=20, azim=-60)
 
 # %%

@@ -17,6 +17,7 @@ import numpy as np
 
 from skpih.classification import DBAPrototypeClassifier
 from skpih.datasets import DEFAULT_RANDOM_STATE, make_peg_in_hole
+from skpih.plotting import plot_trajectories_3d
 
 # %%
 # A class with two strategies
@@ -42,21 +43,24 @@ one = DBAPrototypeClassifier(random_state=0).fit(X, y)
 two = DBAPrototypeClassifier(n_prototypes_per_class="auto", random_state=0).fit(X, y)
 print({str(c): int(k) for c, k in zip(two.classes_, two.n_prototypes_)})
 
-fig = plt.figure(figsize=(11, 5))
+fig = plt.figure(figsize=(10, 7))
+members = [traj for traj, b in zip(X, bimodal) if b]
 for k, (clf, title) in enumerate(((one, "one prototype"),
                                   (two, 'n_prototypes_per_class="auto"'))):
     ax = fig.add_subplot(1, 2, k + 1, projection="3d")
-    for traj, mode in zip(np.array(X, dtype=object)[bimodal], modes[bimodal]):
-        ax.plot(*traj[:, :3].T, linewidth=0.8,
-                color="0.55" if mode == "lift" else "tab:green")
-    for proto in clf.prototypes_[clf.prototype_labels_ == "x+10_y-10_rx0_ry0_rz0"]:
-        ax.plot(*proto[:, :3].T, color="tab:red", linewidth=2.5)
-    ax.set(title=title, xlabel="x (m)", ylabel="y (m)", zlabel="z (m)")
-    ax.tick_params(labelsize=7)
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(plt.MaxNLocator(4))
+    protos = clf.prototypes_[clf.prototype_labels_ == "x+10_y-10_rx0_ry0_rz0"]
+    # equal scale on the three axes, millimetres from the corrections' end
+    plot_trajectories_3d(members, averages=list(protos), ax=ax,
+                         labels=[f"prototype {j + 1}" for j in range(len(protos))],
+                         average_styles=[{"color": "tab:red", "linewidth": 2.5}]
+                         * len(protos))
+    for traj, mode in zip(members, modes[bimodal]):
+        if mode != "lift":  # drawn over the grey lines, in metres like them
+            ax.plot(*traj[:, :3].T, linewidth=0.8, color="tab:green")
+    ax.set_title(title)
+    ax.get_legend().remove()
     ax.view_init(elev=15, azim=-70)
-fig.suptitle("x = +10 mm, y = -10 mm: lift (grey) and slide (green) "
+fig.suptitle("x = +10 mm, y = \N{MINUS SIGN}10 mm: lift (grey) and slide (green) "
              "corrections, prototypes in red")
 fig.tight_layout()
 

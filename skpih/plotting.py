@@ -95,17 +95,78 @@ def _draw_frames(ax, poses, every, length):
         ax.add_collection3d(collection)
 
 
+#: A box side is never drawn shorter than this fraction of the longest one:
+#: the limits of a flat axis are widened (equal scale kept) instead.
+_MIN_BOX_FRACTION = 0.3
+_MM = 1e3
+
+
+def _mm_text(value):
+    """A tick label in millimetres: no ``-0``, no rounding noise."""
+    value = round(float(value), 6)
+    return f"{value + 0.0:g}".replace("-", "\N{MINUS SIGN}")
+
+
+def _equal_mm_axes(ax, points, origin):
+    """Equal scale on all three axes, ticks in mm relative to ``origin``.
+
+    The limits enclose ``points`` (metres) with a margin; an axis whose data
+    range is below ``_MIN_BOX_FRACTION`` of the longest is widened around its
+    centre; the box aspect is the ratio of the limits' ranges, so one
+    millimetre is as long along x, y and z. At most five ticks per axis, at
+    round millimetre values relative to ``origin``.
+    """
+    from matplotlib.ticker import FuncFormatter, Locator, MaxNLocator
+
+    class MillimetreLocator(Locator):
+        def __init__(self, centre):
+            self.centre = centre
+            self.mm = MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10])
+
+        def __call__(self):
+            return self.tick_values(*self.axis.get_view_interval())
+
+        def tick_values(self, vmin, vmax):
+            ticks = self.mm.tick_values((vmin - self.centre) * _MM,
+                                        (vmax - self.centre) * _MM)
+            return self.centre + np.asarray(ticks) / _MM
+
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    span = max(float(np.max(hi - lo)), 1e-3)
+    ranges = np.maximum(hi - lo, _MIN_BOX_FRACTION * span) * 1.08
+    centre = (lo + hi) / 2
+    limits = np.column_stack([centre - ranges / 2, centre + ranges / 2])
+    ax.set_xlim3d(*limits[0])
+    ax.set_ylim3d(*limits[1])
+    ax.set_zlim3d(*limits[2])
+    ax.set_box_aspect(tuple(ranges))
+    for axis, name, zero in zip((ax.xaxis, ax.yaxis, ax.zaxis), "xyz", origin):
+        axis.set_major_locator(MillimetreLocator(zero))
+        axis.set_major_formatter(FuncFormatter(
+            lambda value, _, zero=zero: _mm_text((value - zero) * _MM)))
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_zlabel("z [mm]")
+
+
 def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
                          average_styles=None, trajectory_kwargs=None,
                          frames=None, frame_length=None):
     """Plot the positions of trajectories and their averages in 3-D.
 
+    The axes have one scale (a millimetre is as long along x, y and z, from
+    the data's ranges, with :meth:`~mpl_toolkits.mplot3d.axes3d.Axes3D.set_box_aspect`)
+    and are labelled in millimetres relative to the median end point of
+    ``X``: for corrections, which all end with the peg in the hole, x and y
+    are then the offsets from the hole's axis and z the height above the
+    inserted pose. The lines themselves are drawn in the units of the data
+    (metres), so more lines can be added to the axes as they are.
+
     Parameters
     ----------
     X : list of array-like of shape (n_samples_i, 3 or 7) or array-like
-        The trajectories (positions or poses, see
-        :func:`skpih._validation.check_trajectories`); drawn as thin grey
-        lines.
+        The trajectories (positions or poses, see :ref:`data_model`); drawn
+        as thin grey lines.
     averages : None, array-like of shape (n_waypoints, 3 or 7), list of \
             such arrays, or dict of str to array-like, default=None
         Average trajectories drawn as thick lines; a dict maps legend labels
@@ -196,12 +257,41 @@ def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
             points = np.concatenate(positions + [a for _, a in checked])
             frame_length = 0.06 * float(np.ptp(points, axis=0).max() or 1.0)
         _draw_frames(ax, [p for p, _, _ in posed], frames, frame_length)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
+    drawn = np.vstack(positions + [average for _, average in checked])
+    origin = np.median([traj[-1] for traj in positions], axis=0)
+    _equal_mm_axes(ax, drawn, origin)
     if checked:
         ax.legend(loc="upper left")
     return ax
+
+
+def _signed_mm(value, unit):
+    value = int(value) if float(value).is_integer() else float(value)
+    text = "0" if value == 0 else f"{value:+g}"
+    return text.replace("-", "\N{MINUS SIGN}") + unit
+
+
+def _offsets_title(label, error_types):
+    """``"x = −10 mm, y = +10 mm, no rotation"`` for an error type, from the
+    ``error_types`` table or the simulator's label; None if neither says."""
+    from .datasets._presets import parse_error_type_label
+
+    offsets = None
+    columns = ("dx_mm", "dy_mm", "rx_deg", "ry_deg", "rz_deg")
+    if (error_types is not None and set(columns) <= set(error_types.columns)
+            and label in error_types.index):
+        row = error_types.loc[label]
+        offsets = {column: float(row[column]) for column in columns}
+    if offsets is None:
+        offsets = parse_error_type_label(label)
+    if offsets is None:
+        return None
+    title = (f"x = {_signed_mm(offsets['dx_mm'], ' mm')}, "
+             f"y = {_signed_mm(offsets['dy_mm'], ' mm')}")
+    rotations = [f"{_signed_mm(offsets[f'r{axis}_deg'], chr(176))} about {axis}"
+                 for axis in "xyz" if offsets[f"r{axis}_deg"] != 0]
+    return title + (", rotated " + ", ".join(rotations) if rotations
+                    else ", no rotation")
 
 
 def _figure2_label(y, error_types):
@@ -231,7 +321,12 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
     The corrections of one error type as thin lines, with their arithmetic
     mean after RBF resampling (:func:`skpih.barycenters.mean_trajectory`,
     blue, dotted) and their DBA average (:func:`skpih.barycenters.dba`, red,
-    solid).
+    solid), on axes of one scale in millimetres relative to the corrections'
+    median end point (see :func:`plot_trajectories_3d`). The title gives
+    the error type's offsets ("x = −10 mm, y = +10 mm, no rotation"), read
+    from ``error_types`` or from a label of
+    :func:`skpih.datasets.error_type_label`; other labels are shown as they
+    are.
 
     Parameters
     ----------
@@ -264,8 +359,8 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
     >>> data = make_peg_in_hole(n_corrections=3, random_state=0,
     ...                         error_types=["x-10_y+10_rx0_ry0_rz0"])
     >>> figure = plot_figure2(data, n_waypoints=40, n_kernels=10)
-    >>> figure.axes[0].get_title()
-    'x-10_y+10_rx0_ry0_rz0: 3 corrections'
+    >>> print(figure.axes[0].get_title())
+    x = −10 mm, y = +10 mm, no rotation: 3 corrections
     """
     from .barycenters import dba, mean_trajectory
 
@@ -301,7 +396,8 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
         "DBA": dba(members, **params),
     }
     ax = plot_trajectories_3d(members, averages=averages, ax=ax)
-    ax.set_title(f"{label}: {len(members)} corrections")
+    title = _offsets_title(label, error_types) or str(label)
+    ax.set_title(f"{title}: {len(members)} corrections")
     return ax.figure
 
 

@@ -68,7 +68,8 @@ def test_figure2_shows_the_papers_type_with_both_averages(data):
     figure = plot_figure2(data, n_waypoints=40, n_kernels=10)
     ax = figure.axes[0]
     members = [x for x, lab in zip(data.data, data.target) if lab == FIGURE2]
-    assert ax.get_title() == f"{FIGURE2}: {len(members)} corrections"
+    assert ax.get_title() == (
+        f"x = \N{MINUS SIGN}10 mm, y = +10 mm, no rotation: {len(members)} corrections")
     assert len(ax.lines) == len(members) + 2
     for line, traj in zip(ax.lines, members):
         np.testing.assert_array_equal(_line_xyz(line), traj[:, :3])
@@ -87,11 +88,68 @@ def test_figure2_label_from_error_types_table(data):
          "rz_deg": 0}, index=["other-type", "paper-type"])
     figure = plot_figure2((data.data, renamed), error_types=table,
                           n_waypoints=30, n_kernels=8)
-    assert figure.axes[0].get_title().startswith("paper-type:")
+    # the paper's type, titled by its offsets from the table
+    assert figure.axes[0].get_title().startswith(
+        "x = \N{MINUS SIGN}10 mm, y = +10 mm, no rotation:")
     figure = plot_figure2((data.data, renamed), n_waypoints=30, n_kernels=8)
-    assert figure.axes[0].get_title().startswith("other-type:")  # sorted
+    assert figure.axes[0].get_title().startswith("other-type:")  # sorted, as is
     figure = plot_figure2(data, label=OTHER, n_waypoints=30, n_kernels=8)
-    assert figure.axes[0].get_title().startswith(OTHER)
+    assert figure.axes[0].get_title().startswith("x = +10 mm, y = 0 mm, no rotation:")
+
+
+@pytest.mark.parametrize("offsets, title", [
+    ((-10, 10, 0, 0, 0), "x = \N{MINUS SIGN}10 mm, y = +10 mm, no rotation"),
+    ((-10, 0, 0, 10, 0), "x = \N{MINUS SIGN}10 mm, y = 0 mm, rotated +10\N{DEGREE SIGN} about y"),
+    ((10, 10, 0, 0, -10), "x = +10 mm, y = +10 mm, rotated \N{MINUS SIGN}10\N{DEGREE SIGN} about z"),
+])
+def test_titles_from_the_offsets_of_simulator_labels(offsets, title):
+    from skpih.datasets import error_type_label
+    from skpih.plotting import _offsets_title
+
+    assert _offsets_title(error_type_label(*offsets), None) == title
+
+
+def test_parse_error_type_label_inverts_error_type_label():
+    from skpih.datasets import ERROR_TYPES, error_type_label
+    from skpih.datasets._presets import parse_error_type_label
+
+    names = ("dx_mm", "dy_mm", "rx_deg", "ry_deg", "rz_deg")
+    for offsets in ERROR_TYPES:
+        label = error_type_label(*offsets)
+        assert parse_error_type_label(label) == dict(zip(names, offsets))
+    for other in ("x-010_y+10_rx0_ry0_rz0", "x+0_y0_rx0_ry0_rz0",
+                  "x-10_y+10", "paper-type", 3, None):
+        assert parse_error_type_label(other) is None
+
+
+def test_axes_have_one_scale_in_mm_from_the_end_point():
+    # 80 mm of z and 14 mm of x: one millimetre as long along every axis
+    s = np.linspace(0, 1, 50)[:, None]
+    end = np.array([0.4, 0.1, 0.2])
+    X = [end + np.hstack([0.014 * (1 - s), 0.03 * (1 - s) ** 2, 0.08 * np.sin(np.pi * s)]),
+         end + np.hstack([0.010 * (1 - s), 0.02 * (1 - s), 0.06 * np.sin(np.pi * s)])]
+    ax = plot_trajectories_3d(X)
+    limits = np.array([ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()])
+    ranges = limits[:, 1] - limits[:, 0]
+    aspect = np.asarray(ax.get_box_aspect(), dtype=float) if hasattr(
+        ax, "get_box_aspect") else np.asarray(ax._box_aspect, dtype=float)
+    np.testing.assert_allclose(aspect / aspect.max(), ranges / ranges.max())
+    # every drawn point inside the limits; no side flatter than the floor
+    assert np.all(ranges >= 0.3 * ranges.max() - 1e-12)
+    for axis, (lo, hi) in zip(range(3), limits):
+        values = np.concatenate([x[:, axis] for x in X])
+        assert lo <= values.min() and values.max() <= hi
+    # ticks at round millimetres relative to the (median) end point, at most 5
+    ax.figure.canvas.draw()
+    for axis, zero in zip((ax.xaxis, ax.yaxis, ax.zaxis), end):
+        ticks = [t for t in axis.get_majorticklocs()
+                 if axis.get_view_interval()[0] <= t <= axis.get_view_interval()[1]]
+        assert 2 <= len(ticks) <= 5
+        mm = (np.asarray(ticks) - zero) * 1e3
+        np.testing.assert_allclose(mm, np.round(mm), atol=1e-6)
+        labels = [label.get_text() for label in axis.get_ticklabels() if label.get_text()]
+        assert all("-" not in text for text in labels)  # a real minus sign
+    assert ax.get_zlabel() == "z [mm]"
 
 
 def test_bad_input(data):

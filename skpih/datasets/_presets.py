@@ -26,6 +26,7 @@ evidence or the assumption behind it.
 """
 
 import math
+import re
 from dataclasses import dataclass, fields, replace
 from numbers import Real
 from types import MappingProxyType
@@ -91,6 +92,29 @@ def error_type_label(dx_mm, dy_mm, rx_deg, ry_deg, rz_deg):
         f"_rx{_signed(rx_deg, 'rx_deg')}_ry{_signed(ry_deg, 'ry_deg')}"
         f"_rz{_signed(rz_deg, 'rz_deg')}"
     )
+
+
+_LABEL = re.compile(r"x([+-]?\d+)_y([+-]?\d+)_rx([+-]?\d+)_ry([+-]?\d+)"
+                    r"_rz([+-]?\d+)")
+_OFFSET_NAMES = ("dx_mm", "dy_mm", "rx_deg", "ry_deg", "rz_deg")
+
+
+def parse_error_type_label(label):
+    """The offsets of a label written by :func:`error_type_label`, or None.
+
+    Returns a dict ``{"dx_mm": ..., "dy_mm": ..., "rx_deg": ..., "ry_deg":
+    ..., "rz_deg": ...}`` of ints when ``label`` is exactly what
+    :func:`error_type_label` writes for those offsets (``"x-10_y+10_rx0_ry0_rz0"``),
+    and None for any other label (``"x-010_y..."``, ``"x+0_..."``, a label
+    of the user's own).
+    """
+    match = _LABEL.fullmatch(label) if isinstance(label, str) else None
+    if match is None:
+        return None
+    values = [int(v) for v in match.groups()]
+    if error_type_label(*values) != label:
+        return None
+    return dict(zip(_OFFSET_NAMES, values))
 
 
 # The adverse table: the first two are the types the paper names (Figure 2
