@@ -4,6 +4,20 @@ from pathlib import Path
 
 COLORS = {"skpih": "#c0392b", "tslearn": "#2980b9", "aeon": "#27ae60",
           "dtaidistance": "#8e44ad"}
+#: implementations drawn beside skpih's own row get colours of their own
+#: (a line of its own colour, not a second red one)
+REFERENCE_COLORS = {"skpih kernel only (no validation)": "#e67e22",
+                    "skpih DBA loop": "#e67e22"}
+
+#: the speed-up plot's row labels: what was timed, by public name
+SPEEDUP_LABELS = {
+    ("pairwise", "skpih"): "(1) pairwise matrix, cdist_dtw",
+    ("single", "skpih"): "(2) one long pair, dtw",
+    ("per_axis", "skpih dtw_per_axis"): "(3) per-axis DTW, dtw_per_axis",
+    ("dba", "skpih dba"): "(5) DBA, dba",
+    ("dba", "skpih DBA loop"): "(5) DBA iterations only (no input checks)",
+    ("end_to_end", "skpih"): "(6) DBAPrototypeClassifier fit + predict",
+}
 
 
 def _pyplot():
@@ -16,6 +30,8 @@ def _pyplot():
 
 
 def _color(impl):
+    if impl in REFERENCE_COLORS:
+        return REFERENCE_COLORS[impl]
     return COLORS.get(impl.split()[0], "#7f8c8d")
 
 
@@ -61,18 +77,21 @@ def plot_speedups(rows, path):
     for r in rows:
         if r.ok and r.kind == "skpih" and "speedup" in r.extra and r.case != "window":
             # (the window curves have their own plot)
-            items.append((f"{r.case}: {r.impl}", r.extra["speedup"],
+            label = SPEEDUP_LABELS.get((r.case, r.impl), f"({r.case}) {r.impl}")
+            items.append((label, r.extra["speedup"],
                           r.extra.get("fastest_peer", "")))
     if not items:
         return False
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 0.5 * len(items) + 1.2))
+    fig, ax = plt.subplots(figsize=(8, 0.5 * len(items) + 1.4))
     names = [i[0] for i in items][::-1]
     values = [i[1] for i in items][::-1]
     bars = ax.barh(names, values, color=COLORS["skpih"])
     ax.bar_label(bars, labels=[f"{v:.2f}x vs {p}" for _, v, p in items][::-1], fontsize=8)
     ax.axvline(1.0, color="k", lw=0.8)
     ax.set_xlabel("speed-up over the fastest peer (above 1: skpih faster)")
+    ax.set_title("skpih against the fastest of tslearn, aeon, dtaidistance",
+                 fontsize=10)
     ax.set_xlim(0, max(values) * 1.35)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -139,7 +158,8 @@ def plot_scaling(rows, path):
         n, t = np.array(pts, dtype=float).T
         slope, intercept = np.polyfit(np.log(n), np.log(t), 1)
         impl = next(r.impl for r in srows if r.extra.get("series") == series)
-        line, = ax.plot(n, t, style, label=f"{impl}: slope {slope:.2f}")
+        name = impl.replace("skpih ", "")
+        line, = ax.plot(n, t, style, label=f"{name}: slope {slope:.2f}")
         ax.plot(n, np.exp(intercept) * n ** slope, "-", color=line.get_color(),
                 lw=1, alpha=0.7)
     ax.set_xscale("log")
@@ -167,24 +187,31 @@ def plot_pruning(rows, path):
     for r in prows:
         key = (r.extra["window"], r.extra["prune"])
         series.setdefault(key, []).append((r.extra["K"], r.median_s, r.extra["fraction"]))
-    windows = sorted({key[0] for key in series})
     for (window, prune), pts in sorted(series.items(), key=str):
         pts.sort()
+        wtext = "no window" if window == "none" else f"window {window}"
         line, = ax.plot([p[0] for p in pts], [p[1] for p in pts],
                         "o-" if prune else "s--",
-                        label=f"window={window}, prune={prune}")
+                        label=f"{wtext}, {'pruned' if prune else 'exhaustive'}")
         if prune:
-            dy = -12 - 10 * windows.index(window)
+            # at each K the slower pruned series is labelled above its point,
+            # the faster one below, so that the labels never overlap
             for k, t, frac in pts:
+                others = [p[1] for key, other in series.items()
+                          if key[1] and key != (window, prune)
+                          for p in other if p[0] == k]
+                above = all(t >= o for o in others)
                 ax.annotate(f"{100 * frac:.1f} %", (k, t), textcoords="offset points",
-                            xytext=(6, dy), fontsize=7, color=line.get_color())
+                            xytext=(0, 8 if above else -13), ha="center",
+                            fontsize=7, color=line.get_color())
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("number of prototypes")
     ax.set_ylabel("seconds for all queries")
+    ax.margins(x=0.08, y=0.15)
     n_queries = prows[0].size.split(" queries")[0]
-    ax.set_title(f"nearest_prototypes, {n_queries} queries; labels: % of the pairs "
-                 "whose DTW recurrence ran", fontsize=9)
+    ax.set_title(f"nearest_prototypes, {n_queries} queries\nlabels: % of the pairs "
+                 "whose DTW was started (early-abandoned ones included)", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()

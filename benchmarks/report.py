@@ -117,8 +117,10 @@ def summary_lines(rows):
     out += _window_lines(rows)
     for r in rows:
         if r.case == "pruning" and r.ok and r.extra.get("prune"):
-            line = (f"- (8) {r.group}: pruning runs the DTW recurrence on "
-                    f"{100 * r.extra['fraction']:.1f} % of the pairs")
+            line = (f"- (8) {r.group}: with pruning the DTW recurrence is "
+                    f"started on {100 * r.extra['fraction']:.1f} % of the pairs "
+                    "(early-abandoned ones included; the lower bounds skip "
+                    "the rest)")
             if "speedup_pruning" in r.extra:
                 line += f", {r.extra['speedup_pruning']:.1f}x faster than unpruned"
             out.append(line)
