@@ -4,11 +4,14 @@ Classifying corrections in a scikit-learn pipeline
 
 The paper's second step assigns a newly taught correction to the error type
 whose average trajectory is most similar. Here that is a scikit-learn
-:class:`~sklearn.pipeline.Pipeline`: quaternions into one hemisphere, RBF
-resampling to 150 waypoints, then the nearest-prototype classifier with DBA
-prototypes and the per-axis DTW of Eq. 3 (the paper's best configuration).
-It is evaluated by stratified cross-validation on the 12 simulated error
-types, next to the paper's RBF-weight measure (Eq. 1 + Eq. 2).
+:class:`~sklearn.pipeline.Pipeline`: quaternions into one hemisphere, then
+the nearest-prototype classifier with DBA prototypes and the per-axis DTW of
+Eq. 3 (the paper's best configuration). As in the paper, the classifier
+averages the *recorded* corrections by DBA and normalises the average to 150
+waypoints afterwards; the last section shows what an
+:class:`~skpih.preprocessing.RBFResampler` placed before it would change. It
+is evaluated by stratified cross-validation on the 12 simulated error types,
+next to the paper's RBF-weight measure (Eq. 1 + Eq. 2).
 """
 
 # sphinx_gallery_thumbnail_number = 2
@@ -25,10 +28,13 @@ from skpih.preprocessing import QuaternionHemisphere, RBFResampler
 # %%
 # Data and pipelines
 # ------------------
-# 12 error types with 10 corrections each, of 2 to 8 s at 100 Hz.
-# The resampler turns the variable-length recordings into an array
-# ``(n, 150, 7)``; the classifier averages each class's training corrections
-# into a prototype and compares queries with the prototypes.
+# 12 error types with 10 corrections each, of 2 to 8 s at 100 Hz, as a list
+# of arrays of different lengths. The classifier takes them as they are: it
+# averages each class's training corrections into a prototype (DBA on the
+# raw positions, then RBF normalisation to ``n_waypoints=150``, the order of
+# the paper's section 2.2) and resamples each query to the same 150
+# waypoints before comparing (``resample_queries=True``), so that both sides
+# have the same point distribution.
 data = load_peg_in_hole()
 X, y = data.data, data.target
 
@@ -36,7 +42,6 @@ X, y = data.data, data.target
 def pipeline(classifier):
     return Pipeline([
         ("hemisphere", QuaternionHemisphere()),
-        ("resample", RBFResampler(n_kernels=25, n_waypoints=150)),
         ("classify", classifier),
     ])
 
@@ -49,10 +54,7 @@ print(dtw_pipeline)
 # Cross-validation
 # ----------------
 # Three stratified folds: each fold trains on 6 or 7 corrections per type and
-# tests on the other 3 or 4, close to the paper's 7/3 split. The classifier
-# re-encodes its 150-waypoint input with the same 25 kernels at the same path
-# parameters, which reproduces it exactly (to rounding): a decoded path lies
-# in the span of the kernels, so resampling twice is resampling once.
+# tests on the other 3 or 4, close to the paper's 7/3 split.
 cv = StratifiedKFold(n_splits=3, shuffle=True, random_state=0)
 scores = {
     "DBA + per-axis DTW (Eq. 3)": cross_val_score(dtw_pipeline, X, y, cv=cv),
@@ -96,3 +98,42 @@ for name, values in scores.items():
 # over; :ref:`reproducing` shows both, and QDTW
 # (``DBAPrototypeClassifier(metric="qdtw")``) adds the orientation to the
 # DTW alignment.
+#
+# Resampling before the classifier: what it changes
+# -------------------------------------------------
+# An :class:`~skpih.preprocessing.RBFResampler` step before the classifier
+# turns the recordings into one array ``(n, 150, 7)``, which other
+# scikit-learn steps may need. It changes the method: DBA then averages
+# 150-waypoint paths whose waypoints are equidistant in time, instead of the
+# recorded samples, so the averaging no longer happens first and the
+# normalisation second. (The classifier's own resampling of the queries
+# then changes nothing: a decoded path lies in the span of the kernels, so
+# resampling it again with the same 25 kernels reproduces it.) How far apart
+# are the prototypes of the two orders?
+resampled_pipeline = Pipeline([
+    ("hemisphere", QuaternionHemisphere()),
+    ("resample", RBFResampler(n_kernels=25, n_waypoints=150)),
+    ("classify", DBAPrototypeClassifier()),
+])
+paper_order = dtw_pipeline.fit(X, y)[-1]
+resample_first = resampled_pipeline.fit(X, y)[-1]
+gap_mm = 1e3 * np.linalg.norm(paper_order.prototypes_[..., :3]
+                              - resample_first.prototypes_[..., :3], axis=2)
+for label, gap in zip(paper_order.classes_, gap_mm):
+    print(f"{label}: prototypes up to {gap.max():4.1f} mm apart "
+          f"(median {np.median(gap):.1f} mm)")
+resampled_scores = cross_val_score(resampled_pipeline, X, y, cv=cv)
+print(f"resampling first: accuracy {resampled_scores.mean():.3f} "
+      f"+- {resampled_scores.std():.3f}")
+
+# %%
+# The two orders give different prototypes: for most types they stay within
+# a few millimetres of each other (median gap 0.1 to 0.2 mm in seven of the
+# twelve), but for some they are more than 1 cm apart at some waypoints
+# (up to 19 mm for x = +10 mm, y = +10 mm), where the corrections split
+# between the regular lift and a lower path and the two orders let DBA
+# settle on different mixtures of them. On these data the cross-validated
+# accuracy is the same in either order. The paper's order is the default
+# because it is the paper's method and keeps DBA's alignment on the recorded
+# samples; put a resampler first only when a later step needs arrays of one
+# length.

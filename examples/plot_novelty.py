@@ -71,15 +71,18 @@ results = {score: leave_one_type_out(score) for score in ("prototype", "neighbor
 # %%
 # Scores and ROC curves
 # ---------------------
-# Both scores are divided by a scale per class (the median of its
-# leave-one-out scores), so ``1`` is a typical known correction whatever the
-# class. Corrections of a type the classifier has not seen should score high.
+# Both scores are distances (per-axis DTW, in metres) divided by a scale
+# per class, the median of its training corrections' leave-one-out scores
+# (also in metres), so they have no unit: ``1`` is a typical known
+# correction whatever the class, ``3`` three times as far. Corrections of a
+# type the classifier has not seen should score high.
 fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
 for ax, (score, (values, _, is_novel)) in zip(axes, results.items()):
     bins = np.linspace(0, np.quantile(values, 0.98), 30)
     ax.hist(values[~is_novel], bins=bins, alpha=0.6, label="known type")
     ax.hist(values[is_novel], bins=bins, alpha=0.6, label="held-out type")
-    ax.set(xlabel=f'normalised "{score}" score', ylabel="corrections")
+    ax.set(xlabel=f'"{score}" score (no unit: 1 = median known correction)',
+           ylabel="number of corrections")
     ax.legend()
     RocCurveDisplay.from_predictions(is_novel, values, ax=axes[2], name=score)
 axes[2].plot([0, 1], [0, 1], "k:", linewidth=0.8)

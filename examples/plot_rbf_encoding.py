@@ -2,11 +2,12 @@
 RBF path encoding of a correction
 =================================
 
-The paper encodes every correction trajectory with 25 normalised Gaussian
+The paper encodes every correction trajectory with 25 equidistant Gaussian
 kernels and decodes the encoding at 150 waypoints, which gives paths of one
 common length (its section 2.2). This example shows the three pieces on one
 simulated correction: the kernels, the weights the least-squares fit gives
-them, and the decoded path, under the time parametrisation the paper uses and
+them, and the decoded path, under the time parametrisation (skpih's default
+and its reading of the paper's "time-independent path") and
 under the arc-length parametrisation.
 """
 

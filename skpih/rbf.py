@@ -3,8 +3,9 @@
 A trajectory ``y(s)`` over a path parameter ``s`` in [0, 1] is approximated
 by ``N`` Gaussian kernels with equidistant centres ``c_k = k / (N - 1)`` and
 variance ``sigma^2 = (0.75 * (c_{k+1} - c_k))^2``, normalised so that the
-kernel values at any ``s`` sum to one (Zlajpah & Petric, 2020; the authors'
-robotblockset):
+kernel values at any ``s`` sum to one (Zlajpah & Petric, 2020, the paper's
+[9]; the width and the normalisation, which the paper does not give, are
+those of the RBF module of Robot Blockset's public Python version):
 
     y(s) = sum_k w_k exp(-(s - c_k)^2 / (2 sigma^2)) / sum_k exp(...)
 
@@ -64,8 +65,9 @@ def rbf_encode(
         Number of kernels ``N``, centred at ``k / (N - 1)``; the paper uses
         25. More kernels than samples is allowed (see Notes).
     parametrization : {"time", "arc_length"}, default="time"
-        Path parameter of sample ``i``: ``"time"`` is ``i / (n - 1)`` (the
-        paper's choice; dwelling at the start and end then takes up kernels);
+        Path parameter of sample ``i``: ``"time"`` is ``i / (n - 1)``
+        (skpih's reading of the paper's "time-independent path"; dwelling at
+        the start and end then takes up kernels);
         ``"arc_length"`` is the normalised cumulative path length of the
         position channels (pose, position) or of all channels (generic). A
         motionless trajectory has no arc length: ``"time"`` is used and a

@@ -6,8 +6,10 @@ missing autosummary template once hid: the page of
 :class:`skpih.classification.DBAPrototypeClassifier` must document its
 methods (``fit``, ``predict``, ``predict_proba``, ...) and end with an
 "Examples using" section that links to at least one gallery example; the
-other class pages must document the methods of their class. Exit status 1
-with one line per problem.
+other class pages must document the methods of their class; the pages of
+the user's first steps (getting started, its gallery example with its
+output, choosing a configuration, FAQ, glossary, changelog, how to cite)
+must exist. Exit status 1 with one line per problem.
 """
 
 import re
@@ -28,6 +30,13 @@ REQUIRED = {
 }
 #: class pages that must have an "Examples using" section with a link
 WITH_EXAMPLES = ("skpih.classification.DBAPrototypeClassifier",)
+#: pages a newcomer is sent to from the start page
+PAGES = ("getting_started.html", "user_guide/choosing.html", "faq.html",
+         "glossary.html", "changelog.html", "citing.html")
+#: the gallery example that the getting-started page runs, and a line of
+#: the output it must show (it ran to the end)
+GETTING_STARTED = ("auto_examples/plot_getting_started.html",
+                   "recognised as new")
 
 
 def problems(build):
@@ -48,6 +57,15 @@ def problems(build):
             elif not re.search(r'href="[^"]*auto_examples/plot_\w+\.html', section):
                 found.append(f"{page.name}: the 'Examples using' section "
                              "links to no example")
+    for name in PAGES:
+        if not (Path(build) / name).is_file():
+            found.append(f"{name}: missing")
+    example, expected = GETTING_STARTED
+    page = Path(build) / example
+    if not page.is_file():
+        found.append(f"{example}: missing")
+    elif expected not in page.read_text(encoding="utf-8"):
+        found.append(f"{example}: its output lacks {expected!r} (did it run?)")
     return found
 
 
@@ -60,7 +78,8 @@ def main(argv=None):
     for line in found:
         print(line)
     if not found:
-        print(f"check_build: {len(REQUIRED)} class pages document their methods")
+        print(f"check_build: {len(REQUIRED)} class pages document their methods; "
+              f"the getting-started example ran; {len(PAGES)} help pages present")
     return 1 if found else 0
 
 
