@@ -359,3 +359,29 @@ def test_more_kernels_than_samples_is_the_minimum_norm_correction(n, extra, seed
     scale = np.abs(prior).max() + np.abs(correction).max()
     np.testing.assert_allclose(w, prior + correction, rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(basis @ w, traj, rtol=0, atol=1e-9 * np.abs(traj).max())
+
+
+def test_arc_length_weights_in_a_gap_of_the_parameter_follow_the_path():
+    # a path that dwells at both ends and crosses the middle in three
+    # samples: most kernels have no sample near them; lstsq's default
+    # cut-off let their weights run to 1e7 (a DBA barycenter of the adverse
+    # preset); they must stay on the scale of the path
+    s = np.concatenate([np.zeros(200), [0.3, 0.5, 0.7], np.ones(200)])
+    s = s + 1e-6 * np.arange(s.size)  # strictly increasing, still clustered
+    path = np.column_stack([s, s ** 2, np.sin(3 * s)])
+    weights = rbf_encode(path, n_kernels=25, parametrization="arc_length")
+    assert np.abs(weights).max() <= 2 * np.abs(path).max()
+    decoded = rbf_decode(weights, 50)
+    assert np.abs(decoded).max() <= 1.5 * np.abs(path).max()
+
+
+def test_arc_length_dba_of_the_adverse_preset_stays_in_the_workspace():
+    from skpih import dba
+    from skpih.datasets import load_peg_in_hole
+
+    data = load_peg_in_hole(preset="adverse")
+    X = [x for x, label in zip(data.data, data.target) if label == data.target[0]]
+    average = dba(X, parametrization="arc_length")
+    low = np.min([x[:, :3].min(axis=0) for x in X], axis=0)
+    high = np.max([x[:, :3].max(axis=0) for x in X], axis=0)
+    assert (average[:, :3] >= low - 0.01).all() and (average[:, :3] <= high + 0.01).all()

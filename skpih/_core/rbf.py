@@ -16,6 +16,11 @@ from .._params import QUATERNION_NORM_EPS
 from .._validation import POSITION, QUATERNION
 
 _WIDTH = 0.75  # kernel standard deviation as a fraction of the centre spacing
+# relative cut-off of the singular values of the "arc_length" least squares:
+# on an evenly sampled parameter the basis's condition number stays below 35
+# (see grid_solver), so 1e-3 cuts only directions some 30 times worse
+# determined than the worst of an even sampling
+_RCOND = 1e-3
 
 
 def kernel_matrix(s, n_kernels):
@@ -149,7 +154,14 @@ def encode(traj, n_kernels, parametrization, layout):
     prior = np.stack(
         [np.interp(centres, s, traj[:, j]) for j in range(traj.shape[1])], axis=1
     )
-    weights = prior + np.linalg.lstsq(basis, traj - basis @ prior, rcond=None)[0]
+    # directions the samples barely determine (kernels in a gap of the path
+    # parameter, such as a fast stretch of a DBA barycenter under
+    # "arc_length") keep the prior: a relative cut-off of the singular
+    # values, where lstsq's default (eps * n) let condition numbers of 1e11
+    # through and weights of 1e7 m out (a DBA barycenter of the adverse
+    # preset)
+    weights = prior + np.linalg.lstsq(basis, traj - basis @ prior,
+                                      rcond=_RCOND)[0]
     return weights
 
 
