@@ -323,7 +323,7 @@ def dba(
     if not isinstance(init, (str, Integral)):
         init = _check_init_array(init, layout, quaternion_order,
                                  trajectories[0].shape[1])
-    barycenter, costs = _dba_internal(trajectories, layout, spec, init,
-                                      random_state)
+    run = _dba_internal(trajectories, layout, spec, init, random_state)
+    barycenter, costs = run.result, run.costs
     barycenter = _to_user(barycenter, layout, quaternion_order)
     return (barycenter, costs) if return_cost else barycenter

@@ -11,6 +11,7 @@ barycenter averaging, Petitjean et al. 2011, normalised afterwards by RBF);
 
 from dataclasses import dataclass
 from numbers import Integral
+from typing import NamedTuple
 
 import numpy as np
 from sklearn.utils import check_random_state
@@ -69,32 +70,43 @@ class AveragingSpec:
         the length of the medoid (or of ``init``), or for the mean the
         common length of the trajectories.
         """
+        return self.average_run(trajectories, layout, memory, init)[0]
+
+    def average_run(self, trajectories, layout, memory=None, init=None):
+        """``(average, support, n_iter)``: :meth:`average`, for DBA the
+        barycenter before its RBF normalisation (None for the mean) and the
+        number of DBA iterations run (0 for the mean)."""
         if self.averaging == "mean":
             return mean_trajectory(trajectories, layout, self.n_kernels,
-                                   self.n_waypoints, self.parametrization)
+                                   self.n_waypoints, self.parametrization), None, 0
         if init is not None:
-            return dba(trajectories, layout, self, init)[0]
-        return self.average_and_support(trajectories, layout, memory)[0]
+            run = dba(trajectories, layout, self, init)
+            return run.result, run.support, run.n_iter
+        return self.average_and_support(trajectories, layout, memory)
 
     def average_and_support(self, trajectories, layout, memory=None):
-        """``(average, support)``: :meth:`average` from the medoid and, for
-        DBA, the barycenter before its RBF normalisation (None for the
-        mean)."""
+        """``(average, support, n_iter)`` of :meth:`average_run` from the
+        medoid, through ``memory``."""
         if self.averaging == "mean":
-            return self.average(trajectories, layout), None
+            return self.average_run(trajectories, layout)
         if memory is None:
             return medoid_dba(trajectories, layout, self)
         return memory.cache(medoid_dba)(trajectories, layout, self)
 
 
-def check_equal_lengths(trajectories, what="averaging='mean'", name=None):
+def check_equal_lengths(trajectories, what="averaging='mean'", name=None,
+                        indices=None):
     """Refuse trajectories of different lengths (no resampling to align them);
-    the error names them ``name[i]`` (default: "trajectory i")."""
+    the error names them ``name[i]`` (default: "trajectory i"), ``i`` from
+    ``indices`` if given (their positions in ``name``)."""
     n = trajectories[0].shape[0]
-    for i, t in enumerate(trajectories):
+    positions = range(len(trajectories)) if indices is None else indices
+    for i, t in zip(positions, trajectories):
         if t.shape[0] != n:
-            first, other = ((f"{name}[0]", f"{name}[{i}]") if name is not None
-                            else ("trajectory 0", f"trajectory {i}"))
+            zero = positions[0]
+            first, other = ((f"{name}[{zero}]", f"{name}[{i}]")
+                            if name is not None
+                            else (f"trajectory {zero}", f"trajectory {i}"))
             raise ValueError(
                 f"{what} without RBF resampling (n_kernels=None, "
                 f"n_waypoints=None) averages sample by sample, so it needs "
@@ -152,8 +164,55 @@ def leave_one_out_averages(spec, trajectories, layout, start):
                 for i in range(len(trajectories))]
     average, support = start
     return [dba(trajectories[:i] + trajectories[i + 1:], layout, spec, average,
-                support=support)[0]
+                support=support).result
             for i in range(len(trajectories))]
+
+
+def one_step_leave_one_out_averages(spec, trajectories, layout, start):
+    """A cheap approximation of :func:`leave_one_out_averages` for DBA.
+
+    Every trajectory is aligned once to the support of the average of all
+    (``start = (average, support)``; the average itself if the support is
+    None); the average without trajectory ``i`` is then one DBA update of
+    that support from the other trajectories' alignments (the samples
+    aligned to each barycenter sample, without those of trajectory ``i``),
+    normalised as DBA normalises its result. One alignment per trajectory
+    instead of a DBA run per trajectory; the first-order effect of leaving
+    a trajectory out (the barycenter moves away from it). The mean is exact
+    (:func:`leave_one_out_averages`).
+    """
+    if spec.averaging == "mean":
+        return leave_one_out_averages(spec, trajectories, layout, start)
+    average, support = start
+    qdtw = spec.orientation == "qdtw"
+    channels = _dba_channels(trajectories, layout, qdtw)
+    if support is None:
+        support = (np.ascontiguousarray(average[:, POSITION])
+                   if layout == "pose" and not qdtw else average)
+    support = np.ascontiguousarray(support, dtype=np.float64)
+    radii = np.array([check_window(spec.window, support.shape[0], t.shape[0])
+                      for t in channels], dtype=np.int64)
+    if qdtw:
+        step = PoseAligner(channels, radii, support.shape[0],
+                           spec.orientation_weight)
+    else:
+        step = Aligner(channels, radii, support.shape[0])
+    step._align(support)
+    all_steps = step.n_steps.copy()
+    quaternions = None
+    if layout == "pose" and not qdtw and spec.resampling:
+        quaternions = _resampled_quaternions(trajectories, spec)
+    averages = []
+    for i in range(len(trajectories)):
+        step.n_steps[:] = all_steps
+        step.n_steps[i] = 0  # trajectory i contributes nothing to the update
+        _, update = step.updater(support)
+        others = trajectories[:i] + trajectories[i + 1:]
+        averages.append(_normalised(
+            update(), others, channels[:i] + channels[i + 1:],
+            np.delete(radii, i), layout, qdtw, spec,
+            None if quaternions is None else np.delete(quaternions, i, axis=0)))
+    return averages
 
 
 def converged(previous, cost, tol):
@@ -197,10 +256,13 @@ class Aligner:
         return float(costs.sum())
 
     def __call__(self, barycenter):
-        cost = self._align(barycenter)
+        return self._align(barycenter), self.updater(barycenter)[1]
+
+    def updater(self, barycenter):
+        """``(None, update)`` from the current alignments (``n_steps``)."""
         sums, counts = accumulate_barycenter(barycenter, self.data, self.offsets,
                                        self.paths, self.n_steps)
-        return cost, lambda: sums / counts[:, None]
+        return None, lambda: sums / counts[:, None]
 
 
 class PoseAligner(Aligner):
@@ -209,7 +271,9 @@ class PoseAligner(Aligner):
     kind = POSE
 
     def __call__(self, barycenter):
-        cost = self._align(barycenter)
+        return self._align(barycenter), self.updater(barycenter)[1]
+
+    def updater(self, barycenter):
         sums, quaternions, weights = accumulate_pose_barycenter(
             barycenter.shape[0], self.data, self.offsets, self.paths,
             self.n_steps,
@@ -222,11 +286,11 @@ class PoseAligner(Aligner):
             out[:, QUATERNION] = markley_mean(unit(quaternions, "q"), weights)
             return out
 
-        return cost, update
+        return None, update
 
 
 def dba_core(trajectories, init, max_iter, tol, radius,
-              orientation_weight=None, bounds=None):
+              orientation_weight=None, bounds=None, return_n_iter=False):
     """DBA on raw internal arrays.
 
     Parameters
@@ -249,6 +313,9 @@ def dba_core(trajectories, init, max_iter, tol, radius,
         Upper bounds of the accumulated costs of the first alignments to
         ``init`` (they prune them; any valid bound gives the same result),
         e.g. the costs to the medoid that ``init="medoid"`` computed.
+    return_n_iter : bool, default=False
+        Also return ``n_iter``, the number of updates computed and
+        evaluated (accepted or rejected), 1 to ``max_iter``.
 
     Returns
     -------
@@ -262,6 +329,8 @@ def dba_core(trajectories, init, max_iter, tol, radius,
         ends the iterations: exact DBA never increases it (up to rounding),
         but with QDTW the Markley mean of the aligned quaternions is not the
         exact minimiser of their squared angles.
+    n_iter : int
+        Only with ``return_n_iter``.
     """
     radii = np.array(np.broadcast_to(np.asarray(radius, dtype=np.int64),
                                      (len(trajectories),)))
@@ -285,6 +354,8 @@ def dba_core(trajectories, init, max_iter, tol, radius,
         ):
             break
         candidate = update()
+    if return_n_iter:
+        return barycenter, costs, max(iteration, 1)
     return barycenter, costs
 
 
@@ -334,35 +405,47 @@ def medoid_index(trajectories, sums):
 
 
 def medoid_dba(trajectories, layout, spec):
-    """DBA from the medoid (deterministic): ``(result, support)``, the
-    result in internal order and the barycenter before its RBF
-    normalisation (see :func:`dba`)."""
-    result, _, support = dba(trajectories, layout, spec, "medoid",
-                             return_support=True)
-    return result, support
+    """DBA from the medoid (deterministic): ``(result, support, n_iter)``,
+    the result in internal order, the barycenter before its RBF
+    normalisation and the iterations run (see :func:`dba`)."""
+    run = dba(trajectories, layout, spec, "medoid")
+    return run.result, run.support, run.n_iter
 
 
-def dba(trajectories, layout, spec, init, random_state=None, *, support=None,
-        return_support=False):
-    """DBA of validated internal trajectories: ``(result, costs)``.
+class DBARun(NamedTuple):
+    """The outcome of :func:`dba`: the result (internal order), the costs
+    (see :func:`dba_core`), the support (the barycenter before its RBF
+    normalisation, in the channels DBA aligns) and the iterations run."""
+
+    result: np.ndarray
+    costs: list
+    support: np.ndarray
+    n_iter: int
+
+
+def _dba_channels(trajectories, layout, qdtw):
+    """The channels DBA aligns: positions of poses averaged with
+    ``"markley"``, else every channel."""
+    if layout == "pose" and not qdtw:
+        return [np.ascontiguousarray(t[:, POSITION]) for t in trajectories]
+    return trajectories
+
+
+def dba(trajectories, layout, spec, init, random_state=None, *, support=None):
+    """DBA of validated internal trajectories: a :class:`DBARun`.
 
     ``init`` is ``"medoid"``, ``"random"``, an index, or a validated
     initial barycenter (internal order, the channels of the data).
     ``support``, if given, replaces it: a barycenter in the channels DBA
     aligns (positions only for poses averaged with ``"markley"``), such as
-    the support of a previous DBA. With ``return_support``, also the
-    barycenter before its RBF normalisation, in those channels:
-    ``(result, costs, support)``.
+    the support of a previous DBA.
     """
     qdtw = spec.orientation == "qdtw"
     if qdtw and layout != "pose":
         raise needs_poses("orientation='qdtw'", layout,
                           advice="Use orientation='markley' for them.")
     window = spec.window
-    if layout == "pose" and not qdtw:
-        channels = [np.ascontiguousarray(t[:, POSITION]) for t in trajectories]
-    else:
-        channels = trajectories
+    channels = _dba_channels(trajectories, layout, qdtw)
     bounds = None
     if support is not None:
         start = support
@@ -376,16 +459,35 @@ def dba(trajectories, layout, spec, init, random_state=None, *, support=None,
         if layout == "pose" and not qdtw:
             start = np.ascontiguousarray(start[:, POSITION])
     radii = [check_window(window, start.shape[0], t.shape[0]) for t in channels]
-    barycenter, costs = dba_core(
+    barycenter, costs, n_iter = dba_core(
         channels, start, spec.max_iter, spec.tol, radii,
-        spec.orientation_weight if qdtw else None, bounds,
+        spec.orientation_weight if qdtw else None, bounds, return_n_iter=True,
     )
+    result = _normalised(barycenter, trajectories, channels, radii,
+                         layout, qdtw, spec)
+    return DBARun(result, costs, barycenter, n_iter)
+
+
+def _resampled_quaternions(trajectories, spec):
+    """The quaternions of pose trajectories RBF-resampled, stacked
+    ``(n, n_waypoints, 4)``."""
+    return np.stack([
+        resample(t, spec.n_kernels, spec.n_waypoints, spec.parametrization,
+                 "pose")[:, QUATERNION] for t in trajectories
+    ])
+
+
+def _normalised(barycenter, trajectories, channels, radii, layout, qdtw, spec,
+                quaternions=None):
+    """DBA's result from its barycenter (modified in place): RBF-resampled
+    to ``n_waypoints`` (poses averaged with ``"markley"`` take the mean
+    orientation of the resampled trajectories, ``quaternions`` if given, as
+    :func:`_resampled_quaternions` gives them), or :func:`unresampled`."""
     n_kernels, n_waypoints = spec.n_kernels, spec.n_waypoints
     parametrization = spec.parametrization
     if not spec.resampling:
-        result = unresampled(barycenter, trajectories, channels, radii, layout,
-                             qdtw)
-        return (result, costs, barycenter) if return_support else (result, costs)
+        return unresampled(barycenter, trajectories, channels, radii, layout,
+                           qdtw)
     if qdtw:
         barycenter[:, QUATERNION] = make_continuous(barycenter[:, QUATERNION])
         result = resample(barycenter, n_kernels, n_waypoints, parametrization,
@@ -396,17 +498,13 @@ def dba(trajectories, layout, spec, init, random_state=None, *, support=None,
     elif layout == "pose":
         positions = resample(barycenter, n_kernels, n_waypoints,
                              parametrization, "position")
-        quaternions = np.stack([
-            resample(t, n_kernels, n_waypoints, parametrization, "pose")
-            [:, QUATERNION] for t in trajectories
-        ])
+        if quaternions is None:
+            quaternions = _resampled_quaternions(trajectories, spec)
         result = np.hstack([positions, mean_orientation(quaternions)])
     else:
         result = resample(barycenter, n_kernels, n_waypoints, parametrization,
                           layout)
-    if return_support:
-        return result, costs, barycenter
-    return result, costs
+    return result
 
 
 def unresampled(barycenter, trajectories, channels, radii, layout, qdtw):

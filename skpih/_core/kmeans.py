@@ -70,7 +70,8 @@ class KMeansResult(NamedTuple):
     arrays (lengths may differ without resampling); ``distances``: ``(n,
     n_clusters)`` distances of every trajectory to the final centroids;
     ``inertia``: sum of squared distances to the own centroid; ``n_iter``:
-    assignment rounds run.
+    assignment rounds run; ``centroid_n_iter``: the DBA iterations of each
+    final centroid (0 for the mean).
     """
 
     labels: np.ndarray
@@ -78,6 +79,7 @@ class KMeansResult(NamedTuple):
     distances: np.ndarray
     inertia: float
     n_iter: int
+    centroid_n_iter: tuple = ()
 
 
 def kmeans(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
@@ -124,9 +126,12 @@ def kmeans_run(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
     result : KMeansResult
     """
     def average(members, previous):
+        """``(centroid, DBA iterations)``."""
         if centroid_init == "previous" and spec.averaging == "dba":
-            return spec.average(members, layout, memory, init=previous)
-        return spec.average(members, layout, memory)
+            run = spec.average_run(members, layout, memory, init=previous)
+        else:
+            run = spec.average_run(members, layout, memory)
+        return run[0], run[2]
 
     def distances(Y=None):
         return cdist(trajectories, Y, metric, layout, window,
@@ -134,12 +139,13 @@ def kmeans_run(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
 
     n = len(trajectories)
     if isinstance(init, str) and n < n_clusters:
-        centroids = [average([t], t) for t in trajectories]
+        centroids, n_iters = zip(*[average([t], t) for t in trajectories])
+        centroids = list(centroids)
         current = distances(centroids)
         if progress is not None:
             progress()
         return KMeansResult(np.arange(n), centroids, current,
-                            float((np.diag(current) ** 2).sum()), 1)
+                            float((np.diag(current) ** 2).sum()), 1, n_iters)
     rng = check_random_state(random_state)
     pairwise = distances() if isinstance(init, str) else None
     best = None
@@ -158,11 +164,12 @@ def kmeans_run(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
             labels = reseed_empty(
                 labels, current[np.arange(n), labels], n_clusters
             )
-            centroids = [
+            centroids, n_iters = zip(*[
                 average([t for t, c in zip(trajectories, labels) if c == k],
                         centroids[k])
                 for k in range(n_clusters)
-            ]
+            ])
+            centroids = list(centroids)
             current = distances(centroids)
             new_labels = assign(current, labels)
             if progress is not None:
@@ -174,5 +181,5 @@ def kmeans_run(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
         inertia = float((current[np.arange(n), labels] ** 2).sum())
         if best is None or inertia < best.inertia:
             best = KMeansResult(labels, centroids, current, inertia,
-                                iteration + 1)
+                                iteration + 1, n_iters)
     return best

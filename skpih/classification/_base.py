@@ -11,6 +11,7 @@ multi-modal classes, novelty thresholds, temperature, incremental learning,
 persistence - lives here once.
 """
 
+import sys
 from numbers import Integral, Real
 
 import joblib
@@ -34,14 +35,22 @@ from .._params import (
     ORIENTATION,
     POSITIVE_INT,
     POSITIVE_REAL,
+    OPTIONAL_RESAMPLING,
     RANDOM_STATE,
-    RESAMPLING,
     WINDOW,
     Interval,
     StrOptions,
+    check_resampling,
     needs_poses,
 )
-from .._validation import check_trajectories, to_user_order, unwrap_array_like
+from .._core.averaging import check_equal_lengths
+from .._validation import (
+    check_trajectories,
+    table_width,
+    to_nan_padded,
+    to_user_order,
+    unwrap_array_like,
+)
 from ._novelty import (
     NOVELTY_SCORES,
     _NoveltyDetection,
@@ -52,21 +61,16 @@ from ._persistence import _VersionedPickle
 from ._prefix import _PrefixQueries
 from ._queries import _PrototypeQueries
 from ._state import append_label, cached_fit_class, class_seed, is_string_labels
+from ._temperature import fit_temperature
 
 
-def _table_width(X, trajectories):
-    """Columns of ``X`` if it is a table of univariate series, else None.
-
-    A table: a 2-D array, or a sequence of 1-D series of one length.
-    """
-    if isinstance(X, np.ndarray) and X.dtype != object:
-        return X.shape[1] if X.ndim == 2 else None
-    if trajectories[0].shape[1] != 1:
+def _progress_bar(verbose, total, name):
+    """A tqdm bar on stderr over ``total`` steps, or None (``verbose`` off)."""
+    if not verbose or total == 0:
         return None
-    shapes = {np.shape(item) for item in X}
-    if len(shapes) == 1 and len(shape := shapes.pop()) == 1:
-        return shape[0]
-    return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, file=sys.stderr, unit="step", desc=name)
 
 
 class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
@@ -85,7 +89,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
 
     _parameter_constraints = {
         "averaging": AVERAGING,
-        **RESAMPLING,
+        **OPTIONAL_RESAMPLING,
         "window": WINDOW,
         "max_iter": POSITIVE_INT,
         "tol": NON_NEGATIVE_REAL,
@@ -110,6 +114,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         "n_jobs": [None, Integral],
         "random_state": RANDOM_STATE,
         "memory": MEMORY,
+        "verbose": ["verbose"],
     }
 
     # ------------------------------------------------------------------ hooks
@@ -126,6 +131,12 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         return check_trajectories(
             X, layout=self.layout, quaternion_order=self.quaternion_order
         )
+
+    def _check_params(self):
+        """Checks of the parameters beyond their constraints (at fit and
+        before every query): ``n_kernels`` and ``n_waypoints`` are None
+        together or integers together."""
+        check_resampling(self.n_kernels, self.n_waypoints)
 
     def _check_X_y(self, X, y):
         if y is None:
@@ -145,6 +156,13 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
             for param, value in self._pose_only_params():
                 if getattr(self, param) == value:
                     raise needs_poses(f"{param}={value!r}", layout)
+        if self.averaging == "mean" and self.n_kernels is None:
+            for label in np.unique(y):
+                members = np.flatnonzero(y == label)
+                check_equal_lengths(
+                    [trajectories[i] for i in members], name="X",
+                    what=f"averaging='mean' (class {np.asarray(label).item()!r})",
+                    indices=members)
         return trajectories, layout, y
 
     def _pose_only_params(self):
@@ -172,6 +190,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         self : object
             The fitted classifier.
         """
+        self._check_params()
         X = unwrap_array_like(X)
         trajectories, layout, y = self._check_X_y(X, y)
         return self._fit(X, trajectories, layout, y)
@@ -181,7 +200,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
             check_random_state(self.random_state).randint(np.iinfo(np.int32).max)
         )
         self._update(trajectories, layout, y, {}, random_base, refit_all=True)
-        width = _table_width(X, trajectories)
+        width = table_width(X, trajectories)
         if width is not None:
             self.n_features_in_ = width
         elif hasattr(self, "n_features_in_"):
@@ -219,6 +238,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         self : object
             The updated classifier.
         """
+        self._check_params()
         X = unwrap_array_like(X)
         trajectories, layout, y = self._check_X_y(X, y)
         if classes is not None:
@@ -249,12 +269,12 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         return self
 
     def _params_snapshot(self):
-        """A hash of the parameters that shape the model (not ``n_jobs`` and
-        ``memory``): a change between ``partial_fit`` calls refits every
-        class."""
+        """A hash of the parameters that shape the model (not ``n_jobs``,
+        ``memory`` and ``verbose``): a change between ``partial_fit`` calls
+        refits every class."""
         params = self.get_params(deep=False)
-        params.pop("n_jobs")
-        params.pop("memory")
+        for name in ("n_jobs", "memory", "verbose"):
+            params.pop(name)
         return joblib.hash(sorted(params.items()))
 
     def _update(self, trajectories, layout, y, state, random_base, refit_all):
@@ -277,11 +297,26 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         new_state = dict(state)
         memory = check_memory(self.memory)
         leave_one_out = leave_one_out_kinds(self)
-        for label in all_labels if refit_all else labels:
-            new_state[label] = cached_fit_class(
-                self, demonstrations[label], layout,
-                class_seed(random_base, label), memory, leave_one_out,
-            )
+        if self.temperature == "auto":
+            leave_one_out = (*leave_one_out, "one_step")
+        to_fit = all_labels if refit_all else labels
+        steps = 1 + len(leave_one_out)
+        bar = _progress_bar(self.verbose, len(to_fit) * steps,
+                            type(self).__name__)
+        try:
+            for index, label in enumerate(to_fit):
+                if bar is not None:
+                    bar.set_postfix_str(f"class {label}")
+                new_state[label] = cached_fit_class(
+                    self, demonstrations[label], layout,
+                    class_seed(random_base, label), memory, leave_one_out,
+                    progress=None if bar is None else bar.update,
+                )
+                if bar is not None:  # a cached class advances no step
+                    bar.update((index + 1) * steps - bar.n)
+        finally:
+            if bar is not None:
+                bar.close()
         if (self.novelty_threshold == "auto"
                 and all(new_state[label].loo is None for label in all_labels)):
             raise ValueError(
@@ -321,19 +356,23 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
 
     def _assemble(self):
         """Fitted attributes from the per-class state, in classes_ order."""
-        parts = [self._class_state[label].prototypes for label in self.classes_]
-        counts = np.array([p.shape[0] for p in parts])
+        states = [self._class_state[label] for label in self.classes_]
+        counts = np.array([len(state.prototypes) for state in states])
         self.n_prototypes_ = counts
-        prototypes = np.concatenate(parts)
+        prototypes = [p for state in states for p in state.prototypes]
+        self.n_iter_ = int(max(state.n_iter.max() for state in states))
         self._prototype_class = np.repeat(np.arange(self.classes_.size), counts)
         self._class_starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
         self._embedded = self._embed_prototypes(prototypes, self.layout_)
         # distances of identical data are zero up to rounding, which is
         # relative to the magnitude of the data
         self._rounding = 1e-9 * max(np.linalg.norm(p) for p in self._embedded)
+        stacked = (np.stack(prototypes)
+                   if len({p.shape[0] for p in prototypes}) == 1
+                   else to_nan_padded(prototypes))
         self.prototypes_ = (
-            to_user_order(prototypes, self.quaternion_order)
-            if self.layout_ == "pose" else prototypes
+            to_user_order(stacked, self.quaternion_order)
+            if self.layout_ == "pose" else stacked
         )
         self.prototype_labels_ = self.classes_[self._prototype_class]
         self.prototype_times_ = [t.copy() for label in self.classes_
@@ -344,23 +383,46 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         else:
             self._output_labels = append_label(self.classes_, self.novelty_label_)
         if self.temperature == "auto":
-            distances = np.concatenate(
-                [self._class_state[label].distances for label in self.classes_]
-            )
-            self.temperature_ = self._auto_temperature(np.median(distances))
+            self.temperature_ = self._auto_temperature()
         else:
             self.temperature_ = float(self.temperature)
 
-    def _auto_temperature(self, median):
-        """``median``, or 1.0 when it is zero or negligible.
+    def _training_class_distances(self):
+        """``(distances (n, n_classes), labels (n,))`` of the training
+        demonstrations: each one's distance to every class's nearest
+        prototype, its own class's from the one-step leave-one-out
+        prototypes (``inf`` for a class's only demonstration)."""
+        rows, labels = [], []
+        for index, label in enumerate(self.classes_):
+            state = self._class_state[label]
+            distances = self._pairwise(state.embedded, self._embedded,
+                                       self.layout_)
+            per_class = np.minimum.reduceat(distances, self._class_starts,
+                                            axis=1)
+            per_class[:, index] = (np.inf if state.loo is None
+                                   else state.loo["one_step"])
+            rows.append(per_class)
+            labels.append(np.full(len(state.demos), index))
+        return np.concatenate(rows), np.concatenate(labels)
 
-        Negligible: below ``1e-9`` times the largest distance between two
-        prototypes (identical demonstrations leave only rounding noise).
-        """
-        spread = self._pairwise(self._embedded, self._embedded, self.layout_).max()
-        if np.isfinite(median) and median > 1e-9 * spread and median > 0:
-            return float(median)
-        return 1.0
+    def _auto_temperature(self):
+        """The temperature of ``temperature="auto"``: fitted by maximising
+        the leave-one-out log-likelihood of the training labels
+        (:func:`~skpih.classification._temperature.fit_temperature`).
+        Without the information for that (one class, one demonstration per
+        class, every distance within rounding of zero), the median distance
+        of the demonstrations to their own class's nearest prototype, or 1.0
+        when that is within rounding of zero (the tolerance of the novelty
+        scores: 1e-9 times the largest norm of a prototype)."""
+        if self.classes_.size > 1:
+            distances, labels = self._training_class_distances()
+            temperature = fit_temperature(self._clip_rounding(distances),
+                                          labels)
+            if temperature is not None:
+                return temperature
+        median = float(np.median(self._clip_rounding(np.concatenate(
+            [self._class_state[label].distances for label in self.classes_]))))
+        return median if median > 0 else 1.0
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()

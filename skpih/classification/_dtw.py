@@ -113,6 +113,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         novelty_alpha=0.05,
         max_prototypes_per_class=3,
         sampling_rate=100.0,
+        verbose=0,
     ):
         self.averaging = averaging
         self.metric = metric
@@ -141,6 +142,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.memory = memory
+        self.verbose = verbose
 
     def _pose_only_params(self):
         return [("orientation", "qdtw"), ("metric", "qdtw")]
@@ -156,7 +158,7 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         return self.metric == "dtw" and layout == "pose"
 
     def _embed_queries(self, trajectories, layout):
-        if not self.resample_queries:
+        if not self.resample_queries or self.n_kernels is None:
             return list(trajectories)
         return [
             resample(t, self.n_kernels, self.n_waypoints, self.parametrization, layout)

@@ -31,11 +31,25 @@ class _PrototypeQueries:
 
     def _check_query(self, X):
         check_is_fitted(self)
+        # the parameters the queries use may have changed since fit
+        self._validate_params()
+        self._check_params()
         X = unwrap_array_like(X)
         self._check_width(X)
         trajectories, _ = self._check_X(X)
         n_channels = trajectories[0].shape[1]
         if n_channels != self.n_channels_in_:
+            shape = np.shape(X) if isinstance(X, np.ndarray) else None
+            if (n_channels == 1 and shape is not None and len(shape) == 2
+                    and shape[1] == self.n_channels_in_):
+                raise ValueError(
+                    f"X is one 2-D array of shape {shape}, which is read as "
+                    f"a set of {shape[0]} univariate series, but "
+                    f"{type(self).__name__} was fitted on trajectories with "
+                    f"{self.n_channels_in_} channels. If X is one trajectory "
+                    "of shape (n_samples, n_channels), wrap it in a list: "
+                    "predict([x]) (or x[None] for an array)."
+                )
             raise ValueError(
                 f"X has {n_channels} channels, but {type(self).__name__} was "
                 f"fitted on trajectories with {self.n_channels_in_} channels."

@@ -80,6 +80,7 @@ class RBFWeightClassifier(_PrototypeClassifier):
         novelty_alpha=0.05,
         max_prototypes_per_class=3,
         sampling_rate=100.0,
+        verbose=0,
     ):
         self.averaging = averaging
         self.n_kernels = n_kernels
@@ -105,6 +106,19 @@ class RBFWeightClassifier(_PrototypeClassifier):
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.memory = memory
+        self.verbose = verbose
+
+    def _check_params(self):
+        if self.n_kernels is None or self.n_waypoints is None:
+            raise ValueError(
+                "RBFWeightClassifier compares the weights of n_kernels RBF "
+                "kernels and averages prototypes of n_waypoints waypoints, so "
+                "it cannot turn resampling off: n_kernels and n_waypoints "
+                f"must be integers, got n_kernels={self.n_kernels!r} and "
+                f"n_waypoints={self.n_waypoints!r}. To compare trajectories "
+                "as given, use DBAPrototypeClassifier(n_kernels=None, "
+                "n_waypoints=None)."
+            )
 
     def _embed_queries(self, trajectories, layout):
         return np.stack([

@@ -11,7 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._core.averaging import leave_one_out_averages
+from .._core.averaging import (
+    leave_one_out_averages,
+    one_step_leave_one_out_averages,
+)
 from .._core.kmeans import kmeans_run
 from .._core.modes import choose_n_modes
 from .._core.timing import prototype_times
@@ -25,8 +28,9 @@ class ClassState:
     ----------
     demos : list of ndarray
         The class's validated demonstrations, in order.
-    prototypes : ndarray of shape (k, n_waypoints, d)
-        Its prototypes (internal order).
+    prototypes : list of ndarray of shape (n_waypoints_j, d)
+        Its ``k`` prototypes (internal order; of one length with resampling
+        on, of their DBA start's length without).
     distances : ndarray of shape (n_demos,)
         Each demonstration's distance to its nearest prototype of the class.
     embedded : list or ndarray
@@ -36,18 +40,23 @@ class ClassState:
         The time axis in seconds of each prototype
         (:func:`~skpih._core.timing.prototype_times`).
     loo : dict of str to ndarray of shape (n_demos,), or None
-        Leave-one-out novelty scores by kind: ``"prototype"``, each
+        Leave-one-out scores by kind: ``"prototype"``, each
         demonstration's distance to the prototypes computed without it;
-        ``"neighbors"``, its distance to the nearest other demonstration.
-        None without novelty threshold learning or for one demonstration.
+        ``"neighbors"``, its distance to the nearest other demonstration;
+        ``"one_step"``, as ``"prototype"`` with the one-step approximation of
+        the averages without it (for ``temperature="auto"``). None when no
+        kind is asked for or for one demonstration.
+    n_iter : ndarray of shape (k,)
+        DBA iterations run for each prototype (0 for the mean).
     """
 
     demos: list
-    prototypes: np.ndarray
+    prototypes: list
     distances: np.ndarray
     embedded: object = None
     loo: object = None
     times: object = None
+    n_iter: object = None
 
 
 def label_key(label):
@@ -76,11 +85,12 @@ def append_label(classes, label):
 
 
 def class_prototypes(estimator, demos, layout, seed, memory, within=None):
-    """``(prototypes, labels, supports)`` of one class: its internal
-    prototypes ``(k, n_waypoints, d)``, the prototype each demonstration
-    was averaged into and, where known, each prototype's DBA support
+    """``(prototypes, labels, supports, n_iter)`` of one class: its ``k``
+    internal prototypes (a list of ``(n_waypoints, d)`` arrays), the
+    prototype each demonstration was averaged into, where known each
+    prototype's DBA support
     (:meth:`~skpih._core.averaging.AveragingSpec.average_and_support`; else
-    None).
+    None) and the DBA iterations of each prototype.
 
     One average; or, with ``k = n_prototypes_per_class > 1``, one per
     demonstration when there are at most ``k``, else DTW k-means clusters
@@ -96,49 +106,65 @@ def class_prototypes(estimator, demos, layout, seed, memory, within=None):
         k, medoids, _ = choose_n_modes(within, estimator.max_prototypes_per_class)
         init = [demos[i] for i in medoids]
     if k == 1:
-        average, support = spec.average_and_support(demos, layout, memory)
-        return average[None], np.zeros(len(demos), int), [support]
+        average, support, n_iter = spec.average_and_support(demos, layout,
+                                                            memory)
+        return [average], np.zeros(len(demos), int), [support], [n_iter]
     if k >= len(demos):
-        return (np.stack([spec.average([t], layout, memory) for t in demos]),
-                np.arange(len(demos)), [None] * len(demos))
+        runs = [spec.average_run([t], layout, memory) for t in demos]
+        return ([run[0] for run in runs], np.arange(len(demos)),
+                [None] * len(demos), [run[2] for run in runs])
     result = kmeans_run(
         demos, layout, k, estimator._clustering_metric(layout), spec,
         random_state=seed, window=estimator.window,
         orientation_weight=estimator.orientation_weight,
         n_jobs=estimator.n_jobs, memory=memory, init=init,
     )
-    return np.stack(result.centroids), result.labels, [None] * k
+    return (list(result.centroids), result.labels, [None] * k,
+            list(result.centroid_n_iter))
 
 
 def prototype_leave_one_out(estimator, demos, layout, prototypes, labels,
-                            supports, queries, memory=None):
+                            supports, queries, memory=None, one_step=False):
     """Each demonstration's distance to its class's prototypes with its own
     cluster averaged without it.
 
     The other clusters keep their prototypes; the own cluster's is averaged
     again from its other members (the mean exactly; DBA warm-started from
-    the cluster's prototype, or its support where known), or dropped if the
-    demonstration was its only member. The averages are cached through
+    the cluster's prototype, or its support where known, or with
+    ``one_step`` its one-step approximation,
+    :func:`~skpih._core.averaging.one_step_leave_one_out_averages`), or
+    dropped if the demonstration was its only member (distance ``inf`` if
+    it was the class's only prototype). The averages are cached through
     ``memory`` (classifiers with the same averaging share them).
     """
     spec = estimator._averaging_spec()
     scores = np.empty(len(demos))
-    for c in range(prototypes.shape[0]):
+    averaging = (one_step_leave_one_out_averages if one_step
+                 else leave_one_out_averages)
+    for c in range(len(prototypes)):
         members = np.flatnonzero(labels == c)
-        others = np.delete(prototypes, c, axis=0)
-        loo_averages = (leave_one_out_averages if memory is None
-                        else memory.cache(leave_one_out_averages))
+        others = prototypes[:c] + prototypes[c + 1:]
+        loo_averages = averaging if memory is None else memory.cache(averaging)
         averages = (loo_averages(spec, [demos[i] for i in members], layout,
                                  (prototypes[c], supports[c]))
                     if members.size > 1 else [None])
         for i, average in zip(members, averages):
-            held_out = others if average is None else np.concatenate(
-                [others, average[None]])
+            held_out = others if average is None else others + [average]
+            if not held_out:
+                scores[i] = np.inf
+                continue
             scores[i] = estimator._pairwise(
-                queries[i:i + 1], estimator._embed_prototypes(held_out, layout),
-                layout,
+                _take(queries, [i]),
+                estimator._embed_prototypes(held_out, layout), layout,
             ).min()
     return scores
+
+
+def _take(items, indices):
+    """``items[indices]`` for a list or an array."""
+    if isinstance(items, np.ndarray):
+        return items[indices]
+    return [items[i] for i in indices]
 
 
 class Unhashed:
@@ -161,7 +187,7 @@ class Unhashed:
 _NOT_CLASS_PARAMETERS = ("n_jobs", "memory", "random_state", "prune",
                          "novelty_threshold", "novelty_quantile",
                          "novelty_margin", "novelty_label", "novelty_score",
-                         "novelty_alpha", "temperature")
+                         "novelty_alpha", "temperature", "verbose")
 
 
 def class_parameters(estimator):
@@ -172,18 +198,21 @@ def class_parameters(estimator):
     return params
 
 
-def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out):
+def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out,
+                     progress=None):
     """:func:`fit_class` through ``memory``.
 
     The entry is keyed by the estimator's class, its parameters that shape a
     class's state (:func:`class_parameters`), the demonstrations, layout,
     seed and the leave-one-out kinds: fits that differ elsewhere (the
     novelty and temperature parameters, the other classes of the data)
-    share it.
+    share it. ``progress``, if given, is called after the prototypes and
+    after each kind of leave-one-out scores (not for a cached entry).
     """
     return memory.cache(_fit_class_of)(
         type(estimator), class_parameters(estimator), demos, layout, seed,
-        tuple(leave_one_out), Unhashed(memory=memory, n_jobs=estimator.n_jobs),
+        tuple(leave_one_out), Unhashed(memory=memory, n_jobs=estimator.n_jobs,
+                                       progress=progress),
     )
 
 
@@ -191,25 +220,32 @@ def _fit_class_of(estimator_class, params, demos, layout, seed, leave_one_out,
                   context):
     estimator = estimator_class(**params, n_jobs=context.n_jobs)
     return fit_class(estimator, demos, layout, seed, context.memory,
-                     leave_one_out)
+                     leave_one_out, context.progress)
 
 
-def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
+def _no_progress():
+    pass
+
+
+def fit_class(estimator, demos, layout, seed, memory, leave_one_out=(),
+              progress=None):
     """The :class:`ClassState` of one class's validated demonstrations.
 
     ``leave_one_out`` lists the kinds of leave-one-out scores to compute
-    (``"prototype"``, ``"neighbors"``; with two demonstrations or more):
-    each demonstration's distance to the prototypes averaged without it
-    (:func:`prototype_leave_one_out`), or to its nearest other
-    demonstration.
+    (``"prototype"``, ``"neighbors"``, ``"one_step"``; with two
+    demonstrations or more): each demonstration's distance to the
+    prototypes averaged without it (:func:`prototype_leave_one_out`, exact
+    or one-step), or to its nearest other demonstration.
     """
     queries = estimator._embed_queries(demos, layout)
     within = None
     if estimator.n_prototypes_per_class == "auto" or "neighbors" in leave_one_out:
         within = estimator._pairwise(queries, queries, layout)
         np.fill_diagonal(within, 0.0)
-    prototypes, labels, supports = class_prototypes(estimator, demos, layout,
-                                                    seed, memory, within)
+    progress = _no_progress if progress is None else progress
+    prototypes, labels, supports, n_iter = class_prototypes(
+        estimator, demos, layout, seed, memory, within)
+    progress()
     distances = estimator._pairwise(
         queries, estimator._embed_prototypes(prototypes, layout), layout
     )
@@ -218,18 +254,26 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=()):
                              [demos[i] for i in np.flatnonzero(labels == c)]
                              or demos,  # an empty k-means cluster: all
                              layout, float(estimator.sampling_rate))
-             for c in range(prototypes.shape[0])]
+             for c in range(len(prototypes))]
     state = ClassState(demos=demos, prototypes=prototypes,
                        distances=distances.min(axis=1), embedded=queries,
-                       times=times)
+                       times=times, n_iter=np.asarray(n_iter, dtype=np.int64))
     if not leave_one_out or len(demos) < 2:
         return state
     state.loo = {}
-    if "prototype" in leave_one_out:
-        state.loo["prototype"] = prototype_leave_one_out(
-            estimator, demos, layout, prototypes, labels, supports, queries,
-            memory)
+    for kind, one_step in (("prototype", False), ("one_step", True)):
+        if kind not in leave_one_out:
+            continue
+        if one_step and "prototype" in state.loo and \
+                estimator.averaging == "mean":
+            state.loo[kind] = state.loo["prototype"]  # the mean's are exact
+        else:
+            state.loo[kind] = prototype_leave_one_out(
+                estimator, demos, layout, prototypes, labels, supports,
+                queries, memory, one_step=one_step)
+        progress()
     if "neighbors" in leave_one_out:
         others = within + np.diag(np.full(len(demos), np.inf))
         state.loo["neighbors"] = others.min(axis=1)
+        progress()
     return state
