@@ -11,6 +11,7 @@ from sklearn.utils.validation import check_is_fitted, check_memory
 from ._core.averaging import AveragingSpec
 from ._core.distances import cdist
 from ._core.kmeans import kmeans_run
+from ._layouts import single_trajectory_hint
 from ._params import (
     AVERAGING,
     CHANNELS,
@@ -363,6 +364,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
                 f"X has {n_channels} channels (layout {layout!r}), but "
                 f"{type(self).__name__} was fitted on {self.n_channels_in_} "
                 f"channels (layout {self.layout_!r})."
+                + single_trajectory_hint(X, trajectories, self.n_channels_in_)
             )
         return cdist(trajectories, self._centroids, self.metric, self.layout_,
                      self.window, self.orientation_weight, self.n_jobs)

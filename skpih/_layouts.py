@@ -213,3 +213,39 @@ def table_width(X, trajectories):
     if len(shapes) == 1 and len(shape := shapes.pop()) == 1:
         return shape[0]
     return None
+
+
+
+def single_trajectory_hint(X, trajectories, n_channels_in):
+    """A sentence for the error of queries whose channel count differs from
+    fit's, or "".
+
+    Given when ``X`` reads as univariate series of exactly ``n_channels_in``
+    samples each, as one bare ``(n_samples, n_channels)`` trajectory passed
+    without the enclosing list does: it says how to pass one trajectory.
+
+    Parameters
+    ----------
+    X : object
+        The input as given (after ``unwrap_array_like``).
+    trajectories : list of ndarray
+        ``X`` validated.
+    n_channels_in : int
+        The channel count seen in fit.
+
+    Returns
+    -------
+    hint : str
+        Empty, or a sentence starting with a space.
+    """
+    if not (trajectories[0].shape[1] == 1 and n_channels_in > 1
+            and {t.shape[0] for t in trajectories} == {n_channels_in}):
+        return ""
+    n = len(trajectories)
+    shape = (n, n_channels_in)
+    return (
+        f" X reads as {_count(n, 'univariate series', 'univariate series')} "
+        f"of {_count(n_channels_in, 'sample')}: if it is one trajectory of "
+        f"shape {shape} (n_samples, n_channels), wrap it in a list, [x] (or "
+        "x[None] for an array)."
+    )

@@ -17,6 +17,7 @@ from sklearn.utils.validation import check_is_fitted
 
 from ._core.quaternion import markley_mean, unit
 from ._core.rbf import encode, resample
+from ._layouts import single_trajectory_hint
 from ._params import (
     BOOLEAN,
     CHANNELS,
@@ -80,6 +81,7 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
             raise ValueError(
                 f"X has {n_channels} channels, but {type(self).__name__} was "
                 f"fitted on {self.n_channels_in_} channels."
+                + single_trajectory_hint(X, trajectories, self.n_channels_in_)
             )
         return trajectories, layout
 

@@ -179,9 +179,9 @@ def test_binary_decision_function_follows_sklearn(Classifier, data):
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_auto_temperature_is_median_own_class_distance(Classifier, data):
+def test_median_temperature_is_median_own_class_distance(Classifier, data):
     X, y, _, _ = data
-    clf = Classifier(**FAST).fit(X, y)
+    clf = Classifier(temperature="median", **FAST).fit(X, y)
     D = clf.transform(X)
     own = D[np.arange(len(X)), np.searchsorted(clf.classes_, y)]
     assert clf.temperature_ == pytest.approx(np.median(own), rel=1e-12)
@@ -190,10 +190,10 @@ def test_auto_temperature_is_median_own_class_distance(Classifier, data):
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_auto_temperature_falls_back_to_one(Classifier):
+def test_median_temperature_falls_back_to_one(Classifier):
     a = np.column_stack([np.linspace(0, 1, 20)] * 3)
     X = [a, a, a[::-1], a[::-1]]
-    clf = Classifier(**FAST).fit(X, [0, 0, 1, 1])
+    clf = Classifier(temperature="median", **FAST).fit(X, [0, 0, 1, 1])
     assert clf.temperature_ == 1.0
 
 

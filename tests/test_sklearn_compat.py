@@ -8,11 +8,12 @@ n_jobs=2), clone and parameters.
 import numpy as np
 import pytest
 from numpy.testing import assert_array_equal
-from sklearn.base import clone
+from sklearn.base import BaseEstimator, clone
 from sklearn.model_selection import GridSearchCV, StratifiedKFold, cross_val_score
 from sklearn.pipeline import Pipeline
-from sklearn.utils.estimator_checks import parametrize_with_checks
+from sklearn.utils.estimator_checks import check_estimator, parametrize_with_checks
 
+import skpih
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 
 FAST = dict(n_kernels=8, n_waypoints=30, max_iter=5)
@@ -43,25 +44,32 @@ def make_poses(n_per_class, seed=0):
     return X, np.asarray(y)
 
 
-# Every other check of scikit-learn's suite must pass.
-_EXPECTED_FAILED_CHECKS = {
-    "check_non_transformer_estimators_n_iter":
-        "max_iter bounds each of several DBA runs (per prototype): no n_iter_",
-    "check_transformer_n_iter":
-        "max_iter bounds each of several DBA runs (per prototype): no n_iter_",
-}
-
-
-def _expected_failed_checks(estimator):
-    return _EXPECTED_FAILED_CHECKS
-
-
+# The full suite, no expected failure (n_iter_ is the most DBA iterations of
+# a prototype, see test_n_iter_counts_the_dba_iterations_of_each_prototype).
 @parametrize_with_checks(
     [DBAPrototypeClassifier(**FAST), RBFWeightClassifier(**FAST)],
-    expected_failed_checks=_expected_failed_checks,
 )
 def test_sklearn_compatible(estimator, check):
     check(estimator)
+
+
+def _public_estimators():
+    return [getattr(skpih, name) for name in skpih.__all__
+            if isinstance(getattr(skpih, name), type)
+            and issubclass(getattr(skpih, name), BaseEstimator)]
+
+
+def test_every_public_estimator_is_checked():
+    assert {e.__name__ for e in _public_estimators()} == {
+        "DBAPrototypeClassifier", "RBFWeightClassifier", "DTWKMeans",
+        "RBFResampler", "RBFWeightEncoder", "QuaternionHemisphere"}
+
+
+@pytest.mark.parametrize("Estimator", _public_estimators(),
+                         ids=lambda e: e.__name__)
+def test_check_estimator_passes_with_the_defaults(Estimator):
+    # raises on the first failing check; no check is expected to fail
+    check_estimator(Estimator())
 
 
 @pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
@@ -164,7 +172,7 @@ def test_signatures_keep_the_documented_order():
         "novelty_label", "temperature", "resample_queries",
         "orientation_weight", "prune", "layout", "quaternion_order", "n_jobs",
         "random_state", "memory", "novelty_score", "novelty_alpha",
-        "max_prototypes_per_class", "sampling_rate",
+        "max_prototypes_per_class", "sampling_rate", "verbose",
     ]
     rbf_names = list(inspect.signature(RBFWeightClassifier).parameters)
     assert rbf_names == [
@@ -174,8 +182,13 @@ def test_signatures_keep_the_documented_order():
         "novelty_margin", "novelty_label", "temperature", "layout",
         "quaternion_order", "n_jobs", "random_state", "memory",
         "novelty_score", "novelty_alpha", "max_prototypes_per_class",
-        "sampling_rate",
+        "sampling_rate", "verbose",
     ]
+    for Classifier in (DBAPrototypeClassifier, RBFWeightClassifier):
+        verbose = inspect.signature(Classifier).parameters["verbose"]
+        assert verbose.kind is inspect.Parameter.KEYWORD_ONLY
+        assert verbose.default == 0
+        assert Classifier().get_params()["temperature"] == "auto"
     defaults = DBAPrototypeClassifier().get_params()
     assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"
     assert defaults["n_kernels"] == 25 and defaults["n_waypoints"] == 150

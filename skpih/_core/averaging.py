@@ -146,7 +146,18 @@ def _mean_of(stacked, layout):
     return mean
 
 
-def leave_one_out_averages(spec, trajectories, layout, start):
+def _ticked(items, progress):
+    """``items`` as a list, ``progress()`` called after each one is made
+    (``progress`` may be None)."""
+    out = []
+    for item in items:
+        out.append(item)
+        if progress is not None:
+            progress()
+    return out
+
+
+def leave_one_out_averages(spec, trajectories, layout, start, progress=None):
     """The average of ``trajectories`` without each one in turn.
 
     The mean of the others, exactly as :meth:`AveragingSpec.average` gives
@@ -155,20 +166,22 @@ def leave_one_out_averages(spec, trajectories, layout, start):
     :meth:`AveragingSpec.average_and_support` gives them: from the support
     or, if None, the average itself (internal order). That start lies close
     to each leave-one-out barycenter, so DBA needs fewer updates than from
-    the medoid.
+    the medoid. ``progress``, if not None, is called after each average
+    (through a cache, pass an object that hashes as nothing).
     """
     if spec.averaging == "mean":
         stacked = _stacked(trajectories, layout, spec.n_kernels,
                            spec.n_waypoints, spec.parametrization)
-        return [_mean_of(np.delete(stacked, i, axis=0), layout)
-                for i in range(len(trajectories))]
+        return _ticked((_mean_of(np.delete(stacked, i, axis=0), layout)
+                        for i in range(len(trajectories))), progress)
     average, support = start
-    return [dba(trajectories[:i] + trajectories[i + 1:], layout, spec, average,
-                support=support).result
-            for i in range(len(trajectories))]
+    return _ticked((dba(trajectories[:i] + trajectories[i + 1:], layout, spec,
+                        average, support=support).result
+                    for i in range(len(trajectories))), progress)
 
 
-def one_step_leave_one_out_averages(spec, trajectories, layout, start):
+def one_step_leave_one_out_averages(spec, trajectories, layout, start,
+                                    progress=None):
     """A cheap approximation of :func:`leave_one_out_averages` for DBA.
 
     Every trajectory is aligned once to the support of the average of all
@@ -179,10 +192,11 @@ def one_step_leave_one_out_averages(spec, trajectories, layout, start):
     normalised as DBA normalises its result. One alignment per trajectory
     instead of a DBA run per trajectory; the first-order effect of leaving
     a trajectory out (the barycenter moves away from it). The mean is exact
-    (:func:`leave_one_out_averages`).
+    (:func:`leave_one_out_averages`). ``progress`` as there.
     """
     if spec.averaging == "mean":
-        return leave_one_out_averages(spec, trajectories, layout, start)
+        return leave_one_out_averages(spec, trajectories, layout, start,
+                                      progress)
     average, support = start
     qdtw = spec.orientation == "qdtw"
     channels = _dba_channels(trajectories, layout, qdtw)
@@ -202,17 +216,18 @@ def one_step_leave_one_out_averages(spec, trajectories, layout, start):
     quaternions = None
     if layout == "pose" and not qdtw and spec.resampling:
         quaternions = _resampled_quaternions(trajectories, spec)
-    averages = []
-    for i in range(len(trajectories)):
+
+    def without(i):
         step.n_steps[:] = all_steps
         step.n_steps[i] = 0  # trajectory i contributes nothing to the update
         _, update = step.updater(support)
         others = trajectories[:i] + trajectories[i + 1:]
-        averages.append(_normalised(
+        return _normalised(
             update(), others, channels[:i] + channels[i + 1:],
             np.delete(radii, i), layout, qdtw, spec,
-            None if quaternions is None else np.delete(quaternions, i, axis=0)))
-    return averages
+            None if quaternions is None else np.delete(quaternions, i, axis=0))
+
+    return _ticked((without(i) for i in range(len(trajectories))), progress)
 
 
 def converged(previous, cost, tol):

@@ -26,7 +26,7 @@ from sklearn.utils import check_random_state
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_memory, column_or_1d
 
-from .._core.averaging import AveragingSpec
+from .._core.averaging import AveragingSpec, check_equal_lengths
 from .._params import (
     AVERAGING,
     CHANNELS,
@@ -34,8 +34,8 @@ from .._params import (
     NON_NEGATIVE_REAL,
     ORIENTATION,
     POSITIVE_INT,
-    POSITIVE_REAL,
     OPTIONAL_RESAMPLING,
+    POSITIVE_REAL,
     RANDOM_STATE,
     WINDOW,
     Interval,
@@ -43,7 +43,6 @@ from .._params import (
     check_resampling,
     needs_poses,
 )
-from .._core.averaging import check_equal_lengths
 from .._validation import (
     check_trajectories,
     table_width,
@@ -54,14 +53,22 @@ from .._validation import (
 from ._novelty import (
     NOVELTY_SCORES,
     _NoveltyDetection,
+    _take,
+    check_novelty_label,
     leave_one_out_kinds,
     resolve_novelty_label,
 )
 from ._persistence import _VersionedPickle
 from ._prefix import _PrefixQueries
 from ._queries import _PrototypeQueries
-from ._state import append_label, cached_fit_class, class_seed, is_string_labels
-from ._temperature import fit_temperature
+from ._state import (
+    append_label,
+    cached_fit_class,
+    class_seed,
+    class_steps,
+    is_string_labels,
+)
+from ._temperature import fit_temperature, sample_indices
 
 
 def _progress_bar(verbose, total, name):
@@ -108,7 +115,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
                              StrOptions({"deprecated"})],
         "novelty_margin": [*POSITIVE_REAL, StrOptions({"deprecated"})],
         "novelty_label": "no_validation",
-        "temperature": [StrOptions({"auto"}), *POSITIVE_REAL],
+        "temperature": [StrOptions({"auto", "median"}), *POSITIVE_REAL],
         "orientation_weight": NON_NEGATIVE_REAL,
         **CHANNELS,
         "n_jobs": [None, Integral],
@@ -134,9 +141,11 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
 
     def _check_params(self):
         """Checks of the parameters beyond their constraints (at fit and
-        before every query): ``n_kernels`` and ``n_waypoints`` are None
-        together or integers together."""
+        before every query, after ``_validate_params``): ``n_kernels`` and
+        ``n_waypoints`` are None together or integers together,
+        ``novelty_label`` is a scalar."""
         check_resampling(self.n_kernels, self.n_waypoints)
+        check_novelty_label(self.novelty_label)
 
     def _check_X_y(self, X, y):
         if y is None:
@@ -297,23 +306,22 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         new_state = dict(state)
         memory = check_memory(self.memory)
         leave_one_out = leave_one_out_kinds(self)
-        if self.temperature == "auto":
+        if self.temperature == "auto" and "prototype" not in leave_one_out:
+            # the novelty's exact leave-one-out distances serve if computed
             leave_one_out = (*leave_one_out, "one_step")
         to_fit = all_labels if refit_all else labels
-        steps = 1 + len(leave_one_out)
-        bar = _progress_bar(self.verbose, len(to_fit) * steps,
-                            type(self).__name__)
+        total = sum(class_steps(len(demonstrations[label]), leave_one_out)
+                    for label in to_fit)
+        bar = _progress_bar(self.verbose, total, type(self).__name__)
         try:
-            for index, label in enumerate(to_fit):
+            for label in to_fit:
                 if bar is not None:
-                    bar.set_postfix_str(f"class {label}")
+                    bar.set_postfix_str(f"class {label}", refresh=False)
                 new_state[label] = cached_fit_class(
                     self, demonstrations[label], layout,
                     class_seed(random_base, label), memory, leave_one_out,
                     progress=None if bar is None else bar.update,
                 )
-                if bar is not None:  # a cached class advances no step
-                    bar.update((index + 1) * steps - bar.n)
         finally:
             if bar is not None:
                 bar.close()
@@ -360,7 +368,9 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         counts = np.array([len(state.prototypes) for state in states])
         self.n_prototypes_ = counts
         prototypes = [p for state in states for p in state.prototypes]
-        self.n_iter_ = int(max(state.n_iter.max() for state in states))
+        self.prototype_n_iter_ = np.concatenate(
+            [state.n_iter for state in states]).astype(np.int64)
+        self.n_iter_ = int(self.prototype_n_iter_.max())
         self._prototype_class = np.repeat(np.arange(self.classes_.size), counts)
         self._class_starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
         self._embedded = self._embed_prototypes(prototypes, self.layout_)
@@ -384,42 +394,61 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
             self._output_labels = append_label(self.classes_, self.novelty_label_)
         if self.temperature == "auto":
             self.temperature_ = self._auto_temperature()
+        elif self.temperature == "median":
+            self.temperature_ = self._median_temperature()
         else:
             self.temperature_ = float(self.temperature)
 
     def _training_class_distances(self):
-        """``(distances (n, n_classes), labels (n,))`` of the training
+        """``(distances (m, n_classes), labels (m,))`` of training
         demonstrations: each one's distance to every class's nearest
-        prototype, its own class's from the one-step leave-one-out
-        prototypes (``inf`` for a class's only demonstration)."""
+        prototype, its own class's to the prototypes averaged without it
+        (leave-one-out: the novelty's exact distances where
+        ``novelty_threshold="auto"`` computed them, else their one-step
+        approximation; ``inf`` for a class's only demonstration).
+
+        At most :data:`~skpih.classification._temperature.MAX_SAMPLES`
+        demonstrations, spread evenly over each class's
+        (:func:`~skpih.classification._temperature.sample_indices`), so that
+        the cost grows with the number of prototypes, not with its product
+        by the number of demonstrations."""
+        states = [self._class_state[label] for label in self.classes_]
+        chosen = sample_indices([len(state.demos) for state in states])
         rows, labels = [], []
-        for index, label in enumerate(self.classes_):
-            state = self._class_state[label]
-            distances = self._pairwise(state.embedded, self._embedded,
-                                       self.layout_)
+        for index, (state, keep) in enumerate(zip(states, chosen)):
+            distances = self._pairwise(_take(state.embedded, keep),
+                                       self._embedded, self.layout_)
             per_class = np.minimum.reduceat(distances, self._class_starts,
                                             axis=1)
-            per_class[:, index] = (np.inf if state.loo is None
-                                   else state.loo["one_step"])
+            if state.loo is None:
+                per_class[:, index] = np.inf
+            else:
+                own = state.loo.get("prototype", state.loo.get("one_step"))
+                per_class[:, index] = own[keep]
             rows.append(per_class)
-            labels.append(np.full(len(state.demos), index))
+            labels.append(np.full(keep.size, index))
         return np.concatenate(rows), np.concatenate(labels)
 
     def _auto_temperature(self):
         """The temperature of ``temperature="auto"``: fitted by maximising
         the leave-one-out log-likelihood of the training labels
-        (:func:`~skpih.classification._temperature.fit_temperature`).
-        Without the information for that (one class, one demonstration per
-        class, every distance within rounding of zero), the median distance
-        of the demonstrations to their own class's nearest prototype, or 1.0
-        when that is within rounding of zero (the tolerance of the novelty
-        scores: 1e-9 times the largest norm of a prototype)."""
+        (:func:`~skpih.classification._temperature.fit_temperature`), or
+        :meth:`_median_temperature` when the labels say nothing about it
+        (one class, one demonstration per class, every distance within
+        rounding of zero)."""
         if self.classes_.size > 1:
             distances, labels = self._training_class_distances()
             temperature = fit_temperature(self._clip_rounding(distances),
                                           labels)
             if temperature is not None:
                 return temperature
+        return self._median_temperature()
+
+    def _median_temperature(self):
+        """The median distance of the demonstrations to their own class's
+        nearest prototype, or 1.0 when that is within rounding of zero (the
+        tolerance of the novelty scores: 1e-9 times the largest norm of a
+        prototype)."""
         median = float(np.median(self._clip_rounding(np.concatenate(
             [self._class_state[label].distances for label in self.classes_]))))
         return median if median > 0 else 1.0

@@ -10,9 +10,27 @@ _AVERAGING = """
         DBA (:func:`skpih.barycenters.dba`) or the arithmetic mean after RBF
         resampling (:func:`skpih.barycenters.mean_trajectory`)."""
 
-_N_KERNELS = """
+_N_KERNELS_OPTIONAL = """
+    n_kernels : int or None, default=25
+        Number of RBF kernels of the path encoding (the paper: 25). More
+        kernels than a trajectory's samples are allowed (an exact fit, at
+        the same cost). ``None``, with ``n_waypoints=None``, turns the RBF
+        resampling off: DBA averages at the length of its start (the
+        class's medoid, or a k-means centroid's), as tslearn's
+        ``dtw_barycenter_averaging`` does; ``averaging="mean"`` averages
+        sample by sample and needs the demonstrations of a class to have
+        one length; queries are compared as given (see the user guide's
+        :ref:`data_model`). One of the two ``None`` and the other an int is
+        an error."""
+
+_N_KERNELS_RBF = """
     n_kernels : int, default=25
-        Number of RBF kernels of the path encoding (the paper: 25)."""
+        Number of RBF kernels of the path encoding (the paper: 25); the
+        weights compared are theirs. More kernels than a trajectory's
+        samples are allowed (an exact fit, at the same cost). ``None`` is
+        refused: without kernels there are no weights to compare (use
+        :class:`DBAPrototypeClassifier` with ``n_kernels=None`` and
+        ``n_waypoints=None`` to compare trajectories as given)."""
 
 _AVERAGING_PARAMETERS = """
     window : None, int or float, default=None
@@ -66,16 +84,28 @@ _AVERAGING_PARAMETERS = """
         ``novelty_quantile``.
     novelty_label : object, default=None
         Label predicted for novel queries; ``None`` means ``"novel"`` when
-        the classes are strings and ``-1`` otherwise. It must differ from
-        every class (``ValueError`` otherwise).
-    temperature : "auto" or float > 0, default="auto"
+        the classes are strings and ``-1`` otherwise. It must be a scalar
+        (a str or a number) and differ from every class (``ValueError``
+        otherwise).
+    temperature : "auto", "median" or float > 0, default="auto"
         Temperature ``T`` of :meth:`predict_proba`,
-        ``softmax(-d_c / T)``. ``"auto"``: the median distance of the
-        training demonstrations to their own class's nearest prototype, so
-        probabilities do not depend on the units of the data; 1.0 when that
-        median is zero or negligible (at most 1e-9 times the largest
-        distance between two prototypes), e.g. for identical
-        demonstrations."""
+        ``softmax(-d_c / T)``. ``"auto"``: temperature scaling, the ``T``
+        that maximises the log-likelihood of the training labels with each
+        demonstration's distance to its own class taken to the prototypes
+        averaged without it (leave-one-out, so not biased low): the exact
+        leave-one-out averages where ``novelty_threshold="auto"`` with
+        ``novelty_score="prototype"`` computes them, else one DBA update of
+        the class's barycenter without the demonstration (the mean is
+        exact). The search (Brent's, on ``log T``) spans a factor 100 each
+        side of the median positive distance; on large sets it uses at most
+        1,000 demonstrations, evenly spread over each class's. It follows
+        the units of the data. When the labels say nothing about ``T`` (one
+        class, one demonstration per class, identical demonstrations) it
+        falls back to ``"median"``. ``"median"`` (the rule of ``"auto"``
+        in skpih 0.1): the median distance of the training
+        demonstrations to their own class's nearest prototype; 1.0 when that
+        is zero or negligible (at most 1e-9 times the largest norm of a
+        prototype), e.g. for identical demonstrations."""
 
 _LAYOUT_PARAMETERS = """
     layout : {"auto", "pose", "position", "generic"}, default="auto"
@@ -132,14 +162,22 @@ _LAYOUT_PARAMETERS = """
         records at 100 Hz): sample ``i`` is at ``i / sampling_rate`` seconds
         from the start. It sets the time axes of the prototypes
         (``prototype_times_``) and the sampling at which
-        :meth:`predict_prefix` compares unfinished corrections."""
+        :meth:`predict_prefix` compares unfinished corrections.
+    verbose : int or bool, default=0
+        Show a tqdm progress bar on stderr over the long steps of ``fit`` and
+        ``partial_fit``: each class's prototypes, then each of its
+        leave-one-out averages (for ``novelty_threshold="auto"`` and
+        ``temperature="auto"``). ``0`` shows nothing."""
 
 _SHARED_ATTRIBUTES = """
     classes_ : ndarray of shape (n_classes,)
         Known class labels, sorted.
     prototypes_ : ndarray of shape (n_prototypes, n_waypoints, n_channels)
         The prototypes, grouped by class in the order of ``classes_``;
-        poses in ``quaternion_order``.
+        poses in ``quaternion_order``. Without resampling
+        (``n_kernels=None``) prototypes may differ in length: the second
+        axis is then the longest one's, shorter ones are NaN-padded at the
+        end.
     prototype_labels_ : ndarray of shape (n_prototypes,)
         Class of each prototype.
     prototype_times_ : list of ndarray of shape (n_waypoints,)
@@ -183,7 +221,17 @@ _SHARED_ATTRIBUTES = """
     novelty_label_ : object
         Label of novel queries (``None`` when novelty detection is off).
     temperature_ : float
-        Temperature used by :meth:`predict_proba`."""
+        Temperature used by :meth:`predict_proba` (fitted by
+        ``temperature="auto"``).
+    n_iter_ : int
+        The most DBA iterations that the DBA of any prototype ran (``max``
+        of ``prototype_n_iter_``; each DBA stops at ``max_iter`` or
+        earlier, at ``tol``). 0 with ``averaging="mean"``.
+    prototype_n_iter_ : ndarray of shape (n_prototypes,)
+        DBA iterations (updates computed) of each prototype, in the order
+        of ``prototypes_``: 1 to ``max_iter``, 0 for the mean. For k-means
+        prototypes (several per class), those of the DBA of the last
+        k-means round."""
 
 _NOTES = """
     Notes
@@ -202,7 +250,8 @@ _NOTES = """
 def fill(template):
     return (
         template.replace("%(averaging_param)s", _AVERAGING)
-        .replace("%(n_kernels)s", _N_KERNELS)
+        .replace("%(n_kernels)s", _N_KERNELS_OPTIONAL)
+        .replace("%(n_kernels_rbf)s", _N_KERNELS_RBF)
         .replace("%(averaging)s", _AVERAGING_PARAMETERS)
         .replace("%(layout)s", _LAYOUT_PARAMETERS)
         .replace("%(attributes)s", _SHARED_ATTRIBUTES)

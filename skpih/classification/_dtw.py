@@ -34,14 +34,15 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         and of the query with negated quaternions (so it is sign invariant;
         the nearest prototype is then found without pruning), and k-means
         (``n_prototypes_per_class > 1``) clusters under ``"qdtw"``.%(n_kernels)s
-    n_waypoints : int, default=150
-        Waypoints of each prototype (the paper: 150).
+    n_waypoints : int or None, default=150
+        Waypoints of each prototype (the paper: 150); ``None`` with
+        ``n_kernels=None``: no resampling.
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the RBF encoding (:func:`skpih.rbf.rbf_encode`).%(averaging)s
     resample_queries : bool, default=True
         Compare queries after the same RBF resampling to ``n_waypoints`` as
         the prototypes (so both are paths of equal length and sampling);
-        ``False`` compares the raw queries.
+        ``False`` compares the raw queries (as does resampling off).
     orientation_weight : float >= 0, default=1.0
         Weight of the squared orientation angle in QDTW (metric and
         ``orientation="qdtw"``).

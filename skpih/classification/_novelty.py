@@ -23,18 +23,24 @@ from ._state import is_string_labels
 NOVELTY_SCORES = ("prototype", "neighbors")
 
 
+def check_novelty_label(label):
+    """Refuse a ``novelty_label`` that is not a scalar (or None)."""
+    if label is not None and (np.ndim(label) != 0 or isinstance(
+            label, (list, tuple, dict, set, np.ndarray))):
+        raise ValueError(
+            f"novelty_label must be a scalar label (a str or a number) or "
+            f"None, got {label!r} of type {type(label).__name__}."
+        )
+
+
 def resolve_novelty_label(novelty_threshold, novelty_label, labels):
     """The label predicted for novel queries (None: novelty detection off)."""
+    check_novelty_label(novelty_label)
     if novelty_threshold is None:
         return None
     label = novelty_label
     if label is None:
         label = "novel" if is_string_labels(labels) else -1
-    if np.ndim(label) != 0 or isinstance(label, (list, tuple, dict, set)):
-        raise ValueError(
-            f"novelty_label must be a scalar label (a str or a number), got "
-            f"{label!r} of type {type(label).__name__}."
-        )
     if any(bool(label == c) for c in labels):
         raise ValueError(
             f"novelty_label={label!r} is one of the known classes; choose "

@@ -11,6 +11,7 @@ import numpy as np
 from scipy.special import softmax
 from sklearn.utils.validation import check_is_fitted
 
+from .._layouts import single_trajectory_hint
 from .._validation import unwrap_array_like
 
 
@@ -39,20 +40,10 @@ class _PrototypeQueries:
         trajectories, _ = self._check_X(X)
         n_channels = trajectories[0].shape[1]
         if n_channels != self.n_channels_in_:
-            shape = np.shape(X) if isinstance(X, np.ndarray) else None
-            if (n_channels == 1 and shape is not None and len(shape) == 2
-                    and shape[1] == self.n_channels_in_):
-                raise ValueError(
-                    f"X is one 2-D array of shape {shape}, which is read as "
-                    f"a set of {shape[0]} univariate series, but "
-                    f"{type(self).__name__} was fitted on trajectories with "
-                    f"{self.n_channels_in_} channels. If X is one trajectory "
-                    "of shape (n_samples, n_channels), wrap it in a list: "
-                    "predict([x]) (or x[None] for an array)."
-                )
             raise ValueError(
                 f"X has {n_channels} channels, but {type(self).__name__} was "
                 f"fitted on trajectories with {self.n_channels_in_} channels."
+                + single_trajectory_hint(X, trajectories, self.n_channels_in_)
             )
         return trajectories
 

@@ -20,9 +20,10 @@ class RBFWeightClassifier(_PrototypeClassifier):
     use Eq. 1 alone, generic channels the Euclidean distance of the weights.
 
     Parameters
-    ----------%(averaging_param)s%(n_kernels)s
+    ----------%(averaging_param)s%(n_kernels_rbf)s
     n_waypoints : int, default=150
-        Waypoints of each prototype (the paper: 150).
+        Waypoints of each prototype (the paper: 150); ``None`` is refused
+        (see ``n_kernels``).
     parametrization : {"time", "arc_length"}, default="time"
         Path parameter of the RBF encoding (:func:`skpih.rbf.rbf_encode`).
     orientation_weight : float >= 0, default=1.0
@@ -119,6 +120,7 @@ class RBFWeightClassifier(_PrototypeClassifier):
                 "as given, use DBAPrototypeClassifier(n_kernels=None, "
                 "n_waypoints=None)."
             )
+        super()._check_params()
 
     def _embed_queries(self, trajectories, layout):
         return np.stack([

@@ -124,7 +124,8 @@ def class_prototypes(estimator, demos, layout, seed, memory, within=None):
 
 
 def prototype_leave_one_out(estimator, demos, layout, prototypes, labels,
-                            supports, queries, memory=None, one_step=False):
+                            supports, queries, memory=None, one_step=False,
+                            progress=None):
     """Each demonstration's distance to its class's prototypes with its own
     cluster averaged without it.
 
@@ -136,7 +137,10 @@ def prototype_leave_one_out(estimator, demos, layout, prototypes, labels,
     dropped if the demonstration was its only member (distance ``inf`` if
     it was the class's only prototype). The averages are cached through
     ``memory`` (classifiers with the same averaging share them).
+    ``progress``, if given, is called once per demonstration (after its
+    average, or at once for a cached cluster).
     """
+    tick = Tick(progress)
     spec = estimator._averaging_spec()
     scores = np.empty(len(demos))
     averaging = (one_step_leave_one_out_averages if one_step
@@ -145,9 +149,11 @@ def prototype_leave_one_out(estimator, demos, layout, prototypes, labels,
         members = np.flatnonzero(labels == c)
         others = prototypes[:c] + prototypes[c + 1:]
         loo_averages = averaging if memory is None else memory.cache(averaging)
+        before = tick.count
         averages = (loo_averages(spec, [demos[i] for i in members], layout,
-                                 (prototypes[c], supports[c]))
+                                 (prototypes[c], supports[c]), tick)
                     if members.size > 1 else [None])
+        tick.catch_up(before + members.size)  # a cached or single cluster
         for i, average in zip(members, averages):
             held_out = others if average is None else others + [average]
             if not held_out:
@@ -172,8 +178,8 @@ class Unhashed:
 
     ``memory.cache`` keys an entry by its arguments; a value of this class
     pickles (so hashes) as nothing, so that what it carries - the cache
-    itself, the number of threads - shares entries across values that
-    change no result.
+    itself, the number of threads, a progress callback - shares entries
+    across values that change no result.
     """
 
     def __init__(self, **values):
@@ -181,6 +187,39 @@ class Unhashed:
 
     def __reduce__(self):
         return (Unhashed, ())
+
+
+class Tick:
+    """A progress callback that hashes as nothing (see :class:`Unhashed`)
+    and counts its calls, so that steps a cache hit skipped can be made up
+    (:meth:`catch_up`). ``callback`` may be None (it then only counts)."""
+
+    def __init__(self, callback=None):
+        self.callback = callback
+        self.count = 0
+
+    def __call__(self, n=1):
+        self.count += n
+        if self.callback is not None and n:
+            self.callback(n)
+
+    def catch_up(self, count):
+        """Advance to ``count`` calls if fewer were made."""
+        if count > self.count:
+            self(count - self.count)
+
+    def __reduce__(self):
+        return (Tick, ())
+
+
+def class_steps(n_demos, leave_one_out):
+    """Progress steps of :func:`fit_class`: one for the prototypes, one per
+    demonstration for each kind of prototype leave-one-out scores and one
+    for the neighbours' (no leave-one-out for a single demonstration)."""
+    if n_demos < 2:
+        return 1
+    per_demo = sum(kind in leave_one_out for kind in ("prototype", "one_step"))
+    return 1 + n_demos * per_demo + ("neighbors" in leave_one_out)
 
 
 #: Parameters that do not shape a class's state (``fit_class``).
@@ -198,6 +237,12 @@ def class_parameters(estimator):
     return params
 
 
+#: Version of :class:`ClassState` in the cache keys of
+#: :func:`cached_fit_class`: entries an older skpih stored in a persistent
+#: ``memory`` are not read back.
+STATE_VERSION = 2
+
+
 def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out,
                      progress=None):
     """:func:`fit_class` through ``memory``.
@@ -206,25 +251,25 @@ def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out,
     class's state (:func:`class_parameters`), the demonstrations, layout,
     seed and the leave-one-out kinds: fits that differ elsewhere (the
     novelty and temperature parameters, the other classes of the data)
-    share it. ``progress``, if given, is called after the prototypes and
-    after each kind of leave-one-out scores (not for a cached entry).
+    share it. ``progress``, if given, is called with a number of steps as
+    :func:`fit_class` makes them (:func:`class_steps` in all, made up at
+    once for a cached entry).
     """
-    return memory.cache(_fit_class_of)(
+    tick = Tick(progress)
+    state = memory.cache(_fit_class_of)(
         type(estimator), class_parameters(estimator), demos, layout, seed,
-        tuple(leave_one_out), Unhashed(memory=memory, n_jobs=estimator.n_jobs,
-                                       progress=progress),
+        tuple(leave_one_out), STATE_VERSION,
+        Unhashed(memory=memory, n_jobs=estimator.n_jobs, progress=tick),
     )
+    tick.catch_up(class_steps(len(demos), leave_one_out))
+    return state
 
 
 def _fit_class_of(estimator_class, params, demos, layout, seed, leave_one_out,
-                  context):
+                  version, context):
     estimator = estimator_class(**params, n_jobs=context.n_jobs)
     return fit_class(estimator, demos, layout, seed, context.memory,
                      leave_one_out, context.progress)
-
-
-def _no_progress():
-    pass
 
 
 def fit_class(estimator, demos, layout, seed, memory, leave_one_out=(),
@@ -232,20 +277,21 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=(),
     """The :class:`ClassState` of one class's validated demonstrations.
 
     ``leave_one_out`` lists the kinds of leave-one-out scores to compute
-    (``"prototype"``, ``"neighbors"``, ``"one_step"``; with two
+    (``"prototype"``, ``"one_step"``, ``"neighbors"``; with two
     demonstrations or more): each demonstration's distance to the
     prototypes averaged without it (:func:`prototype_leave_one_out`, exact
-    or one-step), or to its nearest other demonstration.
+    or one-step), or to its nearest other demonstration. ``progress``, if
+    given, is called with a number of steps (:func:`class_steps`).
     """
     queries = estimator._embed_queries(demos, layout)
     within = None
     if estimator.n_prototypes_per_class == "auto" or "neighbors" in leave_one_out:
         within = estimator._pairwise(queries, queries, layout)
         np.fill_diagonal(within, 0.0)
-    progress = _no_progress if progress is None else progress
+    tick = progress if isinstance(progress, Tick) else Tick(progress)
     prototypes, labels, supports, n_iter = class_prototypes(
         estimator, demos, layout, seed, memory, within)
-    progress()
+    tick()
     distances = estimator._pairwise(
         queries, estimator._embed_prototypes(prototypes, layout), layout
     )
@@ -262,18 +308,12 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=(),
         return state
     state.loo = {}
     for kind, one_step in (("prototype", False), ("one_step", True)):
-        if kind not in leave_one_out:
-            continue
-        if one_step and "prototype" in state.loo and \
-                estimator.averaging == "mean":
-            state.loo[kind] = state.loo["prototype"]  # the mean's are exact
-        else:
+        if kind in leave_one_out:
             state.loo[kind] = prototype_leave_one_out(
                 estimator, demos, layout, prototypes, labels, supports,
-                queries, memory, one_step=one_step)
-        progress()
+                queries, memory, one_step=one_step, progress=tick)
     if "neighbors" in leave_one_out:
         others = within + np.diag(np.full(len(demos), np.inf))
         state.loo["neighbors"] = others.min(axis=1)
-        progress()
+        tick()
     return state

@@ -20,6 +20,47 @@ from scipy.special import logsumexp
 #: ``T`` falls, and the lower end bounds how sharp the probabilities get.
 TEMPERATURE_RANGE = 100.0
 
+#: ``"auto"`` fits ``T`` from at most this many training demonstrations
+#: (their distances to every prototype cost as many DTW computations as a
+#: prediction of them): one number is well determined by a thousand
+#: likelihood terms, and the cost then grows with the number of prototypes
+#: only.
+MAX_SAMPLES = 1000
+
+
+def sample_indices(sizes, max_samples=MAX_SAMPLES):
+    """Indices of the demonstrations of each class that the fit uses.
+
+    All of them when the classes hold at most ``max_samples`` in total;
+    otherwise ``ceil(n_c * max_samples / n)`` of a class of ``n_c``
+    (at least one, at most ``n_c``), evenly spaced over its demonstrations.
+
+    Parameters
+    ----------
+    sizes : sequence of int
+        Number of demonstrations of each class.
+    max_samples : int, default=MAX_SAMPLES
+
+    Returns
+    -------
+    indices : list of ndarray of int
+
+    Examples
+    --------
+    >>> [i.tolist() for i in sample_indices([3, 2], max_samples=10)]
+    [[0, 1, 2], [0, 1]]
+    >>> [i.tolist() for i in sample_indices([10, 4], max_samples=7)]
+    [[0, 2, 4, 7, 9], [0, 3]]
+    """
+    total = int(sum(sizes))
+    if total <= max_samples:
+        return [np.arange(n) for n in sizes]
+    out = []
+    for n in sizes:
+        m = min(n, max(1, -(-n * max_samples // total)))
+        out.append(np.unique(np.round(np.linspace(0, n - 1, m)).astype(int)))
+    return out
+
 
 def negative_log_likelihood(log_temperature, distances, labels):
     """Mean negative log-likelihood of ``labels`` under
