@@ -398,7 +398,42 @@ CLASSIFIER_CASES = {
                                ValueError, lambda name: _channels(name, 2)),
     "score_samples channels": (_query_case("score_samples", [np.zeros((4, 2))]),
                                ValueError, lambda name: _channels(name, 2)),
+    "predict one bare trajectory": (
+        _query_case("predict", A), ValueError,
+        lambda name: _exact(_channels_message(name, 1) + BARE.format(n=5, d=3))),
+    "predict_proba one bare trajectory as lists": (
+        _query_case("predict_proba", A.tolist()), ValueError,
+        lambda name: _exact(_channels_message(name, 1) + BARE.format(n=5, d=3))),
+    "fit novelty_label list": (
+        _fit_case(X4, Y4, novelty_threshold=1.0, novelty_label=[1, 2]),
+        ValueError, lambda name: _exact(
+            "novelty_label must be a scalar label (a str or a number) or None, "
+            "got [1, 2] of type list.")),
+    "fit novelty_label array, novelty off": (
+        _fit_case(X4, Y4, novelty_label=np.array(["a", "b"])), ValueError,
+        lambda name: _exact(
+            "novelty_label must be a scalar label (a str or a number) or None, "
+            "got array(['a', 'b'], dtype='<U1') of type ndarray.")),
+    "predict after set_params n_kernels=-1": (
+        lambda cls, fitted: cls(**FAST).fit(X4, Y4).set_params(
+            n_kernels=-1).predict(X4), ValueError,
+        lambda name: _exact(
+            f"The 'n_kernels' parameter of {name} must be None or an int in "
+            "the range [1, inf). Got -1 instead.")),
+    "decision_function after set_params window": (
+        lambda cls, fitted: cls(**FAST).fit(X4, Y4).set_params(
+            window="wide").decision_function(X4), ValueError,
+        lambda name: _prefix(f"The 'window' parameter of {name} must be")),
 }
+
+BARE = (" X reads as {n} univariate series of {d} samples: if it is one "
+        "trajectory of shape ({n}, {d}) (n_samples, n_channels), wrap it in a "
+        "list, [x] (or x[None] for an array).")
+
+
+def _channels_message(name, n):
+    return (f"X has {n} channels, but {name} was fitted on trajectories with "
+            "3 channels.")
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -407,6 +442,35 @@ def test_classifiers(case, Classifier, fitted):
     call, error, match = CLASSIFIER_CASES[case]
     with pytest.raises(error, match=match(Classifier.__name__)):
         call(Classifier, fitted)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_predict_of_one_bare_pose_trajectory_suggests_a_list(Classifier):
+    rng = np.random.default_rng(9)
+    poses = [np.hstack([np.cumsum(rng.normal(size=(n, 3)), axis=0),
+                        np.tile([1.0, 0.0, 0.0, 0.0], (n, 1))]) for n in (6, 9)]
+    clf = Classifier(**FAST).fit(poses, ["a", "b"])
+    with pytest.raises(ValueError, match=_exact(
+            f"X has 1 channels, but {Classifier.__name__} was fitted on "
+            "trajectories with 7 channels." + BARE.format(n=9, d=7))):
+        clf.predict(poses[1])
+    assert clf.predict([poses[1]]).tolist() == ["b"]  # as the hint says
+    assert clf.predict(poses[1][None]).tolist() == ["b"]
+
+
+def test_transformers_and_clusterer_suggest_a_list_for_one_bare_trajectory():
+    from skpih import DTWKMeans
+
+    resampler = RBFResampler(n_kernels=4, n_waypoints=8).fit(X4)
+    with pytest.raises(ValueError, match=_exact(
+            "X has 1 channels, but RBFResampler was fitted on 3 channels."
+            + BARE.format(n=5, d=3))):
+        resampler.transform(A)
+    kmeans = DTWKMeans(n_clusters=2, n_kernels=4, n_waypoints=8).fit(X4)
+    with pytest.raises(ValueError, match=_exact(
+            "X has 1 channels (layout 'generic'), but DTWKMeans was fitted on "
+            "3 channels (layout 'position')." + BARE.format(n=5, d=3))):
+        kmeans.predict(A)
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)

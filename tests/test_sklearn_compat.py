@@ -192,3 +192,48 @@ def test_signatures_keep_the_documented_order():
     defaults = DBAPrototypeClassifier().get_params()
     assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"
     assert defaults["n_kernels"] == 25 and defaults["n_waypoints"] == 150
+
+
+@pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
+def test_n_iter_counts_the_dba_iterations_of_each_prototype(Classifier):
+    X, y = make_poses(4, seed=6)
+    clf = Classifier(n_kernels=8, n_waypoints=30, max_iter=4, tol=0.0).fit(X, y)
+    assert clf.prototype_n_iter_.shape == (clf.prototypes_.shape[0],)
+    assert np.all((clf.prototype_n_iter_ >= 1) & (clf.prototype_n_iter_ <= 4))
+    assert clf.n_iter_ == clf.prototype_n_iter_.max()
+    assert isinstance(clf.n_iter_, int)
+    # a tolerance of 1 stops DBA after its first update; max_iter=1 too
+    for params in (dict(max_iter=4, tol=1.0), dict(max_iter=1, tol=0.0)):
+        one = Classifier(n_kernels=8, n_waypoints=30, **params).fit(X, y)
+        assert_array_equal(one.prototype_n_iter_, 1)
+    # several prototypes per class: one count each (their last DBA)
+    multi = Classifier(n_prototypes_per_class=2, random_state=0, max_iter=3,
+                       n_kernels=8, n_waypoints=30).fit(X, y)
+    assert multi.prototype_n_iter_.shape == (6,)
+    assert np.all((multi.prototype_n_iter_ >= 1) & (multi.prototype_n_iter_ <= 3))
+    # the mean runs no DBA
+    mean = Classifier(averaging="mean", **FAST).fit(X, y)
+    assert_array_equal(mean.prototype_n_iter_, 0) and mean.n_iter_ == 0
+
+
+def test_n_features_in_is_the_table_width_in_every_estimator():
+    """A 2-D table of univariate series: n_features_in_ is its column count
+    in the transformers, the clusterer and the classifiers alike; lists of
+    trajectories set none."""
+    from skpih import DTWKMeans
+    from skpih.preprocessing import RBFResampler, RBFWeightEncoder
+
+    rng = np.random.default_rng(7)
+    table = np.cumsum(rng.normal(size=(8, 17)), axis=1)
+    y = np.repeat([0, 1], 4)
+    estimators = [RBFResampler(**FAST_RESAMPLING), RBFWeightEncoder(n_kernels=8),
+                  DTWKMeans(n_clusters=2, **FAST_RESAMPLING),
+                  DBAPrototypeClassifier(**FAST), RBFWeightClassifier(**FAST)]
+    for estimator in estimators:
+        assert estimator.fit(table, y).n_features_in_ == 17
+        X, _ = make_poses(2, seed=8)
+        assert not hasattr(estimator.fit(X, np.repeat([0, 1, 2], 2)),
+                           "n_features_in_")
+
+
+FAST_RESAMPLING = dict(n_kernels=8, n_waypoints=30)
