@@ -28,7 +28,7 @@ TEMPERATURE_RANGE = 100.0
 MAX_SAMPLES = 1000
 
 
-def sample_indices(sizes, max_samples=MAX_SAMPLES):
+def sample_indices(sizes, max_samples=None):
     """Indices of the demonstrations of each class that the fit uses.
 
     All of them when the classes hold at most ``max_samples`` in total;
@@ -39,7 +39,8 @@ def sample_indices(sizes, max_samples=MAX_SAMPLES):
     ----------
     sizes : sequence of int
         Number of demonstrations of each class.
-    max_samples : int, default=MAX_SAMPLES
+    max_samples : int, default=None
+        None: :data:`MAX_SAMPLES`.
 
     Returns
     -------
@@ -52,6 +53,8 @@ def sample_indices(sizes, max_samples=MAX_SAMPLES):
     >>> [i.tolist() for i in sample_indices([10, 4], max_samples=7)]
     [[0, 2, 4, 7, 9], [0, 3]]
     """
+    if max_samples is None:
+        max_samples = MAX_SAMPLES
     total = int(sum(sizes))
     if total <= max_samples:
         return [np.arange(n) for n in sizes]
