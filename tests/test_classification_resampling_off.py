@@ -131,3 +131,23 @@ def test_several_prototypes_of_different_lengths():
     assert lengths <= {len(x) for x in X} and len(lengths) > 1
     assert clf.transform(X).shape == (len(X), 6)
     assert clf.score(X, y) == 1.0
+
+
+@pytest.mark.parametrize("averaging", ["dba", "mean"])
+def test_more_kernels_than_samples_interpolate_as_resampling_off(averaging):
+    """With at least as many kernels as samples the RBF fit is exact at the
+    samples: resampled to as many waypoints, equal-length demonstrations
+    and queries come back as they are, and the classifier is the one
+    without resampling."""
+    rng = np.random.default_rng(9)
+    X = [walk(rng, 24, 2) + np.outer(np.arange(24), d)
+         for d in [(1, 0)] * 4 + [(0, 1)] * 4]
+    y = np.repeat([0, 1], 4)
+    Xq = [walk(rng, 24, 2) + np.outer(np.arange(24), d) for d in [(1, 0), (0, 1)]]
+    off = DBAPrototypeClassifier(averaging=averaging, metric="dtw", **OFF).fit(X, y)
+    for n_kernels in (24, 60, 300):
+        many = DBAPrototypeClassifier(averaging=averaging, metric="dtw",
+                                      n_kernels=n_kernels, n_waypoints=24).fit(X, y)
+        assert_allclose(many.prototypes_, off.prototypes_, rtol=1e-6, atol=1e-6)
+        assert_allclose(many.transform(Xq), off.transform(Xq), rtol=1e-6)
+        assert_array_equal(many.predict(Xq), off.predict(Xq))
