@@ -233,3 +233,51 @@ def test_peer_adapters_agree_with_the_reference(peer):
     fn, post = peer_adapters.PER_AXIS[peer](a, b)
     expected = np.sqrt(sum(reference_dtw(a[:, k], b[:, k]) ** 2 for k in range(2)))
     assert post(fn()) == pytest.approx(expected, rel=1e-10)
+
+
+# -- benchmarks/calibration_proba.py -------------------------------------------
+
+
+def test_calibration_error_matches_a_reliability_table():
+    """ECE against its definition written out bin by bin (Guo et al.)."""
+    from benchmarks.calibration_proba import expected_calibration_error
+
+    rng = np.random.default_rng(50)
+    proba = rng.dirichlet(np.full(3, 0.5), size=200)
+    y = rng.integers(0, 3, size=200)
+    classes = np.arange(3)
+    confidence = proba.max(axis=1)
+    correct = proba.argmax(axis=1) == y
+    expected = 0.0
+    for k in range(10):
+        lo, hi = k / 10, (k + 1) / 10
+        members = (confidence > lo) & (confidence <= hi)
+        if members.any():
+            expected += members.sum() / 200 * abs(
+                correct[members].mean() - confidence[members].mean())
+    assert expected_calibration_error(proba, y, classes) == pytest.approx(
+        expected, rel=1e-12)
+    # perfectly confident and right: no error
+    assert expected_calibration_error(np.eye(3), classes, classes) == 0.0
+
+
+def test_calibration_report_summarises_both_temperatures():
+    import pandas as pd
+
+    from benchmarks.calibration_proba import report
+
+    rows = []
+    for data, name in [("JapaneseVowels", "DBAPrototypeClassifier()"),
+                       ("embedded, paper", "dba-dtw"),
+                       ("embedded, paper", "mean-rbf")]:
+        for t, ece in (("median", 0.5), ("auto", 0.03 if name != "mean-rbf" else 0.2)):
+            rows.append({"data": data, "classifier": name, "temperature": t,
+                         "accuracy": 0.9, "confidence": 0.8, "ECE": ece,
+                         "NLL": 0.3, "T": 2.0 if t == "median" else 0.5,
+                         "fit_s": 1.0 if t == "median" else 1.5})
+    text = report(pd.DataFrame(rows), "python benchmarks/calibration_proba.py", 3)
+    assert "| JapaneseVowels | 0.500 | 0.030 | 0.500 | 0.030 | " \
+           "DBAPrototypeClassifier() | all |" in text
+    assert "| embedded, paper | 0.500 | 0.030 | 0.500 | 0.200 | mean-rbf | " \
+           "not mean-rbf |" in text
+    assert "| 0.250 | 1.50x |" in text  # T ratio, fit-time ratio

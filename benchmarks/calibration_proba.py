@@ -1,0 +1,286 @@
+"""Calibration of ``predict_proba``, measured: ``temperature="auto"``
+against the former rule.
+
+``predict_proba`` is ``softmax(-d_c / T)`` over a query's distances to the
+classes' nearest prototypes. Two temperatures are compared on held-out
+queries:
+
+* ``"median"``: the median distance of the training demonstrations to their
+  own class's prototype (the rule of the default ``"auto"`` in skpih 0.1);
+* ``"auto"`` (the default): temperature scaling, the ``T`` maximising the
+  leave-one-out log-likelihood of the training labels.
+
+Data, written to ``docs/calibration_proba_results.md``:
+
+1. JapaneseVowels from aeon's shipped files (no download), its own
+   train/test split (270 / 370 series of 12 channels, 7 to 29 samples):
+   both classifiers with their defaults, and ``DBAPrototypeClassifier``
+   with resampling off.
+2. The embedded data (``skpih.datasets.load_peg_in_hole``, presets
+   ``paper`` and ``adverse``): the configurations of
+   ``skpih.experiments.default_configurations`` over ``--splits`` splits
+   of the paper's protocol (7 training corrections per type, seed 0), the
+   test queries of all splits pooled.
+
+Measures: accuracy, mean confidence (the largest probability), expected
+calibration error (ECE: 10 equal-width confidence bins, the mean over the
+queries of ``|accuracy - confidence|`` within each query's bin, Guo et al.
+2017), mean negative log-likelihood of the true label (NLL), and the cost
+of ``"auto"``: the median fit time over the splits (JapaneseVowels: the
+best of ``--repeats`` fits), both temperatures.
+
+Usage::
+
+    python benchmarks/calibration_proba.py
+    python benchmarks/calibration_proba.py --splits 3 --out /tmp/calibration
+"""
+
+import argparse
+import platform
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from sklearn.base import clone  # noqa: E402
+
+from skpih.classification import (  # noqa: E402
+    DBAPrototypeClassifier,
+    RBFWeightClassifier,
+)
+from skpih.datasets import from_aeon, load_peg_in_hole  # noqa: E402
+from skpih.experiments import (  # noqa: E402
+    default_configurations,
+    stratified_splits,
+)
+
+TEMPERATURES = ("median", "auto")
+PRESETS = ("paper", "adverse")
+#: The acceptance bound of ``"auto"`` (issue 14).
+ECE_BOUND = 0.10
+
+
+def expected_calibration_error(proba, y, classes, n_bins=10):
+    """ECE of probabilities ``proba`` (n, n_classes) for labels ``y``.
+
+    The queries are binned by their confidence ``max_c p_c`` into
+    ``n_bins`` equal-width bins ``(k / n_bins, (k + 1) / n_bins]``; the ECE
+    is the sum over the bins of the fraction of queries in the bin times
+    ``|accuracy - mean confidence|`` there.
+
+    >>> p = np.array([[0.9, 0.1], [0.8, 0.2], [0.3, 0.7]])
+    >>> round(expected_calibration_error(p, np.array([0, 1, 1]),
+    ...                                  np.array([0, 1])), 4)
+    0.3667
+    """
+    confidence = proba.max(axis=1)
+    correct = classes[proba.argmax(axis=1)] == y
+    bins = np.clip(np.ceil(confidence * n_bins).astype(int) - 1, 0, n_bins - 1)
+    ece = 0.0
+    for b in np.unique(bins):
+        members = bins == b
+        ece += members.mean() * abs(correct[members].mean()
+                                    - confidence[members].mean())
+    return float(ece)
+
+
+def measures(proba, y, classes):
+    own = proba[np.arange(len(y)), np.searchsorted(classes, y)]
+    return {
+        "accuracy": float(np.mean(classes[proba.argmax(axis=1)] == y)),
+        "confidence": float(proba.max(axis=1).mean()),
+        "ECE": expected_calibration_error(proba, y, classes),
+        "NLL": float(-np.mean(np.log(np.maximum(own, 1e-300)))),
+    }
+
+
+def _timed_fit(model, X, y):
+    start = time.perf_counter()
+    model.fit(X, y)
+    return model, time.perf_counter() - start
+
+
+def _rows(name, data, models, X_train, y_train, X_test, y_test, repeats=1):
+    """``(rows, probabilities, classes)``: one row per temperature, the
+    measures on the test queries and the fit time, and the test
+    probabilities by temperature."""
+    rows, probas = [], {}
+    for temperature in TEMPERATURES:
+        model = clone(models).set_params(temperature=temperature)
+        # the best of the repeats (JapaneseVowels) or the median over the
+        # splits (embedded data) leaves the first call's compilation out
+        fitted, seconds = min((_timed_fit(clone(model), X_train, y_train)
+                               for _ in range(repeats)), key=lambda r: r[1])
+        probas[temperature] = fitted.predict_proba(X_test)
+        rows.append({"data": data, "classifier": name,
+                     "temperature": temperature,
+                     **measures(probas[temperature], np.asarray(y_test),
+                                fitted.classes_),
+                     "T": fitted.temperature_, "fit_s": seconds})
+    return rows, probas, fitted.classes_
+
+
+def japanese_vowels(repeats):
+    from aeon.datasets import load_japanese_vowels
+
+    X_train, y_train = load_japanese_vowels(split="train")
+    X_test, y_test = load_japanese_vowels(split="test")
+    X_train, X_test = from_aeon(X_train), from_aeon(X_test)
+    models = {
+        "DBAPrototypeClassifier()": DBAPrototypeClassifier(),
+        "DBAPrototypeClassifier(n_kernels=None, n_waypoints=None)":
+            DBAPrototypeClassifier(n_kernels=None, n_waypoints=None),
+        "RBFWeightClassifier()": RBFWeightClassifier(),
+    }
+    rows = []
+    for name, model in models.items():
+        rows += _rows(name, "JapaneseVowels", model, X_train, y_train, X_test,
+                      y_test, repeats)[0]
+        print(f"  JapaneseVowels: {name}", flush=True)
+    return pd.DataFrame(rows)
+
+
+def embedded(n_splits):
+    rows = []
+    for preset in PRESETS:
+        data = load_peg_in_hole(preset=preset)
+        X, y = data.data, np.asarray(data.target)
+        for name, base in default_configurations().items():
+            probas = {t: [] for t in TEMPERATURES}
+            temperatures = {t: [] for t in TEMPERATURES}
+            seconds = {t: [] for t in TEMPERATURES}
+            truths = []
+            for train, test in stratified_splits(y, n_splits, 7, 0):
+                rows_, probas_, classes = _rows(
+                    name, preset, base, [X[i] for i in train], y[train],
+                    [X[i] for i in test], y[test])
+                truths.append(y[test])
+                for row in rows_:
+                    t = row["temperature"]
+                    temperatures[t].append(row["T"])
+                    seconds[t].append(row["fit_s"])
+                    probas[t].append(probas_[t])
+            truth = np.concatenate(truths)
+            for t in TEMPERATURES:
+                rows.append({"data": f"embedded, {preset}", "classifier": name,
+                             "temperature": t,
+                             **measures(np.concatenate(probas[t]), truth,
+                                        classes),
+                             "T": np.array(temperatures[t]),
+                             "fit_s": float(np.median(seconds[t]))})
+            print(f"  embedded {preset}: {name}", flush=True)
+    return pd.DataFrame(rows)
+
+
+def _wide(frame):
+    """One row per (data, classifier): accuracy, then each measure for
+    both temperatures, and the fit-time ratio of "auto"."""
+    out = []
+    for (data, name), group in frame.groupby(["data", "classifier"], sort=False):
+        by = group.set_index("temperature")
+        row = {"data": data, "classifier": name,
+               "accuracy": by.loc["auto", "accuracy"]}
+        for t in TEMPERATURES:
+            row[f"confidence ({t})"] = by.loc[t, "confidence"]
+        for t in TEMPERATURES:
+            row[f"ECE ({t})"] = by.loc[t, "ECE"]
+        for t in TEMPERATURES:
+            row[f"NLL ({t})"] = by.loc[t, "NLL"]
+        row["T auto / T median"] = float(np.median(
+            np.asarray(by.loc["auto", "T"]) / np.asarray(by.loc["median", "T"])))
+        row["fit auto / fit median"] = (by.loc["auto", "fit_s"]
+                                        / by.loc["median", "fit_s"])
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def _table(frame, formats):
+    columns = list(frame.columns)
+    lines = ["| " + " | ".join(columns) + " |",
+             "| " + " | ".join("---" for _ in columns) + " |"]
+    for _, r in frame.iterrows():
+        cells = []
+        for c in columns:
+            spec = next((f for key, f in formats.items() if c.startswith(key)),
+                        "{}")
+            cells.append(spec.format(r[c]))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+FORMATS = {"accuracy": "{:.3f}", "confidence": "{:.3f}", "ECE": "{:.3f}",
+           "NLL": "{:.3f}", "T auto": "{:.3f}", "fit auto": "{:.2f}x"}
+
+
+def _summary(wide):
+    """Per data set: the largest ECE of each temperature, the default
+    classifier's (``DBAPrototypeClassifier()``, ``dba-dtw`` on the embedded
+    data) and whether ``"auto"`` stays within :data:`ECE_BOUND`."""
+    rows = []
+    for data, group in wide.groupby("data", sort=False):
+        default = group[group["classifier"].isin(
+            ["DBAPrototypeClassifier()", "dba-dtw"])]
+        worst = group.loc[group["ECE (auto)"].idxmax()]
+        rows.append({
+            "data": data,
+            "ECE of the defaults (median)": float(default["ECE (median)"].iloc[0]),
+            "ECE of the defaults (auto)": float(default["ECE (auto)"].iloc[0]),
+            "largest ECE (median)": float(group["ECE (median)"].max()),
+            "largest ECE (auto)": float(worst["ECE (auto)"]),
+            "its classifier": worst["classifier"],
+            f"auto <= {ECE_BOUND:.2f}": ("all" if worst["ECE (auto)"] <= ECE_BOUND
+                                         else "not " + worst["classifier"]),
+        })
+    return pd.DataFrame(rows)
+
+
+def report(frame, command, n_splits):
+    wide = _wide(frame)
+    return "\n".join([
+        "# Calibration of predict_proba: measured", "",
+        f"Command: `{command}`. Machine: {platform.machine()}, "
+        f"{platform.python_implementation()} {platform.python_version()} "
+        "(fit times on a shared machine: ratios within about 20 % are "
+        "noise).", "",
+        "`median`: the temperature of the former default rule (the median "
+        "distance of the training demonstrations to their own class's "
+        "prototype); `auto`: the default, temperature scaling on the "
+        "leave-one-out distances. ECE: expected calibration error over 10 "
+        "equal-width confidence bins; NLL: mean negative log-likelihood of "
+        "the true label; both on held-out queries (lower is better). "
+        "JapaneseVowels: aeon's shipped train/test split, fit times the best "
+        f"of the repeats; embedded data: {n_splits} splits of the paper's "
+        "protocol (7 training corrections per type, seed 0), the test "
+        "queries pooled, the median temperature ratio and fit time ratio "
+        "over the splits.", "",
+        _table(_summary(wide), {"ECE": "{:.3f}", "largest": "{:.3f}"}), "",
+        _table(wide, FORMATS), "",
+    ])
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--splits", type=int, default=10)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--out", type=Path, default=ROOT / "docs")
+    args = parser.parse_args(argv)
+    warnings.simplefilter("ignore")
+    frame = pd.concat([japanese_vowels(args.repeats), embedded(args.splits)],
+                      ignore_index=True)
+    command = "python benchmarks/calibration_proba.py " + " ".join(
+        argv if argv is not None else sys.argv[1:])
+    text = report(frame, command.strip(), args.splits)
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "calibration_proba_results.md").write_text(text + "\n",
+                                                          encoding="utf-8")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
