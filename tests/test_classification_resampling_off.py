@@ -151,3 +151,18 @@ def test_more_kernels_than_samples_interpolate_as_resampling_off(averaging):
         assert_allclose(many.prototypes_, off.prototypes_, rtol=1e-6, atol=1e-6)
         assert_allclose(many.transform(Xq), off.transform(Xq), rtol=1e-6)
         assert_array_equal(many.predict(Xq), off.predict(Xq))
+
+
+def test_partial_fit_of_the_mean_checks_the_lengths_of_every_call():
+    rng = np.random.default_rng(10)
+    clf = DBAPrototypeClassifier(averaging="mean", **OFF)
+    clf.partial_fit([walk(rng, 20, 2), walk(rng, 20, 2), walk(rng, 15, 2)],
+                    [0, 0, 1])
+    before = clf.prototypes_.copy()
+    with pytest.raises(ValueError, match=r"\(class 0, the demonstrations of "
+                       r"every call in order\).*trajectory 0 has 20 samples, "
+                       r"trajectory 2 has 15"):
+        clf.partial_fit([walk(rng, 15, 2)], [0])
+    assert_array_equal(clf.prototypes_, before)  # nothing stored
+    clf.partial_fit([walk(rng, 15, 2)], [1])  # a class of one length
+    assert clf.prototypes_.shape == (2, 20, 2)

@@ -310,6 +310,13 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
             # the novelty's exact leave-one-out distances serve if computed
             leave_one_out = (*leave_one_out, "one_step")
         to_fit = all_labels if refit_all else labels
+        if self.averaging == "mean" and self.n_kernels is None and state:
+            # partial_fit: the stored demonstrations too (fit checked X)
+            for label in to_fit:
+                check_equal_lengths(
+                    demonstrations[label], what=(
+                        f"averaging='mean' (class {np.asarray(label).item()!r},"
+                        " the demonstrations of every call in order)"))
         total = sum(class_steps(len(demonstrations[label]), leave_one_out)
                     for label in to_fit)
         bar = _progress_bar(self.verbose, total, type(self).__name__)
