@@ -18,9 +18,9 @@ Data, written to ``docs/calibration_proba_results.md``:
    with resampling off.
 2. The embedded data (``skpih.datasets.load_peg_in_hole``, presets
    ``paper`` and ``adverse``): the configurations of
-   ``skpih.experiments.default_configurations`` over ``--splits`` splits
-   of the paper's protocol (7 training corrections per type, seed 0), the
-   test queries of all splits pooled.
+   ``skpih.experiments.default_configurations`` (``random_state=0``) over
+   ``--splits`` splits of the paper's protocol (7 training corrections per
+   type, seed 0), the test queries of all splits pooled.
 
 Measures: accuracy, mean confidence (the largest probability), expected
 calibration error (ECE: 10 equal-width confidence bins, the mean over the
@@ -112,7 +112,10 @@ def _rows(name, data, models, X_train, y_train, X_test, y_test, repeats=1):
     probabilities by temperature."""
     rows, probas = [], {}
     for temperature in TEMPERATURES:
-        model = clone(models).set_params(temperature=temperature)
+        # random_state=0: the k-means of several prototypes per class
+        # repeats from run to run
+        model = clone(models).set_params(temperature=temperature,
+                                         random_state=0)
         # the best of the repeats (JapaneseVowels) or the median over the
         # splits (embedded data) leaves the first call's compilation out
         fitted, seconds = min((_timed_fit(clone(model), X_train, y_train)
