@@ -166,3 +166,14 @@ def test_partial_fit_of_the_mean_checks_the_lengths_of_every_call():
     assert_array_equal(clf.prototypes_, before)  # nothing stored
     clf.partial_fit([walk(rng, 15, 2)], [1])  # a class of one length
     assert clf.prototypes_.shape == (2, 20, 2)
+
+
+def test_timed_prototypes_and_prefixes_without_resampling():
+    X, y = _drifting_walks(11)
+    clf = DBAPrototypeClassifier(metric="dtw", sampling_rate=10.0, **OFF).fit(X, y)
+    for prototype, times in zip(clf.prototypes_, clf.prototype_times_):
+        n = int(np.sum(~np.isnan(prototype[:, 0])))
+        assert times.shape == (n,) and np.all(np.diff(times) > 0)
+    # complete corrections as prefixes: on these well separated classes,
+    # the classes predict gives
+    assert_array_equal(clf.predict_prefix(X), clf.predict(X))
