@@ -6,7 +6,7 @@ classes' nearest prototypes. Two temperatures are compared on held-out
 queries:
 
 * ``"median"``: the median distance of the training demonstrations to their
-  own class's prototype (the rule of the default ``"auto"`` in skpih 0.1);
+  own class's prototype (the former rule of the default ``"auto"``);
 * ``"auto"`` (the default): temperature scaling, the ``T`` maximising the
   leave-one-out log-likelihood of the training labels.
 

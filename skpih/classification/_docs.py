@@ -101,8 +101,8 @@ _AVERAGING_PARAMETERS = """
         1,000 demonstrations, evenly spread over each class's. It follows
         the units of the data. When the labels say nothing about ``T`` (one
         class, one demonstration per class, identical demonstrations) it
-        falls back to ``"median"``. ``"median"`` (the rule of ``"auto"``
-        in skpih 0.1): the median distance of the training
+        falls back to ``"median"``. ``"median"`` (the former rule of
+        ``"auto"``): the median distance of the training
         demonstrations to their own class's nearest prototype; 1.0 when that
         is zero or negligible (at most 1e-9 times the largest norm of a
         prototype), e.g. for identical demonstrations."""
