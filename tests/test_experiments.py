@@ -555,3 +555,29 @@ def test_run_classification_does_not_evaluate_prefixes(data, configurations):
     results = run_classification(data, n_repeats=1, train_size=TRAIN_SIZE,
                                  configurations={"dba-dtw": configurations["dba-dtw"]})
     assert "fraction" not in results.columns
+
+
+def test_cache_keys_follow_content_not_identity():
+    from skpih._core.averaging import AveragingSpec
+    from skpih.experiments._cache import cache_key
+
+    rng = np.random.default_rng(0)
+    X = [rng.normal(size=(5, 3)) for _ in range(3)]
+    key = cache_key("m", "f", (X, "pose", AveragingSpec()), {"k": 1})
+    assert key == cache_key("m", "f", ([x.copy() for x in X], "pose",
+                                       AveragingSpec()), {"k": 1})
+    changed = [x.copy() for x in X]
+    changed[1][2, 0] = np.nextafter(changed[1][2, 0], np.inf)
+    others = [
+        ("m", "f", (changed, "pose", AveragingSpec()), {"k": 1}),
+        ("m", "f", (X, "pose", AveragingSpec(max_iter=3)), {"k": 1}),
+        ("m", "f", (X, "pose", AveragingSpec()), {"k": 1.0}),
+        ("m", "f", (tuple(X), "pose", AveragingSpec()), {"k": 1}),
+        ("m", "f", ([x.astype(np.float32) for x in X], "pose", AveragingSpec()),
+         {"k": 1}),
+        ("m", "f", ([x.reshape(3, 5) for x in X], "pose", AveragingSpec()),
+         {"k": 1}),
+        ("m", "g", (X, "pose", AveragingSpec()), {"k": 1}),
+    ]
+    keys = {cache_key(*parts) for parts in others}
+    assert key not in keys and len(keys) == len(others)

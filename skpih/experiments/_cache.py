@@ -1,9 +1,46 @@
 """The in-process barycenter cache shared by an experiment's fits (private)."""
 
 import copy
+import hashlib
 import threading
 
 import joblib
+import numpy as np
+
+# argument types keyed by their repr (exact for floats, typed for numpy's)
+_PLAIN = (str, bytes, int, float, bool, type(None), np.generic)
+
+
+def _update(digest, obj):
+    """Feed ``obj`` to ``digest``: arrays by dtype, shape and bytes, lists,
+    tuples and dicts item by item, plain values by type and repr, anything
+    else by its ``joblib.hash``. Equal keys for equal content, as
+    ``joblib.hash`` gives, without pickling the arrays in Python."""
+    if isinstance(obj, np.ndarray) and obj.dtype.kind in "biufc":
+        digest.update(f"A{obj.dtype.str}{obj.shape}".encode())
+        digest.update(np.ascontiguousarray(obj).data)
+    elif isinstance(obj, (list, tuple)):
+        digest.update(f"{type(obj).__name__}{len(obj)}(".encode())
+        for item in obj:
+            _update(digest, item)
+        digest.update(b")")
+    elif isinstance(obj, dict) and all(isinstance(k, str) for k in obj):
+        digest.update(f"D{len(obj)}(".encode())
+        for key in sorted(obj):
+            _update(digest, key)
+            _update(digest, obj[key])
+        digest.update(b")")
+    elif isinstance(obj, _PLAIN):
+        digest.update(f"{type(obj).__name__}:{obj!r};".encode())
+    else:
+        digest.update(f"O{joblib.hash(obj, hash_name='sha1')};".encode())
+
+
+def cache_key(*parts):
+    """sha1 hex digest of ``parts`` (see :func:`_update`)."""
+    digest = hashlib.sha1()
+    _update(digest, parts)
+    return digest.hexdigest()
 
 
 class SharedMemory:
@@ -13,8 +50,8 @@ class SharedMemory:
     classifiers' ``memory`` parameter): configurations that differ only in
     the similarity measure, the leave-one-out fits of the novelty
     thresholds and k-means clusters that recur across splits compute each
-    barycenter once. Entries are keyed by a ``joblib.hash`` (sha1) of the
-    function and its arguments; a thread asking for an entry that another thread is
+    barycenter once. Entries are keyed by a sha1 of the function and its
+    arguments (:func:`cache_key`); a thread asking for an entry that another thread is
     computing waits for it instead of computing it again. Every call
     returns a copy, as ``joblib.Memory`` returns a fresh load.
 
@@ -39,10 +76,10 @@ class SharedMemory:
 
     def cache(self, func):
         def cached(*args, **kwargs):
-            # sha1: twice md5's throughput on the arrays' bytes, which are
-            # most of a key's cost (the keys never leave the process)
-            key = joblib.hash((func.__module__, func.__qualname__, args,
-                               kwargs), hash_name="sha1")
+            # the arrays' bytes straight into sha1 (twice md5's throughput;
+            # the keys never leave the process): joblib.hash pickles them
+            # in Python first, which cost more than the hashing
+            key = cache_key(func.__module__, func.__qualname__, args, kwargs)
             with self._guard:
                 lock = self._locks.setdefault(key, threading.Lock())
             with lock:

@@ -40,6 +40,12 @@ SIMILARITY_NAMES = {
     "dtw": "dependent DTW",
 }
 
+#: The experiment's classifiers keep the median-distance temperature: the
+#: experiment reports predictions and novelty scores, which no temperature
+#: changes, and ``temperature="auto"`` (the classifiers' default) would fit
+#: one from leave-one-out distances at up to twice the cost of a fit.
+_TEMPERATURE = "median"
+
 DESCRIPTION_COLUMNS = [
     "configuration", "averaging", "similarity", "n_prototypes_per_class",
 ]
@@ -76,7 +82,7 @@ def default_configurations(**params):
     >>> configurations["dba-qdtw"].get_params()["metric"]
     'qdtw'
     """
-    return {name: cls(**own).set_params(**params)
+    return {name: cls(**own, temperature=_TEMPERATURE).set_params(**params)
             for name, cls, own in _CONFIGURATIONS}
 
 
