@@ -70,18 +70,21 @@ def test_open_end_is_at_most_the_full_distance_and_zero_on_a_prefix():
     assert dtw(a, b, open_end=True) <= dtw(a, b)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(n=lengths, m=lengths, seed=st.integers(0, 2**32 - 1),
-       radius=st.one_of(st.none(), st.integers(0, 4)))
-def test_open_end_per_axis_shares_one_prefix_for_all_axes(n, m, seed, radius):
+       radius=st.one_of(st.none(), st.integers(0, 4)),
+       d=st.sampled_from([3, 1, 2, 4]))
+def test_open_end_per_axis_shares_one_prefix_for_all_axes(n, m, seed, radius, d):
+    # three channels: the kernel with the axes side by side; others: one
+    # recurrence after the other
     rng = np.random.default_rng(seed)
-    a, b = rng.normal(size=(n, 3)), rng.normal(size=(m, 3))
+    a, b = rng.normal(size=(n, d)), rng.normal(size=(m, d))
     r = -1 if radius is None else radius
     mask = open_band(n, m, r)
     per_prefix = [sum(ts_accumulated_matrix(a[:, [k]], b[:L, [k]], mask[:, :L])[-1, -1]
-                      for k in range(3)) for L in range(1, m + 1)]
+                      for k in range(d)) for L in range(1, m + 1)]
     np.testing.assert_allclose(
-        dtw_per_axis(a, b, window=radius, open_end=True),
+        dtw_per_axis(a, b, window=radius, layout="generic", open_end=True),
         np.sqrt(min(per_prefix)), rtol=RTOL, atol=1e-12)
 
 

@@ -212,7 +212,7 @@ def open_end_cdist(x_tr, y_tr, window, kind, weight, n_jobs):
     """Open-end accumulated costs ``(n_x, n_y)``: every ``x_tr[i]`` as a
     whole against the best prefix of ``y_tr[j]``
     (:mod:`skpih._kernels.open_end`)."""
-    from .._kernels.open_end import open_end_block
+    from .._kernels.open_end import block
 
     weight = float(weight)  # one kernel signature
     xflat, xoff, xlen = pack(x_tr)
@@ -221,7 +221,7 @@ def open_end_cdist(x_tr, y_tr, window, kind, weight, n_jobs):
     n_eff = effective_n_jobs(n_jobs)
     blocks = row_blocks(xlen * ylen.sum(), 1 if n_eff == 1 else 4 * n_eff)
     parts = Parallel(n_jobs=n_jobs, prefer="threads")(
-        delayed(open_end_block)(xflat, xoff, yflat, yoff, radii, start, stop,
-                                kind, weight)
+        delayed(block)(xflat, xoff, yflat, yoff, radii, start, stop, kind,
+                       weight)
         for start, stop in blocks)
     return np.concatenate(parts) if parts else np.zeros((0, ylen.size))

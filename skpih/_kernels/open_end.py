@@ -73,8 +73,6 @@ def open_end_row(a, b, radius, kind, weight):
     every prefix ``b[:j + 1]`` of ``b`` (m, d); inf outside the band."""
     n, m = a.shape[0], b.shape[0]
     per_channel = kind == PER_CHANNEL
-    if per_channel and a.shape[1] == 3:
-        return _three_axes_row(a, b, radius)
     q = a.shape[1] if per_channel else 1
     below = max(0, n - m)
     total = np.zeros(m)
@@ -120,3 +118,27 @@ def open_end_block(xflat, xoff, yflat, yoff, radii, start, stop, kind, weight):
                                kind, weight)
             out[i - start, j] = row.min()
     return out
+
+
+@njit(cache=True, nogil=True)
+def three_axes_block(xflat, xoff, yflat, yoff, radii, start, stop):
+    """:func:`open_end_block` of ``PER_CHANNEL`` on three channels (the
+    paper's per-axis DTW), by :func:`_three_axes_row`: a kernel of its own,
+    so that the common case compiles no other local cost."""
+    ny = yoff.shape[0] - 1
+    out = np.empty((stop - start, ny))
+    for i in range(start, stop):
+        a = xflat[xoff[i]:xoff[i + 1]]
+        for j in range(ny):
+            row = _three_axes_row(a, yflat[yoff[j]:yoff[j + 1]], radii[i, j])
+            out[i - start, j] = row.min()
+    return out
+
+
+def block(xflat, xoff, yflat, yoff, radii, start, stop, kind, weight):
+    """:func:`open_end_block`, or :func:`three_axes_block` where it applies
+    (the same results)."""
+    if kind == PER_CHANNEL and xflat.shape[1] == 3:
+        return three_axes_block(xflat, xoff, yflat, yoff, radii, start, stop)
+    return open_end_block(xflat, xoff, yflat, yoff, radii, start, stop, kind,
+                          weight)

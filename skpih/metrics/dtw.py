@@ -303,8 +303,11 @@ def _check_open_end(open_end):
 def _open_end_pair(a, b, window, kind, weight):
     """Open-end distance of one validated pair."""
     radius = check_window(window, a.shape[0], b.shape[0])
-    row = _open_end.open_end_row(a, b, radius, kind, float(weight))
-    return float(np.sqrt(row.min()))
+    offsets = np.array([0, a.shape[0]], dtype=np.int64)
+    cost = _open_end.block(a, offsets, b, np.array([0, b.shape[0]], dtype=np.int64),
+                           np.full((1, 1), radius, dtype=np.int64), 0, 1, kind,
+                           float(weight))
+    return float(np.sqrt(cost[0, 0]))
 
 
 def lb_keogh(query, candidate, window=None):
