@@ -296,8 +296,11 @@ def wavefront_pair_cost(a, b, radius, threshold, kind, weight):
         for ch in range(d):
             x = np.ascontiguousarray(a[:, ch:ch + 1])
             y = np.ascontiguousarray(b[:, ch:ch + 1])
+            # an int64 kind, not the literal: with the literal numba
+            # prunes the branches of the inlined dtw_lanes and compiles a
+            # second signature of the wavefront
             c = dtw_lanes(x, y, np.zeros(1, dtype=np.int64), y.shape[0],
-                          radius, INF, DEPENDENT, weight)
+                          radius, INF, np.int64(DEPENDENT), weight)
             total += c[0, 0]
         return total
     c = dtw_lanes(a, b, np.zeros(1, dtype=np.int64), b.shape[0], radius,
