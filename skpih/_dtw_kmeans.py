@@ -11,7 +11,11 @@ from sklearn.utils.validation import check_is_fitted, check_memory
 from ._core.averaging import AveragingSpec
 from ._core.distances import cdist
 from ._core.kmeans import kmeans_run
-from ._layouts import single_trajectory_hint
+from ._layouts import (
+    check_table_width,
+    record_table_width,
+    single_trajectory_hint,
+)
 from ._params import (
     AVERAGING,
     CHANNELS,
@@ -30,7 +34,6 @@ from ._params import (
 )
 from ._validation import (
     check_trajectories,
-    table_width,
     to_nan_padded,
     to_user_order,
     unwrap_array_like,
@@ -336,25 +339,13 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         self.n_iter_ = int(result.n_iter)
         self.n_channels_in_ = trajectories[0].shape[1]
         self.layout_ = layout
-        width = table_width(X, trajectories)
-        if width is not None:
-            self.n_features_in_ = width
-        elif hasattr(self, "n_features_in_"):
-            del self.n_features_in_
+        record_table_width(self, X, trajectories)
         return self
 
     def _distances(self, X):
         check_is_fitted(self)
         X = unwrap_array_like(X)
-        if (hasattr(self, "n_features_in_") and isinstance(X, np.ndarray)
-                and X.ndim == 2 and X.shape[1] != self.n_features_in_):
-            raise ValueError(
-                f"X has {X.shape[1]} features, but {type(self).__name__} is "
-                f"expecting {self.n_features_in_} features as input (fit got "
-                "a 2-D array of univariate series of that length; for series "
-                "of other lengths pass a list of series, or pad the array "
-                "with NaN to that width)."
-            )
+        check_table_width(self, X)
         trajectories, layout = check_trajectories(
             X, layout=self.layout, quaternion_order=self.quaternion_order
         )

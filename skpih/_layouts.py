@@ -26,6 +26,8 @@ __all__ = [
     "first_non_unit_quaternion",
     "quaternion_norms",
     "table_width",
+    "record_table_width",
+    "check_table_width",
     "warn_user",
     "check_axis_order",
 ]
@@ -249,3 +251,27 @@ def single_trajectory_hint(X, trajectories, n_channels_in):
         f"shape {shape} (n_samples, n_channels), wrap it in a list, [x] (or "
         "x[None] for an array)."
     )
+
+
+def record_table_width(estimator, X, trajectories):
+    """Set ``estimator.n_features_in_`` to :func:`table_width` of a fit's
+    input, or remove it when the input is not a table (a refit on a list)."""
+    width = table_width(X, trajectories)
+    if width is not None:
+        estimator.n_features_in_ = width
+    elif hasattr(estimator, "n_features_in_"):
+        del estimator.n_features_in_
+
+
+def check_table_width(estimator, X):
+    """After a fit on a table, a 2-D array must have its
+    ``n_features_in_`` columns; else a ValueError in scikit-learn's words."""
+    if (hasattr(estimator, "n_features_in_") and isinstance(X, np.ndarray)
+            and X.ndim == 2 and X.shape[1] != estimator.n_features_in_):
+        raise ValueError(
+            f"X has {X.shape[1]} features, but {type(estimator).__name__} is "
+            f"expecting {estimator.n_features_in_} features as input (fit got "
+            "a 2-D array of univariate series of that length; for series "
+            "of other lengths pass a list of series, or pad the array "
+            "with NaN to that width)."
+        )

@@ -17,7 +17,11 @@ from sklearn.utils.validation import check_is_fitted
 
 from ._core.quaternion import markley_mean, unit
 from ._core.rbf import encode, resample
-from ._layouts import single_trajectory_hint
+from ._layouts import (
+    check_table_width,
+    record_table_width,
+    single_trajectory_hint,
+)
 from ._params import (
     BOOLEAN,
     CHANNELS,
@@ -55,16 +59,8 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
         number of columns, as the classifiers); otherwise, when fitted, the
         channel count and the width of a 2-D array are checked against them.
         """
-        if (not reset and hasattr(self, "n_features_in_")
-                and isinstance(X, np.ndarray) and X.ndim == 2
-                and X.shape[1] != self.n_features_in_):
-            raise ValueError(
-                f"X has {X.shape[1]} features, but {type(self).__name__} is "
-                f"expecting {self.n_features_in_} features as input (fit got "
-                "a 2-D array of univariate series of that length; for series "
-                "of other lengths pass a list of series, or pad the array "
-                "with NaN to that width)."
-            )
+        if not reset:
+            check_table_width(self, X)
         trajectories, layout = check_trajectories(
             X, layout=self.layout, quaternion_order=self.quaternion_order
         )
@@ -72,11 +68,7 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
         if reset:
             self.n_channels_in_ = n_channels
             self.layout_ = layout
-            width = table_width(X, trajectories)
-            if width is not None:
-                self.n_features_in_ = width
-            elif hasattr(self, "n_features_in_"):
-                del self.n_features_in_
+            record_table_width(self, X, trajectories)
         elif hasattr(self, "n_channels_in_") and n_channels != self.n_channels_in_:
             raise ValueError(
                 f"X has {n_channels} channels, but {type(self).__name__} was "

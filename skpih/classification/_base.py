@@ -43,9 +43,9 @@ from .._params import (
     check_resampling,
     needs_poses,
 )
+from .._layouts import record_table_width
 from .._validation import (
     check_trajectories,
-    table_width,
     to_nan_padded,
     to_user_order,
     unwrap_array_like,
@@ -209,11 +209,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
             check_random_state(self.random_state).randint(np.iinfo(np.int32).max)
         )
         self._update(trajectories, layout, y, {}, random_base, refit_all=True)
-        width = table_width(X, trajectories)
-        if width is not None:
-            self.n_features_in_ = width
-        elif hasattr(self, "n_features_in_"):
-            del self.n_features_in_
+        record_table_width(self, X, trajectories)
         return self
 
     @_fit_context(prefer_skip_nested_validation=True)

@@ -11,7 +11,7 @@ import numpy as np
 from scipy.special import softmax
 from sklearn.utils.validation import check_is_fitted
 
-from .._layouts import single_trajectory_hint
+from .._layouts import check_table_width, single_trajectory_hint
 from .._validation import unwrap_array_like
 
 
@@ -20,15 +20,7 @@ class _PrototypeQueries:
 
     def _check_width(self, X):
         """2-D arrays after a 2-D fit must keep ``n_features_in_`` columns."""
-        if (hasattr(self, "n_features_in_") and isinstance(X, np.ndarray)
-                and X.ndim == 2 and X.shape[1] != self.n_features_in_):
-            raise ValueError(
-                f"X has {X.shape[1]} features, but {type(self).__name__} is "
-                f"expecting {self.n_features_in_} features as input (fit got "
-                "a 2-D array of univariate series of that length; for series "
-                "of other lengths pass a list of series, or pad the array "
-                "with NaN to that width)."
-            )
+        check_table_width(self, X)
 
     def _check_query(self, X):
         check_is_fitted(self)
