@@ -134,5 +134,5 @@ def test_open_end_must_be_a_bool(bad):
                  lambda: qdtw(random_pose(np.random.default_rng(0), 3),
                               random_pose(np.random.default_rng(1), 3),
                               open_end=bad)):
-        with pytest.raises(TypeError, match="open_end must be True or False"):
+        with pytest.raises(TypeError, match=r"open_end must be a bool, got \w+\."):
             call()

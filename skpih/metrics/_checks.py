@@ -50,6 +50,13 @@ def plain_window(window):
     return None
 
 
+def check_bool(value, name):
+    """``value`` as a bool; a TypeError naming ``name`` for anything else."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be a bool, got {type(value).__name__}.")
+    return bool(value)
+
+
 def check_metric(metric):
     if not isinstance(metric, str) or metric not in METRICS:
         raise ValueError(f"metric must be one of {METRICS}, got {metric!r}.")

@@ -4,7 +4,7 @@ import numpy as np
 
 from .._core.distances import nearest
 from .._validation import check_n_jobs
-from ._checks import check_metric, check_orientation_weight, validate_set
+from ._checks import check_bool, check_metric, check_orientation_weight, validate_set
 
 __all__ = ["nearest_prototypes"]
 
@@ -82,11 +82,8 @@ def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
     n_jobs = check_n_jobs(n_jobs)
     metric = check_metric(metric)
     weight = check_orientation_weight(orientation_weight)
-    for value, name in ((prune, "prune"),
-                        (return_n_computed, "return_n_computed")):
-        if not isinstance(value, (bool, np.bool_)):
-            raise TypeError(f"{name} must be a bool, got "
-                            f"{type(value).__name__}.")
+    check_bool(prune, "prune")
+    check_bool(return_n_computed, "return_n_computed")
     queries, _, q_ch = validate_set(X, metric, layout, quaternion_order, "X")
     protos, _, p_ch = validate_set(prototypes, metric, layout,
                                     quaternion_order, "prototypes")

@@ -30,6 +30,7 @@ from .._core.distances import (
     open_end_cdist,
 )
 from ._checks import (
+    check_bool,
     check_metric,
     check_orientation_weight,
     check_same_channels,
@@ -104,7 +105,7 @@ def dtw(a, b, window=None, *, open_end=False):
     >>> dtw([1.0, 2.0], [1.0, 2.0, 3.0, 4.0], open_end=True)  # a prefix
     0.0
     """
-    open_end = _check_open_end(open_end)
+    open_end = check_bool(open_end, "open_end")
     w = plain_window(window)
     if open_end:
         a, b = generic_pair(a, b)
@@ -208,7 +209,7 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz", *,
     >>> round(dtw_per_axis(a, b), 6)  # x: 1, y: 0, z: 3 per sample
     5.291503
     """
-    open_end = _check_open_end(open_end)
+    open_end = check_bool(open_end, "open_end")
     w = plain_window(window)
     if (not open_end and w is not None and plain_pair(a, b)
             and quaternion_order in QUATERNION_ORDERS
@@ -284,20 +285,13 @@ def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz", *,
     >>> round(qdtw(a, -half_turn_z, orientation_weight=0.25) / np.pi, 6)
     0.5
     """
-    open_end = _check_open_end(open_end)
+    open_end = check_bool(open_end, "open_end")
     w = check_orientation_weight(orientation_weight)
     a, b = pose_pair(a, b, quaternion_order)
     if open_end:
         return _open_end_pair(a, b, window, POSE, w)
     radius = check_window(window, a.shape[0], b.shape[0])
     return float(np.sqrt(_sweep.pair_cost(a, b, radius, np.inf, POSE, w)))
-
-
-def _check_open_end(open_end):
-    if not isinstance(open_end, (bool, np.bool_)):
-        raise TypeError(
-            f"open_end must be True or False, got {type(open_end).__name__}.")
-    return bool(open_end)
 
 
 def _open_end_pair(a, b, window, kind, weight):
@@ -409,7 +403,7 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
     array([[1.    ],
            [1.7321]])
     """
-    open_end = _check_open_end(open_end)
+    open_end = check_bool(open_end, "open_end")
     n_jobs = check_n_jobs(n_jobs)
     metric = check_metric(metric)
     weight = check_orientation_weight(orientation_weight)
