@@ -183,3 +183,14 @@ def test_predict_prefix_returns_known_classes_only_and_checks_its_input():
     from sklearn.exceptions import NotFittedError
     with pytest.raises(NotFittedError):
         DBAPrototypeClassifier().predict_prefix(X)
+
+
+def test_prefix_scores_do_not_depend_on_the_quaternion_sign_under_raw_dtw():
+    # metric="dtw" compares raw quaternion components: the prefix is
+    # compared with both signs, as predict compares whole queries
+    X, y = make_set(["line", "lift"], 4, seed=8, pose=True)
+    clf = DBAPrototypeClassifier(metric="dtw", **FAST).fit(X, y)
+    prefixes = [x[: len(x) // 2] for x in X[::2]]
+    flipped = [np.hstack([p[:, :3], -p[:, 3:]]) for p in prefixes]
+    np.testing.assert_allclose(clf.decision_function_prefix(flipped),
+                               clf.decision_function_prefix(prefixes), rtol=1e-12)

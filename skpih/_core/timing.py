@@ -23,6 +23,7 @@ import numpy as np
 from .._kernels.cost import DEPENDENT, POSE
 from .._kernels.paths import align_all
 from .._validation import POSITION, QUATERNION, check_window
+from .quaternion import unit
 from .rbf import path_parameter
 
 
@@ -105,8 +106,7 @@ def resample_at(traj, rate, times, layout):
     out = np.column_stack([np.interp(times, own, traj[:, c])
                            for c in range(traj.shape[1])])
     if layout == "pose":
-        q = out[:, QUATERNION]
-        out[:, QUATERNION] = q / np.linalg.norm(q, axis=1, keepdims=True)
+        out[:, QUATERNION] = unit(out[:, QUATERNION], "the resampled prefix")
     return out
 
 

@@ -91,7 +91,8 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
     ``_pairwise(Q, P, layout) -> (len(Q), len(P))`` on validated internal
     arrays, optionally ``_nearest(Q, P, layout) -> (indices, distances)``
     (the default takes the argmin of ``_pairwise``),
-    ``_clustering_metric(layout)`` and ``_pose_only_params()``.
+    ``_clustering_metric(layout)``, ``_sign_ambiguous(layout)`` and
+    ``_pose_only_params()``.
     """
 
     _parameter_constraints = {
@@ -132,6 +133,11 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
 
     def _clustering_metric(self, layout):
         return "dtw_per_axis"
+
+    def _sign_ambiguous(self, layout):
+        """Whether distances depend on the quaternions' global sign (then
+        the queries are compared with both signs)."""
+        return False
 
     # ------------------------------------------------------------- validation
     def _check_X(self, X):

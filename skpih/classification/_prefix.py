@@ -39,7 +39,7 @@ class _PrefixQueries:
         weight = float(self.orientation_weight)
         cost = open_end_cdist(Q, P, self.window, KIND[metric], weight,
                               self.n_jobs)
-        if metric == "dtw" and layout == "pose":  # raw quaternion signs
+        if self._sign_ambiguous(layout):  # raw DTW over quaternion channels
             flipped = [np.hstack([q[:, :3], -q[:, 3:]]) for q in Q]
             cost = np.minimum(cost, open_end_cdist(
                 flipped, P, self.window, KIND[metric], weight, self.n_jobs))
