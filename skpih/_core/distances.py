@@ -65,6 +65,17 @@ def row_blocks(work, n_blocks):
     return [(int(s), int(e)) for s, e in zip(bounds[:-1], bounds[1:])]
 
 
+def rows_in_parallel(block, work, n_columns, n_jobs):
+    """A matrix computed by ``block(start, stop)`` (its rows ``start:stop``)
+    over contiguous blocks of rows of about equal ``work`` (one per row),
+    on ``joblib`` threads (the kernels release the GIL)."""
+    n_eff = effective_n_jobs(n_jobs)
+    blocks = row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
+    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
+        delayed(block)(start, stop) for start, stop in blocks)
+    return np.concatenate(parts) if parts else np.zeros((0, n_columns))
+
+
 def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
     """Matrix of accumulated costs (squared distances) of two sets."""
     weight = float(weight)  # one kernel signature
@@ -79,14 +90,11 @@ def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
         work = xlen * suffix
     else:
         work = xlen * ylen.sum()
-    n_eff = effective_n_jobs(n_jobs)
-    blocks = row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
-    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
-        delayed(_sweep.cdist_block)(xflat, xoff, x_ids, yflat, yoff, by_length,
-                                    bounds, radii, start, stop, symmetric,
-                                    kind, weight, LANES)
-        for start, stop in blocks)
-    out = np.concatenate(parts) if parts else np.zeros((0, ny))
+    out = rows_in_parallel(
+        lambda start, stop: _sweep.cdist_block(
+            xflat, xoff, x_ids, yflat, yoff, by_length, bounds, radii, start,
+            stop, symmetric, kind, weight, LANES),
+        work, ny, n_jobs)
     if symmetric:
         out = out + out.T
     return out
@@ -218,10 +226,7 @@ def open_end_cdist(x_tr, y_tr, window, kind, weight, n_jobs):
     xflat, xoff, xlen = pack(x_tr)
     yflat, yoff, ylen = pack(y_tr)
     radii = open_end_radii(window, xlen, ylen)
-    n_eff = effective_n_jobs(n_jobs)
-    blocks = row_blocks(xlen * ylen.sum(), 1 if n_eff == 1 else 4 * n_eff)
-    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
-        delayed(block)(xflat, xoff, yflat, yoff, radii, start, stop, kind,
-                       weight)
-        for start, stop in blocks)
-    return np.concatenate(parts) if parts else np.zeros((0, ylen.size))
+    return rows_in_parallel(
+        lambda start, stop: block(xflat, xoff, yflat, yoff, radii, start, stop,
+                                  kind, weight),
+        xlen * ylen.sum(), ylen.size, n_jobs)
