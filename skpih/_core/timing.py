@@ -18,11 +18,12 @@ evenly towards the next distinct time (:func:`strictly_increasing`), so a
 controller can replay the prototype.
 """
 
+from functools import partial
+
 import numpy as np
 
-from .._kernels.cost import DEPENDENT, POSE
-from .._kernels.paths import align_all
 from .._validation import POSITION, QUATERNION, check_window
+from .averaging import Aligner, PoseAligner
 from .quaternion import unit
 from .rbf import path_parameter
 
@@ -46,24 +47,18 @@ def strictly_increasing(t):
     return t
 
 
-def _aligned_times(prototype, members, rate, radius_of, kind, weight):
+def _aligned_times(prototype, members, rate, radii, aligner):
     """Mean over members of the mean time of the samples aligned with each
-    waypoint."""
+    waypoint; ``aligner`` is DBA's :class:`~skpih._core.averaging.Aligner`
+    class of the alignment (its optimal paths, unbounded)."""
     n_b = prototype.shape[0]
-    data = np.ascontiguousarray(np.concatenate(members))
-    lengths = np.array([m.shape[0] for m in members])
-    offsets = np.concatenate(([0], np.cumsum(lengths))).astype(np.int64)
-    radii = np.array([radius_of(n_b, n) for n in lengths], dtype=np.int64)
-    paths = np.empty((len(members), n_b + lengths.max() - 1, 2), dtype=np.int64)
-    n_steps = np.zeros(len(members), dtype=np.int64)
-    align_all(np.ascontiguousarray(prototype), data, offsets, radii, kind,
-              float(weight), paths, n_steps, np.full(len(members), np.inf),
-              np.empty(len(members)))
+    step = aligner(members, radii, n_b)
+    step._align(np.ascontiguousarray(prototype))
     total = np.zeros(n_b)
     for k in range(len(members)):
-        steps = paths[k, :n_steps[k]]
-        sums = np.bincount(steps[:, 0], weights=steps[:, 1], minlength=n_b)
-        counts = np.bincount(steps[:, 0], minlength=n_b)
+        path = step.paths[k, :step.n_steps[k]]
+        sums = np.bincount(path[:, 0], weights=path[:, 1], minlength=n_b)
+        counts = np.bincount(path[:, 0], minlength=n_b)
         total += sums / counts / rate
     return total / len(members)
 
@@ -79,7 +74,7 @@ def prototype_times(spec, prototype, members, layout, rate):
     n_w = prototype.shape[0]
     if spec.averaging == "mean":
         if not spec.resampling:  # sample by sample, of one length
-            return strictly_increasing(np.arange(n_w) / rate)
+            return np.arange(n_w) / rate
         s = np.linspace(0.0, 1.0, n_w)
         times = np.zeros(n_w)
         for demo in members:
@@ -90,10 +85,11 @@ def prototype_times(spec, prototype, members, layout, rate):
     if layout == "pose" and not qdtw:
         prototype = prototype[:, POSITION]
         members = [np.ascontiguousarray(m[:, POSITION]) for m in members]
-    times = _aligned_times(
-        prototype, members, rate,
-        lambda n, m: check_window(spec.window, n, m),
-        POSE if qdtw else DEPENDENT, spec.orientation_weight if qdtw else 0.0)
+    radii = np.array([check_window(spec.window, prototype.shape[0], m.shape[0])
+                      for m in members], dtype=np.int64)
+    aligner = (partial(PoseAligner, orientation_weight=spec.orientation_weight)
+               if qdtw else Aligner)
+    times = _aligned_times(prototype, members, rate, radii, aligner)
     return strictly_increasing(times)
 
 
