@@ -17,8 +17,8 @@ QUATERNION = slice(3, 7)
 #: Rows per block of the quaternion normalisation (bounds its temporaries).
 ROWS_PER_BLOCK = 1 << 16
 # magnitudes whose squares neither overflow nor underflow in a 4-norm
-_DIRECT_NORM_RANGE = (1e-150, 1e150)
-_UNIT_TOLERANCE = 4 * np.finfo(np.float64).eps
+DIRECT_NORM_RANGE = (1e-150, 1e150)
+UNIT_TOLERANCE = 4 * np.finfo(np.float64).eps
 
 
 def _row_norms(q):
@@ -32,6 +32,13 @@ def _row_norms(q):
     return np.sqrt(((s[:, 0] + s[:, 1]) + s[:, 2]) + s[:, 3])
 
 
+def consecutive_dots(q):
+    """Dot products of consecutive rows of ``q`` (4 columns), the products
+    summed one after the other (as the converter's kernel sums them)."""
+    p = q[1:] * q[:-1]
+    return ((p[:, 0] + p[:, 1]) + p[:, 2]) + p[:, 3]
+
+
 def quaternion_norms(q):
     """Euclidean norms of the rows of ``q``, without overflow or underflow.
 
@@ -41,7 +48,7 @@ def quaternion_norms(q):
     """
     a = np.abs(q)
     scale = np.maximum(np.maximum(a[:, 0], a[:, 1]), np.maximum(a[:, 2], a[:, 3]))
-    low, high = _DIRECT_NORM_RANGE
+    low, high = DIRECT_NORM_RANGE
     plain = (scale >= low) & (scale <= high)
     if plain.all():
         return _row_norms(q)
@@ -71,13 +78,13 @@ def normalise_quaternions(traj, what):
                 f"{what} has a zero-norm quaternion at sample {start + int(bad[0])}."
             )
         # leave already-unit quaternions bit-identical: conversion is idempotent
-        norms[np.abs(norms - 1.0) <= _UNIT_TOLERANCE] = 1.0
+        norms[np.abs(norms - 1.0) <= UNIT_TOLERANCE] = 1.0
         q = q / norms[:, None]
         # sign continuity: flip every quaternion whose dot product with its
         # (unflipped) predecessor is negative an odd number of times so far
-        negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+        negative = consecutive_dots(q) < 0
         if last is not None:
-            parity ^= bool(np.dot(q[0], last) < 0)
+            parity ^= bool(consecutive_dots(np.vstack((last, q[0])))[0] < 0)
         last = q[-1].copy()
         flips = np.concatenate(([parity], parity ^ (np.cumsum(negative) % 2 == 1)))
         parity = bool(flips[-1])
@@ -100,9 +107,9 @@ def unit_continuous(q, starts, lengths):
     norms = quaternion_norms(q)
     if (norms < QUATERNION_NORM_EPS).any():
         return None
-    norms[np.abs(norms - 1.0) <= _UNIT_TOLERANCE] = 1.0
+    norms[np.abs(norms - 1.0) <= UNIT_TOLERANCE] = 1.0
     q = q / norms[:, None]
-    negative = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+    negative = consecutive_dots(q) < 0
     negative[starts[1:] - 1] = False  # first rows: no predecessor
     count = np.concatenate(([0], np.cumsum(negative)))
     flips = (count - np.repeat(count[starts], lengths)) % 2 == 1

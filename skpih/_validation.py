@@ -57,8 +57,11 @@ from ._params import (  # noqa: F401  (re-exported)
     QUATERNION_ORDERS,
     QUATERNION_UNIT_TOL,
 )
+from ._kernels import screen as _screen
 from ._unit_quaternions import (  # noqa: F401  (re-exported)
+    DIRECT_NORM_RANGE,
     ROWS_PER_BLOCK,
+    UNIT_TOLERANCE,
     normalise_quaternions,
     quaternion_norms,
     unit_continuous,
@@ -328,6 +331,50 @@ def _finish_set(arrays, layout, quaternion_order, max_abs):
     return arrays
 
 
+def _screened_set(arrays, n_channels, layout, quaternion_order, max_abs,
+                  weights):
+    """``(trajectories, layout)`` of a set that needs no report, converted
+    by the kernels of :mod:`skpih._kernels.screen`, or None.
+
+    The arrays (the caller's own copies) are packed into one array, screened
+    in one pass and, for poses, normalised in place in a second one; the
+    trajectories returned are consecutive row blocks of that array. The
+    result is, bit for bit, that of the numpy path (:func:`_finish_set`),
+    which takes over (None) whenever there is something to report or to
+    treat apart: padding, NaN or inf, a value above ``max_abs``, a layout
+    that does not fit the channel count, a quaternion off unit under
+    ``"auto"``, of zero norm or too small or large to square directly.
+    """
+    if layout == "auto":
+        resolved = {7: "pose", 3: "position"}.get(int(n_channels), "generic")
+    else:
+        resolved = layout
+        if {"pose": 7, "position": 3}.get(layout, n_channels) != n_channels:
+            return None
+    pose = resolved == "pose"
+    if len(arrays) > 1 and max(a.shape[0] for a in arrays) > ROWS_PER_BLOCK:
+        return None  # long trajectories: one at a time, not a packed copy
+    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
+    outcome, _ = _screen.screen(
+        rows, QUATERNION.start if pose else -1, quaternion_order == "xyzw",
+        np.inf if max_abs is None else float(max_abs),
+        QUATERNION_UNIT_TOL if pose and layout == "auto" and not weights
+        else -1.0,
+        *DIRECT_NORM_RANGE, QUATERNION_NORM_EPS,
+    )
+    if outcome != _screen.CLEAN:
+        return None
+    if not pose:
+        return arrays, resolved
+    if quaternion_order == "xyzw":
+        rows[:, QUATERNION] = rows[:, [6, 3, 4, 5]]
+    offsets = np.zeros(len(arrays) + 1, dtype=np.int64)
+    np.cumsum([a.shape[0] for a in arrays], out=offsets[1:])
+    _screen.unit_continuous(rows, offsets, QUATERNION.start, UNIT_TOLERANCE)
+    return [rows[start:stop] for start, stop in zip(offsets[:-1], offsets[1:])], \
+        resolved
+
+
 def check_trajectories(
     X,
     *,
@@ -492,17 +539,23 @@ def check_trajectories(
                 f"{n_channels}: all trajectories need the same channel count."
             )
     shapes = {arr.shape for arr in arrays}  # as given (before any stripping)
-    if not _all_finite(arrays):
-        arrays = [_strip_end_padding(arr, f"{name}[{i}]")
-                  for i, arr in enumerate(arrays)]
-    resolved = resolve_layout(n_channels, layout,
-                              None if weights else arrays, name)
-    out = _finish_set(arrays, resolved, quaternion_order, max_abs)
-    if out is None:
-        out = [
-            _finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
-            for i, arr in enumerate(arrays)
-        ]
+    screened = _screened_set(arrays, n_channels, layout, quaternion_order,
+                             max_abs, weights)
+    if screened is not None:
+        out, resolved = screened
+    else:
+        if not _all_finite(arrays):
+            arrays = [_strip_end_padding(arr, f"{name}[{i}]")
+                      for i, arr in enumerate(arrays)]
+        resolved = resolve_layout(n_channels, layout,
+                                  None if weights else arrays, name)
+        out = _finish_set(arrays, resolved, quaternion_order, max_abs)
+        if out is None:
+            out = [
+                _finish(arr, resolved, quaternion_order, f"{name}[{i}]",
+                        max_abs)
+                for i, arr in enumerate(arrays)
+            ]
     # valid data only (an error comes first): warn about aeon's axis order
     if resolved != "pose" and check_axes and not weights:
         if isinstance(X, np.ndarray) and X.ndim == 3:

@@ -524,3 +524,96 @@ def test_quaternion_norms_are_numpys_norms_bit_for_bit():
     expected = np.linalg.norm(q, axis=1)
     np.testing.assert_array_equal(quaternion_norms(q).view(np.uint64),
                                   expected.view(np.uint64))
+
+
+def _numpy_path(X, layout, order):
+    """The converter's numpy path (:func:`_finish_set`, else one by one)."""
+    from skpih._validation import _finish, _finish_set
+
+    arrays = [np.array(x, dtype=np.float64) for x in X]
+    resolved = resolve_layout(arrays[0].shape[1], layout, arrays)
+    out = _finish_set([a.copy() for a in arrays], resolved, order, 1e100)
+    if out is None:
+        out = [_finish(a.copy(), resolved, order, "x") for a in arrays]
+    return out, resolved
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from(["wxyz", "xyzw"]),
+       st.sampled_from(["auto", "pose", "position", "generic"]),
+       st.sampled_from([1.0, 1.0 + 1e-4, 3.0, 1e-6]))
+def test_screening_kernels_convert_a_set_bit_for_bit_as_numpy(seed, order,
+                                                             layout, scale):
+    # the kernels of skpih._kernels.screen take the common case; the result
+    # must be that of the numpy code, bit for bit (norms, divisions, signs)
+    from skpih._validation import _screened_set
+
+    rng = np.random.default_rng(seed)
+    X = []
+    for n in rng.integers(1, 40, size=rng.integers(1, 6)):
+        x = random_pose(rng, n)
+        x[:, 3:] *= scale * rng.choice([-1.0, 1.0], size=(n, 1))
+        X.append(x[:, :3] if layout == "position" else x)
+    screened = _screened_set([x.copy() for x in X], X[0].shape[1], layout,
+                             order, 1e100, False)
+    if layout == "auto" and abs(scale - 1.0) > 1e-3:
+        assert screened is None  # not unit: the numpy path warns
+        return
+    assert screened is not None
+    got, resolved = screened
+    expected, expected_layout = _numpy_path(X, layout, order)
+    assert resolved == expected_layout
+    for t, e in zip(got, expected):
+        assert t.flags.c_contiguous and t.dtype == np.float64
+        np.testing.assert_array_equal(t.view(np.uint64), e.view(np.uint64))
+
+
+@pytest.mark.parametrize("defect", ["nan", "padding", "large", "zero", "huge",
+                                    "off_unit"])
+def test_screening_leaves_every_case_to_report_to_the_numpy_path(defect):
+    from skpih._validation import _screened_set
+
+    x = random_pose(np.random.default_rng(8), 6)
+    if defect == "nan":
+        x[2, 1] = np.nan
+    elif defect == "padding":
+        x[-2:] = np.nan
+    elif defect == "large":
+        x[3, 0] = 1e101
+    elif defect == "zero":
+        x[1, 3:] = 0.0
+    elif defect == "huge":
+        x[1, 3:] *= 1e200
+    else:
+        x[4, 3:] *= 1.01
+    layout = "auto" if defect == "off_unit" else "pose"
+    assert _screened_set([x.copy()], 7, layout, "wxyz", 1e100, False) is None
+    if defect in ("nan", "padding", "large"):
+        assert _screened_set([x[:, :3].copy()], 3, "position", "wxyz", 1e100,
+                             False) is None
+    # what the numpy path then makes of it: the error or warning naming it
+    if defect == "padding":
+        assert check_trajectories([x])[0][0].shape == (4, 7)
+    elif defect == "off_unit":
+        with pytest.warns(LayoutWarning, match="sample 4"):
+            check_trajectories([x])
+    elif defect == "huge":
+        np.testing.assert_allclose(
+            np.linalg.norm(check_trajectories([x], layout="pose")[0][0][:, 3:],
+                           axis=1), 1.0)
+    else:
+        with pytest.raises(ValueError, match=r"X\[0\]"):
+            check_trajectories([x], layout="pose")
+
+
+def test_screened_set_is_returned_as_blocks_of_one_packed_array():
+    from skpih._validation import _screened_set
+
+    rng = np.random.default_rng(9)
+    X = [random_pose(rng, n) for n in (3, 5, 4)]
+    got, layout = _screened_set([x.copy() for x in X], 7, "auto", "wxyz",
+                                1e100, False)
+    assert layout == "pose" and [t.shape[0] for t in got] == [3, 5, 4]
+    # the caller's copies are packed: the input is never modified
+    np.testing.assert_array_equal(np.concatenate(got)[:, :3],
+                                  np.concatenate(X)[:, :3])

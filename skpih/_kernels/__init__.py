@@ -14,6 +14,8 @@ One package, one job per module, plain names inside:
 * :mod:`.bounds` - LB_Kim and LB_Keogh lower bounds and the pruned
   nearest-prototype search;
 * :mod:`.dba` - DBA's accumulation of the aligned samples.
+* :mod:`.screen` - the input converter's one-pass screening of a set and
+  its quaternion normalisation.
 
 Conventions shared by every kernel:
 
