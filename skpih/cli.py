@@ -130,7 +130,7 @@ def build_parser():
     reproduce.add_argument("--out", metavar="DIR", default="skpih-results",
                            help="output directory (default ./skpih-results)")
     reproduce.add_argument("--jobs", metavar="J", type=_jobs, default=-1,
-                           help="parallel worker threads (default -1 = all "
+                           help="parallel worker processes (default -1 = all "
                                 "cores; 1 = serial; more than the CPUs "
                                 "available is clipped to them)")
     return parser
@@ -153,7 +153,7 @@ def _available_cpus():
 
 
 def _bounded_jobs(jobs):
-    """``--jobs``, clipped to the CPUs available (more threads only compete)."""
+    """``--jobs``, clipped to the CPUs available (more workers only compete)."""
     cpus = _available_cpus()
     if jobs > cpus:
         print(f"skpih reproduce: --jobs {jobs} is more than the {cpus} CPUs "

@@ -205,17 +205,38 @@ def test_shared_memory_tells_functions_apart():
     assert memory.cache(triple)(5) == 15
 
 
-def test_shared_memory_is_a_handle_and_pickles_empty():
+def _cache_in_worker(memory, n):
+    """Cache ``np.ones(n)`` through ``memory``: its entry count and the pid."""
+    import os
+
+    memory.cache(np.ones)(n)
+    return len(memory._entries), os.getpid()
+
+
+def test_shared_memory_is_a_handle_and_one_cache_per_process():
     import copy
     import pickle
+
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
 
     memory = SharedMemory()
     memory.cache(np.ones)(3)
     clf = DBAPrototypeClassifier(memory=memory)
     assert copy.deepcopy(clf).memory is memory
-    restored = pickle.loads(pickle.dumps(memory))
-    assert restored._entries == {}
-    assert_array_equal(restored.cache(np.ones)(3), np.ones(3))
+    # pickled, it is a name: in this process the same cache
+    assert pickle.loads(pickle.dumps(memory)) is memory
+    # in a worker process: empty at first, then kept across the tasks there
+    fresh = SharedMemory()
+    with ProcessPoolExecutor(
+            max_workers=1,
+            mp_context=multiprocessing.get_context("spawn")) as executor:
+        first = executor.submit(_cache_in_worker, fresh, 3).result()
+        second = executor.submit(_cache_in_worker, fresh, 4).result()
+        other = executor.submit(_cache_in_worker, memory, 5).result()
+    assert first[0] == 1 and second == (2, first[1])
+    assert fresh._entries == {}  # the worker's entries stay there
+    assert other[0] == 1  # another cache: empty there at first
 
 
 def test_a_grid_search_over_the_similarity_averages_once_per_fold(

@@ -251,8 +251,8 @@ def test_parallel_equals_sequential(data, configurations, classification):
 
 def test_a_process_backend_gives_the_same_results(data, configurations,
                                                  classification):
-    """Under joblib's process backend the shared barycenter cache travels
-    empty to each worker (it caches there): results do not change."""
+    """Under joblib's process backend (the experiments' default) each worker
+    has its own barycenter cache: results do not change."""
     import joblib
 
     subset = {name: configurations[name] for name in ("dba-rbf", "dba-dtw")}

@@ -385,3 +385,22 @@ def test_arc_length_dba_of_the_adverse_preset_stays_in_the_workspace():
     low = np.min([x[:, :3].min(axis=0) for x in X], axis=0)
     high = np.max([x[:, :3].max(axis=0) for x in X], axis=0)
     assert (average[:, :3] >= low - 0.01).all() and (average[:, :3] <= high + 0.01).all()
+
+
+def test_time_operators_are_cached_by_bytes_not_by_count():
+    # recorded trajectories (and their beginnings) have hundreds of lengths:
+    # the operators stay cached within a byte budget, not 128 of them
+    from skpih._core import rbf
+
+    rbf.grid_solver.cache_clear()
+    for n in range(30, 330):
+        rbf.grid_solver(25, n)
+    assert len(rbf.grid_solver.cache) == 300
+    assert rbf.grid_solver.cache.currsize <= rbf.SOLVER_CACHE_BYTES
+    operator = rbf.grid_solver(25, 100)
+    assert operator is rbf.grid_solver(25, 100) and not operator.flags.writeable
+    basis = rbf.kernel_matrix(np.linspace(0.0, 1.0, 100), 25)
+    y = np.random.default_rng(0).normal(size=(100, 3))
+    np.testing.assert_allclose(operator @ y,
+                               np.linalg.lstsq(basis, y, rcond=None)[0],
+                               rtol=1e-9, atol=1e-12)

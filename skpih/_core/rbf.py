@@ -6,10 +6,12 @@ by ``N`` normalised Gaussian kernels with equidistant centres
 (see :mod:`skpih.rbf` for the public functions and the references).
 """
 
+import threading
 import warnings
 from functools import lru_cache
 
 import numpy as np
+from cachetools import LRUCache, cached
 from scipy.linalg import cho_factor, cho_solve
 
 from .._params import QUATERNION_NORM_EPS
@@ -21,6 +23,18 @@ _WIDTH = 0.75  # kernel standard deviation as a fraction of the centre spacing
 # (see grid_solver), so 1e-3 cuts only directions some 30 times worse
 # determined than the worst of an even sampling
 _RCOND = 1e-3
+
+#: Bytes kept of the least-squares operators of the ``"time"`` fit, one per
+#: trajectory length (the least recently used go first). Recorded
+#: trajectories and their beginnings have many lengths: ``skpih reproduce``
+#: asks for 309 (21 MB), which a cache of 128 operators recomputed 3,368
+#: times.
+SOLVER_CACHE_BYTES = 64 * 2**20
+
+
+def _operator_cache():
+    return cached(LRUCache(SOLVER_CACHE_BYTES, getsizeof=lambda a: a.nbytes),
+                  lock=threading.Lock())
 
 
 def kernel_matrix(s, n_kernels):
@@ -52,7 +66,7 @@ def grid_basis(n_kernels, n_points):
     return basis
 
 
-@lru_cache(maxsize=128)
+@_operator_cache()
 def grid_solver(n_kernels, n_samples):
     """Read-only least-squares operator of the ``"time"`` basis.
 
@@ -62,9 +76,9 @@ def grid_solver(n_kernels, n_samples):
     n >= N, measured), so the normal equations lose no accuracy that
     matters, and the weights of every trajectory of a given length cost one
     matrix product. Recorded trajectories have many different lengths (103
-    among the 120 corrections of the embedded data set), hence room for
-    128 operators (25 x 500 doubles each: 100 kB); the basis itself is not
-    kept.
+    among the 120 corrections of the embedded data set, more with their
+    beginnings), hence a cache of :data:`SOLVER_CACHE_BYTES` (an operator of
+    25 x 500 doubles takes 100 kB); the basis itself is not kept.
     """
     basis = kernel_matrix(np.linspace(0.0, 1.0, n_samples), n_kernels)
     solver = cho_solve(cho_factor(basis.T @ basis), basis.T)
@@ -72,7 +86,7 @@ def grid_solver(n_kernels, n_samples):
     return solver
 
 
-@lru_cache(maxsize=128)
+@_operator_cache()
 def underdetermined_solver(n_kernels, n_samples):
     """Read-only ``(n_kernels, n_samples)`` operator of the ``"time"`` fit
     with more kernels than samples.

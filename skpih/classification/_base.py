@@ -64,6 +64,7 @@ from ._queries import _PrototypeQueries
 from ._state import (
     append_label,
     cached_fit_class,
+    class_parameters,
     class_seed,
     class_steps,
     is_string_labels,
@@ -322,6 +323,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         total = sum(class_steps(len(demonstrations[label]), leave_one_out)
                     for label in to_fit)
         bar = _progress_bar(self.verbose, total, type(self).__name__)
+        params = class_parameters(self)
         try:
             for label in to_fit:
                 if bar is not None:
@@ -330,6 +332,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
                     self, demonstrations[label], layout,
                     class_seed(random_base, label), memory, leave_one_out,
                     progress=None if bar is None else bar.update,
+                    params=params,
                 )
         finally:
             if bar is not None:

@@ -244,7 +244,7 @@ STATE_VERSION = 2
 
 
 def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out,
-                     progress=None):
+                     progress=None, params=None):
     """:func:`fit_class` through ``memory``.
 
     The entry is keyed by the estimator's class, its parameters that shape a
@@ -253,11 +253,14 @@ def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out,
     novelty and temperature parameters, the other classes of the data)
     share it. ``progress``, if given, is called with a number of steps as
     :func:`fit_class` makes them (:func:`class_steps` in all, made up at
-    once for a cached entry).
+    once for a cached entry). ``params``: :func:`class_parameters` of the
+    estimator, if the caller has them (a fit asks once for all classes).
     """
     tick = Tick(progress)
     state = memory.cache(_fit_class_of)(
-        type(estimator), class_parameters(estimator), demos, layout, seed,
+        type(estimator),
+        class_parameters(estimator) if params is None else params,
+        demos, layout, seed,
         tuple(leave_one_out), STATE_VERSION,
         Unhashed(memory=memory, n_jobs=estimator.n_jobs, progress=tick),
     )
@@ -296,10 +299,13 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=(),
         queries, estimator._embed_prototypes(prototypes, layout), layout
     )
     spec = estimator._averaging_spec()
-    times = [prototype_times(spec, prototypes[c],
-                             [demos[i] for i in np.flatnonzero(labels == c)]
-                             or demos,  # an empty k-means cluster: all
-                             layout, float(estimator.sampling_rate))
+    # configurations that differ only in the similarity measure share them
+    timed = prototype_times if memory is None else memory.cache(
+        prototype_times)
+    times = [timed(spec, prototypes[c],
+                   [demos[i] for i in np.flatnonzero(labels == c)]
+                   or demos,  # an empty k-means cluster: all
+                   layout, float(estimator.sampling_rate))
              for c in range(len(prototypes))]
     state = ClassState(demos=demos, prototypes=prototypes,
                        distances=distances.min(axis=1), embedded=queries,

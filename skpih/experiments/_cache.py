@@ -3,6 +3,7 @@
 import copy
 import hashlib
 import threading
+import uuid
 
 import joblib
 import numpy as np
@@ -43,6 +44,27 @@ def cache_key(*parts):
     return digest.hexdigest()
 
 
+#: The caches of this process by name, the most recently used last: a task
+#: sent to a worker process finds there the cache of the tasks before it.
+_PROCESS_CACHES = {}
+#: How many caches a process keeps (an experiment uses one).
+_KEEP = 4
+_REGISTRY_LOCK = threading.Lock()
+
+
+def process_cache(token):
+    """This process's :class:`SharedMemory` named ``token`` (empty when new)."""
+    with _REGISTRY_LOCK:
+        memory = _PROCESS_CACHES.pop(token, None)
+        if memory is None:
+            memory = SharedMemory.__new__(SharedMemory)
+            memory._start(token)
+        _PROCESS_CACHES[token] = memory
+        while len(_PROCESS_CACHES) > _KEEP:
+            del _PROCESS_CACHES[next(iter(_PROCESS_CACHES))]
+    return memory
+
+
 class SharedMemory:
     """In-process cache with the ``joblib.Memory`` interface (``cache``).
 
@@ -51,16 +73,25 @@ class SharedMemory:
     the similarity measure, the leave-one-out fits of the novelty
     thresholds and k-means clusters that recur across splits compute each
     barycenter once. Entries are keyed by a sha1 of the function and its
-    arguments (:func:`cache_key`); a thread asking for an entry that another thread is
-    computing waits for it instead of computing it again. Every call
+    arguments (:func:`cache_key`); a thread asking for an entry that another
+    thread is computing waits for it instead of computing it again. Every call
     returns a copy, as ``joblib.Memory`` returns a fresh load.
 
     Like a ``joblib.Memory`` it is a handle: copies of an estimator holding
     it (``copy.deepcopy``) share it. Sent to another process (a process or
-    dask backend of joblib), it arrives empty and caches there.
+    dask backend of joblib), it arrives as that process's cache of the same
+    name (:func:`process_cache`): empty at first, then shared by every task
+    the process runs (a worker keeps the caches of its last ``_KEEP``
+    experiments).
     """
 
     def __init__(self):
+        self._start(uuid.uuid4().hex)
+        with _REGISTRY_LOCK:
+            _PROCESS_CACHES[self._token] = self
+
+    def _start(self, token):
+        self._token = token
         self._entries = {}
         self._locks = {}
         self._guard = threading.Lock()
@@ -68,11 +99,8 @@ class SharedMemory:
     def __deepcopy__(self, memo):
         return self
 
-    def __getstate__(self):
-        return {}
-
-    def __setstate__(self, state):
-        self.__init__()
+    def __reduce__(self):
+        return process_cache, (self._token,)
 
     def cache(self, func):
         def cached(*args, **kwargs):

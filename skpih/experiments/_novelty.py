@@ -93,33 +93,36 @@ def novelty_tasks(X, y, configurations, split, seed, memory):
     """Tasks of the novelty experiment and their result rows.
 
     One call per configuration, novelty score and held-out type; one task
-    per configuration and novelty score (its calls share the class states),
-    those with the most prototypes per class and the prototype score first
-    (the longest tasks start first). Tasks that share barycenters share the
-    cache ``memory``: a thread waits for an entry another one is computing.
+    per configuration (its calls share the class prototypes and their DBA
+    barycenters, and a worker process shares its cache only with the tasks
+    it runs), those with the most prototypes per class first (the longest
+    tasks start first), the prototype score first within a task. Tasks
+    share the cache ``memory`` (each worker process its own copy of it; a
+    thread waits for an entry another one is computing).
     """
     train, test = split
     is_test = np.zeros(len(y), dtype=bool)
     is_test[test] = True
     X_train = [X[i] for i in train]
-    jobs = []
-    for name, estimator in configurations.items():
-        for score, variant in _variants(seeded(estimator, seed, memory)):
-            jobs.append((-_n_prototypes(estimator), score != "prototype", name,
-                         score, variant))
+    order = sorted(configurations, key=lambda name: -_n_prototypes(
+        configurations[name]))  # stable: the configurations' order kept
     tasks, rows = [], []
-    for _, _, name, score, variant in sorted(jobs, key=lambda job: job[:2]):
+    for name in order:
+        variants = _variants(seeded(configurations[name], seed, memory))
         task = []
-        for held_out in np.unique(y).tolist():
-            task.append((_novelty, (seeded(variant, seed, memory), X_train,
-                                    y[train], X, y, is_test, held_out)))
-            rows.append({
-                **describe(name, configurations[name]),
-                "novelty_score": score,
-                "held_out": held_out,
-                "n_known": int(np.sum(is_test & (y != held_out))),
-                "n_novel": int(np.sum(y == held_out)),
-            })
+        for score, variant in sorted(variants,
+                                     key=lambda v: v[0] != "prototype"):
+            for held_out in np.unique(y).tolist():
+                task.append((_novelty, (seeded(variant, seed, memory),
+                                        X_train, y[train], X, y, is_test,
+                                        held_out)))
+                rows.append({
+                    **describe(name, configurations[name]),
+                    "novelty_score": score,
+                    "held_out": held_out,
+                    "n_known": int(np.sum(is_test & (y != held_out))),
+                    "n_novel": int(np.sum(y == held_out)),
+                })
         tasks.append(task)
     return tasks, rows
 
@@ -158,9 +161,10 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
         and classifier seed of repeat 0 of :func:`run_classification` with
         the same ``random_state``.
     n_jobs : int or None, default=None
-        Number of joblib workers (threads by default); the fits of
-        configurations with the same number of prototypes per class form
-        one task (they share their barycenters).
+        Number of joblib workers (processes by default; see
+        :func:`joblib.parallel_config` for threads or dask); the fits of
+        one configuration form one task (they share their class
+        prototypes and barycenters).
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
     preset : {"paper", "adverse"} or None, default=None

@@ -188,15 +188,19 @@ def prefix(trajectory, fraction):
     return trajectory[:min(n, max(2, int(round(fraction * n))))]
 
 
-def _early(estimator, X_test, y_test):
+def _early(estimator, X_test, y_test, predicted):
     """``{fraction: (n_correct by predict_prefix, n_correct by predict)}``
-    on the beginnings of the test corrections."""
+    on the beginnings of the test corrections; ``predicted``: ``predict``
+    of the whole corrections (the beginnings of fraction 1)."""
     out = {}
     for fraction in PREFIX_FRACTIONS:
         prefixes = [prefix(x, fraction) for x in X_test]
+        whole = all(p.shape[0] == x.shape[0] for p, x in zip(prefixes, X_test))
         out[fraction] = (
             int(np.sum(estimator.predict_prefix(prefixes) == y_test)),
-            int(np.sum(np.asarray(estimator.predict(prefixes)) == y_test)))
+            int(np.sum(np.asarray(predicted if whole
+                                  else estimator.predict(prefixes))
+                       == y_test)))
     return out
 
 
@@ -209,7 +213,7 @@ def _classify(estimator, X_train, y_train, X_test, y_test, early=False):
     if counts is not None:
         counts = dict(zip(estimator.classes_.tolist(), counts.tolist()))
     return (int(np.sum(np.asarray(predicted) == y_test)), counts,
-            _early(estimator, X_test, y_test) if early else None)
+            _early(estimator, X_test, y_test, predicted) if early else None)
 
 
 def classification_tasks(X, y, configurations, splits, seeds, memory,
@@ -219,8 +223,8 @@ def classification_tasks(X, y, configurations, splits, seeds, memory,
     ``early``: the fits of :data:`EARLY_CONFIGURATIONS` are also evaluated
     on the beginnings of the test corrections (:func:`early_frame`).
 
-    Configurations of a repeat share barycenters, so one thread computes
-    them once and the others never wait for it.
+    Configurations of a repeat share barycenters, so one worker computes
+    them once and the others never wait for it or compute them again.
     """
     tasks, rows = [], []
     for repeat, ((train, test), seed) in enumerate(zip(splits, seeds)):
@@ -293,8 +297,9 @@ def prototypes_frame(rows, outcomes):
 
 
 def _run_task(task):
-    """Run the calls of one task in order."""
-    return [func(*args) for func, args in task]
+    """Run the calls of one task in order, BLAS on one thread."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        return [func(*args) for func, args in task]
 
 
 def run(tasks, n_jobs, bar):
@@ -302,20 +307,24 @@ def run(tasks, n_jobs, bar):
 
     The tqdm ``bar`` (or None) advances by a task's calls when it finishes.
     """
-    # Threads: the distance and DBA kernels release the GIL, and threads
-    # share the compiled kernels (process workers would load or compile
-    # them again), the data (no pickling) and the barycenter cache. BLAS
-    # gets one thread: its problems here are tiny (RBF least squares), and
-    # its own thread pool only competes with the workers (measured: 3 ms
-    # instead of 9-17 ms per RBF operator on a loaded 2-core machine).
-    parallel = Parallel(n_jobs=n_jobs, prefer="threads", return_as="generator")
+    # Processes (joblib's default backend, loky), one task at a time: the
+    # kernels release the GIL, but the fits' Python and numpy work between
+    # kernel calls does not, and two threads ran `skpih reproduce` only
+    # 1.1-1.25x faster than one on 2 cores, two worker processes 1.3-1.5x
+    # (their start included). A task's fits share their cache (SharedMemory:
+    # one per worker process, kept across the tasks it runs), so tasks are
+    # cut along what their fits share. (This process running tasks too, one
+    # worker fewer, was slower: joblib's dispatch and result threads then
+    # compete with it for the GIL.) BLAS gets one thread per task
+    # (_run_task): its problems here are tiny (RBF least squares), and its
+    # own thread pool only competes with the workers.
+    # joblib.parallel_config chooses another backend (threads, dask).
+    parallel = Parallel(n_jobs=n_jobs, return_as="generator", batch_size=1)
     results = []
-    with threadpool_limits(limits=1, user_api="blas"):
-        for task_results in parallel(delayed(_run_task)(task)
-                                     for task in tasks):
-            results += task_results
-            if bar is not None:
-                bar.update(len(task_results))
+    for task_results in parallel(delayed(_run_task)(task) for task in tasks):
+        results += task_results
+        if bar is not None:
+            bar.update(len(task_results))
     return results
 
 
@@ -401,9 +410,9 @@ def run_classification(data=None, n_repeats=20, train_size=7,
         instance), the entropy of the seed sequence is one integer drawn
         from a copy of the instance before the splits.
     n_jobs : int or None, default=None
-        Number of joblib workers (threads by default; the kernels release
-        the GIL); each repeat (all configurations on its split) is one
-        task.
+        Number of joblib workers (processes by default; see
+        :func:`joblib.parallel_config` for threads or dask); each repeat
+        (all configurations on its split) is one task.
     progress : bool, default=False
         Show a tqdm progress bar on stderr.
     return_splits : bool, default=False

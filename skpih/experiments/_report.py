@@ -240,9 +240,10 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         temporary folder beside it, swapped in by a rename), so a failure
         leaves the previous set. Other files in it are kept.
     n_jobs : int or None, default=None
-        Number of joblib workers (threads by default; the kernels release
-        the GIL); each repeat (all configurations on its split) is one
-        task.
+        Number of joblib workers (processes by default; see
+        :func:`joblib.parallel_config` for threads or dask); each repeat
+        (all configurations on its split) is one task, and so is each
+        configuration of the novelty experiment.
     progress : bool, default=True
         Show one tqdm progress bar over all fits on stderr.
     description : str or None, default=None
