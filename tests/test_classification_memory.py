@@ -260,3 +260,17 @@ def test_a_grid_search_over_the_similarity_averages_once_per_fold(
         cv=StratifiedKFold(2)).fit(X, y)
     np.testing.assert_array_equal(search.cv_results_["mean_test_score"],
                                   plain.cv_results_["mean_test_score"])
+
+
+def test_shared_memory_made_here_lives_only_as_long_as_its_users():
+    import gc
+    import pickle
+    import weakref
+
+    memory = SharedMemory()
+    token = pickle.dumps(memory)
+    alive = weakref.ref(memory)
+    del memory
+    gc.collect()
+    assert alive() is None  # the registry does not keep it
+    assert pickle.loads(token)._entries == {}  # a new, empty one

@@ -4,6 +4,7 @@ import copy
 import hashlib
 import threading
 import uuid
+import weakref
 
 import joblib
 import numpy as np
@@ -44,24 +45,32 @@ def cache_key(*parts):
     return digest.hexdigest()
 
 
-#: The caches of this process by name, the most recently used last: a task
-#: sent to a worker process finds there the cache of the tasks before it.
-_PROCESS_CACHES = {}
-#: How many caches a process keeps (an experiment uses one).
-_KEEP = 4
+#: The caches made in this process, by name (weakly: a cache lives as long
+#: as the estimators holding it).
+_OWN = weakref.WeakValueDictionary()
+#: The caches received by this worker process, by name, the most recently
+#: used last: a task finds there the cache of the tasks before it.
+_RECEIVED = {}
+#: How many received caches a worker keeps (an experiment uses one; they go
+#: with the worker when joblib retires it).
+_KEEP = 2
 _REGISTRY_LOCK = threading.Lock()
 
 
 def process_cache(token):
-    """This process's :class:`SharedMemory` named ``token`` (empty when new)."""
+    """This process's :class:`SharedMemory` named ``token``: the one made
+    here, or the one received before, or a new, empty one."""
     with _REGISTRY_LOCK:
-        memory = _PROCESS_CACHES.pop(token, None)
+        memory = _OWN.get(token)
+        if memory is not None:
+            return memory
+        memory = _RECEIVED.pop(token, None)
         if memory is None:
             memory = SharedMemory.__new__(SharedMemory)
             memory._start(token)
-        _PROCESS_CACHES[token] = memory
-        while len(_PROCESS_CACHES) > _KEEP:
-            del _PROCESS_CACHES[next(iter(_PROCESS_CACHES))]
+        _RECEIVED[token] = memory
+        while len(_RECEIVED) > _KEEP:
+            del _RECEIVED[next(iter(_RECEIVED))]
     return memory
 
 
@@ -82,13 +91,14 @@ class SharedMemory:
     dask backend of joblib), it arrives as that process's cache of the same
     name (:func:`process_cache`): empty at first, then shared by every task
     the process runs (a worker keeps the caches of its last ``_KEEP``
-    experiments).
+    experiments; the process that made a cache holds it only through the
+    estimators that use it).
     """
 
     def __init__(self):
         self._start(uuid.uuid4().hex)
         with _REGISTRY_LOCK:
-            _PROCESS_CACHES[self._token] = self
+            _OWN[self._token] = self
 
     def _start(self, token):
         self._token = token

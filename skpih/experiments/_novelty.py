@@ -162,7 +162,7 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
         the same ``random_state``.
     n_jobs : int or None, default=None
         Number of joblib workers (processes by default; see
-        :func:`joblib.parallel_config` for threads or dask); the fits of
+        ``joblib.parallel_config`` for threads or dask); the fits of
         one configuration form one task (they share their class
         prototypes and barycenters).
     progress : bool, default=False

@@ -411,7 +411,7 @@ def run_classification(data=None, n_repeats=20, train_size=7,
         from a copy of the instance before the splits.
     n_jobs : int or None, default=None
         Number of joblib workers (processes by default; see
-        :func:`joblib.parallel_config` for threads or dask); each repeat
+        ``joblib.parallel_config`` for threads or dask); each repeat
         (all configurations on its split) is one task.
     progress : bool, default=False
         Show a tqdm progress bar on stderr.

@@ -241,7 +241,7 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         leaves the previous set. Other files in it are kept.
     n_jobs : int or None, default=None
         Number of joblib workers (processes by default; see
-        :func:`joblib.parallel_config` for threads or dask); each repeat
+        ``joblib.parallel_config`` for threads or dask); each repeat
         (all configurations on its split) is one task, and so is each
         configuration of the novelty experiment.
     progress : bool, default=True
