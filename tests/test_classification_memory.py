@@ -274,3 +274,19 @@ def test_shared_memory_made_here_lives_only_as_long_as_its_users():
     gc.collect()
     assert alive() is None  # the registry does not keep it
     assert pickle.loads(token)._entries == {}  # a new, empty one
+
+
+def test_cache_entries_leave_the_demonstrations_to_the_fit(data):
+    # a class's entry is keyed by its demonstrations: the entry does not
+    # keep them (a cache would hold every fit's data), the fit does
+    from skpih.classification._state import ClassState
+
+    X, y = data
+    memory = SharedMemory()
+    clf = DBAPrototypeClassifier(**FAST, memory=memory).fit(X[:8], y[:8])
+    states = [v for v in memory._entries.values() if isinstance(v, ClassState)]
+    assert len(states) == 2 and all(s.demos is None for s in states)
+    # partial_fit goes on from the fit's own demonstrations (a known class)
+    assert y[8] == y[9] == y[7]
+    clf.partial_fit(X[8:10], y[8:10])
+    _assert_same_fit(clf, DBAPrototypeClassifier(**FAST).fit(X[:10], y[:10]))

@@ -240,7 +240,7 @@ def class_parameters(estimator):
 #: Version of :class:`ClassState` in the cache keys of
 #: :func:`cached_fit_class`: entries an older skpih stored in a persistent
 #: ``memory`` are not read back.
-STATE_VERSION = 2
+STATE_VERSION = 3
 
 
 def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out,
@@ -265,14 +265,20 @@ def cached_fit_class(estimator, demos, layout, seed, memory, leave_one_out,
         Unhashed(memory=memory, n_jobs=estimator.n_jobs, progress=tick),
     )
     tick.catch_up(class_steps(len(demos), leave_one_out))
+    state.demos = demos
     return state
 
 
 def _fit_class_of(estimator_class, params, demos, layout, seed, leave_one_out,
                   version, context):
+    """:func:`fit_class` as the cache stores it: without the
+    demonstrations, which key the entry and which the caller has (so a
+    cache does not keep every fit's data alive)."""
     estimator = estimator_class(**params, n_jobs=context.n_jobs)
-    return fit_class(estimator, demos, layout, seed, context.memory,
-                     leave_one_out, context.progress)
+    state = fit_class(estimator, demos, layout, seed, context.memory,
+                      leave_one_out, context.progress)
+    state.demos = None
+    return state
 
 
 def fit_class(estimator, demos, layout, seed, memory, leave_one_out=(),
