@@ -27,10 +27,12 @@ class), the detection and false-alarm rates at the classifiers'
 first split of the classification experiment with the same seed); every
 held-out type gets a real fit without it (see :func:`run_novelty`).
 
-All fits of a run share one in-process cache of DBA barycenters (the
-classifiers' ``memory`` parameter): configurations that differ only in the
-similarity measure, the novelty experiment's fits and k-means clusters that
-recur across splits average each set of demonstrations once. The cache
+The fits of a run share a cache of DBA barycenters and class prototypes
+(the classifiers' ``memory`` parameter; one per worker process, kept across
+the tasks it runs): configurations that differ only in the similarity
+measure, the novelty experiment's fits and k-means clusters that recur
+across splits average each set of demonstrations once in a worker. The
+workers are processes (joblib's default backend; ``n_jobs``). The cache
 changes no result.
 
 The method itself lives in :mod:`skpih.classification`; this package only

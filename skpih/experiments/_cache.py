@@ -1,4 +1,5 @@
-"""The in-process barycenter cache shared by an experiment's fits (private)."""
+"""The barycenter cache shared by an experiment's fits, one per process
+(private)."""
 
 import copy
 import hashlib
@@ -75,7 +76,7 @@ def process_cache(token):
 
 
 class SharedMemory:
-    """In-process cache with the ``joblib.Memory`` interface (``cache``).
+    """A process's cache with the ``joblib.Memory`` interface (``cache``).
 
     The experiment's fits share their DBA barycenters through it (see the
     classifiers' ``memory`` parameter): configurations that differ only in
