@@ -19,8 +19,10 @@ from ._unit_quaternions import QUATERNION, ROWS_PER_BLOCK, quaternion_norms
 from .exceptions import AxisOrderWarning, LayoutWarning
 
 __all__ = [
+    "LAYOUT_CHANNELS",
     "POSITION",
     "QUATERNION",
+    "layout_by_count",
     "resolve_layout",
     "resolve_named_layout",
     "first_non_unit_quaternion",
@@ -34,6 +36,14 @@ __all__ = [
 
 #: Channels of the position in a pose or position trajectory.
 POSITION = slice(0, 3)
+#: The channel count of each fixed layout.
+LAYOUT_CHANNELS = {"pose": 7, "position": 3}
+
+
+def layout_by_count(n_channels):
+    """What ``layout="auto"`` reads ``n_channels`` as before looking at the
+    data: 7 a pose, 3 a position, any other count generic."""
+    return {7: "pose", 3: "position"}.get(int(n_channels), "generic")
 
 
 def resolve_layout(n_channels, layout="auto", trajectories=None, name="X"):
@@ -88,7 +98,7 @@ def resolve_named_layout(n_channels, layout, trajectories, name, single=False):
             f"layout must be one of {LAYOUTS}, got {layout!r}."
         )
     if layout == "auto":
-        resolved = {7: "pose", 3: "position"}.get(int(n_channels), "generic")
+        resolved = layout_by_count(n_channels)
         if resolved == "pose" and trajectories is not None:
             off = first_non_unit_quaternion(trajectories)
             if off is not None:
@@ -107,7 +117,7 @@ def resolve_named_layout(n_channels, layout, trajectories, name, single=False):
                 )
                 resolved = "generic"
         return resolved
-    expected = {"pose": 7, "position": 3}.get(layout)
+    expected = LAYOUT_CHANNELS.get(layout)
     if expected is not None and n_channels != expected:
         raise ValueError(
             f"layout={layout!r} needs {expected} channels, the data have "

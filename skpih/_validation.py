@@ -43,11 +43,13 @@ from scipy.sparse import issparse
 
 from ._arguments import check_n_jobs, check_window, validate_window  # noqa: F401
 from ._layouts import (  # noqa: F401  (re-exported)
+    LAYOUT_CHANNELS,
     POSITION,
     QUATERNION,
     resolve_named_layout,
     check_axis_order,
     first_non_unit_quaternion,
+    layout_by_count,
     resolve_layout,
     table_width,
 )
@@ -346,13 +348,14 @@ def _screened_set(arrays, n_channels, layout, quaternion_order, max_abs,
     ``"auto"``, of zero norm or too small or large to square directly.
     """
     if layout == "auto":
-        resolved = {7: "pose", 3: "position"}.get(int(n_channels), "generic")
+        resolved = layout_by_count(n_channels)
     else:
         resolved = layout
-        if {"pose": 7, "position": 3}.get(layout, n_channels) != n_channels:
+        if LAYOUT_CHANNELS.get(layout, n_channels) != n_channels:
             return None
     pose = resolved == "pose"
-    if len(arrays) > 1 and max(a.shape[0] for a in arrays) > ROWS_PER_BLOCK:
+    lengths = [a.shape[0] for a in arrays]
+    if len(arrays) > 1 and max(lengths) > ROWS_PER_BLOCK:
         return None  # long trajectories: one at a time, not a packed copy
     rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
     outcome, _ = _screen.screen(
@@ -369,7 +372,7 @@ def _screened_set(arrays, n_channels, layout, quaternion_order, max_abs,
     if quaternion_order == "xyzw":
         rows[:, QUATERNION] = rows[:, [6, 3, 4, 5]]
     offsets = np.zeros(len(arrays) + 1, dtype=np.int64)
-    np.cumsum([a.shape[0] for a in arrays], out=offsets[1:])
+    np.cumsum(lengths, out=offsets[1:])
     _screen.unit_continuous(rows, offsets, QUATERNION.start, UNIT_TOLERANCE)
     return [rows[start:stop] for start, stop in zip(offsets[:-1], offsets[1:])], \
         resolved
