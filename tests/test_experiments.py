@@ -581,3 +581,64 @@ def test_cache_keys_follow_content_not_identity():
     ]
     keys = {cache_key(*parts) for parts in others}
     assert key not in keys and len(keys) == len(others)
+
+
+def test_cache_keys_of_classes_dataclasses_and_reducible_objects(monkeypatch):
+    """Classes, frozen dataclasses and objects that pickle as a call of their
+    class are keyed by content without ``joblib.hash``, and still apart."""
+    from skpih._core.averaging import AveragingSpec
+    from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
+    from skpih.classification._state import Unhashed
+    from skpih.experiments import _cache
+    from skpih.experiments._cache import cache_key
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("joblib.hash called")
+
+    monkeypatch.setattr(_cache.joblib, "hash", refuse)
+    parts = (DBAPrototypeClassifier, AveragingSpec(), Unhashed(n_jobs=2))
+    assert cache_key(*parts) == cache_key(
+        DBAPrototypeClassifier, AveragingSpec(), Unhashed(n_jobs=None))
+    others = {cache_key(RBFWeightClassifier, AveragingSpec(), Unhashed()),
+              cache_key(DBAPrototypeClassifier, AveragingSpec(tol=1e-4),
+                        Unhashed()),
+              cache_key(DBAPrototypeClassifier, AveragingSpec(), None)}
+    assert cache_key(*parts) not in others and len(others) == 3
+
+
+def test_cache_key_digest_memo_changes_no_key():
+    """Digests reused from a memo give the keys computed without one."""
+    from skpih.experiments._cache import cache_key
+
+    rng = np.random.default_rng(3)
+    X = [rng.normal(size=(6, 3)) for _ in range(4)]
+    memo = {}
+    parts = ("m", "f", (X, {"a": 1, "b": [X[0], 2.0]}), {})
+    assert cache_key(*parts, memo=memo, record=True) == cache_key(*parts)
+    assert len(memo) == 4
+    assert cache_key("m", "g", (X[:2],), {}, memo=memo) == cache_key(
+        "m", "g", (X[:2],), {})
+
+
+def test_shared_memory_nested_calls_see_changes_between_outer_calls():
+    """Digests are reused inside one cached call only: an array changed
+    between two calls is keyed anew, in the outer and the nested call."""
+    from skpih.experiments._cache import SharedMemory
+
+    memory = SharedMemory()
+    calls = []
+
+    def inner(a):
+        calls.append("inner")
+        return float(a.sum())
+
+    def outer(a):
+        calls.append("outer")
+        return memory.cache(inner)(a) + memory.cache(inner)(a)
+
+    a = np.arange(4.0)
+    assert memory.cache(outer)(a) == 12.0
+    assert calls == ["outer", "inner"]
+    a[0] = 10.0
+    assert memory.cache(outer)(a) == 32.0
+    assert calls == ["outer", "inner", "outer", "inner"]

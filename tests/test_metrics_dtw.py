@@ -408,6 +408,28 @@ def test_n_jobs_equals_serial(metric):
             cdist_dtw(X, B, metric=metric, window=0.3, n_jobs=2), serial)
 
 
+@pytest.mark.parametrize("n_jobs", [None, 1])
+def test_one_block_runs_without_joblib_dispatch(monkeypatch, n_jobs):
+    """A single block of rows (one worker) is computed in the calling
+    thread, without a ``joblib.Parallel``; more blocks use one."""
+    from skpih._core import distances
+    from skpih.metrics import nearest_prototypes
+
+    X, Y = _parallel_data()
+    threaded = cdist_dtw(X, Y, window=0.3, n_jobs=2)
+    near = nearest_prototypes(X, Y, n_jobs=2)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("joblib.Parallel used for one block")
+
+    monkeypatch.setattr(distances, "Parallel", refuse)
+    assert np.array_equal(cdist_dtw(X, Y, window=0.3, n_jobs=n_jobs), threaded)
+    assert all(np.array_equal(a, b) for a, b in zip(
+        nearest_prototypes(X, Y, n_jobs=n_jobs), near))
+    with pytest.raises(AssertionError, match="one block"):
+        cdist_dtw(X, Y, window=0.3, n_jobs=2)
+
+
 def test_dask_backend_equals_serial():
     distributed = pytest.importorskip("dask.distributed")
     X, Y = _parallel_data()

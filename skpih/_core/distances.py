@@ -65,14 +65,24 @@ def row_blocks(work, n_blocks):
     return [(int(s), int(e)) for s, e in zip(bounds[:-1], bounds[1:])]
 
 
+def in_threads(calls, n_jobs):
+    """Results of ``calls`` (``joblib.delayed`` triples) on ``joblib``
+    threads (the kernels release the GIL); a single call runs here,
+    without the dispatch of a ``joblib.Parallel``."""
+    if len(calls) == 1:
+        func, args, kwargs = calls[0]
+        return [func(*args, **kwargs)]
+    return Parallel(n_jobs=n_jobs, prefer="threads")(calls)
+
+
 def rows_in_parallel(block, work, n_columns, n_jobs):
     """A matrix computed by ``block(start, stop)`` (its rows ``start:stop``)
     over contiguous blocks of rows of about equal ``work`` (one per row),
-    on ``joblib`` threads (the kernels release the GIL)."""
+    on ``joblib`` threads (:func:`in_threads`)."""
     n_eff = effective_n_jobs(n_jobs)
     blocks = row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
-    parts = Parallel(n_jobs=n_jobs, prefer="threads")(
-        delayed(block)(start, stop) for start, stop in blocks)
+    parts = in_threads([delayed(block)(start, stop) for start, stop in blocks],
+                       n_jobs)
     return np.concatenate(parts) if parts else np.zeros((0, n_columns))
 
 
@@ -197,11 +207,11 @@ def nearest(queries, protos, metric, window, prune, n_jobs, weight):
             upper = lower = no_envelope
         n_blocks = min(len(members), 1 if n_eff == 1 else 4 * n_eff)
         blocks = np.array_split(members, n_blocks)
-        results = Parallel(n_jobs=n_jobs, prefer="threads")(
+        results = in_threads([
             delayed(_search_block)([queries[i] for i in block], pflat, poff,
                                    radii, upper, lower, prune, kind, weight,
                                    n_lb)
-            for block in blocks)
+            for block in blocks], n_jobs)
         for block, (idx, cost, runs) in zip(blocks, results):
             indices[block] = idx
             costs[block] = cost

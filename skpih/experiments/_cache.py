@@ -2,8 +2,10 @@
 (private)."""
 
 import copy
+import dataclasses
 import hashlib
 import threading
+import types
 import uuid
 import weakref
 
@@ -14,36 +16,95 @@ import numpy as np
 _PLAIN = (str, bytes, int, float, bool, type(None), np.generic)
 
 
-def _update(digest, obj):
-    """Feed ``obj`` to ``digest``: arrays by dtype, shape and bytes, lists,
-    tuples and dicts item by item, plain values by type and repr, anything
-    else by its ``joblib.hash``. Equal keys for equal content, as
-    ``joblib.hash`` gives, without pickling the arrays in Python."""
+def _plain(obj):
+    """The key bytes of a plain value: its type and repr."""
+    return f"{type(obj).__name__}:{obj!r};".encode()
+
+
+def _reduced(obj):
+    """``(class, arguments)`` of an object whose class defines its own
+    ``__reduce__`` as a call of the class (a pickle of those two, such as
+    the classifiers' ``Unhashed`` context); else None."""
+    cls = type(obj)
+    if cls.__reduce__ is object.__reduce__:
+        return None
+    reduced = obj.__reduce__()
+    if (isinstance(reduced, tuple) and len(reduced) == 2
+            and reduced[0] is cls and isinstance(reduced[1], tuple)):
+        return reduced
+    return None
+
+
+def _array_digest(obj, memo, record):
+    """sha1 digest of an array's bytes; from ``memo`` (id to ``(array,
+    digest)``) where it holds this very array, stored there with
+    ``record``."""
+    if memo is not None:
+        hit = memo.get(id(obj))
+        if hit is not None and hit[0] is obj:
+            return hit[1]
+    value = hashlib.sha1(np.ascontiguousarray(obj).data).digest()
+    if record:
+        memo[id(obj)] = (obj, value)
+    return value
+
+
+def _update(digest, obj, memo=None, record=False):
+    """Feed ``obj`` to ``digest``: arrays by dtype, shape and bytes' sha1 (see
+    :func:`_array_digest` for ``memo`` and ``record``), lists,
+    tuples and dicts item by item, plain values by type and repr, classes
+    and functions by their qualified name, frozen dataclasses by class and
+    fields, objects that pickle as a call of their class by class and
+    arguments, anything else by its ``joblib.hash``. Equal keys for equal
+    content, as ``joblib.hash`` gives, without pickling in Python."""
     if isinstance(obj, np.ndarray) and obj.dtype.kind in "biufc":
         digest.update(f"A{obj.dtype.str}{obj.shape}".encode())
-        digest.update(np.ascontiguousarray(obj).data)
+        digest.update(_array_digest(obj, memo, record))
     elif isinstance(obj, (list, tuple)):
         digest.update(f"{type(obj).__name__}{len(obj)}(".encode())
         for item in obj:
-            _update(digest, item)
+            if isinstance(item, _PLAIN):
+                digest.update(_plain(item))
+            else:
+                _update(digest, item, memo, record)
         digest.update(b")")
     elif isinstance(obj, dict) and all(isinstance(k, str) for k in obj):
         digest.update(f"D{len(obj)}(".encode())
         for key in sorted(obj):
-            _update(digest, key)
-            _update(digest, obj[key])
+            value = obj[key]
+            if isinstance(value, _PLAIN):
+                digest.update(_plain(key) + _plain(value))
+            else:
+                digest.update(_plain(key))
+                _update(digest, value, memo, record)
         digest.update(b")")
     elif isinstance(obj, _PLAIN):
-        digest.update(f"{type(obj).__name__}:{obj!r};".encode())
+        digest.update(_plain(obj))
+    elif isinstance(obj, (type, types.FunctionType)):
+        # by reference, as pickle (and so joblib.hash) has them
+        digest.update(f"T{obj.__module__}:{obj.__qualname__};".encode())
+    elif (dataclasses.is_dataclass(obj)
+          and type(obj).__dataclass_params__.frozen):
+        _update(digest, ("dataclass", type(obj), [
+            (field.name, getattr(obj, field.name))
+            for field in dataclasses.fields(obj)]), memo, record)
+    elif (reduced := _reduced(obj)) is not None:
+        _update(digest, ("reduced",) + reduced, memo, record)
     else:
         digest.update(f"O{joblib.hash(obj, hash_name='sha1')};".encode())
 
 
-def cache_key(*parts):
+def cache_key(*parts, memo=None, record=False):
     """sha1 hex digest of ``parts`` (see :func:`_update`)."""
     digest = hashlib.sha1()
-    _update(digest, parts)
+    _update(digest, parts, memo, record)
     return digest.hexdigest()
+
+
+#: Per thread, while a cached call computes its entry: the digests of the
+#: arrays among its arguments (:func:`_array_digest`), so that the cached
+#: calls it makes with them hash each of them once.
+_CALL = threading.local()
 
 
 #: The caches made in this process, by name (weakly: a cache lives as long
@@ -85,7 +146,9 @@ class SharedMemory:
     barycenter once. Entries are keyed by a sha1 of the function and its
     arguments (:func:`cache_key`); a thread asking for an entry that another
     thread is computing waits for it instead of computing it again. Every call
-    returns a copy, as ``joblib.Memory`` returns a fresh load.
+    returns a copy, as ``joblib.Memory`` returns a fresh load. A cached
+    function must not change the arrays it is given while it runs: the
+    cached calls it makes with them reuse the digests of its own key.
 
     Like a ``joblib.Memory`` it is a handle: copies of an estimator holding
     it (``copy.deepcopy``) share it. Sent to another process (a process or
@@ -118,12 +181,22 @@ class SharedMemory:
             # the arrays' bytes straight into sha1 (twice md5's throughput;
             # the keys never leave the process): joblib.hash pickles them
             # in Python first, which cost more than the hashing
-            key = cache_key(func.__module__, func.__qualname__, args, kwargs)
+            memo = getattr(_CALL, "memo", None)
+            outermost = memo is None
+            if outermost:
+                memo = {}
+            key = cache_key(func.__module__, func.__qualname__, args, kwargs,
+                            memo=memo, record=outermost)
             with self._guard:
                 lock = self._locks.setdefault(key, threading.Lock())
             with lock:
                 if key not in self._entries:
-                    self._entries[key] = func(*args, **kwargs)
+                    _CALL.memo = memo
+                    try:
+                        self._entries[key] = func(*args, **kwargs)
+                    finally:
+                        if outermost:
+                            _CALL.memo = None
                 return copy.deepcopy(self._entries[key])
 
         return cached
