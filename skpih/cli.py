@@ -258,6 +258,16 @@ def _close_progress_bars():
 
 def _reproduce(args):
     """Check every argument, then run the experiment; the exit status."""
+    from .experiments._workers import fork_server_workers
+
+    # the workers fork from a server that imports skpih while the arguments
+    # are checked and the data load (--jobs as _bounded_jobs clips it,
+    # without its notice)
+    with fork_server_workers(min(args.jobs, _available_cpus())):
+        return _checked_reproduce(args)
+
+
+def _checked_reproduce(args):
     import matplotlib
 
     matplotlib.use("Agg")  # files only, never a window

@@ -8,10 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from joblib import Parallel, delayed
 from sklearn.base import clone
 from sklearn.utils import check_random_state
-from threadpoolctl import threadpool_limits
 
 from .._validation import check_trajectories
 from ._cache import SharedMemory
@@ -22,6 +20,7 @@ from ._configurations import (
     check_results,
     describe,
 )
+from ._workers import run
 
 
 def check_int(value, name, minimum):
@@ -294,38 +293,6 @@ def prototypes_frame(rows, outcomes):
     ]
     return pd.DataFrame(records, columns=["configuration", "repeat",
                                           "error_type", "n_prototypes"])
-
-
-def _run_task(task):
-    """Run the calls of one task in order, BLAS on one thread."""
-    with threadpool_limits(limits=1, user_api="blas"):
-        return [func(*args) for func, args in task]
-
-
-def run(tasks, n_jobs, bar):
-    """Run tasks (lists of calls) with joblib; return all results in order.
-
-    The tqdm ``bar`` (or None) advances by a task's calls when it finishes.
-    """
-    # Processes (joblib's default backend, loky), one task at a time: the
-    # kernels release the GIL, but the fits' Python and numpy work between
-    # kernel calls does not, and two threads ran `skpih reproduce` only
-    # 1.1-1.25x faster than one on 2 cores, two worker processes 1.3-1.5x
-    # (their start included). A task's fits share their cache (SharedMemory:
-    # one per worker process, kept across the tasks it runs), so tasks are
-    # cut along what their fits share. (This process running tasks too, one
-    # worker fewer, was slower: joblib's dispatch and result threads then
-    # compete with it for the GIL.) BLAS gets one thread per task
-    # (_run_task): its problems here are tiny (RBF least squares), and its
-    # own thread pool only competes with the workers.
-    # joblib.parallel_config chooses another backend (threads, dask).
-    parallel = Parallel(n_jobs=n_jobs, return_as="generator", batch_size=1)
-    results = []
-    for task_results in parallel(delayed(_run_task)(task) for task in tasks):
-        results += task_results
-        if bar is not None:
-            bar.update(len(task_results))
-    return results
 
 
 def progress_bar(total, progress):

@@ -1,0 +1,116 @@
+"""The experiments' worker processes: joblib's backends, and the fork server
+of the ``skpih`` command (``skpih.experiments._workers``)."""
+
+import os
+import signal
+import sys
+
+import joblib
+import pytest
+
+from skpih.experiments._workers import fork_server_workers, run, uses_fork_server
+
+needs_fork_server = pytest.mark.skipif(
+    sys.platform == "win32", reason="no fork server on Windows")
+
+
+def _where(value):
+    """What a task saw: its value, process, parent and interrupt handler."""
+    return (value, os.getpid(), os.getppid(),
+            signal.getsignal(signal.SIGINT) == signal.SIG_IGN,
+            "skpih.experiments" in sys.modules)
+
+
+def _fails(value):
+    raise ValueError(f"task {value} failed")
+
+
+def _tasks(n):
+    return [[(_where, (2 * i,)), (_where, (2 * i + 1,))] for i in range(n)]
+
+
+class _Bar:
+    def __init__(self):
+        self.n = 0
+
+    def update(self, n):
+        self.n += n
+
+
+@needs_fork_server
+def test_fork_server_workers_run_tasks_in_order_in_forked_processes():
+    bar = _Bar()
+    with fork_server_workers(2):
+        assert uses_fork_server(2)
+        results = run(_tasks(5), 2, bar)
+    assert [r[0] for r in results] == list(range(10))
+    assert bar.n == 10
+    pids = {r[1] for r in results}
+    parents = {r[2] for r in results}
+    # forked by the fork server, not by this process; at most two workers,
+    # each running its tasks' calls in order
+    assert os.getpid() not in pids and len(pids) <= 2
+    assert parents.isdisjoint({os.getpid()}) and len(parents) == 1
+    assert all(r[3] for r in results)  # interrupts are for the parent
+    assert all(r[4] for r in results)  # the server had imported skpih
+
+
+def test_outside_the_command_tasks_use_joblibs_backend():
+    assert not uses_fork_server(2)
+    with joblib.parallel_config(backend="threading"):
+        with fork_server_workers(2):
+            assert not uses_fork_server(2)  # the configured backend wins
+            results = run(_tasks(2), 2, None)
+    assert {r[1] for r in results} == {os.getpid()}  # threads
+    with fork_server_workers(1):
+        assert not uses_fork_server(1)  # one worker: no process
+        assert not uses_fork_server(None)
+    assert not uses_fork_server(2)  # the block's choice ends with it
+    assert run([], 2, None) == []
+
+
+@needs_fork_server
+def test_a_failing_task_raises_its_error_from_a_forked_worker():
+    tasks = _tasks(3) + [[(_fails, (7,))]] + _tasks(3)
+    with fork_server_workers(2):
+        with pytest.raises(ValueError, match="task 7 failed"):
+            run(tasks, 2, None)
+        # the pool is gone, the server is not: a next run works
+        assert [r[0] for r in run(_tasks(1), 2, None)] == [0, 1]
+
+
+def test_the_command_runs_the_experiment_with_the_fork_server(monkeypatch,
+                                                              tmp_path):
+    import skpih.experiments
+    from skpih.cli import main
+
+    seen = {}
+
+    def record(**kwargs):
+        seen["fork server"] = uses_fork_server(kwargs["n_jobs"])
+        raise KeyboardInterrupt  # stop before any computation
+
+    monkeypatch.setattr(skpih.experiments, "reproduce", record)
+    assert main(["reproduce", "--jobs", "2", "--out",
+                 str(tmp_path / "out")]) == 130
+    from skpih.cli import _available_cpus
+
+    expected = sys.platform != "win32" and _available_cpus() > 1
+    assert seen == {"fork server": expected}
+    assert not uses_fork_server(2)
+
+
+def test_an_interrupt_while_the_pool_starts_is_raised_after_it():
+    from skpih.experiments._workers import _interrupts_deferred
+
+    handler = signal.getsignal(signal.SIGINT)
+    steps = []
+    with pytest.raises(KeyboardInterrupt):
+        with _interrupts_deferred():
+            signal.raise_signal(signal.SIGINT)
+            steps.append("went on")  # not interrupted inside
+    assert steps == ["went on"]
+    assert signal.getsignal(signal.SIGINT) is handler
+    with _interrupts_deferred():  # nothing received: nothing raised
+        steps.append("quiet")
+    assert steps == ["went on", "quiet"]
