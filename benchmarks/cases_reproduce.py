@@ -27,8 +27,20 @@ _PINNED = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
 
 
 def _child_cpu():
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
+    """CPU seconds spent so far: machine-wide where Linux tells
+    (``/proc/stat``), since ``skpih reproduce``'s workers are forked by its
+    fork server, not by the command, and so are not among the children whose
+    time ``getrusage`` adds up; else this process's waited-for children. On
+    an idle machine the difference over a run is the run's CPU time."""
+    try:
+        with open("/proc/stat") as handle:
+            fields = handle.readline().split()
+    except OSError:  # pragma: no cover - not Linux
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return usage.ru_utime + usage.ru_stime
+    # user, nice, system, idle, iowait, irq, softirq: all but idle and iowait
+    ticks = sum(int(fields[i]) for i in (1, 2, 3, 6, 7))
+    return ticks / os.sysconf("SC_CLK_TCK")
 
 
 def _run(command, out, cache_dir):

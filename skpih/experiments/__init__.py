@@ -32,8 +32,9 @@ The fits of a run share a cache of DBA barycenters and class prototypes
 the tasks it runs): configurations that differ only in the similarity
 measure, the novelty experiment's fits and k-means clusters that recur
 across splits average each set of demonstrations once in a worker. The
-workers are processes (joblib's default backend; ``n_jobs``). The cache
-changes no result.
+workers are processes (joblib's default backend; ``n_jobs``); the ``skpih
+reproduce`` command forks them from a fork server that has imported skpih
+once, so they start at once. The cache changes no result.
 
 The method itself lives in :mod:`skpih.classification`; this package only
 runs it, through the estimators' public API.
