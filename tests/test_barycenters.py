@@ -10,10 +10,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from packaging.version import Version
 from scipy.spatial.transform import Rotation
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
+    import tslearn
     from tslearn.barycenters import dtw_barycenter_averaging
     from tslearn.metrics import GLOBAL_CONSTRAINT_CODE
     from tslearn.metrics import dtw as tslearn_dtw
@@ -42,6 +44,18 @@ def _tslearn_cost(barycenter, X, radius=None):
 # ---------------------------------------------------------------------------
 
 
+def _tslearn_dba_band(radius):
+    """``metric_params`` of tslearn's DBA for a Sakoe-Chiba radius (None:
+    no band). Before 0.11 its DBA passed them to its numba kernel as they
+    were (the constraint's code); 0.11 converts the name itself."""
+    if radius is None:
+        return None
+    new = Version(tslearn.__version__) >= Version("0.11")
+    return {"global_constraint": "sakoe_chiba" if new
+            else GLOBAL_CONSTRAINT_CODE["sakoe_chiba"],
+            "sakoe_chiba_radius": radius}
+
+
 @pytest.mark.parametrize("radius", [None, 4])
 @pytest.mark.parametrize("d", [1, 3])
 def test_dba_core_matches_tslearn(radius, d):
@@ -50,11 +64,7 @@ def test_dba_core_matches_tslearn(radius, d):
     # of the alignment sweep
     X = [walk(rng, n, d) for n in (30, 41, 36, 45, 12, 60)]
     init = walk(rng, 38, d)
-    metric_params = None if radius is None else {
-        # tslearn's DBA passes metric_params to its numba kernel: codes, not names
-        "global_constraint": GLOBAL_CONSTRAINT_CODE["sakoe_chiba"],
-        "sakoe_chiba_radius": radius,
-    }
+    metric_params = _tslearn_dba_band(radius)
     expected = dtw_barycenter_averaging(
         to_time_series_dataset(X), init_barycenter=init, max_iter=6, tol=0.0,
         metric_params=metric_params,
@@ -621,9 +631,7 @@ def test_dba_without_resampling_from_the_medoid_is_tslearns_dba(seed, d, radius,
     rng = np.random.default_rng(seed)
     X = [walk(rng, int(n), d) for n in rng.integers(15, 40, size=5)]
     medoid = _tslearn_medoid(X, radius)
-    params = {} if radius is None else {
-        "global_constraint": GLOBAL_CONSTRAINT_CODE["sakoe_chiba"],
-        "sakoe_chiba_radius": radius}
+    params = _tslearn_dba_band(radius) or {}
     expected = dtw_barycenter_averaging(
         to_time_series_dataset(X), init_barycenter=X[medoid], max_iter=max_iter,
         tol=0.0, metric_params=params)
