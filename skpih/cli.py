@@ -152,14 +152,16 @@ def _available_cpus():
         return os.cpu_count() or 1
 
 
-def _bounded_jobs(jobs):
-    """``--jobs``, clipped to the CPUs available (more workers only compete)."""
+def _bounded_jobs(jobs, notice=True):
+    """``--jobs``, clipped to the CPUs available (more workers only compete);
+    ``notice``: say so on stderr when it clips."""
     cpus = _available_cpus()
-    if jobs > cpus:
+    if jobs <= cpus:
+        return jobs
+    if notice:
         print(f"skpih reproduce: --jobs {jobs} is more than the {cpus} CPUs "
               f"available; using {cpus}.", file=sys.stderr)
-        return cpus
-    return jobs
+    return cpus
 
 
 def _available_memory():
@@ -261,9 +263,9 @@ def _reproduce(args):
     from .experiments._workers import fork_server_workers
 
     # the workers fork from a server that imports skpih while the arguments
-    # are checked and the data load (--jobs as _bounded_jobs clips it,
-    # without its notice)
-    with fork_server_workers(min(args.jobs, _available_cpus())):
+    # are checked and the data load (the notice of a clipped --jobs comes
+    # with those checks)
+    with fork_server_workers(_bounded_jobs(args.jobs, notice=False)):
         return _checked_reproduce(args)
 
 

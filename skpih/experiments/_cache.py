@@ -191,7 +191,8 @@ class SharedMemory:
                 lock = self._locks.setdefault(key, threading.Lock())
             with lock:
                 if key not in self._entries:
-                    _CALL.memo = memo
+                    if outermost:
+                        _CALL.memo = memo
                     try:
                         self._entries[key] = func(*args, **kwargs)
                     finally:

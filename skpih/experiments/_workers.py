@@ -137,23 +137,22 @@ def run(tasks, n_jobs, bar):
     results = []
     if not tasks:
         return results
-    if uses_fork_server(n_jobs):
-        n_workers = min(effective_n_jobs(n_jobs), len(tasks))
-        # leaving the block terminates the workers: after the last result
-        # they are idle (nothing to wait for while they tear down), and on
-        # an error or an interrupt they stop at once
-        with contextlib.ExitStack() as stack:
+    # leaving the block terminates the fork server's workers: after the last
+    # result they are idle (nothing to wait for while they tear down), and
+    # on an error or an interrupt they stop at once
+    with contextlib.ExitStack() as stack:
+        if uses_fork_server(n_jobs):
             with _interrupts_deferred():
                 pool = stack.enter_context(fork_server().Pool(
-                    n_workers, initializer=_ignore_interrupts))
-            for task_results in pool.imap(_run_task, tasks):
-                results += task_results
-                if bar is not None:
-                    bar.update(len(task_results))
-        return results
-    parallel = Parallel(n_jobs=n_jobs, return_as="generator", batch_size=1)
-    for task_results in parallel(delayed(_run_task)(task) for task in tasks):
-        results += task_results
-        if bar is not None:
-            bar.update(len(task_results))
+                    min(effective_n_jobs(n_jobs), len(tasks)),
+                    initializer=_ignore_interrupts))
+            outputs = pool.imap(_run_task, tasks)
+        else:
+            outputs = Parallel(n_jobs=n_jobs, return_as="generator",
+                               batch_size=1)(
+                delayed(_run_task)(task) for task in tasks)
+        for task_results in outputs:
+            results += task_results
+            if bar is not None:
+                bar.update(len(task_results))
     return results
