@@ -8,17 +8,29 @@ import sys
 import joblib
 import pytest
 
+from skpih._kernels import warmup
+from skpih.experiments import _workers
 from skpih.experiments._workers import fork_server_workers, run, uses_fork_server
 
 needs_fork_server = pytest.mark.skipif(
     sys.platform == "win32", reason="no fork server on Windows")
 
 
+def _compiled(name):
+    """Whether the entry point ``name`` of the warm-up has machine code for
+    its argument types in this process."""
+    module, kernel = name.split(".")
+    dispatcher = getattr(sys.modules[f"skpih._kernels.{module}"], kernel)
+    return warmup.ENTRY_POINTS[name] in dispatcher.overloads
+
+
 def _where(value):
-    """What a task saw: its value, process, parent and interrupt handler."""
+    """What a task saw: its value, process, parent, interrupt handler, and
+    whether skpih and the server's share of the kernels were there."""
     return (value, os.getpid(), os.getppid(),
             signal.getsignal(signal.SIGINT) == signal.SIG_IGN,
-            "skpih.experiments" in sys.modules)
+            "skpih.experiments" in sys.modules,
+            all(map(_compiled, warmup.SHARES[0])))
 
 
 def _fails(value):
@@ -38,7 +50,10 @@ class _Bar:
 
 
 @needs_fork_server
-def test_fork_server_workers_run_tasks_in_order_in_forked_processes():
+def test_fork_server_workers_run_tasks_in_order_in_forked_processes(
+        monkeypatch):
+    compiled = []
+    monkeypatch.setattr(_workers, "compile_entry_points", compiled.append)
     bar = _Bar()
     with fork_server_workers(2):
         assert uses_fork_server(2)
@@ -53,9 +68,15 @@ def test_fork_server_workers_run_tasks_in_order_in_forked_processes():
     assert parents.isdisjoint({os.getpid()}) and len(parents) == 1
     assert all(r[3] for r in results)  # interrupts are for the parent
     assert all(r[4] for r in results)  # the server had imported skpih
+    # and compiled its share of the kernels before it forked the workers,
+    # while this process compiled the other share for them
+    assert all(r[5] for r in results)
+    assert compiled == [warmup.SHARES[1]]
 
 
-def test_outside_the_command_tasks_use_joblibs_backend():
+def test_outside_the_command_tasks_use_joblibs_backend(monkeypatch):
+    compiled = []
+    monkeypatch.setattr(_workers, "compile_entry_points", compiled.append)
     assert not uses_fork_server(2)
     with joblib.parallel_config(backend="threading"):
         with fork_server_workers(2):
@@ -67,6 +88,7 @@ def test_outside_the_command_tasks_use_joblibs_backend():
         assert not uses_fork_server(None)
     assert not uses_fork_server(2)  # the block's choice ends with it
     assert run([], 2, None) == []
+    assert compiled == []  # the workers compile what they call
 
 
 @needs_fork_server

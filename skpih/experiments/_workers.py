@@ -7,7 +7,12 @@ its workers from a fork server instead (:func:`fork_server_workers`):
 multiprocessing's ``"forkserver"`` start method, the server having imported
 skpih once (:data:`PRELOAD`), so that a worker starts in milliseconds instead
 of importing scikit-learn, scipy and skpih itself (about 1.5 s of CPU each),
-and the server imports them while the command loads the data. It is the
+and the server imports them while the command loads the data. The server
+also compiles (or loads from numba's cache) its share of the kernels before
+it forks, and the command's process the other share meanwhile
+(:data:`skpih._kernels.warmup.SHARES`): on the first run after installation
+the kernels are compiled once, in two processes at a time, instead of by
+every worker. It is the
 command's choice, not the library's, because a forked worker imports the
 main module of the program, as multiprocessing's ``"spawn"`` and
 ``"forkserver"`` do: a script calling the experiments would need the
@@ -26,9 +31,12 @@ from joblib import Parallel, delayed, effective_n_jobs
 from joblib.parallel import LokyBackend, get_active_backend
 from threadpoolctl import threadpool_limits
 
-#: What the fork server imports before it forks a worker: the experiments,
-#: and with them skpih, scikit-learn and the modules of the kernels.
-PRELOAD = ["skpih.experiments"]
+from .._kernels.warmup import SHARES, compile_entry_points
+
+#: What the fork server imports before it forks a worker: the experiments
+#: (and with them skpih, scikit-learn and the modules of the kernels) and
+#: its share of the kernels' machine code (:mod:`._preload`).
+PRELOAD = ["skpih.experiments._preload"]
 
 #: Whether :func:`run` uses the fork server (:func:`fork_server_workers`).
 _FORK_SERVER = contextvars.ContextVar("skpih_fork_server_workers",
@@ -142,6 +150,10 @@ def run(tasks, n_jobs, bar):
     # on an error or an interrupt they stop at once
     with contextlib.ExitStack() as stack:
         if uses_fork_server(n_jobs):
+            # the server has compiled its share of the kernels before it
+            # forks (PRELOAD); the other share is compiled here meanwhile,
+            # into numba's cache, where the workers find it
+            compile_entry_points(SHARES[1])
             with _interrupts_deferred():
                 pool = stack.enter_context(fork_server().Pool(
                     min(effective_n_jobs(n_jobs), len(tasks)),
