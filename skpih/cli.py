@@ -217,18 +217,18 @@ def _check_train_size(train_size, y, where):
 
 
 def _load_data(args):
-    """``(data, description, labels, n_trajectories, where, preset)``: what
-    reproduce gets, and what the arguments are checked against."""
+    """``(data, description, where)``: what reproduce gets (the data loaded
+    once, here), and how errors name them."""
     if args.data is None:
         from .datasets import load_peg_in_hole
+        from .experiments._protocol import embedded_description
 
         preset = args.preset or "paper"
         print(f"Data: the embedded default data set is SIMULATED "
               f"(skpih.datasets.load_peg_in_hole(preset={preset!r})), not the "
               "paper's recorded database.", file=sys.stderr)
-        default = load_peg_in_hole(preset=preset)
-        return (None, None, default.target, len(default.data),
-                "the default data", preset)
+        return (load_peg_in_hole(preset=preset), embedded_description(preset),
+                "the default data")
     from .datasets import load_trajectory_directory
 
     try:
@@ -236,8 +236,7 @@ def _load_data(args):
     except (OSError, ValueError, TypeError) as exc:
         raise _UserError(f"--data {args.data}: {exc}") from None
     description = f"recorded trajectories from the directory {args.data}"
-    return (data, description, data.target, len(data.data),
-            f"--data {args.data}", None)
+    return data, description, f"--data {args.data}"
 
 
 def _close_progress_bars():
@@ -286,15 +285,15 @@ def _checked_reproduce(args):
     except (OSError, ValueError) as exc:
         raise _UserError(exc) from None
     jobs = _bounded_jobs(args.jobs)
-    data, description, labels, n_trajectories, where, preset = _load_data(args)
-    _check_train_size(args.train_size, labels, where)
-    _check_repeats(args.repeats, n_trajectories, len(default_configurations()))
+    data, description, where = _load_data(args)
+    _check_train_size(args.train_size, data.target, where)
+    _check_repeats(args.repeats, len(data.data), len(default_configurations()))
     try:
         results = reproduce(data=data, n_repeats=args.repeats,
                             train_size=args.train_size,
                             random_state=args.seed, out=args.out,
                             n_jobs=jobs, progress=True,
-                            description=description, preset=preset)
+                            description=description)
     except ValueError as exc:
         # The data were read but do not fit the protocol.
         raise _UserError(f"{where}: {exc}") from None

@@ -130,7 +130,9 @@ def test_preset_selects_the_embedded_data(monkeypatch, tmp_path, capsys, argv, p
     monkeypatch.setattr(skpih.experiments, "reproduce", fake_reproduce)
     with pytest.raises(SystemExit):
         main(["reproduce", "--out", str(tmp_path / "out"), *argv])
-    assert seen["preset"] == preset and seen["data"] is None
+    # the data are loaded once, by the command, from the preset asked for
+    assert seen["data"].preset.name == preset and "preset" not in seen
+    assert f"preset={preset!r}" in seen["description"]
     assert f"preset={preset!r}" in capsys.readouterr().err
 
 

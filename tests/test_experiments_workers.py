@@ -9,7 +9,6 @@ import joblib
 import pytest
 
 from skpih._kernels import warmup
-from skpih.experiments import _workers
 from skpih.experiments._workers import fork_server_workers, run, uses_fork_server
 
 needs_fork_server = pytest.mark.skipif(
@@ -29,7 +28,7 @@ def _where(value):
     whether skpih and the server's share of the kernels were there."""
     return (value, os.getpid(), os.getppid(),
             signal.getsignal(signal.SIGINT) == signal.SIG_IGN,
-            "skpih.experiments" in sys.modules,
+            "skpih.experiments._report" in sys.modules,
             all(map(_compiled, warmup.SHARES[0])))
 
 
@@ -53,7 +52,7 @@ class _Bar:
 def test_fork_server_workers_run_tasks_in_order_in_forked_processes(
         monkeypatch):
     compiled = []
-    monkeypatch.setattr(_workers, "compile_entry_points", compiled.append)
+    monkeypatch.setattr(warmup, "compile_entry_points", compiled.append)
     bar = _Bar()
     with fork_server_workers(2):
         assert uses_fork_server(2)
@@ -76,7 +75,7 @@ def test_fork_server_workers_run_tasks_in_order_in_forked_processes(
 
 def test_outside_the_command_tasks_use_joblibs_backend(monkeypatch):
     compiled = []
-    monkeypatch.setattr(_workers, "compile_entry_points", compiled.append)
+    monkeypatch.setattr(warmup, "compile_entry_points", compiled.append)
     assert not uses_fork_server(2)
     with joblib.parallel_config(backend="threading"):
         with fork_server_workers(2):

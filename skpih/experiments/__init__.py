@@ -40,10 +40,24 @@ The method itself lives in :mod:`skpih.classification`; this package only
 runs it, through the estimators' public API.
 """
 
-from ._configurations import PAPER_ACCURACY, default_configurations
-from ._novelty import ALPHAS, NOVELTY_SCORES, run_novelty, summarize_novelty
-from ._protocol import run_classification, stratified_splits, summarize_classification
-from ._report import OUTPUT_FILES, format_markdown, reproduce
+from .._lazy import lazy_attributes
+
+# imported on first use: the skpih command imports the worker module before
+# scikit-learn, to start its fork server first
+_NAMES = {
+    "PAPER_ACCURACY": "_configurations",
+    "default_configurations": "_configurations",
+    "ALPHAS": "_novelty",
+    "NOVELTY_SCORES": "_novelty",
+    "run_novelty": "_novelty",
+    "summarize_novelty": "_novelty",
+    "run_classification": "_protocol",
+    "stratified_splits": "_protocol",
+    "summarize_classification": "_protocol",
+    "OUTPUT_FILES": "_report",
+    "format_markdown": "_report",
+    "reproduce": "_report",
+}
 
 __all__ = [
     "PAPER_ACCURACY",
@@ -59,3 +73,5 @@ __all__ = [
     "format_markdown",
     "OUTPUT_FILES",
 ]
+
+__getattr__, __dir__ = lazy_attributes(__name__, _NAMES)

@@ -1,13 +1,13 @@
 """What the fork server of ``skpih reproduce`` imports before it forks a
 worker (private; :data:`._workers.PRELOAD`).
 
-The experiments (and with them skpih, scikit-learn, scipy), then the machine
-code of the server's share of the kernels (:data:`skpih._kernels.warmup.SHARES`),
-compiled or loaded from numba's cache: every worker forked afterwards has it
-in memory, and loads the share of the command's process from the cache,
-where that process has put it meanwhile (``_workers.run``). On the first
-run after installation this compiles the kernels once, in two processes,
-instead of in every worker.
+The experiments' modules (and with them skpih's estimators, scikit-learn,
+scipy, pandas), then the machine code of the server's share of the kernels
+(:data:`skpih._kernels.warmup.SHARES`), compiled or loaded from numba's
+cache: every worker forked afterwards has it in memory, and loads the share
+of the command's process from the cache, where that process has put it
+meanwhile (``_workers.run``). On the first run after installation this
+compiles the kernels once, in two processes, instead of in every worker.
 """
 
 import signal
@@ -17,9 +17,8 @@ import signal
 # start, so that an interrupt during the compilation prints no traceback.
 signal.signal(signal.SIGINT, signal.SIG_IGN)
 
-import skpih.experiments  # noqa: E402, F401
-
 from .._kernels.warmup import SHARES, compile_entry_points  # noqa: E402
+from . import _report  # noqa: E402, F401 - and the modules of the tasks
 
 try:
     compile_entry_points(SHARES[0])

@@ -31,11 +31,9 @@ from joblib import Parallel, delayed, effective_n_jobs
 from joblib.parallel import LokyBackend, get_active_backend
 from threadpoolctl import threadpool_limits
 
-from .._kernels.warmup import SHARES, compile_entry_points
-
-#: What the fork server imports before it forks a worker: the experiments
-#: (and with them skpih, scikit-learn and the modules of the kernels) and
-#: its share of the kernels' machine code (:mod:`._preload`).
+#: What the fork server imports before it forks a worker: the experiments'
+#: modules (and with them skpih, scikit-learn and the modules of the
+#: kernels) and its share of the kernels' machine code (:mod:`._preload`).
 PRELOAD = ["skpih.experiments._preload"]
 
 #: Whether :func:`run` uses the fork server (:func:`fork_server_workers`).
@@ -153,7 +151,9 @@ def run(tasks, n_jobs, bar):
             # the server has compiled its share of the kernels before it
             # forks (PRELOAD); the other share is compiled here meanwhile,
             # into numba's cache, where the workers find it
-            compile_entry_points(SHARES[1])
+            from .._kernels import warmup
+
+            warmup.compile_entry_points(warmup.SHARES[1])
             with _interrupts_deferred():
                 pool = stack.enter_context(fork_server().Pool(
                     min(effective_n_jobs(n_jobs), len(tasks)),
