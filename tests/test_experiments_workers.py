@@ -1,9 +1,11 @@
 """The experiments' worker processes: joblib's backends, and the fork server
 of the ``skpih`` command (``skpih.experiments._workers``)."""
 
+import importlib
 import os
 import signal
 import sys
+import time
 
 import joblib
 import pytest
@@ -19,7 +21,8 @@ def _compiled(name):
     """Whether the entry point ``name`` of the warm-up has machine code for
     its argument types in this process."""
     module, kernel = name.split(".")
-    dispatcher = getattr(sys.modules[f"skpih._kernels.{module}"], kernel)
+    dispatcher = getattr(importlib.import_module(f"skpih._kernels.{module}"),
+                         kernel)
     return warmup.ENTRY_POINTS[name] in dispatcher.overloads
 
 
@@ -96,8 +99,29 @@ def test_a_failing_task_raises_its_error_from_a_forked_worker():
     with fork_server_workers(2):
         with pytest.raises(ValueError, match="task 7 failed"):
             run(tasks, 2, None)
-        # the pool is gone, the server is not: a next run works
+        # the pool and its server are gone: a next run starts them again
         assert [r[0] for r in run(_tasks(1), 2, None)] == [0, 1]
+
+
+def _gone(pid, timeout=60.0):
+    """Whether the process ``pid`` is gone (exited and reaped) in time."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@needs_fork_server
+def test_the_fork_server_exits_once_its_workers_are_done():
+    with fork_server_workers(2):
+        results = run(_tasks(2), 2, None)
+        server = results[0][2]  # the workers' parent
+        # stopped by run, while this process goes on (writes the results)
+        assert _gone(server)
 
 
 def test_the_command_runs_the_experiment_with_the_fork_server(monkeypatch,

@@ -93,6 +93,20 @@ def start_workers(n_jobs):
         forkserver.ensure_running()
 
 
+def _stop_fork_server():
+    """Ask the fork server to exit, without waiting for it: it tears its
+    interpreter down while this process goes on (writes the results), not
+    after this process has exited (a pipe of its output, which the server
+    shares, would stay open until then). A next :func:`run` starts a new
+    server."""
+    from multiprocessing import forkserver
+
+    stop = getattr(forkserver._forkserver, "_stop", None)  # CPython's own
+    if stop is not None:
+        threading.Thread(target=stop, name="skpih-stop-fork-server",
+                         daemon=True).start()
+
+
 def _ignore_interrupts():
     """Worker initializer: an interrupt (Ctrl-C reaches the whole process
     group) is for the parent, which stops the workers."""
@@ -143,11 +157,12 @@ def run(tasks, n_jobs, bar):
     results = []
     if not tasks:
         return results
-    # leaving the block terminates the fork server's workers: after the last
-    # result they are idle (nothing to wait for while they tear down), and
-    # on an error or an interrupt they stop at once
+    # leaving the block terminates the fork server's workers, then stops the
+    # server: after the last result they are idle (nothing to wait for while
+    # they tear down), and on an error or an interrupt they stop at once
     with contextlib.ExitStack() as stack:
         if uses_fork_server(n_jobs):
+            stack.callback(_stop_fork_server)  # after the pool's termination
             # the server has compiled its share of the kernels before it
             # forks (PRELOAD); the other share is compiled here meanwhile,
             # into numba's cache, where the workers find it
