@@ -290,3 +290,95 @@ def test_cache_entries_leave_the_demonstrations_to_the_fit(data):
     assert y[8] == y[9] == y[7]
     clf.partial_fit(X[8:10], y[8:10])
     _assert_same_fit(clf, DBAPrototypeClassifier(**FAST).fit(X[:10], y[:10]))
+
+
+def _count_and_cache(memory, log, n, barrier=None):
+    """In a worker: cache ``np.arange(n)`` through ``memory`` (after the
+    other party of ``barrier`` has come too), logging each computation to
+    the file ``log``; the value and the pid."""
+    import os
+    import time
+
+    def compute(n):
+        with open(log, "a") as handle:
+            handle.write(f"{os.getpid()}\n")
+        time.sleep(0.5)  # the other party asks meanwhile
+        return np.arange(n)
+
+    compute.__qualname__ = "compute"  # one function for the key
+    if barrier is not None:
+        barrier.wait(timeout=120)
+    return memory.cache(compute)(n).tolist(), os.getpid()
+
+
+def _pid_after(seconds):
+    import os
+    import time
+
+    time.sleep(seconds)
+    return os.getpid()
+
+
+def test_shared_memory_workers_share_their_entries(tmp_path):
+    """An entry computed in one worker is read by another; two workers
+    asking for one entry at once compute it once (the other waits)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    log = tmp_path / "computed.txt"
+    memory = SharedMemory()
+    context = multiprocessing.get_context("spawn")
+    with context.Manager() as manager, ProcessPoolExecutor(
+            max_workers=2, mp_context=context) as executor:
+        while len({f.result() for f in [executor.submit(_pid_after, 0.3)
+                                        for _ in range(2)]}) < 2:
+            pass  # both workers started
+        first = executor.submit(_count_and_cache, memory, log, 5).result()
+        barrier = manager.Barrier(2)
+        both = [executor.submit(_count_and_cache, memory, log, 7, barrier)
+                for _ in range(2)]
+        both = [future.result() for future in both]
+        again = [executor.submit(_count_and_cache, memory, log, 5)
+                 for _ in range(4)]
+        again = [future.result() for future in again]
+    assert first[0] == list(range(5))
+    assert [value for value, _ in both] == [list(range(7))] * 2
+    assert len({pid for _, pid in both}) == 2  # at once, in both workers
+    assert [value for value, _ in again] == [list(range(5))] * 4
+    computed = log.read_text().split()
+    assert len(computed) == 2, computed  # arange(5) once, arange(7) once
+
+
+def test_shared_memory_store_is_removed_with_its_cache():
+    import gc
+    import os
+    import pickle
+
+    memory = SharedMemory()
+    assert memory._store is None  # made only when sent to another process
+    pickle.dumps(memory)
+    store = memory._store
+    assert os.path.isdir(store)
+    del memory
+    gc.collect()
+    assert not os.path.exists(store)
+
+
+def test_shared_memory_without_its_store_computes_in_the_worker(tmp_path):
+    """A store that is gone (its experiment has ended) is not used: the
+    worker computes the entry itself."""
+    import multiprocessing
+    import shutil
+    from concurrent.futures import ProcessPoolExecutor
+
+    log = tmp_path / "computed.txt"
+    memory = SharedMemory()
+    with ProcessPoolExecutor(
+            max_workers=1,
+            mp_context=multiprocessing.get_context("spawn")) as executor:
+        assert executor.submit(_count_and_cache, memory, log, 3).result()[0] \
+            == [0, 1, 2]
+        shutil.rmtree(memory._store)
+        assert executor.submit(_count_and_cache, memory, log, 4).result()[0] \
+            == [0, 1, 2, 3]
+    assert len(log.read_text().split()) == 2
