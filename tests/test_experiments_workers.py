@@ -11,6 +11,7 @@ import joblib
 import pytest
 
 from skpih._kernels import warmup
+from skpih.experiments import _workers
 from skpih.experiments._workers import fork_server_workers, run, uses_fork_server
 
 needs_fork_server = pytest.mark.skipif(
@@ -159,3 +160,23 @@ def test_an_interrupt_while_the_pool_starts_is_raised_after_it():
     with _interrupts_deferred():  # nothing received: nothing raised
         steps.append("quiet")
     assert steps == ["went on", "quiet"]
+
+
+def test_the_preload_module_does_nothing_outside_the_fork_server():
+    import json
+    import subprocess
+
+    code = ("import json, signal, sys\n"
+            "import skpih.experiments._preload\n"
+            "print(json.dumps([signal.getsignal(signal.SIGINT) is "
+            "signal.default_int_handler, 'sklearn' in sys.modules]))")
+    env = {k: v for k, v in os.environ.items()
+           if k != _workers.SERVER_FLAG}
+    completed = subprocess.run([sys.executable, "-c", code], env=env,
+                               capture_output=True, text=True, check=True)
+    # the interrupt handler is Python's, nothing imported or compiled
+    assert json.loads(completed.stdout) == [True, False]
+    assert _workers.SERVER_FLAG not in os.environ
+    with fork_server_workers(2):
+        assert os.environ[_workers.SERVER_FLAG] == "1"
+    assert _workers.SERVER_FLAG not in os.environ

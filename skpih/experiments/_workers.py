@@ -24,6 +24,7 @@ point) have it.
 import contextlib
 import contextvars
 import multiprocessing
+import os
 import signal
 import threading
 
@@ -35,6 +36,10 @@ from threadpoolctl import threadpool_limits
 #: modules (and with them skpih, scikit-learn and the modules of the
 #: kernels) and its share of the kernels' machine code (:mod:`._preload`).
 PRELOAD = ["skpih.experiments._preload"]
+
+#: Set in the environment of the fork servers started within
+#: :func:`fork_server_workers`: :mod:`._preload` acts only where it is set.
+SERVER_FLAG = "SKPIH_FORK_SERVER"
 
 #: Whether :func:`run` uses the fork server (:func:`fork_server_workers`).
 _FORK_SERVER = contextvars.ContextVar("skpih_fork_server_workers",
@@ -63,11 +68,19 @@ def fork_server_workers(n_jobs):
     (:func:`start_workers`). For a program whose main module is safe to
     import (see the module's docstring)."""
     token = _FORK_SERVER.set(True)
+    # every server started in the block (again, after run stopped one) gets
+    # it from this process's environment
+    previous = os.environ.get(SERVER_FLAG)
+    os.environ[SERVER_FLAG] = "1"
     try:
         start_workers(n_jobs)
         yield
     finally:
         _FORK_SERVER.reset(token)
+        if previous is None:
+            os.environ.pop(SERVER_FLAG, None)
+        else:
+            os.environ[SERVER_FLAG] = previous
 
 
 def uses_fork_server(n_jobs):
