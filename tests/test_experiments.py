@@ -642,3 +642,25 @@ def test_shared_memory_nested_calls_see_changes_between_outer_calls():
     a[0] = 10.0
     assert memory.cache(outer)(a) == 32.0
     assert calls == ["outer", "inner", "outer", "inner"]
+
+
+def test_tasks_carry_configurations_that_their_calls_seed():
+    """The tasks hold each configuration as given (no clone while they are
+    made); the call clones it, fixes random_state and shares the cache."""
+    from skpih.classification import DBAPrototypeClassifier
+    from skpih.experiments._cache import SharedMemory
+    from skpih.experiments._protocol import classification_tasks, seeded_call
+
+    configuration = DBAPrototypeClassifier(n_prototypes_per_class=2)
+    memory = SharedMemory()
+    X = [np.zeros((5, 3)) + i for i in range(4)]
+    y = np.array([0, 0, 1, 1])
+    tasks, _ = classification_tasks(X, y, {"k2": configuration},
+                                    [(np.array([0, 2]), np.array([1, 3]))],
+                                    [123], memory)
+    (call, args), = tasks[0]
+    assert call is seeded_call and args[1] is configuration
+    seen = seeded_call(lambda estimator: estimator, *args[1:4])
+    assert seen is not configuration
+    assert seen.random_state == 123 and seen.memory is memory
+    assert configuration.random_state is None and configuration.memory is None

@@ -17,7 +17,7 @@ from ._configurations import (
     check_results,
     describe,
 )
-from ._protocol import draw_seeds, execute, load, seeded
+from ._protocol import draw_seeds, execute, load, seeded_call
 
 #: Nominal false-alarm rates at which the experiment measures the
 #: conformal thresholds (the calibration figure), besides the classifiers'
@@ -108,14 +108,14 @@ def novelty_tasks(X, y, configurations, split, seed, memory):
         configurations[name]))  # stable: the configurations' order kept
     tasks, rows = [], []
     for name in order:
-        variants = _variants(seeded(configurations[name], seed, memory))
+        variants = _variants(configurations[name])
         task = []
         for score, variant in sorted(variants,
                                      key=lambda v: v[0] != "prototype"):
             for held_out in np.unique(y).tolist():
-                task.append((_novelty, (seeded(variant, seed, memory),
-                                        X_train, y[train], X, y, is_test,
-                                        held_out)))
+                task.append((seeded_call, (_novelty, variant, seed, memory,
+                                           X_train, y[train], X, y, is_test,
+                                           held_out)))
                 rows.append({
                     **describe(name, configurations[name]),
                     "novelty_score": score,

@@ -174,6 +174,13 @@ def seeded(estimator, seed, memory):
     return estimator
 
 
+def seeded_call(call, estimator, seed, memory, *args):
+    """``call(seeded(estimator, seed, memory), *args)``: a task's call clones
+    and seeds its estimator where it runs (a worker), not in the process
+    that makes the tasks."""
+    return call(seeded(estimator, seed, memory), *args)
+
+
 #: Fractions of each held-out correction shown to the early-recognition
 #: evaluation (the beginning of the correction, by samples).
 PREFIX_FRACTIONS = (0.25, 0.5, 0.75, 1.0)
@@ -229,10 +236,10 @@ def classification_tasks(X, y, configurations, splits, seeds, memory,
     for repeat, ((train, test), seed) in enumerate(zip(splits, seeds)):
         X_train, X_test = [X[i] for i in train], [X[i] for i in test]
         tasks.append([
-            (_classify, (seeded(estimator, seed, memory), X_train, y[train],
-                         X_test, y[test],
-                         early and name in EARLY_CONFIGURATIONS
-                         and hasattr(estimator, "predict_prefix")))
+            (seeded_call, (_classify, estimator, seed, memory, X_train,
+                           y[train], X_test, y[test],
+                           early and name in EARLY_CONFIGURATIONS
+                           and hasattr(estimator, "predict_prefix")))
             for name, estimator in configurations.items()
         ])
         rows += [{**describe(name, estimator), "repeat": repeat,

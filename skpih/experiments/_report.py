@@ -1,5 +1,6 @@
 """The whole experiment and its report: tables, markdown, files (private)."""
 
+import threading
 from numbers import Integral
 from pathlib import Path
 
@@ -298,6 +299,9 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
                                                early=True)
     nov_tasks, nov_rows = novelty_tasks(X, y, configurations, splits[0],
                                         seeds[0], memory)
+    if out is not None:  # the figures' modules import while the tasks run
+        threading.Thread(target=_import_plotting, daemon=True,
+                         name="skpih-import-plotting").start()
     # the novelty tasks are the longest: they start first
     done = execute(nov_tasks + cls_tasks, len(cls_rows) + len(nov_rows),
                    n_jobs, progress)
@@ -331,6 +335,17 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
 OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
                 "novelty_runs.csv", "early_runs.csv", "figure2.png",
                 "novelty_calibration.png", "early.png")
+
+
+def _import_plotting():
+    """Import what :func:`_write` draws with (0.5 s), in the background; an
+    error shows again where :func:`_write` imports it."""
+    try:
+        import matplotlib.pyplot  # noqa: F401
+
+        from .. import plotting  # noqa: F401
+    except Exception:  # noqa: BLE001 - raised again by _write's import
+        pass
 
 
 def _write(results, X, y, error_types, out):
