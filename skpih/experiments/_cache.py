@@ -267,8 +267,9 @@ class SharedMemory:
     def cache(self, func):
         def cached(*args, **kwargs):
             # the arrays' bytes straight into sha1 (twice md5's throughput;
-            # the keys never leave the process): joblib.hash pickles them
-            # in Python first, which cost more than the hashing
+            # the keys leave the process only as the file names of the
+            # shared store): joblib.hash pickles them in Python first, which
+            # cost more than the hashing
             memo = getattr(_CALL, "memo", None)
             outermost = memo is None
             if outermost:
@@ -277,6 +278,7 @@ class SharedMemory:
                             memo=memo, record=outermost)
             with self._guard:
                 lock = self._locks.setdefault(key, threading.Lock())
+
             def compute():
                 if outermost:
                     _CALL.memo = memo

@@ -115,9 +115,17 @@ def _stop_fork_server():
     from multiprocessing import forkserver
 
     stop = getattr(forkserver._forkserver, "_stop", None)  # CPython's own
-    if stop is not None:
-        threading.Thread(target=stop, name="skpih-stop-fork-server",
-                         daemon=True).start()
+    if stop is None:
+        return  # it exits with this process
+
+    def stopped():
+        try:
+            stop()
+        except OSError:  # already gone (reaped elsewhere)
+            pass
+
+    threading.Thread(target=stopped, name="skpih-stop-fork-server",
+                     daemon=True).start()
 
 
 def _ignore_interrupts():
