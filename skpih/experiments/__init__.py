@@ -28,10 +28,11 @@ first split of the classification experiment with the same seed); every
 held-out type gets a real fit without it (see :func:`run_novelty`).
 
 The fits of a run share a cache of DBA barycenters and class prototypes
-(the classifiers' ``memory`` parameter; one per worker process, kept across
-the tasks it runs): configurations that differ only in the similarity
-measure, the novelty experiment's fits and k-means clusters that recur
-across splits average each set of demonstrations once in a worker. The
+(the classifiers' ``memory`` parameter; kept by each worker process across
+the tasks it runs, and shared between the workers through a temporary
+directory): configurations that differ only in the similarity measure, the
+novelty experiment's fits and k-means clusters that recur across splits
+average each set of demonstrations once per run. The
 workers are processes (joblib's default backend; ``n_jobs``); the ``skpih
 reproduce`` command forks them from a fork server that has imported skpih
 once, so they start at once. The cache changes no result.

@@ -94,11 +94,11 @@ def novelty_tasks(X, y, configurations, split, seed, memory):
 
     One call per configuration, novelty score and held-out type; one task
     per configuration (its calls share the class prototypes and their DBA
-    barycenters, and a worker process shares its cache only with the tasks
-    it runs), those with the most prototypes per class first (the longest
-    tasks start first), the prototype score first within a task. Tasks
-    share the cache ``memory`` (each worker process its own copy of it; a
-    thread waits for an entry another one is computing).
+    barycenters), those with the most prototypes per class first (the
+    longest tasks start first), the prototype score first within a task.
+    Tasks share the cache ``memory`` (each worker process keeps its entries
+    and reads those of the others; a thread or worker waits for an entry
+    another one is computing).
     """
     train, test = split
     is_test = np.zeros(len(y), dtype=bool)
