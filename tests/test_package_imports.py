@@ -44,8 +44,18 @@ def test_a_name_imports_its_module_on_first_use():
 @pytest.mark.parametrize("package", [skpih, skpih.experiments])
 def test_every_public_name_resolves_and_is_listed(package):
     for name in package.__all__:
-        assert getattr(package, name) is getattr(package, name)
+        getattr(package, name)  # raises AttributeError if it does not
         assert name in dir(package)
+
+
+def test_a_name_is_the_object_of_its_defining_module():
+    from skpih.classification._dtw import DBAPrototypeClassifier
+    from skpih.clustering import dtw_kmeans
+    from skpih.experiments._report import reproduce
+
+    assert skpih.DBAPrototypeClassifier is DBAPrototypeClassifier
+    assert skpih.dtw_kmeans is dtw_kmeans
+    assert skpih.experiments.reproduce is reproduce
 
 
 def test_public_modules_are_attributes_of_the_package():

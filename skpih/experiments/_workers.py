@@ -12,10 +12,11 @@ also compiles (or loads from numba's cache) its share of the kernels before
 it forks, and the command's process the other share meanwhile
 (:data:`skpih._kernels.warmup.SHARES`): on the first run after installation
 the kernels are compiled once, in two processes at a time, instead of by
-every worker. It is the
-command's choice, not the library's, because a forked worker imports the
-main module of the program, as multiprocessing's ``"spawn"`` and
-``"forkserver"`` do: a script calling the experiments would need the
+every worker.
+
+It is the command's choice, not the library's, because a forked worker
+imports the main module of the program, as multiprocessing's ``"spawn"``
+and ``"forkserver"`` do: a script calling the experiments would need the
 ``if __name__ == "__main__":`` guard that joblib's default backend spares
 it. The command's main modules (``python -m skpih``, the ``skpih`` entry
 point) have it.
@@ -169,8 +170,9 @@ def run(tasks, n_jobs, bar):
     # fits' Python and numpy work between kernel calls does not, and two
     # threads ran `skpih reproduce` only 1.1-1.25x faster than one on 2
     # cores, two worker processes 1.3-1.5x. A task's fits share their cache
-    # (SharedMemory: one per worker process, kept across the tasks it runs),
-    # so tasks are cut along what their fits share. (This process running
+    # (SharedMemory: kept by each worker process across the tasks it runs,
+    # its entries read by the other workers), so tasks are cut along what
+    # their fits share. (This process running
     # tasks too, one worker fewer, was slower: the dispatch and result
     # threads then compete with it for the GIL.) BLAS gets one thread per
     # task (_run_task): its problems here are tiny (RBF least squares), and
