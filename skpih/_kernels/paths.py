@@ -4,10 +4,12 @@ The alignment (:func:`aligned_path`) is the anti-diagonal sweep of
 :mod:`.sweep` (the same local costs, the same ``cost + min(diagonal, up,
 left)``, the same band), so every accumulated cost is bit for bit that of the
 distance kernels and of tslearn. Instead of storing the ``(n, m)`` matrix of
-float costs, the sweep records the direction of each cell's best predecessor
-in one byte, with tslearn's tie-breaking (diagonal, then up, then left), and
-the path is followed back through these codes: tslearn's paths, at an eighth
-of the memory traffic and with contiguous writes only. It is the one path
+float costs, the sweep records the direction of each computed cell's best
+predecessor in one byte, with tslearn's tie-breaking (diagonal, then up, then
+left), the codes of a diagonal right after those of the one before, and the
+path is followed back through these codes: tslearn's paths, at an eighth of
+the memory traffic (less with pruning: only the cells computed are stored)
+and with contiguous writes only. It is the one path
 extraction of the package: :func:`skpih.metrics.dtw_path` and DBA's
 alignments both use it.
 
@@ -31,63 +33,25 @@ BOUND_SLACK = 1e-9
 
 
 @njit(cache=True, nogil=True)
-def relax_diagonal_codes(c, d0, d1, d2, cells, k, lo, cnt, swap, bound):
-    """Accumulated costs and direction codes of diagonal ``k``.
+def relax_diagonal_bounded(c, d0, d1, d2, lo, cnt, up, left, bound):
+    """Accumulated costs of diagonal ``k``, rows ``lo .. lo + cnt - 1``.
 
-    Rows ``lo .. lo + cnt - 1``, local costs ``c[:cnt]``: ``d2 = c +
-    min(diag, up, left)`` from the previous diagonals ``d0`` and ``d1`` (in
-    the sweep's frame "up" is ``d1[i]`` and "left" ``d1[i + 1]``; with
-    ``swap`` the codes are in the first series' frame, where they trade
-    places), and ``cells[k, i]`` the first of ``(diag, up, left)`` equal to
-    that minimum: ``DIAG``, ``UP`` or ``LEFT``, tslearn's tie-breaking. A
-    cell whose accumulated cost exceeds ``bound`` is set to ``inf``
-    (pruned). Unsigned indices, as in
-    :func:`skpih._kernels.cost.squared_costs`.
+    ``d2 = c + min(diag, up, left)`` from the previous diagonals ``d0`` and
+    ``d1`` (diagonal ``d0[lo + t]``, up ``d1[up + t]``, left ``d1[left +
+    t]``: in the sweep's frame "up" is ``d1[i]`` and "left" ``d1[i + 1]``,
+    and they trade places in the first series' frame, see
+    :func:`aligned_path`), local costs ``c[:cnt]``. A cell whose
+    accumulated cost exceeds ``bound`` is set to ``inf`` (pruned). Unsigned
+    indices, as in :func:`skpih._kernels.cost.squared_costs`.
     """
     one = np.uint64(1)
-    up = lo + one if swap else lo
-    left = lo if swap else lo + one
     for t in range(cnt):
         x = d0[lo + t]
         y = d1[up + t]
         z = d1[left + t]
-        take_up = y < x
-        best = y if take_up else x
-        code = np.int8(UP) if take_up else np.int8(DIAG)
-        take_left = z < best
-        best = z if take_left else best
-        cells[k, lo + t] = np.int8(LEFT) if take_left else code
+        best = y if y < x else x
+        best = z if z < best else best
         value = c[t] + best
-        d2[lo + one + t] = value if value <= bound else INF
-
-
-@njit(cache=True, nogil=True)
-def relax_diagonal_codes_positions(at, br, off, d0, d1, d2, cells, k, lo, cnt,
-                                   swap, bound):
-    """:func:`relax_diagonal_codes` with the local costs of three channels
-    (:func:`skpih._kernels.cost.squared_costs`, the same operations)
-    computed in its loop, not stored: the common case of DBA, positions.
-    """
-    one = np.uint64(1)
-    up = lo + one if swap else lo
-    left = lo if swap else lo + one
-    for t in range(cnt):
-        e0 = at[0, lo + t] - br[0, off + t]
-        e1 = at[1, lo + t] - br[1, off + t]
-        e2 = at[2, lo + t] - br[2, off + t]
-        c = e0 * e0
-        c += e1 * e1
-        c += e2 * e2
-        x = d0[lo + t]
-        y = d1[up + t]
-        z = d1[left + t]
-        take_up = y < x
-        best = y if take_up else x
-        code = np.int8(UP) if take_up else np.int8(DIAG)
-        take_left = z < best
-        best = z if take_left else best
-        cells[k, lo + t] = np.int8(LEFT) if take_left else code
-        value = c + best
         d2[lo + one + t] = value if value <= bound else INF
 
 
@@ -118,7 +82,8 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
     weight : float
         Orientation weight of ``POSE``.
     codes : int8 ndarray of at least ``(n_a + n_b - 1) * min(n_a, n_b)``
-        Workspace: the direction code of every cell, diagonal by diagonal.
+        Workspace: the direction code of every computed cell, diagonal by
+        diagonal (the cells computed, at most that many).
     path : int64 ndarray of at least ``(n_a + n_b - 1, 2)``
         Receives the path, from ``(n_a - 1, n_b - 1)`` back to ``(0, 0)``,
         as ``(index in a, index in b)``.
@@ -154,7 +119,14 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
     else:
         n, m = a.shape[0], b.shape[0]
         at, br = lane_layouts(a, one, n, b, one, m, per_channel)
-    cells = codes[:(n + m - 1) * n].reshape((n + m - 1, n))
+    # the codes of each diagonal's computed rows, one diagonal after the
+    # other (only the cells computed, contiguous): the code of row i of
+    # diagonal k is codes[base[k] + i]
+    base = np.empty(n + m - 1, dtype=np.int64)
+    # "up" and "left" of the codes, in d1, relative to a diagonal's first row
+    up = np.uint64(1 if swap else 0)
+    left = np.uint64(0 if swap else 1)
+    unit = np.uint64(1)
     positions = kind == DEPENDENT and at.shape[0] == 3
     c = np.empty(n + 1)
     total = INF
@@ -164,6 +136,7 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
         d1 = np.full(n + 2, INF)
         d2 = np.full(n + 2, INF)
         d0[0] = 0.0
+        pos = 0
         # rows of the finite cells of the two previous diagonals; the
         # boundary cell before (0, 0) is row -1 of diagonal -1
         lo1, hi1 = -1, -1
@@ -184,21 +157,53 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
                 continue
             cnt = ihi - ilo + 1
             n_cells += cnt
+            base[k] = pos - ilo
             d2[ilo] = INF
             d2[ihi + 2] = INF
+            # two loops written out here, with unsigned indices: called as
+            # functions (or inlined by numba) they took a third longer on
+            # DBA's pruned diagonals (about 30 cells each)
+            lo = np.uint64(ilo)
+            ucnt = np.uint64(cnt)
             if positions:
-                relax_diagonal_codes_positions(
-                    at, br, np.uint64(m - 1 - k + ilo), d0, d1, d2, cells,
-                    np.uint64(k), np.uint64(ilo), np.uint64(cnt), swap, bound)
+                # relax_diagonal_bounded with the local costs of three
+                # channels computed in its loop (squared_costs' operations)
+                off = np.uint64(m - 1 - k + ilo)
+                for t in range(ucnt):
+                    e0 = at[0, lo + t] - br[0, off + t]
+                    e1 = at[1, lo + t] - br[1, off + t]
+                    e2 = at[2, lo + t] - br[2, off + t]
+                    cost = e0 * e0
+                    cost += e1 * e1
+                    cost += e2 * e2
+                    x = d0[lo + t]
+                    y = d1[lo + up + t]
+                    z = d1[lo + left + t]
+                    best = y if y < x else x
+                    best = z if z < best else best
+                    value = cost + best
+                    d2[lo + unit + t] = value if value <= bound else INF
             else:
                 if kind == DEPENDENT:
-                    squared_costs(at, br, np.uint64(ilo),
-                                  np.uint64(m - 1 - k + ilo), np.uint64(cnt), c)
+                    squared_costs(at, br, lo, np.uint64(m - 1 - k + ilo),
+                                  ucnt, c)
                 else:
                     pose_costs(at, br, ilo, cnt, m - 1 - k + ilo, weight, c)
-                relax_diagonal_codes(c, d0, d1, d2, cells, np.uint64(k),
-                                     np.uint64(ilo), np.uint64(cnt), swap,
-                                     bound)
+                relax_diagonal_bounded(c, d0, d1, d2, lo, ucnt, lo + up,
+                                       lo + left, bound)
+            # the codes, apart from the recurrence (a loop that vectorises
+            # better): the first of (diag, up, left) equal to their minimum,
+            # tslearn's tie-breaking
+            first = np.uint64(pos)
+            for t in range(ucnt):
+                x = d0[lo + t]
+                y = d1[lo + up + t]
+                z = d1[lo + left + t]
+                take_up = y < x
+                best = y if take_up else x
+                code = np.int8(UP) if take_up else np.int8(DIAG)
+                codes[first + t] = np.int8(LEFT) if z < best else code
+            pos += cnt
             lo1, hi1 = ilo, ihi
             while lo1 <= hi1 and d2[lo1 + 1] == INF:
                 lo1 += 1
@@ -230,7 +235,7 @@ def aligned_path(a, b, radius, kind, weight, codes, path, bound):
         elif j == 0:
             i -= 1
         else:
-            code = cells[i + j, i]
+            code = codes[base[i + j] + i]
             if code == DIAG:
                 i -= 1
                 j -= 1
