@@ -13,6 +13,7 @@ from .._kernels import bounds as _bounds
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
 from .._validation import POSITION, check_window
+from . import pair_costs as _pair_costs
 
 #: Kernel kind of each metric name.
 KIND = {"dtw": DEPENDENT, "dtw_per_axis": PER_CHANNEL, "qdtw": POSE}
@@ -87,8 +88,28 @@ def rows_in_parallel(block, work, n_columns, n_jobs):
 
 
 def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
-    """Matrix of accumulated costs (squared distances) of two sets."""
+    """Matrix of accumulated costs (squared distances) of two sets.
+
+    ``symmetric``: of ``x_tr`` against itself (``y_tr`` is not read), through
+    the store of pairs of an enclosing
+    :func:`~skpih._core.pair_costs.remembered_pair_costs` if any.
+    """
     weight = float(weight)  # one kernel signature
+    if symmetric:
+        store = _pair_costs.active_store()
+        if store is not None and len(x_tr) > 1:
+            return _pair_costs.within_costs(
+                x_tr, (kind, repr(window), weight), store,
+                lambda: _kernel_cdist(x_tr, x_tr, True, window, kind, weight,
+                                      n_jobs),
+                lambda i, js: _kernel_cdist(
+                    [x_tr[i]], [x_tr[j] for j in js], False, window, kind,
+                    weight, n_jobs)[0])
+    return _kernel_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs)
+
+
+def _kernel_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
+    """:func:`accumulated_cdist` by the kernel."""
     xflat, xoff, xlen = pack(x_tr)
     yflat, yoff, ylen = (xflat, xoff, xlen) if symmetric else pack(y_tr)
     radii, x_ids, y_ids = radius_table(window, xlen, ylen)

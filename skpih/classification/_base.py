@@ -92,6 +92,7 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
     ``_pairwise(Q, P, layout) -> (len(Q), len(P))`` on validated internal
     arrays, optionally ``_nearest(Q, P, layout) -> (indices, distances)``
     (the default takes the argmin of ``_pairwise``),
+    ``_within(Q, layout)`` (the default is ``_pairwise(Q, Q, layout)``),
     ``_clustering_metric(layout)``, ``_sign_ambiguous(layout)`` and
     ``_pose_only_params()``.
     """
@@ -131,6 +132,12 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         distances = self._pairwise(Q, P, layout)
         indices = np.argmin(distances, axis=1)
         return indices, distances[np.arange(distances.shape[0]), indices]
+
+    def _within(self, Q, layout):
+        """``_pairwise(Q, Q, layout)``, the diagonal 0."""
+        distances = self._pairwise(Q, Q, layout)
+        np.fill_diagonal(distances, 0.0)
+        return distances
 
     def _clustering_metric(self, layout):
         return "dtw_per_axis"

@@ -180,6 +180,14 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
             )
         return distances
 
+    def _within(self, Q, layout):
+        if self._sign_ambiguous(layout):
+            return super()._within(Q, layout)
+        # each pair once (the kernels' cost is symmetric bit for bit), and
+        # through the store of pairs of the experiments where one is active
+        return cdist(Q, None, self.metric, layout, self.window,
+                     self.orientation_weight, self.n_jobs)
+
     def _nearest(self, Q, P, layout):
         if self._sign_ambiguous(layout):
             return super()._nearest(Q, P, layout)

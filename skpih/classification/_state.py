@@ -295,8 +295,7 @@ def fit_class(estimator, demos, layout, seed, memory, leave_one_out=(),
     queries = estimator._embed_queries(demos, layout)
     within = None
     if estimator.n_prototypes_per_class == "auto" or "neighbors" in leave_one_out:
-        within = estimator._pairwise(queries, queries, layout)
-        np.fill_diagonal(within, 0.0)
+        within = estimator._within(queries, layout)
     tick = progress if isinstance(progress, Tick) else Tick(progress)
     prototypes, labels, supports, n_iter = class_prototypes(
         estimator, demos, layout, seed, memory, within)
