@@ -13,7 +13,7 @@ from .._kernels import bounds as _bounds
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
 from .._validation import POSITION, check_window
-from . import pair_costs as _pair_costs
+from . import remembered as _remembered
 
 #: Kernel kind of each metric name.
 KIND = {"dtw": DEPENDENT, "dtw_per_axis": PER_CHANNEL, "qdtw": POSE}
@@ -92,13 +92,13 @@ def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
 
     ``symmetric``: of ``x_tr`` against itself (``y_tr`` is not read), through
     the store of pairs of an enclosing
-    :func:`~skpih._core.pair_costs.remembered_pair_costs` if any.
+    :func:`~skpih._core.remembered.remembered_pair_costs` if any.
     """
     weight = float(weight)  # one kernel signature
     if symmetric:
-        store = _pair_costs.active_store()
+        store = _remembered.active_store()
         if store is not None and len(x_tr) > 1:
-            return _pair_costs.within_costs(
+            return _remembered.within_costs(
                 x_tr, (kind, repr(window), weight), store,
                 lambda: _kernel_cdist(x_tr, x_tr, True, window, kind, weight,
                                       n_jobs),
@@ -205,10 +205,22 @@ def nearest(queries, protos, metric, window, prune, n_jobs, weight):
     :func:`metric_channels`).
 
     Returns ``(indices, accumulated costs, number of DP runs)``; see
-    :func:`skpih.metrics.nearest_prototypes`.
+    :func:`skpih.metrics.nearest_prototypes`. Through the store of an
+    enclosing :func:`~skpih._core.remembered.remembered_pair_costs` if any.
     """
-    kind = KIND[metric]
     weight = float(weight)  # one kernel signature
+    store = _remembered.active_store()
+    if store is None or not len(queries):
+        return _search(queries, protos, metric, window, prune, n_jobs, weight)
+    return _remembered.nearest_of(
+        queries, protos, ("nearest", metric, repr(window), bool(prune), weight),
+        store, lambda indices: _search([queries[i] for i in indices], protos,
+                                       metric, window, prune, n_jobs, weight))
+
+
+def _search(queries, protos, metric, window, prune, n_jobs, weight):
+    """:func:`nearest` by the kernels."""
+    kind = KIND[metric]
     n_lb = 3 if metric == "qdtw" else queries[0].shape[1]
     pflat, poff, plen = pack(protos)
     pflat_lb = np.ascontiguousarray(pflat[:, :n_lb])

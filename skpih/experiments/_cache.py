@@ -232,10 +232,10 @@ class SharedMemory:
         self._locks = {}
         self._guard = threading.Lock()
         self._store = store
-        #: The accumulated DTW costs of pairs of series the fits have
-        #: computed in this process, by content
-        #: (:func:`skpih._core.pair_costs.within_costs`; not shared with
-        #: other processes: a worker meets most pairs itself).
+        #: The accumulated DTW costs of pairs of series and the nearest
+        #: series searches the fits have computed in this process, by
+        #: content (:mod:`skpih._core.remembered`; not shared with other
+        #: processes: a worker meets most of them itself).
         self.pair_costs = {}
 
     def __deepcopy__(self, memo):

@@ -11,7 +11,7 @@ import pandas as pd
 from sklearn.base import clone
 from sklearn.utils import check_random_state
 
-from .._core.pair_costs import remembered_pair_costs
+from .._core.remembered import remembered_pair_costs
 from .._validation import check_trajectories
 from ._cache import SharedMemory
 from ._configurations import (
@@ -178,10 +178,11 @@ def seeded(estimator, seed, memory):
 def seeded_call(call, estimator, seed, memory, *args):
     """``call(seeded(estimator, seed, memory), *args)``: a task's call clones
     and seeds its estimator where it runs (a worker), not in the process
-    that makes the tasks. The DTW costs of pairs within a set that the call
-    computes are remembered in ``memory.pair_costs`` where it has one
-    (:func:`~skpih._core.pair_costs.remembered_pair_costs`): the splits
-    share most of them."""
+    that makes the tasks. The DTW costs of pairs within a set and the
+    nearest-series searches that the call makes are remembered in
+    ``memory.pair_costs`` where it has one
+    (:func:`~skpih._core.remembered.remembered_pair_costs`): the splits,
+    and the novelty experiment's fits, share many of them."""
     with remembered_pair_costs(getattr(memory, "pair_costs", None)):
         return call(seeded(estimator, seed, memory), *args)
 

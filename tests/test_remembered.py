@@ -1,9 +1,10 @@
-"""The store of pairs' DTW costs (``skpih._core.pair_costs``) and the
-within-set distances that use it.
+"""DTW results remembered by content (``skpih._core.remembered``): the
+costs of pairs within a set, the nearest-series searches, and the fits and
+experiments that use them.
 
-The store may only ever return what the kernel computes: every matrix
-through a store is compared bit for bit with the kernel's own, and the
-symmetry the store relies on (a pair's cost whichever series comes first)
+The store may only ever return what the kernels compute: every matrix and
+search through a store is compared bit for bit with the kernels' own, and
+the symmetry the pairs rely on (a pair's cost whichever series comes first)
 is checked on its own.
 """
 
@@ -14,9 +15,10 @@ from hypothesis import strategies as st
 from numpy.testing import assert_array_equal
 
 import skpih._core.distances as distances_module
-from skpih._core.distances import accumulated_cdist
-from skpih._core.pair_costs import (
+from skpih._core.distances import accumulated_cdist, nearest
+from skpih._core.remembered import (
     active_store,
+    nearest_of,
     remembered_pair_costs,
     series_key,
     within_costs,
@@ -123,6 +125,61 @@ def test_within_costs_compute_only_the_missing_pairs():
     assert calls == ["all"]
 
 
+@settings(max_examples=40, deadline=None)
+@given(settings_and_sets(), settings_and_sets(), st.booleans(),
+       st.integers(0, 2**32 - 1))
+def test_nearest_through_a_store_equals_the_search_bit_for_bit(
+        case, other, prune, seed):
+    """Queries searched before (some of them, among the same series) and
+    new ones: indices, costs and DP runs are the search's own."""
+    kind, window, weight, series = case
+    metric = {DEPENDENT: "dtw", PER_CHANNEL: "dtw_per_axis", POSE: "qdtw"}[kind]
+    rng = np.random.default_rng(seed)
+    d = series[0].shape[1]
+    queries = [_series(rng, n, d, kind) for n in (3, 9, 9, 14)] + series[:1]
+    expected = nearest(queries, series, metric, window, prune, None, weight)
+    store = {}
+    with remembered_pair_costs(store):
+        nearest(queries[1:3], series, metric, window, prune, None, weight)
+        for _ in range(2):
+            found = nearest(queries, series, metric, window, prune, None,
+                            weight)
+            for a, b in zip(found, expected):
+                assert_array_equal(a, b)
+                assert a.dtype == b.dtype
+
+
+def test_nearest_of_searches_each_query_once_among_the_same_series():
+    rng = np.random.default_rng(3)
+    series = [_series(rng, n, 3, DEPENDENT) for n in (8, 10, 12)]
+    queries = [_series(rng, n, 3, DEPENDENT) for n in (7, 9, 11)]
+    searched = []
+
+    def search_among(protos):
+        def search(indices):
+            searched.append(list(indices))
+            return nearest([queries[i] for i in indices], protos, "dtw",
+                           None, True, None, 0.0)
+        return search
+
+    store = {}
+    first = nearest_of(queries[:2], series, ("s",), store, search_among(series))
+    assert searched == [[0, 1]]
+    found = nearest_of(queries, series, ("s",), store, search_among(series))
+    assert searched == [[0, 1], [2]]
+    for a, b in zip(found, nearest(queries, series, "dtw", None, True, None,
+                                   0.0)):
+        assert_array_equal(a, b)
+    assert_array_equal(first[0], found[0][:2])
+    # other series (one fewer, or in another order) or another setting: a
+    # search of its own
+    nearest_of(queries[:1], series[:2], ("s",), store, search_among(series[:2]))
+    nearest_of(queries[:1], series[::-1], ("s",), store,
+               search_among(series[::-1]))
+    nearest_of(queries[:1], series, ("t",), store, search_among(series))
+    assert searched[2:] == [[0], [0], [0]]
+
+
 def test_series_key_tells_content_and_shape_apart():
     x = np.arange(6.0).reshape(3, 2)
     assert series_key(x) == series_key(x.copy())
@@ -160,20 +217,28 @@ def _fit_predict(estimator, X, y):
     return estimator.fit(X, y).predict(X), estimator.prototypes_
 
 
-def test_experiment_calls_remember_pairs_and_give_the_same_fits():
+def test_experiment_calls_remember_pairs_and_give_the_same_fits(monkeypatch):
     """A call of the experiments (:func:`seeded_call`) fills its cache's
-    store of pairs, and fits through a filled store equal fits without."""
+    store, and fits and predictions through a filled store equal those
+    without."""
     X, y = make_set(["line", "arc", "lift"], 5, seed=4, pose=True)
     clf = DBAPrototypeClassifier(n_prototypes_per_class="auto", **FAST)
     memory = SharedMemory()
-    predicted, prototypes = seeded_call(_fit_predict, clf, 0, memory, X, y)
+    predicted, _ = seeded_call(_fit_predict, clf, 0, memory, X, y)
     assert memory.pair_costs
-    n_pairs = len(memory.pair_costs)
-    again = seeded_call(_fit_predict, clf, 0, SharedMemory(), X, y)
-    # a second experiment cache, and the first one's store again
-    assert_array_equal(again[0], predicted)
+    assert_array_equal(seeded_call(_fit_predict, clf, 0, SharedMemory(), X,
+                                   y)[0], predicted)
+    within = []
+    kernel = distances_module._kernel_cdist
+
+    def counting(x_tr, y_tr, symmetric, *args):
+        within.append(symmetric)
+        return kernel(x_tr, y_tr, symmetric, *args)
+
+    monkeypatch.setattr(distances_module, "_kernel_cdist", counting)
     reused = seeded_call(_fit_predict, clf, 0, memory, X[:-1], y[:-1])
-    assert len(memory.pair_costs) == n_pairs  # every pair was known
+    assert within and not any(within)  # every pair within a set was known
+    monkeypatch.undo()
     plain = _fit_predict(clf.set_params(random_state=0), X[:-1], y[:-1])
     assert_array_equal(reused[0], plain[0])
     for a, b in zip(reused[1], plain[1]):
