@@ -19,7 +19,7 @@ from skpih._core.distances import accumulated_cdist, nearest
 from skpih._core.remembered import (
     active_store,
     nearest_of,
-    remembered_pair_costs,
+    remembering,
     series_key,
     within_costs,
 )
@@ -79,7 +79,7 @@ def test_within_costs_equal_the_kernels_bit_for_bit(case, seed):
     store = {}
     rng = np.random.default_rng(seed)
     subset = [X[i] for i in rng.permutation(len(X))[:rng.integers(0, len(X))]]
-    with remembered_pair_costs(store):
+    with remembering(store):
         if len(subset) > 1:
             accumulated_cdist(subset, None, True, window, kind, weight, None)
         assert_array_equal(
@@ -139,7 +139,7 @@ def test_nearest_through_a_store_equals_the_search_bit_for_bit(
     queries = [_series(rng, n, d, kind) for n in (3, 9, 9, 14)] + series[:1]
     expected = nearest(queries, series, metric, window, prune, None, weight)
     store = {}
-    with remembered_pair_costs(store):
+    with remembering(store):
         nearest(queries[1:3], series, metric, window, prune, None, weight)
         for _ in range(2):
             found = nearest(queries, series, metric, window, prune, None,
@@ -193,7 +193,7 @@ def test_nothing_is_remembered_outside_a_block(monkeypatch):
     rng = np.random.default_rng(1)
     X = [_series(rng, n, 3, DEPENDENT) for n in (6, 7, 8)]
     store = {}
-    with remembered_pair_costs(store):
+    with remembering(store):
         assert active_store() is store
     assert active_store() is None
     accumulated_cdist(X, None, True, None, DEPENDENT, 0.0, None)
@@ -225,7 +225,7 @@ def test_experiment_calls_remember_pairs_and_give_the_same_fits(monkeypatch):
     clf = DBAPrototypeClassifier(n_prototypes_per_class="auto", **FAST)
     memory = SharedMemory()
     predicted, _ = seeded_call(_fit_predict, clf, 0, memory, X, y)
-    assert memory.pair_costs
+    assert memory.remembered
     assert_array_equal(seeded_call(_fit_predict, clf, 0, SharedMemory(), X,
                                    y)[0], predicted)
     within = []
@@ -263,7 +263,7 @@ def test_kmeans_and_medoids_through_the_store_equal_plain(monkeypatch,
             within.append(len(x_tr))
         return kernel(x_tr, y_tr, symmetric, *args)
 
-    with remembered_pair_costs({}):
+    with remembering({}):
         stored = [clf.fit(X[:i], y[:i]).prototypes_ for i in (10, 12)]
         monkeypatch.setattr(distances_module, "_kernel_cdist", counting)
         again = clf.fit(X[:10], y[:10]).prototypes_

@@ -92,7 +92,7 @@ def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
 
     ``symmetric``: of ``x_tr`` against itself (``y_tr`` is not read), through
     the store of pairs of an enclosing
-    :func:`~skpih._core.remembered.remembered_pair_costs` if any.
+    :func:`~skpih._core.remembered.remembering` if any.
     """
     weight = float(weight)  # one kernel signature
     if symmetric:
@@ -206,7 +206,7 @@ def nearest(queries, protos, metric, window, prune, n_jobs, weight):
 
     Returns ``(indices, accumulated costs, number of DP runs)``; see
     :func:`skpih.metrics.nearest_prototypes`. Through the store of an
-    enclosing :func:`~skpih._core.remembered.remembered_pair_costs` if any.
+    enclosing :func:`~skpih._core.remembered.remembering` if any.
     """
     weight = float(weight)  # one kernel signature
     store = _remembered.active_store()

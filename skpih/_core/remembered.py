@@ -7,7 +7,7 @@ demonstrations as queries meet each pair in many splits (5,544 pairs of
 k-means seeding in ``skpih reproduce``, 540 of them distinct), and the
 novelty experiment's fits, one per held-out type and novelty score, search
 the nearest prototype or demonstration of the same queries among the same
-series (4,836 of 13,500 searches). Within a :func:`remembered_pair_costs`
+series (4,836 of 13,500 searches). Within a :func:`remembering`
 block, :func:`within_costs` (the matrix of a set against itself,
 :func:`skpih._core.distances.accumulated_cdist`) takes the pairs it has seen
 from the store and computes the others, and :func:`nearest_of` (the nearest
@@ -32,7 +32,7 @@ import hashlib
 
 import numpy as np
 
-_STORE = contextvars.ContextVar("skpih_pair_costs", default=None)
+_STORE = contextvars.ContextVar("skpih_remembered", default=None)
 
 #: A set's pairs are computed in one call of the kernel (instead of row by
 #: row against the series they lack) when more than this fraction of them
@@ -41,7 +41,7 @@ FULL_FRACTION = 0.5
 
 
 @contextlib.contextmanager
-def remembered_pair_costs(store):
+def remembering(store):
     """Within the block, :func:`within_costs` and :func:`nearest_of` of this
     thread (and of the code it calls) remember their results in ``store``, a
     dict (None: none)."""
@@ -53,7 +53,7 @@ def remembered_pair_costs(store):
 
 
 def active_store():
-    """The store of the enclosing :func:`remembered_pair_costs`, or None."""
+    """The store of the enclosing :func:`remembering`, or None."""
     return _STORE.get()
 
 

@@ -236,7 +236,7 @@ class SharedMemory:
         #: series searches the fits have computed in this process, by
         #: content (:mod:`skpih._core.remembered`; not shared with other
         #: processes: a worker meets most of them itself).
-        self.pair_costs = {}
+        self.remembered = {}
 
     def __deepcopy__(self, memo):
         return self

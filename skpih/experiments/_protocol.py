@@ -11,7 +11,7 @@ import pandas as pd
 from sklearn.base import clone
 from sklearn.utils import check_random_state
 
-from .._core.remembered import remembered_pair_costs
+from .._core.remembered import remembering
 from .._validation import check_trajectories
 from ._cache import SharedMemory
 from ._configurations import (
@@ -180,10 +180,10 @@ def seeded_call(call, estimator, seed, memory, *args):
     and seeds its estimator where it runs (a worker), not in the process
     that makes the tasks. The DTW costs of pairs within a set and the
     nearest-series searches that the call makes are remembered in
-    ``memory.pair_costs`` where it has one
-    (:func:`~skpih._core.remembered.remembered_pair_costs`): the splits,
+    ``memory.remembered`` where it has one
+    (:func:`~skpih._core.remembered.remembering`): the splits,
     and the novelty experiment's fits, share many of them."""
-    with remembered_pair_costs(getattr(memory, "pair_costs", None)):
+    with remembering(getattr(memory, "remembered", None)):
         return call(seeded(estimator, seed, memory), *args)
 
 
