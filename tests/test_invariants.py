@@ -301,21 +301,28 @@ def _check_outputs(clf, Q):
     assert_allclose(proba.sum(axis=1), 1.0)
     samples = clf.score_samples(Q)
     assert np.isfinite(samples).all() and (samples <= 0).all()
-    nearest = clf.prototype_labels_[distances.argmin(axis=1)]
+    # the nearest prototypes: those at the smallest distance (the search
+    # compares accumulated costs, and two costs one unit in the last place
+    # apart can have the same square root: either class is the nearest)
+    at_minimum = distances == distances.min(axis=1, keepdims=True)
+    nearest = [set(clf.prototype_labels_[row].tolist()) for row in at_minimum]
     if clf.novelty_threshold is None or clf.novelty_score == "prototype":
         raw = distances.min(axis=1)
         raw = np.where(raw <= clf._rounding, 0.0, raw)  # documented rounding
-        if clf.novelty_threshold == "auto":
-            raw = raw / clf.novelty_scales_[np.searchsorted(clf.classes_,
-                                                            nearest)]
-        assert_allclose(samples, -raw, rtol=1e-12)
+        for i, classes in enumerate(nearest):
+            scales = [1.0] if clf.novelty_threshold != "auto" else [
+                clf.novelty_scales_[np.searchsorted(clf.classes_, c)]
+                for c in classes]
+            assert any(np.isclose(samples[i], -raw[i] / scale, rtol=1e-12,
+                                  atol=0.0) for scale in scales)
     labels = clf.predict(Q)
     allowed = list(clf.classes_) + ([clf.novelty_label_]
                                     if clf.novelty_threshold is not None else [])
     assert set(labels.tolist()) <= set(allowed)
     known = labels != clf.novelty_label_ if clf.novelty_threshold is not None \
         else np.ones(n, bool)
-    assert_array_equal(labels[known], nearest[known])
+    for i in np.flatnonzero(known):
+        assert labels[i] in nearest[i]
     if clf.novelty_threshold == "auto":
         p = clf.novelty_pvalues(Q)
         assert_array_equal(p <= clf.novelty_alpha_, ~known)

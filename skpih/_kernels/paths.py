@@ -34,7 +34,7 @@ BOUND_SLACK = 1e-9
 
 @njit(cache=True, nogil=True)
 def relax_diagonal_bounded(c, d0, d1, d2, lo, cnt, up, left, bound):
-    """Accumulated costs of diagonal ``k``, rows ``lo .. lo + cnt - 1``.
+    """Accumulated costs of one diagonal, rows ``lo .. lo + cnt - 1``.
 
     ``d2 = c + min(diag, up, left)`` from the previous diagonals ``d0`` and
     ``d1`` (diagonal ``d0[lo + t]``, up ``d1[up + t]``, left ``d1[left +
