@@ -126,10 +126,9 @@ def test_within_costs_compute_only_the_missing_pairs():
 
 
 @settings(max_examples=40, deadline=None)
-@given(settings_and_sets(), settings_and_sets(), st.booleans(),
-       st.integers(0, 2**32 - 1))
+@given(settings_and_sets(), st.booleans(), st.integers(0, 2**32 - 1))
 def test_nearest_through_a_store_equals_the_search_bit_for_bit(
-        case, other, prune, seed):
+        case, prune, seed):
     """Queries searched before (some of them, among the same series) and
     new ones: indices, costs and DP runs are the search's own."""
     kind, window, weight, series = case
@@ -188,7 +187,7 @@ def test_series_key_tells_content_and_shape_apart():
     assert series_key(np.asfortranarray(x)) == series_key(x)
 
 
-def test_nothing_is_remembered_outside_a_block(monkeypatch):
+def test_nothing_is_remembered_outside_a_block():
     assert active_store() is None
     rng = np.random.default_rng(1)
     X = [_series(rng, n, 3, DEPENDENT) for n in (6, 7, 8)]
@@ -217,6 +216,20 @@ def _fit_predict(estimator, X, y):
     return estimator.fit(X, y).predict(X), estimator.prototypes_
 
 
+def _count_kernel_calls(monkeypatch):
+    """From now on, ``symmetric`` of every call of the cdist kernel, in a
+    list (the calls that compute a set against itself are True)."""
+    calls = []
+    kernel = distances_module._kernel_cdist
+
+    def counting(x_tr, y_tr, symmetric, *args):
+        calls.append(symmetric)
+        return kernel(x_tr, y_tr, symmetric, *args)
+
+    monkeypatch.setattr(distances_module, "_kernel_cdist", counting)
+    return calls
+
+
 def test_experiment_calls_remember_pairs_and_give_the_same_fits(monkeypatch):
     """A call of the experiments (:func:`seeded_call`) fills its cache's
     store, and fits and predictions through a filled store equal those
@@ -228,16 +241,9 @@ def test_experiment_calls_remember_pairs_and_give_the_same_fits(monkeypatch):
     assert memory.remembered
     assert_array_equal(seeded_call(_fit_predict, clf, 0, SharedMemory(), X,
                                    y)[0], predicted)
-    within = []
-    kernel = distances_module._kernel_cdist
-
-    def counting(x_tr, y_tr, symmetric, *args):
-        within.append(symmetric)
-        return kernel(x_tr, y_tr, symmetric, *args)
-
-    monkeypatch.setattr(distances_module, "_kernel_cdist", counting)
+    calls = _count_kernel_calls(monkeypatch)
     reused = seeded_call(_fit_predict, clf, 0, memory, X[:-1], y[:-1])
-    assert within and not any(within)  # every pair within a set was known
+    assert calls and not any(calls)  # every pair within a set was known
     monkeypatch.undo()
     plain = _fit_predict(clf.set_params(random_state=0), X[:-1], y[:-1])
     assert_array_equal(reused[0], plain[0])
@@ -255,17 +261,9 @@ def test_kmeans_and_medoids_through_the_store_equal_plain(monkeypatch,
     clf = DBAPrototypeClassifier(n_prototypes_per_class=n_prototypes,
                                  random_state=0, **FAST)
     plain = [clf.fit(X[:i], y[:i]).prototypes_ for i in (10, 12)]
-    within = []
-    kernel = distances_module._kernel_cdist
-
-    def counting(x_tr, y_tr, symmetric, *args):
-        if symmetric:
-            within.append(len(x_tr))
-        return kernel(x_tr, y_tr, symmetric, *args)
-
     with remembering({}):
         stored = [clf.fit(X[:i], y[:i]).prototypes_ for i in (10, 12)]
-        monkeypatch.setattr(distances_module, "_kernel_cdist", counting)
+        calls = _count_kernel_calls(monkeypatch)
         again = clf.fit(X[:10], y[:10]).prototypes_
     for a, b in zip(plain, stored):
         assert len(a) == len(b)
@@ -274,4 +272,4 @@ def test_kmeans_and_medoids_through_the_store_equal_plain(monkeypatch,
     for p, q in zip(again, plain[0]):
         assert_array_equal(p, q)
     # a refit on known data computes no set against itself again
-    assert within == []
+    assert not any(calls)
