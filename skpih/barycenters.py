@@ -25,7 +25,7 @@ import numpy as np
 from ._core.averaging import AveragingSpec, check_equal_lengths
 from ._core.averaging import dba as _dba_internal
 from ._core.averaging import mean_trajectory as _mean_internal
-from ._params import (
+from ._utils.params import (
     CHANNELS,
     NON_NEGATIVE_REAL,
     ORIENTATION,
@@ -39,7 +39,7 @@ from ._params import (
     check_resampling,
     validate_params,
 )
-from ._validation import (
+from ._utils.validation import (
     check_trajectories,
     check_trajectory,
     to_user_order,

@@ -2,18 +2,19 @@
 
 ``skpih reproduce [--preset {paper,adverse} | --data DIR [--unlisted
 {raise,warn,ignore}]] [--repeats N] [--train-size K] [--seed S] [--out DIR]
-[--jobs J]`` runs the paper's experiment
+[--jobs J | --scheduler ADDRESS]`` runs the paper's experiment
 (:func:`skpih.experiments.reproduce`), prints its tables and writes them and
-Figure 2 to ``--out``.
+the figures to ``--out``; ``skpih --version`` prints the version.
 
 Every argument is checked before any computation: the data are loaded and
 ``--train-size`` checked against their smallest error type, ``--out`` must be
-writable, ``--repeats`` must fit in memory, and ``--jobs`` is clipped to the
-CPUs available (with a notice). A user error prints one line and exits with
+writable, ``--jobs`` is clipped to the CPUs available (with a notice) and a
+``--scheduler`` must answer. A user error prints one line and exits with
 status 2; an interrupt (Ctrl-C) prints one line and exits with status 130.
 """
 
 import argparse
+import contextlib
 import os
 import sys
 
@@ -21,13 +22,6 @@ __all__ = ["main", "build_parser"]
 
 #: numpy's RandomState accepts seeds 0 .. 2**32 - 1.
 _SEED_MAX = 2**32 - 1
-# Bookkeeping memory of one repeat before any result (splits, task lists,
-# classifier clones, result rows), per configuration: measured 12.5 KiB with
-# the 120 default trajectories (75 KiB for the 6 configurations), plus an
-# index per trajectory; doubled as a margin.
-_REPEAT_BYTES_PER_CONFIGURATION = 2 * 12_800
-_REPEAT_BYTES_PER_TRAJECTORY = 2 * 16
-
 
 def _positive_int(text):
     try:
@@ -78,11 +72,15 @@ def build_parser():
     >>> args.command, args.repeats, args.seed, args.jobs
     ('reproduce', 3, 0, -1)
     """
+    from . import __version__
+
     parser = argparse.ArgumentParser(
         prog="skpih",
         description="Learning robot exception strategies from demonstrated "
                     "trajectories.",
     )
+    parser.add_argument("--version", action="version",
+                        version=f"skpih {__version__}")
     commands = parser.add_subparsers(dest="command", required=True,
                                      metavar="command")
     reproduce = commands.add_parser(
@@ -101,8 +99,9 @@ def build_parser():
         help="preset of the embedded simulated data: 'paper' (default; "
              "consistent with the paper's database and calibrated to its "
              "reported accuracies, so agreement with the paper is by "
-             "construction) or 'adverse' (the earlier model, on which the "
-             "paper's position-only measure fails); not with --data",
+             "construction) or 'adverse' (lifts of 1-6 cm, slides and "
+             "rotations, two types starting at one flange position); not "
+             "with --data",
     )
     source.add_argument(
         "--data", metavar="DIR", default=None,
@@ -129,10 +128,15 @@ def build_parser():
                            help="random seed, 0 to 2**32 - 1 (default 0)")
     reproduce.add_argument("--out", metavar="DIR", default="skpih-results",
                            help="output directory (default ./skpih-results)")
-    reproduce.add_argument("--jobs", metavar="J", type=_jobs, default=-1,
-                           help="parallel worker processes (default -1 = all "
-                                "cores; 1 = serial; more than the CPUs "
-                                "available is clipped to them)")
+    workers = reproduce.add_mutually_exclusive_group()
+    workers.add_argument("--jobs", metavar="J", type=_jobs, default=-1,
+                         help="parallel worker processes (default -1 = all "
+                              "cores; 1 = serial; more than the CPUs "
+                              "available is clipped to them)")
+    workers.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                         help="run the tasks on the dask cluster whose "
+                              "scheduler is at ADDRESS (e.g. "
+                              "tcp://10.0.0.1:8786; needs skpih[dask])")
     return parser
 
 
@@ -162,42 +166,6 @@ def _bounded_jobs(jobs, notice=True):
         print(f"skpih reproduce: --jobs {jobs} is more than the {cpus} CPUs "
               f"available; using {cpus}.", file=sys.stderr)
     return cpus
-
-
-def _available_memory():
-    """Bytes of memory available to a new allocation, or None if unknown."""
-    try:
-        with open("/proc/meminfo") as handle:
-            for line in handle:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:  # pragma: no cover - not Linux
-        pass
-    try:  # pragma: no cover - not Linux
-        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (ValueError, OSError, AttributeError):  # pragma: no cover
-        return None
-
-
-def _format_bytes(n):
-    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
-        if n < 1024 or unit == "PiB":
-            return f"{n:.1f} {unit}" if unit != "B" else f"{n} B"
-        n /= 1024
-
-
-def _check_repeats(repeats, n_trajectories, n_configurations):
-    """Refuse a ``--repeats`` whose bookkeeping alone would not fit in memory."""
-    needed = repeats * n_configurations * (
-        _REPEAT_BYTES_PER_CONFIGURATION
-        + _REPEAT_BYTES_PER_TRAJECTORY * n_trajectories)
-    available = _available_memory()
-    if available is not None and needed > available:
-        raise _UserError(
-            f"--repeats {repeats} needs about {_format_bytes(needed)} of memory "
-            f"for its splits and tasks alone, but {_format_bytes(available)} "
-            "are available; use fewer repeats."
-        )
 
 
 def _check_train_size(train_size, y, where):
@@ -239,67 +207,72 @@ def _load_data(args):
     return data, description, f"--data {args.data}"
 
 
-def _close_progress_bars():
-    """End a progress bar an interrupt left open (mid-line), if any; True if
-    there was one.
+def _kernels_cached():
+    """Whether numba has cached the kernels' machine code (an index file
+    beside the kernels' modules, or under ``NUMBA_CACHE_DIR``)."""
+    from pathlib import Path
 
-    The interrupt can also cut the bar's own write short (a signal ends the
-    system call), leaving a partial line that closing the bar does not end,
-    so the caller starts its message on a new line then.
-    """
-    tqdm = sys.modules.get("tqdm.std")
-    bars = list(getattr(getattr(tqdm, "tqdm", None), "_instances", ()))
-    for bar in bars:
-        try:
-            bar.close()
-        except AttributeError:  # pragma: no cover - a bar half made
-            pass
-    return bool(bars)
+    from . import _kernels
+
+    places = [Path(_kernels.__file__).parent / "__pycache__"]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        places.append(Path(os.environ["NUMBA_CACHE_DIR"]))
+    return any(next(place.rglob("sweep.*.nbi"), None) is not None
+               for place in places if place.is_dir())
+
+
+def _scheduler(address):
+    """A ``dask.distributed.Client`` of the scheduler at ``address``."""
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise _UserError(
+            f"--scheduler {address}: running on a dask cluster needs "
+            "dask.distributed: pip install 'skpih[dask]'.") from None
+    try:
+        return Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise _UserError(f"--scheduler {address}: {exc}") from None
 
 
 def _reproduce(args):
     """Check every argument, then run the experiment; the exit status."""
-    from .experiments._workers import fork_server_workers
-
-    # the workers fork from a server that imports skpih while the arguments
-    # are checked and the data load (the notice of a clipped --jobs comes
-    # with those checks)
-    with fork_server_workers(_bounded_jobs(args.jobs, notice=False)):
-        return _checked_reproduce(args)
-
-
-def _checked_reproduce(args):
     import matplotlib
 
     matplotlib.use("Agg")  # files only, never a window
-    from ._atomic import check_replaceable
-    from .experiments import (
-        OUTPUT_FILES,
-        default_configurations,
-        format_markdown,
-        reproduce,
-    )
+    from ._utils.files import check_replaceable
+    from .experiments import OUTPUT_FILES, format_markdown, reproduce
 
     try:
         check_replaceable(args.out, OUTPUT_FILES, name="--out")
     except (OSError, ValueError) as exc:
         raise _UserError(exc) from None
-    jobs = _bounded_jobs(args.jobs)
+    jobs = None if args.scheduler else _bounded_jobs(args.jobs)
     data, description, where = _load_data(args)
     _check_train_size(args.train_size, data.target, where)
-    _check_repeats(args.repeats, len(data.data), len(default_configurations()))
-    try:
-        results = reproduce(data=data, n_repeats=args.repeats,
-                            train_size=args.train_size,
-                            random_state=args.seed, out=args.out,
-                            n_jobs=jobs, progress=True,
-                            description=description)
-    except ValueError as exc:
-        # The data were read but do not fit the protocol.
-        raise _UserError(f"{where}: {exc}") from None
-    except OSError as exc:  # writing the results failed: the old set is kept
-        _error(f"--out {args.out}: cannot write the results: {exc}")
-        return 1
+    with contextlib.ExitStack() as stack:
+        if args.scheduler:
+            import joblib
+
+            stack.enter_context(_scheduler(args.scheduler))
+            stack.enter_context(joblib.parallel_config(backend="dask"))
+            jobs = -1
+        if not _kernels_cached():
+            print("skpih reproduce: compiling the numba kernels (once after "
+                  "installation; they are cached for later runs).",
+                  file=sys.stderr)
+        try:
+            results = reproduce(data=data, n_repeats=args.repeats,
+                                train_size=args.train_size,
+                                random_state=args.seed, out=args.out,
+                                n_jobs=jobs, progress=True,
+                                description=description)
+        except ValueError as exc:
+            # The data were read but do not fit the protocol.
+            raise _UserError(f"{where}: {exc}") from None
+        except OSError as exc:  # writing the results failed: the old set is kept
+            _error(f"--out {args.out}: cannot write the results: {exc}")
+            return 1
     print(format_markdown(results))
     print(f"Wrote {', '.join(OUTPUT_FILES[:-1])} and {OUTPUT_FILES[-1]} to "
           f"{args.out}")
@@ -317,13 +290,13 @@ def main(argv=None):
     Returns
     -------
     exit_code : int
-        0 on success (and for ``--help``); 2 for a user error, found before
-        any computation: a bad argument (argparse prints the usage error), a
-        ``--data`` directory that cannot be read or does not fit the
-        protocol, a ``--train-size`` the data cannot split, an ``--out``
-        that cannot be written, or ``--repeats`` too large for the memory
-        (one line on stderr); 1 if writing the results fails (the previous
-        results are kept); 130 if interrupted (Ctrl-C).
+        0 on success (and for ``--help`` and ``--version``); 2 for a user
+        error, found before any computation: a bad argument (argparse prints
+        the usage error), a ``--data`` directory that cannot be read or does
+        not fit the protocol, a ``--train-size`` the data cannot split, an
+        ``--out`` that cannot be written or a ``--scheduler`` that does not
+        answer (one line on stderr); 1 if writing the results fails (the
+        previous results are kept); 130 if interrupted (Ctrl-C).
 
     Examples
     --------
@@ -343,6 +316,6 @@ def main(argv=None):
         _error(exc)
         return 2
     except KeyboardInterrupt:
-        print("\nskpih: interrupted." if _close_progress_bars()
-              else "skpih: interrupted.", file=sys.stderr)
+        # on a line of its own: the interrupt may have cut a progress bar
+        print("\nskpih: interrupted.", file=sys.stderr)
         return 130

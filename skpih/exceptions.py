@@ -62,7 +62,7 @@ class AxisOrderWarning(UserWarning):
     --------
     >>> import warnings
     >>> import numpy as np
-    >>> from skpih._validation import check_trajectories
+    >>> from skpih._utils.validation import check_trajectories
     >>> with warnings.catch_warnings(record=True) as caught:
     ...     warnings.simplefilter("always")
     ...     _ = check_trajectories(np.zeros((20, 3, 100)))
@@ -86,7 +86,7 @@ class LayoutWarning(UserWarning):
     --------
     >>> import warnings
     >>> import numpy as np
-    >>> from skpih._validation import check_trajectories
+    >>> from skpih._utils.validation import check_trajectories
     >>> with warnings.catch_warnings(record=True) as caught:
     ...     warnings.simplefilter("always")
     ...     _, layout = check_trajectories([np.ones((5, 7))])

@@ -17,12 +17,12 @@ from sklearn.utils.validation import check_is_fitted
 
 from ._core.quaternion import markley_mean, unit
 from ._core.rbf import encode, resample
-from ._layouts import (
+from ._utils.layouts import (
     check_table_width,
     record_table_width,
     single_trajectory_hint,
 )
-from ._params import (
+from ._utils.params import (
     BOOLEAN,
     CHANNELS,
     OPTIONAL_RESAMPLING,
@@ -30,7 +30,7 @@ from ._params import (
     POSITIVE_INT,
     check_resampling,
 )
-from ._validation import (
+from ._utils.validation import (
     QUATERNION,
     check_quaternions,
     check_trajectories,

@@ -13,8 +13,8 @@ inputs.
 import numpy as np
 
 from ._core import quaternion as _q
-from ._params import QUATERNION_NORM_EPS
-from ._validation import as_float_array, check_quaternions
+from ._utils.params import QUATERNION_NORM_EPS
+from ._utils.validation import as_float_array, check_quaternions
 
 __all__ = [
     "multiply",

@@ -22,14 +22,14 @@ are renormalised to unit length.
 import numpy as np
 
 from ._core.rbf import decode, encode
-from ._params import (
+from ._utils.params import (
     CHANNELS,
     PARAMETRIZATION,
     PARAMETRIZATIONS,
     POSITIVE_INT,
     validate_params,
 )
-from ._validation import (
+from ._utils.validation import (
     check_trajectory,
     resolve_layout,
     to_internal_order,

@@ -1,4 +1,4 @@
-"""Replacing a set of files in a folder in one step (``skpih._atomic``).
+"""Replacing a set of files in a folder in one step (``skpih._utils.files``).
 
 At every moment the folder holds the complete old set or the complete new
 set; entries outside the set are kept (never followed, never deleted); an
@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from skpih import _atomic
-from skpih._atomic import check_replaceable, replace_directory
+from skpih._utils.files import check_replaceable, replace_directory
 
 ATOMIC = Path(_atomic.__file__)
 OLD = {"manifest.csv": "old manifest\n", "a.csv": "old a\n", "b.csv": "old b\n"}

@@ -26,7 +26,7 @@ from skpih._core.rbf import resample
 from skpih._kernels.cost import DEPENDENT, POSE
 from skpih._kernels.dba import accumulate_barycenter, accumulate_pose_barycenter
 from skpih._kernels.paths import align_all, aligned_path
-from skpih._validation import check_window
+from skpih._utils.validation import check_window
 from skpih.barycenters import dba, mean_trajectory
 
 import _oracles as oracle  # tests/ is on sys.path

@@ -32,7 +32,7 @@ def test_a_3d_collection_is_transposed_as_aeon_reads_it():
         np.testing.assert_array_equal(ours, theirs)
     with warnings.catch_warnings():
         warnings.simplefilter("error", AxisOrderWarning)
-        from skpih._validation import check_trajectories
+        from skpih._utils.validation import check_trajectories
 
         check_trajectories(out)  # the converted set is read without a warning
     with pytest.warns(AxisOrderWarning, match=r"from_aeon\(X\)"):

@@ -21,8 +21,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from skpih._validation import MAX_ABS_VALUE, check_trajectories, check_trajectory
-from skpih._validation import to_user_order
+from skpih._utils.validation import MAX_ABS_VALUE, check_trajectories, check_trajectory
+from skpih._utils.validation import to_user_order
 from skpih.datasets import load_trajectory_directory, save_trajectory_directory
 
 # the documented grammar of a number cell, written independently of the reader

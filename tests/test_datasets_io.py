@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from skpih._validation import check_trajectories, to_user_order
+from skpih._utils.validation import check_trajectories, to_user_order
 from skpih.datasets import (
     from_dataframe,
     load_trajectory_directory,

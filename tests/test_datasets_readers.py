@@ -257,7 +257,7 @@ POSITIONS = [[0.0, 0.4, 0.0, 0.2], [0.01, 0.41, -1e-3, 0.2], [0.02, 0.42, 0.0, 0
 def test_files_without_quaternion_columns_are_positions(tmp_path):
     import warnings
 
-    from skpih._validation import check_trajectories
+    from skpih._utils.validation import check_trajectories
 
     values = np.array(POSITIONS)
     archive = io.BytesIO()

@@ -26,7 +26,7 @@ from rosbags.rosbag2 import Writer as Writer2  # noqa: E402
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # noqa: E402
 
 import skpih.datasets._rosbag as rosbag_module  # noqa: E402
-from skpih._validation import check_trajectory, to_user_order  # noqa: E402
+from skpih._utils.validation import check_trajectory, to_user_order  # noqa: E402
 from skpih.datasets import (  # noqa: E402
     load_rosbag,
     load_trajectory_directory,

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 from sklearn.utils import Bunch
 
-from skpih._validation import check_trajectories
+from skpih._utils.validation import check_trajectories
 from skpih.datasets import (
     CORRECTION_MODES,
     DEFAULT_RANDOM_STATE,

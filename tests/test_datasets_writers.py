@@ -19,7 +19,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import skpih.datasets._writers as writers
-from skpih._validation import check_trajectories
+from skpih._utils.validation import check_trajectories
 from skpih.datasets import load_trajectory_directory, save_trajectory_directory
 
 ROOT = Path(__file__).resolve().parents[1]

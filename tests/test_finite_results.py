@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from skpih import DBAPrototypeClassifier, RBFWeightClassifier
-from skpih._validation import MAX_ABS_VALUE
+from skpih._utils.validation import MAX_ABS_VALUE
 from skpih.barycenters import dba
 from skpih.metrics import cdist_dtw, dtw, dtw_per_axis, qdtw
 

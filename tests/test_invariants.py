@@ -25,7 +25,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
 from _data import flip_signs, nan_padded, trajectory_sets, windows
-from skpih._validation import check_trajectory, check_window
+from skpih._utils.validation import check_trajectory, check_window
 from skpih.barycenters import dba, mean_trajectory
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.metrics import (

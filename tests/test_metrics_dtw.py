@@ -16,7 +16,7 @@ from tslearn.metrics import dtw_path as ts_dtw_path
 from tslearn.metrics._dtw import accumulated_matrix as ts_accumulated_matrix
 from tslearn.metrics._masks import sakoe_chiba_mask
 
-from skpih._validation import check_window
+from skpih._utils.validation import check_window
 import _oracles as oracle  # tests/ is on sys.path
 from _data import random_pose
 from skpih._kernels.cost import DEPENDENT, POSE

@@ -138,7 +138,7 @@ def test_envelopes_are_the_band_extremes(seed, n, window):
     its band row meets (tslearn's band, from the reference module)."""
     from _oracles import band as _band  # tests/ is on sys.path
     from skpih._core.distances import _envelopes
-    from skpih._validation import check_window
+    from skpih._utils.validation import check_window
 
     rng = np.random.default_rng(seed)
     protos = [rng.normal(size=(int(rng.integers(1, 30)), 3)) for _ in range(4)]

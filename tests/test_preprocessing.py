@@ -393,7 +393,7 @@ def test_flat_weights_feed_a_scaler_and_a_logistic_regression():
 
 
 def test_resampler_off_returns_the_validated_trajectories_padded():
-    from skpih._validation import check_trajectories, to_nan_padded
+    from skpih._utils.validation import check_trajectories, to_nan_padded
 
     X = pose_set(6)
     X[1] = X[1] * [1, 1, 1, -2, -2, -2, -2]  # not unit: the converter's job

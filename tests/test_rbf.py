@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from skpih import quaternion as Q
-from skpih._validation import check_trajectory
+from skpih._utils.validation import check_trajectory
 from skpih._core.rbf import (
     decode,
     encode,

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from skpih._validation import (
+from skpih._utils.validation import (
     check_trajectories,
     check_trajectory,
     check_window,
@@ -230,7 +230,7 @@ def test_conversion_is_idempotent(seed, scale):
 
 
 def test_n_jobs():
-    from skpih._validation import check_n_jobs
+    from skpih._utils.validation import check_n_jobs
 
     assert check_n_jobs(None) is None
     assert check_n_jobs(2) == 2
@@ -292,7 +292,7 @@ def test_unit_quaternions_stay_bit_identical():
 
 @pytest.mark.parametrize("layout, channel", [("pose", 2), ("position", 0), ("generic", 4)])
 def test_values_whose_squares_could_overflow_are_refused(layout, channel):
-    from skpih._validation import MAX_ABS_VALUE
+    from skpih._utils.validation import MAX_ABS_VALUE
 
     rng = np.random.default_rng(6)
     width = {"pose": 7, "position": 3, "generic": 5}[layout]
@@ -319,7 +319,7 @@ def test_huge_quaternion_components_are_not_refused_as_large_values():
 # layout="auto" on 7 channels: a pose only if channels 3-6 are unit quaternions
 # --------------------------------------------------------------------------
 
-from skpih._params import QUATERNION_UNIT_TOL  # noqa: E402
+from skpih._utils.params import QUATERNION_UNIT_TOL  # noqa: E402
 
 
 def _unit_poses(seed, lengths=(9, 12, 7)):
@@ -516,7 +516,7 @@ def test_a_set_is_converted_as_each_trajectory_alone(seed, order, scale,
 
 
 def test_quaternion_norms_are_numpys_norms_bit_for_bit():
-    from skpih._validation import quaternion_norms
+    from skpih._utils.validation import quaternion_norms
 
     rng = np.random.default_rng(3)
     q = rng.normal(size=(5000, 4)) * 10.0 ** rng.uniform(-140, 140, (5000, 1))
@@ -528,7 +528,7 @@ def test_quaternion_norms_are_numpys_norms_bit_for_bit():
 
 def _numpy_path(X, layout, order):
     """The converter's numpy path (:func:`_finish_set`, else one by one)."""
-    from skpih._validation import _finish, _finish_set
+    from skpih._utils.validation import _finish, _finish_set
 
     arrays = [np.array(x, dtype=np.float64) for x in X]
     resolved = resolve_layout(arrays[0].shape[1], layout, arrays)
@@ -546,7 +546,7 @@ def test_screening_kernels_convert_a_set_bit_for_bit_as_numpy(seed, order,
                                                              layout, scale):
     # the kernels of skpih._kernels.screen take the common case; the result
     # must be that of the numpy code, bit for bit (norms, divisions, signs)
-    from skpih._validation import _screened_set
+    from skpih._utils.validation import _screened_set
 
     rng = np.random.default_rng(seed)
     X = []
@@ -571,7 +571,7 @@ def test_screening_kernels_convert_a_set_bit_for_bit_as_numpy(seed, order,
 @pytest.mark.parametrize("defect", ["nan", "padding", "large", "zero", "huge",
                                     "off_unit"])
 def test_screening_leaves_every_case_to_report_to_the_numpy_path(defect):
-    from skpih._validation import _screened_set
+    from skpih._utils.validation import _screened_set
 
     x = random_pose(np.random.default_rng(8), 6)
     if defect == "nan":
@@ -607,7 +607,7 @@ def test_screening_leaves_every_case_to_report_to_the_numpy_path(defect):
 
 
 def test_screened_set_is_returned_as_blocks_of_one_packed_array():
-    from skpih._validation import _screened_set
+    from skpih._utils.validation import _screened_set
 
     rng = np.random.default_rng(9)
     X = [random_pose(rng, n) for n in (3, 5, 4)]

@@ -1,6 +1,6 @@
 """Functions on validated internal arrays (private).
 
-The public modules validate their input once (:mod:`skpih._validation`) and
+The public modules validate their input once (:mod:`skpih._utils.validation`) and
 then call these functions, which do no validation and use plain names:
 
 * :mod:`.quaternion` - geodesic angle, sign continuity, Markley mean;

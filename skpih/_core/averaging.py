@@ -19,8 +19,8 @@ from sklearn.utils import check_random_state
 from .._kernels.cost import DEPENDENT, POSE
 from .._kernels.dba import accumulate_barycenter, accumulate_pose_barycenter
 from .._kernels.paths import align_all
-from .._params import needs_poses
-from .._validation import POSITION, QUATERNION, check_window
+from .._utils.params import needs_poses
+from .._utils.validation import POSITION, QUATERNION, check_window
 from .distances import KIND, accumulated_cdist
 from .quaternion import (
     canonical_sign,

@@ -7,13 +7,12 @@ kernels are in :mod:`skpih._kernels`.
 """
 
 import numpy as np
-from joblib import Parallel, delayed, effective_n_jobs
+from joblib import Parallel, cpu_count, delayed
 
 from .._kernels import bounds as _bounds
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
-from .._validation import POSITION, check_window
-from . import remembered as _remembered
+from .._utils.validation import POSITION, check_window
 
 #: Kernel kind of each metric name.
 KIND = {"dtw": DEPENDENT, "dtw_per_axis": PER_CHANNEL, "qdtw": POSE}
@@ -67,20 +66,29 @@ def row_blocks(work, n_blocks):
 
 
 def in_threads(calls, n_jobs):
-    """Results of ``calls`` (``joblib.delayed`` triples) on ``joblib``
-    threads (the kernels release the GIL); a single call runs here,
-    without the dispatch of a ``joblib.Parallel``."""
+    """Results of ``calls`` (``joblib.delayed`` triples) on ``n_jobs``
+    threads (the kernels release the GIL), whatever joblib backend is
+    active around the call: the kernels' loops never become tasks of a
+    process pool or a cluster. A single call runs here."""
     if len(calls) == 1:
         func, args, kwargs = calls[0]
         return [func(*args, **kwargs)]
-    return Parallel(n_jobs=n_jobs, prefer="threads")(calls)
+    return Parallel(n_jobs=_threads(n_jobs), backend="threading")(calls)
+
+
+def _threads(n_jobs):
+    """Threads of ``n_jobs``: None one, a negative count ``cpu_count() + 1 +
+    n_jobs`` (-1: all cores of this machine, whatever the active backend)."""
+    if n_jobs is None:
+        return 1
+    return n_jobs if n_jobs > 0 else max(1, cpu_count() + 1 + n_jobs)
 
 
 def rows_in_parallel(block, work, n_columns, n_jobs):
     """A matrix computed by ``block(start, stop)`` (its rows ``start:stop``)
     over contiguous blocks of rows of about equal ``work`` (one per row),
     on ``joblib`` threads (:func:`in_threads`)."""
-    n_eff = effective_n_jobs(n_jobs)
+    n_eff = _threads(n_jobs)
     blocks = row_blocks(work, 1 if n_eff == 1 else 4 * n_eff)
     parts = in_threads([delayed(block)(start, stop) for start, stop in blocks],
                        n_jobs)
@@ -90,26 +98,10 @@ def rows_in_parallel(block, work, n_columns, n_jobs):
 def accumulated_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
     """Matrix of accumulated costs (squared distances) of two sets.
 
-    ``symmetric``: of ``x_tr`` against itself (``y_tr`` is not read), through
-    the store of pairs of an enclosing
-    :func:`~skpih._core.remembered.remembering` if any.
+    ``symmetric``: of ``x_tr`` against itself (``y_tr`` is not read; each
+    pair is computed once, the kernels' cost being symmetric bit for bit).
     """
     weight = float(weight)  # one kernel signature
-    if symmetric:
-        store = _remembered.active_store()
-        if store is not None and len(x_tr) > 1:
-            return _remembered.within_costs(
-                x_tr, (kind, repr(window), weight), store,
-                lambda: _kernel_cdist(x_tr, x_tr, True, window, kind, weight,
-                                      n_jobs),
-                lambda i, js: _kernel_cdist(
-                    [x_tr[i]], [x_tr[j] for j in js], False, window, kind,
-                    weight, n_jobs)[0])
-    return _kernel_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs)
-
-
-def _kernel_cdist(x_tr, y_tr, symmetric, window, kind, weight, n_jobs):
-    """:func:`accumulated_cdist` by the kernel."""
     xflat, xoff, xlen = pack(x_tr)
     yflat, yoff, ylen = (xflat, xoff, xlen) if symmetric else pack(y_tr)
     radii, x_ids, y_ids = radius_table(window, xlen, ylen)
@@ -148,7 +140,7 @@ def band_envelopes(b, n, radius):
     Entry ``i`` is the max / min of ``b`` over the columns that row ``i`` of
     an ``(n, m)`` alignment meets: ``i - r - max(0, n - m)`` to
     ``i + r + max(0, m - n)``, clipped to ``[0, m - 1]`` (the band of
-    :func:`skpih._validation.check_window`); ``radius < 0``: all of ``b``.
+    :func:`skpih._utils.validation.check_window`); ``radius < 0``: all of ``b``.
     Sliding maxima and minima of scipy (exact: no arithmetic).
     """
     from scipy.ndimage import maximum_filter1d, minimum_filter1d
@@ -205,21 +197,9 @@ def nearest(queries, protos, metric, window, prune, n_jobs, weight):
     :func:`metric_channels`).
 
     Returns ``(indices, accumulated costs, number of DP runs)``; see
-    :func:`skpih.metrics.nearest_prototypes`. Through the store of an
-    enclosing :func:`~skpih._core.remembered.remembering` if any.
+    :func:`skpih.metrics.nearest_prototypes`.
     """
     weight = float(weight)  # one kernel signature
-    store = _remembered.active_store()
-    if store is None or not len(queries):
-        return _search(queries, protos, metric, window, prune, n_jobs, weight)
-    return _remembered.nearest_of(
-        queries, protos, ("nearest", metric, repr(window), bool(prune), weight),
-        store, lambda indices: _search([queries[i] for i in indices], protos,
-                                       metric, window, prune, n_jobs, weight))
-
-
-def _search(queries, protos, metric, window, prune, n_jobs, weight):
-    """:func:`nearest` by the kernels."""
     kind = KIND[metric]
     n_lb = 3 if metric == "qdtw" else queries[0].shape[1]
     pflat, poff, plen = pack(protos)
@@ -228,7 +208,7 @@ def _search(queries, protos, metric, window, prune, n_jobs, weight):
     indices = np.empty(len(queries), dtype=np.int64)
     costs = np.empty(len(queries))
     n_runs = np.empty(len(queries), dtype=np.int64)
-    n_eff = effective_n_jobs(n_jobs)
+    n_eff = _threads(n_jobs)
     no_envelope = np.empty((0, 0, 0))
     for n in np.unique(q_len):
         members = np.flatnonzero(q_len == n)
@@ -254,7 +234,7 @@ def _search(queries, protos, metric, window, prune, n_jobs, weight):
 
 def open_end_radii(window, x_lengths, y_lengths):
     """``(n_x, n_y)`` Sakoe-Chiba radii of open-end pairs
-    (:func:`~skpih._validation.check_window` of each pair's lengths)."""
+    (:func:`~skpih._utils.validation.check_window` of each pair's lengths)."""
     table, x_ids, y_ids = radius_table(window, x_lengths, y_lengths)
     return np.ascontiguousarray(table[np.ix_(x_ids, y_ids)])
 

@@ -5,13 +5,13 @@ Quaternions are scalar first ``(w, x, y, z)`` in the last axis.
 
 import numpy as np
 
-from .._params import QUATERNION_NORM_EPS
-from .._validation import quaternion_norms
+from .._utils.params import QUATERNION_NORM_EPS
+from .._utils.validation import quaternion_norms
 
 
 def norms_of(q):
     """Norms ``(..., 1)`` of quaternions of any finite magnitude, without
-    overflow (:func:`skpih._validation.quaternion_norms`)."""
+    overflow (:func:`skpih._utils.validation.quaternion_norms`)."""
     return quaternion_norms(q.reshape(-1, 4)).reshape(q.shape[:-1] + (1,))
 
 

@@ -22,7 +22,7 @@ from functools import partial
 
 import numpy as np
 
-from .._validation import POSITION, QUATERNION, check_window
+from .._utils.validation import POSITION, QUATERNION, check_window
 from .averaging import Aligner, PoseAligner
 from .quaternion import unit
 from .rbf import path_parameter

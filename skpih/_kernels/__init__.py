@@ -21,7 +21,7 @@ Conventions shared by every kernel:
 
 * series are float64 C-contiguous arrays ``(n, d)``;
 * ``radius`` is the Sakoe-Chiba radius from
-  :func:`skpih._validation.check_window`, ``-1`` meaning no constraint; the
+  :func:`skpih._utils.validation.check_window`, ``-1`` meaning no constraint; the
   band is tslearn's ``sakoe_chiba_mask`` (for ``n <= m`` row ``i`` meets
   columns ``i - r .. i + (m - n) + r``, the mirror image for ``n > m``);
 * the local cost of a cell is accumulated channel by channel,
@@ -43,7 +43,7 @@ are never 0.
 To time the kernels alone, without validation (as ``benchmarks/`` does):
 :func:`skpih._kernels.sweep.pair_cost` ``(a, b, radius, threshold, kind,
 weight)`` with float64 C-contiguous ``(n, d)`` arrays, ``radius`` from
-:func:`skpih._validation.check_window`, ``threshold=np.inf`` and ``kind`` one
+:func:`skpih._utils.validation.check_window`, ``threshold=np.inf`` and ``kind`` one
 of :data:`.cost.DEPENDENT`, :data:`.cost.PER_CHANNEL` or :data:`.cost.POSE`
 (internal scalar-first quaternions); it returns the accumulated (squared)
 cost, from the row kernel for narrow bands and the wavefront otherwise.

@@ -2,7 +2,7 @@
 trajectories packed in one array (numba, private).
 
 Both kernels make the very floating-point operations of the numpy code they
-stand in for (:mod:`skpih._unit_quaternions`): the same squares summed in the
+stand in for (:mod:`skpih._utils.quaternions`): the same squares summed in the
 same order for a norm, the same division, the same dot products, so the
 converted set is, bit for bit, what that code gives. They cover the common
 case only; :func:`screen` reports anything else (padding, NaN, values too

@@ -333,7 +333,7 @@ def screened_pair_cost(a, b, window, kind, weight, max_abs):
     The public functions' fast path: ``a`` and ``b`` are 2-D float64
     C-contiguous arrays straight from the user, ``window`` an int radius
     (``-1``: none; clipped to the longer length as
-    :func:`skpih._validation.check_window` does). If both are non-empty
+    :func:`skpih._utils.validation.check_window` does). If both are non-empty
     with the same channels and every value is finite and at most
     ``max_abs`` in magnitude (what the validation checks before it passes
     such arrays on unchanged), the accumulated cost; otherwise NaN, and the

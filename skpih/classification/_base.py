@@ -27,7 +27,7 @@ from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_memory, column_or_1d
 
 from .._core.averaging import AveragingSpec, check_equal_lengths
-from .._params import (
+from .._utils.params import (
     AVERAGING,
     CHANNELS,
     MEMORY,
@@ -43,8 +43,8 @@ from .._params import (
     check_resampling,
     needs_poses,
 )
-from .._layouts import record_table_width
-from .._validation import (
+from .._utils.layouts import record_table_width
+from .._utils.validation import (
     check_trajectories,
     to_nan_padded,
     to_user_order,

@@ -4,7 +4,7 @@ import numpy as np
 
 from .._core.distances import cdist, metric_channels, nearest
 from .._core.rbf import resample
-from .._params import BOOLEAN, METRIC
+from .._utils.params import BOOLEAN, METRIC
 from ._base import _PrototypeClassifier
 from ._docs import fill
 

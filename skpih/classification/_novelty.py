@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from .._warnings import warn
+from .._utils.warn import warn
 from ..exceptions import CalibrationWarning
 from ._state import is_string_labels
 

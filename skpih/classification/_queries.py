@@ -11,8 +11,8 @@ import numpy as np
 from scipy.special import softmax
 from sklearn.utils.validation import check_is_fitted
 
-from .._layouts import check_table_width, single_trajectory_hint
-from .._validation import unwrap_array_like
+from .._utils.layouts import check_table_width, single_trajectory_hint
+from .._utils.validation import unwrap_array_like
 
 
 class _PrototypeQueries:

@@ -3,7 +3,7 @@
 import numpy as np
 
 from .._core.rbf import encode
-from .._validation import to_user_order
+from .._utils.validation import to_user_order
 from ..metrics.rbf_weight import cdist_rbf_weight
 from ._base import _PrototypeClassifier
 from ._docs import fill

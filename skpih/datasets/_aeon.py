@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .._validation import as_float_array, unwrap_array_like
+from .._utils.validation import as_float_array, unwrap_array_like
 
 __all__ = ["from_aeon"]
 

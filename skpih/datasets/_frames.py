@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 
-from .._validation import check_trajectory
+from .._utils.validation import check_trajectory
 
 __all__ = ["from_dataframe"]
 

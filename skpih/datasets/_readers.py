@@ -55,7 +55,7 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import Bunch
 
-from .._validation import QUATERNION_ORDERS, check_trajectory, to_user_order
+from .._utils.validation import QUATERNION_ORDERS, check_trajectory, to_user_order
 from ._manifest import (
     FRAME_COLUMNS,
     MANIFEST,

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 from sklearn.utils import Bunch
 
-from .._validation import QUATERNION_ORDERS, check_trajectory, to_user_order
+from .._utils.validation import QUATERNION_ORDERS, check_trajectory, to_user_order
 from ._rosbag_messages import (  # noqa: F401  (re-exported)
     POSE_STAMPED,
     TRANSFORM_STAMPED,

@@ -40,7 +40,7 @@ import pandas as pd
 from scipy.spatial.transform import Rotation
 from sklearn.utils import Bunch
 
-from .._validation import check_trajectory
+from .._utils.validation import check_trajectory
 from ..quaternion import from_scipy_order, multiply
 from ._motion import qexp, segment_cost, timeline, tremor
 from ._motion import wobble as hand_wobble

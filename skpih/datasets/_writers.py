@@ -4,7 +4,7 @@ A save never writes over, nor deletes, a file that an earlier save did not
 write (those the old manifest lists), never follows a symbolic link, and
 replaces the old set as a whole: the new files are written into a
 temporary folder beside the directory, which is then swapped in by an
-atomic rename (:mod:`skpih._atomic`). At every moment the directory holds
+atomic rename (:mod:`skpih._utils.files`). At every moment the directory holds
 the complete old set or the complete new set.
 """
 
@@ -14,8 +14,8 @@ from numbers import Real
 
 import numpy as np
 
-from .._atomic import replace_directory
-from .._validation import check_trajectories, to_internal_order
+from .._utils.files import replace_directory
+from .._utils.validation import check_trajectories, to_internal_order
 from ._manifest import (
     FORMATS,
     KINDS,

@@ -27,38 +27,26 @@ class), the detection and false-alarm rates at the classifiers'
 first split of the classification experiment with the same seed); every
 held-out type gets a real fit without it (see :func:`run_novelty`).
 
-The fits of a run share a cache of DBA barycenters and class prototypes
-(the classifiers' ``memory`` parameter; kept by each worker process across
-the tasks it runs, and shared between the workers through a temporary
-directory): configurations that differ only in the similarity measure, the
-novelty experiment's fits and k-means clusters that recur across splits
-average each set of demonstrations once per run. The
-workers are processes (joblib's default backend; ``n_jobs``); the ``skpih
-reproduce`` command forks them from a fork server that has imported skpih
-once, so they start at once. The cache changes no result.
+The experiments run as tasks on ``joblib.Parallel`` under the active
+backend (``n_jobs`` worker processes by default; threads, or a dask cluster
+under ``joblib.parallel_config(backend="dask")``): one task per repeat of
+the classification experiment, one per configuration of the novelty
+experiment. The fits of a task share a cache of barycenters (the
+classifiers' ``memory`` parameter), so configurations that average alike
+compute each barycenter once; the cache changes no result.
 
 The method itself lives in :mod:`skpih.classification`; this package only
 runs it, through the estimators' public API.
 """
 
-from .._lazy import lazy_attributes
-
-# imported on first use: the skpih command imports the worker module before
-# scikit-learn, to start its fork server first
-_NAMES = {
-    "PAPER_ACCURACY": "_configurations",
-    "default_configurations": "_configurations",
-    "ALPHAS": "_novelty",
-    "NOVELTY_SCORES": "_novelty",
-    "run_novelty": "_novelty",
-    "summarize_novelty": "_novelty",
-    "run_classification": "_protocol",
-    "stratified_splits": "_protocol",
-    "summarize_classification": "_protocol",
-    "OUTPUT_FILES": "_report",
-    "format_markdown": "_report",
-    "reproduce": "_report",
-}
+from ._configurations import PAPER_ACCURACY, default_configurations
+from ._novelty import ALPHAS, NOVELTY_SCORES, run_novelty, summarize_novelty
+from ._protocol import (
+    run_classification,
+    stratified_splits,
+    summarize_classification,
+)
+from ._report import OUTPUT_FILES, format_markdown, reproduce
 
 __all__ = [
     "PAPER_ACCURACY",
@@ -74,5 +62,3 @@ __all__ = [
     "format_markdown",
     "OUTPUT_FILES",
 ]
-
-__getattr__, __dir__ = lazy_attributes(__name__, _NAMES)

@@ -10,14 +10,14 @@ import pandas as pd
 from sklearn.base import clone
 from sklearn.metrics import roc_auc_score
 
-from ._cache import SharedMemory
 from ._configurations import (
     DESCRIPTION_COLUMNS,
     check_configurations,
     check_results,
     describe,
 )
-from ._protocol import draw_seeds, execute, load, seeded_call
+from ._protocol import draw_seeds, load, seeded
+from ._tasks import TaskMemory, run_tasks
 
 #: Nominal false-alarm rates at which the experiment measures the
 #: conformal thresholds (the calibration figure), besides the classifiers'
@@ -89,16 +89,24 @@ def _variants(estimator):
             for score in NOVELTY_SCORES]
 
 
-def novelty_tasks(X, y, configurations, split, seed, memory):
+def _novelty_task(calls, seed, X_train, y_train, X, y, is_test):
+    """The fits of one configuration: each ``(estimator, held_out)`` of
+    ``calls`` fitted without its held-out type, all sharing one
+    :class:`~._tasks.TaskMemory` (a class's prototypes and leave-one-out
+    averages are computed once for every fit that holds it)."""
+    memory = TaskMemory()
+    return [_novelty(seeded(estimator, seed, memory), X_train, y_train, X, y,
+                     is_test, held_out)
+            for estimator, held_out in calls]
+
+
+def novelty_tasks(X, y, configurations, split, seed):
     """Tasks of the novelty experiment and their result rows.
 
-    One call per configuration, novelty score and held-out type; one task
-    per configuration (its calls share the class prototypes and their DBA
-    barycenters), those with the most prototypes per class first (the
-    longest tasks start first), the prototype score first within a task.
-    Tasks share the cache ``memory`` (each worker process keeps its entries
-    and reads those of the others; a thread or worker waits for an entry
-    another one is computing).
+    One fit per configuration, novelty score and held-out type; one task
+    per configuration (:func:`_novelty_task`), those with the most
+    prototypes per class first (the longest tasks start first), the
+    prototype score first within a task.
     """
     train, test = split
     is_test = np.zeros(len(y), dtype=bool)
@@ -109,13 +117,11 @@ def novelty_tasks(X, y, configurations, split, seed, memory):
     tasks, rows = [], []
     for name in order:
         variants = _variants(configurations[name])
-        task = []
+        calls = []
         for score, variant in sorted(variants,
                                      key=lambda v: v[0] != "prototype"):
             for held_out in np.unique(y).tolist():
-                task.append((seeded_call, (_novelty, variant, seed, memory,
-                                           X_train, y[train], X, y, is_test,
-                                           held_out)))
+                calls.append((variant, held_out))
                 rows.append({
                     **describe(name, configurations[name]),
                     "novelty_score": score,
@@ -123,7 +129,8 @@ def novelty_tasks(X, y, configurations, split, seed, memory):
                     "n_known": int(np.sum(is_test & (y != held_out))),
                     "n_novel": int(np.sum(y == held_out)),
                 })
-        tasks.append(task)
+        tasks.append((_novelty_task, (calls, seed, X_train, y[train], X, y,
+                                      is_test), len(calls)))
     return tasks, rows
 
 
@@ -208,9 +215,8 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     configurations = check_configurations(configurations)
     splits, seeds = draw_seeds(random_state, 1, train_size, y)
     check_novelty(y, train_size)
-    tasks, rows = novelty_tasks(X, y, configurations, splits[0], seeds[0],
-                                SharedMemory())
-    return novelty_frame(rows, execute(tasks, len(rows), n_jobs, progress),
+    tasks, rows = novelty_tasks(X, y, configurations, splits[0], seeds[0])
+    return novelty_frame(rows, run_tasks(tasks, n_jobs, progress),
                          list(configurations))
 
 

@@ -2,7 +2,6 @@
 
 import copy
 import os
-import sys
 from numbers import Integral
 from pathlib import Path
 
@@ -11,9 +10,7 @@ import pandas as pd
 from sklearn.base import clone
 from sklearn.utils import check_random_state
 
-from .._core.remembered import remembering
-from .._validation import check_trajectories
-from ._cache import SharedMemory
+from .._utils.validation import check_trajectories
 from ._configurations import (
     DESCRIPTION_COLUMNS,
     PAPER_ACCURACY,
@@ -21,7 +18,7 @@ from ._configurations import (
     check_results,
     describe,
 )
-from ._workers import run
+from ._tasks import TaskMemory, run_tasks
 
 
 def check_int(value, name, minimum):
@@ -175,18 +172,6 @@ def seeded(estimator, seed, memory):
     return estimator
 
 
-def seeded_call(call, estimator, seed, memory, *args):
-    """``call(seeded(estimator, seed, memory), *args)``: a task's call clones
-    and seeds its estimator where it runs (a worker), not in the process
-    that makes the tasks. The DTW costs of pairs within a set and the
-    nearest-series searches that the call makes are remembered in
-    ``memory.remembered`` where it has one
-    (:func:`~skpih._core.remembered.remembering`): the splits,
-    and the novelty experiment's fits, share many of them."""
-    with remembering(getattr(memory, "remembered", None)):
-        return call(seeded(estimator, seed, memory), *args)
-
-
 #: Fractions of each held-out correction shown to the early-recognition
 #: evaluation (the beginning of the correction, by samples).
 PREFIX_FRACTIONS = (0.25, 0.5, 0.75, 1.0)
@@ -228,26 +213,33 @@ def _classify(estimator, X_train, y_train, X_test, y_test, early=False):
             _early(estimator, X_test, y_test, predicted) if early else None)
 
 
-def classification_tasks(X, y, configurations, splits, seeds, memory,
-                         early=False):
-    """One task per repeat: its configurations fitted one after the other.
+def _classification_task(configurations, seed, early, X_train, y_train,
+                         X_test, y_test):
+    """One repeat: every configuration fitted on its split, one after the
+    other, sharing one :class:`~._tasks.TaskMemory` (configurations that
+    average alike compute each barycenter once); a list of the outcomes of
+    :func:`_classify`."""
+    memory = TaskMemory()
+    return [_classify(seeded(estimator, seed, memory), X_train, y_train,
+                      X_test, y_test, name in early)
+            for name, estimator in configurations.items()]
+
+
+def classification_tasks(X, y, configurations, splits, seeds, early=False):
+    """One task per repeat (:func:`_classification_task`), and the result
+    rows of its fits.
 
     ``early``: the fits of :data:`EARLY_CONFIGURATIONS` are also evaluated
     on the beginnings of the test corrections (:func:`early_frame`).
-
-    Configurations of a repeat share barycenters, so one worker computes
-    them once and the others never wait for it or compute them again.
     """
+    early_names = {name for name, estimator in configurations.items()
+                   if early and name in EARLY_CONFIGURATIONS
+                   and hasattr(estimator, "predict_prefix")}
     tasks, rows = [], []
     for repeat, ((train, test), seed) in enumerate(zip(splits, seeds)):
-        X_train, X_test = [X[i] for i in train], [X[i] for i in test]
-        tasks.append([
-            (seeded_call, (_classify, estimator, seed, memory, X_train,
-                           y[train], X_test, y[test],
-                           early and name in EARLY_CONFIGURATIONS
-                           and hasattr(estimator, "predict_prefix")))
-            for name, estimator in configurations.items()
-        ])
+        tasks.append((_classification_task, (
+            configurations, seed, early_names, [X[i] for i in train],
+            y[train], [X[i] for i in test], y[test]), len(configurations)))
         rows += [{**describe(name, estimator), "repeat": repeat,
                   "n_train": len(train), "n_test": len(test)}
                  for name, estimator in configurations.items()]
@@ -308,15 +300,6 @@ def prototypes_frame(rows, outcomes):
                                           "error_type", "n_prototypes"])
 
 
-def progress_bar(total, progress):
-    if not progress:
-        return None
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, file=sys.stderr, unit="fit",
-                desc="skpih reproduce")
-
-
 def repeat_seed(entropy, repeat):
     """The classifier seed of repeat ``repeat``: the first 32-bit word of the
     ``repeat``-th child of ``np.random.SeedSequence(entropy)``."""
@@ -345,16 +328,6 @@ def draw_seeds(random_state, n_repeats, train_size, y):
     splits = stratified_splits(y, n_repeats, train_size, random_state)
     seeds = [repeat_seed(entropy, repeat) for repeat in range(len(splits))]
     return splits, seeds
-
-
-def execute(tasks, n_rows, n_jobs, progress):
-    """Run ``tasks`` with a progress bar over their ``n_rows`` calls."""
-    bar = progress_bar(n_rows, progress)
-    try:
-        return run(tasks, n_jobs, bar)
-    finally:
-        if bar is not None:
-            bar.close()
 
 
 def run_classification(data=None, n_repeats=20, train_size=7,
@@ -440,9 +413,8 @@ def run_classification(data=None, n_repeats=20, train_size=7,
     configurations = check_configurations(configurations)
     splits, repeat_seeds = draw_seeds(random_state, n_repeats, train_size, y)
     tasks, rows = classification_tasks(X, y, configurations, splits,
-                                       repeat_seeds, SharedMemory())
-    frame = classification_frame(rows, execute(tasks, len(rows), n_jobs,
-                                               progress))
+                                       repeat_seeds)
+    frame = classification_frame(rows, run_tasks(tasks, n_jobs, progress))
     return (frame, splits) if return_splits else frame
 
 

@@ -1,14 +1,12 @@
 """The whole experiment and its report: tables, markdown, files (private)."""
 
-import threading
 from numbers import Integral
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from .._atomic import check_replaceable, replace_directory
-from ._cache import SharedMemory
+from .._utils.files import check_replaceable, replace_directory
 from ._configurations import (
     DESCRIPTION_COLUMNS,
     SIMILARITY_NAMES,
@@ -20,6 +18,7 @@ from ._novelty import (
     novelty_tasks,
     summarize_novelty,
 )
+from ._tasks import run_tasks
 from ._protocol import (
     PREFIX_FRACTIONS,
     classification_frame,
@@ -28,7 +27,6 @@ from ._protocol import (
     summarize_early,
     classification_tasks,
     draw_seeds,
-    execute,
     load,
     summarize_classification,
 )
@@ -292,19 +290,12 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     configurations = check_configurations(configurations)
     splits, seeds = draw_seeds(random_state, n_repeats, train_size, y)
     check_novelty(y, train_size)
-    # one cache: the first split's barycenters serve both experiments
-    memory = SharedMemory()
     cls_tasks, cls_rows = classification_tasks(X, y, configurations,
-                                               splits, seeds, memory,
-                                               early=True)
+                                               splits, seeds, early=True)
     nov_tasks, nov_rows = novelty_tasks(X, y, configurations, splits[0],
-                                        seeds[0], memory)
-    if out is not None:  # the figures' modules import while the tasks run
-        threading.Thread(target=_import_plotting, daemon=True,
-                         name="skpih-import-plotting").start()
+                                        seeds[0])
     # the novelty tasks are the longest: they start first
-    done = execute(nov_tasks + cls_tasks, len(cls_rows) + len(nov_rows),
-                   n_jobs, progress)
+    done = run_tasks(nov_tasks + cls_tasks, n_jobs, progress)
     novelty = novelty_frame(nov_rows, done[:len(nov_rows)],
                             list(configurations))
     classification = classification_frame(cls_rows, done[len(nov_rows):])
@@ -335,17 +326,6 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
 OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
                 "novelty_runs.csv", "early_runs.csv", "figure2.png",
                 "novelty_calibration.png", "early.png")
-
-
-def _import_plotting():
-    """Import what :func:`_write` draws with (0.5 s), in the background; an
-    error shows again where :func:`_write` imports it."""
-    try:
-        import matplotlib.pyplot  # noqa: F401
-
-        from .. import plotting  # noqa: F401
-    except Exception:  # noqa: BLE001 - raised again by _write's import
-        pass
 
 
 def _write(results, X, y, error_types, out):

@@ -9,8 +9,8 @@ from numbers import Real
 import numpy as np
 
 from .._core.distances import metric_channels
-from .._params import METRICS, needs_poses
-from .._validation import (
+from .._utils.params import METRICS, needs_poses
+from .._utils.validation import (
     QUATERNION_ORDERS,
     as_float_array,
     check_trajectories,

@@ -45,7 +45,7 @@ from .._kernels import open_end as _open_end
 from .._kernels import paths as _paths
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
-from .._validation import (
+from .._utils.validation import (
     MAX_ABS_VALUE,
     QUATERNION_ORDERS,
     check_n_jobs,
@@ -369,11 +369,12 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
         Sakoe-Chiba constraint, see :func:`dtw` (a float is a fraction of the
         longer series of each pair).
     n_jobs : int, default=None
-        Number of threads (``joblib.Parallel(n_jobs, prefer="threads")``
-        over blocks of rows; the kernels release the GIL). ``None`` means 1
-        unless inside a ``joblib.parallel_backend`` context: with
-        ``parallel_backend("dask")`` the blocks run on a dask cluster.
-        Results do not depend on ``n_jobs`` or the backend.
+        Number of threads (``joblib.Parallel(n_jobs, backend="threading")``
+        over blocks of rows; the kernels release the GIL): ``None`` means 1,
+        ``-1`` all cores. Always threads of this process, whatever
+        ``joblib.parallel_config`` sets (parallelise over data sets or
+        parameter settings with that instead). Results do not depend on
+        ``n_jobs``.
     orientation_weight : float, default=1.0
         Weight of the squared angle, ``metric="qdtw"`` only.
     layout : {"auto", "pose", "position", "generic"}, default="auto"

@@ -17,8 +17,8 @@ distance of the weight matrices.
 import numpy as np
 
 from .._core.quaternion import angle
-from .._params import CHANNELS, NON_NEGATIVE_REAL, validate_params
-from .._validation import POSITION, QUATERNION, check_trajectories, check_trajectory
+from .._utils.params import CHANNELS, NON_NEGATIVE_REAL, validate_params
+from .._utils.validation import POSITION, QUATERNION, check_trajectories, check_trajectory
 
 __all__ = ["rbf_weight_distance", "cdist_rbf_weight"]
 
@@ -31,7 +31,7 @@ def _rbf_weight_distances(wa, wb, orientation_weight, layout):
     """Distances between internal weights, broadcasting (..., N, d) arrays.
 
     Quaternion weights must already be unit, scalar first (as
-    :func:`skpih._validation.check_trajectories` returns them). Returns an
+    :func:`skpih._utils.validation.check_trajectories` returns them). Returns an
     array of the broadcast leading shape.
     """
     if layout == "generic":

@@ -2,7 +2,7 @@
 
 :func:`check_window` converts a Sakoe-Chiba window to the integer radius the
 kernels take; :func:`check_n_jobs` validates a joblib ``n_jobs``. Both are
-also importable from :mod:`skpih._validation`.
+also importable from :mod:`skpih._utils.validation`.
 """
 
 from numbers import Integral, Real

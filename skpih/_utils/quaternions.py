@@ -5,12 +5,12 @@
 pose trajectory and makes their signs continuous (raising on a zero-norm
 quaternion), :func:`unit_continuous` does the same for the quaternions of
 several trajectories at once, with the same operations row by row. Used by
-:mod:`skpih._validation`, the one input converter.
+:mod:`skpih._utils.validation`, the one input converter.
 """
 
 import numpy as np
 
-from ._params import QUATERNION_NORM_EPS
+from .params import QUATERNION_NORM_EPS
 
 #: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
 QUATERNION = slice(3, 7)

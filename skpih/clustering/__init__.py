@@ -7,9 +7,9 @@ scikit-learn estimator around the same run (``fit``/``predict``/``transform``,
 ``cluster_centers_``, ``labels_``, ``inertia_``, ``n_iter_``).
 """
 
-from ._dtw_kmeans import _CONSTRAINTS, CENTROID_INITS, DTWKMeans, _cluster, _stacked
-from ._params import AVERAGINGS, BOOLEAN, METRICS, validate_params
-from ._validation import check_trajectories
+from ._kmeans import _CONSTRAINTS, CENTROID_INITS, DTWKMeans, _cluster, _stacked
+from .._utils.params import AVERAGINGS, BOOLEAN, METRICS, validate_params
+from .._utils.validation import check_trajectories
 
 __all__ = ["DTWKMeans", "dtw_kmeans", "METRICS", "AVERAGINGS", "CENTROID_INITS"]
 

@@ -1,12 +1,12 @@
-"""Channel layouts of the input converter (private; see :mod:`skpih._validation`).
+"""Channel layouts of the input converter (private; see :mod:`skpih._utils.validation`).
 
 How ``layout`` resolves (``"auto"``: 3 channels a position, 7 a pose only if
 channels 3 to 6 are unit quaternions at every sample, within
-:data:`~skpih._params.QUATERNION_UNIT_TOL`), the warnings of the converter
+:data:`~skpih._utils.params.QUATERNION_UNIT_TOL`), the warnings of the converter
 (:class:`~skpih.exceptions.LayoutWarning`,
 :class:`~skpih.exceptions.AxisOrderWarning`), overflow-safe quaternion norms,
 and the width of a table of univariate series (``n_features_in_``).
-:mod:`skpih._validation` re-exports the public names.
+:mod:`skpih._utils.validation` re-exports the public names.
 """
 
 import sys
@@ -14,9 +14,9 @@ import warnings
 
 import numpy as np
 
-from ._params import LAYOUTS, QUATERNION_UNIT_TOL
-from ._unit_quaternions import QUATERNION, ROWS_PER_BLOCK, quaternion_norms
-from .exceptions import AxisOrderWarning, LayoutWarning
+from .params import LAYOUTS, QUATERNION_UNIT_TOL
+from .quaternions import QUATERNION, ROWS_PER_BLOCK, quaternion_norms
+from ..exceptions import AxisOrderWarning, LayoutWarning
 
 __all__ = [
     "LAYOUT_CHANNELS",

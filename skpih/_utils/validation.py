@@ -41,8 +41,8 @@ than channels, unless it reads as poses, raises an
 import numpy as np
 from scipy.sparse import issparse
 
-from ._arguments import check_n_jobs, check_window, validate_window  # noqa: F401
-from ._layouts import (  # noqa: F401  (re-exported)
+from .arguments import check_n_jobs, check_window, validate_window  # noqa: F401
+from .layouts import (  # noqa: F401  (re-exported)
     LAYOUT_CHANNELS,
     POSITION,
     QUATERNION,
@@ -53,14 +53,14 @@ from ._layouts import (  # noqa: F401  (re-exported)
     resolve_layout,
     table_width,
 )
-from ._params import (  # noqa: F401  (re-exported)
+from .params import (  # noqa: F401  (re-exported)
     LAYOUTS,
     QUATERNION_NORM_EPS,
     QUATERNION_ORDERS,
     QUATERNION_UNIT_TOL,
 )
-from ._kernels import screen as _screen
-from ._unit_quaternions import (  # noqa: F401  (re-exported)
+from .._kernels import screen as _screen
+from .quaternions import (  # noqa: F401  (re-exported)
     DIRECT_NORM_RANGE,
     ROWS_PER_BLOCK,
     UNIT_TOLERANCE,

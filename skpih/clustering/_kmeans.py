@@ -8,15 +8,15 @@ import numpy as np
 from sklearn.base import BaseEstimator, ClusterMixin, TransformerMixin, _fit_context
 from sklearn.utils.validation import check_is_fitted, check_memory
 
-from ._core.averaging import AveragingSpec
-from ._core.distances import cdist
-from ._core.kmeans import kmeans_run
-from ._layouts import (
+from .._core.averaging import AveragingSpec
+from .._core.distances import cdist
+from .._core.kmeans import kmeans_run
+from .._utils.layouts import (
     check_table_width,
     record_table_width,
     single_trajectory_hint,
 )
-from ._params import (
+from .._utils.params import (
     AVERAGING,
     CHANNELS,
     MEMORY,
@@ -32,7 +32,7 @@ from ._params import (
     needs_poses,
     options,
 )
-from ._validation import (
+from .._utils.validation import (
     check_trajectories,
     to_nan_padded,
     to_user_order,
