@@ -128,6 +128,9 @@ def build_parser():
                            help="random seed, 0 to 2**32 - 1 (default 0)")
     reproduce.add_argument("--out", metavar="DIR", default="skpih-results",
                            help="output directory (default ./skpih-results)")
+    reproduce.add_argument("--overwrite", action="store_true",
+                           help="write into --out even if it holds other files "
+                                "than the ones skpih writes there (they are kept)")
     workers = reproduce.add_mutually_exclusive_group()
     workers.add_argument("--jobs", metavar="J", type=_jobs, default=-1,
                          help="parallel worker processes (default -1 = all "
@@ -240,11 +243,12 @@ def _reproduce(args):
     import matplotlib
 
     matplotlib.use("Agg")  # files only, never a window
-    from ._utils.files import check_replaceable
+    from ._utils.files import check_output_folder
     from .experiments import OUTPUT_FILES, format_markdown, reproduce
 
     try:
-        check_replaceable(args.out, OUTPUT_FILES, name="--out")
+        check_output_folder(args.out, OUTPUT_FILES, overwrite=args.overwrite,
+                            name="--out", flag="--overwrite")
     except (OSError, ValueError) as exc:
         raise _UserError(exc) from None
     jobs = None if args.scheduler else _bounded_jobs(args.jobs)
@@ -265,6 +269,7 @@ def _reproduce(args):
             results = reproduce(data=data, n_repeats=args.repeats,
                                 train_size=args.train_size,
                                 random_state=args.seed, out=args.out,
+                                overwrite=args.overwrite,
                                 n_jobs=jobs, progress=True,
                                 description=description)
         except ValueError as exc:

@@ -1,6 +1,7 @@
 """End-to-end tests of the ``skpih reproduce`` command."""
 
 import os
+import stat
 import subprocess
 import sys
 from pathlib import Path
@@ -16,7 +17,7 @@ from skpih.datasets import (
     make_peg_in_hole,
     save_trajectory_directory,
 )
-from skpih.experiments import reproduce
+from skpih.experiments import OUTPUT_FILES, reproduce
 
 LABELS = ["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0",
           "x+10_y0_rx0_ry0_rz0"]
@@ -207,6 +208,15 @@ def no_computation(monkeypatch):
     return calls
 
 
+@pytest.fixture
+def umask():
+    """Set the process umask for one test (restored after it)."""
+    previous = []
+    yield lambda mask: previous.append(os.umask(mask))
+    if previous:
+        os.umask(previous[0])
+
+
 def _error_lines(err):
     """stderr without the notice on the simulated default data."""
     return [line for line in err.splitlines() if line and not line.startswith("Data:")]
@@ -258,17 +268,45 @@ def test_an_unwritable_out_fails_before_computing(no_computation, tmp_path, caps
     assert no_computation == []
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root may write into read-only folders")
-def test_a_read_only_out_fails_before_computing(no_computation, tmp_path, capsys):
+def test_a_read_only_out_fails_before_computing(no_computation, tmp_path, capsys,
+                                               monkeypatch):
+    """A folder in which no file can be created (a read-only file system,
+    which ``os.access`` does not see) is found by creating one."""
+    import errno
+
     out = tmp_path / "out"
     out.mkdir()
-    os.chmod(out, 0o555)
-    try:
-        assert main(["reproduce", "--out", str(out)]) == 2
-    finally:
-        os.chmod(out, 0o755)
-    assert "is not writable" in capsys.readouterr().err
-    assert no_computation == []
+    real_open = os.open
+
+    def read_only(path, flags, *args, **kwargs):
+        if Path(path).parent == out and flags & os.O_CREAT:
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS))
+        return real_open(path, flags, *args, **kwargs)
+
+    monkeypatch.setattr(os, "open", read_only)
+    assert main(["reproduce", "--out", str(out)]) == 2
+    assert _error_lines(capsys.readouterr().err) == [
+        f"skpih reproduce: error: --out {str(out)!r} is not writable "
+        f"({os.strerror(errno.EROFS)})."]
+    assert no_computation == [] and list(out.iterdir()) == []
+
+
+def test_an_out_holding_other_files_fails_before_computing(no_computation, tmp_path,
+                                                           capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.csv").write_text("old")
+    with pytest.raises(_Stop):  # only files skpih writes there: accepted
+        main(["reproduce", "--out", str(out)])
+    (out / "mine.txt").write_text("kept")
+    assert main(["reproduce", "--out", str(out)]) == 2
+    assert _error_lines(capsys.readouterr().err) == [
+        f"skpih reproduce: error: --out {str(out)!r} holds 'mine.txt', which skpih "
+        "does not write there; pass --overwrite to write there anyway (they are kept)."]
+    assert len(no_computation) == 1
+    with pytest.raises(_Stop):
+        main(["reproduce", "--out", str(out), "--overwrite"])
+    assert [call["overwrite"] for call in no_computation] == [False, True]
 
 
 def test_repeats_that_cannot_fit_in_memory_are_refused(no_computation, capsys):
@@ -357,7 +395,7 @@ def test_a_failure_writing_the_outputs_keeps_the_old_set(data_dir, tmp_path, cap
 
     monkeypatch.setattr(skpih.plotting, "plot_figure2", failing_plot)
     code = main(["reproduce", "--data", str(data_dir), "--repeats", "2",
-                 "--train-size", "3", "--seed", "5", "--out", str(out)])
+                 "--train-size", "3", "--seed", "5", "--out", str(out), "--overwrite"])
     assert code == 1
     err = capsys.readouterr().err
     assert "Traceback" not in err
@@ -370,14 +408,19 @@ def test_a_failure_writing_the_outputs_keeps_the_old_set(data_dir, tmp_path, cap
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
 
 
-def test_outputs_replace_the_old_set_and_keep_other_files(data_dir, expected, tmp_path):
+def test_outputs_replace_the_old_files_and_keep_other_files(data_dir, expected, tmp_path,
+                                                            umask):
     out = tmp_path / "out"
     out.mkdir()
     for name in OUTPUTS:
         (out / name).write_text("old")
+    (out / ".results.csv.0123456789ab.skpih-tmp").write_text("left by a killed run")
     (out / "mine.txt").write_text("kept")
-    assert main(["reproduce", "--data", str(data_dir), "--repeats", "2",
-                 "--train-size", "3", "--seed", "5", "--out", str(out)]) == 0
+    umask(0o027)
+    assert main(["reproduce", "--data", str(data_dir), "--repeats", "2", "--train-size",
+                 "3", "--seed", "5", "--out", str(out), "--overwrite"]) == 0
     _check_outputs(out, expected)
     assert (out / "mine.txt").read_text() == "kept"
+    assert sorted(p.name for p in out.iterdir()) == sorted([*OUTPUT_FILES, "mine.txt"])
+    assert {stat.S_IMODE((out / name).stat().st_mode) for name in OUTPUT_FILES} == {0o640}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]

@@ -181,7 +181,8 @@ def test_corrupted_directories_raise_documented_errors_or_load_exactly(db, targe
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp) / "db"
         save_trajectory_directory(root, X, labels, kind=kinds, format=file_format)
-        files = sorted(p.name for p in root.iterdir())
+        files = sorted(p.relative_to(root).as_posix() for p in root.rglob("*")
+                       if p.is_file())
         name = files[target % len(files)]
         if edit == "alias":
             _alias_entry(root, rng)

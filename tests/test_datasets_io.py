@@ -97,7 +97,7 @@ def test_files_hold_the_given_values_bit_for_bit(tmp_path):
     save_trajectory_directory(tmp_path, X, ["a", "b"], sampling_rate=30.0)
     for i, x in enumerate(X):
         # an independent parser: Python's float() on every cell
-        text = (tmp_path / f"correction_{i:04d}.csv").read_text().splitlines()
+        text = (tmp_path / "save-1" / f"correction_{i:04d}.csv").read_text().splitlines()
         assert text[0] == HEADER.strip()
         values = np.array([[float(c) for c in line.split(",")] for line in text[1:]])
         np.testing.assert_array_equal(values[:, 1:], x)
@@ -150,10 +150,11 @@ def test_save_refuses_to_overwrite_unless_asked_and_cleans_its_old_files(tmp_pat
         save_trajectory_directory(tmp_path, X[:1], ["a"])
     (tmp_path / "notes.txt").write_text("kept")
     save_trajectory_directory(tmp_path, X[:1], ["z"], overwrite=True, format="npz")
-    assert (tmp_path / "notes.txt").exists()
-    assert not (tmp_path / "correction_0002.csv").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["manifest.csv", "notes.txt",
+                                                          "save-2"]
     back = load_trajectory_directory(tmp_path)
     assert back.target.tolist() == ["z"]
+    assert back.frame["file"].tolist() == ["save-2/correction_0000.npz"]
 
 
 # ------------------------------------------------------------ reader options
@@ -335,6 +336,9 @@ def test_pickled_npy_is_never_unpickled(simple_dir, monkeypatch):
         ({"columns": {"t": 0}}, TypeError, "columns must map to column names"),
         ({"quaternion_order": "zyx"}, ValueError, "quaternion_order must be one of"),
         ({"unlisted": "skip"}, ValueError, "unlisted must be one of"),
+        ({"position_unit": "km"}, ValueError, "position_unit must be one of"),
+        ({"position_unit": None}, ValueError, "position_unit must be one of"),
+        ({"position_unit": 1000}, ValueError, "position_unit must be one of"),
     ],
 )
 def test_bad_reader_arguments_are_named(simple_dir, kwargs, error, match):
@@ -442,8 +446,9 @@ def _valid_dir(root):
     X = _poses(rng, n_traj=3, lengths=(8, 12))
     save_trajectory_directory(root / "c", X[:2], ["a", "b"], format="csv")
     save_trajectory_directory(root / "n", X[2:], ["c"], format="npz")
-    rows = [("c/correction_0000.csv", "a", "correction"), ("c/correction_0001.csv", "b", "correction"),
-            ("n/correction_0000.npz", "c", "correction")]
+    rows = [("c/save-1/correction_0000.csv", "a", "correction"),
+            ("c/save-1/correction_0001.csv", "b", "correction"),
+            ("n/save-1/correction_0000.npz", "c", "correction")]
     (root / "c" / "manifest.csv").unlink()
     (root / "n" / "manifest.csv").unlink()
     _write_manifest(root, rows)
@@ -607,6 +612,7 @@ def test_from_dataframe_position_only_and_custom_names():
         (lambda d: d.values, {}, TypeError, "df must be a pandas DataFrame"),
         (lambda d: d.assign(qw=0.0, qx=0.0, qy=0.0, qz=0.0), {}, ValueError,
          "trajectory id=10 has a zero-norm quaternion"),
+        (lambda d: d, {"position_unit": "inch"}, ValueError, "position_unit must be one of"),
     ],
 )
 def test_from_dataframe_errors(change, kwargs, error, match):

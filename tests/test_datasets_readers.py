@@ -349,3 +349,144 @@ def test_from_dataframe_without_quaternion_columns_reads_positions():
     np.testing.assert_array_equal(X[0], df[["x", "y", "z"]].to_numpy()[:2])
     with pytest.raises(ValueError, match=r"df has no column\(s\) \['qx', 'qy', 'qz'\]"):
         from_dataframe(df.assign(qw=1.0))
+
+
+# --------------------------------------------------- leftovers of a save
+def _saved(root, seed=5):
+    from skpih.datasets import save_trajectory_directory
+
+    rng = np.random.default_rng(seed)
+    X = [np.hstack([rng.normal(size=(4, 3)), np.tile([1.0, 0.0, 0.0, 0.0], (4, 1))])
+         for _ in range(2)]
+    save_trajectory_directory(root, X, ["a", "b"])
+    return load_trajectory_directory(root)
+
+
+@pytest.mark.parametrize("unlisted", ["raise", "warn"])
+def test_the_leftovers_of_a_save_are_not_unlisted_files(tmp_path, unlisted, recwarn):
+    root = tmp_path / "db"
+    before = _saved(root)
+    for name in ("save-9/correction_0000.csv", "save-9/manifest.csv",
+                 "save-0/error_0001.npz", "save-12/correction_12345.npy"):
+        (root / name).parent.mkdir(exist_ok=True)
+        (root / name).write_text("a killed save's file, maybe cut short")
+    back = load_trajectory_directory(root, unlisted=unlisted)
+    assert back.target.tolist() == before.target.tolist()
+    for a, b in zip(back.data, before.data):
+        np.testing.assert_array_equal(a, b)
+    assert not [w for w in recwarn if issubclass(w.category, UserWarning)]
+
+
+@pytest.mark.parametrize("name", [
+    "save-1/correction_0007.csv",   # in the folder of the listed files
+    "save-9/forces.csv",            # not a name a save gives
+    "save-9/sub/correction_0000.csv",
+    "old/correction_0000.csv",      # not a save folder
+    "save-x/correction_0000.csv",
+    "correction_0000.csv",
+])
+def test_other_unlisted_files_are_reported(tmp_path, name):
+    root = tmp_path / "db"
+    _saved(root)
+    (root / name).parent.mkdir(parents=True, exist_ok=True)
+    (root / name).write_text(_csv_text())
+    with pytest.raises(ValueError, match=f"does not list: '{re.escape(name)}'"):
+        load_trajectory_directory(root)
+    with pytest.warns(UserWarning, match=re.escape(name)):
+        load_trajectory_directory(root, unlisted="warn")
+
+
+# ------------------------------------------------------------ position unit
+UNITS = {"cm": 100, "mm": 1000}
+
+
+def _in_metres(values, unit):
+    """The float nearest to each value divided by the unit's size (exact
+    rational arithmetic)."""
+    from fractions import Fraction
+
+    return np.vectorize(lambda v: float(Fraction(float(v)) / UNITS[unit]))(values)
+
+
+@pytest.mark.parametrize("unit", list(UNITS))
+@pytest.mark.parametrize("file_format", ["csv", "npy", "npz"])
+@pytest.mark.parametrize("n_channels", [7, 3])
+def test_positions_are_read_in_metres_from_the_declared_unit(tmp_path, unit, file_format,
+                                                              n_channels):
+    from skpih.datasets import save_trajectory_directory
+
+    rng = np.random.default_rng(6)
+    X = [np.hstack([rng.uniform(-900, 900, (n, 3)),
+                    rng.normal(size=(n, 4))])[:, :n_channels] for n in (4, 7)]
+    save_trajectory_directory(tmp_path, X, ["a", "b"], format=file_format,
+                              error_trajectories={"a": X[1]})
+    metres = load_trajectory_directory(tmp_path)
+    back = load_trajectory_directory(tmp_path, position_unit=unit)
+    for a, b in zip(back.data + [back.error_trajectories["a"]],
+                    metres.data + [metres.error_trajectories["a"]]):
+        np.testing.assert_array_equal(a[:, :3], _in_metres(b[:, :3], unit))
+        np.testing.assert_array_equal(a[:, 3:], b[:, 3:])  # quaternions as they are
+    for a, b in zip(back.times, metres.times):
+        np.testing.assert_array_equal(a, b)
+    if n_channels == 7:
+        positions = load_trajectory_directory(tmp_path, position_unit=unit,
+                                              layout="position")
+        for a, b in zip(positions.data, back.data):
+            np.testing.assert_array_equal(a, b[:, :3])
+
+
+def test_from_dataframe_reads_positions_in_the_declared_unit():
+    import pandas as pd
+
+    from skpih.datasets import from_dataframe
+
+    rng = np.random.default_rng(7)
+    df = pd.DataFrame(rng.uniform(-500, 500, (6, 3)), columns=["x", "y", "z"])
+    df = df.assign(id=[1, 1, 1, 2, 2, 2], label="a", t=[0.0, 1.0, 2.0] * 2,
+                   qw=1.0, qx=0.0, qy=0.0, qz=0.0)
+    metres, _ = from_dataframe(df)
+    for unit in UNITS:
+        X, _ = from_dataframe(df, position_unit=unit)
+        for a, b in zip(X, metres):
+            np.testing.assert_array_equal(a[:, :3], _in_metres(b[:, :3], unit))
+            np.testing.assert_array_equal(a[:, 3:], b[:, 3:])
+        X, _ = from_dataframe(df, position_cols=("x",), quaternion_cols=None,
+                              position_unit=unit)
+        np.testing.assert_array_equal(X[0][:, 0], _in_metres(df["x"][:3], unit))
+
+
+def test_bags_are_read_in_the_declared_unit(tmp_path):
+    pytest.importorskip("rosbags")
+    from rosbags.rosbag1 import Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    from skpih.datasets import load_rosbag
+
+    store = get_typestore(Stores.ROS1_NOETIC)
+    T = store.types
+    rng = np.random.default_rng(8)
+    positions = rng.uniform(-900, 900, (5, 3))
+    root = tmp_path / "db"
+    root.mkdir()
+    with Writer(root / "demo.bag") as writer:
+        conn = writer.add_connection("/pose", "geometry_msgs/msg/PoseStamped",
+                                     typestore=store)
+        for k, (x, y, z) in enumerate(positions.tolist()):
+            stamp = T["builtin_interfaces/msg/Time"](sec=100, nanosec=k * 10_000_000)
+            msg = T["geometry_msgs/msg/PoseStamped"](
+                header=T["std_msgs/msg/Header"](seq=k, stamp=stamp, frame_id="world"),
+                pose=T["geometry_msgs/msg/Pose"](
+                    position=T["geometry_msgs/msg/Point"](x=x, y=y, z=z),
+                    orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0,
+                                                                  w=1.0)))
+            writer.write(conn, 100 * 10**9 + k * 10**7,
+                         store.serialize_ros1(msg, conn.msgtype))
+    (root / "manifest.csv").write_text("file,label,kind,topic\ndemo.bag,a,correction,/pose\n")
+    for unit in UNITS:
+        bag = load_rosbag(root / "demo.bag", "/pose", position_unit=unit)
+        np.testing.assert_array_equal(bag.data[:, :3], _in_metres(positions, unit))
+        np.testing.assert_array_equal(bag.data[:, 3:], np.tile([1.0, 0, 0, 0], (5, 1)))
+        db = load_trajectory_directory(root, position_unit=unit)
+        np.testing.assert_array_equal(db.data[0], bag.data)
+    with pytest.raises(ValueError, match="position_unit must be one of"):
+        load_rosbag(root / "demo.bag", "/pose", position_unit="M")

@@ -1,17 +1,22 @@
-"""``save_trajectory_directory``: what it may write over, delete and follow.
+"""``save_trajectory_directory``: where it writes, what it replaces, what a
+kill leaves.
 
-A save writes over, or deletes, only files an earlier save wrote (those its
-manifest lists), never follows a symbolic link, and replaces the old set as
-a whole: killed or failing at any moment, the directory holds the complete
-old set or the complete new set.
+A save writes its files into a new folder ``save-<n>`` and replaces the one
+manifest last (the commit point): killed or failing at any moment, the
+directory loads as the complete old set or the complete new set, and what a
+killed save left is ignored by the reader and deleted by the next save.
+Without ``overwrite`` a save writes only into a directory that is missing,
+empty or holds only such leftovers; with it, everything but the earlier
+save is kept, never written over, deleted or followed.
 """
 
+import inspect
 import os
 import signal
+import stat
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
@@ -38,11 +43,22 @@ def _labels(n, prefix):
     return [f"{prefix}{i % 7}" for i in range(n)]
 
 
-def _assert_loads_as(folder, X, y):
-    back = load_trajectory_directory(folder)
+def _assert_loads_as(folder, X, y, back=None):
+    if back is None:
+        back = load_trajectory_directory(folder)  # unlisted files would raise
     assert back.target.tolist() == list(y)
     for a, b in zip(back.data, check_trajectories(X)[0]):
         np.testing.assert_array_equal(a, b)
+
+
+def _tree(folder):
+    return sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*"))
+
+
+def _only_the_save(n, number):
+    """What a save of ``n`` corrections numbered ``number`` leaves, alone."""
+    return sorted(["manifest.csv", f"save-{number}",
+                   *(f"save-{number}/correction_{i:04d}.csv" for i in range(n))])
 
 
 @pytest.fixture
@@ -53,99 +69,159 @@ def saved(tmp_path):
     return tmp_path / "db", X
 
 
-# ---------------------------------------------------- writing over files
-def test_a_users_file_at_a_target_name_is_never_overwritten(tmp_path):
+@pytest.fixture
+def umask():
+    """Set the process umask for one test (restored after it)."""
+    previous = []
+    yield lambda mask: previous.append(os.umask(mask))
+    if previous:
+        os.umask(previous[0])
+
+
+# ------------------------------------------------ where a save may write
+def test_a_folder_holding_other_entries_is_refused_unless_overwrite(tmp_path):
     folder = tmp_path / "db"
-    folder.mkdir()
+    (folder / "sub").mkdir(parents=True)
     (folder / "correction_0000.csv").write_text("my own recording")
-    for overwrite in (False, True):
-        with pytest.raises(FileExistsError, match="correction_0000.csv' exists"):
-            save_trajectory_directory(folder, _poses(1, 2), ["a", "b"], overwrite=overwrite)
+    (folder / "sub" / "notes.txt").write_text("mine")
+    before = _tree(folder)
+    with pytest.raises(FileExistsError, match=r"path '.*db' holds 'correction_0000.csv', "
+                                              r"'sub', which skpih does not write"):
+        save_trajectory_directory(folder, _poses(1, 2), ["a", "b"])
+    assert _tree(folder) == before
+    save_trajectory_directory(folder, _poses(1, 2), ["a", "b"], overwrite=True)
     assert (folder / "correction_0000.csv").read_text() == "my own recording"
-    assert sorted(p.name for p in folder.iterdir()) == ["correction_0000.csv"]
-
-
-def test_a_file_the_old_manifest_does_not_list_is_not_overwritten(saved):
-    folder, X = saved
-    (folder / "manifest.csv").write_text("file,label,kind\ncorrection_0000.csv,a,correction\n")
-    with pytest.raises(FileExistsError, match="correction_0001.csv' exists.*does not list it"):
-        save_trajectory_directory(folder, _poses(2, 3), ["x", "y", "z"], overwrite=True)
-    assert (folder / "correction_0001.csv").exists()
-
-
-@pytest.mark.parametrize("overwrite", [False, True])
-@pytest.mark.parametrize("dangling", [False, True])
-def test_a_symlink_at_a_target_name_is_refused_never_followed(tmp_path, overwrite, dangling):
-    folder = tmp_path / "db"
-    folder.mkdir()
-    outside = tmp_path / "outside.csv"
-    if not dangling:
-        outside.write_text("not yours")
-    os.symlink(outside, folder / "correction_0001.csv")
-    with pytest.raises(FileExistsError, match="correction_0001.csv' is a symbolic link"):
-        save_trajectory_directory(folder, _poses(3, 2), ["a", "b"], overwrite=overwrite)
-    if dangling:
-        assert not outside.exists()
-    else:
-        assert outside.read_text() == "not yours"
-    assert sorted(p.name for p in folder.iterdir()) == ["correction_0001.csv"]
-
-
-def test_a_symlinked_manifest_is_refused(saved, tmp_path):
-    folder, _ = saved
-    target = tmp_path / "elsewhere.csv"
-    target.write_text("file,label,kind\n")
-    (folder / "manifest.csv").unlink()
-    os.symlink(target, folder / "manifest.csv")
-    with pytest.raises(FileExistsError, match="manifest.csv' is a symbolic link"):
-        save_trajectory_directory(folder, _poses(4, 1), ["a"], overwrite=True)
-    assert target.read_text() == "file,label,kind\n"
-
-
-def test_a_directory_at_a_target_name_fails_before_anything_changes(saved):
-    folder, X = saved
-    (folder / "correction_0003.csv").mkdir()
-    with pytest.raises(FileExistsError, match="correction_0003.csv' exists"):
-        save_trajectory_directory(folder, _poses(5, 4), _labels(4, "n"), overwrite=True)
-    _assert_loads_as(folder, X, ["a", "b", "c"])
-
-
-# ------------------------------------------------------------- deleting
-def test_only_files_the_old_manifest_lists_are_deleted(saved):
-    folder, _ = saved
-    (folder / "correction_0099.csv").write_text("t,x\n0,1\n")  # the pattern, unlisted
-    (folder / "error_0007.npy").write_bytes(b"mine")
-    (folder / "notes.txt").write_text("kept")
-    (folder / "sub").mkdir()
-    (folder / "sub" / "correction_0000.csv").write_text("kept too")
-    new = _poses(6, 1)
-    save_trajectory_directory(folder, new, ["z"], overwrite=True, format="npz")
-    names = sorted(p.name for p in folder.iterdir())
-    assert names == ["correction_0000.npz", "correction_0099.csv", "error_0007.npy",
-                     "manifest.csv", "notes.txt", "sub"]
-    assert (folder / "correction_0099.csv").read_text() == "t,x\n0,1\n"
-    assert (folder / "sub" / "correction_0000.csv").read_text() == "kept too"
+    assert (folder / "sub" / "notes.txt").read_text() == "mine"
+    assert _tree(folder) == sorted(before + _only_the_save(2, 1))
     back = load_trajectory_directory(folder, unlisted="ignore")
-    assert back.target.tolist() == ["z"]
+    assert back.target.tolist() == ["a", "b"]
 
 
-def test_an_unreadable_old_manifest_is_an_error_and_nothing_changes(saved):
-    folder, _ = saved
-    (folder / "manifest.csv").write_text("files,labels\nx,y\n")
-    with pytest.raises(ValueError, match="existing manifest.*missing column.*'file'"):
-        save_trajectory_directory(folder, _poses(7, 1), ["a"], overwrite=True)
-    assert (folder / "manifest.csv").read_text() == "files,labels\nx,y\n"
-    assert (folder / "correction_0002.csv").exists()
-
-
-def test_overwrite_false_refuses_an_existing_manifest(saved):
+def test_an_earlier_save_is_replaced_only_with_overwrite(saved):
     folder, X = saved
     with pytest.raises(FileExistsError, match="manifest.csv' exists; pass overwrite=True"):
-        save_trajectory_directory(folder, _poses(8, 1), ["a"])
+        save_trajectory_directory(folder, _poses(8, 1), ["z"])
     _assert_loads_as(folder, X, ["a", "b", "c"])
+    new = _poses(8, 2)
+    save_trajectory_directory(folder, new, ["y", "z"], overwrite=True)
+    _assert_loads_as(folder, new, ["y", "z"])
+    assert _tree(folder) == _only_the_save(2, 2)
 
 
-# --------------------------------------------------------------- atomic
+def test_a_manifest_a_save_did_not_write_is_replaced_and_its_files_kept(tmp_path):
+    folder = tmp_path / "db"
+    folder.mkdir()
+    (folder / "a.csv").write_text("t,x,y,z\n0.0,1.0,2.0,3.0\n")
+    (folder / "manifest.csv").write_text("file,label,kind\na.csv,A,correction\n")
+    new = _poses(2, 1)
+    save_trajectory_directory(folder, new, ["z"], overwrite=True)
+    assert (folder / "a.csv").read_text() == "t,x,y,z\n0.0,1.0,2.0,3.0\n"
+    with pytest.raises(ValueError, match="does not list: 'a.csv'"):
+        load_trajectory_directory(folder)  # the user's file is not a leftover
+    assert load_trajectory_directory(folder, unlisted="ignore").target.tolist() == ["z"]
+
+
+@pytest.mark.parametrize("kind", ["link", "dangling link", "directory"])
+def test_a_manifest_that_is_not_a_regular_file_is_refused(saved, tmp_path, kind):
+    folder, X = saved
+    target = tmp_path / "elsewhere.csv"
+    (folder / "manifest.csv").unlink()
+    if kind == "directory":
+        (folder / "manifest.csv").mkdir()
+    else:
+        if kind == "link":
+            target.write_text("file,label,kind\n")
+        os.symlink(target, folder / "manifest.csv")
+    before = _tree(folder)
+    with pytest.raises(FileExistsError, match="manifest.csv' is a symbolic link or not a "
+                                              "regular file"):
+        save_trajectory_directory(folder, _poses(4, 1), ["a"], overwrite=True)
+    assert _tree(folder) == before
+    assert kind != "link" or target.read_text() == "file,label,kind\n"
+
+
+def test_links_are_never_followed_nor_deleted(tmp_path):
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (outside / "correction_0000.csv").write_text("not yours")
+    folder = tmp_path / "db"
+    folder.mkdir()
+    os.symlink(outside, folder / "save-1")  # named as a save folder
+    os.symlink(outside / "correction_0000.csv", folder / "correction_0000.csv")
+    os.symlink(tmp_path / "nowhere", folder / "save-3")
+    new = _poses(3, 2)
+    save_trajectory_directory(folder, new, ["a", "b"], overwrite=True)
+    save_trajectory_directory(folder, new, ["a", "b"], overwrite=True)
+    assert sorted(p.name for p in folder.iterdir()) == [
+        "correction_0000.csv", "manifest.csv", "save-1", "save-3", "save-5"]
+    assert all((folder / name).is_symlink() for name in ("correction_0000.csv",
+                                                         "save-1", "save-3"))
+    assert _tree(outside) == ["correction_0000.csv"]
+    assert (outside / "correction_0000.csv").read_text() == "not yours"
+    back = load_trajectory_directory(folder, unlisted="ignore")
+    assert back.frame["file"].tolist() == ["save-5/correction_0000.csv",
+                                           "save-5/correction_0001.csv"]
+
+
+def test_other_files_in_a_save_folder_are_kept(saved):
+    folder, _ = saved
+    (folder / "save-1" / "notes.txt").write_text("mine")
+    save_trajectory_directory(folder, _poses(5, 1), ["z"], overwrite=True)
+    assert _tree(folder / "save-1") == ["notes.txt"]
+
+
+def test_leftovers_of_a_killed_save_need_no_overwrite_and_are_deleted(tmp_path):
+    folder = tmp_path / "db"
+    (folder / "save-3").mkdir(parents=True)
+    for name in ("correction_0000.csv", "error_0000.npz", "manifest.csv"):
+        (folder / "save-3" / name).write_text("cut short")
+    (folder / ".probe.0123456789ab.skpih-tmp").write_text("")
+    new = _poses(6, 2)
+    save_trajectory_directory(folder, new, ["a", "b"])
+    _assert_loads_as(folder, new, ["a", "b"])
+    assert _tree(folder) == _only_the_save(2, 4)
+
+
+def test_a_folder_the_process_may_not_write_is_refused_before_writing(tmp_path,
+                                                                     monkeypatch):
+    folder = tmp_path / "db"
+    folder.mkdir()
+    real_access = os.access
+    monkeypatch.setattr(os, "access", lambda path, mode, **kwargs: (
+        False if Path(path) == folder else real_access(path, mode, **kwargs)))
+    with pytest.raises(PermissionError, match="path '.*db' is not writable"):
+        save_trajectory_directory(folder, _poses(7, 1), ["a"])
+    assert _tree(folder) == []
+
+
+def test_a_path_that_is_a_file_is_refused(tmp_path):
+    (tmp_path / "db").write_text("x")
+    with pytest.raises(FileExistsError, match="exists and is not a folder"):
+        save_trajectory_directory(tmp_path / "db", _poses(13, 1), ["a"])
+    assert (tmp_path / "db").read_text() == "x"
+
+
+# ------------------------------------------------------------------ modes
+@pytest.mark.parametrize("mask", [0o022, 0o027, 0o002])
+def test_created_folders_and_files_get_the_modes_of_mkdir_and_open(tmp_path, umask, mask):
+    umask(mask)
+    folder = tmp_path / "shared" / "db"
+    save_trajectory_directory(folder, _poses(14, 2), ["a", "b"], format="npz")
+    for created in (folder.parent, folder, folder / "save-1"):
+        assert stat.S_IMODE(os.stat(created).st_mode) == 0o777 & ~mask, created
+    for created in (folder / "manifest.csv", *(folder / "save-1").iterdir()):
+        assert stat.S_IMODE(os.stat(created).st_mode) == 0o666 & ~mask, created
+
+
+def test_an_existing_directory_keeps_its_mode(saved, umask):
+    folder, _ = saved
+    os.chmod(folder, 0o700)
+    umask(0o022)
+    save_trajectory_directory(folder, _poses(15, 1), ["a"], overwrite=True)
+    assert stat.S_IMODE(os.stat(folder).st_mode) == 0o700
+
+
+# ---------------------------------------------------------- commit point
 def test_an_error_part_way_leaves_the_complete_old_set(saved, monkeypatch):
     folder, X = saved
     written = []
@@ -153,76 +229,177 @@ def test_an_error_part_way_leaves_the_complete_old_set(saved, monkeypatch):
 
     def failing(target, t, pose, file_format):
         if len(written) == 2:
-            raise OSError("disk full")
+            raise OSError(28, "No space left on device")
         written.append(target)
         real(target, t, pose, file_format)
 
     monkeypatch.setattr(writers, "write_trajectory", failing)
-    with pytest.raises(OSError, match="disk full"):
+    with pytest.raises(OSError, match="No space left"):
         save_trajectory_directory(folder, _poses(9, 5), _labels(5, "n"), overwrite=True)
     _assert_loads_as(folder, X, ["a", "b", "c"])
-    assert sorted(p.name for p in folder.parent.iterdir()) == ["db"]  # no staging left
+    assert _tree(folder) == _only_the_save(3, 1)
 
 
-_SAVER = textwrap.dedent("""
-    import sys, time
+def test_a_failing_manifest_replace_leaves_the_complete_old_set(saved, monkeypatch):
+    folder, X = saved
+
+    def failing(source, target):
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(os, "replace", failing)
+    with pytest.raises(OSError, match="Input/output error"):
+        save_trajectory_directory(folder, _poses(10, 4), _labels(4, "n"), overwrite=True)
+    monkeypatch.undo()
+    _assert_loads_as(folder, X, ["a", "b", "c"])
+    assert _tree(folder) == _only_the_save(3, 1)
+
+
+def test_an_interrupt_after_the_commit_leaves_the_new_set(saved, monkeypatch):
+    folder, _ = saved
+    new = _poses(11, 2)
+
+    def interrupted(path):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(writers, "remove_save", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        save_trajectory_directory(folder, new, ["y", "z"], overwrite=True)
+    monkeypatch.undo()
+    _assert_loads_as(folder, new, ["y", "z"])  # the old files are leftovers
+    assert "save-1/correction_0002.csv" in _tree(folder)
+    save_trajectory_directory(folder, new, ["y", "z"], overwrite=True)
+    assert _tree(folder) == _only_the_save(2, 3)
+
+
+def _old_and_new():
+    rng = np.random.default_rng(12)
+    unit = np.tile([1.0, 0.0, 0.0, 0.0], (4, 1))
+    old = [np.hstack([rng.normal(size=(4, 3)), unit]) for _ in range(3)]
+    return old, [np.hstack([rng.normal(size=(4, 3)), unit]) for _ in range(3)]
+
+
+def _two_sets():
+    sets = []
+    for seed, n in ((1, 80), (2, 120)):
+        rng = np.random.default_rng(seed)
+        sets.append(([np.hstack([rng.normal(size=(5, 3)),
+                                 Rotation.random(5, random_state=rng).as_quat(
+                                     scalar_first=True)]) for _ in range(n)],
+                     [f"s{seed}_{i % 7}" for i in range(n)]))
+    return sets
+
+
+_SCRIPT_HEAD = textwrap.dedent("""
+    import os, signal, sys
+    from pathlib import Path
+
     import numpy as np
     from scipy.spatial.transform import Rotation
     from skpih.datasets import save_trajectory_directory
+""") + inspect.getsource(_old_and_new) + inspect.getsource(_two_sets)
 
-    folder, seed, n = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-    rng = np.random.default_rng(seed)
-    X = [np.hstack([rng.normal(size=(5, 3)),
-                    Rotation.random(5, random_state=rng).as_quat(scalar_first=True)])
-         for _ in range(n)]
-    y = [f"new{i % 7}" for i in range(n)]
-    print("start", flush=True)
-    start = time.perf_counter()
-    save_trajectory_directory(folder, X, y, overwrite=True)
-    print("done", time.perf_counter() - start, flush=True)
+_STEPPER = _SCRIPT_HEAD + textwrap.dedent("""
+    base, n_runs = Path(sys.argv[1]), int(sys.argv[2])
+    old, new = _old_and_new()
+
+    def counted(func, kill_at, calls):
+        def wrapper(*args, **kwargs):
+            if calls[0] == kill_at:
+                os.kill(os.getpid(), signal.SIGKILL)
+            calls[0] += 1
+            return func(*args, **kwargs)
+        return wrapper
+
+    for kill_at in range(n_runs):
+        folder = base / f"run{kill_at}"
+        save_trajectory_directory(folder, old, ["o1", "o2", "o3"], format="npy")
+        pid = os.fork()
+        if pid == 0:  # killed just before its kill_at-th file-system call
+            calls = [0]
+            for name in ("mkdir", "open", "fsync", "replace", "unlink", "rmdir"):
+                setattr(os, name, counted(getattr(os, name), kill_at, calls))
+            save_trajectory_directory(folder, new[:2], ["n1", "n2"], overwrite=True,
+                                      error_trajectories={"n1": new[2]})
+            os._exit(0)
+        _, status = os.waitpid(pid, 0)
+        print(kill_at, os.waitstatus_to_exitcode(status), flush=True)
+        if status == 0:
+            break
 """)
 
 
-def _run_saver(script, folder, seed, n, kill_after=None):
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    child = subprocess.Popen([sys.executable, str(script), str(folder), str(seed), str(n)],
-                             stdout=subprocess.PIPE, text=True, env=env)
-    assert child.stdout.readline() == "start\n"
-    if kill_after is None:
-        line = child.stdout.readline()
-        child.wait(timeout=300)
-        return float(line.split()[1])
-    time.sleep(kill_after)
-    child.send_signal(signal.SIGKILL)
-    child.communicate(timeout=60)
-    return child.returncode
-
-
-def test_sigkill_at_a_random_moment_leaves_the_old_or_the_new_set(tmp_path):
-    """The issue's scenario: a 200-trajectory set replaced by a 1,500 one."""
-    script = tmp_path / "saver.py"
-    script.write_text(_SAVER)
-    old_X, old_y = _poses(10, 200), _labels(200, "old")
-    rng = np.random.default_rng(2024)  # the kill moments
-    # one uninterrupted run gives the span of the moments to draw from
-    calibration = tmp_path / "calibration"
-    save_trajectory_directory(calibration, old_X, old_y)
-    duration = _run_saver(script, calibration, 1, 1500)
-    new_rng = np.random.default_rng(1)
-    new_X = [np.hstack([new_rng.normal(size=(5, 3)),
-                        Rotation.random(5, random_state=new_rng).as_quat(scalar_first=True)])
-             for _ in range(1500)]
-    new_y = [f"new{i % 7}" for i in range(1500)]
-    _assert_loads_as(calibration, new_X, new_y)
-    for trial in range(4):
-        folder = tmp_path / f"db{trial}"
-        save_trajectory_directory(folder, old_X, old_y)
-        _run_saver(script, folder, 1, 1500, kill_after=rng.uniform(0, 1.2 * duration))
-        back = load_trajectory_directory(folder)  # unlisted files would raise
-        if len(back.data) == 200:
-            _assert_loads_as(folder, old_X, old_y)
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="the runs are forked")
+def test_a_kill_at_each_step_of_an_overwrite_leaves_the_old_or_the_new_set(tmp_path):
+    """One run per file-system call of the save, killed just before it."""
+    script = tmp_path / "stepper.py"
+    script.write_text(_STEPPER)
+    env = dict(os.environ, PYTHONPATH=str(ROOT), OPENBLAS_NUM_THREADS="1")
+    completed = subprocess.run([sys.executable, str(script), str(tmp_path), "200"],
+                               capture_output=True, text=True, env=env, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    runs = [tuple(map(int, line.split())) for line in completed.stdout.splitlines()]
+    assert runs[-1][1] == 0 and all(code == -signal.SIGKILL for _, code in runs[:-1])
+    old, new = _old_and_new()
+    outcomes = []
+    for kill_at, _ in runs:
+        folder = tmp_path / f"run{kill_at}"
+        back = load_trajectory_directory(folder)
+        if back.target.tolist() == ["o1", "o2", "o3"]:
+            _assert_loads_as(folder, old, ["o1", "o2", "o3"])
+            outcomes.append("old")
         else:
-            _assert_loads_as(folder, new_X, new_y)
+            _assert_loads_as(folder, new[:2], ["n1", "n2"])
+            np.testing.assert_array_equal(back.error_trajectories["n1"], new[2])
+            outcomes.append("new")
+        save_trajectory_directory(folder, new[:1], ["z"], overwrite=True)
+        assert [p for p in _tree(folder) if not p.startswith(("manifest", "save-"))] == []
+        assert len([p for p in folder.iterdir() if p.is_dir()]) == 1, _tree(folder)
+    assert outcomes[0] == "old" and outcomes[-1] == "new"
+    switch = outcomes.index("new")
+    assert outcomes == ["old"] * switch + ["new"] * (len(outcomes) - switch)
+    assert switch > 5 and len(outcomes) - switch > 2  # killed before and after
+
+
+_LOOPER = _SCRIPT_HEAD + textwrap.dedent("""
+    import time
+
+    base, moments = Path(sys.argv[1]), [float(m) for m in sys.argv[2:]]
+    sets = _two_sets()
+    for trial, moment in enumerate(moments):
+        folder = base / f"db{trial}"
+        save_trajectory_directory(folder, *sets[0])
+        pid = os.fork()
+        if pid == 0:
+            while True:  # every moment is part of an overwrite
+                for X, y in sets[::-1]:
+                    save_trajectory_directory(folder, X, y, overwrite=True)
+        time.sleep(moment)
+        os.kill(pid, signal.SIGKILL)
+        _, status = os.waitpid(pid, 0)
+        print(trial, os.waitstatus_to_exitcode(status), flush=True)
+""")
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="the saving loops are forked")
+def test_sigkill_at_staggered_moments_of_overwrites_leaves_the_old_or_the_new_set(
+        tmp_path):
+    """Saves of an 80- and a 120-trajectory set in a loop, killed at moments
+    spread over several saves."""
+    script = tmp_path / "looper.py"
+    script.write_text(_LOOPER)
+    moments = np.random.default_rng(2024).uniform(0.0, 1.0, 5).round(3)
+    env = dict(os.environ, PYTHONPATH=str(ROOT), OPENBLAS_NUM_THREADS="1")
+    completed = subprocess.run([sys.executable, str(script), str(tmp_path),
+                                *map(str, moments)],
+                               capture_output=True, text=True, env=env, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    assert completed.stdout.split() == [str(x) for trial in range(len(moments))
+                                        for x in (trial, -signal.SIGKILL)]
+    sets = _two_sets()
+    for trial in range(len(moments)):
+        folder = tmp_path / f"db{trial}"
+        back = load_trajectory_directory(folder)
+        _assert_loads_as(folder, *sets[0 if len(back.data) == 80 else 1], back=back)
 
 
 # ------------------------------------------------------- sampling rate
@@ -239,9 +416,3 @@ def test_extreme_but_valid_sampling_rates_round_trip(tmp_path):
                                   sampling_rate=rate)
         back = load_trajectory_directory(tmp_path / f"db{i}")
         np.testing.assert_array_equal(back.times[0], np.arange(20) / rate)
-
-
-def test_a_path_that_is_a_file_is_refused(tmp_path):
-    (tmp_path / "db").write_text("x")
-    with pytest.raises(FileExistsError, match="exists and is not a directory"):
-        save_trajectory_directory(tmp_path / "db", _poses(13, 1), ["a"])

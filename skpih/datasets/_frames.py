@@ -4,6 +4,7 @@ import numpy as np
 import pandas as pd
 
 from .._utils.validation import check_trajectory
+from ._manifest import check_position_unit, in_metres
 
 __all__ = ["from_dataframe"]
 
@@ -15,6 +16,8 @@ def from_dataframe(
     time_col="t",
     position_cols=("x", "y", "z"),
     quaternion_cols=("qw", "qx", "qy", "qz"),
+    *,
+    position_unit="m",
 ):
     """Convert long-format trajectory data (one row per sample) to ``(X, y)``.
 
@@ -38,6 +41,9 @@ def from_dataframe(
         A ``df`` that has none of these columns is read as position-only
         data too (layout ``"position"`` for three position columns); one
         that has only some of them is an error.
+    position_unit : {"m", "cm", "mm"}, default="m"
+        The unit of the position columns; they are returned in metres
+        (divided by 100 or 1,000; quaternions are not changed).
 
     Returns
     -------
@@ -61,6 +67,7 @@ def from_dataframe(
     """
     if not isinstance(df, pd.DataFrame):
         raise TypeError(f"df must be a pandas DataFrame, got {type(df).__name__}.")
+    check_position_unit(position_unit)
     position_cols = check_names(position_cols, "position_cols")
     channels = list(position_cols)
     if quaternion_cols is not None:
@@ -114,7 +121,8 @@ def from_dataframe(
                 f"{what}: column {channels[c]!r} has a missing or non-finite "
                 f"value at row {group.index[r]!r}."
             )
-        traj, _ = check_trajectory(values, layout=layout, name=what)
+        traj, _ = check_trajectory(in_metres(values, position_unit, len(position_cols)),
+                                   layout=layout, name=what)
         X.append(traj)
         y.append(labels[0])
     return X, np.asarray(y)

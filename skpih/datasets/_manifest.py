@@ -1,8 +1,11 @@
 """The manifest of a trajectory directory: constants, reading, resolving entries."""
 
 import os
+import re
 from pathlib import Path
 from typing import NamedTuple
+
+import numpy as np
 
 from ._parsing import NUMBER, column_indices, read_text_table
 
@@ -22,7 +25,11 @@ __all__ = [
     "resolve_inside",
     "resolve_entries",
     "unlisted_files",
-    "previous_set",
+    "SAVE_FOLDER",
+    "SAVE_FILE",
+    "POSITION_UNITS",
+    "check_position_unit",
+    "in_metres",
 ]
 
 #: Name of the manifest file of a trajectory directory.
@@ -46,6 +53,30 @@ BAG_COLUMNS = ("topic", "frame_id", "child_frame_id", "start", "end")
 #: Columns of the returned ``frame`` computed by the reader (a manifest
 #: column may not have one of these names).
 FRAME_COLUMNS = ("file", "label", "n_samples", "duration_s")
+#: The folders a save writes its files into (``save-1``, ``save-2``, ...).
+SAVE_FOLDER = re.compile(r"save-([0-9]+)")
+#: The names of the files a save writes into its folder.
+SAVE_FILE = re.compile(r"(?:error|correction)_[0-9]+\.(?:csv|npy|npz)|manifest\.csv")
+#: Units of positions the readers accept: how many make a metre.
+POSITION_UNITS = {"m": 1, "cm": 100, "mm": 1000}
+
+
+def check_position_unit(unit):
+    """``unit`` if it is a key of :data:`POSITION_UNITS`, else a ValueError."""
+    if not isinstance(unit, str) or unit not in POSITION_UNITS:
+        raise ValueError(
+            f"position_unit must be one of {tuple(POSITION_UNITS)}, got {unit!r}.")
+    return unit
+
+
+def in_metres(values, unit, n_positions=3):
+    """``values`` with its first ``n_positions`` columns converted from
+    ``unit`` to metres (a correctly rounded division; a new array unless the
+    unit is metres)."""
+    if unit == "m":
+        return values
+    return np.column_stack([values[:, :n_positions] / POSITION_UNITS[unit],
+                            values[:, n_positions:]])
 
 
 class ManifestEntry(NamedTuple):
@@ -226,7 +257,13 @@ def resolve_entries(root, entries, where):
 
 def unlisted_files(root, listed):
     """Relative names of trajectory-format files under ``root`` (symbolic
-    links to directories not followed) that are not in ``listed``."""
+    links to directories not followed) that are not in ``listed`` (resolved
+    paths), except a save's leftovers: files named as a save names its files
+    (:data:`SAVE_FILE`) directly in a save folder of ``root``
+    (:data:`SAVE_FOLDER`) in which no listed file lies."""
+    resolved = root.resolve()
+    live = {target.relative_to(resolved).parts[0] for target in listed
+            if target.is_relative_to(resolved)}
     found = []
     for dirpath, dirnames, filenames in os.walk(root):
         dirnames.sort()
@@ -236,26 +273,10 @@ def unlisted_files(root, listed):
                 continue
             if candidate == root / MANIFEST or candidate.resolve() in listed:
                 continue
-            found.append(candidate.relative_to(root).as_posix())
+            relative = candidate.relative_to(root)
+            if (len(relative.parts) == 2 and relative.parts[0] not in live
+                    and SAVE_FOLDER.fullmatch(relative.parts[0])
+                    and SAVE_FILE.fullmatch(name)):
+                continue
+            found.append(relative.as_posix())
     return found
-
-
-def previous_set(root, where):
-    """The names an earlier save left in ``root``: the manifest and the
-    top-level regular files its ``file`` column lists.
-
-    Entries in subdirectories, outside ``root`` or of other types are not
-    part of the set (they are left alone). An unreadable manifest is an
-    error: what it lists cannot be known.
-    """
-    header, rows = read_text_table(root / MANIFEST, where)
-    (idx,) = column_indices(header, ("file",), where)
-    names = {MANIFEST}
-    for row in rows:
-        entry = os.path.normpath(row[idx].strip())
-        if entry and os.sep not in entry and entry not in (os.curdir, os.pardir) and (
-                not (os.altsep and os.altsep in entry)):
-            path = root / entry
-            if path.is_file() and not path.is_symlink():
-                names.add(entry)
-    return names

@@ -32,15 +32,23 @@ ROS bags:
 
 All trajectories of a directory have one layout: poses or positions.
 
-Positions are in metres; time stamps in seconds and strictly increasing.
+Positions are in metres (or in the ``position_unit`` the reader is given);
+time stamps in seconds and strictly increasing.
 CSV files are UTF-8 (a byte order mark is accepted) and end with a line end
 (a file cut short is refused); number cells are parsed strictly (see
 :mod:`._parsing`: plain decimal numbers only, no NaN or inf). Every manifest
 entry must resolve (following symbolic links) inside the directory, and no
 file may be listed twice under any spelling or link; this is checked before
 any trajectory file is read. Trajectory-format files the manifest does not
-list are an error by default (a lost manifest row). Every problem raises an
-error naming the file; nothing is skipped silently.
+list are an error by default (a lost manifest row), except the leftovers of
+:func:`~skpih.datasets.save_trajectory_directory`: files named as it names
+its files (``correction_<digits>``/``error_<digits>`` with a trajectory
+extension, or ``manifest.csv``) directly in a folder ``save-<digits>`` of the
+directory in which the manifest lists no file. A save writes such a folder
+before it replaces the manifest and deletes the other ones after, so these
+are the files of a killed save or of the set it replaced; a file the
+manifest does not list in the folder of the listed files is not a leftover.
+Every problem raises an error naming the file; nothing is skipped silently.
 """
 
 import math
@@ -61,6 +69,8 @@ from ._manifest import (
     MANIFEST,
     TRAJECTORY_COLUMNS,
     check_path,
+    check_position_unit,
+    in_metres,
     read_manifest,
     resolve_inside,
     resolve_entries,
@@ -232,7 +242,7 @@ def check_columns(columns):
 
 
 def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
-                              unlisted="raise", layout="auto"):
+                              unlisted="raise", layout="auto", *, position_unit="m"):
     """Load a recorded trajectory database from a directory.
 
     The format is described in the module documentation: a ``manifest.csv``
@@ -264,7 +274,8 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         What to do with ``.csv``/``.npy``/``.npz`` files in the directory
         (or its subdirectories) that the manifest does not list - a sign of
         a missing manifest row. Use ``"ignore"`` if the directory also holds
-        other data (e.g. force recordings).
+        other data (e.g. force recordings). The leftovers of a killed or
+        replaced save (see the module documentation) are always ignored.
     layout : {"auto", "pose", "position"}, default="auto"
         ``"auto"``: poses, or positions for files without any quaternion
         column (CSV) or array (``.npy`` of 3 or 4 columns, ``.npz`` with
@@ -272,6 +283,10 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         every file must hold poses (a file without quaternions is an error).
         ``"position"``: positions only, the quaternions of pose files are
         not read.
+    position_unit : {"m", "cm", "mm"}, default="m"
+        The unit of the positions ``x, y, z`` in every listed file (bag
+        entries included); they are returned in metres (divided by 100 or
+        1,000; quaternions and time stamps are not changed).
 
     Returns
     -------
@@ -318,6 +333,7 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         raise ValueError(f"unlisted must be one of {_UNLISTED}, got {unlisted!r}.")
     if layout not in _LAYOUTS:
         raise ValueError(f"layout must be one of {_LAYOUTS}, got {layout!r}.")
+    check_position_unit(position_unit)
     wanted = None if layout == "auto" else layout
     if not root.is_dir():
         raise FileNotFoundError(f"path {str(root)!r} is not an existing directory.")
@@ -347,7 +363,7 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
         file, label, kind = entry.file, entry.label, entry.kind
         where = f"trajectory file {file!r} in {str(root)!r}"
         if suffix == "bag":
-            t, pose = read_bag_entry(target, **selection)
+            t, pose = read_bag_entry(target, **selection, position_unit=position_unit)
         else:
             if suffix == "csv":
                 t, pose, unit, first = read_csv_trajectory(target, columns, where,
@@ -375,6 +391,8 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
                 f"{layout}s: all trajectories of a directory have one layout "
                 "(poses x, y, z, qw, qx, qy, qz, or positions x, y, z)."
             )
+        if suffix != "bag":
+            pose = in_metres(pose, position_unit)
         pose, _ = check_trajectory(pose, layout=layout, name=where, copy=False)
         if layout == "pose" and quaternion_order != "wxyz":
             pose = to_user_order(pose, quaternion_order)

@@ -34,6 +34,7 @@ import numpy as np
 from sklearn.utils import Bunch
 
 from .._utils.validation import QUATERNION_ORDERS, check_trajectory, to_user_order
+from ._manifest import check_position_unit, in_metres
 from ._rosbag_messages import (  # noqa: F401  (re-exported)
     POSE_STAMPED,
     TRANSFORM_STAMPED,
@@ -297,7 +298,8 @@ def open_topic(rb, path, topic, ros_version, bag, where):
     return raws, info.msgtype, store, shipped
 
 
-def read_poses(path, topic, frame_id=None, child_frame_id=None, start=None, end=None):
+def read_poses(path, topic, frame_id=None, child_frame_id=None, start=None, end=None,
+               position_unit="m"):
     """Read one pose trajectory from a bag: the work of :func:`load_rosbag`.
 
     Returns
@@ -309,6 +311,7 @@ def read_poses(path, topic, frame_id=None, child_frame_id=None, start=None, end=
         ``msgtype``, ``frame_id``, ``child_frame_id``, ``where``.
     """
     path, start, end = check_arguments(path, topic, frame_id, child_frame_id, start, end)
+    check_position_unit(position_unit)
     rb = import_rosbags()
     bag = f"bag {str(path)!r}"
     where = f"{bag}, topic {topic!r}"
@@ -354,7 +357,7 @@ def read_poses(path, topic, frame_id=None, child_frame_id=None, start=None, end=
     bad = np.flatnonzero(~np.isfinite(rows).all(axis=1))
     if bad.size:
         raise ValueError(f"{where}: message {int(indices[bad[0]])} holds a NaN or inf value.")
-    pose, _ = check_trajectory(rows, layout="pose", name=where)
+    pose, _ = check_trajectory(in_metres(rows, position_unit), layout="pose", name=where)
     return times, pose, {
         "msgtype": msgtype,
         "frame_id": parent,
@@ -363,7 +366,8 @@ def read_poses(path, topic, frame_id=None, child_frame_id=None, start=None, end=
     }
 
 
-def read_bag_entry(path, topic, frame_id=None, child_frame_id=None, start=None, end=None):
+def read_bag_entry(path, topic, frame_id=None, child_frame_id=None, start=None, end=None,
+                   position_unit="m"):
     """Read one bag entry (bag, topic, frames, time range) for other readers.
 
     The building block for a manifest that lists bags: same arguments and
@@ -377,12 +381,13 @@ def read_bag_entry(path, topic, frame_id=None, child_frame_id=None, start=None, 
         ``x, y, z, qw, qx, qy, qz``, already through the package's converter
         (unit, sign-continuous quaternions).
     """
-    times, pose, _ = read_poses(path, topic, frame_id, child_frame_id, start, end)
+    times, pose, _ = read_poses(path, topic, frame_id, child_frame_id, start, end,
+                                position_unit)
     return times, pose
 
 
 def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
-                end=None, quaternion_order="wxyz"):
+                end=None, quaternion_order="wxyz", position_unit="m"):
     """Load a pose trajectory from a ROS 1 or ROS 2 bag.
 
     Reads one topic with the pure-Python ``rosbags`` library (no ROS
@@ -420,6 +425,9 @@ def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
         header stamps), e.g. to pick one demonstration out of a recording.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components in the returned ``data``.
+    position_unit : {"m", "cm", "mm"}, default="m"
+        The unit of the recorded positions (ROS messages hold metres); they
+        are returned in metres (divided by 100 or 1,000).
 
     Returns
     -------
@@ -513,7 +521,8 @@ def load_rosbag(path, topic, *, frame_id=None, child_frame_id=None, start=None,
         raise ValueError(
             f"quaternion_order must be one of {QUATERNION_ORDERS}, got {quaternion_order!r}."
         )
-    times, pose, info = read_poses(path, topic, frame_id, child_frame_id, start, end)
+    times, pose, info = read_poses(path, topic, frame_id, child_frame_id, start, end,
+                                   position_unit)
     frames = ""
     if info["child_frame_id"] is not None:
         frames = f", frame {info['frame_id']!r} -> {info['child_frame_id']!r}"

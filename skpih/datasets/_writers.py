@@ -1,20 +1,31 @@
 """Writer of the trajectory directory format of :mod:`._readers`.
 
-A save never writes over, nor deletes, a file that an earlier save did not
-write (those the old manifest lists), never follows a symbolic link, and
-replaces the old set as a whole: the new files are written into a
-temporary folder beside the directory, which is then swapped in by an
-atomic rename (:mod:`skpih._utils.files`). At every moment the directory holds
-the complete old set or the complete new set.
+The commit point of a save is the one manifest. A save writes its
+trajectory files, under new names, into a new folder ``save-<n>`` of the
+directory (``n`` one more than the largest there), flushed to disk with
+``fsync``; it writes the new manifest into that folder too, then moves it
+onto ``manifest.csv`` with ``os.replace``, the only step that changes what
+the directory holds. The reader trusts only the files the manifest names.
+So a process killed at any moment leaves the complete old set (a manifest
+naming only old files, all in place) or the complete new set. Only after
+the commit are the files of other save folders (the old set, leftovers of
+killed saves) deleted; a killed save's leftovers are ignored by the reader
+and deleted by the next save.
 """
 
+import contextlib
 import csv
 import os
 from numbers import Real
 
 import numpy as np
 
-from .._utils.files import replace_directory
+from .._utils.files import (
+    check_output_folder,
+    fsync_folder,
+    remove_temporaries,
+    write_new,
+)
 from .._utils.validation import check_trajectories, to_internal_order
 from ._manifest import (
     FORMATS,
@@ -22,9 +33,10 @@ from ._manifest import (
     MANIFEST,
     MANIFEST_COLUMNS,
     POSITION_COLUMNS,
+    SAVE_FILE,
+    SAVE_FOLDER,
     TRAJECTORY_COLUMNS,
     check_path,
-    previous_set,
 )
 
 __all__ = ["save_trajectory_directory"]
@@ -73,7 +85,7 @@ def save_trajectory_directory(
     Parameters
     ----------
     path : str or path-like
-        The directory; created if needed.
+        The directory; created if needed (with the mode ``mkdir`` gives).
     X : list of array-like of shape (n_samples_i, 7) or (n_samples_i, 3)
         Pose trajectories (``x, y, z`` and a quaternion in
         ``quaternion_order``) or positions (``x, y, z``, written without
@@ -94,13 +106,12 @@ def save_trajectory_directory(
         Order of the quaternion components in ``X`` and
         ``error_trajectories``.
     overwrite : bool, default=False
-        Replace the set of an earlier save in ``path``: its manifest and the
-        top-level files that manifest lists. Other entries of ``path`` are
-        kept (files listed in subdirectories too). Without it, an existing
-        manifest or file at any name to be written is an error. In both
-        cases a name to be written that holds a symbolic link, or a file the
-        old manifest does not list, is an error: nothing is written over
-        that an earlier save did not write.
+        Whether ``path`` may hold anything already. Without it, ``path``
+        must not exist, be empty, or hold only the leftovers of a killed
+        save. With it, an earlier save there is replaced and every other
+        entry of ``path`` is kept as it is (never written over, deleted or
+        followed; a ``manifest.csv`` not written by a save is replaced too,
+        but not the files it lists).
     times : list of array-like of shape (n_samples_i,), default=None
         The time stamps in seconds of each trajectory of ``X`` (finite,
         strictly increasing, one per sample), instead of
@@ -116,23 +127,29 @@ def save_trajectory_directory(
     Raises
     ------
     FileExistsError
-        If a name to be written exists and may not be replaced (see
-        ``overwrite``), or ``path`` is a file.
+        If ``path`` is a file, or holds entries and ``overwrite`` is False,
+        or its ``manifest.csv`` is a symbolic link or not a regular file.
     ValueError
-        For invalid arguments (named), or an old manifest that cannot be
-        read with ``overwrite=True`` (what it lists is then unknown).
+        For invalid arguments (named).
     PermissionError
-        If ``path`` or its parent folder (which holds the temporary folder)
-        is not writable.
+        If no file can be created in ``path`` (or its nearest existing
+        parent, if it does not exist).
 
     Notes
     -----
-    The directory is replaced as a whole by a rename: entries other than
-    the old set are carried over (files as hard links), and a process whose
-    working directory is ``path`` sees the old folder until it changes
-    into ``path`` again. A save killed part-way leaves the old set in place
-    and a hidden ``.<name>.skpih-*`` folder beside ``path``, which can be
-    deleted.
+    The trajectory files go into a new folder ``save-<n>`` of ``path``,
+    named ``correction_0000.csv``, ... as listed by the manifest; the
+    manifest is replaced last, by one ``os.replace``, after every file is
+    flushed to disk (``fsync``, and the folders where the platform allows
+    it). A save killed at any moment, even by ``kill -9``, leaves the
+    complete old set or the complete new set: before the manifest is
+    replaced, ``path`` holds the old set and an unlisted ``save-<n>``
+    folder; after it, the new set and possibly the old files not yet
+    deleted. The reader ignores such leftovers (see ``unlisted`` of
+    :func:`load_trajectory_directory`) and the next save deletes them. The
+    power-loss guarantee is the file system's for ``fsync`` and
+    ``os.replace``. One save at a time per directory; a reader running
+    while a save deletes the old set may fail to find an old file.
 
     Examples
     --------
@@ -144,7 +161,7 @@ def save_trajectory_directory(
     ...     manifest = save_trajectory_directory(tmp, [pose], ["a"])
     ...     print(manifest.read_text().strip())
     file,label,kind
-    correction_0000.csv,a,correction
+    save-1/correction_0000.csv,a,correction
     """
     root = check_path(path)
     if format not in FORMATS:
@@ -205,16 +222,26 @@ def save_trajectory_directory(
         entries.append((f"{entry_kind}_{counters[entry_kind]:0{width}d}.{format}", label,
                         entry_kind))
         counters[entry_kind] += 1
-    replaced = writable_names(root, [MANIFEST] + [e[0] for e in entries], overwrite)
-    with replace_directory(root, replaced, name="path") as staging:
+    folder = start_save(root, overwrite)
+    rows = [(f"{folder.name}/{name}", label, k) for name, label, k in entries]
+    try:
         for (pose, _, _), (name, _, _), stamp in zip(items, entries, stamps):
             if layout == "pose":
                 pose = to_internal_order(pose, quaternion_order)
-            write_trajectory(staging / name, stamp, pose, format)
-        with open(staging / MANIFEST, "x", newline="", encoding="utf-8") as handle:
-            writer = csv.writer(handle, lineterminator="\n")
-            writer.writerow(MANIFEST_COLUMNS)
-            writer.writerows(entries)
+            write_trajectory(folder / name, stamp, pose, format)
+        write_new(folder / MANIFEST, lambda handle: csv.writer(
+            handle, lineterminator="\n").writerows([MANIFEST_COLUMNS, *rows]))
+        fsync_folder(folder)
+        fsync_folder(root)
+        os.replace(folder / MANIFEST, root / MANIFEST)  # the commit point
+    except BaseException:
+        remove_save(folder)
+        raise
+    fsync_folder(root)
+    for entry in os.scandir(root):
+        if is_save_folder(entry) and entry.name != folder.name:
+            remove_save(entry.path)
+    remove_temporaries(root)
     return root / MANIFEST
 
 
@@ -261,41 +288,49 @@ def time_stamps(n, sampling_rate):
     return t
 
 
-def writable_names(root, names, overwrite):
-    """The old set to replace, after checking every name to be written.
+def is_save_folder(entry):
+    """Whether an ``os.DirEntry`` is a save folder (a directory, not a link)."""
+    return SAVE_FOLDER.fullmatch(entry.name) and entry.is_dir(follow_symlinks=False)
 
-    Returns the names an earlier save wrote (its manifest and the top-level
-    files it lists) if ``overwrite``, else nothing; raises if a name to be
-    written exists and is not part of that set, or is a symbolic link.
-    """
-    if not os.path.lexists(root):
-        return set()
-    if not root.is_dir():
-        raise FileExistsError(f"path {str(root)!r} exists and is not a directory.")
+
+def is_leftover(entry):
+    """Whether an ``os.DirEntry`` is a save folder holding nothing but files
+    named as a save names its files."""
+    return is_save_folder(entry) and all(
+        SAVE_FILE.fullmatch(item.name) and item.is_file(follow_symlinks=False)
+        for item in os.scandir(entry.path))
+
+
+def remove_save(folder):
+    """Delete the files a save writes from ``folder``, then the folder if
+    nothing else is left in it."""
+    for entry in os.scandir(folder):
+        if SAVE_FILE.fullmatch(entry.name) and entry.is_file(follow_symlinks=False):
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(entry.path)
+    with contextlib.suppress(OSError):
+        os.rmdir(folder)
+
+
+def start_save(root, overwrite):
+    """Check ``root`` (see ``overwrite`` of :func:`save_trajectory_directory`),
+    create it if needed and a new, empty save folder in it; return that."""
     manifest = root / MANIFEST
-    old = set()
-    if os.path.lexists(manifest) and not manifest.is_symlink():
+    if os.path.lexists(manifest):
         if not overwrite:
             raise FileExistsError(
-                f"{str(manifest)!r} exists; pass overwrite=True to replace it."
-            )
-        old = previous_set(root, f"the existing manifest {str(manifest)!r}")
-    for name in names:
-        target = root / name
-        if target.is_symlink():
+                f"{str(manifest)!r} exists; pass overwrite=True to replace it.")
+        if manifest.is_symlink() or not manifest.is_file():
             raise FileExistsError(
-                f"{str(target)!r} is a symbolic link; refused (links at the names "
-                "written are never followed nor replaced)."
-            )
-        if os.path.lexists(target) and name not in old:
-            reason = ("pass overwrite=True to replace an earlier save" if not overwrite
-                      else "the existing manifest does not list it, so an earlier "
-                           "save did not write it")
-            raise FileExistsError(
-                f"{str(target)!r} exists and would be overwritten ({reason}); "
-                "refused."
-            )
-    return old
+                f"{str(manifest)!r} is a symbolic link or not a regular file; "
+                "refused (the manifest is replaced, never written through).")
+    check_output_folder(root, is_leftover, overwrite=overwrite)
+    os.makedirs(root, exist_ok=True)
+    numbers = [int(match.group(1)) for match in map(SAVE_FOLDER.fullmatch, os.listdir(root))
+               if match]
+    folder = root / f"save-{max(numbers, default=0) + 1}"
+    os.mkdir(folder)
+    return folder
 
 
 def _layout_of(n_channels, name):
@@ -308,18 +343,20 @@ def _layout_of(n_channels, name):
 
 
 def write_trajectory(target, t, pose, file_format):
-    """Write one trajectory file (a new file: never over an existing one)."""
-    values = np.column_stack([t, pose])
-    columns = TRAJECTORY_COLUMNS if pose.shape[1] == 7 else POSITION_COLUMNS
+    """Write one trajectory file (a new file, flushed to disk)."""
     if file_format == "csv":
-        with open(target, "x", encoding="utf-8", newline="") as handle:
+        values = np.column_stack([t, pose])
+        columns = TRAJECTORY_COLUMNS if pose.shape[1] == 7 else POSITION_COLUMNS
+
+        def write(handle):
             handle.write(",".join(columns) + "\n")
             for start in range(0, values.shape[0], _CSV_ROWS_PER_WRITE):
                 rows = values[start:start + _CSV_ROWS_PER_WRITE].tolist()
                 handle.write("".join(",".join(map(repr, row)) + "\n" for row in rows))
+    elif file_format == "npy":
+        def write(handle):
+            np.save(handle, np.column_stack([t, pose]))
     else:
-        with open(target, "xb") as handle:
-            if file_format == "npy":
-                np.save(handle, values)
-            else:
-                np.savez(handle, t=t, **{"pose" if pose.shape[1] == 7 else "position": pose})
+        def write(handle):
+            np.savez(handle, t=t, **{"pose" if pose.shape[1] == 7 else "position": pose})
+    write_new(target, write, binary=file_format != "csv")

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .._utils.files import check_replaceable, replace_directory
+from .._utils.files import check_output_folder, replace_files
 from ._configurations import (
     DESCRIPTION_COLUMNS,
     SIMILARITY_NAMES,
@@ -209,7 +209,7 @@ def _summary(classification_summary, novelty_summary):
 
 def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
               random_state=0, out=None, n_jobs=None, progress=True, *,
-              description=None, preset=None):
+              description=None, preset=None, overwrite=False):
     """Run the whole experiment: classification, novelty and Figure 2.
 
     Parameters
@@ -234,10 +234,19 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         ``novelty_runs.csv``, ``early_runs.csv``, ``figure2.png``
         (:func:`skpih.plotting.plot_figure2`), ``novelty_calibration.png``
         (:func:`skpih.plotting.plot_novelty_calibration`) and ``early.png``
-        (:func:`skpih.plotting.plot_early_recognition`). It is checked to be writable
-        before any computation; the files are written as one set (into a
-        temporary folder beside it, swapped in by a rename), so a failure
-        leaves the previous set. Other files in it are kept.
+        (:func:`skpih.plotting.plot_early_recognition`): the names of
+        :data:`OUTPUT_FILES`. Before any computation it is checked to be a
+        folder (or creatable) in which files can be created and to hold
+        nothing but these files, unless ``overwrite``. The files are written
+        only after the computation succeeded: each first to a temporary name
+        ``.<name>.<hex>.skpih-tmp`` in ``out``, and once all are written,
+        each moved onto its name by ``os.replace``, in the order of
+        :data:`OUTPUT_FILES`. An error while writing leaves the previous
+        files as they were. A process killed while the temporaries are
+        written leaves the previous files and some temporaries (deleted by
+        the next run); killed during the moves, it leaves the first files
+        of the new set and the others of the previous one. Each file is
+        always complete, old or new, never a mix.
     n_jobs : int or None, default=None
         Number of joblib workers (processes by default; see
         ``joblib.parallel_config`` for threads or dask); each repeat
@@ -250,6 +259,9 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         (the embedded default is described as simulated).
     preset : {"paper", "adverse"} or None, default=None
         As in :func:`run_classification`.
+    overwrite : bool, default=False
+        Write into an ``out`` that holds other files than those of
+        :data:`OUTPUT_FILES` (they are kept).
 
     Returns
     -------
@@ -285,7 +297,7 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     0       dba-dtw          2                             2
     """
     if out is not None:  # before any computation
-        check_replaceable(out, OUTPUT_FILES, name="out")
+        check_output_folder(out, OUTPUT_FILES, overwrite=overwrite, name="out")
     X, y, source, error_types = load(data, preset)
     configurations = check_configurations(configurations)
     splits, seeds = draw_seeds(random_state, n_repeats, train_size, y)
@@ -329,8 +341,8 @@ OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
 
 
 def _write(results, X, y, error_types, out):
-    """Write the result files of :func:`reproduce` to ``out``, as one set:
-    into a temporary folder beside it, then swapped in by a rename."""
+    """Write the result files of :func:`reproduce` to ``out``, each
+    replacing its old file whole (:func:`~skpih._utils.files.replace_files`)."""
     import matplotlib.pyplot as plt
 
     from ..plotting import (
@@ -339,23 +351,27 @@ def _write(results, X, y, error_types, out):
         plot_novelty_calibration,
     )
 
-    with replace_directory(out, OUTPUT_FILES, name="out") as stage:
-        results["summary"].to_csv(stage / "results.csv", index=False)
-        results["classification"].to_csv(stage / "classification_runs.csv",
-                                         index=False)
-        results["novelty"].to_csv(stage / "novelty_runs.csv", index=False)
-        results["early"].to_csv(stage / "early_runs.csv", index=False)
-        (stage / "results.md").write_text(format_markdown(results),
-                                          encoding="utf-8")
-        for name, draw in (
-                ("figure2.png", lambda: plot_figure2((X, y),
-                                                     error_types=error_types)),
-                ("novelty_calibration.png",
-                 lambda: plot_novelty_calibration(results["novelty"])),
-                ("early.png",
-                 lambda: plot_early_recognition(results["early"]))):
-            figure = draw()
+    def table(name):
+        return lambda handle: results[name].to_csv(handle, index=False)
+
+    def figure(draw):
+        def write(handle):
+            drawn = draw()
             try:
-                figure.savefig(stage / name, dpi=120)
+                drawn.savefig(handle, dpi=120, format="png")
             finally:
-                plt.close(figure)
+                plt.close(drawn)
+        return write
+
+    replace_files(out, [
+        ("results.csv", table("summary"), False),
+        ("results.md", lambda handle: handle.write(format_markdown(results)), False),
+        ("classification_runs.csv", table("classification"), False),
+        ("novelty_runs.csv", table("novelty"), False),
+        ("early_runs.csv", table("early"), False),
+        ("figure2.png", figure(lambda: plot_figure2((X, y), error_types=error_types)),
+         True),
+        ("novelty_calibration.png",
+         figure(lambda: plot_novelty_calibration(results["novelty"])), True),
+        ("early.png", figure(lambda: plot_early_recognition(results["early"])), True),
+    ])
