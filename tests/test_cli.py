@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from _data import read_csv_exact  # tests/ is on sys.path
+from test_files import read_only_file_system, umask  # noqa: F401 (fixtures)
 from skpih.cli import main
 from skpih.datasets import (
     load_trajectory_directory,
@@ -208,15 +209,6 @@ def no_computation(monkeypatch):
     return calls
 
 
-@pytest.fixture
-def umask():
-    """Set the process umask for one test (restored after it)."""
-    previous = []
-    yield lambda mask: previous.append(os.umask(mask))
-    if previous:
-        os.umask(previous[0])
-
-
 def _error_lines(err):
     """stderr without the notice on the simulated default data."""
     return [line for line in err.splitlines() if line and not line.startswith("Data:")]
@@ -269,21 +261,12 @@ def test_an_unwritable_out_fails_before_computing(no_computation, tmp_path, caps
 
 
 def test_a_read_only_out_fails_before_computing(no_computation, tmp_path, capsys,
-                                               monkeypatch):
-    """A folder in which no file can be created (a read-only file system,
-    which ``os.access`` does not see) is found by creating one."""
+                                               read_only_file_system):
     import errno
 
     out = tmp_path / "out"
     out.mkdir()
-    real_open = os.open
-
-    def read_only(path, flags, *args, **kwargs):
-        if Path(path).parent == out and flags & os.O_CREAT:
-            raise OSError(errno.EROFS, os.strerror(errno.EROFS))
-        return real_open(path, flags, *args, **kwargs)
-
-    monkeypatch.setattr(os, "open", read_only)
+    read_only_file_system(out)
     assert main(["reproduce", "--out", str(out)]) == 2
     assert _error_lines(capsys.readouterr().err) == [
         f"skpih reproduce: error: --out {str(out)!r} is not writable "

@@ -24,6 +24,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import skpih.datasets._writers as writers
+from test_files import kill_before_call, read_only_file_system, umask  # noqa: F401
 from skpih._utils.validation import check_trajectories
 from skpih.datasets import load_trajectory_directory, save_trajectory_directory
 
@@ -67,15 +68,6 @@ def saved(tmp_path):
     X = _poses(0, 3)
     save_trajectory_directory(tmp_path / "db", X, ["a", "b", "c"])
     return tmp_path / "db", X
-
-
-@pytest.fixture
-def umask():
-    """Set the process umask for one test (restored after it)."""
-    previous = []
-    yield lambda mask: previous.append(os.umask(mask))
-    if previous:
-        os.umask(previous[0])
 
 
 # ------------------------------------------------ where a save may write
@@ -182,13 +174,11 @@ def test_leftovers_of_a_killed_save_need_no_overwrite_and_are_deleted(tmp_path):
     assert _tree(folder) == _only_the_save(2, 4)
 
 
-def test_a_folder_the_process_may_not_write_is_refused_before_writing(tmp_path,
-                                                                     monkeypatch):
+def test_a_folder_that_refuses_new_files_is_refused_before_writing(
+        tmp_path, read_only_file_system):
     folder = tmp_path / "db"
     folder.mkdir()
-    real_access = os.access
-    monkeypatch.setattr(os, "access", lambda path, mode, **kwargs: (
-        False if Path(path) == folder else real_access(path, mode, **kwargs)))
+    read_only_file_system(folder)
     with pytest.raises(PermissionError, match="path '.*db' is not writable"):
         save_trajectory_directory(folder, _poses(7, 1), ["a"])
     assert _tree(folder) == []
@@ -296,28 +286,19 @@ _SCRIPT_HEAD = textwrap.dedent("""
     import numpy as np
     from scipy.spatial.transform import Rotation
     from skpih.datasets import save_trajectory_directory
-""") + inspect.getsource(_old_and_new) + inspect.getsource(_two_sets)
+""") + "".join(inspect.getsource(f) for f in (_old_and_new, _two_sets, kill_before_call))
 
 _STEPPER = _SCRIPT_HEAD + textwrap.dedent("""
     base, n_runs = Path(sys.argv[1]), int(sys.argv[2])
     old, new = _old_and_new()
-
-    def counted(func, kill_at, calls):
-        def wrapper(*args, **kwargs):
-            if calls[0] == kill_at:
-                os.kill(os.getpid(), signal.SIGKILL)
-            calls[0] += 1
-            return func(*args, **kwargs)
-        return wrapper
 
     for kill_at in range(n_runs):
         folder = base / f"run{kill_at}"
         save_trajectory_directory(folder, old, ["o1", "o2", "o3"], format="npy")
         pid = os.fork()
         if pid == 0:  # killed just before its kill_at-th file-system call
-            calls = [0]
-            for name in ("mkdir", "open", "fsync", "replace", "unlink", "rmdir"):
-                setattr(os, name, counted(getattr(os, name), kill_at, calls))
+            kill_before_call(kill_at, ("mkdir", "open", "fsync", "replace", "unlink",
+                                       "rmdir"))
             save_trajectory_directory(folder, new[:2], ["n1", "n2"], overwrite=True,
                                       error_trajectories={"n1": new[2]})
             os._exit(0)

@@ -8,6 +8,7 @@ the set are kept; created folders and files get the modes of ``mkdir`` and
 """
 
 import errno
+import inspect
 import os
 import signal
 import stat
@@ -59,13 +60,43 @@ def _names(folder):
 def umask():
     """Set the process umask for one test (restored after it)."""
     previous = []
-
-    def set_mask(mask):
-        previous.append(os.umask(mask))
-
-    yield set_mask
+    yield lambda mask: previous.append(os.umask(mask))
     if previous:
         os.umask(previous[0])
+
+
+@pytest.fixture
+def read_only_file_system(monkeypatch):
+    """A function making ``os.open`` refuse to create files in a folder, as
+    on a read-only file system (which ``os.access`` does not see)."""
+    folders, real_open = [], os.open
+
+    def fake_open(path, flags, *args, **kwargs):
+        if Path(path).parent in folders and flags & os.O_CREAT:
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS))
+        return real_open(path, flags, *args, **kwargs)
+
+    monkeypatch.setattr(os, "open", fake_open)
+    return folders.append
+
+
+def kill_before_call(kill_at, names, module=os):
+    """Wrap the functions ``names`` of ``module`` so that the process kills
+    itself (SIGKILL) just before the ``kill_at``-th call of any of them;
+    returns the list holding the count of calls."""
+    calls = [0]
+
+    def counted(func):
+        def wrapper(*args, **kwargs):
+            if calls[0] == kill_at:
+                os.kill(os.getpid(), signal.SIGKILL)
+            calls[0] += 1
+            return func(*args, **kwargs)
+        return wrapper
+
+    for name in names:
+        setattr(module, name, counted(getattr(module, name)))
+    return calls
 
 
 # ------------------------------------------------------------ write_new
@@ -197,19 +228,12 @@ def test_a_folder_the_process_may_not_write_is_refused(tmp_path, monkeypatch):
         check_output_folder(folder / "sub" / "out", name="--out")
 
 
-def test_a_folder_that_refuses_new_files_is_refused(tmp_path, monkeypatch):
+def test_a_folder_that_refuses_new_files_is_refused(tmp_path, read_only_file_system):
     """What ``os.access`` cannot see (a read-only file system) is found by
     creating a file."""
     folder = tmp_path / "db"
     folder.mkdir()
-    real_open = os.open
-
-    def read_only(path, flags, *args, **kwargs):
-        if Path(path).parent == folder and flags & os.O_CREAT:
-            raise OSError(errno.EROFS, os.strerror(errno.EROFS))
-        return real_open(path, flags, *args, **kwargs)
-
-    monkeypatch.setattr(os, "open", read_only)
+    read_only_file_system(folder)
     with pytest.raises(PermissionError, match="'.*db' is not writable .Read-only file system"):
         check_output_folder(folder)
     assert _names(folder) == []
@@ -258,18 +282,8 @@ _KILLER = textwrap.dedent("""
     files = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(files)
     folder, kill_at = Path(sys.argv[2]), int(sys.argv[3])
-    calls = [0]
-
-    def counted(func):
-        def wrapper(*args, **kwargs):
-            if calls[0] == kill_at:
-                os.kill(os.getpid(), signal.SIGKILL)
-            calls[0] += 1
-            return func(*args, **kwargs)
-        return wrapper
-
-    for name in ("replace", "fsync", "unlink", "open", "makedirs"):
-        setattr(files.os, name, counted(getattr(os, name)))
+""") + inspect.getsource(kill_before_call) + textwrap.dedent("""
+    calls = kill_before_call(kill_at, ("replace", "fsync", "unlink", "open", "makedirs"))
     new = {"results.csv": "new results\\n", "results.md": "new table\\n",
            "a.png": b"new a"}
     files.replace_files(folder, [(name, (lambda c: lambda h: h.write(c))(content),

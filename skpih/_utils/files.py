@@ -60,32 +60,16 @@ def remove_temporaries(folder):
 
 def check_output_folder(path, own=(), *, overwrite=False, name="path",
                         flag="overwrite=True"):
-    """Check, before any work, that files can be written into a folder.
+    """Check, before any work, that files can be written into the folder
+    ``path`` (a link to one is followed; it need not exist, nothing is
+    created) and, unless ``overwrite``, that it holds only the caller's own
+    entries: the regular files named in ``own`` (or those entries for which
+    ``own(entry)``, an ``os.DirEntry``, is true) and temporary files.
+    Messages name the folder ``name`` and the way to allow others ``flag``.
 
-    Parameters
-    ----------
-    path : str or path-like
-        The folder (a link to one is followed); it need not exist.
-    own : collection of str or callable, default=()
-        Names of the regular files the caller writes there, or a predicate
-        on an ``os.DirEntry``; these and the temporary files are its own.
-    overwrite : bool, default=False
-        Accept a folder that holds other entries.
-    name, flag : str, default="path", "overwrite=True"
-        How messages name the folder and the way to allow other entries.
-
-    Returns
-    -------
-    path : pathlib.Path
-
-    Raises
-    ------
-    FileExistsError
-        If ``path`` is not a folder, or holds others' entries (unless
-        ``overwrite``).
-    PermissionError
-        If no file can be created in ``path`` (or in its nearest existing
-        parent).
+    Raises ``FileExistsError`` if ``path`` is not a folder or holds others'
+    entries, ``PermissionError`` if no file can be created in it (or in its
+    nearest existing parent); returns ``path`` as a :class:`~pathlib.Path`.
     """
     path = Path(path)
     if os.path.lexists(path) and not os.path.isdir(path):
@@ -120,20 +104,10 @@ def check_output_folder(path, own=(), *, overwrite=False, name="path",
 
 
 def replace_files(folder, files):
-    """Write files into ``folder`` (created if needed), each replacing the
-    file of its name whole.
-
-    Every file is written to a temporary name in ``folder`` by
-    :func:`write_new`; when all are written, each is moved onto its name by
-    ``os.replace``, in the given order. An error while writing leaves the
-    old files as they were and no temporary.
-
-    Parameters
-    ----------
-    folder : str or path-like
-    files : iterable of (str, callable, bool)
-        A plain file name, the ``write`` of :func:`write_new`, and whether
-        the handle is binary.
+    """Write ``files``, ``(name, write, binary)`` as in :func:`write_new`,
+    into ``folder`` (created if needed): all to temporary names first, then
+    each moved onto its name by ``os.replace``, in the given order. An
+    error while writing leaves the old files as they were and no temporary.
     """
     os.makedirs(folder, exist_ok=True)
     written = []

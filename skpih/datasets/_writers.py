@@ -107,11 +107,14 @@ def save_trajectory_directory(
         ``error_trajectories``.
     overwrite : bool, default=False
         Whether ``path`` may hold anything already. Without it, ``path``
-        must not exist, be empty, or hold only the leftovers of a killed
-        save. With it, an earlier save there is replaced and every other
-        entry of ``path`` is kept as it is (never written over, deleted or
-        followed; a ``manifest.csv`` not written by a save is replaced too,
-        but not the files it lists).
+        must be missing, empty, or hold only the leftovers of a killed save
+        (``save-<n>`` folders holding only a save's files). With it,
+        ``manifest.csv`` is replaced, whoever wrote it, and then the files
+        of earlier saves are deleted: the files named as a save names them
+        (``correction_<digits>.<ext>``, ``error_<digits>.<ext>``) directly
+        in other ``save-<n>`` folders, and these folders if nothing else is
+        left in them. Every other entry of ``path`` is kept as it is, never
+        written over, deleted or followed.
     times : list of array-like of shape (n_samples_i,), default=None
         The time stamps in seconds of each trajectory of ``X`` (finite,
         strictly increasing, one per sample), instead of
@@ -237,7 +240,7 @@ def save_trajectory_directory(
     except BaseException:
         remove_save(folder)
         raise
-    fsync_folder(root)
+    fsync_folder(root)  # the new manifest is on disk before any old file goes
     for entry in os.scandir(root):
         if is_save_folder(entry) and entry.name != folder.name:
             remove_save(entry.path)
