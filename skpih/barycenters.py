@@ -39,11 +39,11 @@ from ._utils.params import (
     check_resampling,
     validate_params,
 )
+from ._utils.params import validate_window
 from ._utils.validation import (
     check_trajectories,
     check_trajectory,
     to_user_order,
-    validate_window,
 )
 
 __all__ = ["mean_trajectory", "dba", "ORIENTATIONS"]

@@ -1,7 +1,7 @@
 """Warnings and errors that users of skpih may want to catch."""
 
 __all__ = ["InconsistentVersionWarning", "AxisOrderWarning", "CalibrationWarning",
-           "LayoutWarning"]
+           "LayoutWarning", "UnitWarning"]
 
 
 class InconsistentVersionWarning(UserWarning):
@@ -74,13 +74,14 @@ class AxisOrderWarning(UserWarning):
 class LayoutWarning(UserWarning):
     """Warning raised when ``layout="auto"`` does not read 7 channels as a pose.
 
-    ``layout="auto"`` reads 7 channels as a pose only when channels 3 to 6
-    are unit quaternions at every sample (``|norm - 1| <= 1e-3``, see
-    :ref:`data_model`); otherwise it reads generic
-    channels and raises this warning, naming the first trajectory and sample
-    whose quaternion norm is off. Pass ``layout="pose"`` to read (and
-    normalise) the data as poses anyway, or ``layout="generic"`` to read
-    generic channels without the warning.
+    ``layout="auto"`` reads 7 channels as a pose when channels 3 to 6 are
+    unit quaternions (``|norm - 1| <= 1e-3``, see :ref:`data_model`) at
+    most samples; a pose set whose quaternion is not unit at some sample is
+    then a ``ValueError`` naming it. When most samples are not unit
+    quaternions, it reads generic channels and raises this warning, naming
+    the first trajectory and sample whose quaternion norm is off. Pass
+    ``layout="pose"`` to read (and normalise) the data as poses anyway, or
+    ``layout="generic"`` to read generic channels without the warning.
 
     Examples
     --------
@@ -109,4 +110,27 @@ class CalibrationWarning(UserWarning):
     >>> from skpih.exceptions import CalibrationWarning
     >>> issubclass(CalibrationWarning, UserWarning)
     True
+    """
+
+
+class UnitWarning(UserWarning):
+    """Warning raised when the positions of poses are likely not in metres.
+
+    skpih reads the positions of a pose in metres. Positions farther than
+    10 m from the origin lie beyond any robot's workspace, the likely trace
+    of millimetres read as metres; the warning names the first trajectory
+    and sample and how to convert (divide by 1000, or read the files with
+    ``position_unit="mm"``).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import numpy as np
+    >>> from skpih._utils.validation import check_trajectories
+    >>> pose = np.tile([450.0, 0.0, 150.0, 0.0, 1.0, 0.0, 0.0], (5, 1))
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     _ = check_trajectories([pose])
+    >>> caught[0].category.__name__
+    'UnitWarning'
     """

@@ -6,7 +6,9 @@ no function calls ``plt.show()``.
 
 import numpy as np
 
-from ._utils.validation import POSITION, check_trajectories, check_trajectory
+from ._utils.layouts import POSITION
+
+from ._utils.validation import check_trajectories, check_trajectory
 
 __all__ = ["FIGURE2_OFFSETS", "plot_trajectories_3d", "plot_figure2",
            "plot_novelty_calibration", "plot_early_recognition"]

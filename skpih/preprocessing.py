@@ -30,11 +30,10 @@ from ._utils.params import (
     POSITIVE_INT,
     check_resampling,
 )
+from ._utils.layouts import QUATERNION, table_width
 from ._utils.validation import (
-    QUATERNION,
     check_quaternions,
     check_trajectories,
-    table_width,
     to_nan_padded,
     to_user_order,
     unwrap_array_like,

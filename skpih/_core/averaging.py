@@ -20,7 +20,8 @@ from .._kernels.cost import DEPENDENT, POSE
 from .._kernels.dba import accumulate_barycenter, accumulate_pose_barycenter
 from .._kernels.paths import align_all
 from .._utils.params import needs_poses
-from .._utils.validation import POSITION, QUATERNION, check_window
+from .._utils.layouts import POSITION, QUATERNION
+from .._utils.params import check_window
 from .distances import KIND, accumulated_cdist
 from .quaternion import (
     canonical_sign,
@@ -146,18 +147,7 @@ def _mean_of(stacked, layout):
     return mean
 
 
-def _ticked(items, progress):
-    """``items`` as a list, ``progress()`` called after each one is made
-    (``progress`` may be None)."""
-    out = []
-    for item in items:
-        out.append(item)
-        if progress is not None:
-            progress()
-    return out
-
-
-def leave_one_out_averages(spec, trajectories, layout, start, progress=None):
+def leave_one_out_averages(spec, trajectories, layout, start):
     """The average of ``trajectories`` without each one in turn.
 
     The mean of the others, exactly as :meth:`AveragingSpec.average` gives
@@ -166,68 +156,17 @@ def leave_one_out_averages(spec, trajectories, layout, start, progress=None):
     :meth:`AveragingSpec.average_and_support` gives them: from the support
     or, if None, the average itself (internal order). That start lies close
     to each leave-one-out barycenter, so DBA needs fewer updates than from
-    the medoid. ``progress``, if not None, is called after each average
-    (through a cache, pass an object that hashes as nothing).
+    the medoid.
     """
     if spec.averaging == "mean":
         stacked = _stacked(trajectories, layout, spec.n_kernels,
                            spec.n_waypoints, spec.parametrization)
-        return _ticked((_mean_of(np.delete(stacked, i, axis=0), layout)
-                        for i in range(len(trajectories))), progress)
+        return [_mean_of(np.delete(stacked, i, axis=0), layout)
+                for i in range(len(trajectories))]
     average, support = start
-    return _ticked((dba(trajectories[:i] + trajectories[i + 1:], layout, spec,
-                        average, support=support).result
-                    for i in range(len(trajectories))), progress)
-
-
-def one_step_leave_one_out_averages(spec, trajectories, layout, start,
-                                    progress=None):
-    """A cheap approximation of :func:`leave_one_out_averages` for DBA.
-
-    Every trajectory is aligned once to the support of the average of all
-    (``start = (average, support)``; the average itself if the support is
-    None); the average without trajectory ``i`` is then one DBA update of
-    that support from the other trajectories' alignments (the samples
-    aligned to each barycenter sample, without those of trajectory ``i``),
-    normalised as DBA normalises its result. One alignment per trajectory
-    instead of a DBA run per trajectory; the first-order effect of leaving
-    a trajectory out (the barycenter moves away from it). The mean is exact
-    (:func:`leave_one_out_averages`). ``progress`` as there.
-    """
-    if spec.averaging == "mean":
-        return leave_one_out_averages(spec, trajectories, layout, start,
-                                      progress)
-    average, support = start
-    qdtw = spec.orientation == "qdtw"
-    channels = _dba_channels(trajectories, layout, qdtw)
-    if support is None:
-        support = (np.ascontiguousarray(average[:, POSITION])
-                   if layout == "pose" and not qdtw else average)
-    support = np.ascontiguousarray(support, dtype=np.float64)
-    radii = np.array([check_window(spec.window, support.shape[0], t.shape[0])
-                      for t in channels], dtype=np.int64)
-    if qdtw:
-        step = PoseAligner(channels, radii, support.shape[0],
-                           spec.orientation_weight)
-    else:
-        step = Aligner(channels, radii, support.shape[0])
-    step._align(support)
-    all_steps = step.n_steps.copy()
-    quaternions = None
-    if layout == "pose" and not qdtw and spec.resampling:
-        quaternions = _resampled_quaternions(trajectories, spec)
-
-    def without(i):
-        step.n_steps[:] = all_steps
-        step.n_steps[i] = 0  # trajectory i contributes nothing to the update
-        _, update = step.updater(support)
-        others = trajectories[:i] + trajectories[i + 1:]
-        return _normalised(
-            update(), others, channels[:i] + channels[i + 1:],
-            np.delete(radii, i), layout, qdtw, spec,
-            None if quaternions is None else np.delete(quaternions, i, axis=0))
-
-    return _ticked((without(i) for i in range(len(trajectories))), progress)
+    return [dba(trajectories[:i] + trajectories[i + 1:], layout, spec,
+                average, support=support).result
+            for i in range(len(trajectories))]
 
 
 def converged(previous, cost, tol):

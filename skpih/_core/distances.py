@@ -12,7 +12,8 @@ from joblib import Parallel, cpu_count, delayed
 from .._kernels import bounds as _bounds
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
-from .._utils.validation import POSITION, check_window
+from .._utils.layouts import POSITION
+from .._utils.params import check_window
 
 #: Kernel kind of each metric name.
 KIND = {"dtw": DEPENDENT, "dtw_per_axis": PER_CHANNEL, "qdtw": POSE}

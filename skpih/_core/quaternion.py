@@ -6,7 +6,7 @@ Quaternions are scalar first ``(w, x, y, z)`` in the last axis.
 import numpy as np
 
 from .._utils.params import QUATERNION_NORM_EPS
-from .._utils.validation import quaternion_norms
+from .._utils.quaternions import quaternion_norms
 
 
 def norms_of(q):

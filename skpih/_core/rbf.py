@@ -15,7 +15,7 @@ from cachetools import LRUCache, cached
 from scipy.linalg import cho_factor, cho_solve
 
 from .._utils.params import QUATERNION_NORM_EPS
-from .._utils.validation import POSITION, QUATERNION
+from .._utils.layouts import POSITION, QUATERNION
 
 _WIDTH = 0.75  # kernel standard deviation as a fraction of the centre spacing
 # relative cut-off of the singular values of the "arc_length" least squares:
@@ -202,3 +202,29 @@ def resample(traj, n_kernels, n_waypoints, parametrization, layout):
     return decode(
         encode(traj, n_kernels, parametrization, layout), n_waypoints, layout
     )
+
+
+def weight_cdist(A, B, orientation_weight, layout, block_elements=2**22):
+    """Distances ``(len(A), len(B))`` between stacked internal RBF weights
+    ``(n, n_kernels, d)``: Eq. 1 + ``orientation_weight`` * Eq. 2 for poses,
+    Eq. 1 for positions, the Euclidean distance of the weights otherwise
+    (see :mod:`skpih.metrics.rbf_weight`). In blocks of rows whose
+    temporaries hold about ``block_elements`` numbers."""
+    from .quaternion import angle
+
+    out = np.empty((A.shape[0], B.shape[0]))
+    block = max(1, block_elements // max(1, B[0].size * B.shape[0]))
+    for start in range(0, A.shape[0], block):
+        a, b = A[start:start + block, None], B[None]
+        if layout == "generic":
+            out[start:start + block] = np.sqrt(np.sum((a - b) ** 2,
+                                                      axis=(-2, -1)))
+            continue
+        position = np.sqrt(np.sum((a[..., POSITION] - b[..., POSITION]) ** 2,
+                                  axis=(-2, -1)))
+        if layout == "pose":
+            theta = angle(a[..., QUATERNION], b[..., QUATERNION])
+            position = position + orientation_weight * np.sqrt(
+                np.sum(theta ** 2, axis=-1))
+        out[start:start + block] = position
+    return out

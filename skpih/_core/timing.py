@@ -22,7 +22,9 @@ from functools import partial
 
 import numpy as np
 
-from .._utils.validation import POSITION, QUATERNION, check_window
+from .._utils.layouts import POSITION, QUATERNION
+
+from .._utils.params import check_window
 from .averaging import Aligner, PoseAligner
 from .quaternion import unit
 from .rbf import path_parameter

@@ -1,41 +1,16 @@
-"""Channel layouts of the input converter (private; see :mod:`skpih._utils.validation`).
-
-How ``layout`` resolves (``"auto"``: 3 channels a position, 7 a pose only if
-channels 3 to 6 are unit quaternions at every sample, within
-:data:`~skpih._utils.params.QUATERNION_UNIT_TOL`), the warnings of the converter
-(:class:`~skpih.exceptions.LayoutWarning`,
-:class:`~skpih.exceptions.AxisOrderWarning`), overflow-safe quaternion norms,
-and the width of a table of univariate series (``n_features_in_``).
-:mod:`skpih._utils.validation` re-exports the public names.
-"""
-
-import sys
-import warnings
+"""Channel layouts (private): which channels hold what, the converter's
+axis-order warning, and the width of a table of univariate series
+(``n_features_in_``)."""
 
 import numpy as np
 
-from .params import LAYOUTS, QUATERNION_UNIT_TOL
-from .quaternions import QUATERNION, ROWS_PER_BLOCK, quaternion_norms
-from ..exceptions import AxisOrderWarning, LayoutWarning
-
-__all__ = [
-    "LAYOUT_CHANNELS",
-    "POSITION",
-    "QUATERNION",
-    "layout_by_count",
-    "resolve_layout",
-    "resolve_named_layout",
-    "first_non_unit_quaternion",
-    "quaternion_norms",
-    "table_width",
-    "record_table_width",
-    "check_table_width",
-    "warn_user",
-    "check_axis_order",
-]
+from ..exceptions import AxisOrderWarning
+from .warn import warn
 
 #: Channels of the position in a pose or position trajectory.
 POSITION = slice(0, 3)
+#: Channels of the (internal, scalar-first) quaternion of a pose.
+QUATERNION = slice(3, 7)
 #: The channel count of each fixed layout.
 LAYOUT_CHANNELS = {"pose": 7, "position": 3}
 
@@ -44,132 +19,6 @@ def layout_by_count(n_channels):
     """What ``layout="auto"`` reads ``n_channels`` as before looking at the
     data: 7 a pose, 3 a position, any other count generic."""
     return {7: "pose", 3: "position"}.get(int(n_channels), "generic")
-
-
-def resolve_layout(n_channels, layout="auto", trajectories=None, name="X"):
-    """Return the channel layout of trajectories with ``n_channels`` channels.
-
-    Parameters
-    ----------
-    n_channels : int
-        Number of channels of the trajectories.
-    layout : {"auto", "pose", "position", "generic"}, default="auto"
-        ``"auto"`` reads 3 channels as a position, 7 channels as a pose
-        (position + unit quaternion) when their channels 3 to 6 are unit
-        quaternions (see ``trajectories``) and anything else as generic
-        Euclidean channels. ``"pose"`` forces a pose (the quaternions are
-        then normalised), ``"generic"`` generic channels whatever their
-        count.
-    trajectories : list of ndarray of shape (n_samples_i, n_channels), \
-            default=None
-        The data (no padding), for ``"auto"`` with 7 channels: they read as
-        a pose only if ``abs(norm - 1) <= QUATERNION_UNIT_TOL`` (1e-3) for
-        the quaternion (channels 3 to 6) of every sample, otherwise as
-        generic channels with a :class:`~skpih.exceptions.LayoutWarning`
-        naming the first trajectory and sample whose norm is off. ``None``
-        (no data to look at, e.g. RBF weights): 7 channels are a pose.
-    name : str, default="X"
-        Name of the data in the warning.
-
-    Returns
-    -------
-    layout : {"pose", "position", "generic"}
-        The resolved layout.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> resolve_layout(7)
-    'pose'
-    >>> resolve_layout(7, layout="generic")
-    'generic'
-    >>> pose = np.array([[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]])
-    >>> resolve_layout(7, trajectories=[pose])
-    'pose'
-    """
-    return resolve_named_layout(n_channels, layout, trajectories, name)
-
-
-def resolve_named_layout(n_channels, layout, trajectories, name, single=False):
-    """:func:`resolve_layout`; ``single``: ``trajectories`` is one
-    trajectory called ``name`` (not a set whose items are ``name[i]``)."""
-    if layout not in LAYOUTS:
-        raise ValueError(
-            f"layout must be one of {LAYOUTS}, got {layout!r}."
-        )
-    if layout == "auto":
-        resolved = layout_by_count(n_channels)
-        if resolved == "pose" and trajectories is not None:
-            off = first_non_unit_quaternion(trajectories)
-            if off is not None:
-                i, j, norm = off
-                what = name if single else f"{name}[{i}]"
-                warn_user(
-                    f"{what} has a quaternion of norm {norm:.6g} at sample {j} "
-                    "(channels 3 to 6): layout='auto' reads 7 channels as a "
-                    "pose only when channels 3 to 6 are unit quaternions "
-                    f"(|norm - 1| <= {QUATERNION_UNIT_TOL:g}) at every sample, "
-                    f"so {name} is read as 7 generic channels. Pass "
-                    "layout='pose' to read poses (their quaternions are then "
-                    "normalised), or layout='generic' to read generic channels "
-                    "without this warning.",
-                    LayoutWarning,
-                )
-                resolved = "generic"
-        return resolved
-    expected = LAYOUT_CHANNELS.get(layout)
-    if expected is not None and n_channels != expected:
-        raise ValueError(
-            f"layout={layout!r} needs {expected} channels, the data have "
-            f"{n_channels}."
-        )
-    return layout
-
-
-def first_non_unit_quaternion(trajectories, tol=QUATERNION_UNIT_TOL):
-    """``(trajectory, sample, norm)`` of the first quaternion (channels 3 to 6)
-    whose norm differs from 1 by more than ``tol``, or None if all are unit.
-
-    Parameters
-    ----------
-    trajectories : list of ndarray of shape (n_samples_i, 7)
-        Finite data, padding stripped.
-    tol : float, default=QUATERNION_UNIT_TOL
-        Tolerance on ``abs(norm - 1)``.
-
-    Returns
-    -------
-    off : tuple of (int, int, float) or None
-    """
-    lengths = np.array([t.shape[0] for t in trajectories])
-    if lengths.sum() <= ROWS_PER_BLOCK:  # one concatenation, one numpy pass
-        starts = np.concatenate(([0], np.cumsum(lengths)[:-1]))
-        q = np.concatenate([t[:, QUATERNION] for t in trajectories])
-        norms = quaternion_norms(q)
-        bad = np.flatnonzero(~(np.abs(norms - 1.0) <= tol))
-        if not bad.size:
-            return None
-        k = int(bad[0])
-        i = int(np.searchsorted(starts, k, side="right")) - 1
-        return i, k - int(starts[i]), float(norms[k])
-    for i, traj in enumerate(trajectories):
-        for start in range(0, traj.shape[0], ROWS_PER_BLOCK):
-            norms = quaternion_norms(traj[start:start + ROWS_PER_BLOCK, QUATERNION])
-            bad = np.flatnonzero(~(np.abs(norms - 1.0) <= tol))
-            if bad.size:
-                k = int(bad[0])
-                return i, start + k, float(norms[k])
-    return None
-
-
-def warn_user(message, category):
-    """Warn at the first frame outside skpih and scikit-learn (the user's)."""
-    level, frame = 2, sys._getframe(1)
-    while frame is not None and frame.f_globals.get("__name__", "").split(".")[0] \
-            in ("skpih", "sklearn"):
-        frame = frame.f_back
-        level += 1
-    warnings.warn(message, category, stacklevel=level)
 
 
 def _count(k, singular, plural=None):
@@ -188,7 +37,7 @@ def check_axis_order(shape, name, is_array):
         kind = f"a list of {_count(n, 'array')} of shape {tuple(shape[1:])}"
         fix = f"[x.T for x in {name}]"
     cases = _count(n, "trajectory", "trajectories")
-    warn_user(
+    warn(
         f"{name}, {kind}, has fewer time steps than channels. skpih reads it "
         f"as (n_trajectories, n_samples, n_channels): {cases} of "
         f"{_count(steps, 'sample')} and {_count(channels, 'channel')}. In "

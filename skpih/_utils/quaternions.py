@@ -3,21 +3,19 @@
 :func:`quaternion_norms` computes norms without overflow or underflow;
 :func:`normalise_quaternions` normalises the quaternion channels of one
 pose trajectory and makes their signs continuous (raising on a zero-norm
-quaternion), :func:`unit_continuous` does the same for the quaternions of
-several trajectories at once, with the same operations row by row. Used by
-:mod:`skpih._utils.validation`, the one input converter.
+quaternion). Used by :mod:`skpih._utils.validation`, the one input
+converter, and by the quaternion arithmetic of :mod:`skpih._core`.
 """
 
 import numpy as np
 
+from .layouts import QUATERNION
 from .params import QUATERNION_NORM_EPS
 
-#: Channels of the (internal, scalar-first) quaternion in a pose trajectory.
-QUATERNION = slice(3, 7)
 #: Rows per block of the quaternion normalisation (bounds its temporaries).
 ROWS_PER_BLOCK = 1 << 16
 # magnitudes whose squares neither overflow nor underflow in a 4-norm
-DIRECT_NORM_RANGE = (1e-150, 1e150)
+_DIRECT_NORM_RANGE = (1e-150, 1e150)
 UNIT_TOLERANCE = 4 * np.finfo(np.float64).eps
 
 
@@ -48,7 +46,7 @@ def quaternion_norms(q):
     """
     a = np.abs(q)
     scale = np.maximum(np.maximum(a[:, 0], a[:, 1]), np.maximum(a[:, 2], a[:, 3]))
-    low, high = DIRECT_NORM_RANGE
+    low, high = _DIRECT_NORM_RANGE
     plain = (scale >= low) & (scale <= high)
     if plain.all():
         return _row_norms(q)
@@ -91,27 +89,3 @@ def normalise_quaternions(traj, what):
         q[flips] *= -1.0
         traj[start:start + ROWS_PER_BLOCK, QUATERNION] = q
     return traj
-
-
-def unit_continuous(q, starts, lengths):
-    """Normalised, sign-continuous quaternions of consecutive trajectories.
-
-    ``q`` (N, 4) holds the quaternions of trajectories of ``lengths`` rows
-    starting at rows ``starts``, each at most :data:`ROWS_PER_BLOCK` long.
-    The result is, row for row, what :func:`normalise_quaternions` gives
-    for each trajectory alone (norms and dot products are per row, numpy's
-    results for a row do not depend on the rows around it, and no sign is
-    carried from one trajectory to the next); None if a quaternion has zero
-    norm (that function raises the error).
-    """
-    norms = quaternion_norms(q)
-    if (norms < QUATERNION_NORM_EPS).any():
-        return None
-    norms[np.abs(norms - 1.0) <= UNIT_TOLERANCE] = 1.0
-    q = q / norms[:, None]
-    negative = consecutive_dots(q) < 0
-    negative[starts[1:] - 1] = False  # first rows: no predecessor
-    count = np.concatenate(([0], np.cumsum(negative)))
-    flips = (count - np.repeat(count[starts], lengths)) % 2 == 1
-    q[flips] *= -1.0
-    return q

@@ -8,31 +8,36 @@ internal form:
 * a list of float64, C-contiguous arrays of shape ``(n_samples_i, n_channels)``
   with the NaN end padding stripped;
 * for poses (7 channels), the quaternion stored scalar first
-  ``(qw, qx, qy, qz)`` in channels 3 to 6, normalised to unit length and with
-  signs made continuous along the trajectory (the dot product of consecutive
-  quaternions is non-negative). Quaternions of any finite magnitude are
-  normalised without overflow (scaled before squaring).
+  ``(qw, qx, qy, qz)`` in channels 3 to 6, of unit length and with signs
+  made continuous along the trajectory (the dot product of consecutive
+  quaternions is non-negative).
 
-Values that distances square (positions, generic channels) must not exceed
-``MAX_ABS_VALUE`` (1e100) in magnitude: beyond it, sums of squared
-differences could overflow float64, so no result could be trusted to be
-finite. Such data are refused with a ``ValueError`` naming the trajectory.
+What bad input gets:
 
-Accepted inputs for a set of trajectories:
+* a string (numeric or not), a dict, None, or an array of strings or
+  objects: a ``TypeError``;
+* an empty set or trajectory, NaN or inf inside a trajectory, differing
+  channel counts: a ``ValueError`` naming the trajectory (and sample);
+* magnitudes out of range: a ``ValueError``. Values that distances square
+  (positions, generic channels) must not exceed :data:`MAX_ABS_VALUE`
+  (1e100), where sums of squared differences could overflow float64, and a
+  trajectory whose non-zero values are all below :data:`MIN_ABS_VALUE`
+  (1e-100), whose squared differences would underflow, is refused too;
+* poses: a zero or non-finite quaternion is a ``ValueError`` naming the
+  trajectory and the sample. ``layout="pose"`` normalises quaternions of any
+  other norm; a set read as poses by ``layout="auto"`` (channels 3 to 6 unit
+  quaternions, within :data:`~skpih._utils.params.QUATERNION_UNIT_TOL`, at
+  most samples) must have unit quaternions at every sample, and so must the
+  queries of a model fitted that way (``unit_quaternions=True``);
+* implausible positions of poses (beyond :data:`WORKSPACE_RADIUS` metres
+  from the origin, the likely trace of millimetres read as metres): a
+  :class:`~skpih.exceptions.UnitWarning`.
 
-* a list (or tuple) of array-likes, each ``(n_samples_i, n_channels)`` or, for
-  univariate series, ``(n_samples_i,)``;
-* a 3-D array ``(n_trajectories, n_samples, n_channels)``, padded at the end
-  with NaN (tslearn's convention);
-* a 2-D array ``(n_trajectories, n_samples)``: a set of univariate series,
-  possibly NaN padded at the end.
-
-Layout resolution (``layout="auto"``): 3 channels are a position; 7 channels
-are a pose only when channels 3 to 6 are unit quaternions within
-``QUATERNION_UNIT_TOL`` (1e-3) at every sample of every trajectory, otherwise
-generic channels, with a :class:`~skpih.exceptions.LayoutWarning` naming the
-first trajectory and sample whose norm is off; any other count is generic.
-A 3-D array (or a list of equally shaped 2-D arrays) with fewer time steps
+Layout resolution (``layout="auto"``): 3 channels are a position; 7
+channels are a pose when channels 3 to 6 are unit quaternions at most of
+their samples, otherwise generic channels, with a
+:class:`~skpih.exceptions.LayoutWarning`; any other count is generic. A
+3-D array (or a list of equally shaped 2-D arrays) with fewer time steps
 than channels, unless it reads as poses, raises an
 :class:`~skpih.exceptions.AxisOrderWarning`: it may be in aeon's
 ``(n_cases, n_channels, n_timepoints)`` layout.
@@ -41,72 +46,61 @@ than channels, unless it reads as poses, raises an
 import numpy as np
 from scipy.sparse import issparse
 
-from .arguments import check_n_jobs, check_window, validate_window  # noqa: F401
-from .layouts import (  # noqa: F401  (re-exported)
+from ..exceptions import LayoutWarning, UnitWarning
+from .layouts import (
     LAYOUT_CHANNELS,
     POSITION,
     QUATERNION,
-    resolve_named_layout,
     check_axis_order,
-    first_non_unit_quaternion,
     layout_by_count,
-    resolve_layout,
-    table_width,
 )
-from .params import (  # noqa: F401  (re-exported)
-    LAYOUTS,
-    QUATERNION_NORM_EPS,
-    QUATERNION_ORDERS,
-    QUATERNION_UNIT_TOL,
-)
-from .._kernels import screen as _screen
-from .quaternions import (  # noqa: F401  (re-exported)
-    DIRECT_NORM_RANGE,
-    ROWS_PER_BLOCK,
-    UNIT_TOLERANCE,
-    normalise_quaternions,
-    quaternion_norms,
-    unit_continuous,
-)
+from .params import LAYOUTS, QUATERNION_ORDERS, QUATERNION_UNIT_TOL
+from .quaternions import normalise_quaternions, quaternion_norms
+from .warn import warn
 
 __all__ = [
-    "LAYOUTS",
-    "QUATERNION_ORDERS",
-    "POSITION",
-    "QUATERNION",
     "MAX_ABS_VALUE",
+    "MIN_ABS_VALUE",
+    "WORKSPACE_RADIUS",
+    "as_float_array",
+    "check_quaternions",
     "check_trajectories",
     "check_trajectory",
     "resolve_layout",
-    "table_width",
-    "QUATERNION_UNIT_TOL",
     "to_internal_order",
-    "to_user_order",
     "to_nan_padded",
-    "check_window",
-    "validate_window",
-    "check_n_jobs",
-    "check_quaternions",
-    "quaternion_norms",
-    "as_float_array",
+    "to_user_order",
     "unwrap_array_like",
 ]
-
 
 #: Largest absolute value accepted in a position or generic channel: the
 #: squared differences that the distances sum along an alignment stay far
 #: from float64's overflow (about 1.8e308) for any size of data that fits
 #: in memory. Quaternion channels are exempt: they are normalised.
 MAX_ABS_VALUE = 1e100
-
+#: A trajectory whose non-zero values (positions, generic channels) are all
+#: smaller than this is refused: their squared differences (below 1e-200)
+#: would underflow float64 in the distances, which would then be zero.
+MIN_ABS_VALUE = 1e-100
+#: Positions of a pose farther than this from the origin (metres) are
+#: beyond any robot's workspace: a :class:`~skpih.exceptions.UnitWarning`
+#: says they are likely not in metres.
+WORKSPACE_RADIUS = 10.0
 
 
 def _check_quaternion_order(quaternion_order):
     if quaternion_order not in QUATERNION_ORDERS:
         raise ValueError(
             f"quaternion_order must be one of {QUATERNION_ORDERS}, got "
-            f"{quaternion_order!r}."
-        )
+            f"{quaternion_order!r}.")
+
+
+def _reordered(array, quaternion_order, order):
+    _check_quaternion_order(quaternion_order)
+    out = np.array(array, dtype=np.float64, copy=True)
+    if quaternion_order == "xyzw":
+        out[..., 3:7] = out[..., order]
+    return out
 
 
 def to_internal_order(array, quaternion_order="wxyz"):
@@ -124,11 +118,7 @@ def to_internal_order(array, quaternion_order="wxyz"):
     array : ndarray of shape (..., 7)
         Poses with the quaternion as ``(qw, qx, qy, qz)``.
     """
-    _check_quaternion_order(quaternion_order)
-    out = np.array(array, dtype=np.float64, copy=True)
-    if quaternion_order == "xyzw":
-        out[..., 3:7] = out[..., [6, 3, 4, 5]]
-    return out
+    return _reordered(array, quaternion_order, [6, 3, 4, 5])
 
 
 def to_user_order(array, quaternion_order="wxyz"):
@@ -147,42 +137,46 @@ def to_user_order(array, quaternion_order="wxyz"):
     -------
     array : ndarray of shape (..., 7)
     """
-    _check_quaternion_order(quaternion_order)
-    out = np.array(array, dtype=np.float64, copy=True)
-    if quaternion_order == "xyzw":
-        out[..., 3:7] = out[..., [4, 5, 6, 3]]
-    return out
+    return _reordered(array, quaternion_order, [4, 5, 6, 3])
 
 
 def as_float_array(obj, what):
     """Convert ``obj`` to a new float64 C-contiguous array or raise a clear error.
 
-    Non-numeric values raise a ``ValueError`` (strings) or a ``TypeError``
-    (objects that are not numbers at all, such as dicts), with numpy's reason.
+    Numbers (bool, int, float) are converted; strings (numeric or not),
+    objects and complex numbers are refused with a ``TypeError``, as
+    scikit-learn's ``check_array`` refuses them, and a ragged nesting with a
+    ``ValueError``.
     """
     if isinstance(obj, (str, bytes, dict)) or obj is None:
         raise TypeError(
-            f"{what} must be array-like of numbers, got {type(obj).__name__}."
-        )
+            f"{what} must be array-like of numbers, got {type(obj).__name__}.")
     try:
         arr = np.asarray(obj)
     except ValueError as exc:  # ragged nesting
         raise ValueError(
-            f"{what} is ragged or nested inconsistently: {exc}"
-        ) from None
-    if arr.dtype.kind in "biuf":
-        return np.array(arr, dtype=np.float64, order="C", copy=True)
-    if arr.dtype.kind in "USO":
-        try:
+            f"{what} is ragged or nested inconsistently: {exc}") from None
+    if arr.dtype.kind == "O":
+        items = arr.ravel()
+        if arr.size and all(isinstance(v, (int, float, np.number))
+                            and not isinstance(v, complex) for v in items):
             return np.array(arr, dtype=np.float64, order="C")
-        except TypeError as exc:
-            raise TypeError(f"{what} holds non-numeric values: {exc}") from None
-        except ValueError as exc:
-            reason = "is ragged or holds non-numeric values"
-            raise ValueError(f"{what} {reason}: {exc}") from None
+        kinds = sorted({type(v).__name__ for v in items})
+        raise TypeError(
+            f"{what} must hold real numbers, got objects of type "
+            f"{', '.join(kinds) or 'none'}.")
+    if arr.dtype.kind in "US":
+        raise TypeError(
+            f"{what} holds strings (dtype {arr.dtype}); skpih takes arrays "
+            "of numbers: convert them first, e.g. with "
+            "numpy.asarray(x, dtype=float).")
     if arr.dtype.kind == "c":
-        raise ValueError(f"Complex data not supported: {what} has dtype {arr.dtype}.")
-    raise TypeError(f"{what} must hold real numbers, got dtype {arr.dtype}.")
+        raise TypeError(f"{what} has complex dtype {arr.dtype}; skpih takes "
+                        "real numbers.")
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{what} must hold real numbers, got dtype "
+                        f"{arr.dtype}.")
+    return np.array(arr, dtype=np.float64, order="C", copy=True)
 
 
 def check_quaternions(q, name):
@@ -203,40 +197,21 @@ def check_quaternions(q, name):
     arr = as_float_array(q, name)
     if arr.ndim == 0 or arr.shape[-1] != 4:
         raise ValueError(
-            f"{name} must have quaternions (size 4) in its last axis, got shape "
-            f"{arr.shape}."
-        )
+            f"{name} must have quaternions (size 4) in its last axis, got "
+            f"shape {arr.shape}.")
     if not np.isfinite(arr).all():
         raise ValueError(f"{name} contains NaN or inf.")
     return arr
 
 
 def unwrap_array_like(X, name="X"):
-    """Return arrays wrapped in other containers (pandas, ``__array__``) as ndarrays.
-
-    Lists, tuples and ndarrays are returned unchanged.
-
-    Parameters
-    ----------
-    X : object
-        The input.
-    name : str, default="X"
-        Name of the argument, used in error messages.
-
-    Returns
-    -------
-    X : object
-
-    Raises
-    ------
-    TypeError
-        If ``X`` is a sparse matrix.
-    """
+    """Return arrays wrapped in other containers (pandas, ``__array__``) as
+    ndarrays; lists, tuples and ndarrays unchanged. A ``TypeError`` for a
+    sparse matrix."""
     if issparse(X):
         raise TypeError(
             f"{name} is a sparse matrix; sparse input is not supported, "
-            "trajectories must be dense arrays."
-        )
+            "trajectories must be dense arrays.")
     if not isinstance(X, (np.ndarray, list, tuple)) and hasattr(X, "__array__"):
         return np.asarray(X)
     return X
@@ -244,41 +219,124 @@ def unwrap_array_like(X, name="X"):
 
 def _strip_end_padding(arr, what):
     """Remove trailing all-NaN rows and reject any remaining non-finite."""
-    finite_rows = np.isfinite(arr).all(axis=1)
-    nan_rows = np.isnan(arr).all(axis=1)
-    # trailing padding: the longest suffix of all-NaN rows
-    n = arr.shape[0]
-    end = n
-    while end > 0 and nan_rows[end - 1]:
+    finite = np.isfinite(arr).all(axis=1)
+    if finite.all():
+        return arr
+    padding = np.isnan(arr).all(axis=1)
+    end = arr.shape[0]
+    while end > 0 and padding[end - 1]:
         end -= 1
     if end == 0:
         raise ValueError(f"{what} is empty (no samples, or only NaN padding).")
-    if not finite_rows[:end].all():
-        bad = int(np.flatnonzero(~finite_rows[:end])[0])
+    if not finite[:end].all():
+        bad = int(np.flatnonzero(~finite[:end])[0])
         raise ValueError(
             f"{what} has NaN or inf at sample {bad} (only whole rows of NaN "
-            "at the end are accepted, as padding)."
-        )
+            "at the end are accepted, as padding).")
     return np.ascontiguousarray(arr[:end])
 
 
 def _check_magnitude(traj, layout, what, max_abs):
-    """Refuse values above ``max_abs`` in the channels that distances square
-    (all but the quaternion of a pose, which is normalised)."""
-    values = traj[:, POSITION] if layout == "pose" else traj
-    if max_abs is None or max(float(values.max()), -float(values.min())) <= max_abs:
+    """Refuse values above ``max_abs``, and a trajectory whose non-zero
+    values are all below :data:`MIN_ABS_VALUE`, in the channels that
+    distances square (all but the quaternion of a pose)."""
+    if max_abs is None:
         return
-    i, c = np.argwhere(np.abs(values) > max_abs)[0]
-    raise ValueError(
-        f"{what} has the value {float(values[i, c])!r} at sample {int(i)}, "
-        f"channel {int(c)}: absolute values above {max_abs:g} are "
-        "refused, because the squared differences that distances sum along "
-        "an alignment could overflow float64 (rescale the data, e.g. to "
-        "metres)."
-    )
+    values = traj[:, POSITION] if layout == "pose" else traj
+    largest = float(np.abs(values).max())
+    if largest > max_abs:
+        i, c = np.argwhere(np.abs(values) > max_abs)[0]
+        raise ValueError(
+            f"{what} has the value {float(values[i, c])!r} at sample {int(i)}, "
+            f"channel {int(c)}: absolute values above {max_abs:g} are "
+            "refused, because the squared differences that distances sum "
+            "along an alignment could overflow float64 (rescale the data, "
+            "e.g. to metres).")
+    if 0.0 < largest < MIN_ABS_VALUE:
+        raise ValueError(
+            f"{what} has no value of magnitude {MIN_ABS_VALUE:g} or more "
+            f"(the largest is {largest!r}): below it the squared differences "
+            "that distances sum underflow float64, and every distance would "
+            "be 0 (rescale the data, e.g. to metres).")
 
 
-def _finish(traj, layout, quaternion_order, what, max_abs=MAX_ABS_VALUE):
+def _label(name, i, single):
+    """How messages name trajectory ``i`` of ``name`` (or ``name`` itself,
+    a single trajectory)."""
+    return name if single else f"{name}[{i}]"
+
+
+def _check_unit(trajectories, name, what, single=False):
+    """A ValueError naming the first sample of ``trajectories`` (poses, in
+    either quaternion order: norms do not depend on it) whose quaternion is
+    not unit, ``what`` saying why they must be."""
+    for i, traj in enumerate(trajectories):
+        norms = quaternion_norms(traj[:, QUATERNION])
+        bad = np.flatnonzero(~(np.abs(norms - 1.0) <= QUATERNION_UNIT_TOL))
+        if bad.size:
+            j = int(bad[0])
+            raise ValueError(
+                f"{_label(name, i, single)} has a quaternion of norm {norms[j]:.6g} at sample "
+                f"{j} (channels 3 to 6), where a unit quaternion "
+                f"(|norm - 1| <= {QUATERNION_UNIT_TOL:g}) is needed: {what}. "
+                "Fix or drop that sample, or pass layout='pose' to normalise "
+                "every quaternion.")
+
+
+def resolve_layout(n_channels, layout="auto", trajectories=None, name="X"):
+    """The layout of ``trajectories`` (finite arrays, padding stripped) of
+    ``n_channels`` channels: see :func:`check_trajectories`; without
+    trajectories (RBF weights, say), 7 channels are a pose by their count.
+
+    Examples
+    --------
+    >>> resolve_layout(7), resolve_layout(7, layout="generic")
+    ('pose', 'generic')
+    """
+    return _resolve(trajectories, n_channels, layout, name,
+                    weights=trajectories is None)
+
+
+def _resolve(arrays, n_channels, layout, name, weights, single=False):
+    """The layout of validated arrays; for ``"auto"`` with 7 channels, a
+    pose if channels 3 to 6 are unit quaternions at half the samples or
+    more (and then at every sample), else generic with a warning."""
+    if layout not in LAYOUTS:
+        raise ValueError(f"layout must be one of {LAYOUTS}, got {layout!r}.")
+    if layout != "auto":
+        expected = LAYOUT_CHANNELS.get(layout)
+        if expected is not None and n_channels != expected:
+            raise ValueError(
+                f"layout={layout!r} needs {expected} channels, {name} has "
+                f"{n_channels}.")
+        return layout
+    resolved = layout_by_count(n_channels)
+    if resolved != "pose" or weights:
+        return resolved
+    norms = quaternion_norms(np.concatenate([a[:, QUATERNION]
+                                             for a in arrays]))
+    unit = np.abs(norms - 1.0) <= QUATERNION_UNIT_TOL
+    if unit.all():
+        return "pose"
+    if unit.mean() >= 0.5:
+        _check_unit(arrays, name, (
+            f"the other samples of {name} are unit quaternions there, so "
+            f"layout='auto' reads {name} as poses"), single)
+    k = int(np.flatnonzero(~unit)[0])
+    lengths = np.cumsum([a.shape[0] for a in arrays])
+    i = int(np.searchsorted(lengths, k, side="right"))
+    j = k - (int(lengths[i - 1]) if i else 0)
+    warn(f"{_label(name, i, single)} has a quaternion of norm {norms[k]:.6g} at sample {j} "
+         "(channels 3 to 6), and most samples have none of unit norm: "
+         "layout='auto' reads 7 channels as a pose only when channels 3 to 6 "
+         f"are unit quaternions, so {name} is read as 7 generic channels. "
+         "Pass layout='pose' to read poses (their quaternions are then "
+         "normalised), or layout='generic' to read generic channels without "
+         "this warning.", LayoutWarning)
+    return "generic"
+
+
+def _finish(traj, layout, quaternion_order, what, max_abs):
     """The internal form of ``traj``, an array the caller owns: modified in
     place (the quaternion reordered scalar first and normalised)."""
     _check_magnitude(traj, layout, what, max_abs)
@@ -289,93 +347,80 @@ def _finish(traj, layout, quaternion_order, what, max_abs=MAX_ABS_VALUE):
     return np.ascontiguousarray(traj, dtype=np.float64)
 
 
-def _all_finite(arrays):
-    """Whether every value of every array is finite (no padding, no NaN),
-    checked on one concatenation for short trajectories."""
-    if max(a.shape[0] for a in arrays) > ROWS_PER_BLOCK:
-        return all(np.isfinite(a).all() for a in arrays)
-    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
-    return bool(np.isfinite(rows).all())
+def _warn_workspace(trajectories, name, single=False):
+    """A UnitWarning for the first pose trajectory with positions beyond
+    :data:`WORKSPACE_RADIUS` of the origin."""
+    for i, traj in enumerate(trajectories):
+        reach = np.linalg.norm(traj[:, POSITION], axis=1)
+        if reach.max() > WORKSPACE_RADIUS:
+            j = int(np.argmax(reach))
+            warn(f"{_label(name, i, single)} has a position {reach[j]:.4g} m from the origin "
+                 f"at sample {j}: pose positions are in metres, and no "
+                 f"robot's workspace reaches beyond {WORKSPACE_RADIUS:g} m. If "
+                 "they are millimetres, divide them by 1000 (the readers of "
+                 "skpih.datasets take position_unit='mm').", UnitWarning)
+            return
 
 
-def _finish_set(arrays, layout, quaternion_order, max_abs):
-    """:func:`_finish` of every array of a set at once, or None.
+def _items(X, name):
+    """The trajectories of a set, as given (before conversion)."""
+    X = unwrap_array_like(X, name)
+    if isinstance(X, (str, bytes, dict)) or X is None:
+        raise TypeError(
+            f"{name} must be a list of trajectories or an array, got "
+            f"{type(X).__name__}.")
+    if isinstance(X, np.ndarray) and X.dtype != object:
+        if X.dtype.kind in "US":
+            raise TypeError(
+                f"{name} holds strings (dtype {X.dtype}); skpih takes arrays "
+                "of numbers: convert them first, e.g. with "
+                "numpy.asarray(X, dtype=float).")
+        if X.ndim == 2 and X.shape[1] == 0:
+            raise ValueError(
+                f"Found array with 0 feature(s) (shape={X.shape}) while a "
+                f"minimum of 1 is required: {name} as a 2-D array is a set of "
+                "univariate series, and these have no samples.")
+        if X.ndim == 1:
+            raise ValueError(
+                f"{name} is a 1-D array: Reshape your data. A set of "
+                "trajectories is a list of arrays, a 3-D array "
+                "(n_trajectories, n_samples, n_channels) or a 2-D array "
+                "(n_trajectories, n_samples); wrap a single univariate series "
+                "as X[None, :].")
+        if X.ndim == 2:
+            return X, [row[:, None] for row in X]
+        if X.ndim == 3:
+            return X, list(X)
+        raise ValueError(
+            f"{name} as an array must be 2-D (n_trajectories, n_samples) or "
+            f"3-D (n_trajectories, n_samples, n_channels), got shape "
+            f"{X.shape}.")
+    try:
+        return X, list(X)
+    except TypeError:
+        raise TypeError(
+            f"{name} must be a list of trajectories or an array, got "
+            f"{type(X).__name__}.") from None
 
-    The arrays (the caller's own copies, modified in place) are checked and
-    normalised together, row by row with the same operations as one by one
-    (norms and dot products are per row; signs are made continuous within
-    each trajectory, never across two), which spares the numpy calls per
-    trajectory. None when a trajectory has padding or a value the checks
-    refuse, or is longer than one block of the quaternion normalisation:
-    then each goes through :func:`_strip_end_padding` and :func:`_finish`,
-    which strip the padding or raise the error that names it.
-    """
-    lengths = np.array([a.shape[0] for a in arrays])
-    if lengths.max() > ROWS_PER_BLOCK:
-        return None
-    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
-    if not np.isfinite(rows).all():
-        return None
-    values = rows[:, POSITION] if layout == "pose" else rows
-    if max_abs is not None and max(float(values.max()),
-                                   -float(values.min())) > max_abs:
-        return None
-    if layout == "pose":
-        q = rows[:, QUATERNION]
-        if quaternion_order == "xyzw":
-            q = q[:, [3, 0, 1, 2]]
-        starts = np.concatenate(([0], np.cumsum(lengths)[:-1]))
-        q = unit_continuous(q, starts, lengths)
-        if q is None:
-            return None
-        for a, start in zip(arrays, starts):
-            a[:, QUATERNION] = q[start:start + a.shape[0]]
-    return arrays
 
-
-def _screened_set(arrays, n_channels, layout, quaternion_order, max_abs,
-                  weights):
-    """``(trajectories, layout)`` of a set that needs no report, converted
-    by the kernels of :mod:`skpih._kernels.screen`, or None.
-
-    The arrays (the caller's own copies) are packed into one array, screened
-    in one pass and, for poses, normalised in place in a second one; the
-    trajectories returned are consecutive row blocks of that array. The
-    result is, bit for bit, that of the numpy path (:func:`_finish_set`),
-    which takes over (None) whenever there is something to report or to
-    treat apart: padding, NaN or inf, a value above ``max_abs``, a layout
-    that does not fit the channel count, a quaternion off unit under
-    ``"auto"``, of zero norm or too small or large to square directly.
-    """
-    if layout == "auto":
-        resolved = layout_by_count(n_channels)
-    else:
-        resolved = layout
-        if LAYOUT_CHANNELS.get(layout, n_channels) != n_channels:
-            return None
-    pose = resolved == "pose"
-    lengths = [a.shape[0] for a in arrays]
-    if len(arrays) > 1 and max(lengths) > ROWS_PER_BLOCK:
-        return None  # long trajectories: one at a time, not a packed copy
-    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
-    outcome, _ = _screen.screen(
-        rows, QUATERNION.start if pose else -1, quaternion_order == "xyzw",
-        np.inf if max_abs is None else float(max_abs),
-        QUATERNION_UNIT_TOL if pose and layout == "auto" and not weights
-        else -1.0,
-        *DIRECT_NORM_RANGE, QUATERNION_NORM_EPS,
-    )
-    if outcome != _screen.CLEAN:
-        return None
-    if not pose:
-        return arrays, resolved
-    if quaternion_order == "xyzw":
-        rows[:, QUATERNION] = rows[:, [6, 3, 4, 5]]
-    offsets = np.zeros(len(arrays) + 1, dtype=np.int64)
-    np.cumsum(lengths, out=offsets[1:])
-    _screen.unit_continuous(rows, offsets, QUATERNION.start, UNIT_TOLERANCE)
-    return [rows[start:stop] for start, stop in zip(offsets[:-1], offsets[1:])], \
-        resolved
+def _as_trajectory(item, what):
+    """One trajectory as a new 2-D float64 array (1-D: one channel)."""
+    if np.isscalar(item) and not isinstance(item, (str, bytes)):
+        raise ValueError(
+            f"{what} is a number, not a trajectory: a set must be a list of "
+            "trajectories (Reshape your data: wrap a single trajectory in a "
+            "list).")
+    arr = as_float_array(item, what)
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    elif arr.ndim != 2:
+        raise ValueError(f"{what} must be 1-D or 2-D (n_samples, n_channels), "
+                         f"got shape {arr.shape}.")
+    if arr.shape[1] == 0:
+        raise ValueError(f"{what} has no channels (shape {arr.shape}).")
+    if arr.shape[0] == 0:
+        raise ValueError(f"{what} is empty (no samples).")
+    return arr
 
 
 def check_trajectories(
@@ -388,6 +433,7 @@ def check_trajectories(
     max_abs=MAX_ABS_VALUE,
     weights=False,
     check_axes=True,
+    unit_quaternions=False,
 ):
     """Validate a set of trajectories and convert it to the internal form.
 
@@ -399,10 +445,10 @@ def check_trajectories(
         The trajectories. 3-D and 2-D arrays may be padded at the end of the
         time axis with NaN; a 2-D array is a set of univariate series.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout, see :func:`resolve_layout`: ``"auto"`` reads 7
-        channels as a pose only if channels 3 to 6 are unit quaternions
-        (within ``QUATERNION_UNIT_TOL``) at every sample of every
-        trajectory.
+        Channel layout: ``"auto"`` reads 7 channels as a pose when channels
+        3 to 6 are unit quaternions (within ``QUATERNION_UNIT_TOL``) at most
+        samples, and then needs them unit at every sample; ``"pose"``
+        normalises quaternions of any non-zero norm.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of pose data: scalar first
         (default) or scalar last (scipy's order).
@@ -413,16 +459,21 @@ def check_trajectories(
     max_abs : float or None, default=MAX_ABS_VALUE
         Largest absolute value accepted in the channels distances square
         (positions, generic channels; not pose quaternions). ``None``
-        accepts any finite value, for callers that compute no distance
-        (such as writers of the data).
+        accepts any finite value (and any small one), for callers that
+        compute no distance (such as writers of the data).
     weights : bool, default=False
         The data are RBF weights (one row per kernel), whose quaternion
         weights are not unit by nature: ``"auto"`` then reads 7 channels as
-        a pose by their count alone, and no axis-order warning is given.
+        a pose by their count alone; no axis-order or workspace warning.
     check_axes : bool, default=True
         Warn (:class:`~skpih.exceptions.AxisOrderWarning`) about a 3-D
         array with fewer time steps than channels; ``False`` for callers
         that re-read data already checked.
+    unit_quaternions : bool, default=False
+        With ``layout="pose"``: the quaternions must be unit at every sample
+        (a ``ValueError`` names the first that is not) instead of being
+        normalised. For the queries of a model that ``layout="auto"`` read
+        as poses.
 
     Returns
     -------
@@ -434,23 +485,26 @@ def check_trajectories(
 
     Raises
     ------
+    TypeError
+        If the data are not numbers (strings, objects, complex numbers).
     ValueError
         If the set is empty, a trajectory is empty or has NaN/inf inside,
         channel counts differ, data are ragged, a quaternion has zero norm
-        or a position (generic) value exceeds ``MAX_ABS_VALUE`` (1e100) in
-        magnitude. The message names the trajectory index.
-    TypeError
-        If the data are not numeric.
+        (or is not unit where it must be), or magnitudes are out of range.
+        The message names the trajectory index.
 
     Warns
     -----
     LayoutWarning
         With ``layout="auto"``, 7 channels whose channels 3 to 6 are not unit
-        quaternions at some sample (read as generic channels).
+        quaternions at most samples (read as generic channels).
     AxisOrderWarning
         A 3-D array (or a list of equally shaped 2-D arrays) with fewer time
         steps than channels, unless read as poses: it may be in aeon's
         ``(n_cases, n_channels, n_timepoints)`` layout.
+    UnitWarning
+        Poses with positions beyond :data:`WORKSPACE_RADIUS` (10 m) of the
+        origin: likely not in metres.
 
     Examples
     --------
@@ -464,101 +518,31 @@ def check_trajectories(
     [(2, 1), (3, 1)]
     """
     _check_quaternion_order(quaternion_order)
-    if layout not in LAYOUTS:
-        raise ValueError(f"layout must be one of {LAYOUTS}, got {layout!r}.")
-    X = unwrap_array_like(X, name)
-    if isinstance(X, (str, bytes, dict)) or X is None:
-        raise TypeError(
-            f"{name} must be a list of trajectories or an array, got "
-            f"{type(X).__name__}."
-        )
-    if isinstance(X, np.ndarray) and X.dtype != object:
-        if X.ndim == 2 and X.shape[1] == 0:
-            raise ValueError(
-                f"Found array with 0 feature(s) (shape={X.shape}) while a minimum "
-                f"of 1 is required: {name} as a 2-D array is a set of univariate "
-                "series, and these have no samples."
-            )
-        if X.ndim == 1:
-            raise ValueError(
-                f"{name} is a 1-D array: Reshape your data. A set of trajectories is "
-                "a list of arrays, a 3-D array (n_trajectories, n_samples, "
-                "n_channels) or a 2-D array (n_trajectories, n_samples); wrap a "
-                "single univariate series as X[None, :]."
-            )
-        if X.ndim == 2:
-            items = [row[:, None] for row in X]
-        elif X.ndim == 3:
-            items = list(X)
-        else:
-            raise ValueError(
-                f"{name} as an array must be 2-D (n_trajectories, n_samples) "
-                f"or 3-D (n_trajectories, n_samples, n_channels), got shape "
-                f"{X.shape}."
-            )
-    else:
-        try:
-            items = list(X)
-        except TypeError:
-            raise TypeError(
-                f"{name} must be a list of trajectories or an array, got "
-                f"{type(X).__name__}."
-            ) from None
+    X, items = _items(X, name)
     if len(items) < max(int(min_trajectories), 1):
         if not items:
             raise ValueError(f"{name} is empty: it holds no trajectory.")
         raise ValueError(
             f"{name} holds {len(items)} trajectories, at least "
-            f"{min_trajectories} are required."
-        )
-    arrays = []
-    # a list of scalars is one univariate series given flat: reject clearly
-    for i, item in enumerate(items):
-        what = f"{name}[{i}]"
-        if np.isscalar(item) and not isinstance(item, (str, bytes)):
-            raise ValueError(
-                f"{what} is a number, not a trajectory: {name} must be a list "
-                "of trajectories (Reshape your data: wrap a single trajectory in "
-                "a list)."
-            )
-        arr = as_float_array(item, what)
-        if arr.ndim == 1:
-            arr = arr[:, None]
-        elif arr.ndim != 2:
-            raise ValueError(
-                f"{what} must be 1-D or 2-D (n_samples, n_channels), got "
-                f"shape {arr.shape}."
-            )
-        if arr.shape[1] == 0:
-            raise ValueError(f"{what} has no channels (shape {arr.shape}).")
-        if arr.shape[0] == 0:
-            raise ValueError(f"{what} is empty (no samples).")
-        arrays.append(arr)
+            f"{min_trajectories} are required.")
+    arrays = [_as_trajectory(item, f"{name}[{i}]")
+              for i, item in enumerate(items)]
     n_channels = arrays[0].shape[1]
     for i, arr in enumerate(arrays):
         if arr.shape[1] != n_channels:
             raise ValueError(
                 f"{name}[{i}] has {arr.shape[1]} channels, but {name}[0] has "
-                f"{n_channels}: all trajectories need the same channel count."
-            )
+                f"{n_channels}: all trajectories need the same channel count.")
     shapes = {arr.shape for arr in arrays}  # as given (before any stripping)
-    screened = _screened_set(arrays, n_channels, layout, quaternion_order,
-                             max_abs, weights)
-    if screened is not None:
-        out, resolved = screened
-    else:
-        if not _all_finite(arrays):
-            arrays = [_strip_end_padding(arr, f"{name}[{i}]")
-                      for i, arr in enumerate(arrays)]
-        resolved = resolve_layout(n_channels, layout,
-                                  None if weights else arrays, name)
-        out = _finish_set(arrays, resolved, quaternion_order, max_abs)
-        if out is None:
-            out = [
-                _finish(arr, resolved, quaternion_order, f"{name}[{i}]",
-                        max_abs)
-                for i, arr in enumerate(arrays)
-            ]
+    arrays = [_strip_end_padding(arr, f"{name}[{i}]")
+              for i, arr in enumerate(arrays)]
+    resolved = _resolve(arrays, n_channels, layout, name, weights)
+    if resolved == "pose" and unit_quaternions:
+        _check_unit(arrays, name, "the model reads its input as poses")
+    out = [_finish(arr, resolved, quaternion_order, f"{name}[{i}]", max_abs)
+           for i, arr in enumerate(arrays)]
+    if resolved == "pose" and not weights and max_abs is not None:
+        _warn_workspace(out, name)
     # valid data only (an error comes first): warn about aeon's axis order
     if resolved != "pose" and check_axes and not weights:
         if isinstance(X, np.ndarray) and X.ndim == 3:
@@ -570,7 +554,7 @@ def check_trajectories(
 
 
 def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
-                     copy=True, max_abs=MAX_ABS_VALUE, weights=False):
+                     max_abs=MAX_ABS_VALUE, weights=False):
     """Validate one trajectory and convert it to the internal form.
 
     Parameters
@@ -579,15 +563,11 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
         The trajectory; a 1-D array is a univariate series. Trailing rows of
         NaN are stripped as padding.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout, see :func:`resolve_layout`.
+        Channel layout, as in :func:`check_trajectories`.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
         Order of the quaternion components of pose data.
     name : str, default="a"
         Name of the argument, used in error messages.
-    copy : bool, default=True
-        If False and ``a`` is a C-contiguous float64 array, it is converted
-        in place (quaternion reordered and normalised) and returned, saving a
-        copy; for arrays the caller owns and does not need again.
     max_abs : float or None, default=MAX_ABS_VALUE
         As in :func:`check_trajectories`.
     weights : bool, default=False
@@ -606,28 +586,20 @@ def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",
     ((3, 1), 'generic')
     """
     _check_quaternion_order(quaternion_order)
-    if (not copy and isinstance(a, np.ndarray) and a.dtype == np.float64
-            and a.flags.c_contiguous and a.flags.writeable):
-        arr = a
-    else:
-        arr = as_float_array(a, name)
+    if isinstance(a, (str, bytes, dict)) or a is None:
+        raise TypeError(f"{name} must be array-like of numbers, got "
+                        f"{type(a).__name__}.")
+    arr = as_float_array(a, name)
     if arr.ndim == 0:
         raise ValueError(f"{name} must be a trajectory, got a scalar.")
-    if arr.ndim == 1:
-        arr = arr[:, None]
-    if arr.ndim != 2:
-        raise ValueError(
-            f"{name} must be 1-D or 2-D (n_samples, n_channels), got shape "
-            f"{arr.shape}."
-        )
-    if arr.shape[0] == 0:
-        raise ValueError(f"{name} is empty (no samples).")
-    if arr.shape[1] == 0:
-        raise ValueError(f"{name} has no channels (shape {arr.shape}).")
+    arr = _as_trajectory(arr, name)
     traj = _strip_end_padding(arr, name)
-    resolved = resolve_named_layout(arr.shape[1], layout, None if weights else [traj],
-                               name, single=True)
-    return _finish(traj, resolved, quaternion_order, name, max_abs), resolved
+    resolved = _resolve([traj], traj.shape[1], layout, name, weights,
+                        single=True)
+    out = _finish(traj, resolved, quaternion_order, name, max_abs)
+    if resolved == "pose" and not weights and max_abs is not None:
+        _warn_workspace([out], name, single=True)
+    return out, resolved
 
 
 def to_nan_padded(trajectories):

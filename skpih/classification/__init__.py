@@ -1,4 +1,4 @@
-"""Nearest-prototype classifiers of demonstrated trajectories.
+"""Classifiers of demonstrated trajectories.
 
 The two classifiers compared in the paper (section 2.3), as scikit-learn
 estimators on one shared base:
@@ -10,9 +10,10 @@ estimators on one shared base:
   queries are compared through their RBF weights, Eq. 1 + Eq. 2.
 
 Both can hold several prototypes per class (DTW k-means inside each class),
-reject samples of unknown error types (``novelty_threshold``), learn
-incrementally (``partial_fit``) and work inside ``Pipeline``,
-``cross_val_score`` and ``GridSearchCV``.
+reject samples of unknown error types (``novelty_threshold``), recognise
+unfinished corrections (``predict_prefix``), learn incrementally
+(``partial_fit``) and work inside ``Pipeline``, ``cross_val_score`` and
+``GridSearchCV``.
 """
 
 from ..exceptions import InconsistentVersionWarning

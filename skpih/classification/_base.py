@@ -1,201 +1,203 @@
-"""Shared base of the prototype classifiers (private).
+"""What every trajectory classifier of skpih shares (private).
 
-A prototype classifier summarises the demonstrations of each class by one or
-more average trajectories (*prototypes*) and labels a query with the class
-of its nearest prototype. The two public classifiers of
-:mod:`skpih.classification` differ only in how prototypes and queries are
-embedded and compared (the hooks :meth:`_PrototypeClassifier._embed_queries`,
-:meth:`_PrototypeClassifier._embed_prototypes` and
-:meth:`_PrototypeClassifier._pairwise`); everything else - averaging,
-multi-modal classes, novelty thresholds, temperature, incremental learning,
-persistence - lives here once.
+:class:`_TrajectoryClassifier` holds the parameters common to the prototype
+and the neighbours classifiers (resampling, the distance's
+``metric_params``, novelty detection, channel layout, sampling rate), checks
+the data at ``fit`` and every later call (a fitted model reads its queries
+in the layout it was fitted on), answers the novelty queries and the early
+recognition of unfinished corrections, and records the skpih version in its
+pickles. Subclasses define how a class is learnt and how queries are
+scored (:meth:`_novelty_scores`, :meth:`_prefix_candidates`).
 """
 
-import sys
+import warnings
 from numbers import Integral, Real
 
-import joblib
 import numpy as np
-from sklearn.base import (
-    BaseEstimator,
-    ClassifierMixin,
-    TransformerMixin,
-    _fit_context,
-)
-from sklearn.utils import check_random_state
+from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_memory, column_or_1d
+from sklearn.utils.validation import check_is_fitted, column_or_1d
 
-from .._core.averaging import AveragingSpec, check_equal_lengths
+from .._core.distances import KIND, metric_channels, open_end_cdist
+from .._core.timing import prefix_grid, resample_at
+from .._utils.layouts import (
+    check_table_width,
+    record_table_width,
+    single_trajectory_hint,
+)
 from .._utils.params import (
-    AVERAGING,
-    CHANNELS,
-    MEMORY,
     NON_NEGATIVE_REAL,
-    ORIENTATION,
-    POSITIVE_INT,
-    OPTIONAL_RESAMPLING,
-    POSITIVE_REAL,
-    RANDOM_STATE,
-    WINDOW,
     Interval,
     StrOptions,
-    check_resampling,
+    check_band,
     needs_poses,
+    validate_parameter_constraints,
 )
-from .._utils.layouts import record_table_width
-from .._utils.validation import (
-    check_trajectories,
-    to_nan_padded,
-    to_user_order,
-    unwrap_array_like,
-)
-from ._novelty import (
-    NOVELTY_SCORES,
-    _NoveltyDetection,
-    _take,
-    check_novelty_label,
-    leave_one_out_kinds,
-    resolve_novelty_label,
-)
-from ._persistence import _VersionedPickle
-from ._prefix import _PrefixQueries
-from ._queries import _PrototypeQueries
-from ._state import (
-    append_label,
-    cached_fit_class,
-    class_parameters,
-    class_seed,
-    class_steps,
-    is_string_labels,
-)
-from ._temperature import fit_temperature, sample_indices
+from .._utils.validation import check_trajectories, unwrap_array_like
+from ..exceptions import InconsistentVersionWarning
+from ._novelty import NoveltyCalibration
+
+#: Keys and defaults of ``metric_params``.
+METRIC_PARAMS = {"window": None, "radius": None, "orientation_weight": 1.0}
+
+_METRIC_PARAMS_CONSTRAINTS = {
+    "window": "no_validation",  # check_band
+    "radius": "no_validation",
+    "orientation_weight": NON_NEGATIVE_REAL,
+}
 
 
-def _progress_bar(verbose, total, name):
-    """A tqdm bar on stderr over ``total`` steps, or None (``verbose`` off)."""
-    if not verbose or total == 0:
-        return None
-    from tqdm.auto import tqdm
+def resolve_params(value, defaults, constraints, name):
+    """``defaults`` updated by the dict ``value`` (None: the defaults), each
+    key known and each value within its constraint."""
+    if value is None:
+        return dict(defaults)
+    if not isinstance(value, dict):
+        raise TypeError(f"{name} must be None or a dict, got "
+                        f"{type(value).__name__}.")
+    unknown = sorted(set(value) - set(defaults), key=str)
+    if unknown:
+        raise ValueError(f"{name} has unknown keys {unknown}; the keys are "
+                         f"{list(defaults)}.")
+    params = {**defaults, **value}
+    validate_parameter_constraints(constraints, params, caller_name=name)
+    return params
 
-    return tqdm(total=total, file=sys.stderr, unit="step", desc=name)
+
+def is_string_labels(labels):
+    return labels.dtype.kind in "USO" and all(
+        isinstance(c, (str, np.str_)) for c in labels)
 
 
-class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
-                           _VersionedPickle,
-                           ClassifierMixin, TransformerMixin, BaseEstimator):
-    """Nearest-prototype classifier of trajectories (shared implementation).
+def novelty_label_of(classes):
+    """The label of novel queries: ``"novel"`` among string classes, ``-1``
+    among numbers; a ValueError if a class already has it."""
+    label = "novel" if is_string_labels(classes) else -1
+    if any(bool(label == c) for c in classes):
+        raise ValueError(
+            f"{label!r} is one of the classes, and it is the label that "
+            "predict gives novel queries when novelty detection is on "
+            "(novelty_threshold): relabel that class.")
+    return label
 
-    Subclasses define ``__init__`` (their parameters) and the three hooks
-    ``_embed_queries(trajectories, layout)``,
-    ``_embed_prototypes(prototypes, layout)`` and
-    ``_pairwise(Q, P, layout) -> (len(Q), len(P))`` on validated internal
-    arrays, optionally ``_nearest(Q, P, layout) -> (indices, distances)``
-    (the default takes the argmin of ``_pairwise``),
-    ``_within(Q, layout)`` (the default is ``_pairwise(Q, Q, layout)``),
-    ``_clustering_metric(layout)``, ``_sign_ambiguous(layout)`` and
-    ``_pose_only_params()``.
+
+def append_label(classes, label):
+    """``classes`` followed by ``label``, in a dtype that holds both."""
+    if is_string_labels(classes) == isinstance(label, str):
+        return np.concatenate([classes, [label]])
+    return np.concatenate([classes.astype(object),
+                           np.array([label], dtype=object)])
+
+
+def take(items, indices):
+    """``items[indices]`` for a list or an array."""
+    if isinstance(items, np.ndarray):
+        return items[indices]
+    return [items[i] for i in indices]
+
+
+class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
+    """Shared implementation of skpih's trajectory classifiers.
+
+    Subclasses set ``_parameter_constraints`` (from :data:`CONSTRAINTS`),
+    define ``__init__`` and ``_fit_classes(trajectories, layout, y, state,
+    refit)``, which fits the classes and calls :meth:`_set_fitted`, and the
+    query hooks ``_embed(trajectories, layout)`` (queries as compared),
+    ``_novelty_scores(queries) -> (class index, raw score)`` and
+    ``_prefix_candidates() -> (series, class index)``.
     """
 
-    _parameter_constraints = {
-        "averaging": AVERAGING,
-        **OPTIONAL_RESAMPLING,
-        "window": WINDOW,
-        "max_iter": POSITIVE_INT,
-        "tol": NON_NEGATIVE_REAL,
-        "orientation": ORIENTATION,
-        "n_prototypes_per_class": [*POSITIVE_INT, StrOptions({"auto"})],
-        "max_prototypes_per_class": POSITIVE_INT,
-        "sampling_rate": POSITIVE_REAL,
-        "novelty_threshold": [
-            None,
-            StrOptions({"auto"}),
-            Interval(Real, 0, None, closed="right"),
-        ],
-        "novelty_score": [StrOptions(set(NOVELTY_SCORES))],
+    #: Constraints of the shared parameters.
+    CONSTRAINTS = {
+        "n_kernels": [None, Interval(Integral, 1, None, closed="left")],
+        "n_waypoints": [None, Interval(Integral, 1, None, closed="left")],
+        "metric_params": [None, dict],
+        "novelty_threshold": [None, StrOptions({"auto"}),
+                              Interval(Real, 0, None, closed="right")],
         "novelty_alpha": [Interval(Real, 0, 1, closed="neither")],
-        "novelty_quantile": [Interval(Real, 0, 1, closed="both"),
-                             StrOptions({"deprecated"})],
-        "novelty_margin": [*POSITIVE_REAL, StrOptions({"deprecated"})],
-        "novelty_label": "no_validation",
-        "temperature": [StrOptions({"auto", "median"}), *POSITIVE_REAL],
-        "orientation_weight": NON_NEGATIVE_REAL,
-        **CHANNELS,
+        "layout": [StrOptions({"auto", "pose", "position", "generic"})],
+        "quaternion_order": [StrOptions({"wxyz", "xyzw"})],
+        "sampling_rate": [Interval(Real, 0, None, closed="neither")],
         "n_jobs": [None, Integral],
-        "random_state": RANDOM_STATE,
-        "memory": MEMORY,
-        "verbose": ["verbose"],
+        "random_state": ["random_state"],
     }
 
-    # ------------------------------------------------------------------ hooks
-    def _nearest(self, Q, P, layout):
-        distances = self._pairwise(Q, P, layout)
-        indices = np.argmin(distances, axis=1)
-        return indices, distances[np.arange(distances.shape[0]), indices]
+    #: The DTW-family metric of early recognition.
+    _prefix_metric = "dtw_per_axis"
 
-    def _within(self, Q, layout):
-        """``_pairwise(Q, Q, layout)``, the diagonal 0."""
-        distances = self._pairwise(Q, Q, layout)
-        np.fill_diagonal(distances, 0.0)
-        return distances
-
-    def _clustering_metric(self, layout):
-        return "dtw_per_axis"
-
-    def _sign_ambiguous(self, layout):
-        """Whether distances depend on the quaternions' global sign (then
-        the queries are compared with both signs)."""
-        return False
-
-    # ------------------------------------------------------------- validation
-    def _check_X(self, X):
-        return check_trajectories(
-            X, layout=self.layout, quaternion_order=self.quaternion_order
-        )
+    # ---------------------------------------------------------- parameters
+    def _metric_params(self):
+        """``metric_params`` with its defaults, and the band of every DTW
+        (``"band"``: :func:`~skpih._utils.params.check_band`)."""
+        params = resolve_params(self.metric_params, METRIC_PARAMS,
+                                _METRIC_PARAMS_CONSTRAINTS, "metric_params")
+        params["band"] = check_band(params["window"], params["radius"])
+        return params
 
     def _check_params(self):
-        """Checks of the parameters beyond their constraints (at fit and
-        before every query, after ``_validate_params``): ``n_kernels`` and
-        ``n_waypoints`` are None together or integers together,
-        ``novelty_label`` is a scalar."""
-        check_resampling(self.n_kernels, self.n_waypoints)
-        check_novelty_label(self.novelty_label)
+        """Checks beyond ``_parameter_constraints``, at fit and before
+        every query: resampling on or off with both of its parameters, the
+        dicts of options."""
+        if (self.n_kernels is None) != (self.n_waypoints is None):
+            raise ValueError(
+                "n_kernels and n_waypoints turn RBF resampling off together: "
+                "pass both as None (no resampling) or both as integers, got "
+                f"n_kernels={self.n_kernels!r} and "
+                f"n_waypoints={self.n_waypoints!r}.")
+        self._metric_params()
 
+    def _pose_only(self):
+        """``(parameter text, needed)`` pairs of options that need poses."""
+        return []
+
+    @property
+    def _n_jobs(self):
+        return getattr(self, "n_jobs", None)
+
+    # ---------------------------------------------------------- validation
     def _check_X_y(self, X, y):
         if y is None:
-            raise ValueError(
-                f"{type(self).__name__} requires y to be passed, but the "
-                "target y is None."
-            )
-        trajectories, layout = self._check_X(X)
+            raise ValueError(f"{type(self).__name__} requires y to be "
+                             "passed, but the target y is None.")
+        X = unwrap_array_like(X)
+        trajectories, layout = check_trajectories(
+            X, layout=self.layout, quaternion_order=self.quaternion_order)
         y = column_or_1d(y, warn=True)
         check_classification_targets(y)
         if len(y) != len(trajectories):
             raise ValueError(
                 f"X and y have inconsistent lengths: X holds "
-                f"{len(trajectories)} trajectories, y holds {len(y)} labels."
-            )
+                f"{len(trajectories)} trajectories, y holds {len(y)} labels.")
         if layout != "pose":
-            for param, value in self._pose_only_params():
-                if getattr(self, param) == value:
-                    raise needs_poses(f"{param}={value!r}", layout)
-        if self.averaging == "mean" and self.n_kernels is None:
-            for label in np.unique(y):
-                members = np.flatnonzero(y == label)
-                check_equal_lengths(
-                    [trajectories[i] for i in members], name="X",
-                    what=f"averaging='mean' (class {np.asarray(label).item()!r})",
-                    indices=members)
-        return trajectories, layout, y
+            for what, needed in self._pose_only():
+                if needed:
+                    raise needs_poses(what, layout, "X")
+        return X, trajectories, layout, y
 
-    def _pose_only_params(self):
-        """(parameter, value) pairs that only work on poses."""
-        return [("orientation", "qdtw")]
+    def _check_query(self, X):
+        """Queries as validated trajectories, read in the layout of fit:
+        poses fitted with ``layout="auto"`` must hold unit quaternions at
+        every sample (a ValueError names the first that does not)."""
+        check_is_fitted(self)
+        # the parameters the queries use may have changed since fit
+        self._validate_params()
+        self._check_params()
+        X = unwrap_array_like(X)
+        check_table_width(self, X)
+        trajectories, _ = check_trajectories(
+            X, layout=self.layout_, quaternion_order=self.quaternion_order,
+            unit_quaternions=self.layout == "auto")
+        n_channels = trajectories[0].shape[1]
+        if n_channels != self.n_channels_in_:
+            raise ValueError(
+                f"X has {n_channels} channels, but {type(self).__name__} was "
+                f"fitted on trajectories with {self.n_channels_in_} channels."
+                + single_trajectory_hint(X, trajectories, self.n_channels_in_))
+        return trajectories
 
-    # --------------------------------------------------------------- fitting
-    @_fit_context(prefer_skip_nested_validation=True)
+    # ------------------------------------------------------------- fitting
     def fit(self, X, y):
-        """Learn the prototypes (and novelty thresholds) of every class.
+        """Fit the classifier on training trajectories.
 
         Parameters
         ----------
@@ -213,264 +215,328 @@ class _PrototypeClassifier(_PrototypeQueries, _PrefixQueries, _NoveltyDetection,
         self : object
             The fitted classifier.
         """
+        self._validate_params()
         self._check_params()
-        X = unwrap_array_like(X)
-        trajectories, layout, y = self._check_X_y(X, y)
-        return self._fit(X, trajectories, layout, y)
-
-    def _fit(self, X, trajectories, layout, y):
-        random_base = int(
-            check_random_state(self.random_state).randint(np.iinfo(np.int32).max)
-        )
-        self._update(trajectories, layout, y, {}, random_base, refit_all=True)
+        X, trajectories, layout, y = self._check_X_y(X, y)
+        self._fit_classes(trajectories, layout, y, {}, refit=True)
         record_table_width(self, X, trajectories)
         return self
 
-    @_fit_context(prefer_skip_nested_validation=True)
     def partial_fit(self, X, y, classes=None):
-        """Add demonstrations and update the prototypes of their classes.
+        """Add demonstrations and update the classes that receive them.
 
-        Only the classes that receive data get new prototypes (and novelty
-        statistics); the result equals a fresh :meth:`fit` on all data seen
-        so far (for k-means prototypes, with an int ``random_state``: the
-        per-class seeds are drawn at the first call). Unlike scikit-learn's
-        usual rule, labels never seen before simply create new classes, so
-        ``classes`` need not be given. Changing a parameter between calls
-        makes the next call recompute every class from the stored
-        demonstrations.
+        The result equals a fresh :meth:`fit` on all data seen so far.
+        Unlike scikit-learn's usual rule, labels never seen before simply
+        create new classes, so ``classes`` need not be given. Changing a
+        parameter between calls makes the next call refit every class from
+        the stored demonstrations.
 
         Parameters
         ----------
         X : list of array-like of shape (n_samples_i, n_channels), or \
                 array-like of shape (n_trajectories, n_samples, n_channels) \
                 or (n_trajectories, n_samples)
-            New demonstrations, with the channel count of earlier calls.
+            New demonstrations, with the channels of earlier calls.
         y : array-like of shape (n_trajectories,)
             Their labels.
         classes : array-like, default=None
-            Accepted for scikit-learn compatibility. If given, every label in
-            ``y`` must be in it; classes without demonstrations have no
-            prototype and do not appear in ``classes_`` until they get data.
+            Accepted for scikit-learn compatibility. If given, every label
+            in ``y`` must be in it; classes without demonstrations do not
+            appear in ``classes_`` until they get data.
 
         Returns
         -------
         self : object
             The updated classifier.
         """
+        self._validate_params()
         self._check_params()
-        X = unwrap_array_like(X)
-        trajectories, layout, y = self._check_X_y(X, y)
+        X, trajectories, layout, y = self._check_X_y(X, y)
         if classes is not None:
             unknown = np.setdiff1d(np.unique(y), np.asarray(classes))
             if unknown.size:
-                raise ValueError(
-                    f"y holds labels that are not in classes: {unknown.tolist()}."
-                )
+                raise ValueError(f"y holds labels that are not in classes: "
+                                 f"{unknown.tolist()}.")
         if not hasattr(self, "_class_state"):
-            return self._fit(X, trajectories, layout, y)
-        self._check_width(X)
+            self._fit_classes(trajectories, layout, y, {}, refit=True)
+            record_table_width(self, X, trajectories)
+            return self
+        check_table_width(self, X)
         n_channels = trajectories[0].shape[1]
         if n_channels != self.n_channels_in_ or layout != self.layout_:
             raise ValueError(
                 f"X has {n_channels} channels (layout {layout!r}), but "
                 f"{type(self).__name__} was fitted on trajectories with "
                 f"{self.n_channels_in_} channels (layout {self.layout_!r}); "
-                "call fit to start over."
-            )
+                "call fit to start over.")
         if is_string_labels(self.classes_) != is_string_labels(y):
             raise ValueError(
                 "y mixes string and non-string labels with the classes seen "
-                f"so far ({self.classes_.tolist()})."
-            )
-        refit_all = self._params_snapshot() != self._fitted_params
-        self._update(trajectories, layout, y, self._class_state,
-                     self._random_base, refit_all=refit_all)
+                f"so far ({self.classes_.tolist()}).")
+        refit = self._shaping_params() != self._fitted_params
+        self._fit_classes(trajectories, layout, y, self._class_state,
+                          refit=refit)
         return self
 
-    def _params_snapshot(self):
-        """A hash of the parameters that shape the model (not ``n_jobs``,
-        ``memory`` and ``verbose``): a change between ``partial_fit`` calls
-        refits every class."""
+    def _shaping_params(self):
+        """The parameters that shape a class (a change between
+        ``partial_fit`` calls refits every class)."""
         params = self.get_params(deep=False)
-        for name in ("n_jobs", "memory", "verbose"):
-            params.pop(name)
-        return joblib.hash(sorted(params.items()))
+        for name in ("n_jobs", "memory", "novelty_threshold",
+                     "novelty_alpha", "novelty_score", "temperature"):
+            params.pop(name, None)
+        return repr(sorted(params.items()))
 
-    def _update(self, trajectories, layout, y, state, random_base, refit_all):
-        """Add demonstrations to ``state``, refit touched classes, assemble.
-
-        Nothing is stored on ``self`` before every check has passed.
-        """
+    def _demonstrations(self, trajectories, y, state):
+        """``(labels, demonstrations by label)``: the classes after this
+        call, each with its stored and new demonstrations in order."""
         labels = np.unique(y)
         known = self.classes_ if state else labels[:0]
         all_labels = np.unique(np.concatenate([known, labels]))
-        self._check_n_classes(all_labels)
-        novelty_label = resolve_novelty_label(
-            self.novelty_threshold, self.novelty_label, all_labels)
-        demonstrations = {
-            label: list(state[label].demos) if label in state else []
-            for label in all_labels
-        }
+        if all_labels.size < 2 and self.novelty_threshold is None:
+            raise ValueError(
+                f"y has only one class ({all_labels.tolist()}); "
+                f"{type(self).__name__} needs at least two classes, or "
+                "novelty detection (set novelty_threshold) to tell the one "
+                "known class from novel samples.")
+        demos = {label: list(state[label].demos) if label in state else []
+                 for label in all_labels}
         for trajectory, label in zip(trajectories, y):
-            demonstrations[label].append(trajectory)
-        new_state = dict(state)
-        memory = check_memory(self.memory)
-        leave_one_out = leave_one_out_kinds(self)
-        if self.temperature == "auto" and "prototype" not in leave_one_out:
-            # the novelty's exact leave-one-out distances serve if computed
-            leave_one_out = (*leave_one_out, "one_step")
-        to_fit = all_labels if refit_all else labels
-        if self.averaging == "mean" and self.n_kernels is None and state:
-            # partial_fit: the stored demonstrations too (fit checked X)
-            for label in to_fit:
-                check_equal_lengths(
-                    demonstrations[label], what=(
-                        f"averaging='mean' (class {np.asarray(label).item()!r},"
-                        " the demonstrations of every call in order)"))
-        total = sum(class_steps(len(demonstrations[label]), leave_one_out)
-                    for label in to_fit)
-        bar = _progress_bar(self.verbose, total, type(self).__name__)
-        params = class_parameters(self)
-        try:
-            for label in to_fit:
-                if bar is not None:
-                    bar.set_postfix_str(f"class {label}", refresh=False)
-                new_state[label] = cached_fit_class(
-                    self, demonstrations[label], layout,
-                    class_seed(random_base, label), memory, leave_one_out,
-                    progress=None if bar is None else bar.update,
-                    params=params,
-                )
-        finally:
-            if bar is not None:
-                bar.close()
-        if (self.novelty_threshold == "auto"
-                and all(new_state[label].loo is None for label in all_labels)):
+            demos[label].append(trajectory)
+        return labels, all_labels, demos
+
+    def _set_fitted(self, state, layout, n_channels, classes):
+        """Store the fitted state (nothing is stored before every check of
+        the fit has passed)."""
+        novelty_label = (None if self.novelty_threshold is None
+                         else novelty_label_of(classes))
+        self._class_state = state
+        self._fitted_params = self._shaping_params()
+        self.layout_ = layout
+        self.n_channels_in_ = n_channels
+        self.classes_ = classes
+        self.novelty_label_ = novelty_label
+        self._output_labels = (classes if novelty_label is None
+                               else append_label(classes, novelty_label))
+
+    def _fit_novelty(self, leave_one_out, rounding):
+        """Novelty thresholds from each class's leave-one-out scores (a
+        list in ``classes_`` order, None for a class of one)."""
+        for name in ("thresholds_", "novelty_threshold_", "novelty_alpha_",
+                     "novelty_scales_", "calibration_scores_"):
+            self.__dict__.pop(name, None)
+        self._calibration = None
+        if self.novelty_threshold is None:
+            return
+        if self.novelty_threshold != "auto":
+            self.thresholds_ = np.full(self.classes_.size,
+                                       float(self.novelty_threshold))
+            return
+        if all(s is None for s in leave_one_out):
             raise ValueError(
                 "novelty_threshold='auto' learns from leave-one-out scores "
                 "and needs a class with two or more demonstrations; every "
-                "class has one. Pass a float novelty_threshold instead."
-            )
+                "class has one. Pass a float novelty_threshold instead.")
+        calibration = NoveltyCalibration.fit(leave_one_out, self.novelty_alpha,
+                                             rounding)
+        self._calibration = calibration
+        self.novelty_scales_ = calibration.scales
+        self.calibration_scores_ = calibration.scores
+        self.novelty_threshold_ = calibration.threshold
+        self.novelty_alpha_ = calibration.alpha
+        self.thresholds_ = calibration.threshold * calibration.scales
 
-        self._class_state = new_state
-        self._random_base = random_base
-        self._fitted_params = self._params_snapshot()
-        self.layout_ = layout
-        self.n_channels_in_ = trajectories[0].shape[1]
-        self.classes_ = all_labels
-        self.novelty_label_ = novelty_label
-        self._assemble()
+    # ------------------------------------------------------------- novelty
+    def _clip_rounding(self, scores):
+        """Scores within rounding of zero are zero (identical data)."""
+        scores = np.asarray(scores, dtype=np.float64)
+        return np.where(scores <= self._rounding, 0.0, scores)
 
-    def _check_n_classes(self, labels):
-        if labels.size < 2 and self.novelty_threshold is None:
-            raise ValueError(
-                f"y has only one class ({labels.tolist()}); "
-                f"{type(self).__name__} needs at least two classes, or "
-                "novelty detection (set novelty_threshold) to tell the one "
-                "known class from novel samples."
-            )
+    def _novel(self, classes, scores):
+        """Which queries are novel, given their class and raw score."""
+        if self._calibration is None:  # a float threshold
+            return scores > self.thresholds_[classes] + self._rounding
+        return self._calibration.novel(classes, scores)
 
-    def _averaging_spec(self):
-        """The :class:`~skpih._core.averaging.AveragingSpec` of the
-        prototypes."""
-        return AveragingSpec(
-            averaging=self.averaging, max_iter=self.max_iter, tol=self.tol,
-            window=self.window, orientation=self.orientation,
-            n_kernels=self.n_kernels, n_waypoints=self.n_waypoints,
-            parametrization=self.parametrization,
-            orientation_weight=self.orientation_weight,
-        )
-
-    def _assemble(self):
-        """Fitted attributes from the per-class state, in classes_ order."""
-        states = [self._class_state[label] for label in self.classes_]
-        counts = np.array([len(state.prototypes) for state in states])
-        self.n_prototypes_ = counts
-        prototypes = [p for state in states for p in state.prototypes]
-        self.prototype_n_iter_ = np.concatenate(
-            [state.n_iter for state in states]).astype(np.int64)
-        self.n_iter_ = int(self.prototype_n_iter_.max())
-        self._prototype_class = np.repeat(np.arange(self.classes_.size), counts)
-        self._class_starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
-        self._embedded = self._embed_prototypes(prototypes, self.layout_)
-        # distances of identical data are zero up to rounding, which is
-        # relative to the magnitude of the data
-        self._rounding = 1e-9 * max(np.linalg.norm(p) for p in self._embedded)
-        stacked = (np.stack(prototypes)
-                   if len({p.shape[0] for p in prototypes}) == 1
-                   else to_nan_padded(prototypes))
-        self.prototypes_ = (
-            to_user_order(stacked, self.quaternion_order)
-            if self.layout_ == "pose" else stacked
-        )
-        self.prototype_labels_ = self.classes_[self._prototype_class]
-        self.prototype_times_ = [t.copy() for label in self.classes_
-                                 for t in self._class_state[label].times]
-        self._fit_novelty()
+    def _predict_labels(self, queries, nearest_class):
+        """Labels of embedded queries: ``nearest_class(queries)``'s class
+        index, or novel with novelty detection on."""
         if self.novelty_threshold is None:
-            self._output_labels = self.classes_
-        else:
-            self._output_labels = append_label(self.classes_, self.novelty_label_)
-        if self.temperature == "auto":
-            self.temperature_ = self._auto_temperature()
-        elif self.temperature == "median":
-            self.temperature_ = self._median_temperature()
-        else:
-            self.temperature_ = float(self.temperature)
+            return self._output_labels[nearest_class(queries)]
+        classes, scores = self._novelty_scores(queries)
+        classes = np.where(self._novel(classes, scores), self.classes_.size,
+                           classes)
+        return self._output_labels[classes]
 
-    def _training_class_distances(self):
-        """``(distances (m, n_classes), labels (m,))`` of training
-        demonstrations: each one's distance to every class's nearest
-        prototype, its own class's to the prototypes averaged without it
-        (leave-one-out: the novelty's exact distances where
-        ``novelty_threshold="auto"`` computed them, else their one-step
-        approximation; ``inf`` for a class's only demonstration).
+    def score_samples(self, X):
+        """Negated novelty score (higher = more normal).
 
-        At most :data:`~skpih.classification._temperature.MAX_SAMPLES`
-        demonstrations, spread evenly over each class's
-        (:func:`~skpih.classification._temperature.sample_indices`), so that
-        the cost grows with the number of prototypes, not with its product
-        by the number of demonstrations."""
-        states = [self._class_state[label] for label in self.classes_]
-        chosen = sample_indices([len(state.demos) for state in states])
-        rows, labels = [], []
-        for index, (state, keep) in enumerate(zip(states, chosen)):
-            distances = self._pairwise(_take(state.embedded, keep),
-                                       self._embedded, self.layout_)
-            per_class = np.minimum.reduceat(distances, self._class_starts,
-                                            axis=1)
-            if state.loo is None:
-                per_class[:, index] = np.inf
-            else:
-                own = state.loo.get("prototype", state.loo.get("one_step"))
-                per_class[:, index] = own[keep]
-            rows.append(per_class)
-            labels.append(np.full(keep.size, index))
-        return np.concatenate(rows), np.concatenate(labels)
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Query trajectories.
 
-    def _auto_temperature(self):
-        """The temperature of ``temperature="auto"``: fitted by maximising
-        the leave-one-out log-likelihood of the training labels
-        (:func:`~skpih.classification._temperature.fit_temperature`), or
-        :meth:`_median_temperature` when the labels say nothing about it
-        (one class, one demonstration per class, every distance within
-        rounding of zero)."""
-        if self.classes_.size > 1:
-            distances, labels = self._training_class_distances()
-            temperature = fit_temperature(self._clip_rounding(distances),
-                                          labels)
-            if temperature is not None:
-                return temperature
-        return self._median_temperature()
+        Returns
+        -------
+        scores : ndarray of shape (n_trajectories,)
+            Minus the query's novelty score (see ``novelty_score``). With the
+            conformal ``novelty_threshold="auto"`` the score is normalised,
+            divided by the scale of the class it is measured against
+            (``novelty_scales_``), so that scores near different classes
+            compare; otherwise it is the raw distance. Scores within rounding
+            of zero are zero.
+        """
+        classes, scores = self._novelty_scores(
+            self._embed(self._check_query(X), self.layout_))
+        if self._calibration is not None:
+            scores = scores / self.novelty_scales_[classes]
+        return -scores
 
-    def _median_temperature(self):
-        """The median distance of the demonstrations to their own class's
-        nearest prototype, or 1.0 when that is within rounding of zero (the
-        tolerance of the novelty scores: 1e-9 times the largest norm of a
-        prototype)."""
-        median = float(np.median(self._clip_rounding(np.concatenate(
-            [self._class_state[label].distances for label in self.classes_]))))
-        return median if median > 0 else 1.0
+    def novelty_pvalues(self, X):
+        """Conformal p-values of the queries' novelty scores.
+
+        ``(1 + #{calibration scores >= s}) / (n + 1)`` for a query's
+        normalised novelty score ``s`` against the ``n`` normalised
+        leave-one-out scores of the training demonstrations
+        (``calibration_scores_``). A small p-value means few training
+        demonstrations were as unusual: :meth:`predict` returns
+        ``novelty_label_`` exactly when the p-value is at most
+        ``novelty_alpha_``. If new corrections of a known type are
+        exchangeable with its training corrections, the probability that a
+        new one gets a p-value at most ``alpha`` is at most ``alpha``.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels) \
+                or (n_trajectories, n_samples)
+            Query trajectories.
+
+        Returns
+        -------
+        p_values : ndarray of shape (n_trajectories,)
+            In ``[1 / (n + 1), 1]``.
+
+        Raises
+        ------
+        ValueError
+            If the classifier was not fitted with
+            ``novelty_threshold="auto"``.
+        """
+        queries = self._embed(self._check_query(X), self.layout_)
+        if self._calibration is None:
+            raise ValueError(
+                "novelty_pvalues needs the conformal calibration of "
+                "novelty_threshold='auto'; this classifier was fitted with "
+                f"novelty_threshold={self.novelty_threshold!r}.")
+        classes, scores = self._novelty_scores(queries)
+        return self._calibration.p_values(classes, scores)
+
+    # -------------------------------------------------- early recognition
+    def _prefix_distances(self, X):
+        """Open-end distances ``(n_queries, n_candidates)`` of unfinished
+        corrections, and the class index of each candidate."""
+        queries = self._check_query(X)
+        layout, rate = self.layout_, float(self.sampling_rate)
+        candidates, classes, step = self._prefix_candidates()
+        prefixes = [resample_at(q, rate, prefix_grid(q, rate, step), layout)
+                    for q in queries]
+        metric = self._prefix_metric
+        params = self._metric_params()
+        Q = metric_channels(prefixes, metric, layout)
+        P = metric_channels(candidates, metric, layout)
+        weight = float(params["orientation_weight"])
+        cost = open_end_cdist(Q, P, params["band"], KIND[metric], weight,
+                              self._n_jobs)
+        if self._sign_ambiguous():  # raw DTW over quaternion channels
+            flipped = [np.hstack([q[:, :3], -q[:, 3:]]) for q in Q]
+            cost = np.minimum(cost, open_end_cdist(
+                flipped, P, params["band"], KIND[metric], weight,
+                self._n_jobs))
+        return np.sqrt(cost), classes
+
+    def _sign_ambiguous(self):
+        """Whether the distances depend on the quaternions' global sign."""
+        return False
+
+    def decision_function_prefix(self, X):
+        """Class scores of unfinished corrections (early recognition).
+
+        Each query is the beginning of a correction, as far as it has been
+        taught. It is sampled at the time step of what it is compared with
+        and compared with the best beginning of each by open-end DTW
+        (:func:`skpih.metrics.dtw` with ``open_end=True``), within the
+        band of ``metric_params``.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels)
+            The beginnings of corrections, sampled at ``sampling_rate``.
+
+        Returns
+        -------
+        scores : ndarray of shape (n_trajectories, n_classes)
+            Minus the open-end distance to the nearest of each class, in the
+            order of ``classes_`` (higher = closer).
+        """
+        distances, classes = self._prefix_distances(X)
+        scores = np.full((distances.shape[0], self.classes_.size), -np.inf)
+        for c in range(self.classes_.size):
+            members = classes == c
+            if members.any():
+                scores[:, c] = -distances[:, members].min(axis=1)
+        return scores
+
+    def predict_prefix(self, X):
+        """Classify unfinished corrections (early recognition).
+
+        The class of the highest :meth:`decision_function_prefix` score.
+        Novelty detection is not applied: its thresholds are calibrated on
+        complete corrections.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (n_samples_i, n_channels), or \
+                array-like of shape (n_trajectories, n_samples, n_channels)
+            The beginnings of corrections, sampled at ``sampling_rate``.
+
+        Returns
+        -------
+        y : ndarray of shape (n_trajectories,)
+            A known class (an element of ``classes_``) for each query.
+
+        Examples
+        --------
+        >>> from skpih import DBAPrototypeClassifier
+        >>> from skpih.datasets import load_peg_in_hole
+        >>> data = load_peg_in_hole()
+        >>> clf = DBAPrototypeClassifier().fit(data.data[::2], data.target[::2])
+        >>> half = [x[: len(x) // 2] for x in data.data[1::2]]
+        >>> accuracy = (clf.predict_prefix(half) == data.target[1::2]).mean()
+        """
+        scores = self.decision_function_prefix(X)
+        return self.classes_[np.argmax(scores, axis=1)]
+
+    # ------------------------------------------------------------- pickles
+    def __getstate__(self):
+        from .. import __version__
+
+        state = super().__getstate__()
+        state["_skpih_version"] = __version__
+        return state
+
+    def __setstate__(self, state):
+        from .. import __version__
+
+        state = dict(state)
+        version = state.pop("_skpih_version", None)
+        if version != __version__:
+            warnings.warn(InconsistentVersionWarning(
+                type(self).__name__, __version__, version))
+        super().__setstate__(state)
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()

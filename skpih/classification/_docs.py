@@ -1,48 +1,24 @@
-"""Docstring pieces shared by the two prototype classifiers (private).
+"""Docstring pieces shared by the classifiers (private).
 
 Each shared parameter, attribute and note is written once here;
 :func:`fill` puts them into a classifier's docstring template.
 """
 
-_AVERAGING = """
+_PIECES = {
+    "averaging": """
     averaging : {"dba", "mean"}, default="dba"
         How the demonstrations of a class are averaged into a prototype:
         DBA (:func:`skpih.barycenters.dba`) or the arithmetic mean after RBF
-        resampling (:func:`skpih.barycenters.mean_trajectory`)."""
-
-_N_KERNELS_OPTIONAL = """
-    n_kernels : int or None, default=25
-        Number of RBF kernels of the path encoding (the paper: 25). More
-        kernels than a trajectory's samples are allowed (an exact fit, at
-        the same cost). ``None``, with ``n_waypoints=None``, turns the RBF
-        resampling off: DBA averages at the length of its start (the
-        class's medoid, or a k-means centroid's), as tslearn's
-        ``dtw_barycenter_averaging`` does; ``averaging="mean"`` averages
-        sample by sample and needs the demonstrations of a class to have
-        one length; queries are compared as given (see the user guide's
-        :ref:`data_model`). One of the two ``None`` and the other an int is
-        an error."""
-
-_N_KERNELS_RBF = """
-    n_kernels : int, default=25
-        Number of RBF kernels of the path encoding (the paper: 25); the
-        weights compared are theirs. More kernels than a trajectory's
-        samples are allowed (an exact fit, at the same cost). ``None`` is
-        refused: without kernels there are no weights to compare (use
-        :class:`DBAPrototypeClassifier` with ``n_kernels=None`` and
-        ``n_waypoints=None`` to compare trajectories as given)."""
-
-_AVERAGING_PARAMETERS = """
-    window : None, int or float, default=None
-        Sakoe-Chiba window of every DTW: ``None`` (none), an int radius in
-        samples or a float fraction of the longer length.
-    max_iter : int, default=30
-        Maximum number of DBA iterations.
-    tol : float, default=1e-5
-        DBA stops when the relative decrease of its cost is below ``tol``.
-    orientation : {"markley", "qdtw"}, default="markley"
-        How DBA treats orientations (poses only):
-        see :func:`skpih.barycenters.dba`. ``"qdtw"`` needs poses.
+        resampling (:func:`skpih.barycenters.mean_trajectory`).
+    averaging_params : dict, default=None
+        Options of the averaging, each with its default: ``"max_iter"``
+        (30), the most DBA iterations; ``"tol"`` (1e-5), DBA stops when the
+        relative decrease of its cost is below it; ``"orientation"``
+        (``"markley"``), how DBA treats orientations, ``"qdtw"`` aligning
+        them by QDTW (poses only; see :func:`skpih.barycenters.dba`);
+        ``"parametrization"`` (``"time"``), the path parameter of the RBF
+        encoding, ``"time"`` or ``"arc_length"``
+        (:func:`skpih.rbf.rbf_encode`). Unknown keys are an error.
     n_prototypes_per_class : int or "auto", default=1
         Prototypes per class. With ``k > 1`` each class is clustered by DTW
         k-means with DBA (or mean) centroids and k-means++ initialisation
@@ -56,8 +32,35 @@ _AVERAGING_PARAMETERS = """
         demonstrations or more is scored by its mean silhouette, and the
         best is taken if that is at least 0.5 (else one prototype). The
         k-means of the chosen k starts from that partition's medoids. The
-        numbers chosen are ``n_prototypes_``; see the user guide's section
-        on the multiple-modes problem.
+        numbers chosen are ``n_prototypes_``.
+    max_prototypes_per_class : int, default=3
+        Largest number of prototypes ``n_prototypes_per_class="auto"``
+        gives a class.""",
+    "metric_params": """
+    metric_params : dict, default=None
+        Options of the distances, each with its default: ``"window"``
+        (None), the Sakoe-Chiba band of every DTW as a fraction in [0, 1]
+        of the longer length of each pair; ``"radius"`` (None), the band as
+        a radius in samples instead (give one of the two); and
+        ``"orientation_weight"`` (1.0), the weight of the orientation
+        angle against the positions (of QDTW, and of Eq. 2 in
+        :class:`RBFWeightClassifier`). Unknown keys are an error.""",
+    "resampling": """
+    n_kernels : int or None, default=25
+        Number of RBF kernels of the path encoding (the paper: 25). More
+        kernels than a trajectory's samples are allowed (an exact fit, at
+        the same cost). ``None``, with ``n_waypoints=None``, turns the RBF
+        resampling off: DBA averages at the length of its start (the
+        class's medoid, or a k-means centroid), as tslearn's
+        ``dtw_barycenter_averaging`` does; ``averaging="mean"`` averages
+        sample by sample and needs the demonstrations of a class to have
+        one length; queries are compared as given. One of the two ``None``
+        and the other an int is an error.
+    n_waypoints : int or None, default=150
+        Waypoints of each prototype (the paper: 150); queries are resampled
+        to as many before they are compared. ``None`` with
+        ``n_kernels=None``: no resampling.""",
+    "novelty": """
     novelty_threshold : None, "auto" or float > 0, default=None
         Novelty detection. ``None``: off, every query gets a known label.
         ``"auto"``: a conformal threshold at the false-alarm rate
@@ -72,72 +75,17 @@ _AVERAGING_PARAMETERS = """
         ``novelty_alpha`` of them is flagged, in expectation. A float: a
         query whose raw novelty score exceeds it (strictly, beyond a
         rounding tolerance of 1e-9 times the largest norm of a prototype)
-        is novel; with ``novelty_score="prototype"`` that is its distance to
-        the nearest prototype. With novelty on, a single class is valid.
-    novelty_quantile : float in [0, 1], default="deprecated"
-        Deprecated: setting it (or ``novelty_margin``) makes ``"auto"`` apply
-        the former per-class rule, that quantile (0.95 if unset) of the
-        class's raw leave-one-out novelty scores times ``novelty_margin``,
-        with a ``FutureWarning``; it will be removed in skpih 0.3.
-    novelty_margin : float > 0, default="deprecated"
-        Deprecated: the factor of the former rule (1.5 if unset), see
-        ``novelty_quantile``.
-    novelty_label : object, default=None
-        Label predicted for novel queries; ``None`` means ``"novel"`` when
-        the classes are strings and ``-1`` otherwise. It must be a scalar
-        (a str or a number) and differ from every class (``ValueError``
-        otherwise).
-    temperature : "auto", "median" or float > 0, default="auto"
-        Temperature ``T`` of :meth:`predict_proba`,
-        ``softmax(-d_c / T)``. ``"auto"``: temperature scaling, the ``T``
-        that maximises the log-likelihood of the training labels with each
-        demonstration's distance to its own class taken to the prototypes
-        averaged without it (leave-one-out, so not biased low): the exact
-        leave-one-out averages where ``novelty_threshold="auto"`` with
-        ``novelty_score="prototype"`` computes them, else one DBA update of
-        the class's barycenter without the demonstration (the mean is
-        exact). The search (Brent's, on ``log T``) spans a factor 100 each
-        side of the median positive distance; on large sets it uses at most
-        1,000 demonstrations, evenly spread over each class's. It follows
-        the units of the data. When the labels say nothing about ``T`` (one
-        class, one demonstration per class, identical demonstrations) it
-        falls back to ``"median"``. ``"median"`` (the former rule of
-        ``"auto"``): the median distance of the training
-        demonstrations to their own class's nearest prototype; 1.0 when that
-        is zero or negligible (at most 1e-9 times the largest norm of a
-        prototype), e.g. for identical demonstrations."""
-
-_LAYOUT_PARAMETERS = """
-    layout : {"auto", "pose", "position", "generic"}, default="auto"
-        Channel layout: ``"auto"`` reads 7 channels as a pose (position +
-        unit quaternion), 3 as a position, anything else as generic
-        channels.
-    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
-        Order of the quaternion components of poses, in the input and in
-        ``prototypes_``.
-    n_jobs : int, default=None
-        Threads for the distance computations (joblib; ``None`` means 1
-        unless in a ``joblib.parallel_backend`` context, -1 all cores).
-    random_state : int, RandomState instance or None, default=None
-        Seeds the randomness of k-means (``n_prototypes_per_class > 1``).
-        Each class draws from a seed derived from ``random_state`` and its
-        label (not its position in ``classes_``), so incremental learning
-        gives the same prototypes as a fresh fit.
-    memory : None, str or object with the joblib.Memory interface, \
-            default=None
-        Caches the DBA barycenters (as scikit-learn's ``Pipeline`` caches
-        its transformers): ``None`` caches nothing, a str is the directory
-        of a ``joblib.Memory``. A barycenter is a function of its
-        demonstrations (in order) and of the averaging parameters only, so
-        classifiers that differ elsewhere (``metric``, the novelty and
-        temperature parameters, the classifier class itself) share it:
-        fitting them on the same data, e.g. in ``GridSearchCV`` or for the
-        leave-one-out novelty thresholds of a multi-modal class, computes
-        each barycenter once. Each class's fitted state (prototypes,
-        distances, leave-one-out distances) is cached too, keyed by its
-        demonstrations and the parameters that shape it: fits that differ
-        only in the other classes, the novelty or the temperature parameters
-        reuse it. Results are identical with and without a cache.
+        is novel. Novel queries are labelled ``novelty_label_``:
+        ``"novel"`` among string classes, ``-1`` among numbers (a class of
+        that name is then an error). With novelty on, a single class is
+        valid.
+    novelty_alpha : float in (0, 1), default=0.05
+        The target false-alarm rate of ``novelty_threshold="auto"`` on new
+        corrections of known types. With ``n`` calibration scores it must be
+        at least ``1 / (n + 1)``; below that, ``1 / (n + 1)`` is used
+        (``novelty_alpha_``) and a
+        :class:`~skpih.exceptions.CalibrationWarning` says so.""",
+    "novelty_score": """
     novelty_score : {"neighbors", "prototype"}, default="neighbors"
         What a query's novelty is measured by, under the classifier's
         distance: ``"prototype"``, the distance to its nearest prototype (the
@@ -146,30 +94,60 @@ _LAYOUT_PARAMETERS = """
         as queries are, which follows a class whose corrections take
         several ways. Their leave-one-out counterparts are each
         demonstration's distance to the prototypes averaged without it, and
-        to its nearest other demonstration.
-    novelty_alpha : float in (0, 1), default=0.05
-        The target false-alarm rate of ``novelty_threshold="auto"`` on new
-        corrections of known types. With ``n`` calibration scores it must be
-        at least ``1 / (n + 1)``; below that, ``1 / (n + 1)`` is used
-        (``novelty_alpha_``) and a
-        :class:`~skpih.exceptions.CalibrationWarning` says so.
-    max_prototypes_per_class : int, default=3
-        Largest number of prototypes ``"auto"`` gives a class.
-        (``n_prototypes_per_class="auto"``); an int sets no limit on a fixed
-        ``n_prototypes_per_class``.
+        to its nearest other demonstration.""",
+    "temperature": """
+    temperature : "auto", "median" or float > 0, default="auto"
+        Temperature ``T`` of :meth:`predict_proba`, ``softmax(-d_c / T)``.
+        ``"auto"``: temperature scaling, the ``T`` that maximises the
+        log-likelihood of the training labels, each demonstration's distance
+        to its own class taken ``m / (m - 1)`` times its distance to its
+        prototype of ``m`` members (the leave-one-out distance of an
+        arithmetic mean; the in-sample distance is biased low). The search
+        (Brent's, on ``log T``) spans a factor 100 each side of the median
+        positive distance; on large sets it uses at most 1,000
+        demonstrations, evenly spread over each class's. When the labels
+        say nothing about ``T`` (one class, one demonstration per class,
+        identical demonstrations) it falls back to ``"median"``:
+        the median distance of the training demonstrations to their own
+        class's nearest prototype (1.0 when that is zero or negligible).""",
+    "data": """
+    layout : {"auto", "pose", "position", "generic"}, default="auto"
+        Channel layout: ``"auto"`` reads 7 channels as a pose (position +
+        unit quaternion) when channels 3 to 6 are unit quaternions, 3 as a
+        position, anything else as generic channels (see the user guide's
+        :ref:`data_model`). A model fitted on poses reads every later input
+        as poses.
+    quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
+        Order of the quaternion components of poses, in the input and in
+        ``prototypes_``.
     sampling_rate : float, default=100.0
         Sampling rate of the demonstrations and queries in Hz (the paper
         records at 100 Hz): sample ``i`` is at ``i / sampling_rate`` seconds
         from the start. It sets the time axes of the prototypes
         (``prototype_times_``) and the sampling at which
-        :meth:`predict_prefix` compares unfinished corrections.
-    verbose : int or bool, default=0
-        Show a tqdm progress bar on stderr over the long steps of ``fit`` and
-        ``partial_fit``: each class's prototypes, then each of its
-        leave-one-out averages (for ``novelty_threshold="auto"`` and
-        ``temperature="auto"``). ``0`` shows nothing."""
-
-_SHARED_ATTRIBUTES = """
+        :meth:`predict_prefix` compares unfinished corrections.""",
+    "n_jobs": """
+    n_jobs : int, default=None
+        Threads of the DTW computations (``None`` one, ``-1`` all cores; the
+        kernels release the GIL).""",
+    "execution": """
+    random_state : int, RandomState instance or None, default=None
+        Seeds the randomness of k-means (``n_prototypes_per_class > 1``).
+        Each class draws from a seed derived from ``random_state`` and its
+        label (not its position in ``classes_``), so incremental learning
+        gives the same prototypes as a fresh fit.
+    memory : None, str or object with the joblib.Memory interface, \
+            default=None
+        Caches the prototypes' averages (as scikit-learn's ``Pipeline``
+        caches its transformers): ``None`` caches nothing, a str is the
+        directory of a ``joblib.Memory``. An average is a function of its
+        demonstrations (in order) and of the averaging parameters only, so
+        classifiers that differ elsewhere (the metric, the novelty and
+        temperature parameters, the classifier class itself) share it:
+        fitting them on the same data, e.g. in ``GridSearchCV``, computes
+        each average once. Results are identical with and without a
+        cache.""",
+    "attributes": """
     classes_ : ndarray of shape (n_classes,)
         Known class labels, sorted.
     prototypes_ : ndarray of shape (n_prototypes, n_waypoints, n_channels)
@@ -218,22 +196,22 @@ _SHARED_ATTRIBUTES = """
     calibration_scores_ : ndarray of shape (n,)
         The sorted normalised leave-one-out novelty scores of all training
         demonstrations (``"auto"`` only).
-    novelty_label_ : object
-        Label of novel queries (``None`` when novelty detection is off).
+    novelty_label_ : str, int or None
+        Label of novel queries (None when novelty detection is off).
     temperature_ : float
         Temperature used by :meth:`predict_proba` (fitted by
         ``temperature="auto"``).
     n_iter_ : int
         The most DBA iterations that the DBA of any prototype ran (``max``
-        of ``prototype_n_iter_``; each DBA stops at ``max_iter`` or
-        earlier, at ``tol``). 0 with ``averaging="mean"``.
+        of ``prototype_n_iter_``; each DBA stops at
+        ``averaging_params["max_iter"]`` or earlier, at its ``"tol"``).
+        0 with ``averaging="mean"``, which does not iterate.
     prototype_n_iter_ : ndarray of shape (n_prototypes,)
         DBA iterations (updates computed) of each prototype, in the order
         of ``prototypes_``: 1 to ``max_iter``, 0 for the mean. For k-means
         prototypes (several per class), those of the DBA of the last
-        k-means round."""
-
-_NOTES = """
+        k-means round.""",
+    "notes": """
     Notes
     -----
     ``transform`` gives the distance to every prototype, like
@@ -241,19 +219,16 @@ _NOTES = """
     each class's nearest prototype (for two classes, scikit-learn's binary
     form: score of ``classes_[1]`` minus score of ``classes_[0]``);
     ``score_samples`` the negated novelty score, and :meth:`novelty_pvalues`
-    its conformal p-value. The demonstrations are kept in the fitted model so that
-    :meth:`partial_fit` can recompute the classes that receive new data;
-    pickles record the skpih version and warn
-    (:class:`InconsistentVersionWarning`) when loaded under another one."""
+    its conformal p-value. The demonstrations are kept in the fitted model
+    so that :meth:`partial_fit` can refit the classes that receive new
+    data; pickles record the skpih version and warn
+    (:class:`~skpih.exceptions.InconsistentVersionWarning`) when loaded
+    under another one.""",
+}
 
 
 def fill(template):
-    return (
-        template.replace("%(averaging_param)s", _AVERAGING)
-        .replace("%(n_kernels)s", _N_KERNELS_OPTIONAL)
-        .replace("%(n_kernels_rbf)s", _N_KERNELS_RBF)
-        .replace("%(averaging)s", _AVERAGING_PARAMETERS)
-        .replace("%(layout)s", _LAYOUT_PARAMETERS)
-        .replace("%(attributes)s", _SHARED_ATTRIBUTES)
-        .replace("%(notes)s", _NOTES)
-    )
+    """``template`` with each ``%(name)s`` replaced by its piece."""
+    for name, piece in _PIECES.items():
+        template = template.replace(f"%({name})s", piece)
+    return template

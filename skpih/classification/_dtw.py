@@ -1,12 +1,9 @@
 """The nearest-prototype classifier under DTW (the paper's DTW method)."""
 
-import numpy as np
-
-from .._core.distances import cdist, metric_channels, nearest
-from .._core.rbf import resample
-from .._utils.params import BOOLEAN, METRIC
-from ._base import _PrototypeClassifier
+from .._utils.params import METRIC
+from ._comparisons import DTWComparison
 from ._docs import fill
+from ._prototypes import _PrototypeClassifier
 
 
 class DBAPrototypeClassifier(_PrototypeClassifier):
@@ -20,10 +17,11 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
     defined by its comparison: prototypes and queries are compared by a
     DTW-family distance, whatever the averaging (``averaging="mean"`` gives
     the paper's mean + DTW configuration);
-    :class:`RBFWeightClassifier` compares RBF weights instead.
+    :class:`RBFWeightClassifier` compares RBF weights instead, and
+    :class:`DTWNeighborsClassifier` the training demonstrations themselves.
 
     Parameters
-    ----------%(averaging_param)s
+    ----------%(averaging)s
     metric : {"dtw_per_axis", "dtw", "qdtw"}, default="dtw_per_axis"
         Distance between a query and a prototype: per-axis DTW of the
         positions (Eq. 3), dependent DTW over all channels, or QDTW
@@ -31,32 +29,20 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
         :mod:`skpih.metrics`. ``"dtw"`` on poses compares the quaternion
         components as plain channels; since a trajectory's quaternion sign
         is arbitrary, its distance is the smaller of the DTW of the query
-        and of the query with negated quaternions (so it is sign invariant;
-        the nearest prototype is then found without pruning), and k-means
-        (``n_prototypes_per_class > 1``) clusters under ``"qdtw"``.%(n_kernels)s
-    n_waypoints : int or None, default=150
-        Waypoints of each prototype (the paper: 150); ``None`` with
-        ``n_kernels=None``: no resampling.
-    parametrization : {"time", "arc_length"}, default="time"
-        Path parameter of the RBF encoding (:func:`skpih.rbf.rbf_encode`).%(averaging)s
-    resample_queries : bool, default=True
-        Compare queries after the same RBF resampling to ``n_waypoints`` as
-        the prototypes (so both are paths of equal length and sampling);
-        ``False`` compares the raw queries (as does resampling off).
-    orientation_weight : float >= 0, default=1.0
-        Weight of the squared orientation angle in QDTW (metric and
-        ``orientation="qdtw"``).
-    prune : bool, default=True
-        :meth:`predict` and :meth:`score_samples` search the nearest
-        prototype with lower bounds and early abandoning
-        (:func:`skpih.metrics.nearest_prototypes`), which skips most DTW
-        computations when there are many prototypes; results are identical
-        to the exhaustive search (which ``metric="dtw"`` on poses always
-        uses).%(layout)s
+        and of the query with negated quaternions (so it is sign
+        invariant), and k-means (``n_prototypes_per_class > 1``) clusters
+        under ``"qdtw"``. The nearest prototype is searched with lower
+        bounds and early abandoning
+        (:func:`skpih.metrics.nearest_prototypes`), exactly.%(metric_params)s%(resampling)s%(novelty)s%(novelty_score)s%(temperature)s%(data)s%(n_jobs)s%(execution)s
 
     Attributes
     ----------%(attributes)s
 %(notes)s
+
+    See Also
+    --------
+    RBFWeightClassifier : prototypes compared through their RBF weights.
+    DTWNeighborsClassifier : k nearest training demonstrations under DTW.
 
     Examples
     --------
@@ -80,120 +66,61 @@ class DBAPrototypeClassifier(_PrototypeClassifier):
     _parameter_constraints = {
         **_PrototypeClassifier._parameter_constraints,
         "metric": METRIC,
-        "resample_queries": BOOLEAN,
-        "prune": BOOLEAN,
     }
 
     def __init__(
         self,
+        *,
         averaging="dba",
+        averaging_params=None,
+        n_prototypes_per_class=1,
+        max_prototypes_per_class=3,
         metric="dtw_per_axis",
+        metric_params=None,
         n_kernels=25,
         n_waypoints=150,
-        parametrization="time",
-        window=None,
-        max_iter=30,
-        tol=1e-5,
-        orientation="markley",
-        n_prototypes_per_class=1,
         novelty_threshold=None,
-        novelty_quantile="deprecated",
-        novelty_margin="deprecated",
-        novelty_label=None,
+        novelty_alpha=0.05,
+        novelty_score="neighbors",
         temperature="auto",
-        resample_queries=True,
-        orientation_weight=1.0,
-        prune=True,
         layout="auto",
         quaternion_order="wxyz",
+        sampling_rate=100.0,
         n_jobs=None,
         random_state=None,
         memory=None,
-        *,
-        novelty_score="neighbors",
-        novelty_alpha=0.05,
-        max_prototypes_per_class=3,
-        sampling_rate=100.0,
-        verbose=0,
     ):
         self.averaging = averaging
+        self.averaging_params = averaging_params
+        self.n_prototypes_per_class = n_prototypes_per_class
+        self.max_prototypes_per_class = max_prototypes_per_class
         self.metric = metric
+        self.metric_params = metric_params
         self.n_kernels = n_kernels
         self.n_waypoints = n_waypoints
-        self.parametrization = parametrization
-        self.window = window
-        self.max_iter = max_iter
-        self.tol = tol
-        self.orientation = orientation
-        self.n_prototypes_per_class = n_prototypes_per_class
         self.novelty_threshold = novelty_threshold
-        self.novelty_score = novelty_score
         self.novelty_alpha = novelty_alpha
-        self.max_prototypes_per_class = max_prototypes_per_class
-        self.sampling_rate = sampling_rate
-        self.novelty_quantile = novelty_quantile
-        self.novelty_margin = novelty_margin
-        self.novelty_label = novelty_label
+        self.novelty_score = novelty_score
         self.temperature = temperature
-        self.resample_queries = resample_queries
-        self.orientation_weight = orientation_weight
-        self.prune = prune
         self.layout = layout
         self.quaternion_order = quaternion_order
+        self.sampling_rate = sampling_rate
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.memory = memory
-        self.verbose = verbose
 
-    def _pose_only_params(self):
-        return [("orientation", "qdtw"), ("metric", "qdtw")]
-
+    @property
     def _prefix_metric(self):
         return self.metric
 
-    def _clustering_metric(self, layout):
-        return "qdtw" if self._sign_ambiguous(layout) else self.metric
+    def _pose_only(self):
+        return [*super()._pose_only(),
+                ("metric='qdtw'", self.metric == "qdtw")]
 
-    def _sign_ambiguous(self, layout):
-        """Raw DTW over quaternion channels depends on their global sign."""
-        return self.metric == "dtw" and layout == "pose"
-
-    def _embed_queries(self, trajectories, layout):
-        if not self.resample_queries or self.n_kernels is None:
-            return list(trajectories)
-        return [
-            resample(t, self.n_kernels, self.n_waypoints, self.parametrization, layout)
-            for t in trajectories
-        ]
-
-    def _embed_prototypes(self, prototypes, layout):
-        return list(prototypes)
-
-    def _pairwise(self, Q, P, layout):
-        distances = cdist(Q, P, self.metric, layout, self.window,
-                          self.orientation_weight, self.n_jobs)
-        if self._sign_ambiguous(layout):
-            flipped = [np.hstack([q[:, :3], -q[:, 3:]]) for q in Q]
-            distances = np.minimum(
-                distances, cdist(flipped, P, self.metric, layout, self.window,
-                                 self.orientation_weight, self.n_jobs)
-            )
-        return distances
-
-    def _within(self, Q, layout):
-        if self._sign_ambiguous(layout):
-            return super()._within(Q, layout)
-        # each pair once (the kernels' cost is symmetric bit for bit), and
-        # through the store of pairs of the experiments where one is active
-        return cdist(Q, None, self.metric, layout, self.window,
-                     self.orientation_weight, self.n_jobs)
-
-    def _nearest(self, Q, P, layout):
-        if self._sign_ambiguous(layout):
-            return super()._nearest(Q, P, layout)
-        indices, costs, _ = nearest(
-            metric_channels(Q, self.metric, layout),
-            metric_channels(P, self.metric, layout), self.metric, self.window,
-            self.prune, self.n_jobs, self.orientation_weight,
-        )
-        return indices, np.sqrt(costs)
+    def _comparison(self):
+        params = self._metric_params()
+        return DTWComparison(
+            metric=self.metric, band=params["band"],
+            orientation_weight=float(params["orientation_weight"]),
+            n_kernels=self.n_kernels, n_waypoints=self.n_waypoints,
+            parametrization=self._parametrization())

@@ -1,12 +1,9 @@
 """The nearest-prototype classifier on RBF weights (the paper's Eq. 1 + 2)."""
 
-import numpy as np
-
-from .._core.rbf import encode
 from .._utils.validation import to_user_order
-from ..metrics.rbf_weight import cdist_rbf_weight
-from ._base import _PrototypeClassifier
+from ._comparisons import RBFComparison
 from ._docs import fill
+from ._prototypes import _PrototypeClassifier
 
 
 class RBFWeightClassifier(_PrototypeClassifier):
@@ -18,17 +15,21 @@ class RBFWeightClassifier(_PrototypeClassifier):
     ``SM_RBF,p + orientation_weight * SM_RBF,o`` (paper Eq. 1 + Eq. 2,
     :func:`skpih.metrics.rbf_weight.cdist_rbf_weight`); position-only data
     use Eq. 1 alone, generic channels the Euclidean distance of the weights.
+    The weights are compared with numpy (no threads); the DTW of DBA,
+    k-means and :meth:`predict_prefix` (per-axis DTW) runs on one thread.
 
     Parameters
-    ----------%(averaging_param)s%(n_kernels_rbf)s
+    ----------%(averaging)s%(metric_params)s
+    n_kernels : int, default=25
+        Number of RBF kernels of the path encoding (the paper: 25); the
+        weights compared are theirs. More kernels than a trajectory's
+        samples are allowed (an exact fit, at the same cost). ``None`` is
+        refused: without kernels there are no weights to compare (use
+        :class:`DBAPrototypeClassifier` with ``n_kernels=None`` and
+        ``n_waypoints=None`` to compare trajectories as given).
     n_waypoints : int, default=150
-        Waypoints of each prototype (the paper: 150); ``None`` is refused
-        (see ``n_kernels``).
-    parametrization : {"time", "arc_length"}, default="time"
-        Path parameter of the RBF encoding (:func:`skpih.rbf.rbf_encode`).
-    orientation_weight : float >= 0, default=1.0
-        Weight of the orientation term Eq. 2 (and of the orientation in
-        QDTW when ``orientation="qdtw"``).%(averaging)s%(layout)s
+        Waypoints of each prototype (the paper: 150), in ``prototypes_``;
+        ``None`` is refused (see ``n_kernels``).%(novelty)s%(novelty_score)s%(temperature)s%(data)s%(execution)s
 
     Attributes
     ----------%(attributes)s
@@ -36,6 +37,10 @@ class RBFWeightClassifier(_PrototypeClassifier):
         RBF weights of the prototypes (poses in ``quaternion_order``).
 %(notes)s
     Multi-modal classes are clustered under per-axis DTW.
+
+    See Also
+    --------
+    DBAPrototypeClassifier : prototypes compared by DTW.
 
     Examples
     --------
@@ -56,58 +61,40 @@ class RBFWeightClassifier(_PrototypeClassifier):
 
     def __init__(
         self,
+        *,
         averaging="dba",
+        averaging_params=None,
+        n_prototypes_per_class=1,
+        max_prototypes_per_class=3,
+        metric_params=None,
         n_kernels=25,
         n_waypoints=150,
-        parametrization="time",
-        orientation_weight=1.0,
-        window=None,
-        max_iter=30,
-        tol=1e-5,
-        orientation="markley",
-        n_prototypes_per_class=1,
         novelty_threshold=None,
-        novelty_quantile="deprecated",
-        novelty_margin="deprecated",
-        novelty_label=None,
+        novelty_alpha=0.05,
+        novelty_score="neighbors",
         temperature="auto",
         layout="auto",
         quaternion_order="wxyz",
-        n_jobs=None,
+        sampling_rate=100.0,
         random_state=None,
         memory=None,
-        *,
-        novelty_score="neighbors",
-        novelty_alpha=0.05,
-        max_prototypes_per_class=3,
-        sampling_rate=100.0,
-        verbose=0,
     ):
         self.averaging = averaging
+        self.averaging_params = averaging_params
+        self.n_prototypes_per_class = n_prototypes_per_class
+        self.max_prototypes_per_class = max_prototypes_per_class
+        self.metric_params = metric_params
         self.n_kernels = n_kernels
         self.n_waypoints = n_waypoints
-        self.parametrization = parametrization
-        self.orientation_weight = orientation_weight
-        self.window = window
-        self.max_iter = max_iter
-        self.tol = tol
-        self.orientation = orientation
-        self.n_prototypes_per_class = n_prototypes_per_class
         self.novelty_threshold = novelty_threshold
-        self.novelty_score = novelty_score
         self.novelty_alpha = novelty_alpha
-        self.max_prototypes_per_class = max_prototypes_per_class
-        self.sampling_rate = sampling_rate
-        self.novelty_quantile = novelty_quantile
-        self.novelty_margin = novelty_margin
-        self.novelty_label = novelty_label
+        self.novelty_score = novelty_score
         self.temperature = temperature
         self.layout = layout
         self.quaternion_order = quaternion_order
-        self.n_jobs = n_jobs
+        self.sampling_rate = sampling_rate
         self.random_state = random_state
         self.memory = memory
-        self.verbose = verbose
 
     def _check_params(self):
         if self.n_kernels is None or self.n_waypoints is None:
@@ -118,27 +105,17 @@ class RBFWeightClassifier(_PrototypeClassifier):
                 f"must be integers, got n_kernels={self.n_kernels!r} and "
                 f"n_waypoints={self.n_waypoints!r}. To compare trajectories "
                 "as given, use DBAPrototypeClassifier(n_kernels=None, "
-                "n_waypoints=None)."
-            )
+                "n_waypoints=None).")
         super()._check_params()
 
-    def _embed_queries(self, trajectories, layout):
-        return np.stack([
-            encode(t, self.n_kernels, self.parametrization, layout)
-            for t in trajectories
-        ])
-
-    _embed_prototypes = _embed_queries
-
-    def _pairwise(self, Q, P, layout):
-        return cdist_rbf_weight(
-            Q, P, orientation_weight=self.orientation_weight, layout=layout,
-            quaternion_order="wxyz",
-        )
+    def _comparison(self):
+        return RBFComparison(
+            n_kernels=self.n_kernels, parametrization=self._parametrization(),
+            orientation_weight=float(
+                self._metric_params()["orientation_weight"]))
 
     def _assemble(self):
         super()._assemble()
         self.prototype_weights_ = (
             to_user_order(self._embedded, self.quaternion_order)
-            if self.layout_ == "pose" else self._embedded.copy()
-        )
+            if self.layout_ == "pose" else self._embedded.copy())

@@ -32,12 +32,12 @@ from .._utils.params import (
     needs_poses,
     options,
 )
+from .._utils.params import validate_window
 from .._utils.validation import (
     check_trajectories,
     to_nan_padded,
     to_user_order,
     unwrap_array_like,
-    validate_window,
 )
 
 __all__ = ["DTWKMeans", "CENTROID_INITS"]

@@ -63,7 +63,9 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import Bunch
 
-from .._utils.validation import QUATERNION_ORDERS, check_trajectory, to_user_order
+from .._utils.params import QUATERNION_ORDERS
+
+from .._utils.validation import check_trajectory, to_user_order
 from ._manifest import (
     FRAME_COLUMNS,
     MANIFEST,
@@ -393,7 +395,7 @@ def load_trajectory_directory(path, columns=None, quaternion_order="wxyz",
             )
         if suffix != "bag":
             pose = in_metres(pose, position_unit)
-        pose, _ = check_trajectory(pose, layout=layout, name=where, copy=False)
+        pose, _ = check_trajectory(pose, layout=layout, name=where)
         if layout == "pose" and quaternion_order != "wxyz":
             pose = to_user_order(pose, quaternion_order)
         if kind == "error":

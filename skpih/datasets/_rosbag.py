@@ -33,7 +33,9 @@ from pathlib import Path
 import numpy as np
 from sklearn.utils import Bunch
 
-from .._utils.validation import QUATERNION_ORDERS, check_trajectory, to_user_order
+from .._utils.params import QUATERNION_ORDERS
+
+from .._utils.validation import check_trajectory, to_user_order
 from ._manifest import check_position_unit, in_metres
 from ._rosbag_messages import (  # noqa: F401  (re-exported)
     POSE_STAMPED,

@@ -40,12 +40,6 @@ SIMILARITY_NAMES = {
     "dtw": "dependent DTW",
 }
 
-#: The experiment's classifiers keep the median-distance temperature: the
-#: experiment reports predictions and novelty scores, which no temperature
-#: changes, and ``temperature="auto"`` (the classifiers' default) would fit
-#: one from leave-one-out distances at up to twice the cost of a fit.
-_TEMPERATURE = "median"
-
 DESCRIPTION_COLUMNS = [
     "configuration", "averaging", "similarity", "n_prototypes_per_class",
 ]
@@ -58,8 +52,8 @@ def default_configurations(**params):
     ----------
     **params : dict
         Parameters set on every classifier (for example ``n_waypoints``,
-        ``n_kernels`` or ``max_iter``); each must be a parameter of both
-        classifiers.
+        ``n_kernels`` or ``averaging_params``); each must be a parameter of
+        both classifiers.
 
     Returns
     -------
@@ -82,7 +76,7 @@ def default_configurations(**params):
     >>> configurations["dba-qdtw"].get_params()["metric"]
     'qdtw'
     """
-    return {name: cls(**own, temperature=_TEMPERATURE).set_params(**params)
+    return {name: cls(**own).set_params(**params)
             for name, cls, own in _CONFIGURATIONS}
 
 

@@ -90,9 +90,9 @@ def _variants(estimator):
 
 
 def _novelty_task(calls, seed, X_train, y_train, X, y, is_test):
-    """The fits of one configuration: each ``(estimator, held_out)`` of
-    ``calls`` fitted without its held-out type, all sharing one
-    :class:`~._tasks.TaskMemory` (a class's prototypes and leave-one-out
+    """The fits of configurations that average alike: each ``(estimator,
+    held_out)`` of ``calls`` fitted without its held-out type, all sharing
+    one :class:`~._tasks.TaskMemory` (a class's prototypes and leave-one-out
     averages are computed once for every fit that holds it)."""
     memory = TaskMemory()
     return [_novelty(seeded(estimator, seed, memory), X_train, y_train, X, y,
@@ -100,13 +100,32 @@ def _novelty_task(calls, seed, X_train, y_train, X, y, is_test):
             for estimator, held_out in calls]
 
 
+#: Parameters that change no prototype of a configuration with one
+#: prototype per class (with several, the metric clusters the classes).
+_NOT_AVERAGING = {"metric", "novelty_threshold", "novelty_alpha",
+                  "novelty_score", "temperature", "memory", "n_jobs",
+                  "random_state"}
+
+
+def averaging_group(estimator):
+    """A key equal for configurations whose fits on the same data compute
+    the same averages (from their public parameters)."""
+    params = estimator.get_params(deep=False)
+    drop = set(_NOT_AVERAGING)
+    if params.get("n_prototypes_per_class", 1) != 1:
+        drop.discard("metric")
+    return (type(estimator).__module__.split(".")[0],
+            repr(sorted((n, v) for n, v in params.items() if n not in drop)))
+
+
 def novelty_tasks(X, y, configurations, split, seed):
     """Tasks of the novelty experiment and their result rows.
 
     One fit per configuration, novelty score and held-out type; one task
-    per configuration (:func:`_novelty_task`), those with the most
+    per group of configurations that average alike
+    (:func:`averaging_group`; :func:`_novelty_task`), those with the most
     prototypes per class first (the longest tasks start first), the
-    prototype score first within a task.
+    prototype score first within a configuration.
     """
     train, test = split
     is_test = np.zeros(len(y), dtype=bool)
@@ -114,21 +133,26 @@ def novelty_tasks(X, y, configurations, split, seed):
     X_train = [X[i] for i in train]
     order = sorted(configurations, key=lambda name: -_n_prototypes(
         configurations[name]))  # stable: the configurations' order kept
-    tasks, rows = [], []
+    groups = {}
     for name in order:
-        variants = _variants(configurations[name])
+        groups.setdefault(averaging_group(configurations[name]), []).append(
+            name)
+    tasks, rows = [], []
+    for names in groups.values():
         calls = []
-        for score, variant in sorted(variants,
-                                     key=lambda v: v[0] != "prototype"):
-            for held_out in np.unique(y).tolist():
-                calls.append((variant, held_out))
-                rows.append({
-                    **describe(name, configurations[name]),
-                    "novelty_score": score,
-                    "held_out": held_out,
-                    "n_known": int(np.sum(is_test & (y != held_out))),
-                    "n_novel": int(np.sum(y == held_out)),
-                })
+        for name in names:
+            variants = _variants(configurations[name])
+            for score, variant in sorted(variants,
+                                         key=lambda v: v[0] != "prototype"):
+                for held_out in np.unique(y).tolist():
+                    calls.append((variant, held_out))
+                    rows.append({
+                        **describe(name, configurations[name]),
+                        "novelty_score": score,
+                        "held_out": held_out,
+                        "n_known": int(np.sum(is_test & (y != held_out))),
+                        "n_novel": int(np.sum(y == held_out)),
+                    })
         tasks.append((_novelty_task, (calls, seed, X_train, y[train], X, y,
                                       is_test), len(calls)))
     return tasks, rows
@@ -200,7 +224,7 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     >>> from skpih.experiments import default_configurations
     >>> results = run_novelty(data, train_size=3, configurations={
     ...     "dba-dtw": default_configurations(
-    ...         n_waypoints=30, n_kernels=8, max_iter=3)["dba-dtw"]})
+    ...         n_waypoints=30, n_kernels=8, averaging_params={"max_iter": 3})["dba-dtw"]})
     >>> results[["novelty_score", "held_out", "n_known", "n_novel"]].head(3)
       novelty_score               held_out  n_known  n_novel
     0     neighbors    x+10_y0_rx0_ry0_rz0        2        4

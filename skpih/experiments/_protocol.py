@@ -400,7 +400,7 @@ def run_classification(data=None, n_repeats=20, train_size=7,
     ...     error_types=["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0"])
     >>> configurations = {
     ...     name: clf for name, clf in default_configurations(
-    ...         n_waypoints=30, n_kernels=8, max_iter=3).items()
+    ...         n_waypoints=30, n_kernels=8, averaging_params={"max_iter": 3}).items()
     ...     if name in ("mean-dtw", "dba-dtw")}
     >>> results = run_classification(data, n_repeats=2, train_size=3,
     ...                              configurations=configurations)

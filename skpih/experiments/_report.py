@@ -290,7 +290,7 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     ...     error_types=["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0"])
     >>> results = reproduce(data, n_repeats=2, train_size=3, progress=False,
     ...     configurations={"dba-dtw": default_configurations(
-    ...         n_waypoints=30, n_kernels=8, max_iter=3)["dba-dtw"]})
+    ...         n_waypoints=30, n_kernels=8, averaging_params={"max_iter": 3})["dba-dtw"]})
     >>> results["summary"][["configuration", "n_repeats",
     ...                     "novelty_neighbors_n_held_out"]]
       configuration  n_repeats  novelty_neighbors_n_held_out

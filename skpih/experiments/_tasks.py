@@ -9,21 +9,47 @@ default), threads, or a dask cluster under ``joblib.parallel_config(
 backend="dask")``.
 """
 
+import dataclasses
 import functools
+import hashlib
 import inspect
 
 import joblib
+import numpy as np
 
 from .._utils.progress import progress_bar
+
+
+def content_key(obj):
+    """A hashable key of ``obj`` by content: arrays by dtype, shape and the
+    sha1 of their bytes, lists, tuples and dicts item by item, plain values
+    and frozen dataclasses of them by type and repr, anything else by its
+    ``joblib.hash``. Equal for equal content, as ``joblib.hash``, at a
+    fraction of its cost on the lists of arrays that averaging takes."""
+    if isinstance(obj, np.ndarray) and obj.dtype.kind in "biuf":
+        return ("array", obj.dtype.str, obj.shape,
+                hashlib.sha1(np.ascontiguousarray(obj).data).digest())
+    if isinstance(obj, (list, tuple)):
+        return (type(obj).__name__, tuple(content_key(o) for o in obj))
+    if isinstance(obj, dict):
+        return ("dict", tuple((content_key(k), content_key(v))
+                              for k, v in obj.items()))
+    if isinstance(obj, (str, bytes, int, float, bool, type(None), np.generic)):
+        return (type(obj).__name__, repr(obj))
+    if dataclasses.is_dataclass(obj) and obj.__dataclass_params__.frozen:
+        return (type(obj).__qualname__, tuple(
+            content_key(getattr(obj, f.name))
+            for f in dataclasses.fields(obj)))
+    return ("joblib", joblib.hash(obj))
 
 
 class TaskMemory:
     """An in-process cache with the ``joblib.Memory`` interface.
 
-    ``cache(func, ignore=[...])`` returns ``func`` memoised by the
-    ``joblib.hash`` of its arguments (those named in ``ignore`` left out),
-    as ``joblib.Memory.cache`` does, but in this process's memory: it lives
-    as long as the task that made it. A copy (``copy.deepcopy``, which
+    ``cache(func, ignore=[...])`` returns ``func`` memoised by the content
+    of its arguments (:func:`content_key`; those named in ``ignore`` left
+    out), as ``joblib.Memory.cache`` does, but in this process's memory: it
+    lives as long as the task that made it. A copy (``copy.deepcopy``, which
     scikit-learn's ``clone`` applies to parameters) is the cache itself, so
     that every clone of a configuration in the task shares it.
 
@@ -55,7 +81,8 @@ class TaskMemory:
         def cached(*args, **kwargs):
             bound = signature.bind(*args, **kwargs)
             bound.apply_defaults()
-            key = joblib.hash((name, [(k, v) for k, v in bound.arguments.items()
+            key = (name, content_key([(k, v) for k, v
+                                      in bound.arguments.items()
                                       if k not in ignored]))
             if key not in self._results:
                 self._results[key] = func(*args, **kwargs)

@@ -10,8 +10,8 @@ import numpy as np
 
 from .._core.distances import metric_channels
 from .._utils.params import METRICS, needs_poses
+from .._utils.params import QUATERNION_ORDERS
 from .._utils.validation import (
-    QUATERNION_ORDERS,
     as_float_array,
     check_trajectories,
     check_trajectory,
@@ -114,7 +114,7 @@ def _as_pose(x, quaternion_order, name):
     arr = as_float_array(x, name)
     layout = "pose" if arr.ndim == 2 and arr.shape[1] == 7 else "auto"
     return check_trajectory(arr, layout=layout, quaternion_order=quaternion_order,
-                            name=name, copy=False)
+                            name=name)
 
 
 def pose_pair(a, b, quaternion_order):

@@ -3,7 +3,7 @@
 import numpy as np
 
 from .._core.distances import nearest
-from .._utils.validation import check_n_jobs
+from .._utils.params import check_n_jobs
 from ._checks import check_bool, check_metric, check_orientation_weight, validate_set
 
 __all__ = ["nearest_prototypes"]

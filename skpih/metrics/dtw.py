@@ -45,13 +45,8 @@ from .._kernels import open_end as _open_end
 from .._kernels import paths as _paths
 from .._kernels import sweep as _sweep
 from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
-from .._utils.validation import (
-    MAX_ABS_VALUE,
-    QUATERNION_ORDERS,
-    check_n_jobs,
-    check_trajectory,
-    check_window,
-)
+from .._utils.params import QUATERNION_ORDERS, check_n_jobs, check_window
+from .._utils.validation import MAX_ABS_VALUE, check_trajectory
 
 __all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
 

@@ -18,7 +18,8 @@ import numpy as np
 
 from .._core.quaternion import angle
 from .._utils.params import CHANNELS, NON_NEGATIVE_REAL, validate_params
-from .._utils.validation import POSITION, QUATERNION, check_trajectories, check_trajectory
+from .._utils.layouts import POSITION, QUATERNION
+from .._utils.validation import check_trajectories, check_trajectory
 
 __all__ = ["rbf_weight_distance", "cdist_rbf_weight"]
 
