@@ -36,6 +36,17 @@ from .clustering import DTWKMeans, dtw_kmeans
 from .preprocessing import QuaternionHemisphere, RBFResampler, RBFWeightEncoder
 
 __all__ = [
+    "barycenters",
+    "classification",
+    "clustering",
+    "datasets",
+    "exceptions",
+    "experiments",
+    "metrics",
+    "model_selection",
+    "preprocessing",
+    "quaternion",
+    "rbf",
     "DBAPrototypeClassifier",
     "DTWKMeans",
     "QuaternionHemisphere",

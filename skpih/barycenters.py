@@ -26,20 +26,20 @@ from ._core.averaging import AveragingSpec, check_equal_lengths
 from ._core.averaging import dba as _dba_internal
 from ._core.averaging import mean_trajectory as _mean_internal
 from ._utils.params import (
+    BOOLEAN,
     CHANNELS,
     NON_NEGATIVE_REAL,
+    OPTIONAL_RESAMPLING,
     ORIENTATION,
     ORIENTATIONS,
-    OPTIONAL_RESAMPLING,
     POSITIVE_INT,
     RANDOM_STATE,
-    BOOLEAN,
     Interval,
     StrOptions,
+    check_band,
     check_resampling,
     validate_params,
 )
-from ._utils.params import validate_window
 from ._utils.validation import (
     check_trajectories,
     check_trajectory,
@@ -167,6 +167,7 @@ def _check_init_array(init, layout, quaternion_order, n_channels):
                  Interval(Integral, None, None, closed="neither"),
                  "array-like"],
         "window": "no_validation",
+        "radius": "no_validation",
         "orientation": ORIENTATION,
         "orientation_weight": NON_NEGATIVE_REAL,
         "return_cost": BOOLEAN,
@@ -190,6 +191,8 @@ def dba(
     quaternion_order="wxyz",
     return_cost=False,
     random_state=None,
+    *,
+    radius=None,
 ):
     """DTW barycenter averaging (DBA) of trajectories.
 
@@ -224,9 +227,9 @@ def dba(
         ``random_state``; an int the trajectory of that index; an array an
         initial barycenter of any length, with the channels of ``X`` (for
         poses with ``orientation="markley"`` only its positions are used).
-    window : None, int or float, default=None
-        Sakoe-Chiba window of the alignments: ``None`` none, an int a radius
-        in samples, a float in [0, 1] a fraction of the longer series.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band of the alignments as a fraction of the longer
+        series (``None``: no band).
     orientation : {"markley", "qdtw"}, default="markley"
         How poses are averaged. ``"markley"`` (the paper): the positions are
         averaged by DBA, the quaternions are the Markley mean of the
@@ -262,6 +265,9 @@ def dba(
         Also return the cost of each iteration.
     random_state : int, RandomState instance or None, default=None
         Seed of ``init="random"``.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
 
     Returns
     -------
@@ -314,7 +320,7 @@ def dba(
     if isinstance(init, (bool, np.bool_)):
         raise TypeError("init must be 'medoid', 'random', an int or an array, "
                         "got a bool.")
-    validate_window(window)
+    window = check_band(window, radius)
     spec = AveragingSpec(
         averaging="dba", max_iter=max_iter, tol=tol, window=window,
         orientation=orientation, n_kernels=n_kernels, n_waypoints=n_waypoints,

@@ -73,7 +73,8 @@ class LeaveTypesOut(BaseCrossValidator):
     known: b c | left out: a | test size: 6
     """
 
-    def __init__(self, n_types=1, n_splits=5, test_size=0.3, random_state=None):
+    def __init__(self, *, n_types=1, n_splits=5, test_size=0.3,
+                 random_state=None):
         self.n_types = n_types
         self.n_splits = n_splits
         self.test_size = test_size

@@ -7,7 +7,6 @@ no function calls ``plt.show()``.
 import numpy as np
 
 from ._utils.layouts import POSITION
-
 from ._utils.validation import check_trajectories, check_trajectory
 
 __all__ = ["FIGURE2_OFFSETS", "plot_trajectories_3d", "plot_figure2",

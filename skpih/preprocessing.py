@@ -18,9 +18,11 @@ from sklearn.utils.validation import check_is_fitted
 from ._core.quaternion import markley_mean, unit
 from ._core.rbf import encode, resample
 from ._utils.layouts import (
+    QUATERNION,
     check_table_width,
     record_table_width,
     single_trajectory_hint,
+    table_width,
 )
 from ._utils.params import (
     BOOLEAN,
@@ -30,7 +32,6 @@ from ._utils.params import (
     POSITIVE_INT,
     check_resampling,
 )
-from ._utils.layouts import QUATERNION, table_width
 from ._utils.validation import (
     check_quaternions,
     check_trajectories,
@@ -55,14 +56,19 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
 
         ``reset=True`` (fit) records ``n_channels_in_``, ``layout_`` and,
         for a 2-D array of univariate series only, ``n_features_in_`` (its
-        number of columns, as the classifiers); otherwise, when fitted, the
-        channel count and the width of a 2-D array are checked against them.
+        number of columns, as the classifiers); otherwise, when fitted, ``X``
+        is read in ``layout_`` (poses that ``layout="auto"`` found need unit
+        quaternions at every sample) and its channel count and the width of
+        a 2-D array are checked against fit's.
         """
+        fitted = not reset and hasattr(self, "layout_")
         if not reset:
             check_table_width(self, X)
+        # a fitted transformer reads its input in the layout of fit
         trajectories, layout = check_trajectories(
-            X, layout=self.layout, quaternion_order=self.quaternion_order
-        )
+            X, layout=self.layout_ if fitted else self.layout,
+            quaternion_order=self.quaternion_order,
+            unit_quaternions=fitted and self.layout == "auto")
         n_channels = trajectories[0].shape[1]
         if reset:
             self.n_channels_in_ = n_channels
@@ -220,6 +226,7 @@ class RBFResampler(_StatelessTransformer):
 
     def __init__(
         self,
+        *,
         n_kernels=25,
         n_waypoints=150,
         parametrization="time",
@@ -320,6 +327,7 @@ class RBFWeightEncoder(_StatelessTransformer):
 
     def __init__(
         self,
+        *,
         n_kernels=25,
         parametrization="time",
         layout="auto",
@@ -442,7 +450,8 @@ class QuaternionHemisphere(_TrajectoryTransformer):
         "reference": [None, "array-like"],
     }
 
-    def __init__(self, reference=None, quaternion_order="wxyz", layout="auto"):
+    def __init__(self, *, reference=None, quaternion_order="wxyz",
+                 layout="auto"):
         self.reference = reference
         self.quaternion_order = quaternion_order
         self.layout = layout

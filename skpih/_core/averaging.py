@@ -19,9 +19,8 @@ from sklearn.utils import check_random_state
 from .._kernels.cost import DEPENDENT, POSE
 from .._kernels.dba import accumulate_barycenter, accumulate_pose_barycenter
 from .._kernels.paths import align_all
-from .._utils.params import needs_poses
 from .._utils.layouts import POSITION, QUATERNION
-from .._utils.params import check_window
+from .._utils.params import check_window, needs_poses
 from .distances import KIND, accumulated_cdist
 from .quaternion import (
     canonical_sign,

@@ -14,8 +14,8 @@ import numpy as np
 from cachetools import LRUCache, cached
 from scipy.linalg import cho_factor, cho_solve
 
-from .._utils.params import QUATERNION_NORM_EPS
 from .._utils.layouts import POSITION, QUATERNION
+from .._utils.params import QUATERNION_NORM_EPS
 
 _WIDTH = 0.75  # kernel standard deviation as a fraction of the centre spacing
 # relative cut-off of the singular values of the "arc_length" least squares:

@@ -23,7 +23,6 @@ from functools import partial
 import numpy as np
 
 from .._utils.layouts import POSITION, QUATERNION
-
 from .._utils.params import check_window
 from .averaging import Aligner, PoseAligner
 from .quaternion import unit

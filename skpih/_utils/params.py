@@ -13,7 +13,6 @@ scikit-learn 1.2 on; the oldest supported scikit-learn, pinned in
 from numbers import Integral, Real
 
 import numpy as np
-
 from sklearn.utils._param_validation import (  # noqa: F401  (re-exported)
     HasMethods,
     Interval,

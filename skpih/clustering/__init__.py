@@ -7,9 +7,9 @@ scikit-learn estimator around the same run (``fit``/``predict``/``transform``,
 ``cluster_centers_``, ``labels_``, ``inertia_``, ``n_iter_``).
 """
 
-from ._kmeans import _CONSTRAINTS, CENTROID_INITS, DTWKMeans, _cluster, _stacked
 from .._utils.params import AVERAGINGS, BOOLEAN, METRICS, validate_params
 from .._utils.validation import check_trajectories
+from ._kmeans import _CONSTRAINTS, CENTROID_INITS, DTWKMeans, _cluster, _stacked
 
 __all__ = ["DTWKMeans", "dtw_kmeans", "METRICS", "AVERAGINGS", "CENTROID_INITS"]
 
@@ -49,6 +49,7 @@ def dtw_kmeans(
     verbose=False,
     return_inertia=False,
     return_n_iter=False,
+    radius=None,
 ):
     """Cluster trajectories by k-means under a DTW distance.
 
@@ -80,8 +81,9 @@ def dtw_kmeans(
         How centroids are computed.
     max_iter : int, default=10
         Maximum number of assignment rounds.
-    window : None, int or float, default=None
-        Sakoe-Chiba window of the distances and of DBA's alignments.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band of the distances and of DBA's alignments, as a
+        fraction of the longer length of each pair.
     n_init : int, default=1
         Number of k-means++ seedings; the best run is returned.
     random_state : int, RandomState instance or None, default=None
@@ -136,6 +138,9 @@ def dtw_kmeans(
         trajectory, or the ``init`` centroid, in the first round), as
         tslearn's ``TimeSeriesKMeans`` does. Not used by
         ``averaging="mean"``.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
     verbose : bool or int, default=False
         Show a tqdm progress bar over the assignment rounds on stderr.
     return_inertia : bool, default=False

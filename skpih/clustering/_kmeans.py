@@ -28,11 +28,11 @@ from .._utils.params import (
     POSITIVE_INT,
     RANDOM_STATE,
     StrOptions,
+    check_band,
     check_resampling,
     needs_poses,
     options,
 )
-from .._utils.params import validate_window
 from .._utils.validation import (
     check_trajectories,
     to_nan_padded,
@@ -51,6 +51,7 @@ _CONSTRAINTS = {
     "averaging": AVERAGING,
     "max_iter": POSITIVE_INT,
     "window": "no_validation",
+    "radius": "no_validation",
     "n_init": POSITIVE_INT,
     "random_state": RANDOM_STATE,
     "max_iter_barycenter": POSITIVE_INT,
@@ -104,12 +105,12 @@ def _cluster(trajectories, layout, n_clusters, params):
         raise needs_poses("metric='qdtw'", layout)
     if p["averaging"] == "dba" and p["orientation"] == "qdtw" and layout != "pose":
         raise needs_poses("orientation='qdtw'", layout)
-    validate_window(p["window"])
+    band = check_band(p["window"], p["radius"])
     init = _check_init(p["init"], n_clusters, layout, p["quaternion_order"],
                        trajectories[0].shape[1])
     spec = AveragingSpec(
         averaging=p["averaging"], max_iter=p["max_iter_barycenter"], tol=p["tol"],
-        window=p["window"], orientation=p["orientation"],
+        window=band, orientation=p["orientation"],
         n_kernels=p["n_kernels"], n_waypoints=p["n_waypoints"],
         parametrization=p["parametrization"],
         orientation_weight=p["orientation_weight"],
@@ -120,7 +121,7 @@ def _cluster(trajectories, layout, n_clusters, params):
         return kmeans_run(
             trajectories, layout, n_clusters, p["metric"], spec,
             max_iter=p["max_iter"], n_init=p["n_init"],
-            random_state=p["random_state"], window=p["window"],
+            random_state=p["random_state"], window=band,
             orientation_weight=p["orientation_weight"], n_jobs=p["n_jobs"],
             memory=check_memory(p["memory"]), init=init,
             centroid_init=p["centroid_init"],
@@ -164,8 +165,9 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         How centroids are computed.
     max_iter : int, default=10
         Maximum number of assignment rounds.
-    window : None, int or float, default=None
-        Sakoe-Chiba window of the distances and of DBA's alignments.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band of the distances and of DBA's alignments, as a
+        fraction of the longer length of each pair.
     n_init : int, default=1
         Number of k-means++ seedings; the run with the smallest inertia is
         kept.
@@ -203,6 +205,9 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
     memory : None, str or object with the joblib.Memory interface, \
             default=None
         Caches the DBA centroids (``centroid_init="medoid"``).
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
     verbose : bool or int, default=False
         Show a tqdm progress bar over the k-means rounds (on stderr).
 
@@ -277,6 +282,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         n_jobs=None,
         memory=None,
         verbose=False,
+        radius=None,
     ):
         self.n_clusters = n_clusters
         self.metric = metric
@@ -299,6 +305,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         self.n_jobs = n_jobs
         self.memory = memory
         self.verbose = verbose
+        self.radius = radius
 
     @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y=None):
@@ -320,7 +327,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         """
         X = unwrap_array_like(X)
         check_resampling(self.n_kernels, self.n_waypoints)
-        validate_window(self.window)
+        self._band = check_band(self.window, self.radius)
         trajectories, layout = check_trajectories(
             X, layout=self.layout, quaternion_order=self.quaternion_order
         )
@@ -346,19 +353,18 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         check_is_fitted(self)
         X = unwrap_array_like(X)
         check_table_width(self, X)
-        trajectories, layout = check_trajectories(
-            X, layout=self.layout, quaternion_order=self.quaternion_order
-        )
+        trajectories, _ = check_trajectories(
+            X, layout=self.layout_, quaternion_order=self.quaternion_order,
+            unit_quaternions=self.layout == "auto")
         n_channels = trajectories[0].shape[1]
-        if n_channels != self.n_channels_in_ or layout != self.layout_:
+        if n_channels != self.n_channels_in_:
             raise ValueError(
-                f"X has {n_channels} channels (layout {layout!r}), but "
-                f"{type(self).__name__} was fitted on {self.n_channels_in_} "
-                f"channels (layout {self.layout_!r})."
+                f"X has {n_channels} channels, but {type(self).__name__} was "
+                f"fitted on {self.n_channels_in_} channels."
                 + single_trajectory_hint(X, trajectories, self.n_channels_in_)
             )
         return cdist(trajectories, self._centroids, self.metric, self.layout_,
-                     self.window, self.orientation_weight, self.n_jobs)
+                     self._band, self.orientation_weight, self.n_jobs)
 
     def transform(self, X):
         """Distances of the trajectories to every centroid (under ``metric``).

@@ -64,7 +64,6 @@ import pandas as pd
 from sklearn.utils import Bunch
 
 from .._utils.params import QUATERNION_ORDERS
-
 from .._utils.validation import check_trajectory, to_user_order
 from ._manifest import (
     FRAME_COLUMNS,
@@ -74,8 +73,8 @@ from ._manifest import (
     check_position_unit,
     in_metres,
     read_manifest,
-    resolve_inside,
     resolve_entries,
+    resolve_inside,
     unlisted_files,
 )
 from ._parsing import read_header, read_number_table

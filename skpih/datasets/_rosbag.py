@@ -34,25 +34,24 @@ import numpy as np
 from sklearn.utils import Bunch
 
 from .._utils.params import QUATERNION_ORDERS
-
 from .._utils.validation import check_trajectory, to_user_order
 from ._manifest import check_position_unit, in_metres
 from ._rosbag_messages import (  # noqa: F401  (re-exported)
-    POSE_STAMPED,
-    TRANSFORM_STAMPED,
-    TF_MESSAGE,
-    FRANKA_STATE,
     FRANKA_ERRORS,
+    FRANKA_STATE,
     MESSAGE_TYPES,
-    ROS_EXTRA_HINT,
     MSG_FILES,
-    TRANSFORM_ATOL,
     NS_PER_S,
+    POSE_STAMPED,
+    ROS_EXTRA_HINT,
+    TF_MESSAGE,
     TF_MESSAGE_MSG,
+    TRANSFORM_ATOL,
+    TRANSFORM_STAMPED,
     import_rosbags,
+    pose_from_column_major,
     shipped_msg_text,
     typestore,
-    pose_from_column_major,
 )
 
 __all__ = [

@@ -18,18 +18,18 @@ from ._novelty import (
     novelty_tasks,
     summarize_novelty,
 )
-from ._tasks import run_tasks
 from ._protocol import (
     PREFIX_FRACTIONS,
     classification_frame,
-    early_frame,
-    prototypes_frame,
-    summarize_early,
     classification_tasks,
     draw_seeds,
+    early_frame,
     load,
+    prototypes_frame,
     summarize_classification,
+    summarize_early,
 )
+from ._tasks import run_tasks
 
 
 def _percent(mean, std=np.nan):

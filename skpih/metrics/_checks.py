@@ -9,8 +9,7 @@ from numbers import Real
 import numpy as np
 
 from .._core.distances import metric_channels
-from .._utils.params import METRICS, needs_poses
-from .._utils.params import QUATERNION_ORDERS
+from .._utils.params import METRICS, QUATERNION_ORDERS, needs_poses
 from .._utils.validation import (
     as_float_array,
     check_trajectories,

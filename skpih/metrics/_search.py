@@ -3,7 +3,7 @@
 import numpy as np
 
 from .._core.distances import nearest
-from .._utils.params import check_n_jobs
+from .._utils.params import check_band, check_n_jobs
 from ._checks import check_bool, check_metric, check_orientation_weight, validate_set
 
 __all__ = ["nearest_prototypes"]
@@ -11,7 +11,8 @@ __all__ = ["nearest_prototypes"]
 
 def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
                        n_jobs=None, orientation_weight=1.0, layout="auto",
-                       quaternion_order="wxyz", return_n_computed=False):
+                       quaternion_order="wxyz", return_n_computed=False, *,
+                       radius=None):
     """Index of and distance to the nearest prototype of each trajectory.
 
     With ``prune=True`` the search skips most full DTW computations without
@@ -42,13 +43,13 @@ def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
         The candidate prototypes, same channel count as ``X``.
     metric : {"dtw", "dtw_per_axis", "qdtw"}, default="dtw"
         Distance, see :func:`skpih.metrics.cdist_dtw`.
-    window : None, int or float, default=None
-        Sakoe-Chiba constraint, see :func:`skpih.metrics.dtw`.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band as a fraction of the longer length, see
+        :func:`skpih.metrics.dtw`.
     prune : bool, default=True
         Use lower bounds and early abandoning (same result, less work).
     n_jobs : int, default=None
-        Threads over blocks of queries (joblib, ``prefer="threads"``; a
-        ``joblib.parallel_backend`` context, e.g. dask, is honoured).
+        Threads over blocks of queries (``None`` one, ``-1`` all cores).
     orientation_weight : float, default=1.0
         Weight of the squared angle, ``metric="qdtw"`` only.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
@@ -58,6 +59,9 @@ def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
     return_n_computed : bool, default=False
         Also return, per query, how many DTW recurrences were run (abandoned
         ones included); without pruning that is ``len(prototypes)``.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
 
     Returns
     -------
@@ -79,6 +83,7 @@ def nearest_prototypes(X, prototypes, metric="dtw", window=None, prune=True,
     >>> indices, distances.round(4)
     (array([2, 0]), array([0.0447, 0.    ]))
     """
+    window = check_band(window, radius)
     n_jobs = check_n_jobs(n_jobs)
     metric = check_metric(metric)
     weight = check_orientation_weight(orientation_weight)

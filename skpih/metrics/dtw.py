@@ -29,6 +29,18 @@ from .._core.distances import (
     metric_channels,
     open_end_cdist,
 )
+from .._kernels import bounds as _bounds
+from .._kernels import open_end as _open_end
+from .._kernels import paths as _paths
+from .._kernels import sweep as _sweep
+from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
+from .._utils.params import (
+    QUATERNION_ORDERS,
+    check_band,
+    check_n_jobs,
+    check_window,
+)
+from .._utils.validation import MAX_ABS_VALUE, check_trajectory
 from ._checks import (
     check_bool,
     check_metric,
@@ -40,13 +52,6 @@ from ._checks import (
     pose_pair,
     validate_set,
 )
-from .._kernels import bounds as _bounds
-from .._kernels import open_end as _open_end
-from .._kernels import paths as _paths
-from .._kernels import sweep as _sweep
-from .._kernels.cost import DEPENDENT, PER_CHANNEL, POSE
-from .._utils.params import QUATERNION_ORDERS, check_n_jobs, check_window
-from .._utils.validation import MAX_ABS_VALUE, check_trajectory
 
 __all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
 
@@ -56,7 +61,7 @@ __all__ = ["dtw", "dtw_path", "dtw_per_axis", "qdtw", "cdist_dtw", "lb_keogh"]
 # ---------------------------------------------------------------------------
 
 
-def dtw(a, b, window=None, *, open_end=False):
+def dtw(a, b, window=None, *, radius=None, open_end=False):
     """Dependent multivariate DTW distance.
 
     The local cost of aligning ``a[i]`` with ``b[j]`` is the squared
@@ -72,11 +77,13 @@ def dtw(a, b, window=None, *, open_end=False):
         padding and are dropped.
     b : array-like of shape (n_samples_b, n_channels) or (n_samples_b,)
         Second trajectory, same number of channels as ``a``.
-    window : None, int or float, default=None
-        Sakoe-Chiba constraint: ``None`` for none, an int radius in samples,
-        or a float in [0, 1], a fraction of the longer length. For unequal
-        lengths the band widens as tslearn's ``sakoe_chiba_mask`` does, so an
-        alignment always exists.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band as a fraction of the longer length (``None``: no
+        band). For unequal lengths the band widens as tslearn's
+        ``sakoe_chiba_mask`` does, so an alignment always exists.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
     open_end : bool, default=False
         Open-end DTW: the whole of ``a`` aligned with the best prefix
         ``b[:j + 1]`` of ``b`` (the minimum over ``j`` of the DTW distance
@@ -100,6 +107,7 @@ def dtw(a, b, window=None, *, open_end=False):
     >>> dtw([1.0, 2.0], [1.0, 2.0, 3.0, 4.0], open_end=True)  # a prefix
     0.0
     """
+    window = check_band(window, radius)
     open_end = check_bool(open_end, "open_end")
     w = plain_window(window)
     if open_end:
@@ -117,7 +125,7 @@ def dtw(a, b, window=None, *, open_end=False):
                                           0.0)))
 
 
-def dtw_path(a, b, window=None):
+def dtw_path(a, b, window=None, *, radius=None):
     """Optimal DTW alignment path and distance.
 
     Parameters
@@ -126,8 +134,11 @@ def dtw_path(a, b, window=None):
         First trajectory.
     b : array-like of shape (n_samples_b, n_channels) or (n_samples_b,)
         Second trajectory, same number of channels as ``a``.
-    window : None, int or float, default=None
-        Sakoe-Chiba constraint, see :func:`dtw`.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band as a fraction of the longer length, see :func:`dtw`.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
 
     Returns
     -------
@@ -147,6 +158,7 @@ def dtw_path(a, b, window=None):
     >>> distance
     0.0
     """
+    window = check_band(window, radius)
     a, b = generic_pair(a, b)
     radius = check_window(window, a.shape[0], b.shape[0])
     n, m = a.shape[0], b.shape[0]
@@ -161,7 +173,7 @@ def dtw_path(a, b, window=None):
 
 
 def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz", *,
-                 open_end=False):
+                 radius=None, open_end=False):
     """Per-axis DTW similarity measure (Eq. 3 of the paper).
 
     One 1-D DTW per positional axis, combined as
@@ -176,8 +188,11 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz", *,
         First trajectory.
     b : array-like of shape (n_samples_b, n_channels) or (n_samples_b,)
         Second trajectory, same number of channels as ``a``.
-    window : None, int or float, default=None
-        Sakoe-Chiba constraint, see :func:`dtw`.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band as a fraction of the longer length, see :func:`dtw`.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
     layout : {"auto", "pose", "position", "generic"}, default="auto"
         Channel layout, see :ref:`data_model`.
     quaternion_order : {"wxyz", "xyzw"}, default="wxyz"
@@ -204,6 +219,7 @@ def dtw_per_axis(a, b, window=None, layout="auto", quaternion_order="wxyz", *,
     >>> round(dtw_per_axis(a, b), 6)  # x: 1, y: 0, z: 3 per sample
     5.291503
     """
+    window = check_band(window, radius)
     open_end = check_bool(open_end, "open_end")
     w = plain_window(window)
     if (not open_end and w is not None and plain_pair(a, b)
@@ -236,7 +252,7 @@ def _compares_all_channels(n_channels, layout):
 
 
 def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz", *,
-         open_end=False):
+         radius=None, open_end=False):
     """Quaternion DTW between two pose trajectories.
 
     The local cost of aligning pose ``a[i]`` with ``b[j]`` is
@@ -254,8 +270,11 @@ def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz", *,
         Poses ``x, y, z`` then a quaternion (normalised on input).
     b : array-like of shape (n_samples_b, 7)
         Poses, same convention.
-    window : None, int or float, default=None
-        Sakoe-Chiba constraint, see :func:`dtw`.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band as a fraction of the longer length, see :func:`dtw`.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
     orientation_weight : float, default=1.0
         Weight ``w >= 0`` of the squared angle (squared metres per squared
         radian).
@@ -280,6 +299,7 @@ def qdtw(a, b, window=None, orientation_weight=1.0, quaternion_order="wxyz", *,
     >>> round(qdtw(a, -half_turn_z, orientation_weight=0.25) / np.pi, 6)
     0.5
     """
+    window = check_band(window, radius)
     open_end = check_bool(open_end, "open_end")
     w = check_orientation_weight(orientation_weight)
     a, b = pose_pair(a, b, quaternion_order)
@@ -299,7 +319,7 @@ def _open_end_pair(a, b, window, kind, weight):
     return float(np.sqrt(cost[0, 0]))
 
 
-def lb_keogh(query, candidate, window=None):
+def lb_keogh(query, candidate, window=None, *, radius=None):
     """LB_Keogh lower bound of :func:`dtw`.
 
     Every index ``i`` of ``query`` is aligned with at least one sample of
@@ -316,10 +336,13 @@ def lb_keogh(query, candidate, window=None):
     candidate : array-like of shape (n_samples_c, n_channels) or \
             (n_samples_c,)
         The candidate whose envelope is taken; lengths may differ.
-    window : None, int or float, default=None
-        Sakoe-Chiba constraint, see :func:`dtw` (the band is the one of
-        ``dtw(query, candidate, window)``); ``None`` gives the global
-        min / max envelope.
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band as a fraction of the longer length, see :func:`dtw`
+        (the band of ``dtw(query, candidate, window)``); no band gives the
+        global min / max envelope.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
 
     Returns
     -------
@@ -332,6 +355,7 @@ def lb_keogh(query, candidate, window=None):
     >>> lb_keogh(q, c, window=1), round(dtw(q, c, window=1), 4)
     (2.0, 2.2361)
     """
+    window = check_band(window, radius)
     q, c = generic_pair(query, candidate)
     radius = check_window(window, q.shape[0], c.shape[0])
     upper, lower = band_envelopes(c, q.shape[0], radius)
@@ -346,7 +370,7 @@ def lb_keogh(query, candidate, window=None):
 
 def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
               orientation_weight=1.0, layout="auto", quaternion_order="wxyz",
-              *, open_end=False):
+              *, radius=None, open_end=False):
     """Pairwise DTW-family distances between two sets of trajectories.
 
     Parameters
@@ -360,9 +384,12 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
         diagonal.
     metric : {"dtw", "dtw_per_axis", "qdtw"}, default="dtw"
         :func:`dtw`, :func:`dtw_per_axis` or :func:`qdtw`.
-    window : None, int or float, default=None
-        Sakoe-Chiba constraint, see :func:`dtw` (a float is a fraction of the
-        longer series of each pair).
+    window : None or float in [0, 1], default=None
+        Sakoe-Chiba band as a fraction of the longer series of each pair, see
+        :func:`dtw`.
+    radius : None or int, default=None
+        The band as a radius in samples instead (tslearn's
+        ``sakoe_chiba_radius``): give ``window`` or ``radius``, not both.
     n_jobs : int, default=None
         Number of threads (``joblib.Parallel(n_jobs, backend="threading")``
         over blocks of rows; the kernels release the GIL): ``None`` means 1,
@@ -399,6 +426,7 @@ def cdist_dtw(X, Y=None, metric="dtw", window=None, n_jobs=None,
     array([[1.    ],
            [1.7321]])
     """
+    window = check_band(window, radius)
     open_end = check_bool(open_end, "open_end")
     n_jobs = check_n_jobs(n_jobs)
     metric = check_metric(metric)

@@ -16,35 +16,11 @@ distance of the weight matrices.
 
 import numpy as np
 
-from .._core.quaternion import angle
+from .._core.rbf import weight_cdist
 from .._utils.params import CHANNELS, NON_NEGATIVE_REAL, validate_params
-from .._utils.layouts import POSITION, QUATERNION
 from .._utils.validation import check_trajectories, check_trajectory
 
 __all__ = ["rbf_weight_distance", "cdist_rbf_weight"]
-
-# pairs (a, b) of weights processed at once by cdist_rbf_weight: bounds the
-# temporary (block, n_b, n_kernels, n_channels) arrays
-_BLOCK_ELEMENTS = 2**22
-
-
-def _rbf_weight_distances(wa, wb, orientation_weight, layout):
-    """Distances between internal weights, broadcasting (..., N, d) arrays.
-
-    Quaternion weights must already be unit, scalar first (as
-    :func:`skpih._utils.validation.check_trajectories` returns them). Returns an
-    array of the broadcast leading shape.
-    """
-    if layout == "generic":
-        return np.sqrt(np.sum((wa - wb) ** 2, axis=(-2, -1)))
-    position = np.sqrt(
-        np.sum((wa[..., POSITION] - wb[..., POSITION]) ** 2, axis=(-2, -1))
-    )
-    if layout == "position":
-        return position
-    theta = angle(wa[..., QUATERNION], wb[..., QUATERNION])
-    return position + orientation_weight * np.sqrt(np.sum(theta**2, axis=-1))
-
 
 _COMMON = {"orientation_weight": NON_NEGATIVE_REAL, **CHANNELS}
 
@@ -112,7 +88,8 @@ def rbf_weight_distance(
             f"wa and wb must be finite weights of the same shape (n_kernels, "
             f"n_channels), got shapes {np.shape(wa)} and {np.shape(wb)}."
         )
-    return float(_rbf_weight_distances(a, b, orientation_weight, layout_a))
+    return float(weight_cdist(a[None], b[None], orientation_weight,
+                              layout_a)[0, 0])
 
 
 def _check_weight_set(W, layout, quaternion_order, name):
@@ -184,11 +161,4 @@ def cdist_rbf_weight(
                 f"WA and WB must hold weights of the same shape (n_kernels, "
                 f"n_channels), got {A.shape[1:]} and {B.shape[1:]}."
             )
-    out = np.empty((A.shape[0], B.shape[0]))
-    block = max(1, _BLOCK_ELEMENTS // max(1, B[0].size * B.shape[0]))
-    for start in range(0, A.shape[0], block):
-        stop = start + block
-        out[start:stop] = _rbf_weight_distances(
-            A[start:stop, None], B[None], orientation_weight, layout_a
-        )
-    return out
+    return weight_cdist(A, B, orientation_weight, layout_a)
