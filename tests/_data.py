@@ -6,7 +6,8 @@
   :func:`raw_pose` (quaternions of random norm and sign, as a converter must
   accept them);
 * labelled demonstrations of a few shapes for the classifiers:
-  :func:`make_set`, with the fast settings :data:`FAST`;
+  :func:`make_set`, with the fast settings :data:`FAST` (:func:`fast` adds
+  averaging options); :func:`band`, the keyword of a Sakoe-Chiba band;
 * hypothesis strategies drawing the *shape* of a data set (number of
   trajectories, lengths, channels, magnitude, kind of each trajectory) and
   filling it from a seeded NumPy generator, so examples are cheap to build and
@@ -71,8 +72,24 @@ def smooth_pose(rng, n, scale=1.0, turn=2.0):
 
 
 # small and fast settings used throughout
-FAST = dict(n_kernels=8, n_waypoints=30, max_iter=5)
+FAST = dict(n_kernels=8, n_waypoints=30, averaging_params={"max_iter": 5})
 CLASSIFIERS = [DBAPrototypeClassifier, RBFWeightClassifier]
+
+
+def fast(**averaging_params):
+    """:data:`FAST` with more ``averaging_params`` (e.g. ``orientation``)."""
+    return dict(FAST, averaging_params={**FAST["averaging_params"],
+                                        **averaging_params})
+
+
+def band(value):
+    """The keyword of a Sakoe-Chiba band: an int is a ``radius`` in samples,
+    a float a ``window`` fraction of the longer length, None no band."""
+    if value is None:
+        return {}
+    if isinstance(value, (int, np.integer)):
+        return {"radius": int(value)}
+    return {"window": float(value)}
 
 SHAPES = {
     "line": lambda s: np.column_stack([s, 0 * s, 0 * s]),

@@ -121,17 +121,17 @@ def _validated(func, a, b, **kwargs):
     return func(a.tolist(), b.tolist(), **kwargs)
 
 
-@pytest.mark.parametrize("window", [None, 0, 1, 4, 30, 2**70])
-def test_fast_path_equals_the_validated_path(window):
+@pytest.mark.parametrize("radius", [None, 0, 1, 4, 30, 2**70])
+def test_fast_path_equals_the_validated_path(radius):
     from skpih.metrics import dtw, dtw_per_axis
 
     rng = np.random.default_rng(5)
     for n, m, d in ((12, 12, 3), (9, 15, 2), (20, 6, 1), (8, 8, 7)):
         a, b = _walks(rng, n, m, d)
-        assert dtw(a, b, window=window) == _validated(dtw, a, b,
-                                                      window=window)
-        assert dtw_per_axis(a, b, window=window, layout="generic") == \
-            _validated(dtw_per_axis, a, b, window=window, layout="generic")
+        assert dtw(a, b, radius=radius) == _validated(dtw, a, b,
+                                                      radius=radius)
+        assert dtw_per_axis(a, b, radius=radius, layout="generic") == \
+            _validated(dtw_per_axis, a, b, radius=radius, layout="generic")
 
 
 def test_fast_path_hands_padding_and_bad_values_to_the_validation():
@@ -141,7 +141,7 @@ def test_fast_path_hands_padding_and_bad_values_to_the_validation():
     a, b = _walks(rng, 10, 12, 3)
     padded = np.vstack([a, np.full((3, 3), np.nan)])
     for func in (dtw, dtw_per_axis):
-        assert func(padded, b, window=2) == func(a, b, window=2)
+        assert func(padded, b, radius=2) == func(a, b, radius=2)
     for bad, match in ((np.inf, "NaN or inf at sample 4"),
                        (np.nan, "NaN or inf at sample 4"),
                        (1e101, "absolute values above 1e\\+100")):
@@ -151,13 +151,13 @@ def test_fast_path_hands_padding_and_bad_values_to_the_validation():
             with pytest.raises(ValueError, match=match):
                 func(x, b)
             with pytest.raises(ValueError, match=match):
-                func(b, x, window=3)
+                func(b, x, radius=3)
     with pytest.raises(ValueError, match="same channel count"):
         dtw(a, b[:, :2])
     with pytest.raises(ValueError, match="is empty"):
         dtw(a[:0], b)
     with pytest.raises(ValueError, match="must be >= 0"):
-        dtw(a, b, window=-1)
+        dtw(a, b, radius=-1)
 
 
 def test_fast_path_compiles_one_signature():

@@ -7,6 +7,7 @@ forms written here (paper Eq. 1 + 2), never from the classifiers themselves.
 """
 
 import pickle
+import re
 import subprocess
 import sys
 import warnings
@@ -30,10 +31,11 @@ from skpih.classification import (
     InconsistentVersionWarning,
     RBFWeightClassifier,
 )
+from skpih.metrics import cdist_dtw
 from skpih.rbf import rbf_decode, rbf_encode
 
 import _oracles as oracle  # tests/ is on sys.path
-from _data import CLASSIFIERS, FAST, SHAPES, make_set, resampled
+from _data import CLASSIFIERS, FAST, SHAPES, fast, make_set, resampled
 
 
 @pytest.fixture(scope="module")
@@ -109,17 +111,13 @@ def test_dba_classifier_distance_is_per_axis_dtw_of_resampled_paths(data):
         [oracle.dtw_per_axis(resampled(q, 8, 30), p) for p in clf.prototypes_] for q in Xt
     ])
     assert_allclose(D, expected, rtol=1e-10, atol=1e-12)
-    raw = DBAPrototypeClassifier(resample_queries=False, **FAST).fit(X, y)
-    expected_raw = np.array(
-        [[oracle.dtw_per_axis(q, p) for p in raw.prototypes_] for q in Xt]
-    )
-    assert_allclose(raw.transform(Xt), expected_raw, rtol=1e-10, atol=1e-12)
 
 
 @pytest.mark.parametrize("orientation_weight", [1.0, 0.25])
 def test_rbf_classifier_distance_is_paper_eq1_plus_eq2(orientation_weight, pose_data):
     X, y, Xt, _ = pose_data
-    clf = RBFWeightClassifier(orientation_weight=orientation_weight, **FAST)
+    clf = RBFWeightClassifier(
+        metric_params={"orientation_weight": orientation_weight}, **FAST)
     clf.fit(X, y)
     weights = [rbf_encode(p, 8) for p in clf.prototypes_]
     assert_allclose(clf.prototype_weights_, np.stack(weights), atol=1e-12)
@@ -246,6 +244,7 @@ def test_multimodal_classes_get_one_prototype_per_mode(Classifier):
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 @pytest.mark.parametrize("novelty_threshold", [None, "auto"])
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_partial_fit_equals_fit_on_all_data(Classifier, novelty_threshold):
     X, y = make_set(["line", "arc", "lift"], 5, seed=7)
     params = dict(n_prototypes_per_class=2, novelty_threshold=novelty_threshold,
@@ -290,7 +289,8 @@ def test_partial_fit_recomputes_only_classes_with_new_data(data, monkeypatch):
     assert not np.array_equal(clf.prototypes_[arc], before[arc])
     # a changed parameter recomputes every class
     averaged.clear()
-    clf.set_params(max_iter=4).partial_fit(new[:1], ["arc"])
+    clf.set_params(averaging_params={"max_iter": 4}).partial_fit(new[:1],
+                                                                 ["arc"])
     assert sorted(averaged) == [5, 5, 8]
 
 
@@ -315,7 +315,7 @@ def test_partial_fit_rejects_inconsistent_data(data):
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 def test_invariant_to_quaternion_signs_and_padding(Classifier, pose_data):
     X, y, Xt, _ = pose_data
-    clf = Classifier(orientation="qdtw", **FAST).fit(X, y)
+    clf = Classifier(**fast(orientation="qdtw")).fit(X, y)
     flipped = [np.hstack([t[:, :3], -t[:, 3:]]) for t in Xt]
     assert_allclose(clf.transform(flipped), clf.transform(Xt), atol=1e-12)
     n = max(len(t) for t in Xt)
@@ -323,7 +323,7 @@ def test_invariant_to_quaternion_signs_and_padding(Classifier, pose_data):
     for i, t in enumerate(Xt):
         padded[i, : len(t)] = t
     assert_array_equal(clf.transform(padded), clf.transform(Xt))
-    refit = Classifier(orientation="qdtw", **FAST).fit(
+    refit = Classifier(**fast(orientation="qdtw")).fit(
         [np.hstack([t[:, :3], -t[:, 3:]]) for t in X], y
     )
     assert_allclose(refit.transform(Xt), clf.transform(Xt), atol=1e-10)
@@ -376,7 +376,9 @@ def test_deterministic_with_random_state_and_threads(Classifier, data):
     params = dict(n_prototypes_per_class=2, random_state=42, **FAST)
     a = Classifier(**params).fit(X, y)
     b = Classifier(**params).fit(X, y)
-    c = Classifier(n_jobs=2, **params).fit(X, y)
+    # threads (the RBF-weight classifier compares weights with numpy alone)
+    threads = {"n_jobs": 2} if Classifier is DBAPrototypeClassifier else {}
+    c = Classifier(**threads, **params).fit(X, y)
     for other in (b, c):
         assert_array_equal(a.prototypes_, other.prototypes_)
         assert_array_equal(a.transform(Xt), other.transform(Xt))
@@ -384,21 +386,21 @@ def test_deterministic_with_random_state_and_threads(Classifier, data):
 
 
 @pytest.mark.parametrize("metric", ["dtw_per_axis", "dtw"])
-@pytest.mark.parametrize("window", [None, 3])
-def test_pruned_search_equals_exhaustive(metric, window):
+@pytest.mark.parametrize("radius", [None, 3])
+def test_nearest_prototype_search_equals_exhaustive(metric, radius):
     shapes = list(SHAPES)
     X, y = make_set(shapes, 6, seed=10, noise=0.05)
     Xt, _ = make_set(shapes, 4, seed=11, noise=0.05)
-    params = dict(metric=metric, window=window, n_prototypes_per_class=5,
-                  random_state=0, **FAST)
-    pruned = DBAPrototypeClassifier(prune=True, **params).fit(X, y)
-    full = DBAPrototypeClassifier(prune=False, **params).fit(X, y)
-    assert pruned.prototypes_.shape[0] == 20
-    assert_array_equal(pruned.predict(Xt), full.predict(Xt))
-    assert_array_equal(pruned.score_samples(Xt), full.score_samples(Xt))
-    D = full.transform(Xt)
-    assert_array_equal(pruned.predict(Xt), full.prototype_labels_[D.argmin(axis=1)])
-    assert_allclose(-pruned.score_samples(Xt), D.min(axis=1), rtol=1e-12)
+    clf = DBAPrototypeClassifier(metric=metric, metric_params={"radius": radius},
+                                 n_prototypes_per_class=5, random_state=0,
+                                 **FAST).fit(X, y)
+    assert clf.prototypes_.shape[0] == 20
+    # every distance, by brute force: the resampled queries to every prototype
+    D = cdist_dtw([resampled(q, 8, 30) for q in Xt], clf.prototypes_,
+                  metric=metric, radius=radius, layout="position")
+    assert_allclose(clf.transform(Xt), D, rtol=1e-12)
+    assert_array_equal(clf.predict(Xt), clf.prototype_labels_[D.argmin(axis=1)])
+    assert_allclose(-clf.score_samples(Xt), D.min(axis=1), rtol=1e-12)
 
 
 # --------------------------------------------------------------------------
@@ -407,28 +409,23 @@ def test_pruned_search_equals_exhaustive(metric, window):
 
 BAD_PARAMS = [
     ("averaging", "median"),
+    ("averaging_params", "fast"),
+    ("metric_params", 3),
     ("n_kernels", 0),
     ("n_kernels", 2.5),
     ("n_waypoints", 0),
-    ("parametrization", "space"),
-    ("window", -1),
-    ("window", 1.5),
-    ("window", "wide"),
-    ("max_iter", 0),
-    ("tol", -1.0),
-    ("orientation", "euler"),
     ("n_prototypes_per_class", 0),
+    ("max_prototypes_per_class", 0),
     ("novelty_threshold", "high"),
     ("novelty_threshold", 0.0),
     ("novelty_threshold", -1.0),
-    ("novelty_quantile", 1.5),
-    ("novelty_margin", 0.0),
+    ("novelty_alpha", 1.0),
+    ("novelty_score", "distance"),
     ("temperature", 0.0),
     ("temperature", "hot"),
-    ("orientation_weight", -0.1),
     ("layout", "joint"),
     ("quaternion_order", "zyxw"),
-    ("n_jobs", "many"),
+    ("sampling_rate", 0.0),
     ("random_state", "seed"),
 ]
 
@@ -445,9 +442,47 @@ def test_bad_parameter_names_the_parameter(Classifier, param, value, data):
         Classifier(**{param: value}).partial_fit(X, y)
 
 
+#: Bad entries of the option dicts, and the error each gets.
+BAD_OPTIONS = [
+    ("averaging_params", {"max_iter": 0}, ValueError,
+     "The 'max_iter' parameter of averaging_params"),
+    ("averaging_params", {"tol": -1.0}, ValueError,
+     "The 'tol' parameter of averaging_params"),
+    ("averaging_params", {"orientation": "euler"}, ValueError,
+     "The 'orientation' parameter of averaging_params"),
+    ("averaging_params", {"parametrization": "space"}, ValueError,
+     "The 'parametrization' parameter of averaging_params"),
+    ("averaging_params", {"window": 0.1}, ValueError,
+     r"averaging_params has unknown keys \['window'\]"),
+    ("metric_params", {"orientation_weight": -0.1}, ValueError,
+     "The 'orientation_weight' parameter of metric_params"),
+    ("metric_params", {"window": -1}, ValueError, r"window .* in \[0, 1\]"),
+    ("metric_params", {"window": 1.5}, ValueError, r"window .* in \[0, 1\]"),
+    ("metric_params", {"window": 3}, ValueError, "pass radius=3"),
+    ("metric_params", {"window": "wide"}, TypeError, "window must be"),
+    ("metric_params", {"radius": -1}, ValueError, "radius must be >= 0"),
+    ("metric_params", {"radius": 2.5}, TypeError, "radius must be"),
+    ("metric_params", {"window": 0.1, "radius": 2}, ValueError,
+     "give one of them"),
+    ("metric_params", {"max_iter": 3}, ValueError,
+     r"metric_params has unknown keys \['max_iter'\]"),
+]
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.parametrize("param, value, error, match", BAD_OPTIONS)
+def test_bad_option_names_the_option(Classifier, param, value, error, match,
+                                     data):
+    X, y, _, _ = data
+    with pytest.raises(error, match=match):
+        Classifier(**{param: value}).fit(X, y)
+    with pytest.raises(error, match=match):
+        Classifier(**{param: value}).partial_fit(X, y)
+
+
 @pytest.mark.parametrize(
     "param, value",
-    [("metric", "euclidean"), ("resample_queries", "yes"), ("prune", 1.0)],
+    [("metric", "euclidean"), ("n_jobs", "many")],
 )
 def test_bad_dba_classifier_parameter(param, value, data):
     X, y, _, _ = data
@@ -460,15 +495,19 @@ def test_bad_dba_classifier_parameter(param, value, data):
     [
         (DBAPrototypeClassifier, {"metric": "qdtw"}, "metric='qdtw' needs poses"),
         (DBAPrototypeClassifier, {"orientation": "qdtw"},
-         "orientation='qdtw' needs poses"),
+         re.escape("averaging_params={'orientation': 'qdtw'} needs poses")),
         (RBFWeightClassifier, {"orientation": "qdtw"},
-         "orientation='qdtw' needs poses"),
+         re.escape("averaging_params={'orientation': 'qdtw'} needs poses")),
     ],
 )
 def test_pose_only_options_on_positions(Classifier, params, match, data):
     X, y, _, _ = data
+    if "orientation" in params:
+        params = fast(**params)
+    else:
+        params = dict(FAST, **params)
     with pytest.raises(ValueError, match=match):
-        Classifier(**params, **FAST).fit(X, y)
+        Classifier(**params).fit(X, y)
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -501,9 +540,12 @@ def test_bad_data(Classifier, data):
         from scipy.sparse import csr_matrix
         clf.fit(csr_matrix(np.ones((4, 5))), [0, 0, 1, 1])
     clf.fit(X, y)
-    with pytest.raises(ValueError, match="X has 7 channels, but .* 3 channels"):
+    # queries are read in the layout of fit
+    with pytest.raises(ValueError,
+                       match="layout='position' needs 3 channels, X has 7"):
         clf.predict([np.hstack([t, np.ones((len(t), 4))]) for t in Xt])
-    with pytest.raises(ValueError, match="X has 1 channels"):
+    with pytest.raises(ValueError,
+                       match="layout='position' needs 3 channels, X has 1"):
         clf.transform(np.ones((2, 10)))
 
 
@@ -579,6 +621,7 @@ np.savez(folder + "/out.npz", **out)
 """
 
 
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_pickle_and_joblib_round_trips_in_a_fresh_process(pose_data, tmp_path):
     from sklearn.pipeline import make_pipeline
 
@@ -683,6 +726,8 @@ def _flip_quaternions(X):
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
 @settings(max_examples=30, deadline=None)
 @given(data=labelled_sets(), novelty=st.sampled_from([None, "auto"]),
        k=st.sampled_from([1, 2]))
@@ -690,7 +735,8 @@ def test_random_valid_sets(Classifier, data, novelty, k):
     X, y = data
     # quaternions of random norms: read as poses only when declared
     layout = "pose" if X[0].shape[1] == 7 else "auto"
-    clf = Classifier(n_kernels=5, n_waypoints=20, max_iter=3,
+    clf = Classifier(n_kernels=5, n_waypoints=20,
+                     averaging_params={"max_iter": 3},
                      novelty_threshold=novelty, n_prototypes_per_class=k,
                      random_state=0, layout=layout)
     if novelty == "auto" and not np.any(np.bincount(y) > 1):
