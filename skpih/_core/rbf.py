@@ -16,6 +16,7 @@ from scipy.linalg import cho_factor, cho_solve
 
 from .._utils.layouts import POSITION, QUATERNION
 from .._utils.params import QUATERNION_NORM_EPS
+from .._utils.quaternions import UNIT_TOLERANCE, quaternion_norms
 
 _WIDTH = 0.75  # kernel standard deviation as a fraction of the centre spacing
 # relative cut-off of the singular values of the "arc_length" least squares:
@@ -204,14 +205,33 @@ def resample(traj, n_kernels, n_waypoints, parametrization, layout):
     )
 
 
+def unit_quaternion_weights(W):
+    """Stacked pose weights ``(n, n_kernels, 7)`` with every quaternion
+    weight divided by its norm (the converter's rule: norms within rounding
+    of 1 are left alone, so converted weights pass unchanged); the angle of
+    Eq. 2 is that of unit quaternions."""
+    q = W[..., QUATERNION].reshape(-1, 4)
+    norms = quaternion_norms(q)
+    if np.all(np.abs(norms - 1.0) <= UNIT_TOLERANCE):
+        return W
+    norms[np.abs(norms - 1.0) <= UNIT_TOLERANCE] = 1.0
+    out = np.array(W, dtype=np.float64, copy=True)
+    out[..., QUATERNION] = (q / norms[:, None]).reshape(W[..., QUATERNION].shape)
+    return out
+
+
 def weight_cdist(A, B, orientation_weight, layout, block_elements=2**22):
     """Distances ``(len(A), len(B))`` between stacked internal RBF weights
-    ``(n, n_kernels, d)``: Eq. 1 + ``orientation_weight`` * Eq. 2 for poses,
-    Eq. 1 for positions, the Euclidean distance of the weights otherwise
-    (see :mod:`skpih.metrics.rbf_weight`). In blocks of rows whose
-    temporaries hold about ``block_elements`` numbers."""
+    ``(n, n_kernels, d)``: Eq. 1 + ``orientation_weight`` * Eq. 2 for poses
+    (the angles of the quaternion weights normalised first,
+    :func:`unit_quaternion_weights`), Eq. 1 for positions, the Euclidean
+    distance of the weights otherwise (see :mod:`skpih.metrics.rbf_weight`).
+    In blocks of rows whose temporaries hold about ``block_elements``
+    numbers."""
     from .quaternion import angle
 
+    if layout == "pose":
+        A, B = unit_quaternion_weights(A), unit_quaternion_weights(B)
     out = np.empty((A.shape[0], B.shape[0]))
     block = max(1, block_elements // max(1, B[0].size * B.shape[0]))
     for start in range(0, A.shape[0], block):

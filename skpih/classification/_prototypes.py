@@ -325,29 +325,14 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
             [None if state.loo is None
              else self._clip_rounding(state.loo[kind]) for state in states],
             self._rounding)
-        # fitted when first needed, by the rule in force at fit
-        self._temperature, self._temperature_rule = None, self.temperature
+        if self.temperature == "auto":
+            self.temperature_ = self._auto_temperature()
+        elif self.temperature == "median":
+            self.temperature_ = self._median_temperature()
+        else:
+            self.temperature_ = float(self.temperature)
 
     # ---------------------------------------------------------- temperature
-    @property
-    def temperature_(self):
-        """The temperature of :meth:`predict_proba`, fitted (see
-        ``temperature``) when first asked for: a fit that computes no
-        probability costs nothing for it."""
-        if "_class_state" not in self.__dict__:
-            raise AttributeError(
-                f"This {type(self).__name__} instance is not fitted yet: "
-                "temperature_ is fitted with it.")
-        if self._temperature is None:
-            rule = self._temperature_rule
-            if rule == "auto":
-                self._temperature = self._auto_temperature()
-            elif rule == "median":
-                self._temperature = self._median_temperature()
-            else:
-                self._temperature = float(rule)
-        return self._temperature
-
     def _auto_temperature(self):
         """The temperature of ``temperature="auto"``: the likelihood of the
         training labels maximised (:func:`~._temperature.fit_temperature`)
@@ -370,7 +355,9 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
                 per_class = np.minimum.reduceat(distances, self._class_starts,
                                                 axis=1)
                 sizes = np.bincount(state.members)[state.members[keep]]
-                with np.errstate(divide="ignore"):
+                # the where computes both sides: 0 / 0 for an exact prototype
+                # of one demonstration, which it discards
+                with np.errstate(divide="ignore", invalid="ignore"):
                     per_class[:, index] = np.where(
                         sizes > 1, state.distances[keep] * sizes / (sizes - 1),
                         np.inf)
