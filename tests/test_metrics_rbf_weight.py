@@ -107,13 +107,14 @@ def test_cdist_with_itself_is_symmetric_with_zero_diagonal():
     np.testing.assert_allclose(D, loop, rtol=1e-12)
 
 
-def test_cdist_in_blocks(monkeypatch):
-    from skpih.metrics import rbf_weight
+def test_cdist_in_blocks():
+    from skpih._core.rbf import weight_cdist
 
     W = np.array([random_pose_weights(5, s) for s in range(9)])
     full = cdist_rbf_weight(W)
-    monkeypatch.setattr(rbf_weight, "_BLOCK_ELEMENTS", 1)
-    np.testing.assert_array_equal(cdist_rbf_weight(W), full)
+    # one row of pairs at a time
+    np.testing.assert_array_equal(
+        weight_cdist(W, W, 1.0, "pose", block_elements=1), full)
 
 
 def test_cdist_positions_and_univariate():
