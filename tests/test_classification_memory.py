@@ -1,13 +1,10 @@
 """The barycenter cache: the ``memory`` parameter of the classifiers and of
-``dtw_kmeans``, and the experiments' in-process cache.
+``dtw_kmeans``, and the experiments' in-process cache (``TaskMemory``).
 
 A cache must never change a result: every fit with a cache is compared with
 the same fit without one. The sharing itself is checked by counting the
 barycenters actually computed.
 """
-
-import threading
-import time
 
 import joblib
 import numpy as np
@@ -18,9 +15,9 @@ from sklearn.utils._param_validation import InvalidParameterError
 import skpih._core.averaging as averaging_module
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.clustering import dtw_kmeans
-from skpih.experiments._cache import SharedMemory
+from skpih.experiments._tasks import TaskMemory
 
-from _data import FAST, make_set  # tests/ is on sys.path
+from _data import FAST, fast, make_set  # tests/ is on sys.path
 
 
 @pytest.fixture(scope="module")
@@ -64,15 +61,17 @@ def _assert_same_fit(a, b):
     lambda **kw: RBFWeightClassifier(**FAST, **kw),
     lambda **kw: DBAPrototypeClassifier(n_prototypes_per_class=2,
                                         random_state=0, **FAST, **kw),
-    lambda **kw: RBFWeightClassifier(orientation="qdtw", **FAST, **kw),
+    lambda **kw: RBFWeightClassifier(**fast(orientation="qdtw"), **kw),
 ])
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_a_cache_changes_no_result(data, make, tmp_path):
     X, y = data
     plain = make(novelty_threshold="auto").fit(X, y)
     memory = joblib.Memory(tmp_path, verbose=0)
     cold = make(novelty_threshold="auto", memory=memory).fit(X, y)
     warm = make(novelty_threshold="auto", memory=str(tmp_path)).fit(X, y)
-    for clf in (cold, warm):
+    task = make(novelty_threshold="auto", memory=TaskMemory()).fit(X, y)
+    for clf in (cold, warm, task):
         _assert_same_fit(clf, plain)
         assert_array_equal(clf.predict(X), plain.predict(X))
         assert_array_equal(clf.transform(X), plain.transform(X))
@@ -81,7 +80,7 @@ def test_a_cache_changes_no_result(data, make, tmp_path):
 def test_classifiers_differing_in_the_similarity_share_barycenters(
         data, computed):
     X, y = data
-    memory = SharedMemory()
+    memory = TaskMemory()
     for clf in (DBAPrototypeClassifier(**FAST, memory=memory),
                 DBAPrototypeClassifier(metric="qdtw", **FAST, memory=memory),
                 RBFWeightClassifier(**FAST, memory=memory)):
@@ -94,28 +93,55 @@ def test_classifiers_differing_in_the_similarity_share_barycenters(
     assert computed == [5] * 6  # without a cache: every fit averages
 
 
+def test_a_class_fit_is_cached_whole(data, monkeypatch):
+    import functools
+
+    import skpih.classification._prototypes as prototypes
+
+    X, y = data
+    calls = []
+    fit_class = prototypes.fit_class
+
+    @functools.wraps(fit_class)
+    def counting_fit(*args, **kwargs):
+        calls.append(1)
+        return fit_class(*args, **kwargs)
+
+    monkeypatch.setattr(prototypes, "fit_class", counting_fit)
+    memory = TaskMemory()
+    # a class's seed is part of its fit: a fixed random_state
+    first = DBAPrototypeClassifier(**FAST, random_state=0,
+                                   memory=memory).fit(X, y)
+    assert len(calls) == 3  # one per class
+    again = DBAPrototypeClassifier(**FAST, random_state=0,
+                                   memory=memory).fit(X, y)
+    assert len(calls) == 3  # every class from the cache
+    _assert_same_fit(again, first)
+    # another comparison is another fit of each class
+    RBFWeightClassifier(**FAST, random_state=0, memory=memory).fit(X, y)
+    assert len(calls) == 6
+
+
+def test_a_warm_disk_cache_averages_nothing(data, computed, tmp_path):
+    X, y = data
+    memory = joblib.Memory(tmp_path, verbose=0)
+    cold = DBAPrototypeClassifier(**FAST, memory=memory).fit(X, y)
+    assert computed == [5, 5, 5]
+    computed.clear()
+    warm = DBAPrototypeClassifier(**FAST, memory=memory).fit(X, y)
+    assert computed == []
+    _assert_same_fit(warm, cold)
+
+
 def test_averaging_parameters_are_part_of_the_key(data, computed):
     X, y = data
-    memory = SharedMemory()
+    memory = TaskMemory()
     DBAPrototypeClassifier(**FAST, memory=memory).fit(X, y)
-    other = DBAPrototypeClassifier(**{**FAST, "max_iter": 2}, memory=memory)
+    other = DBAPrototypeClassifier(**fast(max_iter=2), memory=memory)
     other.fit(X, y)
     assert computed == [5] * 6
-    _assert_same_fit(other, DBAPrototypeClassifier(**{**FAST, "max_iter": 2})
+    _assert_same_fit(other, DBAPrototypeClassifier(**fast(max_iter=2))
                      .fit(X, y))
-
-
-def test_leave_one_out_fits_reuse_the_clusters_they_share(data, computed):
-    """Multi-modal novelty thresholds: the k-means runs on leave-one-out
-    subsets meet clusters already averaged."""
-    X, y = data
-    params = dict(n_prototypes_per_class=2, novelty_threshold="auto",
-                  random_state=0, **FAST)
-    DBAPrototypeClassifier(**params).fit(X, y)
-    uncached = len(computed)
-    computed.clear()
-    DBAPrototypeClassifier(**params, memory=SharedMemory()).fit(X, y)
-    assert 0 < len(computed) < uncached
 
 
 def test_dtw_kmeans_with_a_cache(data, tmp_path, computed):
@@ -137,7 +163,7 @@ def test_changing_only_the_cache_does_not_refit_every_class(data, computed):
     X, y = data
     clf = DBAPrototypeClassifier(**FAST).fit(X[:10], y[:10])
     computed.clear()
-    clf.set_params(memory=SharedMemory()).partial_fit(X[10:], y[10:])
+    clf.set_params(memory=TaskMemory()).partial_fit(X[10:], y[10:])
     assert computed == [5]  # only the new class
 
 
@@ -152,48 +178,8 @@ def test_bad_memory_is_rejected_by_name(data, memory):
         dtw_kmeans(X[:4], 2, memory=memory)
 
 
-def test_shared_memory_returns_copies():
-    memory = SharedMemory()
-    calls = []
-
-    def make(n):
-        calls.append(n)
-        return np.arange(n, dtype=float), [n]
-
-    first = memory.cache(make)(3)
-    first[0][:] = -1.0
-    first[1].append(99)
-    again = memory.cache(make)(3)
-    assert_array_equal(again[0], [0.0, 1.0, 2.0])
-    assert again[1] == [3]
-    assert calls == [3]
-    memory.cache(make)(4)
-    assert calls == [3, 4]
-
-
-def test_shared_memory_computes_a_contended_entry_once():
-    memory = SharedMemory()
-    calls = []
-
-    def slow(x):
-        calls.append(x)
-        time.sleep(0.2)
-        return x * 2
-
-    cached = memory.cache(slow)
-    results = []
-    threads = [threading.Thread(target=lambda: results.append(cached(21)))
-               for _ in range(4)]
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
-    assert results == [42] * 4
-    assert calls == [21]
-
-
-def test_shared_memory_tells_functions_apart():
-    memory = SharedMemory()
+def test_task_memory_tells_functions_apart():
+    memory = TaskMemory()
 
     def double(x):
         return 2 * x
@@ -205,38 +191,15 @@ def test_shared_memory_tells_functions_apart():
     assert memory.cache(triple)(5) == 15
 
 
-def _cache_in_worker(memory, n):
-    """Cache ``np.ones(n)`` through ``memory``: its entry count and the pid."""
-    import os
-
-    memory.cache(np.ones)(n)
-    return len(memory._entries), os.getpid()
-
-
-def test_shared_memory_is_a_handle_and_one_cache_per_process():
+def test_task_memory_is_shared_by_copies_and_clones():
     import copy
-    import pickle
 
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+    from sklearn.base import clone
 
-    memory = SharedMemory()
-    memory.cache(np.ones)(3)
+    memory = TaskMemory()
     clf = DBAPrototypeClassifier(memory=memory)
     assert copy.deepcopy(clf).memory is memory
-    # pickled, it is a name: in this process the same cache
-    assert pickle.loads(pickle.dumps(memory)) is memory
-    # in a worker process: empty at first, then kept across the tasks there
-    fresh = SharedMemory()
-    with ProcessPoolExecutor(
-            max_workers=1,
-            mp_context=multiprocessing.get_context("spawn")) as executor:
-        first = executor.submit(_cache_in_worker, fresh, 3).result()
-        second = executor.submit(_cache_in_worker, fresh, 4).result()
-        other = executor.submit(_cache_in_worker, memory, 5).result()
-    assert first[0] == 1 and second == (2, first[1])
-    assert fresh._entries == {}  # the worker's entries stay there
-    assert other[0] == 1  # another cache: empty there at first
+    assert clone(clf).memory is memory
 
 
 def test_a_grid_search_over_the_similarity_averages_once_per_fold(
@@ -249,136 +212,23 @@ def test_a_grid_search_over_the_similarity_averages_once_per_fold(
     search = GridSearchCV(
         DBAPrototypeClassifier(**FAST, memory=joblib.Memory(tmp_path,
                                                             verbose=0)),
-        {"metric": ["dtw_per_axis", "qdtw"], "resample_queries": [True, False]},
+        {"metric": ["dtw_per_axis", "qdtw", "dtw"]},
         cv=StratifiedKFold(2))
     search.fit(X, y)
     n_classes = 3
     assert len(computed) == 2 * n_classes + n_classes  # 2 folds, the refit
     plain = GridSearchCV(
         DBAPrototypeClassifier(**FAST),
-        {"metric": ["dtw_per_axis", "qdtw"], "resample_queries": [True, False]},
+        {"metric": ["dtw_per_axis", "qdtw", "dtw"]},
         cv=StratifiedKFold(2)).fit(X, y)
     np.testing.assert_array_equal(search.cv_results_["mean_test_score"],
                                   plain.cv_results_["mean_test_score"])
 
 
-def test_shared_memory_made_here_lives_only_as_long_as_its_users():
-    import gc
-    import pickle
-    import weakref
-
-    memory = SharedMemory()
-    token = pickle.dumps(memory)
-    alive = weakref.ref(memory)
-    del memory
-    gc.collect()
-    assert alive() is None  # the registry does not keep it
-    assert pickle.loads(token)._entries == {}  # a new, empty one
-
-
-def test_cache_entries_leave_the_demonstrations_to_the_fit(data):
-    # a class's entry is keyed by its demonstrations: the entry does not
-    # keep them (a cache would hold every fit's data), the fit does
-    from skpih.classification._state import ClassState
-
+def test_partial_fit_through_a_cache_equals_a_fresh_fit(data):
     X, y = data
-    memory = SharedMemory()
-    clf = DBAPrototypeClassifier(**FAST, memory=memory).fit(X[:8], y[:8])
-    states = [v for v in memory._entries.values() if isinstance(v, ClassState)]
-    assert len(states) == 2 and all(s.demos is None for s in states)
+    clf = DBAPrototypeClassifier(**FAST, memory=TaskMemory()).fit(X[:8], y[:8])
     # partial_fit goes on from the fit's own demonstrations (a known class)
     assert y[8] == y[9] == y[7]
     clf.partial_fit(X[8:10], y[8:10])
     _assert_same_fit(clf, DBAPrototypeClassifier(**FAST).fit(X[:10], y[:10]))
-
-
-def _count_and_cache(memory, log, n, barrier=None):
-    """In a worker: cache ``np.arange(n)`` through ``memory`` (after the
-    other party of ``barrier`` has come too), logging each computation to
-    the file ``log``; the value and the pid."""
-    import os
-    import time
-
-    def compute(n):
-        with open(log, "a") as handle:
-            handle.write(f"{os.getpid()}\n")
-        time.sleep(0.5)  # the other party asks meanwhile
-        return np.arange(n)
-
-    compute.__qualname__ = "compute"  # one function for the key
-    if barrier is not None:
-        barrier.wait(timeout=120)
-    return memory.cache(compute)(n).tolist(), os.getpid()
-
-
-def _pid_after(seconds):
-    import os
-    import time
-
-    time.sleep(seconds)
-    return os.getpid()
-
-
-def test_shared_memory_workers_share_their_entries(tmp_path):
-    """An entry computed in one worker is read by another; two workers
-    asking for one entry at once compute it once (the other waits)."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    log = tmp_path / "computed.txt"
-    memory = SharedMemory()
-    context = multiprocessing.get_context("spawn")
-    with context.Manager() as manager, ProcessPoolExecutor(
-            max_workers=2, mp_context=context) as executor:
-        while len({f.result() for f in [executor.submit(_pid_after, 0.3)
-                                        for _ in range(2)]}) < 2:
-            pass  # both workers started
-        first = executor.submit(_count_and_cache, memory, log, 5).result()
-        barrier = manager.Barrier(2)
-        both = [executor.submit(_count_and_cache, memory, log, 7, barrier)
-                for _ in range(2)]
-        both = [future.result() for future in both]
-        again = [executor.submit(_count_and_cache, memory, log, 5)
-                 for _ in range(4)]
-        again = [future.result() for future in again]
-    assert first[0] == list(range(5))
-    assert [value for value, _ in both] == [list(range(7))] * 2
-    assert len({pid for _, pid in both}) == 2  # at once, in both workers
-    assert [value for value, _ in again] == [list(range(5))] * 4
-    computed = log.read_text().split()
-    assert len(computed) == 2, computed  # arange(5) once, arange(7) once
-
-
-def test_shared_memory_store_is_removed_with_its_cache():
-    import gc
-    import os
-    import pickle
-
-    memory = SharedMemory()
-    assert memory._store is None  # made only when sent to another process
-    pickle.dumps(memory)
-    store = memory._store
-    assert os.path.isdir(store)
-    del memory
-    gc.collect()
-    assert not os.path.exists(store)
-
-
-def test_shared_memory_without_its_store_computes_in_the_worker(tmp_path):
-    """A store that is gone (its experiment has ended) is not used: the
-    worker computes the entry itself."""
-    import multiprocessing
-    import shutil
-    from concurrent.futures import ProcessPoolExecutor
-
-    log = tmp_path / "computed.txt"
-    memory = SharedMemory()
-    with ProcessPoolExecutor(
-            max_workers=1,
-            mp_context=multiprocessing.get_context("spawn")) as executor:
-        assert executor.submit(_count_and_cache, memory, log, 3).result()[0] \
-            == [0, 1, 2]
-        shutil.rmtree(memory._store)
-        assert executor.submit(_count_and_cache, memory, log, 4).result()[0] \
-            == [0, 1, 2, 3]
-    assert len(log.read_text().split()) == 2
