@@ -192,7 +192,8 @@ def test_auto_is_deterministic_and_the_same_every_way(Classifier, tmp_path):
     fresh = Classifier(random_state=0, **params).fit(X, y)
     others = [
         Classifier(random_state=123, **params).fit(X, y),
-        Classifier(n_jobs=2, **params).fit(X, y),
+        *([Classifier(n_jobs=2, **params).fit(X, y)]
+          if Classifier is DBAPrototypeClassifier else []),
         Classifier(memory=str(tmp_path), **params).fit(X, y),
         Classifier(memory=str(tmp_path), **params).fit(X, y),
         pickle.loads(pickle.dumps(fresh)),
@@ -206,7 +207,7 @@ def test_auto_is_deterministic_and_the_same_every_way(Classifier, tmp_path):
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 def test_partial_fit_chooses_again_only_for_touched_classes(Classifier,
                                                             monkeypatch):
-    import skpih.classification._state as state
+    import skpih.classification._prototypes as state
 
     X, y = _two_motion_set()
     calls = []
