@@ -15,7 +15,7 @@ internal form:
 What bad input gets:
 
 * a string (numeric or not), a dict, None, or an array of strings or
-  objects: a ``TypeError``;
+  objects: a ``TypeError``; complex numbers: a ``ValueError``;
 * an empty set or trajectory, NaN or inf inside a trajectory, differing
   channel counts: a ``ValueError`` naming the trajectory (and sample);
 * magnitudes out of range: a ``ValueError``. Values that distances square
@@ -143,10 +143,10 @@ def to_user_order(array, quaternion_order="wxyz"):
 def as_float_array(obj, what):
     """Convert ``obj`` to a new float64 C-contiguous array or raise a clear error.
 
-    Numbers (bool, int, float) are converted; strings (numeric or not),
-    objects and complex numbers are refused with a ``TypeError``, as
-    scikit-learn's ``check_array`` refuses them, and a ragged nesting with a
-    ``ValueError``.
+    Numbers (bool, int, float) are converted; strings (numeric or not) and
+    objects that are not numbers are refused with a ``TypeError``, complex
+    numbers and a ragged nesting with a ``ValueError``, as scikit-learn's
+    ``check_array`` refuses them.
     """
     if isinstance(obj, (str, bytes, dict)) or obj is None:
         raise TypeError(
@@ -157,22 +157,23 @@ def as_float_array(obj, what):
         raise ValueError(
             f"{what} is ragged or nested inconsistently: {exc}") from None
     if arr.dtype.kind == "O":
-        items = arr.ravel()
-        if arr.size and all(isinstance(v, (int, float, np.number))
-                            and not isinstance(v, complex) for v in items):
+        if any(isinstance(v, (str, bytes)) for v in arr.ravel()):
+            raise TypeError(
+                f"{what} holds strings; skpih takes arrays of numbers: convert "
+                "them first, e.g. with numpy.asarray(x, dtype=float).")
+        try:
             return np.array(arr, dtype=np.float64, order="C")
-        kinds = sorted({type(v).__name__ for v in items})
-        raise TypeError(
-            f"{what} must hold real numbers, got objects of type "
-            f"{', '.join(kinds) or 'none'}.")
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"{what} holds values that are not real numbers: "
+                            f"{exc}") from None
     if arr.dtype.kind in "US":
         raise TypeError(
             f"{what} holds strings (dtype {arr.dtype}); skpih takes arrays "
             "of numbers: convert them first, e.g. with "
             "numpy.asarray(x, dtype=float).")
-    if arr.dtype.kind == "c":
-        raise TypeError(f"{what} has complex dtype {arr.dtype}; skpih takes "
-                        "real numbers.")
+    if arr.dtype.kind == "c":  # scikit-learn's check_array: a ValueError
+        raise ValueError(f"Complex data not supported: {what} has dtype "
+                         f"{arr.dtype}.")
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"{what} must hold real numbers, got dtype "
                         f"{arr.dtype}.")
@@ -486,10 +487,11 @@ def check_trajectories(
     Raises
     ------
     TypeError
-        If the data are not numbers (strings, objects, complex numbers).
+        If the data are not numbers (strings, objects).
     ValueError
         If the set is empty, a trajectory is empty or has NaN/inf inside,
-        channel counts differ, data are ragged, a quaternion has zero norm
+        channel counts differ, data are ragged or complex, a quaternion has
+        zero norm
         (or is not unit where it must be), or magnitudes are out of range.
         The message names the trajectory index.
 

@@ -40,6 +40,13 @@ SIMILARITY_NAMES = {
     "dtw": "dependent DTW",
 }
 
+#: The experiment's classifiers take the median-distance temperature: the
+#: experiment reports predictions and novelty scores, which no temperature
+#: changes, and its fits share their averages, so fitting ``"auto"`` (the
+#: classifiers' default, about 5 % of a standalone DBA fit) would be a large
+#: part of what is left of theirs.
+_TEMPERATURE = "median"
+
 DESCRIPTION_COLUMNS = [
     "configuration", "averaging", "similarity", "n_prototypes_per_class",
 ]
@@ -76,7 +83,7 @@ def default_configurations(**params):
     >>> configurations["dba-qdtw"].get_params()["metric"]
     'qdtw'
     """
-    return {name: cls(**own).set_params(**params)
+    return {name: cls(**own, temperature=_TEMPERATURE).set_params(**params)
             for name, cls, own in _CONFIGURATIONS}
 
 
