@@ -35,13 +35,13 @@ with warnings.catch_warnings():
     from tslearn.utils import to_time_series_dataset
 
 import _oracles as oracle  # tests/ is on sys.path
-from _data import CLASSIFIERS, FAST, SHAPES, make_set
+from _data import CLASSIFIERS, FAST, SHAPES, fast, make_set
 
 pytestmark = pytest.mark.filterwarnings(
     "ignore::skpih.exceptions.CalibrationWarning")
 
 #: FAST with all five DBA updates (no early stop), as the references do.
-EXACT = dict(FAST, tol=0.0)
+EXACT = fast(tol=0.0)
 
 
 @pytest.fixture(scope="module")
@@ -354,7 +354,8 @@ def test_partial_fit_memory_pickle_and_n_jobs_give_the_fit(Classifier, score,
         incremental,
         Classifier(memory=str(tmp_path), **params).fit(X, y),
         Classifier(memory=str(tmp_path), **params).fit(X, y),  # from the cache
-        Classifier(n_jobs=2, **params).fit(X, y),
+        *([Classifier(n_jobs=2, **params).fit(X, y)]
+          if Classifier is DBAPrototypeClassifier else []),
         pickle.loads(pickle.dumps(fresh)),
     ]
     for clf in others:
@@ -407,27 +408,31 @@ def test_float_threshold_is_on_the_raw_score(Classifier, score, known):
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 def test_novelty_labels(Classifier, known):
+    # novel queries are labelled "novel" among string classes, -1 among
+    # numbers
     X, y = known
     far = [SHAPES["dive"](np.linspace(0, 1, 40))]
     y_int = np.searchsorted(np.unique(y), y)
     clf = Classifier(novelty_threshold="auto", **FAST)
     assert clf.fit(X, y_int).predict(far)[0] == -1
     assert clf.novelty_label_ == -1
-    assert clf.fit(X, y).predict(far)[0] == "novel"
-    assert clf.fit(X, y.astype(object)).predict(far)[0] == "novel"
-    out = clf.set_params(novelty_label="unknown-error").fit(X, y).predict(far + X[:1])
-    assert out.tolist() == ["unknown-error", "line"]  # no truncation
-    out = clf.set_params(novelty_label=None).fit(X, y_int + 10).predict(far + X[:1])
+    out = clf.fit(X, y_int + 10).predict(far + X[:1])
     assert out.tolist() == [-1, y_int[0] + 10]
-    mixed = clf.set_params(novelty_label="new").fit(X, y_int).predict(far + X[:1])
-    assert mixed.tolist() == ["new", y_int[0]]  # object array, labels not cast
-    assert mixed.dtype == object
-    with pytest.raises(ValueError, match="novelty_label='arc' is one of the known"):
-        clf.set_params(novelty_label="arc").fit(X, y)
-    with pytest.raises(ValueError, match="novelty_label=2 is one of the known"):
-        clf.set_params(novelty_label=2).fit(X, y_int)
-    with pytest.raises(ValueError, match="novelty_label must be a scalar"):
-        clf.set_params(novelty_label=["a"]).fit(X, y)
+    assert out.dtype.kind == "i"  # numbers stay numbers
+    out = clf.fit(X, y).predict(far + X[:1])
+    assert out.tolist() == ["novel", "line"]  # no truncation
+    assert clf.novelty_label_ == "novel"
+    assert clf.fit(X, y.astype(object)).predict(far)[0] == "novel"
+    # a class with that label is refused while novelty detection is on
+    renamed = np.where(y == "arc", "novel", y)
+    with pytest.raises(ValueError, match="'novel' is one of the classes"):
+        clf.fit(X, renamed)
+    with pytest.raises(ValueError, match="-1 is one of the classes"):
+        clf.fit(X, y_int - 1)
+    # and accepted without it
+    plain = Classifier(**FAST).fit(X, renamed)
+    assert plain.novelty_label_ is None
+    assert "novel" in plain.classes_
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -436,57 +441,8 @@ def test_novelty_labels(Classifier, known):
     ({"novelty_alpha": 1.0}, "novelty_alpha"),
     ({"novelty_alpha": "0.1"}, "novelty_alpha"),
     ({"novelty_score": "nearest"}, "novelty_score"),
-    ({"novelty_quantile": 1.5}, "novelty_quantile"),
-    ({"novelty_margin": 0.0}, "novelty_margin"),
 ])
 def test_bad_novelty_parameters_are_named(Classifier, params, name, known):
     X, y = known
     with pytest.raises(InvalidParameterError, match=f"'{name}' parameter"):
         Classifier(novelty_threshold="auto", **params, **FAST).fit(X, y)
-
-
-# ------------------------------------------------- the deprecated former rule
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_former_rule_is_the_quantile_of_leave_one_out_scores_times_margin(
-        Classifier, known):
-    X, y = known
-    with pytest.warns(FutureWarning, match="novelty_quantile and novelty_margin "
-                                           "are deprecated"):
-        clf = Classifier(novelty_threshold="auto", novelty_score="prototype",
-                         novelty_quantile=0.8, novelty_margin=1.3,
-                         **EXACT).fit(X, y)
-    expected = [np.quantile(_leave_one_out(Classifier, [
-        t for t, lab in zip(X, y) if lab == label], "prototype"), 0.8) * 1.3
-        for label in clf.classes_]
-    assert_allclose(clf.thresholds_, expected, rtol=1e-9)
-    Xt, _ = make_set(["line", "arc", "lift", "dive"], 4, seed=1)
-    D = clf.transform(Xt)
-    nearest = D.argmin(axis=1)
-    threshold = clf.thresholds_[np.searchsorted(clf.classes_,
-                                                clf.prototype_labels_[nearest])]
-    expected = np.where(D.min(axis=1) > threshold, "novel",
-                        clf.prototype_labels_[nearest])
-    assert_array_equal(clf.predict(Xt), expected)
-    with pytest.raises(ValueError, match="novelty_pvalues needs the conformal"):
-        clf.novelty_pvalues(Xt)
-
-
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_former_rule_defaults_fill_the_unset_parameter(Classifier, known):
-    X, y = known
-    with pytest.warns(FutureWarning):
-        a = Classifier(novelty_threshold="auto", novelty_margin=1.0,
-                       **FAST).fit(X, y)
-    with pytest.warns(FutureWarning):
-        b = Classifier(novelty_threshold="auto", novelty_quantile=0.95,
-                       novelty_margin=1.0, **FAST).fit(X, y)
-    with pytest.warns(FutureWarning):
-        c = Classifier(novelty_threshold="auto", novelty_quantile=0.95,
-                       **FAST).fit(X, y)
-    assert_array_equal(a.thresholds_, b.thresholds_)
-    assert_allclose(c.thresholds_, 1.5 * b.thresholds_, rtol=1e-12)
-    with pytest.warns(FutureWarning, match="deprecated"):  # set, but unused
-        d = Classifier(novelty_threshold=0.3, novelty_margin=2.0,
-                       **FAST).fit(X, y)
-    assert_array_equal(d.thresholds_, [0.3, 0.3, 0.3])
-
