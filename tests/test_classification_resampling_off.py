@@ -54,7 +54,8 @@ def _tslearn_nearest_centroid(X, y, max_iter):
 def test_prototypes_and_predictions_are_tslearns_nearest_centroid(seed):
     X, y = _drifting_walks(seed)
     Xq, _ = _drifting_walks(seed + 100, n_per_class=3)
-    clf = DBAPrototypeClassifier(metric="dtw", max_iter=8, tol=0.0,
+    clf = DBAPrototypeClassifier(metric="dtw",
+                                 averaging_params={"max_iter": 8, "tol": 0.0},
                                  **OFF).fit(X, y)
     centroids = _tslearn_nearest_centroid(X, y, max_iter=8)
     # NaN padded at the end to the longest prototype (tslearn's convention)

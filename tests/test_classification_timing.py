@@ -26,7 +26,7 @@ from skpih.datasets import (
     save_trajectory_directory,
 )
 
-FAST = dict(n_kernels=8, n_waypoints=20, max_iter=5)
+FAST = dict(n_kernels=8, n_waypoints=20, averaging_params={"max_iter": 5})
 
 
 @settings(max_examples=60, deadline=None)
@@ -65,7 +65,9 @@ def test_mean_prototype_times_are_the_mean_durations_at_each_phase():
 def test_dba_prototype_times_are_the_mean_times_of_the_aligned_samples(orientation):
     X, y = make_set(["line", "lift"], 4, seed=5, pose=orientation == "qdtw")
     rate = 100.0
-    clf = DBAPrototypeClassifier(orientation=orientation, **FAST).fit(X, y)
+    clf = DBAPrototypeClassifier(
+        **dict(FAST, averaging_params={"max_iter": 5,
+                                       "orientation": orientation})).fit(X, y)
     channels = slice(0, 3)
     for proto, label, times in zip(clf.prototypes_, clf.prototype_labels_,
                                    clf.prototype_times_):
