@@ -1,11 +1,15 @@
-"""``temperature="auto"``: temperature scaling by the leave-one-out
-log-likelihood of the training labels.
+"""``temperature="auto"``: temperature scaling by the log-likelihood of the
+training labels.
 
-The references are computed here: the leave-one-out distances of the mean
-(exact) from numpy means and a plain DTW, those of DBA from the public
-``dba`` (exact, warm-started as the classifier does) or from tslearn's DTW
-paths (the one-step average), the log-likelihood with
-``scipy.special.log_softmax``, its maximum by a brute-force grid over ``T``.
+The rule: each training demonstration's distance to every class's nearest
+prototype, in sample, its own class's taken ``m / (m - 1)`` times farther
+for a prototype averaged from ``m`` demonstrations (``inf`` for one, which
+then says nothing); ``T`` maximises the mean log-likelihood of the labels
+under ``softmax(-d / T)``. The references are computed here: the
+distances from numpy means and a plain DTW (``_oracles``) or from the
+public distances of :mod:`skpih.metrics`, the log-likelihood with
+``scipy.special.log_softmax`` and its maximum by
+``scipy.optimize.minimize_scalar`` over ``log T``.
 """
 
 import warnings
@@ -15,28 +19,25 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
+from scipy.optimize import minimize_scalar
 from scipy.special import log_softmax, softmax
 
-with warnings.catch_warnings():
-    warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
-    from tslearn.metrics import dtw_path
-
-from skpih._core.averaging import (
-    AveragingSpec,
-    one_step_leave_one_out_averages,
-)
-from skpih.barycenters import dba
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
-from skpih.classification import _state
 from skpih.classification import _temperature
 from skpih.classification._temperature import TEMPERATURE_RANGE, sample_indices
+from skpih.metrics import cdist_dtw, cdist_rbf_weight
+from skpih.rbf import rbf_encode
 
 import _oracles as oracle  # tests/ is on sys.path
-from _data import CLASSIFIERS, FAST, make_set, resampled, walk
+from _data import CLASSIFIERS, FAST, make_set, resampled
 
 MEAN = dict(FAST, averaging="mean", metric="dtw")
-OFF = dict(n_kernels=None, n_waypoints=None)
-GRID = np.geomspace(1e-4, 1e3, 5001)  # steps of 0.32 %
+#: Noise of the demonstrations that overlaps the classes enough for the
+#: likelihood to have an inner optimum (DTW aligns away more of it).
+NOISE = {DBAPrototypeClassifier: 0.8, RBFWeightClassifier: 0.3}
+#: The bracket of the reference search of ``log T``: far wider than the
+#: distances of the data below.
+BOUNDS = (np.log(1e-4), np.log(1e3))
 
 
 def _nll(temperature, distances, labels):
@@ -45,112 +46,118 @@ def _nll(temperature, distances, labels):
     return -np.mean(log_p[np.arange(len(labels)), labels])
 
 
-def _grid_optimum(distances, labels):
-    """The best T of GRID (an inner point) and the NLL there."""
-    nll = np.array([_nll(t, distances, labels) for t in GRID])
-    best = int(np.argmin(nll))
-    assert 0 < best < GRID.size - 1  # an inner optimum
-    return GRID[best], nll[best]
+def _reference_temperature(distances, labels):
+    """The maximum-likelihood T of the rows with a finite own-class
+    distance (an inner optimum of the bracket)."""
+    keep = np.isfinite(distances[np.arange(labels.size), labels])
+    distances, labels = distances[keep], labels[keep]
+    result = minimize_scalar(lambda t: _nll(np.exp(t), distances, labels),
+                             bounds=BOUNDS, method="bounded",
+                             options={"xatol": 1e-10})
+    # an inner optimum: clearly better than both ends of the bracket
+    ends = [_nll(np.exp(t), distances, labels) for t in BOUNDS]
+    assert result.fun < min(ends) - 1e-3, (result.x, result.fun, ends)
+    return float(np.exp(result.x)), distances, labels
 
 
 def _assert_fitted_optimum(clf, distances, labels):
-    best, nll = _grid_optimum(distances, labels)
-    assert clf.temperature_ == pytest.approx(best, rel=0.01)
-    assert _nll(clf.temperature_, distances, labels) <= nll + 1e-9
+    best, distances, labels = _reference_temperature(distances, labels)
+    assert clf.temperature_ == pytest.approx(best, rel=1e-4)
+    assert (_nll(clf.temperature_, distances, labels)
+            <= _nll(best, distances, labels) + 1e-9)
 
 
-def _mean_loo_distances(X, y):
+def _scaled_own(per_class, labels, members):
+    """``per_class`` with each row's own-class distance scaled by
+    ``m / (m - 1)``, ``members`` the ``m`` of each row (``inf`` for 1)."""
+    rows = per_class.copy()
+    own = rows[np.arange(labels.size), labels]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rows[np.arange(labels.size), labels] = np.where(
+            members > 1, own * members / (members - 1.0), np.inf)
+    return rows
+
+
+def _mean_distances(X, y):
     """Each demonstration's DTW distance to every class's mean of resampled
-    paths, its own class's mean taken without it (exact leave-one-out)."""
+    paths (numpy means, a plain DTW), the class means, the class indices."""
     classes = np.unique(y)
     paths = [resampled(x, 8, 30) for x in X]
-    means = {c: np.mean([p for p, l in zip(paths, y) if l == c], axis=0)
-             for c in classes}
-    distances = np.empty((len(X), classes.size))
-    for i, (p, label) in enumerate(zip(paths, y)):
-        for k, c in enumerate(classes):
-            if c == label:
-                others = [q for j, (q, l) in enumerate(zip(paths, y))
-                          if l == c and j != i]
-                distances[i, k] = oracle.dtw(p, np.mean(others, axis=0))
-            else:
-                distances[i, k] = oracle.dtw(p, means[c])
-    return distances, np.searchsorted(classes, y)
+    means = [np.mean([p for p, label in zip(paths, y) if label == c], axis=0)
+             for c in classes]
+    distances = np.array([[oracle.dtw(p, m) for m in means] for p in paths])
+    return distances, np.stack(means), np.searchsorted(classes, y)
 
 
-def _drifting_walks(seed, n_per_class=5):
-    """2-D random walks of random lengths with a class-specific drift."""
-    rng = np.random.default_rng(seed)
-    X, y = [], []
-    for label, drift in enumerate([(1.0, 0.0), (0.0, 1.0), (0.7, 0.7)]):
-        for _ in range(n_per_class):
-            n = int(rng.integers(12, 25))
-            X.append(walk(rng, n, 2) + np.outer(np.arange(n), drift))
-            y.append(label)
-    return X, np.array(y)
+def _prototype_distances(clf, X):
+    """Distances of the training demonstrations, as the classifier compares
+    them, to each of its prototypes, by the public distances."""
+    if isinstance(clf, RBFWeightClassifier):
+        return cdist_rbf_weight([rbf_encode(x, 8) for x in X],
+                                [rbf_encode(p, 8) for p in clf.prototypes_])
+    return cdist_dtw([resampled(x, 8, 30) for x in X], clf.prototypes_,
+                     metric=clf.metric)
 
 
-def _one_step(support, others):
-    """One DBA update of ``support`` from ``others``, by tslearn's paths."""
-    sums = np.zeros_like(support)
-    counts = np.zeros(len(support))
-    for x in others:
-        path, _ = dtw_path(support, x)
-        for a, b in path:
-            sums[a] += x[b]
-            counts[a] += 1
-    return sums / counts[:, None]
+def _per_class(D, clf):
+    """The distance to each class's nearest prototype."""
+    return np.column_stack([D[:, clf.prototype_labels_ == c].min(axis=1)
+                            for c in clf.classes_])
 
 
-def _dba_loo_distances(clf, X, y, exact):
-    """Resampling off, metric="dtw": each demonstration's DTW distance to
-    every class's prototype, its own class's averaged without it - by the
-    public dba warm-started from the class's prototype (``exact``) or by
-    one update of that prototype (tslearn's paths)."""
-    classes = clf.classes_
-    distances = np.array([[oracle.dtw(x, p[~np.isnan(p[:, 0])])
-                           for p in clf.prototypes_] for x in X])
-    for i, (x, label) in enumerate(zip(X, y)):
-        k = int(np.searchsorted(classes, label))
-        start = clf.prototypes_[k][~np.isnan(clf.prototypes_[k][:, 0])]
-        others = [t for j, (t, l) in enumerate(zip(X, y)) if l == label and j != i]
-        average = (dba(others, init=start, max_iter=clf.max_iter, tol=clf.tol,
-                       **OFF) if exact else _one_step(start, others))
-        distances[i, k] = oracle.dtw(x, average)
-    return distances, np.searchsorted(classes, y)
-
-
-def test_auto_temperature_maximises_the_leave_one_out_likelihood():
+def test_auto_temperature_of_the_mean_maximises_the_likelihood():
     X, y = make_set(["line", "arc", "lift"], 4, seed=21, noise=1.2)
     clf = DBAPrototypeClassifier(**MEAN).fit(X, y)
-    _assert_fitted_optimum(clf, *_mean_loo_distances(X, y))
+    distances, means, labels = _mean_distances(X, y)
+    assert_allclose(clf.prototypes_, means, atol=1e-12)
+    members = np.bincount(labels)[labels]  # 4 each
+    _assert_fitted_optimum(clf, _scaled_own(distances, labels, members),
+                           labels)
 
 
-def test_auto_temperature_of_dba_uses_the_one_step_leave_one_out_average():
-    X, y = _drifting_walks(27)
-    clf = DBAPrototypeClassifier(metric="dtw", max_iter=10, **OFF).fit(X, y)
-    _assert_fitted_optimum(clf, *_dba_loo_distances(clf, X, y, exact=False))
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_auto_temperature_of_dba_prototypes_maximises_the_likelihood(
+        Classifier):
+    X, y = make_set(["line", "arc", "lift"], 5, seed=27,
+                    noise=NOISE[Classifier])
+    X, y = X[:-2], y[:-2]  # classes of 5, 5 and 3
+    clf = Classifier(**FAST).fit(X, y)
+    labels = np.searchsorted(clf.classes_, y)
+    members = np.bincount(labels)[labels]
+    per_class = _per_class(_prototype_distances(clf, X), clf)
+    _assert_fitted_optimum(clf, _scaled_own(per_class, labels, members),
+                           labels)
 
 
-@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
-def test_auto_temperature_reuses_the_exact_leave_one_out_of_the_novelty(
-        monkeypatch):
-    X, y = _drifting_walks(28)
-
-    def refuse(*args, **kwargs):
-        raise AssertionError("the one-step averages are not needed")
-
-    monkeypatch.setattr(_state, "one_step_leave_one_out_averages", refuse)
-    clf = DBAPrototypeClassifier(metric="dtw", max_iter=10,
-                                 novelty_threshold="auto",
-                                 novelty_score="prototype", **OFF).fit(X, y)
-    _assert_fitted_optimum(clf, *_dba_loo_distances(clf, X, y, exact=True))
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_auto_temperature_with_several_prototypes_per_class(Classifier):
+    # class "a" holds two motions of 4 and 3 demonstrations, one prototype
+    # each; class "c" one demonstration, whose own distance says nothing
+    noise = NOISE[Classifier]
+    line, _ = make_set(["line"], 4, seed=30, noise=noise)
+    dive, _ = make_set(["dive"], 3, seed=31, noise=noise)
+    arc, _ = make_set(["arc"], 4, seed=32, noise=noise)
+    lift, _ = make_set(["lift"], 1, seed=33, noise=noise)
+    X = line + dive + arc + lift
+    y = np.array(["a"] * 7 + ["b"] * 4 + ["c"])
+    clf = Classifier(n_prototypes_per_class=2, random_state=0, **FAST).fit(X, y)
+    D = _prototype_distances(clf, X)
+    # the prototype of each demonstration: its nearest of its class's
+    own = np.array([np.flatnonzero(clf.prototype_labels_ == label)[
+        np.argmin(D[i, clf.prototype_labels_ == label])]
+        for i, label in enumerate(y)])
+    assert sorted(np.bincount(own[:7]).tolist())[-2:] == [3, 4]  # the motions
+    members = np.bincount(own)[own]
+    labels = np.searchsorted(clf.classes_, y)
+    _assert_fitted_optimum(clf, _scaled_own(_per_class(D, clf), labels,
+                                            members), labels)
 
 
 def test_auto_temperature_on_large_sets_uses_evenly_spread_demonstrations(
         monkeypatch):
-    X, y = make_set(["line", "arc", "lift"], 6, seed=22, noise=2.0)
-    distances, labels = _mean_loo_distances(X, y)
+    X, y = make_set(["line", "arc", "lift"], 6, seed=22, noise=1.5)
+    distances, _, labels = _mean_distances(X, y)
+    distances = _scaled_own(distances, labels, np.full(labels.size, 6))
     monkeypatch.setattr(_temperature, "MAX_SAMPLES", 9)
     clf = DBAPrototypeClassifier(**MEAN).fit(X, y)
     keep = np.concatenate([np.flatnonzero(labels == k)[i] for k, i in
@@ -158,7 +165,8 @@ def test_auto_temperature_on_large_sets_uses_evenly_spread_demonstrations(
     assert keep.size == 9  # 3 of each class
     _assert_fitted_optimum(clf, distances[keep], labels[keep])
     # all 18 give another optimum
-    assert _grid_optimum(distances, labels)[0] < 0.8 * clf.temperature_
+    best_of_all, _, _ = _reference_temperature(distances, labels)
+    assert abs(np.log(best_of_all / clf.temperature_)) > 0.05
 
 
 @pytest.mark.parametrize("sizes, max_samples", [
@@ -180,24 +188,26 @@ def test_sample_indices_spread_over_every_class(sizes, max_samples):
                 assert indices[-1] == n - 1
 
 
-def test_one_step_leave_one_out_average_is_one_dba_update_without_it():
-    rng = np.random.default_rng(22)
-    X = [walk(rng, n, 2) for n in (18, 22, 15, 20, 25)]
-    spec = AveragingSpec(n_kernels=None, n_waypoints=None, max_iter=10)
-    support = dba(X, n_kernels=None, n_waypoints=None, max_iter=10)
-    averages = one_step_leave_one_out_averages(spec, X, "generic",
-                                               (support, support))
-    for i, average in enumerate(averages):
-        sums = np.zeros_like(support)
-        counts = np.zeros(len(support))
-        for j, x in enumerate(X):
-            if j == i:
-                continue
-            path, _ = dtw_path(support, x)
-            for a, b in path:
-                sums[a] += x[b]
-                counts[a] += 1
-        assert_allclose(average, sums / counts[:, None], rtol=1e-12)
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
+def test_novelty_detection_does_not_change_the_temperature(Classifier):
+    X, y = make_set(["line", "arc", "lift"], 4, seed=28, noise=0.8)
+    plain = Classifier(**FAST).fit(X, y)
+    for score in ("neighbors", "prototype"):
+        novel = Classifier(novelty_threshold="auto", novelty_score=score,
+                           **FAST).fit(X, y)
+        assert novel.temperature_ == plain.temperature_
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_the_temperature_follows_the_rule_of_fit(Classifier):
+    X, y = make_set(["line", "arc", "lift"], 4, seed=29, noise=0.8)
+    assert not hasattr(Classifier(**FAST), "temperature_")
+    clf = Classifier(**FAST).fit(X, y)
+    # asked for after a change of the parameter: the rule in force at fit
+    clf.set_params(temperature=0.5)
+    assert clf.temperature_ == Classifier(**FAST).fit(X, y).temperature_
+    assert clf.fit(X, y).temperature_ == 0.5
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -256,12 +266,13 @@ def test_identical_demonstrations_of_two_classes_give_one(Classifier,
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_without_leave_one_out_the_median_own_class_distance(Classifier,
-                                                             no_warnings):
+def test_without_an_own_class_distance_the_median_own_class_distance(
+        Classifier, no_warnings):
     X, y = make_set(["line", "arc", "lift"], 3, seed=25, noise=0.1)
-    # one demonstration per class: no leave-one-out distance
+    # one demonstration per class: each is its own prototype (distance 0),
+    # whose scaled distance says nothing
     single = Classifier(**FAST).fit(X[::3], y[::3])
-    assert single.temperature_ == 1.0  # its own prototype: distance 0
+    assert single.temperature_ == 1.0
     # one class (novelty on): the probabilities are 1 whatever T
     one = Classifier(novelty_threshold=1.0, **FAST).fit(X[:3], y[:3])
     own = one.transform(X[:3])[:, 0]
