@@ -319,9 +319,11 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
         self._output_labels = (classes if novelty_label is None
                                else append_label(classes, novelty_label))
 
-    def _fit_novelty(self, leave_one_out, rounding):
-        """Novelty thresholds from each class's leave-one-out scores (a
-        list in ``classes_`` order, None for a class of one)."""
+    def _fit_novelty(self, raw, own, against, rounding):
+        """Novelty thresholds from the raw leave-one-out scores of the
+        training demonstrations, their class indices and those of the
+        classes they were measured against (see
+        :meth:`~._novelty.NoveltyCalibration.fit`)."""
         for name in ("thresholds_", "novelty_threshold_", "novelty_alpha_",
                      "novelty_scales_", "calibration_scores_"):
             self.__dict__.pop(name, None)
@@ -332,13 +334,14 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
             self.thresholds_ = np.full(self.classes_.size,
                                        float(self.novelty_threshold))
             return
-        if all(s is None for s in leave_one_out):
+        if len(raw) == 0:
             raise ValueError(
                 "novelty_threshold='auto' learns from leave-one-out scores "
                 "and needs a class with two or more demonstrations; every "
                 "class has one. Pass a float novelty_threshold instead.")
-        calibration = NoveltyCalibration.fit(leave_one_out, self.novelty_alpha,
-                                             rounding)
+        calibration = NoveltyCalibration.fit(
+            self._clip_rounding(raw), own, against, self.classes_.size,
+            self.novelty_alpha, rounding)
         self._calibration = calibration
         self.novelty_scales_ = calibration.scales
         self.calibration_scores_ = calibration.scores

@@ -46,32 +46,15 @@ def p_values(scores, calibration):
     return (1.0 + at_least) / (n + 1.0)
 
 
-def loo_normalised(scores, rounding):
-    """A class's leave-one-out scores, each divided by the median of the
-    class's *other* scores (at least ``rounding``).
-
-    A query's score is divided by the median of all of them, which its own
-    score does not enter; dividing each calibration score by a median it
-    entered itself would shrink their spread (their median would be 1 by
-    construction) and flag new corrections more often than
-    ``novelty_alpha``.
-    """
-    if scores.size == 1:
-        return np.ones(1) if scores[0] > 0 else np.zeros(1)
-    others = np.array([np.median(np.delete(scores, i))
-                       for i in range(scores.size)])
-    return scores / np.maximum(others, rounding)
-
-
 class NoveltyCalibration(NamedTuple):
     """The conformal calibration of ``novelty_threshold="auto"``.
 
-    ``scales``: each class's scale of raw scores (the median of its
-    leave-one-out scores; a class with one demonstration takes the median of
-    the others'; at least the rounding tolerance); ``scores``: the sorted
-    normalised leave-one-out scores of all training demonstrations;
-    ``threshold``: the conformal threshold on normalised scores; ``alpha``:
-    the false-alarm rate used.
+    ``scales``: each class's scale of raw scores, the median of the
+    leave-one-out scores of its demonstrations (a class without any takes
+    the median of the others'; at least the rounding tolerance);
+    ``scores``: the sorted normalised leave-one-out scores of all training
+    demonstrations; ``threshold``: the conformal threshold on normalised
+    scores; ``alpha``: the false-alarm rate used.
     """
 
     scales: np.ndarray
@@ -80,17 +63,38 @@ class NoveltyCalibration(NamedTuple):
     alpha: float
 
     @classmethod
-    def fit(cls, leave_one_out, alpha, rounding):
-        """From each class's raw leave-one-out scores (None for a class of
-        one demonstration), scores within ``rounding`` of zero clipped to
-        zero by the caller."""
-        scales = np.array([np.nan if s is None else np.median(s)
-                           for s in leave_one_out])
+    def fit(cls, raw, own, against, n_classes, alpha, rounding):
+        """From the raw leave-one-out scores of the training demonstrations
+        (within ``rounding`` of zero already zero), their classes ``own``
+        and the classes ``against`` which each was measured (the class of
+        its nearest prototype or neighbour).
+
+        A score is normalised by the scale of the class it was measured
+        against, computed without the score itself: a query's scale never
+        holds its own score, and a median that held it would shrink the
+        calibration scores' spread and flag new corrections more often than
+        ``alpha``. (A class's only score is normalised to 1, or 0 if it is
+        0.)
+        """
+        raw, own, against = (np.asarray(a) for a in (raw, own, against))
+        scales = np.full(n_classes, np.nan)
+        for c in np.unique(own):
+            scales[c] = np.median(raw[own == c])
         scales[np.isnan(scales)] = np.median(scales[~np.isnan(scales)])
         scales = np.maximum(scales, rounding)  # identical demonstrations
-        scores = np.sort(np.concatenate([loo_normalised(s, rounding)
-                                         for s in leave_one_out
-                                         if s is not None]))
+        normalised = np.empty(raw.size)
+        for i in range(raw.size):
+            c = against[i]
+            if c != own[i]:
+                normalised[i] = raw[i] / scales[c]
+                continue
+            others = np.delete(raw[own == c], np.flatnonzero(
+                np.flatnonzero(own == c) == i))
+            if others.size == 0:
+                normalised[i] = 1.0 if raw[i] > 0 else 0.0
+            else:
+                normalised[i] = raw[i] / max(np.median(others), rounding)
+        scores = np.sort(normalised)
         threshold, alpha = conformal_threshold(scores, alpha)
         return cls(scales, scores, threshold, alpha)
 

@@ -321,10 +321,12 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
         self.prototype_times_ = [t.copy() for state in states
                                  for t in state.times]
         kind = self._loo_kind()
-        self._fit_novelty(
-            [None if state.loo is None
-             else self._clip_rounding(state.loo[kind]) for state in states],
-            self._rounding)
+        scored = [(c, state.loo[kind]) for c, state in enumerate(states)
+                  if state.loo is not None]
+        own = np.concatenate([np.full(s.size, c) for c, s in scored]
+                             or [np.zeros(0, int)]).astype(int)
+        self._fit_novelty(np.concatenate([s for _, s in scored] or [[]]),
+                          own, own, self._rounding)
         if self.temperature == "auto":
             self.temperature_ = self._auto_temperature()
         elif self.temperature == "median":
