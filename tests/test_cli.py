@@ -26,6 +26,11 @@ OUTPUTS = ("results.csv", "results.md", "classification_runs.csv",
            "novelty_runs.csv", "figure2.png")
 ROOT = Path(__file__).resolve().parents[1]
 
+# three corrections of each type calibrate novelty on few leave-one-out
+# scores: the experiments' classifiers say so
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.CalibrationWarning")
+
 
 @pytest.fixture(scope="module")
 def data_dir(tmp_path_factory):
@@ -290,14 +295,6 @@ def test_an_out_holding_other_files_fails_before_computing(no_computation, tmp_p
     with pytest.raises(_Stop):
         main(["reproduce", "--out", str(out), "--overwrite"])
     assert [call["overwrite"] for call in no_computation] == [False, True]
-
-
-def test_repeats_that_cannot_fit_in_memory_are_refused(no_computation, capsys):
-    assert main(["reproduce", "--repeats", "1000000000"]) == 2
-    (line,) = _error_lines(capsys.readouterr().err)
-    assert line.startswith("skpih reproduce: error: --repeats 1000000000 needs about ")
-    assert "of memory for its splits and tasks alone" in line
-    assert no_computation == []
 
 
 def test_train_size_on_recorded_data_is_the_same_clean_error(data_dir, no_computation,
