@@ -73,7 +73,7 @@ def test_values_and_nan_are_kept():
     ([np.zeros(5)], ValueError, r"X\[0\] must be a 2-D array \(n_channels, n_timepoints\)"),
     ("data.ts", TypeError, "must be an aeon collection"),
     ({"a": 1}, TypeError, "must be an aeon collection"),
-    ([np.array([["a", "b"]])], ValueError, r"X\[0\]"),
+    ([np.array([["a", "b"]])], TypeError, r"X\[0\] holds strings"),
 ])
 def test_bad_collections_are_named(X, error, match):
     with pytest.raises(error, match=match):
