@@ -6,6 +6,7 @@ the same numbers saved and loaded through the CSV directory format
 bag, the topic and what is wrong.
 """
 
+import csv
 import dataclasses
 import sqlite3
 import subprocess
@@ -737,8 +738,9 @@ def test_a_manifest_listing_bags_reads_what_the_csv_path_reads(tmp_path, rng, fm
               [("/pose", "geometry_msgs/msg/PoseStamped", msgs)])
     rec_name = bag_path(root, fmt, "recording").name
     save_trajectory_directory(tmp_path / "csv", [camera], ["C"])
-    (root / "csv_demo.csv").write_bytes((tmp_path / "csv" / "correction_0000.csv")
-                                        .read_bytes())
+    with open(tmp_path / "csv" / "manifest.csv", newline="") as manifest:
+        written = next(csv.DictReader(manifest))["file"]  # the file it wrote
+    (root / "csv_demo.csv").write_bytes((tmp_path / "csv" / written).read_bytes())
     _bag_manifest(root, [
         (tf_name, "A", "correction", "/tf", "", "tool", "", "", "ana"),
         (tf_name, "B", "correction", "/tf", "world", "camera", "", "", "ben"),
