@@ -2,7 +2,8 @@
 
 The public names most users need are importable from the top level:
 
-* classifiers: :class:`DBAPrototypeClassifier`, :class:`RBFWeightClassifier`;
+* classifiers: :class:`DBAPrototypeClassifier`, :class:`RBFWeightClassifier`,
+  :class:`DTWNeighborsClassifier`;
 * transformers: :class:`RBFResampler`, :class:`RBFWeightEncoder`,
   :class:`QuaternionHemisphere`;
 * averaging and clustering: :func:`mean_trajectory`, :func:`dba`,
@@ -31,7 +32,11 @@ from . import (
     rbf,
 )
 from .barycenters import dba, mean_trajectory
-from .classification import DBAPrototypeClassifier, RBFWeightClassifier
+from .classification import (
+    DBAPrototypeClassifier,
+    DTWNeighborsClassifier,
+    RBFWeightClassifier,
+)
 from .clustering import DTWKMeans, dtw_kmeans
 from .preprocessing import QuaternionHemisphere, RBFResampler, RBFWeightEncoder
 
@@ -49,6 +54,7 @@ __all__ = [
     "rbf",
     "DBAPrototypeClassifier",
     "DTWKMeans",
+    "DTWNeighborsClassifier",
     "QuaternionHemisphere",
     "RBFResampler",
     "RBFWeightClassifier",

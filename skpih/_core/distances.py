@@ -176,12 +176,16 @@ def _envelopes(pflat, poff, n, radii):
 
 
 def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
-                  weight, n_lb):
+                  weight, n_lb, exclude):
     qflat, qoff, _ = pack(queries)
     n_q, n_proto = len(queries), poff.shape[0] - 1
     if prune:
         lb = _bounds.lower_bounds(qflat, qoff, pflat, poff, upper, lower,
                                   kind, n_lb)
+        # an excluded candidate: an infinite bound, so it comes last and the
+        # search stops before it (unless it is the only candidate)
+        rows = np.flatnonzero(exclude >= 0)
+        lb[rows, exclude[rows]] = np.inf
         # sorted in numpy: a sort inside the kernel would compile numba's
         # own quicksort (seconds on a fresh install)
         order = np.argsort(lb, axis=1, kind="stable")
@@ -193,13 +197,19 @@ def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
                                  weight)
 
 
-def nearest(queries, protos, metric, window, prune, n_jobs, weight):
+def nearest(queries, protos, metric, window, prune, n_jobs, weight,
+            exclude=None):
     """Nearest prototype of each validated query (the compared channels,
     :func:`metric_channels`).
 
     Returns ``(indices, accumulated costs, number of DP runs)``; see
-    :func:`skpih.metrics.nearest_prototypes`.
+    :func:`skpih.metrics.nearest_prototypes`. ``exclude`` (with ``prune``):
+    for each query, the index of a prototype it may not take (-1: none),
+    such as itself in a leave-one-out search; a query whose only prototype
+    is excluded gets it.
     """
+    exclude = (np.full(len(queries), -1, dtype=np.int64) if exclude is None
+               else np.asarray(exclude, dtype=np.int64))
     weight = float(weight)  # one kernel signature
     kind = KIND[metric]
     n_lb = 3 if metric == "qdtw" else queries[0].shape[1]
@@ -224,7 +234,7 @@ def nearest(queries, protos, metric, window, prune, n_jobs, weight):
         results = in_threads([
             delayed(_search_block)([queries[i] for i in block], pflat, poff,
                                    radii, upper, lower, prune, kind, weight,
-                                   n_lb)
+                                   n_lb, exclude[block])
             for block in blocks], n_jobs)
         for block, (idx, cost, runs) in zip(blocks, results):
             indices[block] = idx

@@ -177,7 +177,7 @@ def check_band(window=None, radius=None):
             f"{type(window).__name__}.")
     if not 0.0 <= float(window) <= 1.0:
         hint = (f" (for a band of {window} samples pass radius={window})"
-                if isinstance(window, Integral) else "")
+                if isinstance(window, Integral) and window > 1 else "")
         raise ValueError(
             f"window is a fraction of the longer length and must be in "
             f"[0, 1], got {window!r}{hint}.")

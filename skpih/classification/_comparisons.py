@@ -15,6 +15,18 @@ from .._core.distances import cdist, metric_channels, nearest
 from .._core.rbf import encode, resample, weight_cdist
 
 
+def argmin(distances, exclude=None):
+    """``(indices, distances)`` of each row's smallest entry (ties: the
+    lowest index), the entry ``exclude[i]`` of row ``i`` left out where it
+    is not -1 (unless it is the row's only one)."""
+    distances = np.array(distances, dtype=np.float64)
+    if exclude is not None and distances.shape[1] > 1:
+        rows = np.flatnonzero(np.asarray(exclude) >= 0)
+        distances[rows, np.asarray(exclude)[rows]] = np.inf
+    indices = np.argmin(distances, axis=1)
+    return indices, distances[np.arange(distances.shape[0]), indices]
+
+
 def flipped(trajectories):
     """Poses with negated quaternions (the other sign of each rotation)."""
     return [np.hstack([t[:, :3], -t[:, 3:]]) for t in trajectories]
@@ -69,17 +81,16 @@ class DTWComparison:
         np.fill_diagonal(distances, 0.0)
         return distances
 
-    def nearest(self, Q, P, layout, n_jobs=None):
+    def nearest(self, Q, P, layout, n_jobs=None, exclude=None):
         """``(indices, distances)`` of the nearest of ``P`` to each of
-        ``Q``: a search pruned by lower bounds (exact)."""
+        ``Q``: a search pruned by lower bounds (exact). ``exclude``: for
+        each query, an index of ``P`` it may not take (-1: none)."""
         if self.sign_ambiguous(layout):
-            distances = self.pairwise(Q, P, layout, n_jobs)
-            indices = np.argmin(distances, axis=1)
-            return indices, distances[np.arange(len(Q)), indices]
+            return argmin(self.pairwise(Q, P, layout, n_jobs), exclude)
         indices, costs, _ = nearest(
             metric_channels(Q, self.metric, layout),
             metric_channels(P, self.metric, layout), self.metric, self.band,
-            True, n_jobs, self.orientation_weight)
+            True, n_jobs, self.orientation_weight, exclude)
         return indices, np.sqrt(costs)
 
 
@@ -113,7 +124,5 @@ class RBFComparison:
         np.fill_diagonal(distances, 0.0)
         return distances
 
-    def nearest(self, Q, P, layout, n_jobs=None):
-        distances = self.pairwise(Q, P, layout)
-        indices = np.argmin(distances, axis=1)
-        return indices, distances[np.arange(len(Q)), indices]
+    def nearest(self, Q, P, layout, n_jobs=None, exclude=None):
+        return argmin(self.pairwise(Q, P, layout), exclude)
