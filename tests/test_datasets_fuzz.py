@@ -17,12 +17,18 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from skpih._utils.validation import MAX_ABS_VALUE, check_trajectories, check_trajectory
-from skpih._utils.validation import to_user_order
+from skpih._utils.validation import (
+    MAX_ABS_VALUE,
+    MIN_ABS_VALUE,
+    check_trajectories,
+    check_trajectory,
+    to_user_order,
+)
 from skpih.datasets import load_trajectory_directory, save_trajectory_directory
 
 # the documented grammar of a number cell, written independently of the reader
@@ -40,7 +46,8 @@ def databases(draw):
     n = draw(st.integers(1, 4))
     seed = draw(st.integers(0, 2**32 - 1))
     rng = np.random.default_rng(seed)
-    scale = draw(st.sampled_from([1e-300, 1e-9, 1.0, 1e6, MAX_ABS_VALUE / 10]))
+    scale = draw(st.sampled_from([10 * MIN_ABS_VALUE, 1e-9, 1.0, 1e6,
+                                  MAX_ABS_VALUE / 10]))
     q_scale = draw(st.sampled_from([1e-6, 1.0, 1e300]))
     X = []
     for _ in range(n):
@@ -70,6 +77,7 @@ def _rewrite_manifest(root, bom, crlf, extra):
 
 
 @FUZZ
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
 @given(db=databases(), bom=st.booleans(), crlf=st.booleans(), extra=st.booleans())
 def test_every_valid_save_loads_back_exactly(db, bom, crlf, extra):
     X, labels, kinds, file_format, order = db
@@ -172,6 +180,7 @@ def _alias_entry(root, rng):
 
 
 @FUZZ
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
 @given(db=databases(), target=st.integers(0, 10), edit=st.sampled_from(EDITS + ["alias"]),
        seed=st.integers(0, 2**32 - 1), repeats=st.integers(1, 3))
 def test_corrupted_directories_raise_documented_errors_or_load_exactly(db, target, edit,
