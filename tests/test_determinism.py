@@ -32,7 +32,7 @@ from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.clustering import dtw_kmeans
 
 ROOT = Path(__file__).resolve().parents[1]
-FAST = dict(n_kernels=6, n_waypoints=16, max_iter=3)
+FAST = dict(n_kernels=6, n_waypoints=16, averaging_params={"max_iter": 3})
 CLASSIFIERS = [DBAPrototypeClassifier, RBFWeightClassifier]
 AXES = {"a": [0, 0, 1], "b": [1, 0, 0], "c": [0, 1, 1]}
 
@@ -74,17 +74,19 @@ def _assert_identical(a, b):
         assert_array_equal(a[key], b[key], err_msg=key, strict=True)
 
 
+QDTW_AVERAGING = {"averaging_params": {"max_iter": 3, "orientation": "qdtw"}}
 CONFIGURATIONS = [
     pytest.param(DBAPrototypeClassifier, {}, id="dba-per-axis"),
-    pytest.param(DBAPrototypeClassifier, {"metric": "qdtw", "orientation": "qdtw"},
+    pytest.param(DBAPrototypeClassifier, {"metric": "qdtw", **QDTW_AVERAGING},
                  id="dba-qdtw"),
     pytest.param(DBAPrototypeClassifier,
-                 {"metric": "dtw", "window": 0.3, "novelty_threshold": "auto"},
+                 {"metric": "dtw", "metric_params": {"window": 0.3},
+                  "novelty_threshold": "auto"},
                  id="dba-dtw-window-novelty"),
     pytest.param(DBAPrototypeClassifier, {"averaging": "mean"}, id="dba-mean"),
     pytest.param(RBFWeightClassifier, {}, id="rbf"),
     pytest.param(RBFWeightClassifier,
-                 {"averaging": "dba", "orientation": "qdtw",
+                 {"averaging": "dba", **QDTW_AVERAGING,
                   "novelty_threshold": "auto"},
                  id="rbf-dba-qdtw-novelty"),
 ]
@@ -98,14 +100,17 @@ def poses():
 
 
 @pytest.mark.parametrize("Classifier, params", CONFIGURATIONS)
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_two_fits_and_two_threads_are_bit_identical(Classifier, params, poses):
     X, y, Xt = poses
-    params = dict(n_prototypes_per_class=2, random_state=11, **FAST, **params)
+    params = dict(dict(n_prototypes_per_class=2, random_state=11, **FAST),
+                  **params)
     first = _fitted_arrays(Classifier(**params).fit(X, y), Xt)
     second = _fitted_arrays(Classifier(**params).fit(X, y), Xt)
-    threaded = _fitted_arrays(Classifier(n_jobs=2, **params).fit(X, y), Xt)
     _assert_identical(first, second)
-    _assert_identical(first, threaded)
+    if Classifier is DBAPrototypeClassifier:  # the one with threads
+        threaded = _fitted_arrays(Classifier(n_jobs=2, **params).fit(X, y), Xt)
+        _assert_identical(first, threaded)
     assert first["prototypes_"].shape == (6, FAST["n_waypoints"], 7)
 
 
