@@ -24,8 +24,13 @@ from skpih.experiments import (
 
 LABELS = ["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0",
           "x+10_y0_rx0_ry0_rz0", "x0_y+10_rx+10_ry0_rz0"]
-SMALL = {"n_waypoints": 30, "n_kernels": 8, "max_iter": 5}
+SMALL = {"n_waypoints": 30, "n_kernels": 8, "averaging_params": {"max_iter": 5}}
 TRAIN_SIZE = 3
+
+# three training corrections of each type calibrate novelty on few
+# leave-one-out scores: the classifiers say so
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.CalibrationWarning")
 
 
 @pytest.fixture(scope="module")
@@ -557,75 +562,69 @@ def test_run_classification_does_not_evaluate_prefixes(data, configurations):
     assert "fraction" not in results.columns
 
 
-def test_cache_keys_follow_content_not_identity():
+def test_content_keys_follow_content_not_identity():
     from skpih._core.averaging import AveragingSpec
-    from skpih.experiments._cache import cache_key
+    from skpih.experiments._tasks import content_key
 
     rng = np.random.default_rng(0)
     X = [rng.normal(size=(5, 3)) for _ in range(3)]
-    key = cache_key("m", "f", (X, "pose", AveragingSpec()), {"k": 1})
-    assert key == cache_key("m", "f", ([x.copy() for x in X], "pose",
-                                       AveragingSpec()), {"k": 1})
+    key = content_key(["f", (X, "pose", AveragingSpec()), {"k": 1}])
+    assert key == content_key(["f", ([x.copy() for x in X], "pose",
+                                     AveragingSpec()), {"k": 1}])
     changed = [x.copy() for x in X]
     changed[1][2, 0] = np.nextafter(changed[1][2, 0], np.inf)
     others = [
-        ("m", "f", (changed, "pose", AveragingSpec()), {"k": 1}),
-        ("m", "f", (X, "pose", AveragingSpec(max_iter=3)), {"k": 1}),
-        ("m", "f", (X, "pose", AveragingSpec()), {"k": 1.0}),
-        ("m", "f", (tuple(X), "pose", AveragingSpec()), {"k": 1}),
-        ("m", "f", ([x.astype(np.float32) for x in X], "pose", AveragingSpec()),
-         {"k": 1}),
-        ("m", "f", ([x.reshape(3, 5) for x in X], "pose", AveragingSpec()),
-         {"k": 1}),
-        ("m", "g", (X, "pose", AveragingSpec()), {"k": 1}),
+        ["f", (changed, "pose", AveragingSpec()), {"k": 1}],
+        ["f", (X, "pose", AveragingSpec(max_iter=3)), {"k": 1}],
+        ["f", (X, "pose", AveragingSpec()), {"k": 1.0}],
+        ["f", (tuple(X), "pose", AveragingSpec()), {"k": 1}],
+        ["f", ([x.astype(np.float32) for x in X], "pose", AveragingSpec()),
+         {"k": 1}],
+        ["f", ([x.reshape(3, 5) for x in X], "pose", AveragingSpec()),
+         {"k": 1}],
+        ["g", (X, "pose", AveragingSpec()), {"k": 1}],
     ]
-    keys = {cache_key(*parts) for parts in others}
+    keys = {content_key(parts) for parts in others}
     assert key not in keys and len(keys) == len(others)
 
 
-def test_cache_keys_of_classes_dataclasses_and_reducible_objects(monkeypatch):
-    """Classes, frozen dataclasses and objects that pickle as a call of their
-    class are keyed by content without ``joblib.hash``, and still apart."""
+def test_content_keys_of_frozen_dataclasses_need_no_joblib_hash(monkeypatch):
+    """The averaging and comparison values that key a class's fit are keyed
+    by their fields, without ``joblib.hash``, and still apart."""
     from skpih._core.averaging import AveragingSpec
-    from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
-    from skpih.classification._state import Unhashed
-    from skpih.experiments import _cache
-    from skpih.experiments._cache import cache_key
+    from skpih.classification._comparisons import DTWComparison
+    from skpih.experiments import _tasks
+    from skpih.experiments._tasks import content_key
 
     def refuse(*args, **kwargs):
         raise AssertionError("joblib.hash called")
 
-    monkeypatch.setattr(_cache.joblib, "hash", refuse)
-    parts = (DBAPrototypeClassifier, AveragingSpec(), Unhashed(n_jobs=2))
-    assert cache_key(*parts) == cache_key(
-        DBAPrototypeClassifier, AveragingSpec(), Unhashed(n_jobs=None))
-    others = {cache_key(RBFWeightClassifier, AveragingSpec(), Unhashed()),
-              cache_key(DBAPrototypeClassifier, AveragingSpec(tol=1e-4),
-                        Unhashed()),
-              cache_key(DBAPrototypeClassifier, AveragingSpec(), None)}
-    assert cache_key(*parts) not in others and len(others) == 3
+    monkeypatch.setattr(_tasks.joblib, "hash", refuse)
+    comparison = DTWComparison(metric="dtw", band=None, orientation_weight=1.0,
+                               n_kernels=8, n_waypoints=30)
+    parts = (comparison, AveragingSpec())
+    assert content_key(parts) == content_key(
+        (DTWComparison(metric="dtw", band=None, orientation_weight=1.0,
+                       n_kernels=8, n_waypoints=30), AveragingSpec()))
+    others = {
+        content_key((DTWComparison(metric="qdtw", band=None,
+                                   orientation_weight=1.0, n_kernels=8,
+                                   n_waypoints=30), AveragingSpec())),
+        content_key((DTWComparison(metric="dtw", band=3,
+                                   orientation_weight=1.0, n_kernels=8,
+                                   n_waypoints=30), AveragingSpec())),
+        content_key((comparison, AveragingSpec(tol=1e-4))),
+        content_key((comparison, None)),
+    }
+    assert content_key(parts) not in others and len(others) == 4
 
 
-def test_cache_key_digest_memo_changes_no_key():
-    """Digests reused from a memo give the keys computed without one."""
-    from skpih.experiments._cache import cache_key
-
-    rng = np.random.default_rng(3)
-    X = [rng.normal(size=(6, 3)) for _ in range(4)]
-    memo = {}
-    parts = ("m", "f", (X, {"a": 1, "b": [X[0], 2.0]}), {})
-    assert cache_key(*parts, memo=memo, record=True) == cache_key(*parts)
-    assert len(memo) == 4
-    assert cache_key("m", "g", (X[:2],), {}, memo=memo) == cache_key(
-        "m", "g", (X[:2],), {})
-
-
-def test_shared_memory_nested_calls_see_changes_between_outer_calls():
-    """Digests are reused inside one cached call only: an array changed
+def test_task_memory_nested_calls_see_changes_between_outer_calls():
+    """Arguments are keyed by content at every call: an array changed
     between two calls is keyed anew, in the outer and the nested call."""
-    from skpih.experiments._cache import SharedMemory
+    from skpih.experiments._tasks import TaskMemory
 
-    memory = SharedMemory()
+    memory = TaskMemory()
     calls = []
 
     def inner(a):
@@ -646,21 +645,29 @@ def test_shared_memory_nested_calls_see_changes_between_outer_calls():
 
 def test_tasks_carry_configurations_that_their_calls_seed():
     """The tasks hold each configuration as given (no clone while they are
-    made); the call clones it, fixes random_state and shares the cache."""
+    made); the task clones it, fixes random_state and shares its cache."""
     from skpih.classification import DBAPrototypeClassifier
-    from skpih.experiments._cache import SharedMemory
-    from skpih.experiments._protocol import classification_tasks, seeded_call
+    from skpih.experiments._protocol import (
+        _classification_task,
+        classification_tasks,
+        seeded,
+    )
+    from skpih.experiments._tasks import TaskMemory
 
     configuration = DBAPrototypeClassifier(n_prototypes_per_class=2)
-    memory = SharedMemory()
     X = [np.zeros((5, 3)) + i for i in range(4)]
     y = np.array([0, 0, 1, 1])
-    tasks, _ = classification_tasks(X, y, {"k2": configuration},
-                                    [(np.array([0, 2]), np.array([1, 3]))],
-                                    [123], memory)
-    (call, args), = tasks[0]
-    assert call is seeded_call and args[1] is configuration
-    seen = seeded_call(lambda estimator: estimator, *args[1:4])
+    tasks, rows = classification_tasks(X, y, {"k2": configuration},
+                                       [(np.array([0, 2]), np.array([1, 3]))],
+                                       [123])
+    (function, args, n_fits), = tasks
+    assert function is _classification_task and n_fits == 1 and len(rows) == 1
+    assert args[0]["k2"] is configuration and args[1] == 123
+    memory = TaskMemory()
+    seen = seeded(args[0]["k2"], args[1], memory)
     assert seen is not configuration
     assert seen.random_state == 123 and seen.memory is memory
     assert configuration.random_state is None and configuration.memory is None
+    # a user's own cache is kept
+    own = TaskMemory()
+    assert seeded(DBAPrototypeClassifier(memory=own), 1, memory).memory is own
