@@ -1,7 +1,7 @@
 """Finite, accepted input never yields inf, NaN or an overflow error.
 
 Values up to ``MAX_ABS_VALUE`` in the squared channels, quaternions of any
-finite magnitude and integer windows of any size are accepted; every public
+finite magnitude and integer radii of any size are accepted; every public
 result computed from them is finite (and equal to the result of the
 well-scaled equivalent where one exists).
 """
@@ -15,7 +15,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from skpih import DBAPrototypeClassifier, RBFWeightClassifier
-from skpih._utils.validation import MAX_ABS_VALUE
+from skpih._utils.validation import MAX_ABS_VALUE, MIN_ABS_VALUE
+from skpih.exceptions import UnitWarning
 from skpih.barycenters import dba
 from skpih.metrics import cdist_dtw, dtw, dtw_per_axis, qdtw
 
@@ -34,6 +35,12 @@ def _data(rng, position_scale=1.0, n_per_class=4):
             X.append(p)
             y.append(label)
     return X, np.array(y)
+
+
+# poses far beyond any workspace: the converter says so with a UnitWarning
+# (asserted once below)
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.UnitWarning")
 
 
 @pytest.fixture(autouse=True)
@@ -79,15 +86,22 @@ def test_distances_refuse_positions_that_could_overflow(func):
         func(a, b)
 
 
+THREE = {"max_iter": 3}
+
+
 @pytest.mark.parametrize("make", [
-    lambda: DBAPrototypeClassifier(novelty_threshold="auto", max_iter=3),
-    lambda: DBAPrototypeClassifier(metric="qdtw", novelty_threshold="auto", max_iter=3),
+    lambda: DBAPrototypeClassifier(novelty_threshold="auto",
+                                   averaging_params=THREE),
+    lambda: DBAPrototypeClassifier(metric="qdtw", novelty_threshold="auto",
+                                   averaging_params=THREE),
     lambda: RBFWeightClassifier(novelty_threshold="auto", n_kernels=6, n_waypoints=20),
 ])
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_classifiers_on_huge_positions_give_finite_distances_and_thresholds(make):
     rng = np.random.default_rng(3)
     X, y = _data(rng, position_scale=MAX_ABS_VALUE / 4)
-    clf = make().fit(X, y)
+    with pytest.warns(UnitWarning, match=r"X\[0\] has a position .* m from the origin"):
+        clf = make().fit(X, y)
     distances = clf.transform(X)
     assert np.isfinite(distances).all()
     assert np.isfinite(clf.thresholds_).all()
@@ -104,24 +118,26 @@ def test_classifier_refuses_positions_that_could_overflow():
         DBAPrototypeClassifier().fit(X, y)
 
 
-@pytest.mark.parametrize("window", [2**63, 2**70])
-def test_windows_beyond_int64_equal_no_window(window):
+@pytest.mark.parametrize("radius", [2**63, 2**70])
+def test_radii_beyond_int64_equal_no_band(radius):
     rng = np.random.default_rng(5)
     a, b = _pose(9, rng), _pose(13, rng)
-    assert dtw(a, b, window=window) == dtw(a, b)
-    assert qdtw(a, b, window=window) == qdtw(a, b)
-    np.testing.assert_array_equal(cdist_dtw([a, b], window=window), cdist_dtw([a, b]))
-    np.testing.assert_array_equal(dba([a, b], window=window, max_iter=3),
+    assert dtw(a, b, radius=radius) == dtw(a, b)
+    assert qdtw(a, b, radius=radius) == qdtw(a, b)
+    np.testing.assert_array_equal(cdist_dtw([a, b], radius=radius), cdist_dtw([a, b]))
+    np.testing.assert_array_equal(dba([a, b], radius=radius, max_iter=3),
                                   dba([a, b], max_iter=3))
     X, y = _data(rng, n_per_class=3)
-    unconstrained = DBAPrototypeClassifier(max_iter=3).fit(X, y)
-    huge = DBAPrototypeClassifier(max_iter=3, window=window).fit(X, y)
+    unconstrained = DBAPrototypeClassifier(averaging_params=THREE).fit(X, y)
+    huge = DBAPrototypeClassifier(averaging_params=THREE,
+                                  metric_params={"radius": radius}).fit(X, y)
     np.testing.assert_array_equal(huge.transform(X), unconstrained.transform(X))
 
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1),
-       log_scale=st.floats(-300, np.log10(MAX_ABS_VALUE)),
+       # from just above the smallest accepted magnitude
+       log_scale=st.floats(np.log10(MIN_ABS_VALUE) + 2, np.log10(MAX_ABS_VALUE)),
        log_q_scale=st.floats(-6, 307))
 def test_distances_of_accepted_input_are_finite(seed, log_scale, log_q_scale):
     rng = np.random.default_rng(seed)
