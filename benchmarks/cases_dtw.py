@@ -70,7 +70,7 @@ def case_single(cfg, peers):
 
 def case_per_axis(cfg, peers):
     """(3) ``dtw_per_axis`` (Eq. 3, fused) vs three 1-D DTWs with each peer, and
-    vs one dependent skpih ``dtw`` of the same pair (target: at most 1.5x)."""
+    vs one dependent skpih ``dtw`` of the same pair."""
     n = cfg.pair_length
     a, b = _pair(cfg, n)
 
@@ -84,7 +84,7 @@ def case_per_axis(cfg, peers):
                    lambda f: ((lambda: f(a, b)), float)),
         skpih_impl("skpih dtw (dependent, same pair)", "reference", _METRICS, "dtw",
                    lambda f: ((lambda: f(a, b)), None),
-                   note="one multivariate DTW: the target's reference"),
+                   note="one multivariate DTW of the same pair"),
         skpih_impl("skpih 3 x 1-D dtw", "reference", _METRICS, "dtw", three_1d,
                    note="three separate passes"),
     ]
@@ -94,8 +94,8 @@ def case_per_axis(cfg, peers):
 
 def case_qdtw(cfg, peers):
     """(4) ``qdtw`` on 7-channel poses; no peer has it. For reference, skpih's
-    ``dtw`` on the same pair: its 7 raw channels (the same data, the
-    target's reference: at most 2.5x), and its 3 positions."""
+    ``dtw`` on the same pair: its 7 raw channels (the same data, not
+    orientation-aware) and its 3 positions."""
     n = cfg.pose_length
     rng = _rng(cfg, 4)
     a, b = random_poses(rng, n), random_poses(rng, n)
@@ -105,8 +105,7 @@ def case_qdtw(cfg, peers):
                    lambda f: ((lambda: f(a, b)), float)),
         skpih_impl("skpih dtw (7 raw channels)", "reference", _METRICS, "dtw",
                    lambda f: ((lambda: f(a, b)), None),
-                   note="the same pair, not orientation-aware: the target's "
-                        "reference"),
+                   note="the same pair, not orientation-aware"),
         skpih_impl("skpih dtw (3 positions)", "reference", _METRICS, "dtw",
                    lambda f: ((lambda: f(pa, pb)), None),
                    note="the positions of the same pair"),
@@ -116,8 +115,11 @@ def case_qdtw(cfg, peers):
 
 
 def case_window(cfg, peers):
-    """(7) cost of one pair against the Sakoe-Chiba radius r (O(n r)), at
-    each pair length; radii from 0 to the full band (no window)."""
+    """(7) cost of one pair against the Sakoe-Chiba radius r in samples
+    (``dtw(a, b, radius=r)``; O(n r)), at each pair length; radii from 0 to
+    the full band (no window). The peers get the same band: tslearn's
+    ``sakoe_chiba_radius=r``, aeon's ``window=r / n`` (a fraction) and
+    dtaidistance's ``window=r + 1``."""
     rows = []
     for n in cfg.window_lengths:
         a, b = _pair(cfg, n, offset=7)
@@ -126,7 +128,7 @@ def case_window(cfg, peers):
                 continue
             label = "none" if radius is None else str(radius)
             impls = [skpih_impl("skpih", "skpih", _METRICS, "dtw",
-                                lambda f, r=radius: ((lambda: f(a, b, window=r)),
+                                lambda f, r=radius: ((lambda: f(a, b, radius=r)),
                                                      float)),
                      _kernel_only(a, b, radius)]
             impls += peer_impls(peers, P.PAIR, a, b, radius)

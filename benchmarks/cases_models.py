@@ -1,5 +1,6 @@
 """Cases on the models: (5) DBA, (6) end to end, (8) nearest-prototype pruning,
-(12) scaling with the number of demonstrations.
+(12) scaling with the number of demonstrations, (14) the cost of the fitted
+temperature.
 
 Every case function takes ``(cfg, peers)`` and returns a list of
 :class:`harness.Row`.
@@ -60,17 +61,21 @@ def case_dba(cfg, peers):
     return rows
 
 
-def _embedded(cfg):
-    """The embedded database, restricted to ``cfg.e2e_types`` types, split 7/3."""
+def _embedded_types(n_types):
+    """The embedded database, restricted to its first ``n_types`` error types
+    (None: all)."""
     from skpih.datasets import load_peg_in_hole
-    from skpih.experiments import stratified_splits
 
     bunch = load_peg_in_hole()
     X, y = list(bunch.data), np.asarray(bunch.target)
-    if cfg.e2e_types is not None:
-        keep = np.isin(y, np.unique(y)[: cfg.e2e_types])
-        X = [x for x, k in zip(X, keep) if k]
-        y = y[keep]
+    return (X, y) if n_types is None else _first_types(X, y, n_types)
+
+
+def _embedded(cfg):
+    """The embedded database, restricted to ``cfg.e2e_types`` types, split 7/3."""
+    from skpih.experiments import stratified_splits
+
+    X, y = _embedded_types(cfg.e2e_types)
     train, test = stratified_splits(y, n_repeats=1, train_size=7,
                                     random_state=cfg.seed)[0]
     return ([X[i] for i in train], y[train], [X[i] for i in test], y[test])
@@ -85,7 +90,8 @@ def case_end_to_end(cfg, peers):
     """(6) fit + predict of the paper's protocol (DBA + Eq. 3) on the embedded data.
 
     One 7/3 split per error type. skpih: ``DBAPrototypeClassifier(averaging="dba",
-    metric="dtw_per_axis", max_iter=M, tol=0)``; tslearn: the same protocol
+    metric="dtw_per_axis", averaging_params={"max_iter": M, "tol": 0})``;
+    tslearn: the same protocol
     written with tslearn's DBA and ``cdist_dtw`` (benchmarks/tslearn_protocol.py),
     same medoid init, same M updates (tol=0 in both). The first (compile) call
     of each is a run on two types with one update. The note gives the test
@@ -103,10 +109,11 @@ def case_end_to_end(cfg, peers):
     small_train = _first_types(X_train, y_train, 2)
     small_test = _first_types(X_test, y_test, 2)[0]
 
-    def skpih_fit_predict(cls, **params):
+    def skpih_fit_predict(cls, **averaging):
         def run(X, y, Xt, **extra):
             return cls(averaging="dba", metric="dtw_per_axis",
-                       **{**params, **extra}).fit(X, y).predict(Xt)
+                       averaging_params={**averaging, **extra}
+                       ).fit(X, y).predict(Xt)
 
         return ((lambda: run(X_train, y_train, X_test)), np.asarray,
                 lambda: run(*small_train, small_test, max_iter=1))
@@ -121,11 +128,12 @@ def case_end_to_end(cfg, peers):
     impls = [
         skpih_impl("skpih", "skpih", "skpih.classification", "DBAPrototypeClassifier",
                    lambda cls: skpih_fit_predict(cls, max_iter=M, tol=0.0)),
-        skpih_impl("skpih (defaults: max_iter=30, tol=1e-5)", "reference",
+        skpih_impl("skpih (defaults: at most 30 updates, relative tol 1e-5)",
+                   "reference",
                    "skpih.classification", "DBAPrototypeClassifier",
                    lambda cls: skpih_fit_predict(cls),
-                   note="default stop rule (relative tol), as users run it; "
-                        "not the peers' settings", speedup=False),
+                   note="the default stop rule (relative tolerance), as users "
+                        "run it; not the peers' settings", speedup=False),
     ]
     for name in peers:
         if name == "tslearn":
@@ -153,7 +161,8 @@ def case_pruning(cfg, peers):
     clear nearest prototype, as in classification. The note and
     ``extra["fraction"]`` give the fraction of query-prototype pairs whose DTW
     recurrence was started (``return_n_computed``; early-abandoned ones
-    included), the rest being skipped by the lower bounds.
+    included), the rest being skipped by the lower bounds. The window is a
+    Sakoe-Chiba band as a fraction of the length (``window=0.1``).
     """
     f, reason = import_skpih_attr("skpih.metrics", "nearest_prototypes")
     rng = np.random.default_rng(cfg.seed + 8)
@@ -175,17 +184,15 @@ def case_pruning(cfg, peers):
                     rows.append(missing_row("pruning", impl, kind, size, reason, group))
                     continue
 
-                def fn(prune=prune, Q=queries, Pr=protos):
+                def search(Q, Pr, prune=prune, window=window):
                     return f(Q, Pr, metric=cfg.pruning_metric, window=window,
                              prune=prune, return_n_computed=True)
 
-                def warm(prune=prune, Q=queries[:2], Pr=protos[:2]):
-                    return f(Q, Pr, metric=cfg.pruning_metric, window=window,
-                             prune=prune, return_n_computed=True)
-
-                row, out = timed_row("pruning", impl, kind, size, fn, cfg.repeats,
-                                     group=group, warmup=warm, budget_s=cfg.budget_s,
-                                     clock=cfg.clock)
+                row, out = timed_row(
+                    "pruning", impl, kind, size,
+                    lambda s=search, Q=queries, Pr=protos: s(Q, Pr), cfg.repeats,
+                    group=group, budget_s=cfg.budget_s, clock=cfg.clock,
+                    warmup=lambda s=search, Q=queries[:2], Pr=protos[:2]: s(Q, Pr))
                 if out is not None:
                     indices, distances, n_computed = out[0], out[1], out[-1]
                     fraction = float(np.sum(n_computed)) / (cfg.pruning_queries * K)
@@ -266,3 +273,49 @@ def case_scaling(cfg, peers):
             ok[-1].note = f"log-log slope over N: {slope:.2f}"
     return [r for pair in zip(rows["fit"], rows["predict"]) for r in pair] + \
         rows["fit"][len(rows["predict"]):]
+
+
+def case_temperature(cfg, peers):
+    """(14) the cost of probabilities at fit: `DBAPrototypeClassifier()` with
+    its defaults (`temperature="auto"`, fitted at fit from each training
+    demonstration's in-sample distances to every class's nearest prototype,
+    its own scaled by m / (m - 1)) against `temperature=1.0` (a fixed
+    temperature: no calibration), fit on `load_peg_in_hole()`; and the same
+    with `averaging="mean"`. The note of the `"auto"` row gives its fit time
+    over the fixed temperature's and the fitted temperature."""
+    cls, reason = import_skpih_attr("skpih.classification", "DBAPrototypeClassifier")
+    if cls is None:
+        return [missing_row("temperature", "skpih", "skpih", "", reason)]
+    try:
+        X, y = _embedded_types(cfg.temperature_types)
+    except Exception as exc:
+        status = f"not available: embedded data ({type(exc).__name__}: {exc})"[:200]
+        return [missing_row("temperature", "skpih", "skpih", "", status)]
+    size = f"{len(X)} demonstrations of {len(np.unique(y))} types"
+    small = _first_types(X, y, 2)
+    rows = []
+    for averaging in ("dba", "mean"):
+        group = f"averaging={averaging}"
+        pair = []
+        for temperature in ("auto", 1.0):
+            params = {} if averaging == "dba" else {"averaging": "mean"}
+            if temperature != "auto":
+                params["temperature"] = temperature
+            impl = "DBAPrototypeClassifier(" + ", ".join(
+                f"{k}={v!r}" for k, v in params.items()) + ")"
+            row, clf = timed_row(
+                "temperature", impl, "skpih" if temperature == "auto" else "reference",
+                size, lambda p=params: cls(**p).fit(X, y), cfg.repeats, group=group,
+                warmup=lambda p=params: cls(**p).fit(*small), budget_s=cfg.budget_s,
+                clock=cfg.clock)
+            if clf is not None:
+                row.extra["temperature_"] = float(clf.temperature_)
+            pair.append(row)
+        auto, fixed = pair
+        if auto.ok and fixed.ok:
+            ratio = auto.median_s / fixed.median_s
+            auto.extra["ratio_auto"] = ratio
+            auto.note = (f"fit {ratio:.2f}x the time of temperature=1.0; fitted "
+                         f"temperature_ {auto.extra['temperature_']:.3g}")
+        rows += pair
+    return rows

@@ -1,13 +1,16 @@
-"""Case (11): ``skpih reproduce`` with its defaults, in fresh processes.
+"""Cases on the experiments: (11) ``skpih reproduce`` with its defaults in
+fresh processes, and (13) ``run_classification`` in one process against a
+dask cluster.
 
-The first run after installation has an empty numba cache: it compiles
-every kernel it uses (``NUMBA_CACHE_DIR`` set to a new folder); the warm
-runs load them from that cache. Each run is the command a user types,
-``python -m skpih reproduce --out DIR`` (default data, 20 splits, all
-cores), timed on the wall clock and as the CPU time of the child process;
-the thread variables that ``run.py`` pins to 1 are removed from the child's
-environment, as in a user's shell. The tables (``results.md``) of all runs
-are compared: the experiment is deterministic, so they must be identical.
+(11): the first run after installation has an empty numba cache: it
+compiles every kernel it uses (``NUMBA_CACHE_DIR`` set to a new folder);
+the warm runs load them from that cache. Each run is the command a user
+types, ``python -m skpih reproduce --out DIR`` (default data, 20 splits,
+all cores), timed on the wall clock and as the CPU time of the child
+process and its workers; the thread variables that ``run.py`` pins to 1
+are removed from the child's environment, as in a user's shell. The tables
+(``results.md``) of all runs are compared: the experiment is deterministic,
+so they must be identical.
 """
 
 import os
@@ -19,28 +22,19 @@ import tempfile
 import time
 from pathlib import Path
 
-from .harness import Row, missing_row
+from .harness import Row, import_peer, missing_row, timed_row
 
 _REPO = str(Path(__file__).resolve().parents[1])
 _PINNED = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
            "OPENBLAS_NUM_THREADS")
 
 
-def _child_cpu():
-    """CPU seconds spent so far: machine-wide where Linux tells
-    (``/proc/stat``), since ``skpih reproduce``'s workers are forked by its
-    fork server, not by the command, and so are not among the children whose
-    time ``getrusage`` adds up; else this process's waited-for children. On
-    an idle machine the difference over a run is the run's CPU time."""
-    try:
-        with open("/proc/stat") as handle:
-            fields = handle.readline().split()
-    except OSError:  # pragma: no cover - not Linux
-        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-        return usage.ru_utime + usage.ru_stime
-    # user, nice, system, idle, iowait, irq, softirq: all but idle and iowait
-    ticks = sum(int(fields[i]) for i in (1, 2, 3, 6, 7))
-    return ticks / os.sysconf("SC_CLK_TCK")
+def _children_cpu():
+    """CPU seconds of this process's terminated and waited-for children and
+    of theirs: the ``skpih reproduce`` command and its loky workers, which
+    the command waits for when it exits."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def _run(command, out, cache_dir):
@@ -49,10 +43,10 @@ def _run(command, out, cache_dir):
     env["NUMBA_CACHE_DIR"] = str(cache_dir)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [_REPO,
                                                       env.get("PYTHONPATH")]))
-    cpu0, t0 = _child_cpu(), time.perf_counter()
+    cpu0, t0 = _children_cpu(), time.perf_counter()
     proc = subprocess.run([*command, "--out", str(out)], env=env, cwd=_REPO,
                           capture_output=True, text=True, timeout=1800)
-    wall, cpu = time.perf_counter() - t0, _child_cpu() - cpu0
+    wall, cpu = time.perf_counter() - t0, _children_cpu() - cpu0
     if proc.returncode != 0:
         last = proc.stderr.strip().splitlines()[-1:] or [f"exit {proc.returncode}"]
         raise RuntimeError(last[0])
@@ -62,7 +56,8 @@ def _run(command, out, cache_dir):
 def case_reproduce(cfg, peers):
     """(11) `skpih reproduce` with its defaults in fresh processes: the first
     run after installation (empty numba cache, so it compiles the kernels)
-    and warm runs (kernels loaded from the cache); wall and CPU time, and
+    and warm runs (kernels loaded from the cache); wall time, and CPU time of
+    the command and its worker processes (`getrusage(RUSAGE_CHILDREN)`), and
     whether all runs wrote identical tables. The compile row is the first
     run's wall time minus the warm runs' median."""
     command = list(cfg.reproduce_command or
@@ -108,3 +103,82 @@ def case_reproduce(cfg, peers):
     for r in rows:
         r.extra["reproduce_run"] = r.impl
     return rows
+
+
+def _worker_is_warm():
+    """On a dask worker: whether it has run a task of the experiment (and so
+    compiled, or loaded from numba's cache, the kernels it uses): the task's
+    module is imported when the worker unpickles its first task."""
+    import sys as worker_sys
+
+    return "skpih.experiments._protocol" in worker_sys.modules
+
+
+def case_dask(cfg, peers):
+    """(13) `skpih.experiments.run_classification(n_repeats=R)` in one local
+    process (`n_jobs=1`) against the same call on a
+    `dask.distributed.LocalCluster(processes=True, n_workers=2,
+    threads_per_worker=1)` under `joblib.parallel_config(backend="dask")`
+    (each repeat one task). Both are warm: the local call after a first call,
+    the cluster after warm-up calls on it until every worker has run a task
+    (its kernels compiled or loaded from numba's cache). The note says whether
+    both gave the same table (`DataFrame.equals`) and the local time over
+    the cluster's. The cluster's CPU column is this process's (the client)
+    only: its workers are other processes."""
+    size = (f"run_classification(n_repeats={cfg.dask_repeats}"
+            + ("" if cfg.dask_configurations is None else
+               f", configurations={list(cfg.dask_configurations)}") + ")")
+    distributed, reason = import_peer("distributed")
+    if distributed is None:
+        return [missing_row("dask", "dask LocalCluster", "reference", size,
+                            f"dask.distributed {reason}")]
+    import joblib
+
+    from skpih.experiments import run_classification
+
+    def run(**kwargs):
+        return run_classification(
+            n_repeats=cfg.dask_repeats, random_state=0, configurations=(
+                None if cfg.dask_configurations is None
+                else list(cfg.dask_configurations)), **kwargs)
+
+    local, local_table = timed_row("dask", "one local process (n_jobs=1)", "skpih",
+                                   size, lambda: run(n_jobs=1), cfg.repeats,
+                                   warmup=lambda: run(n_jobs=1),
+                                   budget_s=cfg.budget_s, clock=cfg.clock)
+    workers = cfg.dask_workers
+    start = time.perf_counter()
+    with distributed.LocalCluster(processes=True, n_workers=workers,
+                                  threads_per_worker=1, dashboard_address=None) \
+            as cluster, distributed.Client(cluster) as client, \
+            joblib.parallel_config(backend="dask"):
+        started = time.perf_counter() - start
+        warmups = []
+
+        def warm_up():
+            table = None
+            while len(warmups) < 5 and (table is None or not all(
+                    client.run(_worker_is_warm).values())):
+                warmups.append(time.perf_counter())
+                table = run()
+            return table
+
+        remote, remote_table = timed_row(
+            "dask", f"dask LocalCluster, {workers} worker processes", "reference",
+            size, run, cfg.repeats, warmup=warm_up, budget_s=cfg.budget_s,
+            clock=cfg.clock)
+        warm = sum(client.run(_worker_is_warm).values())
+    remote.median_cpu_s = float("nan")
+    remote.note = (f"cluster started in {started:.1f} s (not timed); "
+                   f"{len(warmups)} warm-up call(s), {warm} of {workers} workers "
+                   "warm")
+    if local_table is not None and remote_table is not None:
+        same = remote_table.equals(local_table)
+        remote.extra["tables_identical"] = same
+        remote.note += ("; the same table as the local run" if same
+                        else "; TABLES DIFFER from the local run")
+    if local.ok and remote.ok:
+        ratio = local.median_wall_s / remote.median_wall_s
+        remote.extra["speedup_dask"] = ratio
+        remote.note += f"; {ratio:.2f}x the speed of the local process (wall clock)"
+    return [local, remote]

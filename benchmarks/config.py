@@ -18,7 +18,7 @@ class Config:
     repeats: int = 5
     budget_s: float = 20.0
     #: clock of ns/cell and speed-ups: "wall" (perf_counter) or "cpu"
-    #: (process_time, robust to other processes on a shared machine)
+    #: (process_time: the process's own work, whatever else the machine runs)
     clock: str = "wall"
     seed: int = 0
     #: (1) and (9): pairwise matrix of N random walks of n samples, d channels
@@ -59,6 +59,13 @@ class Config:
     scaling_sizes: tuple = (10, 30, 100, 300, 1000, 3000, 10000)
     scaling_queries: int = 200
     scaling_length: int = 100
+    #: (13): splits of ``run_classification``, its configurations (None:
+    #: all of ``default_configurations``) and the cluster's worker processes
+    dask_repeats: int = 4
+    dask_configurations: object = None
+    dask_workers: int = 2
+    #: (14): error types of the embedded database to fit on (None: all 12)
+    temperature_types: object = None
     quick_mode: bool = False
 
     @classmethod
@@ -72,7 +79,8 @@ class Config:
             pruning_windows=(None,), compile_length=50, compile_cold=False,
             reproduce_cold=False, reproduce_warm_runs=1,
             scaling_sizes=(10, 30, 100), scaling_queries=20, scaling_length=40,
-            quick_mode=True,
+            dask_repeats=2, dask_configurations=("mean-rbf", "dba-dtw"),
+            temperature_types=3, quick_mode=True,
         )
         params.update(overrides)
         return cls(**params)

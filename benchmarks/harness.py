@@ -86,12 +86,12 @@ def time_call(fn, repeats, warmup=None, budget_s=float("inf"),
     """Time ``fn()``: first call, then up to ``repeats`` timed calls.
 
     Wall-clock time (``time.perf_counter``) and the process's CPU time
-    (``time.process_time``: all threads of the process, robust to other
-    processes' load on a shared machine) are both measured. A call shorter
-    than ``min_batch_s`` is timed in batches of ``k`` calls that take about
-    that long, and each measurement is the batch's time divided by ``k``
-    (as ``timeit`` does): the clocks' resolution and the cost of reading
-    them no longer weigh on calls of a few microseconds.
+    (``time.process_time``: all threads of the process, not the time spent
+    waiting for a core) are both measured. A call shorter than
+    ``min_batch_s`` is timed in batches of ``k`` calls that take about that
+    long, and each measurement is the batch's time divided by ``k`` (as
+    ``timeit`` does): the clocks' resolution and the cost of reading them do
+    not weigh on calls of a few microseconds.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Markdown table, target summary, PNG plots and JSON of a benchmark run."""
+"""Markdown table, summary of the results, PNG plots and JSON of a benchmark run."""
 
 import json
 import math
@@ -65,55 +65,44 @@ def _first(rows, case, impl=None, kind=None, group=None):
     return None
 
 
-def _verdict(value, target, higher_is_better=True):
-    ok = value >= target if higher_is_better else value <= target
-    return "met" if ok else "NOT met"
-
-
 def summary_lines(rows):
-    """The targets, read off the rows (only those of cases that ran)."""
+    """The main results, read off the rows (only those of cases that ran)."""
     out = []
 
-    def speedup_line(case, impl, label, target):
+    def speedup_line(case, impl, label):
         r = _first(rows, case, impl=impl)
         if r is None or "speedup" not in r.extra:
             return
-        s = r.extra["speedup"]
-        out.append(f"- {label}: {s:.2f}x the speed of the fastest peer "
-                   f"({r.extra['fastest_peer']})"
+        out.append(f"- {label}: {r.extra['speedup']:.2f}x the speed of the fastest "
+                   f"peer ({r.extra['fastest_peer']})"
                    + (f", {r.ns_per_cell:.2f} ns per cell" if math.isfinite(r.ns_per_cell)
-                      else "")
-                   + (f"; target >= {target}x: {_verdict(s, target)}" if target else ""))
+                      else ""))
 
-    speedup_line("pairwise", "skpih", "(1) pairwise `cdist_dtw`", 5)
-    speedup_line("single", "skpih", "(2) single pair `dtw`", None)
+    speedup_line("pairwise", "skpih", "(1) pairwise `cdist_dtw`")
+    speedup_line("single", "skpih", "(2) single pair `dtw`")
     speedup_line("per_axis", "skpih dtw_per_axis",
-                 "(3) `dtw_per_axis` vs three 1-D DTWs", None)
+                 "(3) `dtw_per_axis` vs three 1-D DTWs")
     fused = _first(rows, "per_axis", impl="skpih dtw_per_axis")
     dep = _first(rows, "per_axis", impl="skpih dtw (dependent, same pair)")
     if fused and dep:
-        ratio = fused.median_s / dep.median_s
-        out.append(f"- (3) `dtw_per_axis` takes {ratio:.2f}x the time of one dependent "
-                   f"`dtw` on the same pair; target <= 1.5x: "
-                   f"{_verdict(ratio, 1.5, higher_is_better=False)}")
+        out.append(f"- (3) `dtw_per_axis` takes {fused.median_s / dep.median_s:.2f}x "
+                   "the time of one dependent `dtw` on the same pair")
     q = _first(rows, "qdtw", impl="skpih qdtw")
     raw = _first(rows, "qdtw", impl="skpih dtw (7 raw channels)")
     positions = _first(rows, "qdtw", impl="skpih dtw (3 positions)")
     if q and raw:
-        ratio = q.median_s / raw.median_s
-        line = (f"- (4) `qdtw` takes {ratio:.2f}x the time per cell of `dtw` on the "
-                f"same pair ({q.ns_per_cell:.2f} against {raw.ns_per_cell:.2f} ns, "
-                f"its 7 raw channels); target <= 2.5x: "
-                f"{_verdict(ratio, 2.5, higher_is_better=False)}")
+        line = (f"- (4) `qdtw` takes {q.median_s / raw.median_s:.2f}x the time of "
+                f"`dtw` on the same pair's 7 raw channels ({q.ns_per_cell:.2f} "
+                f"against {raw.ns_per_cell:.2f} ns per cell)")
         if positions:
-            line += (f"; {q.median_s / positions.median_s:.2f}x `dtw` on its 3 "
+            line += (f", {q.median_s / positions.median_s:.2f}x `dtw` on its 3 "
                      "positions")
         out.append(line)
     elif q:
         out.append(f"- (4) `qdtw`: {q.ns_per_cell:.2f} ns per cell (no peer)")
-    speedup_line("dba", "skpih dba", "(5) public `dba`", 3)
-    speedup_line("dba", "skpih DBA loop", "(5) DBA loop (no validation)", 3)
-    speedup_line("end_to_end", "skpih", "(6) end to end fit + predict", None)
+    speedup_line("dba", "skpih dba", "(5) public `dba`")
+    speedup_line("dba", "skpih DBA loop", "(5) DBA loop (no validation)")
+    speedup_line("end_to_end", "skpih", "(6) end to end fit + predict")
     out += _window_lines(rows)
     for r in rows:
         if r.case == "pruning" and r.ok and r.extra.get("prune"):
@@ -133,30 +122,41 @@ def summary_lines(rows):
     if imp:
         compiled = imp.extra.get("compiled_after_import", [])
         out.append(f"- (10) `import skpih`: {fmt_time(imp.median_s)}; "
-                   + ("compiles nothing (confirmed)" if not compiled else
-                      f"COMPILES {len(compiled)} kernels at import")
+                   + ("the imports compile no kernel" if not compiled else
+                      f"the imports COMPILE {len(compiled)} kernels")
                    + (f"; first `dtw` call with an empty cache: {fmt_time(cold.median_s)}"
                       if cold else ""))
     out += _reproduce_lines(rows)
     out += _scaling_lines(rows)
+    out += _dask_lines(rows)
+    for r in rows:
+        if r.case == "temperature" and r.ok and "ratio_auto" in r.extra:
+            out.append(f"- (14) `{r.impl}` (`temperature=\"auto\"`): fit "
+                       f"{fmt_time(r.median_s)}, {r.extra['ratio_auto']:.2f}x the "
+                       "time of the same with `temperature=1.0`")
     return out
 
 
 def _window_lines(rows):
-    """(7): the smallest speed-up of ``dtw`` over the peers, per pair length."""
+    """(7): the range of speed-ups of ``dtw`` over the fastest peer, per pair
+    length."""
     out = []
     skpih = [r for r in rows if r.case == "window" and r.ok and r.kind == "skpih"
              and "speedup" in r.extra]
     for n in dict.fromkeys(r.extra.get("length") for r in skpih):
         at_n = [r for r in skpih if r.extra.get("length") == n]
-        worst = min(at_n, key=lambda r: r.extra["speedup"])
-        radius = worst.extra["radius"]
-        out.append(f"- (7) windowed `dtw`, {n} x {n}: faster than the fastest peer "
-                   f"at every radius from 0 to the full band ({len(at_n)} radii): "
-                   + ("met" if worst.extra["speedup"] > 1 else "NOT met")
-                   + f"; smallest speed-up {worst.extra['speedup']:.2f}x at r = "
-                   + ("none" if radius is None else str(radius))
-                   + f" (vs {worst.extra['fastest_peer']})")
+        low = min(at_n, key=lambda r: r.extra["speedup"])
+        high = max(at_n, key=lambda r: r.extra["speedup"])
+
+        def at(r):
+            radius = r.extra["radius"]
+            return (f"{r.extra['speedup']:.2f}x at r = "
+                    + ("none" if radius is None else str(radius))
+                    + f" (vs {r.extra['fastest_peer']})")
+
+        out.append(f"- (7) windowed `dtw`, {n} x {n}, {len(at_n)} radii from 0 to "
+                   f"the full band: speed-up over the fastest peer from {at(low)} "
+                   f"to {at(high)}")
     return out
 
 
@@ -168,19 +168,28 @@ def _reproduce_lines(rows):
         return []
     first = runs.get("first run after installation")
     compile_row = runs.get("compile (first minus warm)")
-    line = (f"- (11) `skpih reproduce`: warm {warm.median_wall_s:.1f} s (target "
-            f"<= 20 s: {_verdict(warm.median_wall_s, 20, higher_is_better=False)}, "
-            f"{warm.median_wall_s / 20:.2f}x the target)")
+    line = f"- (11) `skpih reproduce`: warm run {warm.median_wall_s:.1f} s"
     if first is not None:
-        line += (f", first run after installation {first.median_wall_s:.1f} s "
-                 f"(target <= 35 s: "
-                 f"{_verdict(first.median_wall_s, 35, higher_is_better=False)}, "
-                 f"{first.median_wall_s / 35:.2f}x)")
+        line += f", first run after installation {first.median_wall_s:.1f} s"
     if compile_row is not None:
         line += f", of which compilation {compile_row.median_wall_s:.1f} s"
     line += ("; tables identical in every run" if warm.extra.get("tables_identical")
              else "; TABLES DIFFER between runs")
     return [line]
+
+
+def _dask_lines(rows):
+    """(13): the local process against the dask cluster."""
+    local = _first(rows, "dask", kind="skpih")
+    remote = _first(rows, "dask", kind="reference")
+    if local is None or remote is None:
+        return []
+    same = remote.extra.get("tables_identical")
+    return [f"- (13) `run_classification`: one local process "
+            f"{local.median_wall_s:.2f} s, {remote.impl} "
+            f"{remote.median_wall_s:.2f} s (local / cluster "
+            f"{local.median_wall_s / remote.median_wall_s:.2f}x); "
+            + ("the same table" if same else "TABLES DIFFER")]
 
 
 def _scaling_lines(rows):
@@ -215,7 +224,7 @@ def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
     ``clock`` is the clock of ns/cell and the speed-ups.
     """
     clock_text = ("wall-clock time" if clock == "wall" else
-                  "CPU time of the process (robust to other processes' load)")
+                  "CPU time of the process")
     lines = ["# skpih benchmark results", "",
              "Written by `python benchmarks/run.py`; do not edit by hand. "
              "Times are medians of repeated calls after a first (warm-up) call, "
@@ -229,7 +238,7 @@ def write_markdown(path, rows, info, cases_meta, command, durations, images=(),
     lines += list(notes)
     lines += ["## Machine", ""]
     lines += [f"- {key}: {value}" for key, value in info.items()]
-    lines += ["", "## Targets", ""]
+    lines += ["", "## Summary", ""]
     lines += summary_lines(rows) or ["- no case ran"]
     for name, (number, title, fn) in cases_meta.items():
         case_rows = [r for r in rows if r.case == name]

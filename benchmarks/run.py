@@ -9,7 +9,8 @@ Usage::
 Single-threaded by default: NUMBA_NUM_THREADS, OMP_NUM_THREADS, MKL_NUM_THREADS
 and OPENBLAS_NUM_THREADS are set to 1 here, before numpy and numba are
 imported (case 9 times skpih's ``n_jobs=2``, which uses joblib threads and is
-not limited by these variables). See benchmarks/README.md.
+not limited by these variables; case 13's dask workers inherit them). See
+benchmarks/README.md.
 """
 
 import os
@@ -61,7 +62,7 @@ def build_parser():
         prog="python benchmarks/run.py",
         description="Time skpih and its peers on the same inputs (single thread).")
     parser.add_argument("--quick", action="store_true",
-                        help="small sizes, 1 repeat: a smoke run of < 60 s")
+                        help="small sizes, 1 repeat: a smoke run")
     parser.add_argument("--cases", nargs="+", metavar="CASE",
                         help="cases to run, by name or number: " + ", ".join(
                             f"{num}={name}" for name, (num, _, _) in CASES.items()))
@@ -69,17 +70,17 @@ def build_parser():
                         help="timed calls per measurement (default 5, quick 1)")
     parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
                         help="clock of ns/cell and speed-ups: wall (default) or cpu "
-                             "(process CPU time; use it on a loaded, shared machine)")
+                             "(the process's CPU time, without the time spent "
+                             "waiting for a core)")
     parser.add_argument("--peers", nargs="*", default=list(DEFAULT_PEERS), metavar="PEER",
                         help="peer modules (default: %(default)s)")
     parser.add_argument("--from-json", type=Path, metavar="RESULTS_JSON",
                         help="run nothing: rewrite the Markdown page and the plots "
-                             "from a results.json of an earlier run (into --out, "
-                             "default: the folder that holds _static/bench/)")
+                             "from a results.json (into --out, default: the folder "
+                             "that holds _static/bench/)")
     parser.add_argument("--merge-into", type=Path, metavar="RESULTS_JSON",
-                        help="run --cases and replace their rows in this results.json "
-                             "of an earlier run (e.g. to rerun one case when the machine "
-                             "is idle), then rewrite its page and plots")
+                        help="run --cases and replace their rows in this results.json, "
+                             "then rewrite its page and plots")
     parser.add_argument("--out", type=Path,
                         help="folder for benchmarks_results.md and _static/bench/ "
                              "(default: docs/ for the full suite; a temporary folder "

@@ -7,8 +7,9 @@ import time
 from .cases_compile import case_compile
 from .cases_dtw import (case_n_jobs, case_pairwise, case_per_axis, case_qdtw,
                         case_single, case_window)
-from .cases_models import case_dba, case_end_to_end, case_pruning, case_scaling
-from .cases_reproduce import case_reproduce
+from .cases_models import (case_dba, case_end_to_end, case_pruning, case_scaling,
+                           case_temperature)
+from .cases_reproduce import case_dask, case_reproduce
 from .harness import DEFAULT_PEERS, fill_speedups, missing_row
 
 #: name -> (case number, title, function(cfg, peers) -> rows)
@@ -29,6 +30,10 @@ CASES = {
                   case_reproduce),
     "scaling": (12, "Scaling: time against the number of demonstrations",
                 case_scaling),
+    "dask": (13, "`run_classification` in one process and on a dask cluster",
+             case_dask),
+    "temperature": (14, "The fitted temperature's cost at fit "
+                        "(`temperature=\"auto\"` and `1.0`)", case_temperature),
 }
 
 
@@ -53,7 +58,7 @@ def run_cases(cfg, cases=None, peers=DEFAULT_PEERS, log=sys.stderr):
 
     A case that fails as a whole is reported as one error row; the others
     still run. The 1-minute load average at the start of each case is stored
-    in the first row's ``extra["load_1min"]`` (the machine may be shared).
+    in the first row's ``extra["load_1min"]``.
     """
     rows, durations = [], {}
     for name in resolve_cases(cases):

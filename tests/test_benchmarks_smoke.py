@@ -34,11 +34,12 @@ def tiny_config():
         window_radii=(0, 3, None), pruning_queries=5, pruning_prototypes=(2, 3),
         pruning_length=10, compile_length=8, compile_cold=False,
         scaling_sizes=(10, 20), scaling_queries=3, scaling_length=12,
+        dask_repeats=2, dask_configurations=("mean-rbf",), temperature_types=2,
     )
 
 
-# the cases that time fresh processes run apart (their own tests below)
-IN_PROCESS = [name for name in CASES if name not in ("compile", "reproduce")]
+# the cases that time other processes run apart (their own tests below)
+IN_PROCESS = [name for name in CASES if name not in ("compile", "reproduce", "dask")]
 
 
 def reference_dtw(a, b, radius=None):
@@ -69,8 +70,12 @@ def test_every_case_reports_rows_and_a_bogus_peer_is_not_installed(tiny_run):
     assert {r.case for r in rows} == set(durations)
     bogus = [r for r in rows if r.impl == BOGUS]
     assert bogus and all(r.status == "not installed" for r in bogus)
-    # the case functions themselves never failed as a whole
+    # the case functions themselves never failed as a whole, and every
+    # skpih call ran (the peers may lack a function)
     assert not [r for r in rows if r.impl == "skpih" and r.size == ""]
+    failed = [(r.case, r.impl, r.status) for r in rows
+              if r.kind in ("skpih", "reference") and not r.ok]
+    assert not failed
 
 
 def test_table_has_the_expected_columns(tiny_run):
@@ -153,6 +158,33 @@ def test_reproduce_case_times_runs_and_compares_their_tables(tmp_path):
                for r in rows)
     assert rows[1].repeats == 2 and not rows[1].extra["tables_identical"]
     assert "TABLES DIFFER" in rows[1].note
+
+
+def test_temperature_rows_compare_auto_with_a_fixed_temperature(tiny_run):
+    rows, _ = tiny_run
+    temperature = [r for r in rows if r.case == "temperature"]
+    assert [r.impl for r in temperature] == [
+        "DBAPrototypeClassifier()", "DBAPrototypeClassifier(temperature=1.0)",
+        "DBAPrototypeClassifier(averaging='mean')",
+        "DBAPrototypeClassifier(averaging='mean', temperature=1.0)"]
+    assert temperature[1].extra["temperature_"] == 1.0
+    assert all(r.extra["ratio_auto"] > 0 for r in temperature[::2])
+
+
+def test_pruning_gives_identical_results_with_and_without_pruning(tiny_run):
+    rows, _ = tiny_run
+    pruned = [r for r in rows if r.case == "pruning" and r.extra.get("prune")]
+    assert pruned and all("identical results" in r.note for r in pruned)
+
+
+@pytest.mark.timeout(600)
+def test_dask_case_gives_the_local_table_on_a_warm_cluster():
+    pytest.importorskip("distributed")
+    rows, _ = run_cases(tiny_config(), cases=["dask"], peers=(), log=None)
+    local, remote = rows
+    assert local.ok and remote.ok, (local.status, remote.status)
+    assert remote.extra["tables_identical"] and remote.extra["speedup_dask"] > 0
+    assert "2 of 2 workers warm" in remote.note
 
 
 def test_compile_case_runs_in_a_fresh_process():
