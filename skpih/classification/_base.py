@@ -464,14 +464,34 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
         """Whether the distances depend on the quaternions' global sign."""
         return False
 
+    def _demonstrations_at(self, step):
+        """``(demonstrations, class indices, step)``: every training
+        demonstration sampled every ``step`` seconds (as recorded for the
+        sampling step itself)."""
+        rate = float(self.sampling_rate)
+        demos, classes = [], []
+        for c, label in enumerate(self.classes_):
+            for demo in self._class_state[label].demos:
+                demos.append(demo if abs(step * rate - 1.0) < 1e-12 else
+                             resample_at(demo, rate, prefix_grid(demo, rate,
+                                                                 step),
+                                         self.layout_))
+                classes.append(c)
+        return demos, np.array(classes, dtype=np.int64), step
+
     def decision_function_prefix(self, X):
         """Class scores of unfinished corrections (early recognition).
 
         Each query is the beginning of a correction, as far as it has been
-        taught. It is sampled at the time step of what it is compared with
-        and compared with the best beginning of each by open-end DTW
-        (:func:`skpih.metrics.dtw` with ``open_end=True``), within the
-        band of ``metric_params``.
+        taught. It is compared with the best beginning of every training
+        demonstration by open-end DTW (:func:`skpih.metrics.dtw` with
+        ``open_end=True``) under the classifier's metric (per-axis DTW for
+        :class:`RBFWeightClassifier`), within the band of
+        ``metric_params``; both are sampled at one time step first (see the
+        classifier's notes). The beginnings of the demonstrations, not of
+        prototypes: a prototype's beginning averages corrections that part
+        later, and on complete corrections the demonstrations classify at
+        least as well as the prototypes do.
 
         Parameters
         ----------
@@ -482,8 +502,8 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
         Returns
         -------
         scores : ndarray of shape (n_trajectories, n_classes)
-            Minus the open-end distance to the nearest of each class, in the
-            order of ``classes_`` (higher = closer).
+            Minus the open-end distance to the nearest demonstration of each
+            class, in the order of ``classes_`` (higher = closer).
         """
         distances, classes = self._prefix_distances(X)
         scores = np.full((distances.shape[0], self.classes_.size), -np.inf)

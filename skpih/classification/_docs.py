@@ -219,7 +219,11 @@ _PIECES = {
     each class's nearest prototype (for two classes, scikit-learn's binary
     form: score of ``classes_[1]`` minus score of ``classes_[0]``);
     ``score_samples`` the negated novelty score, and :meth:`novelty_pvalues`
-    its conformal p-value. The demonstrations are kept in the fitted model
+    its conformal p-value. :meth:`predict_prefix` compares an unfinished
+    correction with the beginnings of the training demonstrations, both
+    sampled at the mean time step of the prototypes' waypoints (about one
+    ``n_waypoints``-th of a correction's duration). The demonstrations are
+    kept in the fitted model
     so that :meth:`partial_fit` can refit the classes that receive new
     data; pickles record the skpih version and warn
     (:class:`~skpih.exceptions.InconsistentVersionWarning`) when loaded

@@ -323,6 +323,12 @@ calibration_scores_ : float, float, ndarray, ndarray
             distances[:, 0])
 
     def _prefix_candidates(self):
-        """The training demonstrations as recorded, their classes, and
-        their sampling step."""
-        return (self._demos, self._demo_class, 1.0 / float(self.sampling_rate))
+        """The training demonstrations, their class indices and their time
+        step: as recorded, or with resampling on at the mean time step of
+        their resampled waypoints."""
+        rate = float(self.sampling_rate)
+        if self.n_kernels is None:
+            return self._demonstrations_at(1.0 / rate)
+        durations = [(d.shape[0] - 1) / rate for d in self._demos]
+        return self._demonstrations_at(
+            max(float(np.mean(durations)) / (self.n_waypoints - 1), 1.0 / rate))

@@ -489,12 +489,9 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
         return classes, self._clip_rounding(scores)
 
     def _prefix_candidates(self):
-        """The internal prototypes, their class indices, and the mean time
-        step of their waypoints (the sampling of the compared prefixes)."""
-        prototypes = [p for label in self.classes_
-                      for p in self._class_state[label].prototypes]
+        """The training demonstrations sampled at the mean time step of the
+        prototypes' waypoints, their class indices, and that step."""
         steps = [(t[-1] - t[0]) / (t.size - 1)
                  for t in self.prototype_times_ if t.size > 1]
-        step = (float(np.mean(steps)) if steps
-                else 1.0 / float(self.sampling_rate))
-        return prototypes, self._prototype_class, step
+        return self._demonstrations_at(float(np.mean(steps)) if steps
+                                       else 1.0 / float(self.sampling_rate))
