@@ -33,6 +33,7 @@ from ._utils.params import (
     check_resampling,
 )
 from ._utils.validation import (
+    check_fitted_trajectories,
     check_quaternions,
     check_trajectories,
     to_nan_padded,
@@ -64,22 +65,21 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
         fitted = not reset and hasattr(self, "layout_")
         if not reset:
             check_table_width(self, X)
-        # a fitted transformer reads its input in the layout of fit
+        if fitted:  # a fitted transformer reads its input in the layout of fit
+            return check_fitted_trajectories(
+                X, self.layout_, self.quaternion_order, self.layout == "auto",
+                self.n_channels_in_, lambda trajectories: ValueError(
+                    f"X has {trajectories[0].shape[1]} channels, but "
+                    f"{type(self).__name__} was fitted on "
+                    f"{self.n_channels_in_} channels."
+                    + single_trajectory_hint(X, trajectories,
+                                             self.n_channels_in_)))
         trajectories, layout = check_trajectories(
-            X, layout=self.layout_ if fitted else self.layout,
-            quaternion_order=self.quaternion_order,
-            unit_quaternions=fitted and self.layout == "auto")
-        n_channels = trajectories[0].shape[1]
+            X, layout=self.layout, quaternion_order=self.quaternion_order)
         if reset:
-            self.n_channels_in_ = n_channels
+            self.n_channels_in_ = trajectories[0].shape[1]
             self.layout_ = layout
             record_table_width(self, X, trajectories)
-        elif hasattr(self, "n_channels_in_") and n_channels != self.n_channels_in_:
-            raise ValueError(
-                f"X has {n_channels} channels, but {type(self).__name__} was "
-                f"fitted on {self.n_channels_in_} channels."
-                + single_trajectory_hint(X, trajectories, self.n_channels_in_)
-            )
         return trajectories, layout
 
     def __sklearn_tags__(self):

@@ -63,6 +63,7 @@ __all__ = [
     "MIN_ABS_VALUE",
     "WORKSPACE_RADIUS",
     "as_float_array",
+    "check_fitted_trajectories",
     "check_quaternions",
     "check_trajectories",
     "check_trajectory",
@@ -553,6 +554,41 @@ def check_trajectories(
         elif len(shapes) == 1 and (shape := next(iter(shapes)))[0] < n_channels:
             check_axis_order((len(out),) + shape, name, False)
     return out, resolved
+
+
+def check_fitted_trajectories(X, layout, quaternion_order, unit_quaternions,
+                              n_channels_in, mismatch):
+    """The queries ``X`` of a fitted estimator, read in its fitted ``layout``.
+
+    A channel count other than fit's ``n_channels_in`` is the ValueError
+    ``mismatch(trajectories)`` (``X`` read as generic channels), also where
+    the fitted layout itself refuses the count: it says what the estimator
+    was fitted on (and, through
+    :func:`~skpih._utils.layouts.single_trajectory_hint`, how to pass one
+    bare trajectory), which "layout='position' needs 3 channels" does not.
+
+    Returns
+    -------
+    trajectories, layout : as :func:`check_trajectories`
+    """
+    try:
+        trajectories, resolved = check_trajectories(
+            X, layout=layout, quaternion_order=quaternion_order,
+            unit_quaternions=unit_quaternions)
+    except ValueError as error:
+        if LAYOUT_CHANNELS.get(layout) is None:
+            raise
+        try:  # the channel count, on this error path only
+            generic, _ = check_trajectories(X, layout="generic", max_abs=None,
+                                            check_axes=False)
+        except (TypeError, ValueError):
+            raise error from None
+        if generic[0].shape[1] != n_channels_in:
+            raise mismatch(generic) from None
+        raise
+    if trajectories[0].shape[1] != n_channels_in:
+        raise mismatch(trajectories)
+    return trajectories, resolved
 
 
 def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",

@@ -33,7 +33,11 @@ from .._utils.params import (
     needs_poses,
     validate_parameter_constraints,
 )
-from .._utils.validation import check_trajectories, unwrap_array_like
+from .._utils.validation import (
+    check_fitted_trajectories,
+    check_trajectories,
+    unwrap_array_like,
+)
 from ..exceptions import InconsistentVersionWarning
 from ._novelty import NoveltyCalibration
 
@@ -184,15 +188,14 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
         self._check_params()
         X = unwrap_array_like(X)
         check_table_width(self, X)
-        trajectories, _ = check_trajectories(
-            X, layout=self.layout_, quaternion_order=self.quaternion_order,
-            unit_quaternions=self.layout == "auto")
-        n_channels = trajectories[0].shape[1]
-        if n_channels != self.n_channels_in_:
-            raise ValueError(
-                f"X has {n_channels} channels, but {type(self).__name__} was "
-                f"fitted on trajectories with {self.n_channels_in_} channels."
-                + single_trajectory_hint(X, trajectories, self.n_channels_in_))
+        trajectories, _ = check_fitted_trajectories(
+            X, self.layout_, self.quaternion_order, self.layout == "auto",
+            self.n_channels_in_, lambda trajectories: ValueError(
+                f"X has {trajectories[0].shape[1]} channels, but "
+                f"{type(self).__name__} was fitted on trajectories with "
+                f"{self.n_channels_in_} channels."
+                + single_trajectory_hint(X, trajectories,
+                                         self.n_channels_in_)))
         return trajectories
 
     # ------------------------------------------------------------- fitting

@@ -34,6 +34,7 @@ from .._utils.params import (
     options,
 )
 from .._utils.validation import (
+    check_fitted_trajectories,
     check_trajectories,
     to_nan_padded,
     to_user_order,
@@ -353,16 +354,13 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         check_is_fitted(self)
         X = unwrap_array_like(X)
         check_table_width(self, X)
-        trajectories, _ = check_trajectories(
-            X, layout=self.layout_, quaternion_order=self.quaternion_order,
-            unit_quaternions=self.layout == "auto")
-        n_channels = trajectories[0].shape[1]
-        if n_channels != self.n_channels_in_:
-            raise ValueError(
-                f"X has {n_channels} channels, but {type(self).__name__} was "
-                f"fitted on {self.n_channels_in_} channels."
-                + single_trajectory_hint(X, trajectories, self.n_channels_in_)
-            )
+        trajectories, _ = check_fitted_trajectories(
+            X, self.layout_, self.quaternion_order, self.layout == "auto",
+            self.n_channels_in_, lambda trajectories: ValueError(
+                f"X has {trajectories[0].shape[1]} channels, but "
+                f"{type(self).__name__} was fitted on {self.n_channels_in_} "
+                "channels."
+                + single_trajectory_hint(X, trajectories, self.n_channels_in_)))
         return cdist(trajectories, self._centroids, self.metric, self.layout_,
                      self._band, self.orientation_weight, self.n_jobs)
 
