@@ -540,12 +540,9 @@ def test_bad_data(Classifier, data):
         from scipy.sparse import csr_matrix
         clf.fit(csr_matrix(np.ones((4, 5))), [0, 0, 1, 1])
     clf.fit(X, y)
-    # queries are read in the layout of fit
-    with pytest.raises(ValueError,
-                       match="layout='position' needs 3 channels, X has 7"):
+    with pytest.raises(ValueError, match="X has 7 channels, but .* 3 channels"):
         clf.predict([np.hstack([t, np.ones((len(t), 4))]) for t in Xt])
-    with pytest.raises(ValueError,
-                       match="layout='position' needs 3 channels, X has 1"):
+    with pytest.raises(ValueError, match="X has 1 channels"):
         clf.transform(np.ones((2, 10)))
 
 

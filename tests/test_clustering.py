@@ -300,8 +300,8 @@ def test_poses_in_scalar_last_order():
                    **FAST).fit(poses)
     assert km.layout_ == "pose"
     np.testing.assert_allclose(np.linalg.norm(km.cluster_centers_[..., 3:], axis=-1), 1.0)
-    # queries are read in the layout of fit
-    with pytest.raises(ValueError, match="layout='pose' needs 7 channels, X has 3"):
+    with pytest.raises(ValueError,
+                       match="X has 3 channels, but DTWKMeans was fitted on 7 channels"):
         km.predict(X)
 
 

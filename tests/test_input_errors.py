@@ -51,7 +51,7 @@ from skpih.metrics.rbf_weight import cdist_rbf_weight, rbf_weight_distance
 from skpih.preprocessing import QuaternionHemisphere, RBFResampler, RBFWeightEncoder
 from skpih.rbf import rbf_decode, rbf_encode
 
-FAST = dict(n_kernels=4, n_waypoints=8, max_iter=2)
+FAST = dict(n_kernels=4, n_waypoints=8, averaging_params={"max_iter": 2})
 CLASSIFIERS = [DBAPrototypeClassifier, RBFWeightClassifier]
 
 A = np.zeros((5, 3))
@@ -139,7 +139,7 @@ METRIC_CASES = {
         lambda: cdist_dtw([POSE], quaternion_order="zyxw"), ValueError,
         _exact(ORDER_ERROR)),
     "cdist_dtw flat numbers": (lambda: cdist_dtw([1.0, 2.0]), ValueError, _exact(
-        "X[0] is a number, not a trajectory: X must be a list of trajectories "
+        "X[0] is a number, not a trajectory: a set must be a list of trajectories "
         "(Reshape your data: wrap a single trajectory in a list).")),
     "nearest_prototypes X empty": (lambda: nearest_prototypes([], [A]), ValueError,
                                    _exact("X is empty: it holds no trajectory.")),
@@ -316,8 +316,15 @@ AVERAGING_CASES = {
     "dtw_kmeans random_state": (
         lambda: dtw_kmeans(X4, 2, random_state="seed"), ValueError,
         _prefix("The 'random_state' parameter of dtw_kmeans must be an int")),
+    "dtw_kmeans radius": (lambda: dtw_kmeans(X4, 2, radius=-1), ValueError,
+                          _exact("radius must be >= 0, got -1.")),
     "dtw_kmeans window": (lambda: dtw_kmeans(X4, 2, window=-1), ValueError,
-                          _exact("window must be >= 0, got -1.")),
+                          _exact("window is a fraction of the longer length and "
+                                 "must be in [0, 1], got -1.")),
+    "dtw_kmeans window in samples": (
+        lambda: dtw_kmeans(X4, 2, window=3), ValueError,
+        _exact("window is a fraction of the longer length and must be in "
+               "[0, 1], got 3 (for a band of 3 samples pass radius=3).")),
     "dtw_kmeans nan inside": (
         lambda: dtw_kmeans(X4[:1] + [NAN_INSIDE], 2), ValueError,
         _exact("X[1] has NaN or inf at sample 1" + PADDING)),
@@ -366,12 +373,9 @@ CLASSIFIER_CASES = {
         "y should be a 1d array, got an array of shape () instead.")),
     "fit y nan": (_fit_case(X4, [0, np.nan, 1, 1]), ValueError,
                   lambda name: _exact("Input y contains NaN.")),
-    "fit n_jobs float": (_fit_case(X4, Y4, n_jobs=1.5), ValueError, lambda name: _exact(
-        f"The 'n_jobs' parameter of {name} must be None or an instance of 'int'. "
-        "Got 1.5 instead.")),
     "fit layout pose on positions": (
         _fit_case(X4, Y4, layout="pose"), ValueError,
-        lambda name: _exact("layout='pose' needs 7 channels, the data have 3.")),
+        lambda name: _exact("layout='pose' needs 7 channels, X has 3.")),
     "partial_fit ragged": (
         lambda cls, fitted: cls(**FAST).partial_fit([RAGGED], [0]), ValueError,
         lambda name: _prefix("X[0] is ragged or nested inconsistently: ")),
@@ -404,16 +408,6 @@ CLASSIFIER_CASES = {
     "predict_proba one bare trajectory as lists": (
         _query_case("predict_proba", A.tolist()), ValueError,
         lambda name: _exact(_channels_message(name, 1) + BARE.format(n=5, d=3))),
-    "fit novelty_label list": (
-        _fit_case(X4, Y4, novelty_threshold=1.0, novelty_label=[1, 2]),
-        ValueError, lambda name: _exact(
-            "novelty_label must be a scalar label (a str or a number) or None, "
-            "got [1, 2] of type list.")),
-    "fit novelty_label array, novelty off": (
-        _fit_case(X4, Y4, novelty_label=np.array(["a", "b"])), ValueError,
-        lambda name: _exact(
-            "novelty_label must be a scalar label (a str or a number) or None, "
-            "got array(['a', 'b'], dtype='<U1') of type ndarray.")),
     "predict after set_params n_kernels=-1": (
         lambda cls, fitted: cls(**FAST).fit(X4, Y4).set_params(
             n_kernels=-1).predict(X4), ValueError,
@@ -422,8 +416,13 @@ CLASSIFIER_CASES = {
             "the range [1, inf). Got -1 instead.")),
     "decision_function after set_params window": (
         lambda cls, fitted: cls(**FAST).fit(X4, Y4).set_params(
-            window="wide").decision_function(X4), ValueError,
-        lambda name: _prefix(f"The 'window' parameter of {name} must be")),
+            metric_params={"window": "wide"}).decision_function(X4), TypeError,
+        lambda name: _exact("window must be None or a fraction in [0, 1], "
+                            "got str.")),
+    "fit metric_params radius float": (
+        _fit_case(X4, Y4, metric_params={"radius": 1.5}), TypeError,
+        lambda name: _exact("radius must be None or an int number of samples, "
+                            "got float.")),
 }
 
 BARE = (" X reads as {n} univariate series of {d} samples: if it is one "
@@ -438,10 +437,20 @@ def _channels_message(name, n):
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 @pytest.mark.parametrize("case", list(CLASSIFIER_CASES))
+# scikit-learn's check of the label NaN casts it to an integer first
+@pytest.mark.filterwarnings(
+    "ignore:invalid value encountered in cast:RuntimeWarning")
 def test_classifiers(case, Classifier, fitted):
     call, error, match = CLASSIFIER_CASES[case]
     with pytest.raises(error, match=match(Classifier.__name__)):
         call(Classifier, fitted)
+
+
+def test_dba_classifier_n_jobs_float():
+    with pytest.raises(ValueError, match=_exact(
+            "The 'n_jobs' parameter of DBAPrototypeClassifier must be None or an "
+            "instance of 'int'. Got 1.5 instead.")):
+        DBAPrototypeClassifier(n_jobs=1.5, **FAST).fit(X4, Y4)
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -468,8 +477,8 @@ def test_transformers_and_clusterer_suggest_a_list_for_one_bare_trajectory():
         resampler.transform(A)
     kmeans = DTWKMeans(n_clusters=2, n_kernels=4, n_waypoints=8).fit(X4)
     with pytest.raises(ValueError, match=_exact(
-            "X has 1 channels (layout 'generic'), but DTWKMeans was fitted on "
-            "3 channels (layout 'position')." + BARE.format(n=5, d=3))):
+            "X has 1 channels, but DTWKMeans was fitted on 3 channels."
+            + BARE.format(n=5, d=3))):
         kmeans.predict(A)
 
 

@@ -307,6 +307,9 @@ def trajectory_sets(draw):
     return X
 
 
+# random sets: short ones of many channels, long walks far from the origin
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.AxisOrderWarning")
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
 @settings(max_examples=40, deadline=None)
 @given(trajectory_sets(), st.sampled_from(["time", "arc_length"]))
 def test_random_sets_give_finite_outputs_independent_of_padding(X, parametrization):
@@ -423,7 +426,8 @@ def test_n_features_in_is_the_width_of_a_table_as_in_the_classifiers():
     for transformer in (RBFResampler(n_waypoints=10), RBFWeightEncoder(n_kernels=5),
                         QuaternionHemisphere()):
         transformer.fit(series)
-        classifier = DBAPrototypeClassifier(n_kernels=5, n_waypoints=10, max_iter=2)
+        classifier = DBAPrototypeClassifier(n_kernels=5, n_waypoints=10,
+                                            averaging_params={"max_iter": 2})
         assert transformer.n_features_in_ == classifier.fit(series, y).n_features_in_ == 40
         with pytest.raises(ValueError, match="X has 30 features, but .* is expecting 40"):
             transformer.transform(series[:, :30])

@@ -16,7 +16,7 @@ from sklearn.utils.estimator_checks import check_estimator, parametrize_with_che
 import skpih
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 
-FAST = dict(n_kernels=8, n_waypoints=30, max_iter=5)
+FAST = dict(n_kernels=8, n_waypoints=30, averaging_params={"max_iter": 5})
 
 SHAPES = [
     lambda s: np.column_stack([s, 0 * s, 0 * s]),
@@ -49,6 +49,9 @@ def make_poses(n_per_class, seed=0):
 @parametrize_with_checks(
     [DBAPrototypeClassifier(**FAST), RBFWeightClassifier(**FAST)],
 )
+# scikit-learn's check of a NaN target casts it to an integer first
+@pytest.mark.filterwarnings(
+    "ignore:invalid value encountered in cast:RuntimeWarning")
 def test_sklearn_compatible(estimator, check):
     check(estimator)
 
@@ -61,12 +64,18 @@ def _public_estimators():
 
 def test_every_public_estimator_is_checked():
     assert {e.__name__ for e in _public_estimators()} == {
-        "DBAPrototypeClassifier", "RBFWeightClassifier", "DTWKMeans",
+        "DBAPrototypeClassifier", "RBFWeightClassifier",
+        "DTWNeighborsClassifier", "DTWKMeans",
         "RBFResampler", "RBFWeightEncoder", "QuaternionHemisphere"}
 
 
 @pytest.mark.parametrize("Estimator", _public_estimators(),
                          ids=lambda e: e.__name__)
+# scikit-learn skips its array API check without SCIPY_ARRAY_API, and its
+# check of a NaN target casts it to an integer first
+@pytest.mark.filterwarnings("ignore::sklearn.exceptions.SkipTestWarning")
+@pytest.mark.filterwarnings(
+    "ignore:invalid value encountered in cast:RuntimeWarning")
 def test_check_estimator_passes_with_the_defaults(Estimator):
     # raises on the first failing check; no check is expected to fail
     check_estimator(Estimator())
@@ -101,13 +110,14 @@ def test_cross_val_score_stratified(Classifier):
 
 
 @pytest.mark.parametrize("n_jobs", [None, 2])
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_grid_search(n_jobs):
     X, y = make_poses(4, seed=3)
     grid = GridSearchCV(
         DBAPrototypeClassifier(**FAST),
         {
             "n_kernels": [6, 8],
-            "window": [None, 0.2],
+            "metric_params": [None, {"window": 0.2}],
             "averaging": ["dba", "mean"],
             "novelty_threshold": [None, "auto"],
         },
@@ -145,6 +155,7 @@ def test_grid_search_rbf_classifier_novelty_parameters():
 
 
 @pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_clone_and_params(Classifier):
     X, y = make_poses(3, seed=5)
     clf = Classifier(n_kernels=7, novelty_threshold="auto", random_state=1)
@@ -166,49 +177,47 @@ def test_signatures_keep_the_documented_order():
 
     dba_names = list(inspect.signature(DBAPrototypeClassifier).parameters)
     assert dba_names == [
-        "averaging", "metric", "n_kernels", "n_waypoints", "parametrization",
-        "window", "max_iter", "tol", "orientation", "n_prototypes_per_class",
-        "novelty_threshold", "novelty_quantile", "novelty_margin",
-        "novelty_label", "temperature", "resample_queries",
-        "orientation_weight", "prune", "layout", "quaternion_order", "n_jobs",
-        "random_state", "memory", "novelty_score", "novelty_alpha",
-        "max_prototypes_per_class", "sampling_rate", "verbose",
+        "averaging", "averaging_params", "n_prototypes_per_class",
+        "max_prototypes_per_class", "metric", "metric_params", "n_kernels",
+        "n_waypoints", "novelty_threshold", "novelty_alpha", "novelty_score",
+        "temperature", "layout", "quaternion_order", "sampling_rate",
+        "n_jobs", "random_state", "memory",
     ]
     rbf_names = list(inspect.signature(RBFWeightClassifier).parameters)
     assert rbf_names == [
-        "averaging", "n_kernels", "n_waypoints", "parametrization",
-        "orientation_weight", "window", "max_iter", "tol", "orientation",
-        "n_prototypes_per_class", "novelty_threshold", "novelty_quantile",
-        "novelty_margin", "novelty_label", "temperature", "layout",
-        "quaternion_order", "n_jobs", "random_state", "memory",
-        "novelty_score", "novelty_alpha", "max_prototypes_per_class",
-        "sampling_rate", "verbose",
-    ]
+        name for name in dba_names if name not in ("metric", "n_jobs")]
     for Classifier in (DBAPrototypeClassifier, RBFWeightClassifier):
-        verbose = inspect.signature(Classifier).parameters["verbose"]
-        assert verbose.kind is inspect.Parameter.KEYWORD_ONLY
-        assert verbose.default == 0
+        parameters = inspect.signature(Classifier).parameters.values()
+        assert all(p.kind is inspect.Parameter.KEYWORD_ONLY
+                   for p in parameters)
         assert Classifier().get_params()["temperature"] == "auto"
+        with pytest.raises(TypeError):
+            Classifier("dba")  # keyword-only
     defaults = DBAPrototypeClassifier().get_params()
     assert defaults["averaging"] == "dba" and defaults["metric"] == "dtw_per_axis"
     assert defaults["n_kernels"] == 25 and defaults["n_waypoints"] == 150
+    assert defaults["averaging_params"] is None
+    assert defaults["metric_params"] is None
 
 
 @pytest.mark.parametrize("Classifier", [DBAPrototypeClassifier, RBFWeightClassifier])
 def test_n_iter_counts_the_dba_iterations_of_each_prototype(Classifier):
     X, y = make_poses(4, seed=6)
-    clf = Classifier(n_kernels=8, n_waypoints=30, max_iter=4, tol=0.0).fit(X, y)
+    clf = Classifier(n_kernels=8, n_waypoints=30,
+                     averaging_params={"max_iter": 4, "tol": 0.0}).fit(X, y)
     assert clf.prototype_n_iter_.shape == (clf.prototypes_.shape[0],)
     assert np.all((clf.prototype_n_iter_ >= 1) & (clf.prototype_n_iter_ <= 4))
     assert clf.n_iter_ == clf.prototype_n_iter_.max()
     assert isinstance(clf.n_iter_, int)
     # a tolerance of 1 stops DBA after its first update; max_iter=1 too
     for params in (dict(max_iter=4, tol=1.0), dict(max_iter=1, tol=0.0)):
-        one = Classifier(n_kernels=8, n_waypoints=30, **params).fit(X, y)
+        one = Classifier(n_kernels=8, n_waypoints=30,
+                         averaging_params=params).fit(X, y)
         assert_array_equal(one.prototype_n_iter_, 1)
     # several prototypes per class: one count each (their last DBA)
-    multi = Classifier(n_prototypes_per_class=2, random_state=0, max_iter=3,
-                       n_kernels=8, n_waypoints=30).fit(X, y)
+    multi = Classifier(n_prototypes_per_class=2, random_state=0,
+                       averaging_params={"max_iter": 3}, n_kernels=8,
+                       n_waypoints=30).fit(X, y)
     assert multi.prototype_n_iter_.shape == (6,)
     assert np.all((multi.prototype_n_iter_ >= 1) & (multi.prototype_n_iter_ <= 3))
     # the mean runs no DBA
