@@ -1,14 +1,16 @@
 """Calibration of ``predict_proba``, measured: ``temperature="auto"``
-against the former rule.
+against ``temperature="median"``.
 
 ``predict_proba`` is ``softmax(-d_c / T)`` over a query's distances to the
 classes' nearest prototypes. Two temperatures are compared on held-out
 queries:
 
 * ``"median"``: the median distance of the training demonstrations to their
-  own class's prototype (the former rule of the default ``"auto"``);
+  own class's prototype;
 * ``"auto"`` (the default): temperature scaling, the ``T`` maximising the
-  leave-one-out log-likelihood of the training labels.
+  log-likelihood of the training labels, each demonstration's distance to
+  its own class taken ``m / (m - 1)`` times its distance to its prototype
+  of ``m`` members.
 
 Data, written to ``docs/calibration_proba_results.md``:
 
@@ -31,12 +33,12 @@ best of ``--repeats`` fits), both temperatures.
 
 Usage::
 
-    python benchmarks/calibration_proba.py
+    python benchmarks/calibration_proba.py            # writes docs/
+    python benchmarks/calibration_proba.py --quick    # 1 split, 1 repeat, paper preset
     python benchmarks/calibration_proba.py --splits 3 --out /tmp/calibration
 """
 
 import argparse
-import platform
 import sys
 import time
 import warnings
@@ -45,11 +47,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sklearn.base import clone  # noqa: E402
 
+from benchmarks.pages import command_line, header, output_folder, table, \
+    write_page  # noqa: E402
 from skpih.classification import (  # noqa: E402
     DBAPrototypeClassifier,
     RBFWeightClassifier,
@@ -62,8 +65,6 @@ from skpih.experiments import (  # noqa: E402
 
 TEMPERATURES = ("median", "auto")
 PRESETS = ("paper", "adverse")
-#: The acceptance bound of ``"auto"`` (issue 14).
-ECE_BOUND = 0.10
 
 
 def expected_calibration_error(proba, y, classes, n_bins=10):
@@ -149,9 +150,9 @@ def japanese_vowels(repeats):
     return pd.DataFrame(rows)
 
 
-def embedded(n_splits):
+def embedded(n_splits, presets=PRESETS):
     rows = []
-    for preset in PRESETS:
+    for preset in presets:
         data = load_peg_in_hole(preset=preset)
         X, y = data.data, np.asarray(data.target)
         for name, base in default_configurations().items():
@@ -159,7 +160,10 @@ def embedded(n_splits):
             temperatures = {t: [] for t in TEMPERATURES}
             seconds = {t: [] for t in TEMPERATURES}
             truths = []
-            for train, test in stratified_splits(y, n_splits, 7, 0):
+            splits = stratified_splits(y, n_splits, 7, 0)
+            # one untimed fit first: the kernels compiled or loaded
+            clone(base).fit([X[i] for i in splits[0][0]], y[splits[0][0]])
+            for train, test in splits:
                 rows_, probas_, classes = _rows(
                     name, preset, base, [X[i] for i in train], y[train],
                     [X[i] for i in test], y[test])
@@ -203,28 +207,14 @@ def _wide(frame):
     return pd.DataFrame(out)
 
 
-def _table(frame, formats):
-    columns = list(frame.columns)
-    lines = ["| " + " | ".join(columns) + " |",
-             "| " + " | ".join("---" for _ in columns) + " |"]
-    for _, r in frame.iterrows():
-        cells = []
-        for c in columns:
-            spec = next((f for key, f in formats.items() if c.startswith(key)),
-                        "{}")
-            cells.append(spec.format(r[c]))
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
-
-
 FORMATS = {"accuracy": "{:.3f}", "confidence": "{:.3f}", "ECE": "{:.3f}",
            "NLL": "{:.3f}", "T auto": "{:.3f}", "fit auto": "{:.2f}x"}
 
 
 def _summary(wide):
-    """Per data set: the largest ECE of each temperature, the default
-    classifier's (``DBAPrototypeClassifier()``, ``dba-dtw`` on the embedded
-    data) and whether ``"auto"`` stays within :data:`ECE_BOUND`."""
+    """Per data set: the ECE of the defaults (``DBAPrototypeClassifier()``,
+    ``dba-dtw`` on the embedded data) and the largest ECE of each
+    temperature, with the classifier of the largest under ``"auto"``."""
     rows = []
     for data, group in wide.groupby("data", sort=False):
         default = group[group["classifier"].isin(
@@ -237,24 +227,19 @@ def _summary(wide):
             "largest ECE (median)": float(group["ECE (median)"].max()),
             "largest ECE (auto)": float(worst["ECE (auto)"]),
             "its classifier": worst["classifier"],
-            f"auto <= {ECE_BOUND:.2f}": ("all" if worst["ECE (auto)"] <= ECE_BOUND
-                                         else "not " + worst["classifier"]),
         })
     return pd.DataFrame(rows)
 
 
-def report(frame, command, n_splits):
+def report(frame, command, n_splits, machine=None):
     wide = _wide(frame)
-    return "\n".join([
-        "# Calibration of predict_proba: measured", "",
-        f"Command: `{command}`. Machine: {platform.machine()}, "
-        f"{platform.python_implementation()} {platform.python_version()} "
-        "(fit times on a shared machine: ratios within about 20 % are "
-        "noise).", "",
-        "`median`: the temperature of the former default rule (the median "
-        "distance of the training demonstrations to their own class's "
-        "prototype); `auto`: the default, temperature scaling on the "
-        "leave-one-out distances. ECE: expected calibration error over 10 "
+    return [
+        *header("Calibration of predict_proba: measured", command, machine),
+        "`median`: `temperature=\"median\"`, the median distance of the "
+        "training demonstrations to their own class's prototype; `auto`: the "
+        "default, temperature scaling on the training demonstrations' "
+        "distances, each one's own-class distance scaled by m / (m - 1) for "
+        "a prototype of m members. ECE: expected calibration error over 10 "
         "equal-width confidence bins; NLL: mean negative log-likelihood of "
         "the true label; both on held-out queries (lower is better). "
         "JapaneseVowels: aeon's shipped train/test split, fit times the best "
@@ -262,28 +247,38 @@ def report(frame, command, n_splits):
         "protocol (7 training corrections per type, seed 0), the test "
         "queries pooled, the median temperature ratio and fit time ratio "
         "over the splits.", "",
-        _table(_summary(wide), {"ECE": "{:.3f}", "largest": "{:.3f}"}), "",
-        _table(wide, FORMATS), "",
-    ])
+        table(_summary(wide), {"ECE": "{:.3f}", "largest": "{:.3f}"}), "",
+        table(wide, FORMATS), "",
+    ]
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--splits", type=int, default=10)
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--out", type=Path, default=ROOT / "docs")
+    parser.add_argument("--quick", action="store_true",
+                        help="1 split, 1 repeat, the paper preset only, into a "
+                             "temporary folder: a smoke run")
+    parser.add_argument("--splits", type=int, default=None,
+                        help="splits of the embedded data (default 10)")
+    parser.add_argument("--repeats", type=int, default=None,
+                        help="JapaneseVowels fits timed (default 3)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default docs/, or a temporary "
+                             "folder with --quick)")
     args = parser.parse_args(argv)
+    n_splits = args.splits or (1 if args.quick else 10)
+    repeats = args.repeats or (1 if args.quick else 3)
     warnings.simplefilter("ignore")
-    frame = pd.concat([japanese_vowels(args.repeats), embedded(args.splits)],
+    command = command_line("calibration_proba.py", argv)
+    frame = pd.concat([japanese_vowels(repeats),
+                       embedded(n_splits, PRESETS[:1] if args.quick else PRESETS)],
                       ignore_index=True)
-    command = "python benchmarks/calibration_proba.py " + " ".join(
-        argv if argv is not None else sys.argv[1:])
-    text = report(frame, command.strip(), args.splits)
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "calibration_proba_results.md").write_text(text + "\n",
-                                                          encoding="utf-8")
-    print(text)
+    lines = report(frame, command, n_splits)
+    path = write_page(output_folder(args.out, args.quick, "calibration-proba"),
+                      "calibration_proba_results.md", lines)
+    print("\n".join(lines))
+    print(f"written: {path}", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -22,11 +22,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from . import PINNED_THREADS
 from .harness import Row, import_peer, missing_row, timed_row
 
 _REPO = str(Path(__file__).resolve().parents[1])
-_PINNED = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
-           "OPENBLAS_NUM_THREADS")
 
 
 def _children_cpu():
@@ -39,7 +38,7 @@ def _children_cpu():
 
 def _run(command, out, cache_dir):
     """One run: ``(wall seconds, CPU seconds, results.md text)``."""
-    env = {k: v for k, v in os.environ.items() if k not in _PINNED}
+    env = {k: v for k, v in os.environ.items() if k not in PINNED_THREADS}
     env["NUMBA_CACHE_DIR"] = str(cache_dir)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [_REPO,
                                                       env.get("PYTHONPATH")]))

@@ -16,8 +16,13 @@ import time
 
 import numpy as np
 
+from . import PINNED_THREADS
+
 #: Peers benchmarked by default: display name -> importable module.
 DEFAULT_PEERS = ("tslearn", "aeon", "dtaidistance")
+
+#: Environment variables that set the threads of numba, OpenMP and BLAS.
+THREAD_VARIABLES = (*PINNED_THREADS, "OPENBLAS_CORETYPE")
 
 #: Columns of every results table, in order.
 TABLE_COLUMNS = (
@@ -358,8 +363,7 @@ def machine_info(peers=DEFAULT_PEERS):
         "platform": platform.platform(),
         "python": sys.version.split()[0],
     }
-    for var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
-                "OPENBLAS_NUM_THREADS", "OPENBLAS_CORETYPE"):
+    for var in THREAD_VARIABLES:
         info[var] = os.environ.get(var, "(unset)")
     for name in ("skpih", "numpy", "numba", "scipy", "sklearn", "joblib", *peers):
         info[f"version {name}"] = _version(name)

@@ -19,26 +19,27 @@ rows to ``docs/novelty_results.csv``):
 
 Usage::
 
-    python benchmarks/novelty.py                  # all three, 10 splits
+    python benchmarks/novelty.py                  # all three, 10 splits, writes docs/
+    python benchmarks/novelty.py --quick          # 1 split, paper preset, BasicMotions
     python benchmarks/novelty.py --splits 3 --out /tmp/novelty
     python benchmarks/novelty.py --parts cost aeon
 """
 
 import argparse
-import platform
 import sys
-import time
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sklearn.base import clone  # noqa: E402
 from sklearn.metrics import roc_auc_score  # noqa: E402
+
+from benchmarks.pages import best_time, command_line, header, output_folder, \
+    table, write_page  # noqa: E402
 
 from skpih.classification import (  # noqa: E402
     DBAPrototypeClassifier,
@@ -114,9 +115,10 @@ AEON_CLASSIFIERS = {
 }
 
 
-def hold_one_class_out():
+def hold_one_class_out(datasets=tuple(AEON_SETTINGS)):
     rows = []
-    for name, settings in AEON_SETTINGS.items():
+    for name in datasets:
+        settings = AEON_SETTINGS[name]
         X_train, y_train, X_test, y_test = _aeon(name)
         for label, (Classifier, params) in AEON_CLASSIFIERS.items():
             for score in SCORES:
@@ -161,12 +163,8 @@ def fit_cost(repeats):
         for variant, params in variants.items():
             model = clone(estimator).set_params(random_state=0, **params)
             model.fit(X_train, y_train)  # compiled, caches warm
-            times = []
-            for _ in range(repeats):
-                start = time.perf_counter()
-                clone(model).fit(X_train, y_train)
-                times.append(time.perf_counter() - start)
-            row[f"fit_{variant}_s"] = min(times)
+            row[f"fit_{variant}_s"] = best_time(
+                lambda m=model: clone(m).fit(X_train, y_train), repeats)
         for score in SCORES:
             row[f"ratio_{score}"] = row[f"fit_{score}_s"] / row["fit_none_s"]
         rows.append(row)
@@ -175,19 +173,8 @@ def fit_cost(repeats):
 
 
 # ----------------------------------------------------------------- report
-def _table(frame, columns, formats):
-    head = "| " + " | ".join(columns) + " |"
-    rule = "| " + " | ".join("---" for _ in columns) + " |"
-    body = ["| " + " | ".join(formats.get(c, "{}").format(r[c]) for c in columns)
-            + " |" for _, r in frame.iterrows()]
-    return "\n".join([head, rule, *body])
-
-
 def report(splits, aeon, cost, command):
-    lines = ["# Novelty detection: measured", "",
-             f"Command: `{command}`. Machine: {platform.machine()}, "
-             f"{platform.python_implementation()} {platform.python_version()}.",
-             ""]
+    lines = header("Novelty detection: measured", command)
     pct = "{:.1%}"
     if splits is not None:
         n = int(splits["n_splits"].max())
@@ -201,7 +188,7 @@ def report(splits, aeon, cost, command):
         columns = ["preset", "configuration", "novelty_score", "auc_mean",
                    "detection_at_0.05"] + [f"false_alarm_at_{a:g}" for a in ALPHAS]
         formats = {"auc_mean": "{:.3f}", **{c: pct for c in columns[4:]}}
-        lines += [_table(splits, columns, formats).replace(
+        lines += [table(splits, formats, columns).replace(
             "false_alarm_at_", "FAR@").replace("detection_at_0.05", "det@0.05"), ""]
     if aeon is not None:
         summary = aeon.groupby(["dataset", "classifier", "novelty_score"],
@@ -216,8 +203,8 @@ def report(splits, aeon, cost, command):
             "split (the held-out class novel); means over the held-out "
             "classes. `known accuracy`: accuracy on the other classes' test "
             "series without novelty detection.", "",
-            _table(summary, list(summary.columns),
-                   {"auc_mean": "{:.3f}", "auc_min": "{:.3f}", "detection": pct,
+            table(summary,
+                  {"auc_mean": "{:.3f}", "auc_min": "{:.3f}", "detection": pct,
                     "false_alarm": pct, "known_accuracy": pct}), ""]
     if cost is not None:
         lines += [
@@ -226,47 +213,60 @@ def report(splits, aeon, cost, command):
             f"corrections of {cost['n_types'][0]} types), best of the "
             "repeats, seconds; ratio = fit with `novelty_threshold=\"auto\"` "
             "over fit without.", "",
-            _table(cost.drop(columns=["n_train", "n_types"]),
-                   [c for c in cost.columns if c not in ("n_train", "n_types")],
-                   {c: "{:.3f}" for c in cost.columns if c.endswith("_s")}
-                   | {c: "{:.2f}x" for c in cost.columns if c.startswith("ratio")}),
+            table(cost.drop(columns=["n_train", "n_types"]),
+                  {c: "{:.3f}" for c in cost.columns if c.endswith("_s")}
+                  | {c: "{:.2f}x" for c in cost.columns if c.startswith("ratio")}),
             ""]
-    return "\n".join(lines)
+    return lines
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--splits", type=int, default=10)
-    parser.add_argument("--presets", nargs="+", default=["paper", "adverse"])
+    parser.add_argument("--quick", action="store_true",
+                        help="1 split, the paper preset, BasicMotions only, 1 repeat, "
+                             "into a temporary folder: a smoke run")
+    parser.add_argument("--splits", type=int, default=None,
+                        help="splits of the leave-one-type-out part (default 10)")
+    parser.add_argument("--presets", nargs="+", default=None,
+                        help="presets of the embedded data (default paper adverse)")
     parser.add_argument("--parts", nargs="+", default=["splits", "aeon", "cost"],
                         choices=["splits", "aeon", "cost"])
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--n-jobs", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=ROOT / "docs")
+    parser.add_argument("--repeats", type=int, default=None,
+                        help="timed fits of the cost part (default 3)")
+    parser.add_argument("--n-jobs", type=int, default=2,
+                        help="joblib workers of run_novelty (default 2)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default docs/, or a temporary "
+                             "folder with --quick)")
     args = parser.parse_args(argv)
+    n_splits = args.splits or (1 if args.quick else 10)
+    presets = args.presets or (["paper"] if args.quick else ["paper", "adverse"])
+    repeats = args.repeats or (1 if args.quick else 3)
     warnings.simplefilter("ignore", CalibrationWarning)
+    command = command_line("novelty.py", argv)
     splits = aeon = cost = None
     raw = []
     if "splits" in args.parts:
-        rows = pd.concat([leave_one_type_out(p, args.splits, args.n_jobs)
-                          for p in args.presets], ignore_index=True)
+        rows = pd.concat([leave_one_type_out(p, n_splits, args.n_jobs)
+                          for p in presets], ignore_index=True)
         raw.append(rows.assign(part="splits"))
         splits = summarise_splits(rows)
     if "aeon" in args.parts:
-        aeon = hold_one_class_out()
+        aeon = hold_one_class_out(("BasicMotions",) if args.quick
+                                  else tuple(AEON_SETTINGS))
         raw.append(aeon.assign(part="aeon"))
     if "cost" in args.parts:
-        cost = fit_cost(args.repeats)
+        cost = fit_cost(repeats)
         raw.append(cost.assign(part="cost"))
-    command = "python benchmarks/novelty.py " + " ".join(
-        argv if argv is not None else sys.argv[1:])
-    args.out.mkdir(parents=True, exist_ok=True)
-    text = report(splits, aeon, cost, command.strip())
-    (args.out / "novelty_results.md").write_text(text + "\n", encoding="utf-8")
-    pd.concat(raw, ignore_index=True).to_csv(args.out / "novelty_results.csv",
+    out = output_folder(args.out, args.quick, "novelty")
+    lines = report(splits, aeon, cost, command)
+    path = write_page(out, "novelty_results.md", lines)
+    pd.concat(raw, ignore_index=True).to_csv(out / "novelty_results.csv",
                                              index=False)
-    print(text)
+    print("\n".join(lines))
+    print(f"written: {path} and {out / 'novelty_results.csv'}", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -24,18 +24,21 @@ def command_line(script, argv=None):
 
 
 def machine_summary():
-    """One line: CPU, cores, platform, Python, load average at the start and
-    the versions of skpih and the libraries it runs on."""
-    from .harness import machine_info
+    """One line: CPU, cores, platform, Python, load average at the start, the
+    thread variables that are set and the versions of skpih and the
+    libraries it runs on."""
+    from .harness import THREAD_VARIABLES, machine_info
 
     info = machine_info(())
     versions = ", ".join(f"{name} {info[f'version {name}']}" for name in
                          ("skpih", "numpy", "numba", "scipy", "sklearn", "joblib"))
+    threads = ", ".join(f"{var}={info[var]}" for var in THREAD_VARIABLES
+                        if info[var] != "(unset)") or "none set"
     return (f"{info['cpu']}, {info['usable cores']} usable of "
             f"{info['logical cores']} logical cores, {info['platform']}, "
             f"Python {info['python']}; load average (1, 5, 15 min) at the "
-            f"start {info['load average at the start (1, 5, 15 min)']}; "
-            f"{versions}")
+            f"start {info['load average at the start (1, 5, 15 min)']}; thread "
+            f"variables: {threads}; {versions}")
 
 
 def header(title, command, machine=None):

@@ -13,24 +13,25 @@ Two measurements, written to ``docs/prototypes_results.md``:
 
 Usage::
 
-    python benchmarks/prototypes.py
+    python benchmarks/prototypes.py            # writes docs/
+    python benchmarks/prototypes.py --quick    # 2 splits, paper preset, 1 repeat
     python benchmarks/prototypes.py --splits 5 --out /tmp/prototypes
 """
 
 import argparse
-import platform
 import sys
-import time
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sklearn.base import clone  # noqa: E402
+
+from benchmarks.pages import best_time, command_line, header, output_folder, \
+    table, write_page  # noqa: E402
 
 from skpih.datasets import load_peg_in_hole  # noqa: E402
 from skpih.experiments import (  # noqa: E402
@@ -44,12 +45,12 @@ PRESETS = ("paper", "adverse")
 CHOICES = (1, 2, "auto")
 
 
-def accuracy(n_splits, n_jobs):
+def accuracy(n_splits, n_jobs, presets=PRESETS):
     rows, chosen = [], []
     base = default_configurations()["dba-dtw"]
     configurations = {f"k={k}": clone(base).set_params(n_prototypes_per_class=k)
                       for k in CHOICES}
-    for preset in PRESETS:
+    for preset in presets:
         summary = summarize_classification(run_classification(
             preset=preset, n_repeats=n_splits, configurations=configurations,
             random_state=0, n_jobs=n_jobs))
@@ -68,9 +69,9 @@ def accuracy(n_splits, n_jobs):
     return pd.DataFrame(rows), pd.DataFrame(chosen)
 
 
-def cost(repeats):
+def cost(repeats, presets=PRESETS):
     rows = []
-    for preset in PRESETS:
+    for preset in presets:
         data = load_peg_in_hole(preset=preset)
         X, y = data.data, np.asarray(data.target)
         (train, _), = stratified_splits(y, 1, 7, 0)
@@ -81,66 +82,63 @@ def cost(repeats):
                 model = clone(default_configurations()[name]).set_params(
                     n_prototypes_per_class=k, random_state=0)
                 model.fit(X_train, y_train)  # compiled, caches warm
-                times = []
-                for _ in range(repeats):
-                    start = time.perf_counter()
-                    clone(model).fit(X_train, y_train)
-                    times.append(time.perf_counter() - start)
-                row[f"fit_k={k}_s"] = min(times)
+                row[f"fit_k={k}_s"] = best_time(
+                    lambda m=model: clone(m).fit(X_train, y_train), repeats)
             row["ratio_auto_to_k=1"] = row["fit_k=auto_s"] / row["fit_k=1_s"]
             rows.append(row)
         print(f"  cost: {preset}", flush=True)
     return pd.DataFrame(rows)
 
 
-def _table(frame, formats):
-    columns = list(frame.columns)
-    lines = ["| " + " | ".join(columns) + " |",
-             "| " + " | ".join("---" for _ in columns) + " |"]
-    lines += ["| " + " | ".join(formats.get(c, "{}").format(r[c]) for c in columns)
-              + " |" for _, r in frame.iterrows()]
-    return "\n".join(lines)
-
-
 def report(acc, chosen, times, command, n_splits):
     counts = (chosen.groupby(["preset", "k"]).size().unstack(fill_value=0)
               .rename(columns=lambda k: f"k={k}").reset_index())
-    return "\n".join([
-        "# Prototypes per class: measured", "",
-        f"Command: `{command}`. Machine: {platform.machine()}, "
-        f"{platform.python_implementation()} {platform.python_version()}.", "",
+    return [
+        *header("Prototypes per class: measured", command),
         "## Accuracy", "",
         f"`dba-dtw` (DBA prototypes, per-axis DTW) over {n_splits} splits of "
         "the paper's protocol (7 training corrections per type, seed 0).", "",
-        _table(acc, {"accuracy_mean": "{:.2%}", "accuracy_std": "{:.2%}"}), "",
+        table(acc, {"accuracy_mean": "{:.2%}", "accuracy_std": "{:.2%}"}), "",
         "Numbers of prototypes `\"auto\"` chose, all error types and splits "
         "pooled:", "",
-        _table(counts, {}), "",
+        table(counts), "",
         "## Cost", "",
         "Fit on the first split (84 corrections of 12 types), best of the "
         "repeats, seconds.", "",
-        _table(times, {**{c: "{:.3f}" for c in times.columns if c.endswith("_s")},
-                       "ratio_auto_to_k=1": "{:.2f}x"}), "",
-    ])
+        table(times, {**{c: "{:.3f}" for c in times.columns if c.endswith("_s")},
+                      "ratio_auto_to_k=1": "{:.2f}x"}), "",
+    ]
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--splits", type=int, default=20)
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--n-jobs", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=ROOT / "docs")
+    parser.add_argument("--quick", action="store_true",
+                        help="2 splits, the paper preset, 1 repeat, into a "
+                             "temporary folder: a smoke run")
+    parser.add_argument("--splits", type=int, default=None,
+                        help="splits of the protocol (default 20)")
+    parser.add_argument("--repeats", type=int, default=None,
+                        help="timed fits per setting (default 3)")
+    parser.add_argument("--n-jobs", type=int, default=2,
+                        help="joblib workers of run_classification (default 2)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default docs/, or a temporary "
+                             "folder with --quick)")
     args = parser.parse_args(argv)
+    n_splits = args.splits or (2 if args.quick else 20)
+    repeats = args.repeats or (1 if args.quick else 3)
+    presets = PRESETS[:1] if args.quick else PRESETS
     warnings.simplefilter("ignore")
-    acc, chosen = accuracy(args.splits, args.n_jobs)
-    times = cost(args.repeats)
-    command = "python benchmarks/prototypes.py " + " ".join(
-        argv if argv is not None else sys.argv[1:])
-    text = report(acc, chosen, times, command.strip(), args.splits)
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "prototypes_results.md").write_text(text + "\n", encoding="utf-8")
-    print(text)
+    command = command_line("prototypes.py", argv)
+    acc, chosen = accuracy(n_splits, args.n_jobs, presets)
+    times = cost(repeats, presets)
+    lines = report(acc, chosen, times, command, n_splits)
+    path = write_page(output_folder(args.out, args.quick, "prototypes"),
+                      "prototypes_results.md", lines)
+    print("\n".join(lines))
+    print(f"written: {path}", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -16,22 +16,21 @@ benchmarks/README.md.
 import os
 import sys
 
-THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
-                    "OPENBLAS_NUM_THREADS")
+_REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if _REPO not in sys.path:
+    sys.path.insert(0, _REPO)
+
+from benchmarks import PINNED_THREADS  # noqa: E402  (imports no numpy)
 
 
 def pin_threads():
     """One thread for numba's parallel regions, OpenMP (dtaidistance) and BLAS."""
-    for var in THREAD_VARIABLES:
+    for var in PINNED_THREADS:
         os.environ[var] = "1"
 
 
 if __name__ == "__main__":
     pin_threads()  # must happen before numpy / numba are imported
-
-_REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-if _REPO not in sys.path:
-    sys.path.insert(0, _REPO)
 
 import argparse  # noqa: E402
 import shlex  # noqa: E402

@@ -307,9 +307,12 @@ def test_calibration_report_summarises_both_temperatures():
                          "accuracy": 0.9, "confidence": 0.8, "ECE": ece,
                          "NLL": 0.3, "T": 2.0 if t == "median" else 0.5,
                          "fit_s": 1.0 if t == "median" else 1.5})
-    text = report(pd.DataFrame(rows), "python benchmarks/calibration_proba.py", 3)
+    text = "\n".join(report(pd.DataFrame(rows), "python benchmarks/calibration_proba.py",
+                            3, machine="the test machine"))
+    assert text.startswith("# Calibration of predict_proba")
+    assert "```\npython benchmarks/calibration_proba.py\n```" in text
+    assert "Machine: the test machine." in text
     assert "| JapaneseVowels | 0.500 | 0.030 | 0.500 | 0.030 | " \
-           "DBAPrototypeClassifier() | all |" in text
-    assert "| embedded, paper | 0.500 | 0.030 | 0.500 | 0.200 | mean-rbf | " \
-           "not mean-rbf |" in text
+           "DBAPrototypeClassifier() |" in text
+    assert "| embedded, paper | 0.500 | 0.030 | 0.500 | 0.200 | mean-rbf |" in text
     assert "| 0.250 | 1.50x |" in text  # T ratio, fit-time ratio
