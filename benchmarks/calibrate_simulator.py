@@ -24,7 +24,7 @@ of the user guide.
 
 Usage::
 
-    python benchmarks/calibrate_simulator.py                # full grid (~25 min, 2 cores)
+    python benchmarks/calibrate_simulator.py                # full grid, writes docs/
     python benchmarks/calibrate_simulator.py --quick        # 2 points, 1 seed: a smoke run
     python benchmarks/calibrate_simulator.py --out DIR --jobs 2 --seeds 0 1 --repeats 10
 
@@ -35,34 +35,33 @@ for the full grid, a temporary folder for ``--quick``).
 
 import argparse
 import itertools
-import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-_REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-if _REPO not in sys.path:
-    sys.path.insert(0, _REPO)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from scipy.spatial.distance import pdist  # noqa: E402
+
+from benchmarks.pages import command_line, header, output_folder, \
+    write_page  # noqa: E402
 
 from skpih.datasets import make_peg_in_hole  # noqa: E402
 from skpih.experiments import (PAPER_ACCURACY, run_classification,  # noqa: E402
                                summarize_classification)
 
 CONFIGURATIONS = ("mean-rbf", "dba-rbf", "mean-dtw", "dba-dtw")
-LIFT_CENTRE = 0.035  # m, an assumption (the middle of the earlier 1-6 cm)
+LIFT_CENTRE = 0.035  # m, an assumption (the middle of the adverse preset's 1-6 cm)
 LOW_WIDTH = 0.01     # m, width of the lower paths' range
 MIN_SEPARATION = 0.006  # m
 
 # The grid: peg lengths of a Franka Hand holding a peg (its fingertips are
-# about 0.1 m below the flange); raise spreads up to the earlier model's
-# scale; lower paths centred at least 1 cm below the raise's centre (a lower
-# path must stay lower); wobbles around the values at which the RBF measure
-# lands near the paper's figures (a first look: 0 deg gave ~85 %, 4 deg ~55 %).
+# about 0.1 m below the flange); raise spreads from 0.5 to 2 cm; lower paths
+# centred at least 1 cm below the raise's centre (a lower path must stay
+# lower); wobbles between QUICK_GRID's 0 and 4 deg, on either side of the
+# paper's RBF accuracies.
 GRID = {
     "peg_length": (0.15, 0.2, 0.25),
     "lift_spread": (0.005, 0.01, 0.02),
@@ -150,14 +149,13 @@ def _percent(x):
     return f"{100 * x:.1f}"
 
 
-def format_markdown(frame, seeds, n_repeats, command, n_best=12):
+def format_markdown(frame, seeds, n_repeats, command, n_best=12, machine=None):
     """The calibration table and the chosen values, as markdown."""
     best = frame[frame["admissible"]].iloc[0]
     params = simulator_parameters(best)
     lines = [
-        "# Calibration of the simulator's `paper` preset",
-        "",
-        f"Produced by `{command}`: {len(frame)} grid points, "
+        *header("Calibration of the simulator's `paper` preset", command, machine),
+        f"{len(frame)} grid points, "
         f"{len(seeds)} simulated data sets per point (seeds "
         f"{', '.join(map(str, seeds))}), the paper's protocol repeated over "
         f"{n_repeats} random 7/3 splits on each. Distance: root mean square "
@@ -187,8 +185,7 @@ def format_markdown(frame, seeds, n_repeats, command, n_best=12):
             f"| {row['orientation_wobble']:g} | {accuracies} "
             f"| {row['distance_pp']:.2f} | {row['separation_mm']:.1f} |"
         )
-    lines.append("")
-    return "\n".join(lines)
+    return lines
 
 
 def main(argv=None):
@@ -200,7 +197,8 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=None,
                         help="random splits per data set (default 10)")
     parser.add_argument("--jobs", type=int, default=-1,
-                        help="joblib threads of the experiment (default -1)")
+                        help="joblib worker processes of the experiment (default "
+                             "-1: all cores)")
     parser.add_argument("--out", default=None,
                         help="output folder (default docs/, or a temporary "
                              "folder with --quick)")
@@ -208,20 +206,14 @@ def main(argv=None):
     grid = QUICK_GRID if args.quick else GRID
     seeds = args.seeds or ([0] if args.quick else [0, 1])
     n_repeats = args.repeats or (2 if args.quick else 10)
-    if args.out is not None:
-        out = Path(args.out)
-    elif args.quick:
-        out = Path(tempfile.mkdtemp(prefix="skpih-calibration-"))
-    else:
-        out = Path(_REPO) / "docs"
+    out = output_folder(args.out, args.quick, "calibration")
     out.mkdir(parents=True, exist_ok=True)
+    command = command_line("calibrate_simulator.py", argv)
     frame = calibrate(grid, seeds, n_repeats, args.jobs)
-    command = "python benchmarks/calibrate_simulator.py" + (
-        " --quick" if args.quick else "")
     frame.to_csv(out / "calibration.csv", index=False)
-    text = format_markdown(frame, seeds, n_repeats, command)
-    (out / "calibration_results.md").write_text(text, encoding="utf-8")
-    print(text)
+    lines = format_markdown(frame, seeds, n_repeats, command)
+    write_page(out, "calibration_results.md", lines)
+    print("\n".join(lines))
     print(f"Wrote calibration.csv and calibration_results.md to {out}")
     return 0
 

@@ -1,28 +1,43 @@
-"""RBF resampling with more kernels than samples: the cached operator against
-the former per-trajectory least squares, in one process.
-
-    python benchmarks/rbf_kernels.py
+"""RBF resampling with at least as many kernels as samples: skpih's cached
+least-squares operators against one ``numpy.linalg.lstsq`` per trajectory,
+in one process.
 
 GunPoint (aeon's shipped copy, 50 training and 150 test series of 150
 samples) through ``RBFResampler`` and ``DBAPrototypeClassifier`` with
-``n_kernels`` 150 (as many kernels as samples) and 300 (more). "lstsq" is
-the former code path of :func:`skpih._core.rbf.encode` for ``n < n_kernels``
-(the minimum-norm ``numpy.linalg.lstsq`` of every trajectory), patched back
-in for the comparison; "operator" is the current one
-(:func:`skpih._core.rbf.underdetermined_solver`, one pseudo-inverse per
-length). Best of 3 wall-clock times; single-threaded numpy is not enforced.
+``n_kernels`` 150 (as many kernels as samples: both rows take skpih's
+overdetermined operator, a control) and 300 (more kernels than samples).
+"operator" is skpih's ``"time"`` fit
+(:func:`skpih._core.rbf.underdetermined_solver` for fewer samples than
+kernels: one pseudo-inverse per length, then one matrix product per
+trajectory); "lstsq" computes the same minimum-norm weights with one
+``numpy.linalg.lstsq`` per trajectory, patched into
+:func:`skpih._core.rbf.encode` for the comparison. Best of ``--repeats``
+wall-clock times of the resampler; one fit + score of the classifier.
+Written to ``docs/rbf_kernels_results.md``.
+
+Usage::
+
+    python benchmarks/rbf_kernels.py            # writes docs/
+    python benchmarks/rbf_kernels.py --quick    # 10 training and 20 test series, 1 repeat
 """
 
+import argparse
+import sys
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 
-warnings.simplefilter("ignore")  # tslearn/aeon import chatter
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.pages import best_time, command_line, header, output_folder, \
+    write_page  # noqa: E402
 
 
-def lstsq_encode(traj, n_kernels, parametrization, layout, _current=None):
-    """The former underdetermined "time" fit, one lstsq per trajectory."""
+def lstsq_encode(traj, n_kernels, parametrization, layout, _operator=None):
+    """The underdetermined ``"time"`` fit with one ``lstsq`` per trajectory;
+    ``_operator`` (skpih's encode) for everything else."""
     import skpih._core.rbf as rbf
 
     n = traj.shape[0]
@@ -33,51 +48,83 @@ def lstsq_encode(traj, n_kernels, parametrization, layout, _current=None):
         prior = np.stack([np.interp(centres, s, traj[:, j])
                           for j in range(traj.shape[1])], axis=1)
         return prior + np.linalg.lstsq(basis, traj - basis @ prior, rcond=None)[0]
-    return _current(traj, n_kernels, parametrization, layout)
+    return _operator(traj, n_kernels, parametrization, layout)
 
 
-def best(call, repeat=3):
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
-def main():
-    from aeon.datasets import load_gunpoint
-
+def measure(X, y, Xt, yt, repeats):
+    """One row per (path, n_kernels): resampler time, classifier fit + score
+    time, accuracy."""
     import skpih._core.rbf as rbf
     from skpih import DBAPrototypeClassifier, RBFResampler
-    from skpih.datasets import from_aeon
 
-    X, y = load_gunpoint(split="train")
-    Xt, yt = load_gunpoint(split="test")
-    X, Xt = from_aeon(X), from_aeon(Xt)
-    DBAPrototypeClassifier(n_kernels=10, n_waypoints=20, max_iter=2).fit(X[:6], y[:6])
-    current = rbf.encode
-    paths = {"lstsq": lambda *a: lstsq_encode(*a, _current=current),
-             "operator": current}
-    print("| path | n_kernels | RBFResampler, 50 x 150 | classifier fit + score "
-          "(150 test series) | accuracy |")
-    print("| --- | --- | --- | --- | --- |")
+    DBAPrototypeClassifier(n_kernels=10, n_waypoints=20,
+                           averaging_params={"max_iter": 2}).fit(X[:6], y[:6])
+    operator = rbf.encode
+    paths = {"lstsq": lambda *a: lstsq_encode(*a, _operator=operator),
+             "operator": operator}
+    rows = []
     try:
         for name, encode in paths.items():
             rbf.encode = encode  # resample() looks encode up at each call
             for n_kernels in (150, 300):
-                rbf.underdetermined_solver.cache_clear()
                 resampler = RBFResampler(n_kernels=n_kernels, n_waypoints=150)
-                t_resample = best(lambda: resampler.fit_transform(X))
+                resampler.fit_transform(X)  # skpih's operators computed once
+                t_resample = best_time(lambda: resampler.fit_transform(X), repeats)
+                rbf.underdetermined_solver.cache_clear()
                 start = time.perf_counter()
                 accuracy = DBAPrototypeClassifier(
                     n_kernels=n_kernels, n_waypoints=150).fit(X, y).score(Xt, yt)
-                t_classify = time.perf_counter() - start
-                print(f"| {name} | {n_kernels} | {1e3 * t_resample:.1f} ms | "
-                      f"{t_classify:.2f} s | {accuracy:.3f} |")
+                rows.append((name, n_kernels, t_resample,
+                             time.perf_counter() - start, accuracy))
+                print(f"  {name}, {n_kernels} kernels", file=sys.stderr, flush=True)
     finally:
-        rbf.encode = current
+        rbf.encode = operator
+    return rows
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="10 training and 20 test series, 1 repeat, into a "
+                             "temporary folder: a smoke run")
+    parser.add_argument("--repeats", type=int, default=None,
+                        help="timed resamplings (default 3)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default docs/, or a temporary "
+                             "folder with --quick)")
+    args = parser.parse_args(argv)
+    warnings.simplefilter("ignore")  # tslearn/aeon import chatter
+    from aeon.datasets import load_gunpoint
+
+    from skpih.datasets import from_aeon
+
+    command = command_line("rbf_kernels.py", argv)
+    X, y = load_gunpoint(split="train")
+    Xt, yt = load_gunpoint(split="test")
+    X, Xt = from_aeon(X), from_aeon(Xt)
+    if args.quick:
+        X, y, Xt, yt = X[:10], y[:10], Xt[:20], yt[:20]
+    repeats = args.repeats or (1 if args.quick else 3)
+    rows = measure(X, y, Xt, yt, repeats)
+    lines = [
+        *header("RBF resampling with more kernels than samples", command),
+        f"GunPoint, {len(X)} training and {len(Xt)} test series of 150 samples. "
+        "`lstsq`: one `numpy.linalg.lstsq` per trajectory for fewer samples "
+        "than kernels; `operator`: skpih's cached operator of each length. "
+        f"Resampler: best of {repeats} after one untimed call; classifier: one "
+        "fit + score, the operator cache emptied first.", "",
+        f"| path | n_kernels | RBFResampler, {len(X)} x 150 | classifier fit + "
+        f"score ({len(Xt)} test series) | accuracy |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    lines += [f"| {name} | {k} | {1e3 * t:.1f} ms | {fit:.2f} s | {acc:.3f} |"
+              for name, k, t, fit, acc in rows]
+    path = write_page(output_folder(args.out, args.quick, "rbf-kernels"),
+                      "rbf_kernels_results.md", lines)
+    print("\n".join(lines))
+    print(f"written: {path}", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

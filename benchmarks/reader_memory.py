@@ -1,16 +1,22 @@
 """Memory added by ``load_trajectory_directory`` while loading one large CSV.
 
-    python benchmarks/reader_memory.py [--rows 1000000] [--strict]
-
 Writes a directory with one CSV trajectory of ``--rows`` samples (short
 decimals, about 65 bytes a line, as exported by a robot logger) into a
-temporary folder, then loads it in a fresh process and prints the peak
-resident memory the load added (``VmHWM`` after resetting it, Linux) and the
-tracemalloc peak, each also as a multiple of the file's size. ``--strict``
-measures the line-by-line fallback reader instead of the pandas one.
+temporary folder, then loads it in a fresh process with the pandas reader
+and with the line-by-line strict reader, and reports the peak resident
+memory the load added (``VmHWM`` after resetting it, Linux) and the
+tracemalloc peak, each also as a multiple of the file's size. Written to
+``docs/reader_memory_results.md``.
+
+Usage::
+
+    python benchmarks/reader_memory.py                  # 1,000,000 rows, writes docs/
+    python benchmarks/reader_memory.py --quick          # 100,000 rows
+    python benchmarks/reader_memory.py --rows 300000 --out /tmp/reader
 """
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -20,10 +26,13 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks.pages import command_line, header, output_folder, \
+    write_page  # noqa: E402
 
 _CHILD = r"""
-import os, sys, time, tracemalloc
-import numpy as np
+import json, os, sys, time, tracemalloc
 import skpih.datasets as datasets
 from skpih.datasets import _parsing
 
@@ -51,11 +60,8 @@ del db
 tracemalloc.start()
 datasets.load_trajectory_directory(path)
 traced = tracemalloc.get_traced_memory()[1]
-mib = 2.0 ** 20
-print(f"file {size / mib:.1f} MiB; returned arrays {result / mib:.1f} MiB; "
-      f"peak RSS added {peak / mib:.1f} MiB ({peak / size:.2f}x the file); "
-      f"tracemalloc peak {traced / mib:.1f} MiB ({traced / size:.2f}x); "
-      f"{elapsed:.2f} s")
+print(json.dumps({"file": size, "returned": result, "peak_rss": peak,
+                  "traced": traced, "seconds": elapsed}))
 """
 
 
@@ -74,17 +80,54 @@ def write_directory(root, rows, seed=0):
     (root / "manifest.csv").write_text("file,label,kind\nbig.csv,a,correction\n")
 
 
+def load_in_child(directory, strict):
+    """The child's measurements of one load (a dict of bytes and seconds)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.run([sys.executable, "-c", _CHILD, str(directory),
+                           "1" if strict else "0"], check=True, env=env,
+                          capture_output=True, text=True)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rows", type=int, default=1_000_000)
-    parser.add_argument("--strict", action="store_true")
+    parser.add_argument("--quick", action="store_true",
+                        help="100,000 rows, into a temporary folder: a smoke run")
+    parser.add_argument("--rows", type=int, default=None,
+                        help="samples of the trajectory (default 1,000,000)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default docs/, or a temporary "
+                             "folder with --quick)")
     args = parser.parse_args(argv)
+    rows = args.rows or (100_000 if args.quick else 1_000_000)
+    command = command_line("reader_memory.py", argv)
+    mib = 2.0 ** 20
+    lines = [
+        *header("Memory of load_trajectory_directory on one large CSV", command),
+        f"One CSV trajectory of {rows:,} samples (8 columns, 5 decimals), loaded "
+        "in a fresh process. Peak RSS added: `VmHWM` after resetting it, minus "
+        "the resident size before the load; tracemalloc peak: a second load "
+        "under `tracemalloc`.", "",
+        "| reader | file | returned arrays | peak RSS added | tracemalloc peak "
+        "| load time |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
     with tempfile.TemporaryDirectory() as tmp:
-        write_directory(Path(tmp) / "db", args.rows)
-        env = dict(os.environ, PYTHONPATH=str(ROOT))
-        subprocess.run([sys.executable, "-c", _CHILD, str(Path(tmp) / "db"),
-                        "1" if args.strict else "0"], check=True, env=env)
+        write_directory(Path(tmp) / "db", rows)
+        for name, strict in (("pandas", False), ("strict (line by line)", True)):
+            m = load_in_child(Path(tmp) / "db", strict)
+            size = m["file"]
+            lines.append(
+                f"| {name} | {size / mib:.1f} MiB | {m['returned'] / mib:.1f} MiB "
+                f"| {m['peak_rss'] / mib:.1f} MiB ({m['peak_rss'] / size:.2f}x the "
+                f"file) | {m['traced'] / mib:.1f} MiB ({m['traced'] / size:.2f}x) "
+                f"| {m['seconds']:.2f} s |")
+    path = write_page(output_folder(args.out, args.quick, "reader-memory"),
+                      "reader_memory_results.md", lines)
+    print("\n".join(lines))
+    print(f"written: {path}", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

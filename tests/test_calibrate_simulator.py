@@ -57,4 +57,6 @@ def test_quick_run_writes_the_table_best_point_first(tmp_path):
     assert frame[list(cal.CONFIGURATIONS)].apply(lambda c: c.between(0, 1)).all().all()
     text = (tmp_path / "calibration_results.md").read_text(encoding="utf-8")
     assert "Chosen (the best admissible point)" in text
+    command = f"python benchmarks/calibrate_simulator.py --quick --out {tmp_path} --jobs 1"
+    assert f"```\n{command}\n```" in text and "\nMachine: " in text
     assert text.count("\n| ") == 3 + len(frame)  # header, rule, paper row, points
