@@ -26,11 +26,11 @@ from skpih._core.rbf import resample
 from skpih._kernels.cost import DEPENDENT, POSE
 from skpih._kernels.dba import accumulate_barycenter, accumulate_pose_barycenter
 from skpih._kernels.paths import align_all, aligned_path
-from skpih._utils.validation import check_window
+from skpih._utils.params import check_window
 from skpih.barycenters import dba, mean_trajectory
 
 import _oracles as oracle  # tests/ is on sys.path
-from _data import curved_pose, walk
+from _data import band, curved_pose, walk
 
 
 def _tslearn_cost(barycenter, X, radius=None):
@@ -340,7 +340,7 @@ def test_init_array_of_another_length():
 def test_cost_never_increases(seed, n_traj, d, window):
     rng = np.random.default_rng(seed)
     X = [walk(rng, int(rng.integers(2, 20)), d) for _ in range(n_traj)]
-    _, costs = dba(X, init="random", random_state=seed % 1000, window=window,
+    _, costs = dba(X, init="random", random_state=seed % 1000, **band(window),
                    max_iter=15, tol=0.0, n_kernels=4, n_waypoints=10,
                    return_cost=True)
     # with tol=0, iterations end early only on a rejected (cost-increasing)
@@ -635,7 +635,7 @@ def test_dba_without_resampling_from_the_medoid_is_tslearns_dba(seed, d, radius,
     expected = dtw_barycenter_averaging(
         to_time_series_dataset(X), init_barycenter=X[medoid], max_iter=max_iter,
         tol=0.0, metric_params=params)
-    result = dba(X, max_iter=max_iter, tol=0.0, window=radius, **OFF)
+    result = dba(X, max_iter=max_iter, tol=0.0, radius=radius, **OFF)
     assert result.shape == X[medoid].shape  # the initial barycenter's length
     np.testing.assert_allclose(result, expected, rtol=1e-12, atol=1e-12)
 

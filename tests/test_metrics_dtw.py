@@ -16,9 +16,10 @@ from tslearn.metrics import dtw_path as ts_dtw_path
 from tslearn.metrics._dtw import accumulated_matrix as ts_accumulated_matrix
 from tslearn.metrics._masks import sakoe_chiba_mask
 
-from skpih._utils.validation import check_window
+from skpih._utils.params import check_window
+from skpih._utils.validation import MIN_ABS_VALUE
 import _oracles as oracle  # tests/ is on sys.path
-from _data import random_pose
+from _data import band, random_pose
 from skpih._kernels.cost import DEPENDENT, POSE
 from skpih._kernels.paths import aligned_path
 from skpih.metrics import (
@@ -31,6 +32,11 @@ from skpih.metrics import (
 )
 
 RTOL = 1e-10
+
+# random_pose walks in steps of a metre, beyond any robot's workspace: the
+# converter's UnitWarning says so, incidentally to these tests
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.UnitWarning")
 
 
 def _ts_kwargs(window, n, m):
@@ -64,8 +70,8 @@ def test_dtw_and_path_equal_tslearn(d, window):
         b = rng.normal(size=(m, d)).cumsum(axis=0)
         kw = _ts_kwargs(window, n, m)
         expected = ts_dtw(a, b, **kw)
-        assert dtw(a, b, window=window) == pytest.approx(expected, rel=RTOL)
-        path, dist = dtw_path(a, b, window=window)
+        assert dtw(a, b, **band(window)) == pytest.approx(expected, rel=RTOL)
+        path, dist = dtw_path(a, b, **band(window))
         ts_path, ts_dist = ts_dtw_path(a, b, **kw)
         assert path == ts_path
         assert dist == pytest.approx(ts_dist, rel=RTOL)
@@ -80,7 +86,7 @@ def test_dtw_path_tie_breaking_on_integer_data():
         b = rng.integers(0, 3, size=(m, 1)).astype(float)
         assert dtw_path(a, b)[0] == ts_dtw_path(a, b)[0]
         kw = _ts_kwargs(1, n, m)
-        assert dtw_path(a, b, window=1)[0] == ts_dtw_path(a, b, **kw)[0]
+        assert dtw_path(a, b, radius=1)[0] == ts_dtw_path(a, b, **kw)[0]
 
 
 @pytest.mark.parametrize("n, m", [(1, 1), (1, 1000), (1000, 1), (2, 300),
@@ -90,8 +96,8 @@ def test_dtw_edge_lengths(n, m, window):
     rng = np.random.default_rng(n + m)
     a, b = rng.normal(size=(n, 3)), rng.normal(size=(m, 3))
     expected = ts_dtw(a, b, **_ts_kwargs(window, n, m))
-    assert dtw(a, b, window=window) == pytest.approx(expected, rel=RTOL)
-    assert dtw(b, a, window=window) == pytest.approx(expected, rel=RTOL)
+    assert dtw(a, b, **band(window)) == pytest.approx(expected, rel=RTOL)
+    assert dtw(b, a, **band(window)) == pytest.approx(expected, rel=RTOL)
 
 
 @pytest.mark.parametrize("d", [1, 3, 7])
@@ -107,7 +113,7 @@ def test_cdist_dtw_equal_tslearn(d, window):
         expected = np.array([[ts_dtw(a, b, **_ts_kwargs(window, len(a),
                                                          len(b)))
                               for b in B_] for a in A])
-        got = cdist_dtw(A, B, window=window)
+        got = cdist_dtw(A, B, **band(window), layout="generic")
         np.testing.assert_allclose(got, expected, rtol=RTOL, atol=0)
 
 
@@ -119,9 +125,9 @@ def test_cdist_dtw_equal_tslearn_cdist(radius):
     Y = rng.normal(size=(3, 25, 2)).cumsum(axis=1)
     kw = ({} if radius is None else
           {"global_constraint": "sakoe_chiba", "sakoe_chiba_radius": radius})
-    np.testing.assert_allclose(cdist_dtw(X, window=radius),
+    np.testing.assert_allclose(cdist_dtw(X, radius=radius),
                                ts_cdist_dtw(X, **kw), rtol=RTOL, atol=0)
-    np.testing.assert_allclose(cdist_dtw(X, Y, window=radius),
+    np.testing.assert_allclose(cdist_dtw(X, Y, radius=radius),
                                ts_cdist_dtw(X, Y, **kw), rtol=RTOL, atol=0)
 
 
@@ -184,7 +190,7 @@ def test_dtw_per_axis_equals_tslearn_per_axis(d, axes, window):
         kw = _ts_kwargs(window, n, m)
         expected = np.sqrt(sum(ts_dtw(a[:, k], b[:, k], **kw) ** 2
                                for k in range(axes)))
-        assert dtw_per_axis(a, b, window=window) == pytest.approx(
+        assert dtw_per_axis(a, b, **band(window)) == pytest.approx(
             expected, rel=RTOL)
 
 
@@ -204,7 +210,7 @@ def test_qdtw_equals_reference(w, window):
         n, m = rng.integers(1, 25, size=2)
         a, b = random_pose(rng, n), random_pose(rng, m)
         expected = _reference_qdtw(a, b, w, check_window(window, n, m))
-        got = qdtw(a, b, window=window, orientation_weight=w)
+        got = qdtw(a, b, **band(window), orientation_weight=w)
         assert got == pytest.approx(expected, rel=RTOL, abs=1e-12)
 
 
@@ -290,15 +296,15 @@ def test_cdist_other_metrics_match_pairwise(metric):
     rng = np.random.default_rng(2)
     X = [random_pose(rng, n) for n in (5, 12, 8, 1)]
     Y = [random_pose(rng, n) for n in (7, 3)]
-    single = {"dtw_per_axis": lambda a, b: dtw_per_axis(a, b, window=2),
-              "qdtw": lambda a, b: qdtw(a, b, window=2,
+    single = {"dtw_per_axis": lambda a, b: dtw_per_axis(a, b, radius=2),
+              "qdtw": lambda a, b: qdtw(a, b, radius=2,
                                         orientation_weight=0.5)}[metric]
     expected = np.array([[single(a, b) for b in Y] for a in X])
-    got = cdist_dtw(X, Y, metric=metric, window=2, orientation_weight=0.5)
+    got = cdist_dtw(X, Y, metric=metric, radius=2, orientation_weight=0.5)
     np.testing.assert_allclose(got, expected, rtol=RTOL, atol=0)
     expected_sym = np.array([[single(a, b) for b in X] for a in X])
     np.testing.assert_allclose(
-        cdist_dtw(X, metric=metric, window=2, orientation_weight=0.5),
+        cdist_dtw(X, metric=metric, radius=2, orientation_weight=0.5),
         expected_sym, rtol=RTOL, atol=1e-300)
 
 
@@ -306,7 +312,10 @@ def test_cdist_other_metrics_match_pairwise(metric):
 # properties
 # ---------------------------------------------------------------------------
 
-_elements = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
+# accepted values: magnitudes below MIN_ABS_VALUE (refused when a whole
+# trajectory holds nothing larger) drawn as 0
+_elements = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False).map(
+    lambda x: 0.0 if abs(x) < MIN_ABS_VALUE else x)
 
 
 @st.composite
@@ -327,14 +336,14 @@ _window = st.one_of(st.none(), st.integers(0, 30),
 @given(_pair(), _window)
 def test_dtw_properties(pair, window):
     a, b = pair
-    d_ab = dtw(a, b, window=window)
+    d_ab = dtw(a, b, **band(window))
     assert d_ab >= 0
-    assert d_ab == dtw(b, a, window=window)
-    assert dtw(a, a, window=window) == 0.0
-    assert lb_keogh(a, b, window=window) <= d_ab
-    per_axis = dtw_per_axis(a, b, window=window)
-    assert per_axis >= 0 and per_axis == dtw_per_axis(b, a, window=window)
-    assert dtw_per_axis(a, a, window=window) == 0.0
+    assert d_ab == dtw(b, a, **band(window))
+    assert dtw(a, a, **band(window)) == 0.0
+    assert lb_keogh(a, b, **band(window)) <= d_ab
+    per_axis = dtw_per_axis(a, b, **band(window))
+    assert per_axis >= 0 and per_axis == dtw_per_axis(b, a, **band(window))
+    assert dtw_per_axis(a, a, **band(window)) == 0.0
 
 
 def test_input_dtypes_and_memory_layouts():
@@ -433,14 +442,14 @@ def test_one_block_runs_without_joblib_dispatch(monkeypatch, n_jobs):
 def test_dask_backend_equals_serial():
     distributed = pytest.importorskip("dask.distributed")
     X, Y = _parallel_data()
-    serial = cdist_dtw(X, metric="qdtw"), cdist_dtw(X, Y, window=2)
+    serial = cdist_dtw(X, metric="qdtw"), cdist_dtw(X, Y, radius=2)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2,
                                   processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster):
         with joblib.parallel_backend("dask"):
             distributed_ = (cdist_dtw(X, metric="qdtw"),
-                            cdist_dtw(X, Y, window=2))
+                            cdist_dtw(X, Y, radius=2))
     assert np.array_equal(distributed_[0], serial[0])
     assert np.array_equal(distributed_[1], serial[1])
 
@@ -459,21 +468,36 @@ def test_channel_mismatch():
         cdist_dtw([np.zeros((4, 3))], [np.zeros((4, 2))])
 
 
-@pytest.mark.parametrize("window, error, match", [
-    ("3", TypeError, "window must be None, an int or a float"),
-    (True, TypeError, "window must be None, an int or a float"),
-    (-1, ValueError, "window must be >= 0"),
-    (1.5, ValueError, "window as a float"),
-    (float("nan"), ValueError, "window as a float"),
+@pytest.mark.parametrize("band, error, match", [
+    ({"window": "3"}, TypeError, "window must be None or a fraction in"),
+    ({"window": True}, TypeError, "window must be None or a fraction in"),
+    ({"window": -1}, ValueError, r"window is a fraction .* in \[0, 1\], got -1"),
+    ({"window": 1.5}, ValueError, r"in \[0, 1\], got 1.5"),
+    ({"window": float("nan")}, ValueError, r"in \[0, 1\], got nan"),
+    ({"window": 3}, ValueError, "for a band of 3 samples pass radius=3"),
+    ({"radius": "3"}, TypeError, "radius must be None or an int number of"),
+    ({"radius": True}, TypeError, "radius must be None or an int number of"),
+    ({"radius": 1.5}, TypeError, "radius must be None or an int number of"),
+    ({"radius": -1}, ValueError, "radius must be >= 0"),
+    ({"window": 0.5, "radius": 2}, ValueError, "give one of them"),
 ])
-def test_bad_window(window, error, match):
+def test_bad_band(band, error, match):
     a = np.zeros((5, 2))
-    for func in (lambda: dtw(a, a, window=window),
-                 lambda: dtw_path(a, a, window=window),
-                 lambda: lb_keogh(a, a, window=window),
-                 lambda: cdist_dtw([a, a], window=window)):
+    for func in (lambda: dtw(a, a, **band),
+                 lambda: dtw_path(a, a, **band),
+                 lambda: lb_keogh(a, a, **band),
+                 lambda: cdist_dtw([a, a], **band)):
         with pytest.raises(error, match=match):
             func()
+
+
+def test_int_windows_zero_and_one_are_the_fractions():
+    rng = np.random.default_rng(13)
+    a, b = rng.normal(size=(12, 2)), rng.normal(size=(17, 2))
+    assert dtw(a, b, window=1) == dtw(a, b, window=1.0) == dtw(a, b)
+    assert dtw(a, b, window=0) == dtw(a, b, window=0.0) == dtw(a, b, radius=0)
+    # a fraction of the longer length, rounded up: 0.2 of 17 is 4 samples
+    assert dtw(a, b, window=0.2) == dtw(a, b, radius=4)
 
 
 def test_bad_metric_and_weight():
