@@ -14,8 +14,13 @@ from tslearn.metrics import dtw as ts_dtw
 from tslearn.metrics._dtw import accumulated_matrix as ts_accumulated_matrix
 
 import _oracles as oracle  # tests/ is on sys.path
-from _data import random_pose
+from _data import band, random_pose
 from skpih.metrics import cdist_dtw, dtw, dtw_per_axis, qdtw
+
+# random_pose walks in steps of a metre, beyond any robot's workspace: the
+# converter's UnitWarning says so, incidentally to these tests
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.UnitWarning")
 
 RTOL = 1e-10
 
@@ -47,7 +52,7 @@ def test_open_end_dtw_is_the_best_prefix(n, m, d, seed, radius):
     a, b = rng.normal(size=(n, d)), rng.normal(size=(m, d))
     r = -1 if radius is None else radius
     expected = np.sqrt(brute_force_cost(a, b, r))
-    np.testing.assert_allclose(dtw(a, b, window=radius, open_end=True),
+    np.testing.assert_allclose(dtw(a, b, radius=radius, open_end=True),
                                expected, rtol=RTOL, atol=1e-12)
 
 
@@ -65,7 +70,7 @@ def test_open_end_is_at_most_the_full_distance_and_zero_on_a_prefix():
     b = rng.normal(size=(40, 3))
     for n in (1, 10, 25, 40):
         assert dtw(b[:n], b, open_end=True) == 0.0
-        assert dtw(b[:n], b, window=2, open_end=True) == 0.0
+        assert dtw(b[:n], b, radius=2, open_end=True) == 0.0
     a = rng.normal(size=(15, 3))
     assert dtw(a, b, open_end=True) <= dtw(a, b)
 
@@ -84,7 +89,7 @@ def test_open_end_per_axis_shares_one_prefix_for_all_axes(n, m, seed, radius, d)
     per_prefix = [sum(ts_accumulated_matrix(a[:, [k]], b[:L, [k]], mask[:, :L])[-1, -1]
                       for k in range(d)) for L in range(1, m + 1)]
     np.testing.assert_allclose(
-        dtw_per_axis(a, b, window=radius, layout="generic", open_end=True),
+        dtw_per_axis(a, b, radius=radius, layout="generic", open_end=True),
         np.sqrt(min(per_prefix)), rtol=RTOL, atol=1e-12)
 
 
@@ -107,13 +112,14 @@ def test_cdist_open_end_equals_the_pairs(metric, window):
     X = [random_pose(rng, n) for n in (4, 9, 15)]
     Y = [random_pose(rng, n) for n in (6, 12, 20, 3)]
     pair = {"dtw": dtw, "dtw_per_axis": dtw_per_axis, "qdtw": qdtw}[metric]
-    expected = np.array([[pair(x, y, window=window, open_end=True) for y in Y]
+    expected = np.array([[pair(x, y, **band(window), open_end=True) for y in Y]
                          for x in X])
-    got = cdist_dtw(X, Y, metric=metric, window=window, open_end=True)
+    got = cdist_dtw(X, Y, metric=metric, **band(window), open_end=True)
     np.testing.assert_allclose(got, expected, rtol=1e-12, atol=0)
     np.testing.assert_array_equal(
-        got, cdist_dtw(X, Y, metric=metric, window=window, open_end=True, n_jobs=2))
-    within = cdist_dtw(X, metric=metric, window=window, open_end=True)
+        got, cdist_dtw(X, Y, metric=metric, **band(window), open_end=True,
+                       n_jobs=2))
+    within = cdist_dtw(X, metric=metric, **band(window), open_end=True)
     np.testing.assert_array_equal(np.diag(within), 0.0)
     assert within.shape == (3, 3)
 
@@ -123,7 +129,7 @@ def test_cdist_open_end_float_window_is_a_fraction_of_the_longer_length():
     a, b = rng.normal(size=(10, 2)), rng.normal(size=(30, 2))
     # 0.1 of 30 samples: radius 3
     assert cdist_dtw([a], [b], window=0.1, open_end=True)[0, 0] == \
-        dtw(a, b, window=3, open_end=True)
+        dtw(a, b, radius=3, open_end=True)
 
 
 @pytest.mark.parametrize("bad", [1, "yes", None, np.array([True])])

@@ -12,7 +12,12 @@ from tslearn.metrics import cdist_dtw as ts_cdist_dtw
 
 from skpih.metrics import cdist_dtw, nearest_prototypes
 
-from _data import random_pose  # tests/ is on sys.path
+from _data import band, random_pose  # tests/ is on sys.path
+
+# random_pose walks in steps of a metre, beyond any robot's workspace: the
+# converter's UnitWarning says so, incidentally to these tests
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.UnitWarning")
 
 
 def _poses(rng, lengths):
@@ -35,7 +40,7 @@ def test_pruned_equals_unpruned_and_exhaustive(metric, window):
     rng = np.random.default_rng(len(metric) + int((window or 0) * 10))
     X = _poses(rng, rng.integers(3, 25, size=12))
     P = _poses(rng, rng.integers(3, 25, size=40))
-    kw = dict(metric=metric, window=window, orientation_weight=0.7)
+    kw = dict(metric=metric, **band(window), orientation_weight=0.7)
     idx, dist, n_done = nearest_prototypes(X, P, return_n_computed=True, **kw)
     idx0, dist0, n_all = nearest_prototypes(X, P, prune=False,
                                             return_n_computed=True, **kw)
@@ -62,9 +67,9 @@ def test_many_prototypes_pruning_skips_work(metric):
     rng = np.random.default_rng(1)
     queries, protos = _clustered(rng, 300, 30)
     idx, dist, n_done = nearest_prototypes(queries, protos, metric=metric,
-                                           window=5, return_n_computed=True)
+                                           radius=5, return_n_computed=True)
     idx0, dist0 = nearest_prototypes(queries, protos, metric=metric,
-                                     window=5, prune=False)
+                                     radius=5, prune=False)
     assert np.array_equal(idx, idx0) and np.array_equal(dist, dist0)
     # the bounds do their job on clustered data (a count, not a timing)
     assert n_done.sum() < 0.5 * len(queries) * len(protos)
@@ -95,7 +100,7 @@ def test_pruning_never_changes_the_result(n_query, n_proto, seed, window,
     P = [np.round(p) for p in _poses(rng, rng.integers(1, 12, size=n_proto))]
     for x in X + P:
         x[:, 3:] = [1.0, 0.0, 0.0, 0.0]
-    kw = dict(metric=metric, window=window)
+    kw = dict(metric=metric, **band(window))
     idx, dist = nearest_prototypes(X, P, **kw)
     idx0, dist0 = nearest_prototypes(X, P, prune=False, **kw)
     assert np.array_equal(idx, idx0) and np.array_equal(dist, dist0)
@@ -124,8 +129,10 @@ def test_bad_input():
         nearest_prototypes(X, [np.zeros((4, 2))])
     with pytest.raises(ValueError, match="prototypes is empty"):
         nearest_prototypes(X, [])
-    with pytest.raises(ValueError, match="window must be >= 0"):
-        nearest_prototypes(X, X, window=-2)
+    with pytest.raises(ValueError, match="radius must be >= 0"):
+        nearest_prototypes(X, X, radius=-2)
+    with pytest.raises(ValueError, match="pass radius=2"):
+        nearest_prototypes(X, X, window=2)
     with pytest.raises(ValueError, match="metric='qdtw' needs pose"):
         nearest_prototypes(X, X, metric="qdtw")
 
@@ -138,7 +145,7 @@ def test_envelopes_are_the_band_extremes(seed, n, window):
     its band row meets (tslearn's band, from the reference module)."""
     from _oracles import band as _band  # tests/ is on sys.path
     from skpih._core.distances import _envelopes
-    from skpih._utils.validation import check_window
+    from skpih._utils.params import check_window
 
     rng = np.random.default_rng(seed)
     protos = [rng.normal(size=(int(rng.integers(1, 30)), 3)) for _ in range(4)]
