@@ -33,7 +33,6 @@ Writes ``calibration.csv`` (every grid point) and ``calibration_results.md``
 for the full grid, a temporary folder for ``--quick``).
 """
 
-import argparse
 import itertools
 import sys
 import time
@@ -45,8 +44,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from scipy.spatial.distance import pdist  # noqa: E402
 
-from benchmarks.pages import command_line, header, output_folder, \
-    write_page  # noqa: E402
+from benchmarks.pages import argument_parser, command_line, header, \
+    output_folder, publish  # noqa: E402
 
 from skpih.datasets import make_peg_in_hole  # noqa: E402
 from skpih.experiments import (PAPER_ACCURACY, run_classification,  # noqa: E402
@@ -189,9 +188,7 @@ def format_markdown(frame, seeds, n_repeats, command, n_best=12, machine=None):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="two grid points, one seed, 2 splits (smoke run)")
+    parser = argument_parser(__doc__, "two grid points, one seed, 2 splits")
     parser.add_argument("--seeds", type=int, nargs="+", default=None,
                         help="seeds of the simulated data sets (default 0 1)")
     parser.add_argument("--repeats", type=int, default=None,
@@ -199,22 +196,17 @@ def main(argv=None):
     parser.add_argument("--jobs", type=int, default=-1,
                         help="joblib worker processes of the experiment (default "
                              "-1: all cores)")
-    parser.add_argument("--out", default=None,
-                        help="output folder (default docs/, or a temporary "
-                             "folder with --quick)")
     args = parser.parse_args(argv)
     grid = QUICK_GRID if args.quick else GRID
     seeds = args.seeds or ([0] if args.quick else [0, 1])
     n_repeats = args.repeats or (2 if args.quick else 10)
     out = output_folder(args.out, args.quick, "calibration")
-    out.mkdir(parents=True, exist_ok=True)
     command = command_line("calibrate_simulator.py", argv)
     frame = calibrate(grid, seeds, n_repeats, args.jobs)
     frame.to_csv(out / "calibration.csv", index=False)
-    lines = format_markdown(frame, seeds, n_repeats, command)
-    write_page(out, "calibration_results.md", lines)
-    print("\n".join(lines))
-    print(f"Wrote calibration.csv and calibration_results.md to {out}")
+    print(f"written: {out / 'calibration.csv'}", file=sys.stderr)
+    publish(format_markdown(frame, seeds, n_repeats, command), out,
+            "calibration_results.md")
     return 0
 
 

@@ -38,7 +38,6 @@ Usage::
     python benchmarks/calibration_proba.py --splits 3 --out /tmp/calibration
 """
 
-import argparse
 import sys
 import time
 import warnings
@@ -51,8 +50,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sklearn.base import clone  # noqa: E402
 
-from benchmarks.pages import command_line, header, output_folder, table, \
-    write_page  # noqa: E402
+from benchmarks.pages import argument_parser, command_line, header, \
+    output_folder, publish, table  # noqa: E402
 from skpih.classification import (  # noqa: E402
     DBAPrototypeClassifier,
     RBFWeightClassifier,
@@ -253,18 +252,8 @@ def report(frame, command, n_splits, machine=None):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="1 split, 1 repeat, the paper preset only, into a "
-                             "temporary folder: a smoke run")
-    parser.add_argument("--splits", type=int, default=None,
-                        help="splits of the embedded data (default 10)")
-    parser.add_argument("--repeats", type=int, default=None,
-                        help="JapaneseVowels fits timed (default 3)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default docs/, or a temporary "
-                             "folder with --quick)")
-    args = parser.parse_args(argv)
+    args = argument_parser(__doc__, "1 split, 1 repeat, the paper preset only",
+                           splits=10, repeats=3).parse_args(argv)
     n_splits = args.splits or (1 if args.quick else 10)
     repeats = args.repeats or (1 if args.quick else 3)
     warnings.simplefilter("ignore")
@@ -272,11 +261,9 @@ def main(argv=None):
     frame = pd.concat([japanese_vowels(repeats),
                        embedded(n_splits, PRESETS[:1] if args.quick else PRESETS)],
                       ignore_index=True)
-    lines = report(frame, command, n_splits)
-    path = write_page(output_folder(args.out, args.quick, "calibration-proba"),
-                      "calibration_proba_results.md", lines)
-    print("\n".join(lines))
-    print(f"written: {path}", file=sys.stderr)
+    publish(report(frame, command, n_splits),
+            output_folder(args.out, args.quick, "calibration-proba"),
+            "calibration_proba_results.md")
     return 0
 
 

@@ -18,6 +18,12 @@ def _rng(cfg, offset):
     return np.random.default_rng(cfg.seed + offset)
 
 
+def _calling(*args, post=float, **kwargs):
+    """The ``build`` of :func:`harness.skpih_impl` that times
+    ``f(*args, **kwargs)`` and compares ``post`` of its result."""
+    return lambda f: ((lambda: f(*args, **kwargs)), post)
+
+
 def _pair(cfg, length, offset=2):
     walks = random_walks(_rng(cfg, offset), 2, length, 3)
     return np.ascontiguousarray(walks[0]), np.ascontiguousarray(walks[1])
@@ -30,7 +36,7 @@ def case_pairwise(cfg, peers):
     size = f"{N} x {n} x {d}, {N * (N - 1) // 2} pairs"
     cells = N * (N - 1) / 2 * n * n
     impls = [skpih_impl("skpih", "skpih", _METRICS, "cdist_dtw",
-                        lambda f: ((lambda: f(X)), np.asarray))]
+                        _calling(X, post=np.asarray))]
     impls += peer_impls(peers, P.PAIRWISE, X)
     return measure("pairwise", size, impls, cfg, n_cells=cells)
 
@@ -62,7 +68,7 @@ def case_single(cfg, peers):
     n = cfg.pair_length
     a, b = _pair(cfg, n)
     impls = [skpih_impl("skpih", "skpih", _METRICS, "dtw",
-                        lambda f: ((lambda: f(a, b)), float)),
+                        _calling(a, b)),
              _kernel_only(a, b, None)]
     impls += peer_impls(peers, P.PAIR, a, b)
     return measure("single", f"{n} x {n} x 3", impls, cfg, n_cells=n * n)
@@ -81,9 +87,9 @@ def case_per_axis(cfg, peers):
 
     impls = [
         skpih_impl("skpih dtw_per_axis", "skpih", _METRICS, "dtw_per_axis",
-                   lambda f: ((lambda: f(a, b)), float)),
+                   _calling(a, b)),
         skpih_impl("skpih dtw (dependent, same pair)", "reference", _METRICS, "dtw",
-                   lambda f: ((lambda: f(a, b)), None),
+                   _calling(a, b, post=None),
                    note="one multivariate DTW of the same pair"),
         skpih_impl("skpih 3 x 1-D dtw", "reference", _METRICS, "dtw", three_1d,
                    note="three separate passes"),
@@ -102,12 +108,12 @@ def case_qdtw(cfg, peers):
     pa, pb = np.ascontiguousarray(a[:, :3]), np.ascontiguousarray(b[:, :3])
     impls = [
         skpih_impl("skpih qdtw", "skpih", _METRICS, "qdtw",
-                   lambda f: ((lambda: f(a, b)), float)),
+                   _calling(a, b)),
         skpih_impl("skpih dtw (7 raw channels)", "reference", _METRICS, "dtw",
-                   lambda f: ((lambda: f(a, b)), None),
+                   _calling(a, b, post=None),
                    note="the same pair, not orientation-aware"),
         skpih_impl("skpih dtw (3 positions)", "reference", _METRICS, "dtw",
-                   lambda f: ((lambda: f(pa, pb)), None),
+                   _calling(pa, pb, post=None),
                    note="the positions of the same pair"),
     ]
     impls += peer_impls(peers, {})
@@ -128,8 +134,7 @@ def case_window(cfg, peers):
                 continue
             label = "none" if radius is None else str(radius)
             impls = [skpih_impl("skpih", "skpih", _METRICS, "dtw",
-                                lambda f, r=radius: ((lambda: f(a, b, radius=r)),
-                                                     float)),
+                                _calling(a, b, radius=radius)),
                      _kernel_only(a, b, radius)]
             impls += peer_impls(peers, P.PAIR, a, b, radius)
             group_rows = measure("window", f"{n} x {n} x 3, r = {label}", impls,
@@ -156,7 +161,7 @@ def case_n_jobs(cfg, peers):
     impls = [
         skpih_impl(f"skpih n_jobs={jobs}", "skpih" if jobs == 1 else "reference",
                    _METRICS, "cdist_dtw",
-                   lambda f, j=jobs: ((lambda: f(X, n_jobs=j)), np.asarray))
+                   _calling(X, n_jobs=jobs, post=np.asarray))
         for jobs in (1, 2)
     ]
     rows = measure("n_jobs", size, impls, cfg, n_cells=cells)

@@ -60,9 +60,11 @@ def case_reproduce(cfg, peers):
     whether all runs wrote identical tables. The compile row is the first
     run's wall time minus the warm runs' median."""
     command = list(cfg.reproduce_command or
-                   [sys.executable, "-m", "skpih", "reproduce"])
-    size = "embedded data, 20 splits, all cores" if cfg.reproduce_command is None \
-        else " ".join(command[-2:])
+                   [sys.executable, "-m", "skpih", "reproduce",
+                    *cfg.reproduce_args])
+    size = (" ".join(command[-2:]) if cfg.reproduce_command is not None else
+            "skpih reproduce " + " ".join(cfg.reproduce_args) if cfg.reproduce_args
+            else "embedded data, 20 splits, all cores")
     rows, tables = [], []
     try:
         with tempfile.TemporaryDirectory(prefix="skpih-reproduce-") as tmp:
@@ -94,7 +96,8 @@ def case_reproduce(cfg, peers):
         rows.append(row("first run after installation", cold[0], cold[1], 1,
                         "empty numba cache: compiles the kernels; " + same))
     rows.append(row("warm run", warm_wall, warm_cpu, len(warm),
-                    f"median of {len(warm)} runs, kernels from the cache; " + same))
+                    (f"median of {len(warm)} runs" if len(warm) > 1 else "one run")
+                    + ", kernels from the cache; " + same))
     if cold is not None:
         rows.append(row("compile (first minus warm)", cold[0] - warm_wall,
                         cold[1] - warm_cpu, 1,

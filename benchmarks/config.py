@@ -53,6 +53,8 @@ class Config:
     #: Python's ``-m skpih reproduce``), a first run with an empty numba
     #: cache (reproduce_cold) and this many warm runs
     reproduce_command: object = None
+    #: arguments added to ``skpih reproduce`` (the defaults: none)
+    reproduce_args: tuple = ()
     reproduce_cold: bool = True
     reproduce_warm_runs: int = 3
     #: (12): numbers of demonstrations (10 per class), queries, length
@@ -78,6 +80,7 @@ class Config:
             pruning_queries=40, pruning_prototypes=(5, 20), pruning_length=40,
             pruning_windows=(None,), compile_length=50, compile_cold=False,
             reproduce_cold=False, reproduce_warm_runs=1,
+            reproduce_args=("--repeats", "2"),
             scaling_sizes=(10, 30, 100), scaling_queries=20, scaling_length=40,
             dask_repeats=2, dask_configurations=("mean-rbf", "dba-dtw"),
             temperature_types=3, quick_mode=True,

@@ -18,7 +18,6 @@ Usage::
     python benchmarks/configurations.py --splits 5 --out /tmp/configurations
 """
 
-import argparse
 import sys
 import warnings
 from pathlib import Path
@@ -29,8 +28,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sklearn.base import clone  # noqa: E402
 
-from benchmarks.pages import best_time, command_line, header, output_folder, \
-    write_page  # noqa: E402
+from benchmarks.pages import argument_parser, best_time, command_line, header, \
+    output_folder, publish  # noqa: E402
 from skpih.datasets import load_peg_in_hole  # noqa: E402
 from skpih.experiments import (  # noqa: E402
     default_configurations,
@@ -131,30 +130,17 @@ def report(acc, times, command, n_splits, n_jobs):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="2 splits, 1 repeat, into a temporary folder: a smoke run")
-    parser.add_argument("--splits", type=int, default=None,
-                        help="splits of the protocol (default 20)")
-    parser.add_argument("--repeats", type=int, default=None,
-                        help="timed fits + predicts per setting (default 3)")
-    parser.add_argument("--n-jobs", type=int, default=2,
-                        help="joblib workers of run_classification (default 2)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default docs/, or a temporary "
-                             "folder with --quick)")
-    args = parser.parse_args(argv)
+    args = argument_parser(__doc__, "2 splits, 1 repeat", splits=20, repeats=3,
+                           n_jobs=2).parse_args(argv)
     n_splits = args.splits or (2 if args.quick else 20)
     repeats = args.repeats or (1 if args.quick else 3)
     warnings.simplefilter("ignore")
     command = command_line("configurations.py", argv)
     acc = accuracy(n_splits, args.n_jobs)
     times = cost(repeats)
-    lines = report(acc, times, command, n_splits, args.n_jobs)
-    path = write_page(output_folder(args.out, args.quick, "configurations"),
-                      "configurations_results.md", lines)
-    print("\n".join(lines))
-    print(f"written: {path}", file=sys.stderr)
+    publish(report(acc, times, command, n_splits, args.n_jobs),
+            output_folder(args.out, args.quick, "configurations"),
+            "configurations_results.md")
     return 0
 
 

@@ -25,7 +25,6 @@ Usage::
     python benchmarks/novelty.py --parts cost aeon
 """
 
-import argparse
 import sys
 import warnings
 from pathlib import Path
@@ -38,8 +37,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from sklearn.base import clone  # noqa: E402
 from sklearn.metrics import roc_auc_score  # noqa: E402
 
-from benchmarks.pages import best_time, command_line, header, output_folder, \
-    table, write_page  # noqa: E402
+from benchmarks.pages import argument_parser, best_time, command_line, header, \
+    output_folder, publish, table  # noqa: E402
 
 from skpih.classification import (  # noqa: E402
     DBAPrototypeClassifier,
@@ -221,23 +220,12 @@ def report(splits, aeon, cost, command):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="1 split, the paper preset, BasicMotions only, 1 repeat, "
-                             "into a temporary folder: a smoke run")
-    parser.add_argument("--splits", type=int, default=None,
-                        help="splits of the leave-one-type-out part (default 10)")
+    parser = argument_parser(__doc__, "1 split, the paper preset, BasicMotions "
+                             "only, 1 repeat", splits=10, repeats=3, n_jobs=2)
     parser.add_argument("--presets", nargs="+", default=None,
                         help="presets of the embedded data (default paper adverse)")
     parser.add_argument("--parts", nargs="+", default=["splits", "aeon", "cost"],
                         choices=["splits", "aeon", "cost"])
-    parser.add_argument("--repeats", type=int, default=None,
-                        help="timed fits of the cost part (default 3)")
-    parser.add_argument("--n-jobs", type=int, default=2,
-                        help="joblib workers of run_novelty (default 2)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default docs/, or a temporary "
-                             "folder with --quick)")
     args = parser.parse_args(argv)
     n_splits = args.splits or (1 if args.quick else 10)
     presets = args.presets or (["paper"] if args.quick else ["paper", "adverse"])
@@ -259,12 +247,9 @@ def main(argv=None):
         cost = fit_cost(repeats)
         raw.append(cost.assign(part="cost"))
     out = output_folder(args.out, args.quick, "novelty")
-    lines = report(splits, aeon, cost, command)
-    path = write_page(out, "novelty_results.md", lines)
     pd.concat(raw, ignore_index=True).to_csv(out / "novelty_results.csv",
                                              index=False)
-    print("\n".join(lines))
-    print(f"written: {path} and {out / 'novelty_results.csv'}", file=sys.stderr)
+    publish(report(splits, aeon, cost, command), out, "novelty_results.md")
     return 0
 
 

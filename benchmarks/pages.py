@@ -6,8 +6,10 @@ Every page opens with the command that wrote it and the machine it ran on
 (:func:`header`); the numbers below are the results of that run.
 """
 
+import argparse
 import shlex
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -76,22 +78,47 @@ def best_time(call, repeats):
     return min(times)
 
 
-def write_page(out, name, lines):
-    """Write the lines of a page to ``out / name``; return its path."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / name
-    path.write_text("\n".join(lines).rstrip("\n") + "\n", encoding="utf-8")
-    return path
+def argument_parser(doc, quick, splits=None, repeats=None, n_jobs=None):
+    """The command line of a page script: ``--quick`` (``quick`` says what it
+    runs) and ``--out``; ``--splits``, ``--repeats`` and ``--n-jobs`` when
+    their full-run default is given (``--splits`` and ``--repeats`` default
+    to None: the script picks the full or the quick value)."""
+    parser = argparse.ArgumentParser(description=doc.strip().split("\n")[0])
+    parser.add_argument("--quick", action="store_true",
+                        help=f"{quick}, into a temporary folder: a smoke run")
+    if splits is not None:
+        parser.add_argument("--splits", type=int, default=None,
+                            help=f"splits of the paper's protocol (default {splits})")
+    if repeats is not None:
+        parser.add_argument("--repeats", type=int, default=None,
+                            help=f"timed repeats of each measurement (default {repeats})")
+    if n_jobs is not None:
+        parser.add_argument("--n-jobs", type=int, default=n_jobs,
+                            help=f"joblib workers of the experiment (default {n_jobs})")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default docs/, or a temporary folder "
+                             "with --quick)")
+    return parser
 
 
 def output_folder(out, quick, prefix):
     """``out`` if given, else ``docs/`` for a full run and a fresh temporary
     folder for ``--quick`` (a smoke run never overwrites the pages)."""
-    import tempfile
-
     if out is not None:
-        return Path(out)
-    if quick:
-        return Path(tempfile.mkdtemp(prefix=f"skpih-{prefix}-"))
-    return DOCS
+        folder = Path(out)
+    elif quick:
+        folder = Path(tempfile.mkdtemp(prefix=f"skpih-{prefix}-"))
+    else:
+        folder = DOCS
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def publish(lines, folder, name):
+    """Write the lines of a page to ``folder / name``, print it and where it
+    went; return its path."""
+    path = Path(folder) / name
+    path.write_text("\n".join(lines).rstrip("\n") + "\n", encoding="utf-8")
+    print("\n".join(lines))
+    print(f"written: {path}", file=sys.stderr)
+    return path

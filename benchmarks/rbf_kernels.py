@@ -21,7 +21,6 @@ Usage::
     python benchmarks/rbf_kernels.py --quick    # 10 training and 20 test series, 1 repeat
 """
 
-import argparse
 import sys
 import time
 import warnings
@@ -31,8 +30,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from benchmarks.pages import best_time, command_line, header, output_folder, \
-    write_page  # noqa: E402
+from benchmarks.pages import argument_parser, best_time, command_line, header, \
+    output_folder, publish  # noqa: E402
 
 
 def lstsq_encode(traj, n_kernels, parametrization, layout, _operator=None):
@@ -83,16 +82,8 @@ def measure(X, y, Xt, yt, repeats):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="10 training and 20 test series, 1 repeat, into a "
-                             "temporary folder: a smoke run")
-    parser.add_argument("--repeats", type=int, default=None,
-                        help="timed resamplings (default 3)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default docs/, or a temporary "
-                             "folder with --quick)")
-    args = parser.parse_args(argv)
+    args = argument_parser(__doc__, "10 training and 20 test series, 1 repeat",
+                           repeats=3).parse_args(argv)
     warnings.simplefilter("ignore")  # tslearn/aeon import chatter
     from aeon.datasets import load_gunpoint
 
@@ -119,10 +110,8 @@ def main(argv=None):
     ]
     lines += [f"| {name} | {k} | {1e3 * t:.1f} ms | {fit:.2f} s | {acc:.3f} |"
               for name, k, t, fit, acc in rows]
-    path = write_page(output_folder(args.out, args.quick, "rbf-kernels"),
-                      "rbf_kernels_results.md", lines)
-    print("\n".join(lines))
-    print(f"written: {path}", file=sys.stderr)
+    publish(lines, output_folder(args.out, args.quick, "rbf-kernels"),
+            "rbf_kernels_results.md")
     return 0
 
 

@@ -15,7 +15,6 @@ Usage::
     python benchmarks/reader_memory.py --rows 300000 --out /tmp/reader
 """
 
-import argparse
 import json
 import os
 import subprocess
@@ -28,8 +27,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.pages import command_line, header, output_folder, \
-    write_page  # noqa: E402
+from benchmarks.pages import argument_parser, command_line, header, \
+    output_folder, publish  # noqa: E402
 
 _CHILD = r"""
 import json, os, sys, time, tracemalloc
@@ -90,14 +89,9 @@ def load_in_child(directory, strict):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="100,000 rows, into a temporary folder: a smoke run")
+    parser = argument_parser(__doc__, "100,000 rows")
     parser.add_argument("--rows", type=int, default=None,
                         help="samples of the trajectory (default 1,000,000)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default docs/, or a temporary "
-                             "folder with --quick)")
     args = parser.parse_args(argv)
     rows = args.rows or (100_000 if args.quick else 1_000_000)
     command = command_line("reader_memory.py", argv)
@@ -122,10 +116,8 @@ def main(argv=None):
                 f"| {m['peak_rss'] / mib:.1f} MiB ({m['peak_rss'] / size:.2f}x the "
                 f"file) | {m['traced'] / mib:.1f} MiB ({m['traced'] / size:.2f}x) "
                 f"| {m['seconds']:.2f} s |")
-    path = write_page(output_folder(args.out, args.quick, "reader-memory"),
-                      "reader_memory_results.md", lines)
-    print("\n".join(lines))
-    print(f"written: {path}", file=sys.stderr)
+    publish(lines, output_folder(args.out, args.quick, "reader-memory"),
+            "reader_memory_results.md")
     return 0
 
 
