@@ -138,7 +138,9 @@ lengths = st.one_of(
 
 
 def windows(max_radius=5):
-    """Windows: None, 0, 1..max_radius, fractions in [0, 1], 10_000."""
+    """Sakoe-Chiba bands: None, radii 0..max_radius and 10_000 (ints),
+    fractions in [0, 1] (floats); public functions take them through
+    :func:`band`."""
     return st.one_of(
         st.none(),
         st.integers(0, max_radius),

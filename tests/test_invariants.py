@@ -24,8 +24,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
-from _data import flip_signs, nan_padded, trajectory_sets, windows
-from skpih._utils.validation import check_trajectory, check_window
+from _data import band, flip_signs, nan_padded, trajectory_sets, windows
+from skpih._utils.params import check_window
+from skpih._utils.validation import check_trajectory
 from skpih.barycenters import dba, mean_trajectory
 from skpih.classification import DBAPrototypeClassifier, RBFWeightClassifier
 from skpih.metrics import (
@@ -40,10 +41,14 @@ from skpih.metrics import (
 from skpih.metrics.rbf_weight import cdist_rbf_weight, rbf_weight_distance
 from skpih.rbf import rbf_decode, rbf_encode
 
-pytestmark = pytest.mark.filterwarnings(
+pytestmark = [
     # the documented fallback of arc length on motionless trajectories
-    "ignore:The trajectory has zero:UserWarning"
-)
+    pytest.mark.filterwarnings("ignore:The trajectory has zero:UserWarning"),
+    # random sets: positions of poses up to 1e6 m, and short trajectories of
+    # 12 channels, which the converter flags
+    pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning"),
+    pytest.mark.filterwarnings("ignore::skpih.exceptions.AxisOrderWarning"),
+]
 
 PAIR_FUNCTIONS = {
     "dtw": lambda a, b, layout, **kw: dtw(a, b, **kw),
@@ -101,27 +106,27 @@ def test_dtw_family_on_random_sets(X, window, seed):
     padded = nan_padded(X)
     layout = _layout(X)
     for metric in _metrics(X):
-        D = cdist_dtw(X, metric=metric, window=window, layout=layout)
+        D = cdist_dtw(X, metric=metric, **band(window), layout=layout)
         assert D.shape == (len(X), len(X))
         assert np.isfinite(D).all() and (D >= 0).all()
         assert_array_equal(D, D.T)
         assert_array_equal(np.diag(D), 0.0)
-        assert_array_equal(cdist_dtw(padded, metric=metric, window=window,
+        assert_array_equal(cdist_dtw(padded, metric=metric, **band(window),
                                      layout=layout), D)
-        full = cdist_dtw(X, X, metric=metric, window=window, layout=layout)
+        full = cdist_dtw(X, X, metric=metric, **band(window), layout=layout)
         assert_allclose(full, D, rtol=1e-12, atol=0)
         function = PAIR_FUNCTIONS[metric]
         for i, a in enumerate(X):
             for j, b in enumerate(X):
-                assert function(a, b, window=window, layout=layout) == full[i, j]
+                assert function(a, b, **band(window), layout=layout) == full[i, j]
         if metric != "dtw":  # raw dtw compares quaternion components as numbers
-            assert_allclose(cdist_dtw(flipped, metric=metric, window=window,
+            assert_allclose(cdist_dtw(flipped, metric=metric, **band(window),
                                       layout=layout), D, rtol=1e-12, atol=0)
 
         # nearest prototype: pruning changes nothing, ties go to the lowest index
         indices, distances = nearest_prototypes(X, X, metric=metric,
-                                                window=window, layout=layout)
-        exhaustive = nearest_prototypes(X, X, metric=metric, window=window,
+                                                **band(window), layout=layout)
+        exhaustive = nearest_prototypes(X, X, metric=metric, **band(window),
                                         prune=False, layout=layout)
         assert_array_equal(indices, exhaustive[0])
         assert_array_equal(distances, exhaustive[1])
@@ -135,14 +140,14 @@ def test_dtw_family_on_random_sets(X, window, seed):
 def test_dtw_path_and_lb_keogh_on_random_pairs(X, window):
     a, b = X
     for first, second in ((a, b), (b, a), (a, a)):
-        path, distance = dtw_path(first, second, window=window)
+        path, distance = dtw_path(first, second, **band(window))
         assert np.isfinite(distance) and distance >= 0
-        assert distance == pytest.approx(dtw(first, second, window=window),
+        assert distance == pytest.approx(dtw(first, second, **band(window)),
                                          rel=1e-12, abs=0)
         _check_path(path, distance, first, second, window)
-        bound = lb_keogh(first, second, window=window)
-        assert 0 <= bound <= dtw(first, second, window=window)
-    assert dtw_path(a, a, window=window)[1] == 0.0
+        bound = lb_keogh(first, second, **band(window))
+        assert 0 <= bound <= dtw(first, second, **band(window))
+    assert dtw_path(a, a, **band(window))[1] == 0.0
 
 
 # --------------------------------------------------------------------------
@@ -217,7 +222,7 @@ def test_barycenters_on_random_sets(X, window, seed):
     averages = {"mean": lambda Z: mean_trajectory(Z, **params)}
     for orientation in ("markley", "qdtw") if pose else ("markley",):
         averages[orientation] = lambda Z, o=orientation: dba(
-            Z, max_iter=4, window=window, orientation=o, **params)
+            Z, max_iter=4, **band(window), orientation=o, **params)
     flipped = flip_signs(X, seed)
     padded = nan_padded(X)
     for name, average in averages.items():
@@ -262,16 +267,16 @@ def classifiers(draw, n_classes, pose):
         averaging=draw(st.sampled_from(["dba", "mean"])),
         n_kernels=draw(st.sampled_from([1, 3, 6])),
         n_waypoints=draw(st.sampled_from([1, 4, 9])),
-        window=draw(st.sampled_from([None, 0, 2, 0.5])),
-        max_iter=3,
+        metric_params=band(draw(st.sampled_from([None, 0, 2, 0.5]))),
+        averaging_params={"max_iter": 3},
     )
     if pose:
-        params["orientation"] = draw(st.sampled_from(["markley", "qdtw"]))
+        params["averaging_params"]["orientation"] = draw(
+            st.sampled_from(["markley", "qdtw"]))
         params["layout"] = "pose"  # quaternions of random norms
     if Classifier is DBAPrototypeClassifier:
         params["metric"] = draw(st.sampled_from(
             ["dtw_per_axis", "dtw", "qdtw"] if pose else ["dtw_per_axis", "dtw"]))
-        params["resample_queries"] = draw(st.booleans())
     choices = ["auto", 0.5] + ([None] if n_classes > 1 else [])
     params["novelty_threshold"] = draw(st.sampled_from(choices))
     params["novelty_score"] = draw(st.sampled_from(["neighbors", "prototype"]))
