@@ -39,8 +39,16 @@ from skpih.rbf import rbf_decode, rbf_encode
 from _data import smooth_pose, walk  # tests/ is on sys.path
 
 ROOT = Path(__file__).resolve().parents[1]
-FAST = dict(n_kernels=5, n_waypoints=12, max_iter=4)
+FAST = dict(n_kernels=5, n_waypoints=12, max_iter=4)  # of dba
+#: the same settings for the classifiers
+CLF_FAST = dict(n_kernels=5, n_waypoints=12, averaging_params={"max_iter": 4})
 CLASSIFIERS = [DBAPrototypeClassifier, RBFWeightClassifier]
+
+# positions at magnitudes up to 1e6 and walks in metre steps, far beyond a
+# robot's workspace: the converter's UnitWarning is incidental here
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.UnitWarning")
+
 IDENTITY = np.array([1.0, 0.0, 0.0, 0.0])
 
 
@@ -108,6 +116,7 @@ def test_averaging_antipodal_and_half_turn_quaternions_stays_finite():
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_more_kernels_than_samples_in_averages_and_classifiers(Classifier):
     rng = np.random.default_rng(1)
     X = [walk(rng, n) for n in (1, 2, 3, 4, 2, 3)]
@@ -116,7 +125,8 @@ def test_more_kernels_than_samples_in_averages_and_classifiers(Classifier):
     for average in (dba(X[:3], **params), mean_trajectory(X[:3], n_kernels=25,
                                                           n_waypoints=30)):
         assert average.shape == (30, 3) and np.isfinite(average).all()
-    clf = Classifier(novelty_threshold="auto", **params).fit(X, y)
+    clf = Classifier(novelty_threshold="auto", n_kernels=25, n_waypoints=30,
+                     averaging_params={"max_iter": 3}).fit(X, y)
     assert np.isfinite(clf.transform(X)).all()
     assert np.isfinite(clf.predict_proba(X)).all()
 
@@ -141,8 +151,11 @@ def test_motionless_trajectories_under_arc_length(pose):
     for Classifier in CLASSIFIERS:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            clf = Classifier(parametrization="arc_length",
-                             novelty_threshold=1.0, **FAST).fit(X, [0, 0, 0])
+            clf = Classifier(
+                n_kernels=5, n_waypoints=12, novelty_threshold=1.0,
+                averaging_params={"max_iter": 4,
+                                  "parametrization": "arc_length"},
+            ).fit(X, [0, 0, 0])
             assert clf.predict(X).tolist() == [0, 0, 0]
         assert_allclose(clf.prototypes_[0], expected, atol=1e-12)
 
@@ -168,20 +181,21 @@ def test_dba_of_identical_copies_is_their_resampling(orientation, scale):
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 @pytest.mark.parametrize("scale", [1e-9, 1e6])
 @pytest.mark.parametrize("params", [
-    {}, {"averaging": "mean"}, {"orientation": "qdtw"},
-    {"metric": "qdtw"}, {"metric": "dtw"}, {"resample_queries": False},
+    {}, {"averaging": "mean"},
+    {"averaging_params": {"max_iter": 4, "orientation": "qdtw"}},
+    {"metric": "qdtw"}, {"metric": "dtw"},
 ])
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_identical_pose_demonstrations_accept_the_identical_query(
         Classifier, scale, params):
-    if Classifier is RBFWeightClassifier and set(params) & {"metric",
-                                                            "resample_queries"}:
+    if Classifier is RBFWeightClassifier and "metric" in params:
         pytest.skip("DBAPrototypeClassifier parameter")
     rng = np.random.default_rng(3)
     a, b = smooth_pose(rng, 30, scale), smooth_pose(rng, 45, scale, turn=-1.0)
     X = [a] * 3 + [b] * 4
     y = ["a"] * 3 + ["b"] * 4
-    clf = Classifier(novelty_threshold="auto", **params, **FAST).fit(X, y)
-    if Classifier is DBAPrototypeClassifier and "resample_queries" not in params:
+    clf = Classifier(novelty_threshold="auto", **dict(CLF_FAST, **params)).fit(X, y)
+    if Classifier is DBAPrototypeClassifier:
         # a copy, resampled, against the average of identical copies: the
         # leave-one-out distances and thresholds are zero up to rounding (RBF
         # weights of a raw copy and of the resampled prototype differ a bit)
@@ -198,10 +212,10 @@ def _public_calls(X):
     """Every public function on a set of 3-channel trajectories: name -> output."""
     a, b = X[0], X[1]
     return {
-        "dtw": dtw(a, b, window=2),
+        "dtw": dtw(a, b, radius=2),
         "dtw_path": dtw_path(a, b)[1],
         "dtw_per_axis": dtw_per_axis(a, b),
-        "lb_keogh": lb_keogh(a, b, window=1),
+        "lb_keogh": lb_keogh(a, b, radius=1),
         "cdist_dtw": cdist_dtw(X, metric="dtw_per_axis"),
         "nearest_prototypes": nearest_prototypes(X, X[:2])[1],
         "rbf_encode": rbf_encode(a, n_kernels=4),
@@ -209,11 +223,11 @@ def _public_calls(X):
         "cdist_rbf_weight": cdist_rbf_weight([t[:4] for t in X]),
         "mean_trajectory": mean_trajectory(X, n_kernels=4, n_waypoints=6),
         "dba": dba(X, n_kernels=4, n_waypoints=6, max_iter=3),
-        "RBFResampler": RBFResampler(4, 6).fit_transform(X),
-        "RBFWeightEncoder": RBFWeightEncoder(4).fit_transform(X),
+        "RBFResampler": RBFResampler(n_kernels=4, n_waypoints=6).fit_transform(X),
+        "RBFWeightEncoder": RBFWeightEncoder(n_kernels=4).fit_transform(X),
         "QuaternionHemisphere": np.concatenate(
             QuaternionHemisphere().fit_transform(X)),
-        "RBFWeightClassifier": RBFWeightClassifier(**FAST).fit(
+        "RBFWeightClassifier": RBFWeightClassifier(**CLF_FAST).fit(
             X, [0, 0, 1, 1]).transform(X),
     }
 
@@ -274,7 +288,7 @@ def test_read_only_pose_input_is_not_normalised_in_place():
     dba(X, orientation="qdtw", layout="pose", **FAST)
     QuaternionHemisphere(layout="pose").fit_transform(X)
     DBAPrototypeClassifier(metric="qdtw", novelty_threshold=1.0, layout="pose",
-                           **FAST).fit(X, [0, 0]).predict(X)
+                           **CLF_FAST).fit(X, [0, 0]).predict(X)
     for t, b in zip(X, before):
         assert_array_equal(t, b)
 
@@ -299,8 +313,8 @@ def test_two_demonstrations_per_class_predictions_do_not_depend_on_order(
     X = [walk(rng, int(rng.integers(5, 20))) for _ in range(4)]
     y = np.array([0, 0, 1, 1])
     Q = [walk(rng, 15) for _ in range(10)]
-    a = Classifier(**FAST).fit(X, y)
-    b = Classifier(**FAST).fit([X[1], X[0], X[3], X[2]], y)
+    a = Classifier(**CLF_FAST).fit(X, y)
+    b = Classifier(**CLF_FAST).fit([X[1], X[0], X[3], X[2]], y)
     assert_allclose(b.prototypes_, a.prototypes_, rtol=1e-10, atol=1e-12)
     assert_array_equal(b.predict(Q), a.predict(Q))
 
@@ -311,11 +325,11 @@ def test_dtw_metric_on_poses_is_invariant_to_query_quaternion_signs():
     rng = np.random.default_rng(8)
     X = [smooth_pose(rng, n, turn=t) for n, t in ((20, 1.0), (25, 1.2),
                                                     (22, -1.0), (30, -1.3))]
-    clf = DBAPrototypeClassifier(metric="dtw", **FAST).fit(X, [0, 0, 1, 1])
+    clf = DBAPrototypeClassifier(metric="dtw", **CLF_FAST).fit(X, [0, 0, 1, 1])
     queries = [smooth_pose(rng, 18, turn=1.1), smooth_pose(rng, 27, turn=-1.1)]
     assert_allclose(clf.transform([_flipped(q) for q in queries]),
                     clf.transform(queries), rtol=1e-12)
-    refit = DBAPrototypeClassifier(metric="dtw", **FAST).fit(
+    refit = DBAPrototypeClassifier(metric="dtw", **CLF_FAST).fit(
         [_flipped(t) for t in X], [0, 0, 1, 1])
     assert_allclose(refit.transform(queries), clf.transform(queries), rtol=1e-9)
 
@@ -350,21 +364,25 @@ _BOUNDSCHECK_SCRIPT = textwrap.dedent("""
         return np.hstack([rng.normal(size=(n, 3)),
                           q / np.linalg.norm(q, axis=1, keepdims=True)])
 
+    def band(w):  # an int is a radius in samples, a float a fraction
+        return ({} if w is None else
+                {"radius": w} if isinstance(w, int) else {"window": w})
+
     for n, m in [(1, 1), (1, 1000), (1000, 1), (2, 300), (7, 5)]:
         for window in (None, 0, 1, 0.5, 5000):
             a, b = pose(n), pose(m)
-            dtw(a, b, window=window)
-            dtw_path(a, b, window=window)
-            dtw_per_axis(a, b, window=window)
-            qdtw(a, b, window=window)
-            lb_keogh(a, b, window=window)
-            lb_keogh(b, a, window=window)
+            dtw(a, b, **band(window))
+            dtw_path(a, b, **band(window))
+            dtw_per_axis(a, b, **band(window))
+            qdtw(a, b, **band(window))
+            lb_keogh(a, b, **band(window))
+            lb_keogh(b, a, **band(window))
             X, P = [a, b, pose(3)], [b, a, pose(1)]
             for metric in ("dtw", "dtw_per_axis", "qdtw"):
-                cdist_dtw(X, metric=metric, window=window)
-                cdist_dtw(X, P, metric=metric, window=window)
+                cdist_dtw(X, metric=metric, **band(window))
+                cdist_dtw(X, P, metric=metric, **band(window))
                 for prune in (True, False):
-                    nearest_prototypes(X, P, metric=metric, window=window,
+                    nearest_prototypes(X, P, metric=metric, **band(window),
                                        prune=prune)
     for window in (None, 0, 2, 5000):
         for sizes in ([1], [1, 300], [300, 1, 2, 3, 5], [4, 9, 2, 7, 1, 3]):
@@ -372,7 +390,7 @@ _BOUNDSCHECK_SCRIPT = textwrap.dedent("""
             for orientation in ("markley", "qdtw"):
                 for init in ("medoid", 0, "array"):
                     start = pose(2) if init == "array" else init
-                    dba(X, max_iter=2, window=window, orientation=orientation,
+                    dba(X, max_iter=2, **band(window), orientation=orientation,
                         init=start, n_kernels=3, n_waypoints=5)
     print("ok")
 """)
