@@ -8,10 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+from skpih._utils.params import check_window
 from skpih._utils.validation import (
     check_trajectories,
     check_trajectory,
-    check_window,
     resolve_layout,
     to_internal_order,
     to_nan_padded,
@@ -85,7 +85,7 @@ def test_layouts():
 
 
 def test_generic_override_leaves_seven_channels_untouched():
-    x = np.arange(21.0).reshape(3, 7)
+    x = np.arange(70.0).reshape(10, 7)
     out, layout = check_trajectories([x], layout="generic")
     assert layout == "generic"
     np.testing.assert_array_equal(out[0], x)
@@ -153,9 +153,12 @@ def test_padding_round_trip(lengths, d, seed):
         ([np.zeros((2, 3)), np.zeros((2, 4))], ValueError,
          r"X\[1\] has 4 channels, but X\[0\] has 3"),
         ([[1.0, [2.0, 3.0]]], ValueError, r"X\[0\] is ragged"),
-        ([np.array([["a", "b"]])], ValueError, r"X\[0\] is ragged or holds non-numeric values"),
+        ([np.array([["a", "b"]])], TypeError, r"X\[0\] holds strings \(dtype <U1\)"),
+        ([np.array([["1.0", "2.5"]])], TypeError, r"X\[0\] holds strings"),
+        ([["1.0", "2.5"]], TypeError, r"X\[0\] holds strings"),
         ([np.array([[1.0, {"a": 1}]], dtype=object)], TypeError,
-         r"X\[0\] holds non-numeric values: .*argument must be a string.* number"),
+         r"X\[0\] holds values that are not real numbers: .*argument must be a "
+         r"string or a real number, not 'dict'"),
         ([np.array([[1j, 2j]])], ValueError, r"Complex data not supported: X\[0\]"),
         ([np.zeros((2, 2), dtype="M8[s]")],
          TypeError, r"X\[0\] must hold real numbers, got dtype datetime64"),
@@ -218,6 +221,7 @@ def test_window():
         check_window(True, 5, 5)
 
 
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")  # walks
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1), scale=st.floats(1e-6, 1e6))
 def test_conversion_is_idempotent(seed, scale):
@@ -230,7 +234,7 @@ def test_conversion_is_idempotent(seed, scale):
 
 
 def test_n_jobs():
-    from skpih._utils.validation import check_n_jobs
+    from skpih._utils.params import check_n_jobs
 
     assert check_n_jobs(None) is None
     assert check_n_jobs(2) == 2
@@ -291,6 +295,8 @@ def test_unit_quaternions_stay_bit_identical():
 
 
 @pytest.mark.parametrize("layout, channel", [("pose", 2), ("position", 0), ("generic", 4)])
+# a pose 1e100 m from the origin: the converter's UnitWarning is incidental
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
 def test_values_whose_squares_could_overflow_are_refused(layout, channel):
     from skpih._utils.validation import MAX_ABS_VALUE
 
@@ -351,17 +357,37 @@ def test_unit_quaternions_within_the_tolerance_read_as_poses(seed, order, wobble
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), which=st.integers(0, 2),
        sample=st.integers(0, 6), excess=st.sampled_from([1.1, 2.0, 1e3]))
-def test_a_norm_off_by_more_than_the_tolerance_reads_as_generic_and_is_named(
+def test_a_norm_off_by_more_than_the_tolerance_among_unit_ones_is_named(
         seed, which, sample, excess):
+    # the other samples are unit quaternions: the set reads as poses, and the
+    # one that is not is an error naming it
     X = _unit_poses(seed)
     scale = 1.0 + excess * QUATERNION_UNIT_TOL * (1 if seed % 2 else -1)
     X[which][sample, 3:] *= scale
     norm = np.linalg.norm(X[which][sample, 3:])  # the reference: numpy's norm
+    with pytest.raises(ValueError) as info:
+        check_trajectories(X)
+    message = str(info.value)
+    assert message.startswith(
+        f"X[{which}] has a quaternion of norm {norm:.6g} at sample {sample}")
+    assert "reads X as poses" in message and "layout='pose'" in message
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), excess=st.sampled_from([1.1, 2.0, 1e3]))
+def test_mostly_non_unit_quaternions_read_as_generic_with_a_warning(seed,
+                                                                    excess):
+    X = _unit_poses(seed)
+    rng = np.random.default_rng(seed)
+    for t in X:  # every sample off but the first of each trajectory
+        t[1:, 3:] *= 1.0 + excess * QUATERNION_UNIT_TOL * rng.choice(
+            [-1.0, 1.0], (len(t) - 1, 1))
+    norm = np.linalg.norm(X[0][1, 3:])  # the first off: numpy's norm
     with pytest.warns(LayoutWarning) as record:
         out, layout = check_trajectories(X)
     assert layout == "generic"
     message = str(record[0].message)
-    assert f"X[{which}] has a quaternion of norm {norm:.6g} at sample {sample}" in message
+    assert f"X[0] has a quaternion of norm {norm:.6g} at sample 1" in message
     assert "layout='pose'" in message and "layout='generic'" in message
     for a, b in zip(out, X):  # generic: the numbers as given
         np.testing.assert_array_equal(a, b)
@@ -372,9 +398,9 @@ def test_the_first_trajectory_and_sample_off_are_named():
     X[1][4, 3:] *= 3.0
     X[1][6, 3:] *= 3.0
     X[2][0, 3:] *= 3.0
-    with pytest.warns(LayoutWarning, match=r"X\[1\] has a quaternion of norm .* at sample 4"):
+    with pytest.raises(ValueError, match=r"^X\[1\] has a quaternion of norm 3 at sample 4"):
         check_trajectories(X)
-    with pytest.warns(LayoutWarning, match=r"^b has a quaternion of norm .* at sample 4"):
+    with pytest.raises(ValueError, match=r"^b has a quaternion of norm 3 at sample 4"):
         check_trajectory(X[1], name="b")
 
 
@@ -388,8 +414,11 @@ def test_explicit_layouts_are_obeyed_without_warning():
     assert layout == "pose" and other == "generic"
     np.testing.assert_allclose(np.linalg.norm(poses[0][:, 3:], axis=1), 1.0)
     np.testing.assert_array_equal(generic[0], X[0])
+    # read by layout="auto": the other trajectories hold unit quaternions
+    with pytest.raises(ValueError, match=r"X\[0\] has a quaternion of norm 5 at sample 0"):
+        resolve_layout(7, trajectories=X)
     with pytest.warns(LayoutWarning):
-        assert resolve_layout(7, trajectories=X) == "generic"
+        assert resolve_layout(7, trajectories=X[:1]) == "generic"
     assert resolve_layout(7) == "pose"  # no data to look at: by the count
 
 
@@ -486,11 +515,15 @@ def test_estimators_warn_about_aeon_layout_through_the_converter():
     X = np.random.default_rng(7).normal(size=(12, 3, 100))
     y = np.repeat([0, 1], 6)
     with pytest.warns(AxisOrderWarning):
-        DBAPrototypeClassifier(n_kernels=3, n_waypoints=3, max_iter=2).fit(X, y)
+        DBAPrototypeClassifier(n_kernels=3, n_waypoints=3,
+                               averaging_params={"max_iter": 2}).fit(X, y)
     with pytest.warns(AxisOrderWarning):
         DTWKMeans(n_clusters=2, n_kernels=3, n_waypoints=3, max_iter=2).fit(X)
 
 
+# random walks leave a workspace; sets of short equal lengths look like aeon's
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.AxisOrderWarning")
 @settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2**32 - 1), st.sampled_from(["wxyz", "xyzw"]),
        st.sampled_from([1.0, 3.0, 1e-6, 1e200]), st.booleans())
@@ -516,7 +549,7 @@ def test_a_set_is_converted_as_each_trajectory_alone(seed, order, scale,
 
 
 def test_quaternion_norms_are_numpys_norms_bit_for_bit():
-    from skpih._utils.validation import quaternion_norms
+    from skpih._utils.quaternions import quaternion_norms
 
     rng = np.random.default_rng(3)
     q = rng.normal(size=(5000, 4)) * 10.0 ** rng.uniform(-140, 140, (5000, 1))
@@ -526,94 +559,61 @@ def test_quaternion_norms_are_numpys_norms_bit_for_bit():
                                   expected.view(np.uint64))
 
 
-def _numpy_path(X, layout, order):
-    """The converter's numpy path (:func:`_finish_set`, else one by one)."""
-    from skpih._utils.validation import _finish, _finish_set
-
-    arrays = [np.array(x, dtype=np.float64) for x in X]
-    resolved = resolve_layout(arrays[0].shape[1], layout, arrays)
-    out = _finish_set([a.copy() for a in arrays], resolved, order, 1e100)
-    if out is None:
-        out = [_finish(a.copy(), resolved, order, "x") for a in arrays]
-    return out, resolved
+# --------------------------------------------------------------------------
+# magnitudes and units
+# --------------------------------------------------------------------------
 
 
-@settings(max_examples=80, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.sampled_from(["wxyz", "xyzw"]),
-       st.sampled_from(["auto", "pose", "position", "generic"]),
-       st.sampled_from([1.0, 1.0 + 1e-4, 3.0, 1e-6]))
-def test_screening_kernels_convert_a_set_bit_for_bit_as_numpy(seed, order,
-                                                             layout, scale):
-    # the kernels of skpih._kernels.screen take the common case; the result
-    # must be that of the numpy code, bit for bit (norms, divisions, signs)
-    from skpih._utils.validation import _screened_set
+def test_a_trajectory_of_only_tiny_values_is_refused():
+    from skpih._utils.validation import MIN_ABS_VALUE
 
-    rng = np.random.default_rng(seed)
-    X = []
-    for n in rng.integers(1, 40, size=rng.integers(1, 6)):
-        x = random_pose(rng, n)
-        x[:, 3:] *= scale * rng.choice([-1.0, 1.0], size=(n, 1))
-        X.append(x[:, :3] if layout == "position" else x)
-    screened = _screened_set([x.copy() for x in X], X[0].shape[1], layout,
-                             order, 1e100, False)
-    if layout == "auto" and abs(scale - 1.0) > 1e-3:
-        assert screened is None  # not unit: the numpy path warns
-        return
-    assert screened is not None
-    got, resolved = screened
-    expected, expected_layout = _numpy_path(X, layout, order)
-    assert resolved == expected_layout
-    for t, e in zip(got, expected):
-        assert t.flags.c_contiguous and t.dtype == np.float64
-        np.testing.assert_array_equal(t.view(np.uint64), e.view(np.uint64))
+    tiny = np.full((4, 3), MIN_ABS_VALUE / 10)
+    with pytest.raises(ValueError, match=r"X\[1\] has no value of magnitude "
+                                         r"1e-100 or more \(the largest is 1e-101\)"):
+        check_trajectories([np.ones((4, 3)), tiny])
+    # zeros, and one value at the limit, are fine
+    check_trajectories([np.zeros((4, 3))])
+    tiny[2, 1] = MIN_ABS_VALUE
+    check_trajectories([tiny])
+    # of a pose, the positions count (its quaternions are normalised)
+    pose = np.tile([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], (5, 1))
+    pose[:, :3] = MIN_ABS_VALUE / 10
+    with pytest.raises(ValueError, match="a has no value of magnitude"):
+        check_trajectory(pose)
 
 
-@pytest.mark.parametrize("defect", ["nan", "padding", "large", "zero", "huge",
-                                    "off_unit"])
-def test_screening_leaves_every_case_to_report_to_the_numpy_path(defect):
-    from skpih._utils.validation import _screened_set
+def test_pose_positions_beyond_the_workspace_warn():
+    from skpih._utils.validation import WORKSPACE_RADIUS
+    from skpih.exceptions import UnitWarning
 
-    x = random_pose(np.random.default_rng(8), 6)
-    if defect == "nan":
-        x[2, 1] = np.nan
-    elif defect == "padding":
-        x[-2:] = np.nan
-    elif defect == "large":
-        x[3, 0] = 1e101
-    elif defect == "zero":
-        x[1, 3:] = 0.0
-    elif defect == "huge":
-        x[1, 3:] *= 1e200
-    else:
-        x[4, 3:] *= 1.01
-    layout = "auto" if defect == "off_unit" else "pose"
-    assert _screened_set([x.copy()], 7, layout, "wxyz", 1e100, False) is None
-    if defect in ("nan", "padding", "large"):
-        assert _screened_set([x[:, :3].copy()], 3, "position", "wxyz", 1e100,
-                             False) is None
-    # what the numpy path then makes of it: the error or warning naming it
-    if defect == "padding":
-        assert check_trajectories([x])[0][0].shape == (4, 7)
-    elif defect == "off_unit":
-        with pytest.warns(LayoutWarning, match="sample 4"):
-            check_trajectories([x])
-    elif defect == "huge":
-        np.testing.assert_allclose(
-            np.linalg.norm(check_trajectories([x], layout="pose")[0][0][:, 3:],
-                           axis=1), 1.0)
-    else:
-        with pytest.raises(ValueError, match=r"X\[0\]"):
-            check_trajectories([x], layout="pose")
+    pose = np.tile([0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], (5, 1))
+    pose[3, :3] = [0.0, WORKSPACE_RADIUS + 1.0, 0.0]
+    with pytest.warns(UnitWarning, match=r"X\[0\] has a position 11 m from the "
+                                         r"origin at sample 3: .* position_unit='mm'"):
+        check_trajectories([pose])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_trajectories([pose[:, :3]])  # positions alone: no unit implied
+        pose[3, :3] = [0.0, WORKSPACE_RADIUS - 0.01, 0.0]
+        check_trajectories([pose])
 
 
-def test_screened_set_is_returned_as_blocks_of_one_packed_array():
-    from skpih._utils.validation import _screened_set
+def test_a_model_fitted_on_auto_poses_needs_unit_quaternions_in_queries():
+    from skpih import DBAPrototypeClassifier
 
-    rng = np.random.default_rng(9)
-    X = [random_pose(rng, n) for n in (3, 5, 4)]
-    got, layout = _screened_set([x.copy() for x in X], 7, "auto", "wxyz",
-                                1e100, False)
-    assert layout == "pose" and [t.shape[0] for t in got] == [3, 5, 4]
-    # the caller's copies are packed: the input is never modified
-    np.testing.assert_array_equal(np.concatenate(got)[:, :3],
-                                  np.concatenate(X)[:, :3])
+    rng = np.random.default_rng(10)
+    X = [np.hstack([np.cumsum(0.01 * rng.normal(size=(20, 3)), axis=0) + [0, i, 0],
+                    np.tile([1.0, 0.0, 0.0, 0.0], (20, 1))]) for i in range(4)]
+    y = [0, 0, 1, 1]
+    query = X[2].copy()
+    query[3, 3:] *= 2.0  # a norm of 2 among unit quaternions
+    clf = DBAPrototypeClassifier(n_kernels=4, n_waypoints=8).fit(X, y)
+    assert clf.layout_ == "pose"
+    with pytest.raises(ValueError, match=r"X\[1\] has a quaternion of norm 2 at "
+                                         r"sample 3 .* the model reads its input "
+                                         r"as poses"):
+        clf.predict([X[0], query])
+    # declared poses normalise every quaternion
+    declared = DBAPrototypeClassifier(n_kernels=4, n_waypoints=8,
+                                      layout="pose").fit(X, y)
+    assert declared.predict([query]).tolist() == [1]
