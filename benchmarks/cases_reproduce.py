@@ -125,8 +125,8 @@ def case_dask(cfg, peers):
     the cluster after warm-up calls on it until every worker has run a task
     (its kernels compiled or loaded from numba's cache). The note says whether
     both gave the same table (`DataFrame.equals`) and the local time over
-    the cluster's. The cluster's CPU column is this process's (the client)
-    only: its workers are other processes."""
+    the cluster's (wall clock). The cluster's CPU column is left blank: its
+    workers are other processes."""
     size = (f"run_classification(n_repeats={cfg.dask_repeats}"
             + ("" if cfg.dask_configurations is None else
                f", configurations={list(cfg.dask_configurations)}") + ")")
@@ -155,13 +155,13 @@ def case_dask(cfg, peers):
             as cluster, distributed.Client(cluster) as client, \
             joblib.parallel_config(backend="dask"):
         started = time.perf_counter() - start
-        warmups = []
+        warmups = []  # one entry per warm-up call
 
         def warm_up():
             table = None
             while len(warmups) < 5 and (table is None or not all(
                     client.run(_worker_is_warm).values())):
-                warmups.append(time.perf_counter())
+                warmups.append(None)
                 table = run()
             return table
 

@@ -229,7 +229,7 @@ def test_band_cells_counts_tslearns_sakoe_chiba_band():
     masks = pytest.importorskip("tslearn.metrics")
     for n, m, r in [(10, 10, 0), (10, 10, 3), (8, 13, 2), (13, 8, 2), (6, 6, 20)]:
         mask = np.asarray(masks.sakoe_chiba_mask(n, m, radius=r))
-        inside = mask if mask.dtype == bool else np.isfinite(mask)  # old tslearn: 0/inf
+        inside = mask if mask.dtype == bool else np.isfinite(mask)  # a 0/inf mask
         assert band_cells(n, m, r) == int(inside.sum())
     assert band_cells(5, 7, None) == 35
 
