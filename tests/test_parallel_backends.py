@@ -1,11 +1,18 @@
-"""GridSearchCV over a classifier on a dask cluster gives the serial results."""
+"""GridSearchCV over a classifier under joblib's thread and process backends
+and on a dask cluster gives the serial results."""
+
+import contextlib
 
 import joblib
 import numpy as np
-from dask.distributed import Client, LocalCluster
+import pytest
 from sklearn.model_selection import GridSearchCV, StratifiedKFold
 
 from skpih import DBAPrototypeClassifier, RBFWeightClassifier
+
+# the folds hold 4 demonstrations of a type: few scores to calibrate on
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::skpih.exceptions.CalibrationWarning")
 
 
 def _data(seed=0):
@@ -30,18 +37,34 @@ def _search(estimator):
     )
 
 
-def test_grid_search_on_a_dask_cluster_equals_serial():
+@contextlib.contextmanager
+def _backend(name):
+    if name != "dask":
+        with joblib.parallel_backend(name):
+            yield
+        return
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2,
+                                  processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster), joblib.parallel_backend("dask"):
+        yield
+
+
+@pytest.mark.parametrize("backend", ["threading", "loky", "dask"])
+def test_grid_search_under_a_backend_equals_serial(backend):
     X, y = _data()
+    few = {"max_iter": 5}
     estimators = [
-        DBAPrototypeClassifier(n_waypoints=20, max_iter=5, random_state=0),
-        RBFWeightClassifier(n_waypoints=20, max_iter=5, random_state=0),
+        DBAPrototypeClassifier(n_waypoints=20, averaging_params=few,
+                               random_state=0),
+        RBFWeightClassifier(n_waypoints=20, averaging_params=few,
+                            random_state=0),
     ]
     serial = [_search(e).set_params(n_jobs=None).fit(X, y) for e in estimators]
-    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
-                      dashboard_address=None) as cluster, Client(cluster):
-        with joblib.parallel_backend("dask"):
-            distributed = [_search(e).fit(X, y) for e in estimators]
-    for s, d in zip(serial, distributed):
+    with _backend(backend):
+        parallel = [_search(e).fit(X, y) for e in estimators]
+    for s, d in zip(serial, parallel):
         np.testing.assert_array_equal(
             s.cv_results_["mean_test_score"], d.cv_results_["mean_test_score"])
         assert s.best_params_ == d.best_params_
