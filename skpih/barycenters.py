@@ -40,6 +40,7 @@ from ._utils.params import (
     check_resampling,
     validate_params,
 )
+from ._utils.threads import one_blas_thread
 from ._utils.validation import (
     check_trajectories,
     check_trajectory,
@@ -66,6 +67,7 @@ def _to_user(barycenter, layout, quaternion_order):
     {"X": "no_validation", **_RESAMPLING_CONSTRAINTS},
     prefer_skip_nested_validation=True,
 )
+@one_blas_thread
 def mean_trajectory(
     X,
     n_kernels=25,
@@ -176,6 +178,7 @@ def _check_init_array(init, layout, quaternion_order, n_channels):
     },
     prefer_skip_nested_validation=True,
 )
+@one_blas_thread
 def dba(
     X,
     max_iter=30,

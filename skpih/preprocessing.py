@@ -32,6 +32,7 @@ from ._utils.params import (
     POSITIVE_INT,
     check_resampling,
 )
+from ._utils.threads import one_blas_thread
 from ._utils.validation import (
     check_fitted_trajectories,
     check_quaternions,
@@ -92,6 +93,7 @@ class _StatelessTransformer(_TrajectoryTransformer):
     """``fit`` only validates and records the channel count."""
 
     @_fit_context(prefer_skip_nested_validation=True)
+    @one_blas_thread
     def fit(self, X, y=None):
         """Validate the parameters and ``X``; learn nothing else.
 
@@ -116,6 +118,7 @@ class _StatelessTransformer(_TrajectoryTransformer):
     def _check_params(self):
         """Checks of parameter combinations (after ``_validate_params``)."""
 
+    @one_blas_thread
     def transform(self, X):
         """Transform each trajectory.
 
@@ -457,6 +460,7 @@ class QuaternionHemisphere(_TrajectoryTransformer):
         self.layout = layout
 
     @_fit_context(prefer_skip_nested_validation=True)
+    @one_blas_thread
     def fit(self, X, y=None):
         """Learn the reference quaternion (or check the given one).
 
@@ -498,6 +502,7 @@ class QuaternionHemisphere(_TrajectoryTransformer):
         """A quaternion in ``quaternion_order`` as scalar first."""
         return from_scipy_order(q) if self.quaternion_order == "xyzw" else q
 
+    @one_blas_thread
     def transform(self, X):
         """Flip whole trajectories into the hemisphere of ``reference_``.
 

@@ -33,6 +33,7 @@ from .._utils.params import (
     needs_poses,
     validate_parameter_constraints,
 )
+from .._utils.threads import one_blas_thread
 from .._utils.validation import (
     check_fitted_trajectories,
     check_trajectories,
@@ -199,6 +200,7 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
         return trajectories
 
     # ------------------------------------------------------------- fitting
+    @one_blas_thread
     def fit(self, X, y):
         """Fit the classifier on training trajectories.
 
@@ -225,6 +227,7 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
         record_table_width(self, X, trajectories)
         return self
 
+    @one_blas_thread
     def partial_fit(self, X, y, classes=None):
         """Add demonstrations and update the classes that receive them.
 
@@ -374,6 +377,7 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
                            classes)
         return self._output_labels[classes]
 
+    @one_blas_thread
     def score_samples(self, X):
         """Negated novelty score (higher = more normal).
 
@@ -400,6 +404,7 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
             scores = scores / self.novelty_scales_[classes]
         return -scores
 
+    @one_blas_thread
     def novelty_pvalues(self, X):
         """Conformal p-values of the queries' novelty scores.
 
@@ -482,6 +487,7 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
                 classes.append(c)
         return demos, np.array(classes, dtype=np.int64), step
 
+    @one_blas_thread
     def decision_function_prefix(self, X):
         """Class scores of unfinished corrections (early recognition).
 
@@ -516,6 +522,7 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
                 scores[:, c] = -distances[:, members].min(axis=1)
         return scores
 
+    @one_blas_thread
     def predict_prefix(self, X):
         """Classify unfinished corrections (early recognition).
 

@@ -6,6 +6,7 @@ import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
 from .._utils.params import METRIC, POSITIVE_INT, StrOptions
+from .._utils.threads import one_blas_thread
 from ._base import _TrajectoryClassifier
 from ._comparisons import DTWComparison
 from ._docs import fill
@@ -219,6 +220,7 @@ calibration_scores_ : float, float, ndarray, ndarray
         indices = np.argsort(distances, axis=1, kind="stable")[:, :n_neighbors]
         return np.take_along_axis(distances, indices, axis=1), indices
 
+    @one_blas_thread
     def kneighbors(self, X=None, n_neighbors=None, return_distance=True):
         """The nearest training demonstrations of each query.
 
@@ -277,6 +279,7 @@ calibration_scores_ : float, float, ndarray, ndarray
                           self._demo_class[indices]), weight)
         return votes / votes.sum(axis=1, keepdims=True)
 
+    @one_blas_thread
     def predict_proba(self, X):
         """Vote shares of the classes among the neighbours.
 
@@ -294,6 +297,7 @@ calibration_scores_ : float, float, ndarray, ndarray
         """
         return self._vote(self._embed(self._check_query(X), self.layout_))
 
+    @one_blas_thread
     def predict(self, X):
         """The class of the neighbours' vote, or ``novelty_label_``.
 

@@ -36,6 +36,7 @@ from .._utils.params import (
     POSITIVE_REAL,
     StrOptions,
 )
+from .._utils.threads import one_blas_thread
 from .._utils.validation import to_nan_padded, to_user_order
 from ._base import _TrajectoryClassifier, resolve_params, take
 from ._temperature import fit_temperature, sample_indices
@@ -380,6 +381,7 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
         return median if median > 0 else 1.0
 
     # -------------------------------------------------------------- queries
+    @one_blas_thread
     def transform(self, X):
         """Compute the distance of each trajectory to every prototype.
 
@@ -402,6 +404,7 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
         return -np.minimum.reduceat(self.transform(X), self._class_starts,
                                     axis=1)
 
+    @one_blas_thread
     def decision_function(self, X):
         """Negative distance to the nearest prototype of each class.
 
@@ -426,6 +429,7 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
             return scores[:, 1] - scores[:, 0]
         return scores
 
+    @one_blas_thread
     def predict_proba(self, X):
         """Softmax of the class scores divided by ``temperature_``.
 
@@ -445,6 +449,7 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
         """
         return softmax(self._class_scores(X) / self.temperature_, axis=1)
 
+    @one_blas_thread
     def predict(self, X):
         """Label of the nearest prototype, or ``novelty_label_`` if novel.
 

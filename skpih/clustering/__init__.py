@@ -8,6 +8,7 @@ scikit-learn estimator around the same run (``fit``/``predict``/``transform``,
 """
 
 from .._utils.params import AVERAGINGS, BOOLEAN, METRICS, validate_params
+from .._utils.threads import one_blas_thread
 from .._utils.validation import check_trajectories
 from ._kmeans import _CONSTRAINTS, CENTROID_INITS, DTWKMeans, _cluster, _stacked
 
@@ -23,6 +24,7 @@ __all__ = ["DTWKMeans", "dtw_kmeans", "METRICS", "AVERAGINGS", "CENTROID_INITS"]
     },
     prefer_skip_nested_validation=True,
 )
+@one_blas_thread
 def dtw_kmeans(
     X,
     n_clusters,

@@ -33,6 +33,7 @@ from .._utils.params import (
     needs_poses,
     options,
 )
+from .._utils.threads import one_blas_thread
 from .._utils.validation import (
     check_fitted_trajectories,
     check_trajectories,
@@ -309,6 +310,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         self.radius = radius
 
     @_fit_context(prefer_skip_nested_validation=True)
+    @one_blas_thread
     def fit(self, X, y=None):
         """Cluster the trajectories.
 
@@ -364,6 +366,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         return cdist(trajectories, self._centroids, self.metric, self.layout_,
                      self._band, self.orientation_weight, self.n_jobs)
 
+    @one_blas_thread
     def transform(self, X):
         """Distances of the trajectories to every centroid (under ``metric``).
 
@@ -380,6 +383,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         """
         return self._distances(X)
 
+    @one_blas_thread
     def predict(self, X):
         """The nearest centroid of each trajectory.
 
@@ -397,6 +401,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
         """
         return np.argmin(self._distances(X), axis=1)
 
+    @one_blas_thread
     def score(self, X, y=None):
         """Opposite of the inertia of ``X``: minus the sum of squared
         distances to the nearest centroid (as ``KMeans.score``).

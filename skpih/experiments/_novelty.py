@@ -10,6 +10,7 @@ import pandas as pd
 from sklearn.base import clone
 from sklearn.metrics import roc_auc_score
 
+from .._utils.threads import one_blas_thread
 from ._configurations import (
     DESCRIPTION_COLUMNS,
     check_configurations,
@@ -89,6 +90,7 @@ def _variants(estimator):
             for score in NOVELTY_SCORES]
 
 
+@one_blas_thread
 def _novelty_task(calls, seed, X_train, y_train, X, y, is_test):
     """The fits of configurations that average alike: each ``(estimator,
     held_out)`` of ``calls`` fitted without its held-out type, all sharing

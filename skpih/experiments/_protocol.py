@@ -10,6 +10,7 @@ import pandas as pd
 from sklearn.base import clone
 from sklearn.utils import check_random_state
 
+from .._utils.threads import one_blas_thread
 from .._utils.validation import check_trajectories
 from ._configurations import (
     DESCRIPTION_COLUMNS,
@@ -213,6 +214,7 @@ def _classify(estimator, X_train, y_train, X_test, y_test, early=False):
             _early(estimator, X_test, y_test, predicted) if early else None)
 
 
+@one_blas_thread
 def _classification_task(configurations, seed, early, X_train, y_train,
                          X_test, y_test):
     """One repeat: every configuration fitted on its split, one after the
