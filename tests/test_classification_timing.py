@@ -131,21 +131,32 @@ def test_save_refuses_bad_times(times, message):
 # ---------------------------------------------------------------------------
 
 
+def _sampled(trajectory, rate, step):
+    """``trajectory`` (``rate`` Hz) at the times 0, step, 2 step, ... within
+    its duration, every channel interpolated linearly."""
+    own = np.arange(len(trajectory)) / rate
+    grid = np.arange(int(np.floor(own[-1] / step + 1e-9)) + 1) * step
+    return np.column_stack([np.interp(grid, own, trajectory[:, c])
+                            for c in range(trajectory.shape[1])])
+
+
 def test_decision_function_prefix_is_the_open_end_distance_to_each_class():
+    # the beginning of a correction against the best beginning of every
+    # training demonstration of a class, both sampled at the mean time step
+    # of the prototypes' waypoints
     X, y = make_set(["line", "arc", "lift"], 4, seed=7)
     clf = DBAPrototypeClassifier(metric="dtw", **FAST).fit(X, y)
     rate = clf.sampling_rate
     step = np.mean([(t[-1] - t[0]) / (t.size - 1) for t in clf.prototype_times_])
+    demos = [_sampled(x, rate, step) for x in X]
     queries = [x[: len(x) // 3] for x in X[::3]]
     scores = clf.decision_function_prefix(queries)
     for q, row in zip(queries, scores):
-        own = np.arange(len(q)) / rate
-        grid = np.arange(int(np.floor(own[-1] / step + 1e-9)) + 1) * step
-        sampled = np.column_stack([np.interp(grid, own, q[:, c]) for c in range(3)])
+        sampled = _sampled(q, rate, step)
         for c, label in enumerate(clf.classes_):
             distance = min(
-                min(ts_dtw(sampled, p[:L]) for L in range(1, len(p) + 1))
-                for p, pl in zip(clf.prototypes_, clf.prototype_labels_) if pl == label)
+                min(ts_dtw(sampled, d[:L]) for L in range(1, len(d) + 1))
+                for d, dl in zip(demos, y) if dl == label)
             np.testing.assert_allclose(-row[c], distance, rtol=1e-9)
     np.testing.assert_array_equal(
         clf.predict_prefix(queries), clf.classes_[np.argmax(scores, axis=1)])
