@@ -29,6 +29,9 @@ CONFIGURATIONS = [
 
 
 @parametrize_with_checks(CONFIGURATIONS)
+# scikit-learn's check of a NaN target casts it to an integer first
+@pytest.mark.filterwarnings(
+    "ignore:invalid value encountered in cast:RuntimeWarning")
 def test_every_configuration_passes_the_estimator_checks(estimator, check):
     check(estimator)
 
