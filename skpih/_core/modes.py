@@ -1,25 +1,13 @@
-"""How many modes a class's demonstrations take (private, no validation).
+"""How many modes each class's demonstrations take (private, no validation).
 
-:func:`choose_n_modes` picks the number of prototypes of one class from the
-distances between its demonstrations: the k-medoids partition
-(:func:`k_medoids`) of every candidate k, scored by its mean silhouette
-(scikit-learn's ``silhouette_score``), and more than one mode only when a
-partition with at least :data:`MIN_CLUSTER_SIZE` members per cluster reaches
-:data:`SILHOUETTE_THRESHOLD`.
+:func:`choose_modes` picks the number of prototypes of every class by what
+separates the classes: each class's k-medoids partitions (:func:`k_medoids`)
+stand in for its prototypes, and a class gets the smallest number of them
+with which the nearest medoid labels the training demonstrations of all
+classes best.
 """
 
 import numpy as np
-from sklearn.metrics import silhouette_score
-
-#: Mean silhouette a partition needs to be preferred to one prototype:
-#: Kaufman and Rousseeuw's "a reasonable structure has been found"
-#: (Finding Groups in Data, 1990, ch. 2), above which clusters are
-#: separated by more than they are spread.
-SILHOUETTE_THRESHOLD = 0.5
-
-#: Fewest demonstrations a cluster of a chosen partition may hold: a
-#: prototype averages at least two demonstrations.
-MIN_CLUSTER_SIZE = 2
 
 
 def k_medoids(distances, n_clusters):
@@ -71,48 +59,68 @@ def k_medoids(distances, n_clusters):
     return medoids, np.argmin(D[:, medoids], axis=1)
 
 
-def choose_n_modes(distances, max_modes, threshold=SILHOUETTE_THRESHOLD,
-                   min_size=MIN_CLUSTER_SIZE):
-    """The number of modes of one class and the partition behind it.
+def training_errors(distances, labels, medoids, medoid_labels):
+    """How many demonstrations the nearest of ``medoids`` (indices into
+    ``distances``' columns, of classes ``medoid_labels``) labels wrongly;
+    ties go to the first medoid."""
+    nearest = np.argmin(distances[:, medoids], axis=1)
+    return int(np.sum(medoid_labels[nearest] != labels))
 
-    Every k from 2 to ``min(max_modes, n // min_size)`` gets its k-medoids
-    partition; those whose clusters all hold ``min_size`` points or more are
-    scored by their mean silhouette. The best one wins if its silhouette is
-    at least ``threshold``; otherwise the class has one mode.
+
+def choose_modes(distances, labels, max_modes):
+    """The number of modes of every class and the medoids behind them.
+
+    Each class ``c`` has a k-medoids partition for every ``k`` from 1 to
+    ``min(max_modes, n_c)``. Starting from one mode per class, the classes
+    in turn take the smallest ``k`` that minimises the number of training
+    demonstrations (of every class) that the nearest medoid of all classes
+    labels wrongly, the other classes' partitions held; the pass is
+    repeated until no class changes (at most ``max_modes`` passes). A
+    medoid labels itself right, so a mode of a single demonstration can get
+    its own prototype when that demonstration is nearer to another class
+    than to its class's other medoids, unless the new medoid would take
+    demonstrations of other classes.
 
     Parameters
     ----------
     distances : ndarray of shape (n, n)
-        Distances between the class's demonstrations (symmetric, zero on
+        Distances between all training demonstrations (symmetric, zero on
         the diagonal).
+    labels : ndarray of shape (n,)
+        Class index of each demonstration.
     max_modes : int
-        Largest number of modes to consider.
-    threshold : float, default=SILHOUETTE_THRESHOLD
-    min_size : int, default=MIN_CLUSTER_SIZE
+        Largest number of modes of a class.
 
     Returns
     -------
-    k : int
-        The number of modes.
-    medoids : ndarray of shape (k,)
-        Indices of the demonstrations at the centre of each mode
-        (``[medoid]`` for one mode: the demonstration nearest to all).
-    silhouettes : dict of int to float
-        Mean silhouette of each scored k.
+    modes : dict of int to ndarray
+        For each class, the indices (into ``distances``) of its medoids,
+        one per mode.
     """
     D = np.asarray(distances, dtype=np.float64)
-    n = D.shape[0]
-    silhouettes, partitions = {}, {}
-    for k in range(2, min(max_modes, n // min_size) + 1):
-        medoids, labels = k_medoids(D, k)
-        if np.bincount(labels, minlength=k).min() < min_size:
-            continue
-        if D[np.triu_indices(n, 1)].max() <= 0:
-            break  # identical demonstrations: one mode
-        silhouettes[k] = float(silhouette_score(D, labels, metric="precomputed"))
-        partitions[k] = medoids
-    if silhouettes:
-        best = max(silhouettes, key=lambda k: (silhouettes[k], -k))
-        if silhouettes[best] >= threshold:
-            return best, partitions[best], silhouettes
-    return 1, np.array([int(np.argmin(D.sum(axis=1)))]), silhouettes
+    labels = np.asarray(labels)
+    classes = np.unique(labels)
+    partitions = {}
+    for c in classes:
+        members = np.flatnonzero(labels == c)
+        within = D[np.ix_(members, members)]
+        partitions[c] = [members[k_medoids(within, k)[0]]
+                         for k in range(1, min(max_modes, members.size) + 1)]
+    chosen = {c: 0 for c in classes}
+
+    def errors():
+        medoids = np.concatenate([partitions[c][chosen[c]] for c in classes])
+        return training_errors(D, labels, medoids, labels[medoids])
+
+    for _ in range(max_modes):
+        changed = False
+        for c in classes:
+            before, scores = chosen[c], []
+            for k in range(len(partitions[c])):
+                chosen[c] = k
+                scores.append(errors())
+            chosen[c] = int(np.argmin(scores))  # the smallest k of the fewest
+            changed |= chosen[c] != before
+        if not changed:
+            break
+    return {c: partitions[c][chosen[c]] for c in classes}

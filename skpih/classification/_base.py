@@ -364,11 +364,11 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
     def _predict_labels(self, queries, nearest_class):
         """Labels of embedded queries: ``nearest_class(queries)``'s class
         index, or novel with novelty detection on."""
-        if self.novelty_threshold is None:
-            return self._output_labels[nearest_class(queries)]
-        classes, scores = self._novelty_scores(queries)
-        classes = np.where(self._novel(classes, scores), self.classes_.size,
-                           classes)
+        classes = nearest_class(queries)
+        if self.novelty_threshold is not None:
+            against, scores = self._novelty_scores(queries)
+            classes = np.where(self._novel(against, scores),
+                               self.classes_.size, classes)
         return self._output_labels[classes]
 
     def score_samples(self, X):

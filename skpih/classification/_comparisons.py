@@ -15,6 +15,13 @@ from .._core.distances import cdist, metric_channels, nearest
 from .._core.rbf import encode, resample, weight_cdist
 
 
+#: Up to this many candidates, the nearest is the argmin of all distances:
+#: the pruned search computes one pair at a time, the matrix kernel several
+#: pairs at once (the same costs, bit for bit), which is faster when few
+#: candidates leave little to prune.
+FEW = 16
+
+
 def argmin(distances, exclude=None):
     """``(indices, distances)`` of each row's smallest entry (ties: the
     lowest index), the entry ``exclude[i]`` of row ``i`` left out where it
@@ -85,7 +92,7 @@ class DTWComparison:
         """``(indices, distances)`` of the nearest of ``P`` to each of
         ``Q``: a search pruned by lower bounds (exact). ``exclude``: for
         each query, an index of ``P`` it may not take (-1: none)."""
-        if self.sign_ambiguous(layout):
+        if self.sign_ambiguous(layout) or len(P) <= FEW:
             return argmin(self.pairwise(Q, P, layout, n_jobs), exclude)
         indices, costs, _ = nearest(
             metric_channels(Q, self.metric, layout),

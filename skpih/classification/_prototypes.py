@@ -25,7 +25,7 @@ from .._core.averaging import (
     leave_one_out_averages,
 )
 from .._core.kmeans import kmeans_run
-from .._core.modes import choose_n_modes
+from .._core.modes import choose_modes
 from .._core.timing import prototype_times
 from .._utils.params import (
     MEMORY,
@@ -68,7 +68,9 @@ class ClassState:
     ``loo``: leave-one-out novelty scores by kind (``"prototype"``, the
     distance to the prototypes averaged without the demonstration;
     ``"neighbors"``, to the nearest other demonstration), None without
-    novelty calibration or for a single demonstration.
+    novelty calibration or for a single demonstration; ``modes``: the
+    ``k`` it was fitted with (``n_prototypes_per_class``, or the medoids'
+    indices that ``"auto"`` chose).
     """
 
     demos: list
@@ -79,6 +81,7 @@ class ClassState:
     times: list
     n_iter: np.ndarray
     loo: dict = None
+    modes: object = None
 
 
 def class_seed(random_base, label):
@@ -90,22 +93,21 @@ def class_seed(random_base, label):
     return int(sequence.generate_state(1)[0] & 0x7FFFFFFF)
 
 
-def class_prototypes(comparison, spec, k, k_max, demos, layout, seed, memory,
-                     within, n_jobs):
+def class_prototypes(comparison, spec, k, demos, layout, seed, memory,
+                     n_jobs):
     """``(prototypes, members, supports, n_iter)`` of one class.
 
     One average; with ``k > 1``, one per demonstration when there are at
-    most ``k``, else DTW k-means clusters seeded by k-means++. With
-    ``"auto"``, ``k`` is :func:`~skpih._core.modes.choose_n_modes` of
-    ``within`` (the distances between the demonstrations as queries, up to
-    ``k_max``), and the k-means starts from the medoids of its partition.
-    ``supports``: each prototype's DBA barycenter before resampling where
-    known (warm start of its leave-one-out averages), else None.
+    most ``k``, else DTW k-means clusters seeded by k-means++. ``k`` may be
+    the indices of ``k`` demonstrations instead, the medoids of the class's
+    modes (see :func:`~skpih._core.modes.choose_modes`): the k-means then
+    starts from them. ``supports``: each prototype's DBA barycenter before
+    resampling where known (warm start of its leave-one-out averages), else
+    None.
     """
     init = "k-means++"
-    if k == "auto":
-        k, medoids, _ = choose_n_modes(within, k_max)
-        init = [demos[i] for i in medoids]
+    if not isinstance(k, int):
+        init, k = [demos[i] for i in k], len(k)
     if k == 1:
         average, support, n_iter = spec.average_and_support(demos, layout,
                                                             memory)
@@ -146,26 +148,22 @@ def prototype_leave_one_out(comparison, spec, demos, layout, prototypes,
     return scores
 
 
-def fit_class(comparison, spec, k, k_max, rate, demos, layout, seed, loo_kind,
+def fit_class(comparison, spec, k, rate, demos, layout, seed, loo_kind,
               memory, n_jobs=None):
     """The :class:`ClassState` of one class's validated demonstrations.
 
     A function of its arguments only (``memory``, which caches the
     averages, and ``n_jobs``, threads, change no result), so that a cache
     of it serves every fit that holds the same class: ``comparison`` and
-    ``spec`` say how demonstrations are compared and averaged, ``k`` and
-    ``k_max`` how many prototypes (:func:`class_prototypes`), ``rate`` the
+    ``spec`` say how demonstrations are compared and averaged, ``k`` how
+    many prototypes (:func:`class_prototypes`), ``rate`` the
     sampling rate of the time axes, ``seed`` the class's randomness and
     ``loo_kind`` (None, ``"prototype"`` or ``"neighbors"``) the
     leave-one-out scores to compute (with two demonstrations or more).
     """
     queries = comparison.embed(demos, layout)
-    within = None
-    if k == "auto" or loo_kind == "neighbors":
-        within = comparison.within(queries, layout, n_jobs)
     prototypes, members, supports, n_iter = class_prototypes(
-        comparison, spec, k, k_max, demos, layout, seed, memory, within,
-        n_jobs)
+        comparison, spec, k, demos, layout, seed, memory, n_jobs)
     distances = comparison.pairwise(
         queries, comparison.embed_prototypes(prototypes, layout), layout,
         n_jobs)
@@ -179,15 +177,10 @@ def fit_class(comparison, spec, k, k_max, rate, demos, layout, seed, loo_kind,
                        members=np.asarray(members), times=times,
                        distances=distances.min(axis=1),
                        n_iter=np.asarray(n_iter, dtype=np.int64))
-    if loo_kind is None or len(demos) < 2:
-        return state
-    if loo_kind == "prototype":
-        scores = prototype_leave_one_out(comparison, spec, demos, layout,
-                                         prototypes, members, supports,
-                                         queries, memory, n_jobs)
-    else:
-        scores = (within + np.diag(np.full(len(demos), np.inf))).min(axis=1)
-    state.loo = {loo_kind: scores}
+    if loo_kind == "prototype" and len(demos) > 1:
+        state.loo = {"prototype": prototype_leave_one_out(
+            comparison, spec, demos, layout, prototypes, members, supports,
+            queries, memory, n_jobs)}
     return state
 
 
@@ -219,8 +212,8 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
     def _pairwise(self, Q, P, layout):
         return self._comparison().pairwise(Q, P, layout, self._n_jobs)
 
-    def _nearest(self, Q, P, layout):
-        return self._comparison().nearest(Q, P, layout, self._n_jobs)
+    def _nearest(self, Q, P, layout, exclude=None):
+        return self._comparison().nearest(Q, P, layout, self._n_jobs, exclude)
 
     def _sign_ambiguous(self):
         return self._comparison().sign_ambiguous(self.layout_)
@@ -268,7 +261,10 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
 
     # -------------------------------------------------------------- fitting
     def _loo_kind(self):
-        return self.novelty_score if self.novelty_threshold == "auto" else None
+        """The leave-one-out scores a class's fit computes: those of the
+        ``"prototype"`` novelty score when the threshold is learned."""
+        return ("prototype" if self.novelty_threshold == "auto"
+                and self.novelty_score == "prototype" else None)
 
     def _fit_classes(self, trajectories, layout, y, state, refit):
         labels, all_labels, demos = self._demonstrations(trajectories, y,
@@ -285,16 +281,37 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
         memory = check_memory(self.memory)
         fit = memory.cache(fit_class, ignore=["memory", "n_jobs"])
         comparison, spec = self._comparison(), self._spec()
+        modes = {label: self.n_prototypes_per_class for label in all_labels}
+        if self.n_prototypes_per_class == "auto":
+            modes = self._modes(comparison, demos, all_labels, layout)
+            # a class whose modes changed is refitted too
+            to_fit = [label for label in all_labels if label in to_fit
+                      or state[label].modes != modes[label]]
         new_state = dict(state)
         for label in to_fit:
             new_state[label] = fit(
-                comparison, spec, self.n_prototypes_per_class,
-                self.max_prototypes_per_class, float(self.sampling_rate),
+                comparison, spec, modes[label], float(self.sampling_rate),
                 demos[label], layout, class_seed(self._random_base, label),
                 self._loo_kind(), memory, self._n_jobs)
+            new_state[label].modes = modes[label]
         self._set_fitted(new_state, layout, trajectories[0].shape[1],
                          all_labels)
         self._assemble()
+
+    def _modes(self, comparison, demos, labels, layout):
+        """The medoids of each class's modes, as indices of its
+        demonstrations (:func:`~skpih._core.modes.choose_modes`, from the
+        distances between all demonstrations as queries)."""
+        queries = comparison.embed([d for label in labels for d in demos[label]],
+                                   layout)
+        classes = np.repeat(np.arange(len(labels)),
+                            [len(demos[label]) for label in labels])
+        starts = np.concatenate(([0], np.cumsum(np.bincount(classes))[:-1]))
+        medoids = choose_modes(comparison.within(queries, layout,
+                                                 self._n_jobs),
+                               classes, self.max_prototypes_per_class)
+        return {label: tuple(int(i - starts[c]) for i in medoids[c])
+                for c, label in enumerate(labels)}
 
     def _assemble(self):
         """Fitted attributes from the per-class state, in classes_ order."""
@@ -320,19 +337,41 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
         self.prototype_labels_ = self.classes_[self._prototype_class]
         self.prototype_times_ = [t.copy() for state in states
                                  for t in state.times]
-        kind = self._loo_kind()
-        scored = [(c, state.loo[kind]) for c, state in enumerate(states)
-                  if state.loo is not None]
-        own = np.concatenate([np.full(s.size, c) for c, s in scored]
-                             or [np.zeros(0, int)]).astype(int)
-        self._fit_novelty(np.concatenate([s for _, s in scored] or [[]]),
-                          own, own, self._rounding)
+        # every training demonstration as queries are, and its class
+        self._train_class = np.repeat(np.arange(self.classes_.size),
+                                      [len(state.demos) for state in states])
+        self._train_queries = (
+            np.concatenate([state.queries for state in states])
+            if isinstance(states[0].queries, np.ndarray)  # RBF weights
+            else [q for state in states for q in state.queries])
+        self._fit_novelty(*self._leave_one_out(states), self._rounding)
         if self.temperature == "auto":
             self.temperature_ = self._auto_temperature()
         elif self.temperature == "median":
             self.temperature_ = self._median_temperature()
         else:
             self.temperature_ = float(self.temperature)
+
+    def _leave_one_out(self, states):
+        """``(raw, own, against)`` of :meth:`_fit_novelty`: each training
+        demonstration's leave-one-out novelty score, its class and the class
+        it was measured against (``"prototype"``: its own; ``"neighbors"``:
+        its nearest other demonstration's, over all classes)."""
+        own = self._train_class
+        if self.novelty_threshold != "auto":
+            return np.zeros(0), own[:0], own[:0]
+        if self.novelty_score == "prototype":
+            raw = [state.loo["prototype"] if state.loo else None
+                   for state in states]
+            keep = np.concatenate([np.full(len(state.demos), r is not None)
+                                   for state, r in zip(states, raw)])
+            return (np.concatenate([r for r in raw if r is not None] or [[]]),
+                    own[keep], own[keep])
+        if own.size < 2:
+            return np.zeros(0), own[:0], own[:0]
+        indices, raw = self._nearest(self._train_queries, self._train_queries,
+                                     self.layout_, exclude=np.arange(own.size))
+        return raw, own, own[indices]
 
     # ---------------------------------------------------------- temperature
     def _auto_temperature(self):
@@ -471,22 +510,18 @@ class _PrototypeClassifier(TransformerMixin, _TrajectoryClassifier):
                 queries, self._embedded, self.layout_)[0]])
 
     def _novelty_scores(self, queries):
-        """``(class index, raw score)`` of embedded queries: the class of
-        the nearest prototype, and the distance to it (``"prototype"``, or
-        without novelty detection) or to the nearest training demonstration
-        of that class (``"neighbors"``)."""
-        indices, distances = self._nearest(queries, self._embedded,
-                                           self.layout_)
-        classes = self._prototype_class[indices]
+        """``(class index, raw score)`` of embedded queries: the distance to
+        the nearest prototype and its class (``"prototype"``, or without
+        novelty detection), or to the nearest training demonstration of any
+        class and its class (``"neighbors"``)."""
         if self.novelty_score == "prototype" or self.novelty_threshold is None:
-            return classes, self._clip_rounding(distances)
-        scores = np.empty(len(queries))
-        for c in np.unique(classes):
-            members = np.flatnonzero(classes == c)
-            demos = self._class_state[self.classes_[c]].queries
-            scores[members] = self._nearest(take(queries, members), demos,
-                                            self.layout_)[1]
-        return classes, self._clip_rounding(scores)
+            indices, distances = self._nearest(queries, self._embedded,
+                                               self.layout_)
+            return self._prototype_class[indices], self._clip_rounding(
+                distances)
+        indices, distances = self._nearest(queries, self._train_queries,
+                                           self.layout_)
+        return self._train_class[indices], self._clip_rounding(distances)
 
     def _prefix_candidates(self):
         """The training demonstrations sampled at the mean time step of the

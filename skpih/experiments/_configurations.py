@@ -2,7 +2,11 @@
 
 import pandas as pd
 
-from ..classification import DBAPrototypeClassifier, RBFWeightClassifier
+from ..classification import (
+    DBAPrototypeClassifier,
+    DTWNeighborsClassifier,
+    RBFWeightClassifier,
+)
 
 #: Accuracies of the paper's single split (36 test corrections), by
 #: configuration name.
@@ -29,6 +33,8 @@ _CONFIGURATIONS = (
     ("dba-dtw-auto", DBAPrototypeClassifier,
      {"averaging": "dba", "metric": "dtw_per_axis",
       "n_prototypes_per_class": "auto"}),
+    ("nn-dtw", DTWNeighborsClassifier,
+     {"metric": "dtw_per_axis", "n_kernels": 25, "n_waypoints": 150}),
 )
 
 #: How the reports name each similarity measure (the ``similarity`` column
@@ -58,9 +64,9 @@ def default_configurations(**params):
     Parameters
     ----------
     **params : dict
-        Parameters set on every classifier (for example ``n_waypoints``,
-        ``n_kernels`` or ``averaging_params``); each must be a parameter of
-        both classifiers.
+        Parameters set on every classifier that has them (for example
+        ``n_waypoints``, ``n_kernels`` or ``averaging_params``); each must be
+        a parameter of one classifier at least.
 
     Returns
     -------
@@ -70,32 +76,42 @@ def default_configurations(**params):
         ``"mean-dtw"``, ``"dba-dtw"`` (per-axis DTW, Eq. 3), ``"dba-qdtw"``
         (QDTW), ``"dba-dtw-k2"`` (two prototypes per error type) and
         ``"dba-dtw-auto"`` (the number of prototypes chosen per error type,
-        ``n_prototypes_per_class="auto"``), all
-        :class:`~skpih.classification.DBAPrototypeClassifier` but the first
-        two.
+        ``n_prototypes_per_class="auto"``),
+        :class:`~skpih.classification.DBAPrototypeClassifier`, and
+        ``"nn-dtw"``, the nearest training correction under per-axis DTW
+        (:class:`~skpih.classification.DTWNeighborsClassifier`).
 
     Examples
     --------
     >>> configurations = default_configurations(n_waypoints=50)
     >>> list(configurations)
     ['mean-rbf', 'dba-rbf', 'mean-dtw', 'dba-dtw', 'dba-qdtw', 'dba-dtw-k2',
-     'dba-dtw-auto']
+     'dba-dtw-auto', 'nn-dtw']
     >>> configurations["dba-qdtw"].get_params()["metric"]
     'qdtw'
     """
-    return {name: cls(**own, temperature=_TEMPERATURE).set_params(**params)
-            for name, cls, own in _CONFIGURATIONS}
+    out = {}
+    for name, cls, own in _CONFIGURATIONS:
+        estimator = cls(**own)
+        extra = {"temperature": _TEMPERATURE, **params}
+        known = estimator.get_params()
+        out[name] = estimator.set_params(**{k: v for k, v in extra.items()
+                                            if k in known})
+    return out
 
 
 def describe(name, estimator):
-    """Return the description columns of one configuration."""
+    """Return the description columns of one configuration (a neighbours
+    classifier: averaging ``"none"``, its number of neighbours as
+    ``"k=..."``)."""
     params = estimator.get_params()
-    similarity = params.get("metric", "rbf")
+    neighbours = "n_neighbors" in params
     return {
         "configuration": name,
-        "averaging": params.get("averaging"),
-        "similarity": similarity,
-        "n_prototypes_per_class": params.get("n_prototypes_per_class"),
+        "averaging": "none" if neighbours else params.get("averaging"),
+        "similarity": params.get("metric", "rbf"),
+        "n_prototypes_per_class": (f"{params['n_neighbors']}-NN" if neighbours
+                                   else params.get("n_prototypes_per_class")),
     }
 
 

@@ -176,7 +176,11 @@ def seeded(estimator, seed, memory):
 #: evaluation (the beginning of the correction, by samples).
 PREFIX_FRACTIONS = (0.25, 0.5, 0.75, 1.0)
 #: Configurations whose fits are also evaluated on unfinished corrections.
-EARLY_CONFIGURATIONS = ("dba-dtw",)
+EARLY_CONFIGURATIONS = ("dba-dtw", "nn-dtw")
+#: Repeats whose fits are evaluated on unfinished corrections (the first
+#: ones): each evaluation compares every prefix with every training
+#: correction, at each fraction.
+EARLY_REPEATS = 5
 
 
 def prefix(trajectory, fraction):
@@ -229,8 +233,9 @@ def classification_tasks(X, y, configurations, splits, seeds, early=False):
     """One task per repeat (:func:`_classification_task`), and the result
     rows of its fits.
 
-    ``early``: the fits of :data:`EARLY_CONFIGURATIONS` are also evaluated
-    on the beginnings of the test corrections (:func:`early_frame`).
+    ``early``: the fits of :data:`EARLY_CONFIGURATIONS` in the first
+    :data:`EARLY_REPEATS` repeats are also evaluated on the beginnings of
+    the test corrections (:func:`early_frame`).
     """
     early_names = {name for name, estimator in configurations.items()
                    if early and name in EARLY_CONFIGURATIONS
@@ -238,7 +243,9 @@ def classification_tasks(X, y, configurations, splits, seeds, early=False):
     tasks, rows = [], []
     for repeat, ((train, test), seed) in enumerate(zip(splits, seeds)):
         tasks.append((_classification_task, (
-            configurations, seed, early_names, [X[i] for i in train],
+            configurations, seed,
+            early_names if repeat < EARLY_REPEATS else set(),
+            [X[i] for i in train],
             y[train], [X[i] for i in test], y[test]), len(configurations)))
         rows += [{**describe(name, estimator), "repeat": repeat,
                   "n_train": len(train), "n_test": len(test)}

@@ -158,9 +158,8 @@ def _early_section(early):
             f"{int(rows['n_repeats'].max())} splits)",
             "",
             "Accuracy when only the beginning of each test correction has been "
-            "seen: `predict_prefix` (open-end DTW against the prototypes, the "
-            "prefix sampled at the prototypes' time step) and `predict` on the "
-            "same prefix.",
+            "seen: `predict_prefix` (open-end DTW against the beginnings of "
+            "the training corrections) and `predict` on the same prefix.",
             "",
             _markdown_table(
                 ["method", *(f"{f:.0%} seen" for f in fractions)],
