@@ -109,6 +109,8 @@ sphinx_gallery_conf = {
     "only_warn_on_example_error": False,
     "remove_config_comments": True,
     "min_reported_time": 1,
+    # from first steps to advanced: the order of skpih_docs.GALLERY_ORDER
+    "within_subsection_order": "skpih_docs.GalleryOrder",
     "show_memory": False,
     "plot_gallery": os.environ.get("SKPIH_DOCS_PLOT_GALLERY", "True"),
 }
@@ -118,17 +120,23 @@ sphinx_gallery_conf = {
 warnings.filterwarnings("ignore", category=DeprecationWarning, module="(?!skpih)")
 
 # -- HTML ---------------------------------------------------------------------
-html_theme = "alabaster"
+# scikit-learn's theme: the top-level sections in a navigation bar, the pages
+# of a section in the left sidebar, the page's own sections on the right
+html_theme = "pydata_sphinx_theme"
 html_static_path = ["_static"]
+html_css_files = ["skpih.css"]
 html_title = f"skpih {release}"
 html_theme_options = {
-    "description": "Learning robot exception strategies from demonstrated trajectories",
-    "fixed_sidebar": True,
-    "page_width": "1100px",
-    "sidebar_width": "230px",
-    "show_relbars": True,
+    "logo": {"text": "skpih"},
+    "navbar_align": "left",
+    "header_links_before_dropdown": 6,
+    "navbar_end": ["theme-switcher"],
+    "secondary_sidebar_items": ["page-toc"],
+    "show_toc_level": 2,
+    "show_prev_next": True,
+    "footer_start": ["copyright"],
+    "footer_end": ["sphinx-version", "theme-version"],
 }
-html_sidebars = {
-    "**": ["about.html", "navigation.html", "relations.html", "searchbox.html"]
-}
+# the start page, the installation and the changelog are one column wide
+html_sidebars = {"index": [], "install": [], "changelog": [], "citing": []}
 html_show_sourcelink = False

@@ -33,8 +33,8 @@ from skpih.preprocessing import QuaternionHemisphere, RBFResampler
 # averages each class's training corrections into a prototype (DBA on the
 # raw positions, then RBF normalisation to ``n_waypoints=150``, the order of
 # the paper's section 2.2) and resamples each query to the same 150
-# waypoints before comparing (``resample_queries=True``), so that both sides
-# have the same point distribution.
+# waypoints before comparing, so that both sides have the same point
+# distribution.
 data = load_peg_in_hole()
 X, y = data.data, data.target
 
@@ -105,8 +105,8 @@ for name, values in scores.items():
 # turns the recordings into one array ``(n, 150, 7)``, which other
 # scikit-learn steps may need. It changes the method: DBA then averages
 # 150-waypoint paths whose waypoints are equidistant in time, instead of the
-# recorded samples, so the averaging no longer happens first and the
-# normalisation second. (The classifier's own resampling of the queries
+# recorded samples: the normalisation comes first and the averaging second.
+# (The classifier's own resampling of the queries
 # then changes nothing: a decoded path lies in the span of the kernels, so
 # resampling it again with the same 25 kernels reproduces it.) How far apart
 # are the prototypes of the two orders?
@@ -127,13 +127,12 @@ print(f"resampling first: accuracy {resampled_scores.mean():.3f} "
       f"+- {resampled_scores.std():.3f}")
 
 # %%
-# The two orders give different prototypes: for most types they stay within
-# a few millimetres of each other (median gap 0.1 to 0.2 mm in seven of the
-# twelve), but for some they are more than 1 cm apart at some waypoints
-# (up to 19 mm for x = +10 mm, y = +10 mm), where the corrections split
-# between the regular lift and a lower path and the two orders let DBA
-# settle on different mixtures of them. On these data the cross-validated
-# accuracy is the same in either order. The paper's order is the default
+# The two orders give different prototypes: for most types their median gap
+# is a fraction of a millimetre, but for some the gap reaches one or two
+# centimetres at some waypoints, where the corrections split between the regular lift
+# and a lower path and the two orders let DBA settle on different mixtures
+# of them. The cross-validated accuracies of the two orders are printed
+# above. The paper's order is the default
 # because it is the paper's method and keeps DBA's alignment on the recorded
 # samples; put a resampler first only when a later step needs arrays of one
 # length.

@@ -34,7 +34,7 @@ error_types = ["x-10_y+10_rx0_ry0_rz0", "x-10_y0_rx0_ry+10_rz0",
 data = make_peg_in_hole(error_types=error_types, sampling_rate=25.0,
                         random_state=DEFAULT_RANDOM_STATE)
 X, y = data.data, data.target
-clf = DBAPrototypeClassifier(n_waypoints=60, max_iter=10,
+clf = DBAPrototypeClassifier(n_waypoints=60, averaging_params={"max_iter": 10},
                              novelty_threshold="auto")
 
 # %%

@@ -54,7 +54,7 @@ def leave_one_type_out(novelty_score):
         fit_idx = train[y[train] != held_out]
         known_idx = test[y[test] != held_out]
         novel_idx = np.flatnonzero(y == held_out)
-        clf = DBAPrototypeClassifier(n_waypoints=60, max_iter=5,
+        clf = DBAPrototypeClassifier(n_waypoints=60, averaging_params={"max_iter": 5},
                                      novelty_threshold="auto",
                                      novelty_score=novelty_score)
         clf.fit([X[i] for i in fit_idx], y[fit_idx])

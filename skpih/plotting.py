@@ -1,4 +1,10 @@
-"""Matplotlib figures: trajectories in 3-D and the paper's Figure 2.
+"""Matplotlib figures: trajectories in 3-D, the paper's Figure 2 and the
+experiment's plots.
+
+Every figure of trajectories uses one reference: positions in millimetres
+from the median end point of the plotted corrections. Corrections end with
+the peg in the hole, so ``x`` and ``y`` are then the offsets from the hole's
+axis and the height is the height above the inserted pose.
 
 matplotlib is imported inside the functions, so importing skpih stays light;
 no function calls ``plt.show()``.
@@ -96,6 +102,13 @@ def _draw_frames(ax, poses, every, length):
         ax.add_collection3d(collection)
 
 
+#: Axis labels of the one reference of every trajectory figure (the median
+#: end point of the corrections; see the module docstring).
+_AXIS_LABELS = {"x": "x [mm]", "y": "y [mm]", "z": "height above end [mm]"}
+_REFERENCE_NOTE = ("millimetres from the corrections' median end point (the peg "
+                   "in the hole): x, y from the hole axis, height above the "
+                   "inserted pose")
+
 #: A box side is never drawn shorter than this fraction of the longest one:
 #: the limits of a flat axis are widened (equal scale kept) instead.
 _MIN_BOX_FRACTION = 0.3
@@ -145,9 +158,9 @@ def _equal_mm_axes(ax, points, origin):
         axis.set_major_locator(MillimetreLocator(zero))
         axis.set_major_formatter(FuncFormatter(
             lambda value, _, zero=zero: _mm_text((value - zero) * _MM)))
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_zlabel("z [mm]")
+    ax.set_xlabel(_AXIS_LABELS["x"])
+    ax.set_ylabel(_AXIS_LABELS["y"])
+    ax.set_zlabel(_AXIS_LABELS["z"])
 
 
 def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
@@ -158,10 +171,11 @@ def plot_trajectories_3d(X, averages=None, labels=None, ax=None, *,
     The axes have one scale (a millimetre is as long along x, y and z, from
     the data's ranges, with :meth:`~mpl_toolkits.mplot3d.axes3d.Axes3D.set_box_aspect`)
     and are labelled in millimetres relative to the median end point of
-    ``X``: for corrections, which all end with the peg in the hole, x and y
-    are then the offsets from the hole's axis and z the height above the
-    inserted pose. The lines themselves are drawn in the units of the data
-    (metres), so more lines can be added to the axes as they are.
+    ``X``, the reference of every skpih figure of trajectories: for
+    corrections, which all end with the peg in the hole, x and y are then
+    the offsets from the hole's axis and the height (``z``) is the height
+    above the inserted pose. The lines themselves are drawn in the units of
+    the data (metres), so more lines can be added to the axes as they are.
 
     Parameters
     ----------
@@ -315,17 +329,37 @@ def _figure2_label(y, error_types):
     return np.unique(y)[0]
 
 
-def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
-                 n_waypoints=150, ax=None):
-    """Plot the paper's Figure 2: one error type's corrections and averages.
+#: Figure 2's projections: the horizontal axis of the side view.
+_SIDES = ("x", "y", "time")
 
-    The corrections of one error type as thin lines, with their arithmetic
-    mean after RBF resampling (:func:`skpih.barycenters.mean_trajectory`,
-    blue, dotted) and their DBA average (:func:`skpih.barycenters.dba`, red,
-    solid), on axes of one scale in millimetres relative to the corrections'
-    median end point (see :func:`plot_trajectories_3d`). The title gives
-    the error type's offsets ("x = −10 mm, y = +10 mm, no rotation"), read
-    from ``error_types`` or from a label of
+
+def _project_mm(ax, lines, columns, origin):
+    """Draw ``(label, points, style)`` lines of ``columns`` in mm from ``origin``."""
+    for label, points, style in lines:
+        coords = [_MM * (points[:, c] - origin[c]) if c is not None
+                  else np.linspace(0.0, 1.0, len(points)) for c in columns]
+        ax.plot(*coords, label=label, **style)
+
+
+def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
+                 n_waypoints=150, side="time", figure=None):
+    """Plot the paper's Figure 2: one error type's corrections and both averages.
+
+    The corrections of one error type as thin grey lines, with their
+    arithmetic mean after RBF resampling
+    (:func:`skpih.barycenters.mean_trajectory`, blue, dotted) and their DBA
+    average (:func:`skpih.barycenters.dba`, red, solid), in three views side
+    by side so that both averages are visible where they overlap in one: the
+    3-D view of the paper's figure, the positions from above (``x`` against
+    ``y``), and the height over the normalised time (or over ``x`` or ``y``,
+    ``side``), where the mean, a waypoint-by-waypoint compromise, and DBA,
+    which follows the corrections' shared shape, part most visibly. All views use the reference of every skpih
+    figure of trajectories: millimetres from the corrections' median end
+    point (the peg in the hole), so ``x``, ``y`` are the offsets from the
+    hole's axis and the height is the height above the inserted pose (see
+    :func:`plot_trajectories_3d`); a caption under the views says so. The
+    title gives the error type's offsets ("x = −10 mm, y = +10 mm, no
+    rotation"), read from ``error_types`` or from a label of
     :func:`skpih.datasets.error_type_label`; other labels are shown as they
     are.
 
@@ -347,12 +381,18 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
         RBF kernels of the averages.
     n_waypoints : int, default=150
         Waypoints of the averages.
-    ax : matplotlib 3-D Axes or None, default=None
-        Axes to draw on; a new figure if None.
+    side : {"time", "x", "y"}, default="time"
+        Horizontal axis of the third view: the time normalised to [0, 1] (a
+        correction's samples, an average's waypoints, evenly spaced), or the
+        ``x`` or ``y`` position (a side view).
+    figure : matplotlib Figure or None, default=None
+        An empty figure to draw on; a new one (14 x 5.2 inches) if None.
 
     Returns
     -------
     figure : matplotlib Figure
+        Its axes are the 3-D view, the view from above and the side view,
+        in that order; each draws the corrections, then the mean, then DBA.
 
     Examples
     --------
@@ -360,9 +400,14 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
     >>> data = make_peg_in_hole(n_corrections=3, random_state=0,
     ...                         error_types=["x-10_y+10_rx0_ry0_rz0"])
     >>> figure = plot_figure2(data, n_waypoints=40, n_kernels=10)
-    >>> print(figure.axes[0].get_title())
-    x = −10 mm, y = +10 mm, no rotation: 3 corrections
+    >>> print(figure.get_suptitle())
+    x = −10 mm, y = +10 mm, no rotation: 3 corrections and their averages
+    >>> [ax.get_title() for ax in figure.axes]
+    ['3-D view', 'from above', 'height over time']
     """
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
     from .barycenters import dba, mean_trajectory
 
     if hasattr(data, "data") and hasattr(data, "target"):
@@ -376,7 +421,12 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
             "data must be a Bunch with `data` and `target` or a tuple "
             f"(X, y), got {type(data).__name__}."
         )
-    trajectories, _ = check_trajectories(X, name="data")
+    if side not in _SIDES:
+        raise ValueError(f"side must be one of {_SIDES}, got {side!r}.")
+    if figure is not None and figure.axes:
+        raise ValueError("figure must be empty (it has axes already).")
+    trajectories, layout = check_trajectories(X, name="data")
+    _positions(trajectories, layout, "data")
     y = np.asarray(y)
     if y.shape != (len(trajectories),):
         raise ValueError(
@@ -396,10 +446,72 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
         "arithmetic mean": mean_trajectory(members, **params),
         "DBA": dba(members, **params),
     }
-    ax = plot_trajectories_3d(members, averages=averages, ax=ax)
+    if figure is None:
+        figure = plt.figure(figsize=(14, 5.2))
+    grid = figure.add_gridspec(1, 3, width_ratios=(1, 1, 1.6), wspace=0.28,
+                               left=0.01, right=0.98, top=0.86, bottom=0.25)
+    ax3d = figure.add_subplot(grid[0, 0], projection="3d")
+    plot_trajectories_3d(members, averages=averages, ax=ax3d)
+    ax3d.get_legend().remove()
+    ax3d.set_title("3-D view")
+    ax3d.view_init(elev=22, azim=-60)
+    ax3d.zaxis.labelpad = 8
+
+    corrections = [traj[:, POSITION] for traj in members]
+    origin = np.median([traj[-1] for traj in corrections], axis=0)
+    style = {"color": "0.5", "linewidth": 0.8, "alpha": 0.8}
+    # the dotted mean over the solid DBA line, so that both show where
+    # they coincide
+    lines = [(None, traj, style) for traj in corrections] + [
+        (name, average[:, POSITION], dict(kwargs, zorder=zorder))
+        for (name, average), kwargs, zorder in zip(
+            averages.items(), _AVERAGE_STYLES, (4, 3))]
+    top = figure.add_subplot(grid[0, 1])
+    _project_mm(top, lines, (0, 1), origin)
+    top.set(xlabel=_AXIS_LABELS["x"], ylabel=_AXIS_LABELS["y"],
+            title="from above", aspect="equal", adjustable="box")
+    side_ax = figure.add_subplot(grid[0, 2])
+    column = {"x": 0, "y": 1, "time": None}[side]
+    _project_mm(side_ax, lines, (column, 2), origin)
+    side_ax.set(xlabel=_AXIS_LABELS[side] if side != "time"
+                else "time (normalised: start 0, end 1)",
+                ylabel=_AXIS_LABELS["z"],
+                title="height over time" if side == "time"
+                else f"from the side (height over {side})")
+    for ax in (top, side_ax):
+        ax.grid(True, linewidth=0.4, alpha=0.5)
+    handles = [Line2D([], [], **style)] + [
+        Line2D([], [], **kwargs) for kwargs in _AVERAGE_STYLES]
+    names = [f"the {len(members)} corrections",
+             "arithmetic mean (RBF-resampled)", "DBA average"]
+    figure.legend(handles, names, loc="lower center", ncol=3,
+                  bbox_to_anchor=(0.5, 0.055), frameon=False)
+    figure.text(0.5, 0.02, "Positions in " + _REFERENCE_NOTE + ".",
+                ha="center", fontsize="small", color="0.3")
     title = _offsets_title(label, error_types) or str(label)
-    ax.set_title(f"{title}: {len(members)} corrections")
-    return ax.figure
+    figure.suptitle(f"{title}: {len(members)} corrections and their averages")
+    return figure
+
+
+#: The qualitative colour maps of the experiment's plots, the larger for
+#: more series; beyond the largest, the plots become small multiples.
+_QUALITATIVE = (("tab10", 10), ("tab20", 20))
+_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "<", ">", "*")
+
+
+def _colours(names):
+    """A distinct colour per name (at most 20), in order."""
+    import matplotlib
+
+    for cmap, size in _QUALITATIVE:
+        if len(names) <= size:
+            colours = matplotlib.colormaps[cmap].colors
+            return {name: colours[k] for k, name in enumerate(names)}
+    raise ValueError(f"at most {_QUALITATIVE[-1][1]} colours, got {len(names)} names.")
+
+
+def _chunks(names, size):
+    return [names[k:k + size] for k in range(0, len(names), size)] or [[]]
 
 
 def plot_novelty_calibration(results, ax=None):
@@ -412,13 +524,20 @@ def plot_novelty_calibration(results, ax=None):
     A line close to the diagonal is the evidence that ``novelty_alpha``
     means what it says.
 
+    The novelty scores are small multiples, one panel each, side by side;
+    each configuration has its own colour and marker (a qualitative colour
+    map of up to 20 colours: ``tab10``, or ``tab20`` beyond ten), the same in
+    every panel. With more than 20 configurations, each row of panels shows
+    ten of them.
+
     Parameters
     ----------
     results : pandas.DataFrame
         The output of :func:`skpih.experiments.run_novelty` (one row per
         configuration, novelty score and held-out type).
     ax : matplotlib Axes or None, default=None
-        Axes to draw on; a new figure if None.
+        Axes to draw on when the plot is one panel (one novelty score, at
+        most 20 configurations); None: a new figure.
 
     Returns
     -------
@@ -437,6 +556,7 @@ def plot_novelty_calibration(results, ax=None):
     """
     import matplotlib.pyplot as plt
     import pandas as pd
+    from matplotlib.lines import Line2D
 
     if not isinstance(results, pd.DataFrame):
         raise TypeError(
@@ -454,24 +574,62 @@ def plot_novelty_calibration(results, ax=None):
     order = np.argsort(nominal)
     if "novelty_score" not in results:
         results = results.assign(novelty_score=None)
+    configurations = list(dict.fromkeys(results["configuration"]))
+    scores = list(dict.fromkeys(results["novelty_score"]))
+    rows = (_chunks(configurations, 20) if len(configurations) <= 20
+            else _chunks(configurations, 10))
+    n_panels = len(rows) * len(scores)
+    if ax is not None and n_panels > 1:
+        raise ValueError(
+            f"the plot has {n_panels} panels ({len(scores)} novelty scores, "
+            f"{len(configurations)} configurations): leave ax None.")
     if ax is None:
-        ax = plt.figure(figsize=(5.5, 4.5)).add_subplot()
-    for (name, score), rows in results.groupby(
-            ["configuration", "novelty_score"], sort=False, dropna=False):
-        weights = rows["n_known"].to_numpy(float)
-        measured = np.array([np.sum(rows[c].to_numpy(float) * weights)
-                             / weights.sum() for c in columns])
-        label = name if pd.isna(score) else f"{name}, {score}"
-        ax.plot(nominal[order], measured[order], marker="o", label=label,
-                linestyle="-" if score != "prototype" else "--")
+        figure, axes = plt.subplots(
+            len(rows), len(scores), squeeze=False, sharex=True, sharey=True,
+            figsize=(1.0 + 4.2 * len(scores), 0.6 + 3.8 * len(rows)))
+    else:
+        figure, axes = ax.figure, np.array([[ax]])
     top = float(nominal.max())
-    ax.plot([0, top], [0, top], color="0.3", linewidth=1, label="nominal")
-    ax.set(xlabel="nominal false-alarm rate (novelty_alpha)",
-           ylabel="measured false-alarm rate (known test corrections)",
-           title="Conformal novelty thresholds", xlim=(0, 1.05 * top),
-           ylim=(0, None))
-    ax.legend(fontsize="x-small", loc="upper left")
-    return ax.figure
+    for r, names in enumerate(rows):
+        colours = _colours(names)
+        for c, score in enumerate(scores):
+            panel = axes[r, c]
+            for k, name in enumerate(names):
+                picked = results[(results["configuration"] == name)
+                                 & (results["novelty_score"].isna() if pd.isna(score)
+                                    else results["novelty_score"] == score)]
+                if not len(picked):
+                    continue
+                weights = picked["n_known"].to_numpy(float)
+                measured = np.array([np.sum(picked[col].to_numpy(float) * weights)
+                                     / weights.sum() for col in columns])
+                panel.plot(nominal[order], measured[order], label=name,
+                           color=colours[name], marker=_MARKERS[k % len(_MARKERS)],
+                           markersize=4, linewidth=1.2)
+            panel.plot([0, top], [0, top], color="0.3", linewidth=1,
+                       linestyle=":", label="nominal")
+            panel.set(xlim=(0, 1.05 * top), ylim=(0, None))
+            panel.grid(True, linewidth=0.4, alpha=0.5)
+            if not pd.isna(score):
+                panel.set_title(f'novelty_score="{score}"', fontsize="medium")
+            if r == len(rows) - 1:
+                panel.set_xlabel("nominal false-alarm rate (novelty_alpha)")
+            if c == 0:
+                panel.set_ylabel("measured false-alarm rate\n(known test corrections)")
+        # one legend per row, of every configuration of the row (a panel
+        # may lack some: a score a configuration does not have)
+        handles = [Line2D([], [], color=colours[name], linewidth=1.2,
+                          marker=_MARKERS[k % len(_MARKERS)], markersize=4)
+                   for k, name in enumerate(names)]
+        handles.append(Line2D([], [], color="0.3", linewidth=1, linestyle=":"))
+        axes[r, -1].legend(handles, [*names, "nominal"], fontsize="x-small",
+                           loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                           borderaxespad=0.0)
+    figure.suptitle("Conformal novelty thresholds: measured against nominal "
+                    "false-alarm rate")
+    if ax is None:
+        figure.tight_layout()
+    return figure
 
 
 def plot_early_recognition(results, ax=None):
@@ -479,8 +637,14 @@ def plot_early_recognition(results, ax=None):
 
     One line per configuration and method of the ``"early"`` results of
     :func:`skpih.experiments.reproduce`: ``predict_prefix`` (open-end DTW
-    against the prototypes) and ``predict`` on the same prefix; the mean
-    over the splits with the standard deviation as error bars.
+    against the beginnings of the training demonstrations) and ``predict``
+    on the same prefix; the mean over the splits with the standard
+    deviation as error bars. Each configuration has its own colour (a
+    qualitative colour map, ``tab10`` or ``tab20``), each method its line
+    style and marker (``predict_prefix`` solid with circles, ``predict``
+    dashed with squares); the series are shifted sideways by a fraction of
+    a percent so that their error bars do not hide each other. More than 20
+    configurations are an error.
 
     Parameters
     ----------
@@ -517,19 +681,24 @@ def plot_early_recognition(results, ax=None):
                if c not in results]
     if missing:
         raise ValueError(f"results lacks the columns {missing}.")
+    configurations = list(dict.fromkeys(results["configuration"]))
+    colours = _colours(configurations)
     if ax is None:
-        ax = plt.figure(figsize=(5.5, 4.0)).add_subplot()
+        ax = plt.figure(figsize=(6.4, 4.2)).add_subplot()
     styles = {"predict_prefix": {"marker": "o", "linestyle": "-"},
               "predict": {"marker": "s", "linestyle": "--"}}
-    for (name, method), rows in results.groupby(["configuration", "method"],
-                                                sort=False):
+    groups = list(results.groupby(["configuration", "method"], sort=False))
+    shift = np.linspace(-1.0, 1.0, len(groups)) * min(1.5, 0.4 * len(groups))
+    for k, ((name, method), rows) in enumerate(groups):
         stats = rows.groupby("fraction")["accuracy"].agg(["mean", "std"])
-        ax.errorbar(100 * stats.index.to_numpy(float),
+        ax.errorbar(100 * stats.index.to_numpy(float) + shift[k],
                     100 * stats["mean"].to_numpy(float),
                     yerr=100 * stats["std"].fillna(0.0).to_numpy(float), capsize=3,
+                    color=colours[name], markersize=5,
                     label=f"{name}, {method}", **styles.get(method, {}))
     ax.set(xlabel="part of the correction seen (%)",
            ylabel="accuracy (%)", ylim=(0, 102),
            title="Recognising the error type during the correction")
+    ax.grid(True, linewidth=0.4, alpha=0.5)
     ax.legend(fontsize="small", loc="lower right")
     return ax.figure

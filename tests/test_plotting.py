@@ -64,20 +64,89 @@ def test_draws_on_given_axes_and_styles():
     assert ax.lines[3].get_color() == "tab:red"
 
 
-def test_figure2_shows_the_papers_type_with_both_averages(data):
+def _mm(points, origin):
+    return 1e3 * (np.asarray(points) - origin)
+
+
+def test_figure2_shows_the_papers_type_with_both_averages_in_three_views(data):
     figure = plot_figure2(data, n_waypoints=40, n_kernels=10)
-    ax = figure.axes[0]
     members = [x for x, lab in zip(data.data, data.target) if lab == FIGURE2]
-    assert ax.get_title() == (
-        f"x = \N{MINUS SIGN}10 mm, y = +10 mm, no rotation: {len(members)} corrections")
-    assert len(ax.lines) == len(members) + 2
-    for line, traj in zip(ax.lines, members):
+    assert figure.get_suptitle() == (
+        f"x = \N{MINUS SIGN}10 mm, y = +10 mm, no rotation: {len(members)} "
+        "corrections and their averages")
+    ax3d, top, side = figure.axes
+    assert [ax.get_title() for ax in figure.axes] == [
+        "3-D view", "from above", "height over time"]
+    assert ax3d.name == "3d"
+    expected_mean = mean_trajectory(members, n_kernels=10, n_waypoints=40)[:, :3]
+    expected_dba = dba(members, n_kernels=10, n_waypoints=40)[:, :3]
+    # the 3-D view: the positions as they are (ticks relative to the end)
+    assert len(ax3d.lines) == len(members) + 2
+    for line, traj in zip(ax3d.lines, members):
         np.testing.assert_array_equal(_line_xyz(line), traj[:, :3])
-    expected_mean = mean_trajectory(members, n_kernels=10, n_waypoints=40)
-    expected_dba = dba(members, n_kernels=10, n_waypoints=40)
-    np.testing.assert_allclose(_line_xyz(ax.lines[-2]), expected_mean[:, :3])
-    np.testing.assert_allclose(_line_xyz(ax.lines[-1]), expected_dba[:, :3])
-    assert ax.get_legend_handles_labels()[1] == ["arithmetic mean", "DBA"]
+    np.testing.assert_allclose(_line_xyz(ax3d.lines[-2]), expected_mean)
+    np.testing.assert_allclose(_line_xyz(ax3d.lines[-1]), expected_dba)
+    # the projections, in mm from the corrections' median end point
+    origin = np.median([traj[-1, :3] for traj in members], axis=0)
+    everything = [traj[:, :3] for traj in members] + [expected_mean, expected_dba]
+    assert len(top.lines) == len(side.lines) == len(everything)
+    for line_top, line_side, points in zip(top.lines, side.lines, everything):
+        mm = _mm(points, origin)
+        np.testing.assert_allclose(np.column_stack(line_top.get_data()), mm[:, :2])
+        np.testing.assert_allclose(line_side.get_ydata(), mm[:, 2])
+        np.testing.assert_allclose(line_side.get_xdata(),
+                                   np.linspace(0, 1, len(points)))
+    # both averages distinct: the paper's blue dotted mean, red solid DBA
+    for ax in (top, side):
+        mean_line, dba_line = ax.lines[-2:]
+        assert (mean_line.get_color(), mean_line.get_linestyle()) == ("tab:blue", ":")
+        assert (dba_line.get_color(), dba_line.get_linestyle()) == ("tab:red", "-")
+        assert mean_line.get_zorder() > dba_line.get_zorder() > ax.lines[0].get_zorder()
+    labels = [text.get_text() for text in figure.legends[0].get_texts()]
+    assert labels == [f"the {len(members)} corrections",
+                      "arithmetic mean (RBF-resampled)", "DBA average"]
+
+
+def test_figure2_has_one_height_reference(data):
+    # the 3-D view's height axis and the height plot read the same numbers
+    figure = plot_figure2(data, n_waypoints=40, n_kernels=10)
+    ax3d, top, side = figure.axes
+    assert ax3d.get_zlabel() == side.get_ylabel() == "height above end [mm]"
+    assert ax3d.get_xlabel() == top.get_xlabel() == "x [mm]"
+    figure.canvas.draw()
+    members = [x for x, lab in zip(data.data, data.target) if lab == FIGURE2]
+    end_height = np.median([traj[-1, 2] for traj in members])
+    lo, hi = ax3d.get_zlim3d()
+    ticks = [t for t in ax3d.zaxis.get_majorticklocs() if lo <= t <= hi]
+    formatter = ax3d.zaxis.get_major_formatter()
+    shown = [float(formatter(t, k).replace("\N{MINUS SIGN}", "-"))
+             for k, t in enumerate(ticks)]
+    np.testing.assert_allclose(shown, 1e3 * (np.asarray(ticks) - end_height),
+                               atol=1e-6)
+    heights = np.concatenate([line.get_ydata() for line in side.lines])
+    assert heights.min() >= 1e3 * (lo - end_height) - 1e-6
+    assert heights.max() <= 1e3 * (hi - end_height) + 1e-6
+    caption = " ".join(text.get_text() for text in figure.texts)
+    assert "median end point" in caption and "height above" in caption
+
+
+def test_figure2_side_view_over_x_and_bad_arguments(data):
+    figure = plot_figure2(data, n_waypoints=30, n_kernels=8, side="x")
+    side = figure.axes[2]
+    assert side.get_title() == "from the side (height over x)"
+    assert side.get_xlabel() == "x [mm]"
+    members = [x for x, lab in zip(data.data, data.target) if lab == FIGURE2]
+    origin = np.median([traj[-1, :3] for traj in members], axis=0)
+    np.testing.assert_allclose(side.lines[0].get_xdata(),
+                               _mm(members[0][:, 0], origin[0]))
+    with pytest.raises(ValueError, match="side must be one of"):
+        plot_figure2(data, side="z")
+    busy = plt.figure()
+    busy.add_subplot()
+    with pytest.raises(ValueError, match="figure must be empty"):
+        plot_figure2(data, figure=busy)
+    empty = plt.figure()
+    assert plot_figure2(data, n_waypoints=30, n_kernels=8, figure=empty) is empty
 
 
 def test_figure2_label_from_error_types_table(data):
@@ -89,12 +158,12 @@ def test_figure2_label_from_error_types_table(data):
     figure = plot_figure2((data.data, renamed), error_types=table,
                           n_waypoints=30, n_kernels=8)
     # the paper's type, titled by its offsets from the table
-    assert figure.axes[0].get_title().startswith(
+    assert figure.get_suptitle().startswith(
         "x = \N{MINUS SIGN}10 mm, y = +10 mm, no rotation:")
     figure = plot_figure2((data.data, renamed), n_waypoints=30, n_kernels=8)
-    assert figure.axes[0].get_title().startswith("other-type:")  # sorted, as is
+    assert figure.get_suptitle().startswith("other-type:")  # sorted, as is
     figure = plot_figure2(data, label=OTHER, n_waypoints=30, n_kernels=8)
-    assert figure.axes[0].get_title().startswith("x = +10 mm, y = 0 mm, no rotation:")
+    assert figure.get_suptitle().startswith("x = +10 mm, y = 0 mm, no rotation:")
 
 
 @pytest.mark.parametrize("offsets, title", [
@@ -149,7 +218,7 @@ def test_axes_have_one_scale_in_mm_from_the_end_point():
         np.testing.assert_allclose(mm, np.round(mm), atol=1e-6)
         labels = [label.get_text() for label in axis.get_ticklabels() if label.get_text()]
         assert all("-" not in text for text in labels)  # a real minus sign
-    assert ax.get_zlabel() == "z [mm]"
+    assert ax.get_zlabel() == "height above end [mm]"
 
 
 def test_bad_input(data):
@@ -233,3 +302,109 @@ def test_plot_early_recognition_draws_mean_accuracy_per_method():
     with pytest.raises(TypeError):
         plot_early_recognition([1, 2])
     plt.close("all")
+
+
+def _novelty_rows(configurations, scores=("neighbors", "prototype"), seed=0):
+    rng = np.random.default_rng(seed)
+    rows = []
+    for name in configurations:
+        for score in scores:
+            for held_out in range(3):
+                row = {"configuration": name, "novelty_score": score,
+                       "n_known": 10 + held_out}
+                for alpha in (0.05, 0.1, 0.2):
+                    row[f"false_alarm_at_{alpha}"] = rng.uniform(0, 2 * alpha)
+                rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _data_lines(ax):
+    return [line for line in ax.lines if line.get_label() != "nominal"]
+
+
+def test_novelty_calibration_one_panel_per_score_one_colour_per_configuration():
+    from matplotlib.colors import to_hex
+
+    from skpih.plotting import plot_novelty_calibration
+
+    names = [f"configuration-{k}" for k in range(8)]
+    results = _novelty_rows(names)
+    figure = plot_novelty_calibration(results)
+    assert len(figure.axes) == 2
+    assert [ax.get_title() for ax in figure.axes] == [
+        'novelty_score="neighbors"', 'novelty_score="prototype"']
+    colours = []
+    for ax, score in zip(figure.axes, ("neighbors", "prototype")):
+        lines = _data_lines(ax)
+        assert [line.get_label() for line in lines] == names
+        colours.append([to_hex(line.get_color()) for line in lines])
+        for line, name in zip(lines, names):  # the pooled rates
+            rows = results[(results.configuration == name)
+                           & (results.novelty_score == score)]
+            w = rows["n_known"].to_numpy(float)
+            expected = [np.sum(rows[f"false_alarm_at_{a}"] * w) / w.sum()
+                        for a in (0.05, 0.1, 0.2)]
+            np.testing.assert_allclose(line.get_ydata(), expected)
+    assert len(set(colours[0])) == len(names)   # distinct within a panel
+    assert colours[0] == colours[1]              # the same across panels
+    legend = [t.get_text() for t in figure.axes[-1].get_legend().get_texts()]
+    assert legend == [*names, "nominal"]
+
+
+def test_novelty_calibration_beyond_ten_and_twenty_configurations():
+    from matplotlib.colors import to_hex
+
+    from skpih.plotting import plot_novelty_calibration
+
+    fifteen = _novelty_rows([f"c{k}" for k in range(15)], scores=("neighbors",))
+    ax = plt.figure().add_subplot()
+    figure = plot_novelty_calibration(fifteen, ax=ax)
+    assert figure.axes == [ax]
+    assert len({to_hex(line.get_color()) for line in _data_lines(ax)}) == 15
+    # small multiples: ten configurations per row of panels
+    many = _novelty_rows([f"c{k}" for k in range(25)])
+    figure = plot_novelty_calibration(many)
+    assert len(figure.axes) == 3 * 2
+    counts = [len(_data_lines(ax)) for ax in figure.axes]
+    assert counts == [10, 10, 10, 10, 5, 5]
+    for ax in figure.axes:
+        assert len({to_hex(line.get_color()) for line in _data_lines(ax)}) == \
+            len(_data_lines(ax))
+    with pytest.raises(ValueError, match="leave ax None"):
+        plot_novelty_calibration(many, ax=plt.figure().add_subplot())
+
+
+def test_novelty_calibration_missing_combinations_stay_in_the_legend():
+    from skpih.plotting import plot_novelty_calibration
+
+    results = pd.concat([_novelty_rows(["dba-dtw"]),
+                         _novelty_rows(["nn-dtw"], scores=("neighbors",))])
+    figure = plot_novelty_calibration(results)
+    neighbors, prototype = figure.axes
+    assert [line.get_label() for line in _data_lines(prototype)] == ["dba-dtw"]
+    legend = [t.get_text() for t in prototype.get_legend().get_texts()]
+    assert legend == ["dba-dtw", "nn-dtw", "nominal"]
+
+
+def test_plot_early_recognition_colours_configurations_and_styles_methods():
+    from matplotlib.colors import to_hex
+
+    from skpih.plotting import plot_early_recognition
+
+    rows = [{"configuration": name, "repeat": r, "fraction": f, "method": m,
+             "accuracy": f * (0.9 if m == "predict_prefix" else 0.5)}
+            for name in ("dba-dtw", "nn-dtw") for r in range(2)
+            for f in (0.25, 0.5, 1.0) for m in ("predict_prefix", "predict")]
+    figure = plot_early_recognition(pd.DataFrame(rows))
+    bars = {c.get_label(): c.lines[0] for c in figure.axes[0].containers}
+    assert sorted(bars) == sorted(f"{n}, {m}" for n in ("dba-dtw", "nn-dtw")
+                                  for m in ("predict_prefix", "predict"))
+    colour = {label: to_hex(line.get_color()) for label, line in bars.items()}
+    for name in ("dba-dtw", "nn-dtw"):
+        assert colour[f"{name}, predict_prefix"] == colour[f"{name}, predict"]
+    assert colour["dba-dtw, predict"] != colour["nn-dtw, predict"]
+    for label, line in bars.items():
+        assert line.get_linestyle() == ("-" if label.endswith("prefix") else "--")
+        # shifted sideways by less than two percentage points
+        assert np.all(np.abs(line.get_xdata() - [25, 50, 100]) < 2)
+    np.testing.assert_allclose(bars["nn-dtw, predict"].get_ydata(), [12.5, 25, 50])

@@ -15,12 +15,18 @@
 * ``.. model-card::`` renders its reStructuredText content with
   ``{preset.field}`` placeholders replaced by the values of
   :data:`skpih.datasets.PRESETS`.
+* ``.. attribute-summary:: dotted.ClassName`` tabulates the ``Attributes``
+  section of a class's numpydoc docstring (name, type, first sentence), for
+  the summary at the top of a class page (``_templates/autosummary/class.rst``).
+* :class:`GalleryOrder` orders the gallery from first steps to advanced
+  (``within_subsection_order`` of sphinx-gallery), by :data:`GALLERY_ORDER`.
 * At ``builder-inited`` the API reference (``api.rst``) is compared with the
   ``__all__`` of every public skpih module: a public name that the reference
   does not document is reported as a warning, which fails ``sphinx-build -W``.
 """
 
 import importlib
+import inspect
 import pkgutil
 import re
 from pathlib import Path
@@ -212,7 +218,7 @@ class ErrorCatalogue(Directive):
                 logger.warning(f"error-catalogue: {expr} raised no error.",
                                location=(self.state.document.settings.env.docname,
                                          self.lineno))
-        rst = [".. list-table::", "   :header-rows: 1", "   :widths: 25 10 40 25", "",
+        rst = [".. rubric:: Attributes", "", ".. list-table::", "   :header-rows: 1", "   :widths: 25 10 40 25", "",
                "   * - input", "     - exception", "     - message", "     - meaning"]
         for expr, kind, message, meaning in rows:
             rst += [f"   * - ``{expr}``", f"     - ``{kind}``",
@@ -324,8 +330,8 @@ def check_api_coverage(app):
             if obj is None:
                 logger.warning(f"{module.__name__}.__all__ names {name!r}, "
                                "which the module does not define.")
-            elif name.startswith("__"):
-                continue  # __version__
+            elif name.startswith("__") or inspect.ismodule(obj):
+                continue  # __version__, the subpackages skpih re-exports
             elif callable(obj) and id(obj) not in documented:
                 logger.warning(f"{module.__name__}.{name} is public but not "
                                "in the API reference (docs/api.rst).")
@@ -518,7 +524,84 @@ class ModelCard(Directive):
         return []
 
 
+#: The gallery's examples from first steps to advanced; an example not
+#: listed comes after these, by file name.
+GALLERY_ORDER = (
+    "plot_getting_started.py",
+    "plot_averaging.py",
+    "plot_rbf_encoding.py",
+    "plot_classification.py",
+    "plot_novelty.py",
+    "plot_dtw_alignment.py",
+    "plot_multimodal.py",
+    "plot_robot_io.py",
+    "plot_gridsearch.py",
+    "plot_tabular_rbf_weights.py",
+    "plot_ucr_resampling_off.py",
+)
+
+
+class GalleryOrder:
+    """Sort key of sphinx-gallery's ``within_subsection_order``: the position
+    of an example's file name in :data:`GALLERY_ORDER`, unlisted files after
+    the listed ones, by name."""
+
+    def __init__(self, src_dir=None):
+        self.src_dir = src_dir
+
+    def __call__(self, filename):
+        name = Path(filename).name
+        if name in GALLERY_ORDER:
+            return (GALLERY_ORDER.index(name), "")
+        return (len(GALLERY_ORDER), name)
+
+    def __repr__(self):  # sphinx-gallery shows it in its configuration
+        return "GalleryOrder()"
+
+
+def _first_sentence(lines):
+    """The text of ``lines`` up to its first full stop outside literals."""
+    text = " ".join(line.strip() for line in lines).strip()
+    for match in re.finditer(r"[.;:](?=\s|$)", text):
+        if text[:match.start()].count("`") % 2 == 0 and not re.search(
+                r"\b(e\.g|i\.e|etc|vs)$", text[:match.start()]):
+            return text[:match.end()]
+    return text
+
+
+class AttributeSummary(Directive):
+    """A table of the ``Attributes`` of a class's numpydoc docstring."""
+
+    required_arguments = 1
+
+    def run(self):
+        from numpydoc.docscrape import NumpyDocString
+
+        try:
+            cls = _resolve(self.arguments[0])
+        except (ImportError, AttributeError):
+            raise self.error(f"attribute-summary: no class {self.arguments[0]}")
+        doc = NumpyDocString(inspect.getdoc(cls) or "")
+        attributes = doc["Attributes"]
+        if not attributes:
+            return []
+        rst = [".. rubric:: Attributes", "", ".. list-table::", "   :header-rows: 1",
+               "   :widths: 25 25 50", "   :class: skpih-attribute-summary", "",
+               "   * - attribute", "     - type", "     - description"]
+        for item in attributes:
+            names = ", ".join(f"``{n.strip()}``" for n in item.name.split(","))
+            kind = item.type.replace("|", "\\|") or " "
+            # a method named without its class is the class's own
+            text = re.sub(r":(meth|attr):`([A-Za-z_]\w*)`",
+                          rf":\1:`~{self.arguments[0]}.\2`",
+                          _first_sentence(item.desc))
+            rst += [f"   * - {names}", f"     - {kind}", f"     - {text or ' '}"]
+        self.state_machine.insert_input(rst, self.state.document.current_source)
+        return []
+
+
 def setup(app):
+    app.add_directive("attribute-summary", AttributeSummary)
     app.add_directive("model-card", ModelCard)
     app.add_directive("markdown-include", MarkdownInclude)
     app.add_directive("error-catalogue", ErrorCatalogue)
