@@ -57,6 +57,8 @@ exclude_patterns = [
     "_inventories",
 ]
 default_role = "py:obj"
+# the page's table of contents names a method "fit()", not with its class
+toc_object_entries_show_parents = "hide"
 # every cross-reference must resolve (with -W a dangling one fails the build)
 nitpicky = True
 

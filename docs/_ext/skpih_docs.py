@@ -416,8 +416,9 @@ def _sklearn_owner(class_path, member):
 
 
 def skip_sklearn_machinery(app, what, name, obj, skip, options):
-    """Leave scikit-learn's metadata-routing methods off the class pages."""
-    if what == "class" and _ROUTING.match(name):
+    """Leave scikit-learn's metadata-routing methods, and the parameter
+    constraints that ``fit`` checks, off the class pages."""
+    if what == "class" and (_ROUTING.match(name) or name == "CONSTRAINTS"):
         return True
     return None
 
