@@ -75,7 +75,7 @@ def choose_modes(distances, labels, max_modes):
     in turn take the smallest ``k`` that minimises the number of training
     demonstrations (of every class) that the nearest medoid of all classes
     labels wrongly, the other classes' partitions held; the pass is
-    repeated until no class changes (at most ``max_modes`` passes). A
+    repeated until no class changes. A
     medoid labels itself right, so a mode of a single demonstration can get
     its own prototype when that demonstration is nearer to another class
     than to its class's other medoids, unless the new medoid would take
@@ -112,7 +112,10 @@ def choose_modes(distances, labels, max_modes):
         medoids = np.concatenate([partitions[c][chosen[c]] for c in classes])
         return training_errors(D, labels, medoids, labels[medoids])
 
-    for _ in range(max_modes):
+    # Every change lowers the error count, or keeps it and lowers that
+    # class's k: (errors, sum of k) decreases, so the passes end.
+    changed = True
+    while changed:
         changed = False
         for c in classes:
             before, scores = chosen[c], []
@@ -121,6 +124,4 @@ def choose_modes(distances, labels, max_modes):
                 scores.append(errors())
             chosen[c] = int(np.argmin(scores))  # the smallest k of the fewest
             changed |= chosen[c] != before
-        if not changed:
-            break
     return {c: partitions[c][chosen[c]] for c in classes}
