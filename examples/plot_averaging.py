@@ -16,9 +16,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from skpih.barycenters import dba, mean_trajectory
-from skpih.datasets import DEFAULT_RANDOM_STATE, HOLE_POSITION, make_peg_in_hole
+from skpih.datasets import DEFAULT_RANDOM_STATE, make_peg_in_hole
 from skpih.metrics import dtw
-from skpih.plotting import plot_trajectories_3d
+from skpih.plotting import plot_figure2
 from skpih.rbf import rbf_decode, rbf_encode
 
 # %%
@@ -42,20 +42,24 @@ print(data.frame["mode"].value_counts().to_dict())
 # normalises the result to 150 waypoints; the orientation is the Markley mean
 # as in the first approach. ``return_cost=True`` also gives the sum of
 # squared DTW distances after every iteration.
+# :func:`~skpih.plotting.plot_figure2` computes both and draws them in three
+# views: the 3-D view of the paper's figure, the positions from above, and
+# the height over the (normalised) time, where the two averages part. Every
+# view measures positions in millimetres from the corrections' end point,
+# the peg in the hole: the height is the height above the inserted pose.
 mean = mean_trajectory(X)
 barycenter, costs = dba(X, return_cost=True)
 
-ax = plot_trajectories_3d(X, averages={"arithmetic mean": mean, "DBA": barycenter})
-ax.set_title("x = \N{MINUS SIGN}10 mm, y = +10 mm: ten corrections and two averages")
-ax.view_init(elev=20, azim=-60)
+figure = plot_figure2(data)
 
 # %%
-# Heights
-# -------
-# The height of the flange over the path parameter shows what the 3-D view
-# hides. The simulated operator raises the peg by 3 to 4 cm in most
-# corrections and takes a lower path of 2 to 3 cm in the others (green),
-# at different speeds and with different pauses. Waypoint ``k`` of one
+# Heights by strategy
+# -------------------
+# The height over the path parameter, with the corrections coloured by the
+# way the simulated operator took: a raise of 3 to 4 cm in most corrections,
+# a lower path of 2 to 3 cm in the others (green), at different speeds and
+# with different pauses. The height is measured as in the figure above,
+# above the corrections' end point. Waypoint ``k`` of one
 # correction and waypoint ``k`` of another are at different stages of their
 # motions, so the arithmetic mean is a smooth hump between all of them that
 # no correction follows. DBA averages samples that DTW has matched: it keeps
@@ -63,18 +67,18 @@ ax.view_init(elev=20, azim=-60)
 # corrections that resemble it.
 
 s = np.linspace(0.0, 1.0, 150)
+end = np.median([traj[-1, 2] for traj in X])     # height of the inserted pose
 fig, ax = plt.subplots(figsize=(8, 3.8))
 for traj, mode in zip(X, modes):
     path = rbf_decode(rbf_encode(traj), n_waypoints=150)
-    ax.plot(s, 1e3 * (path[:, 2] - HOLE_POSITION[2]), linewidth=0.8,
+    ax.plot(s, 1e3 * (path[:, 2] - end), linewidth=0.8,
             color="0.55" if mode == "lift" else "tab:green")
 ax.plot([], [], color="0.55", label="corrections that lift")
 ax.plot([], [], color="tab:green", label="lower paths")
-ax.plot(s, 1e3 * (mean[:, 2] - HOLE_POSITION[2]), "b:", linewidth=2.5,
+ax.plot(s, 1e3 * (barycenter[:, 2] - end), "r-", linewidth=2.5, label="DBA")
+ax.plot(s, 1e3 * (mean[:, 2] - end), "b:", linewidth=2.5,
         label="arithmetic mean")
-ax.plot(s, 1e3 * (barycenter[:, 2] - HOLE_POSITION[2]), "r-", linewidth=2.5,
-        label="DBA")
-ax.set(xlabel="path parameter s", ylabel="flange height above the hole (mm)")
+ax.set(xlabel="path parameter s", ylabel="height above end [mm]")
 ax.legend(loc="upper right", fontsize="small")
 fig.tight_layout()
 

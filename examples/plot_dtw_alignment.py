@@ -55,13 +55,19 @@ fig.tight_layout()
 # not of shape: ``b`` lifts the peg less high than ``a``, so the whole
 # plateau of ``a`` is matched to the top of ``b``, and the height difference
 # stays in the distance.
-offset = 0.03
+# heights in mm above the corrections' end point (the peg in the hole), as
+# in every figure of trajectories
+end = np.median([a[-1, 2], b[-1, 2]])
+height_a, height_b = 1e3 * (a[:, 2] - end), 1e3 * (b[:, 2] - end)
+offset = 30.0  # mm
 fig, ax = plt.subplots(figsize=(8, 3.5))
-ax.plot(a[:, 2], color="tab:blue", label="a")
-ax.plot(b[:, 2] - offset, color="tab:orange", label="b (shifted down)")
+ax.plot(height_a, color="tab:blue", label="a")
+ax.plot(height_b - offset, color="tab:orange", label="b (shifted down 30 mm)")
 for i, j in path[::15]:
-    ax.plot([i, j], [a[i, 2], b[j, 2] - offset], color="0.6", linewidth=0.6)
-ax.set(xlabel="sample", ylabel="z (m)", title="DTW matches of the height")
+    ax.plot([i, j], [height_a[i], height_b[j] - offset], color="0.6",
+            linewidth=0.6)
+ax.set(xlabel="sample", ylabel="height above end [mm]",
+       title="DTW matches of the height")
 ax.legend()
 fig.tight_layout()
 

@@ -100,7 +100,7 @@ fig_ax.set_title("x = −10 mm, y = +10 mm: the recorded corrections")
 # also learns when a correction is too far from every known type (at most
 # ``novelty_alpha`` = 5 % false alarms on corrections of known types). See
 # :ref:`choosing` for the other configurations.
-clf = DBAPrototypeClassifier(novelty_threshold="auto")
+clf = DBAPrototypeClassifier(novelty_threshold="auto", sampling_rate=25.0)
 clf.fit(X, y)
 print(clf.classes_, clf.prototypes_.shape)
 
@@ -133,8 +133,8 @@ print(model_file.name, f"{model_file.stat().st_size / 1024:.0f} KiB")
 # 6. Recognise a new error type
 # -----------------------------
 # Corrections of the held-back type x = +10 mm, y = +10 mm: the classifier
-# has never seen it, and answers ``"novel"`` (its ``novelty_label_``) for
-# those it cannot place.
+# has never seen it, and answers ``"novel"`` (its ``novelty_label_``; ``-1``
+# when the labels are numbers) for those it cannot place.
 answers = loaded.predict(new_type_corrections)
 print(answers)
 print(f"{np.mean(answers == loaded.novelty_label_):.0%} of the "
@@ -152,14 +152,13 @@ joblib.dump(loaded, model_file)
 # %%
 # What the numbers say
 # --------------------
-# The new correction is assigned to its own type, with a p-value far above
-# 0.05 (it resembles that type's training corrections), and all eight
-# corrections of the unseen type are answered ``"novel"``; after
-# ``partial_fit`` the two left out of it are assigned to the new type. The
-# model file holds the stored demonstrations (for ``partial_fit`` and the
-# novelty statistics) as well as the prototypes, hence its size. On the
-# full simulated data set, per-axis DTW with
-# the default novelty score detects about nine in ten unseen types at 3–4 %
-# false alarms (:ref:`novelty`); on your own corrections, measure it with
-# ``skpih reproduce --data my-corrections`` (:ref:`reproducing`), which
-# needs more corrections per type than its ``--train-size`` (7 by default).
+# The new correction is assigned to its own type, with a p-value well above
+# 0.05 (it resembles that type's training corrections), and the corrections
+# of the unseen type are answered ``"novel"``; after ``partial_fit`` the two
+# left out of it are assigned to the new type. The model file holds the
+# stored demonstrations (for ``partial_fit`` and the novelty statistics) as
+# well as the prototypes, hence its size. How well new types are detected
+# on the full simulated data set is measured in :ref:`novelty`; on your own
+# corrections, measure it with ``skpih reproduce --data my-corrections``
+# (:ref:`reproducing`), which needs more corrections per type than its
+# ``--train-size`` (7 by default).

@@ -6,8 +6,7 @@ Human demonstrations of one error type can differ a lot: one operator lifts
 the peg over the hole, another slides it along the surface (the
 *multiple-modes problem* of the paper). One average cannot follow two
 frequent strategies. With ``n_prototypes_per_class="auto"`` the classifier
-chooses, for every class, how many ways its corrections take (from the
-distances between them: the silhouette of their k-medoids partitions), then
+chooses, for every class, how many ways its corrections take, then
 clusters them by DTW k-means with DBA centroids and keeps one prototype per
 cluster. A fixed ``n_prototypes_per_class=k`` gives every class ``k``.
 """
@@ -95,16 +94,14 @@ print(f"mean distance to the own class: one prototype {1e3 * d_one.mean():.1f} m
 
 # %%
 # With one prototype, the DBA average follows one of the lifts and stays far
-# from all the slides. ``"auto"`` finds that this class takes three ways:
-# the slides, and lifts of two heights (the simulator draws the raise from
-# 1 to 6 cm). Its partition into three clusters has the highest mean
-# silhouette (how much closer each correction is to its own cluster than to
-# the next), above 0.5, the level at which clusters are "reasonable
-# structure"; every cluster holds at least two corrections. k-means from
-# that partition gives each way its own average, and the mean distance of
-# the class's corrections to their nearest prototype drops sharply. The
-# second type gets two prototypes. A class whose corrections take one way
-# keeps one: its partitions have no clear structure, and splitting it would
-# only halve the corrections each average rests on. When the number of ways
-# is known, or several classes share it, a fixed ``n_prototypes_per_class``
-# is the simpler choice.
+# from the slides. ``"auto"`` gives this class one prototype per way its
+# corrections take, as printed above: the slides, and lifts of different
+# heights (the simulator draws the raise from 1 to 6 cm), each cluster of at
+# least two corrections. k-means from that partition gives each way its own
+# average, and the mean distance of the class's corrections to their nearest
+# prototype drops sharply. A class whose corrections take one way keeps one
+# prototype: splitting it would only halve the corrections each average
+# rests on. How ``"auto"`` chooses is stated in
+# :class:`~skpih.classification.DBAPrototypeClassifier`. When the number of
+# ways is known, or several classes share it, a fixed
+# ``n_prototypes_per_class`` is the simpler choice.

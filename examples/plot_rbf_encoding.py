@@ -62,14 +62,19 @@ weights = rbf_encode(correction, n_kernels=n_kernels, parametrization="time")
 decoded = rbf_decode(weights, n_waypoints=n_waypoints)
 s_samples = np.linspace(0.0, 1.0, len(correction))
 
+# positions in mm from the correction's end point (the peg in the hole), as
+# in every figure of trajectories: x from the hole axis, height above the
+# inserted pose
+end = correction[-1, :3]
 fig, axes = plt.subplots(1, 2, figsize=(9, 3.4), sharex=True)
-for ax, channel, name in zip(axes, (0, 2), ("x", "z")):
-    ax.plot(s_samples, 1e3 * correction[:, channel], color="tab:gray",
-            linewidth=5, alpha=0.4, label="samples")
-    ax.plot(s, 1e3 * decoded[:, channel], color="tab:red", label="decoded")
-    ax.plot(centres, 1e3 * weights[:, channel], "o", color="k", markersize=3,
-            label="weights")
-    ax.set(xlabel="s (time)", ylabel=f"{name} (mm)")
+for ax, channel, name in zip(axes, (0, 2), ("x [mm]", "height above end [mm]")):
+    ax.plot(s_samples, 1e3 * (correction[:, channel] - end[channel]),
+            color="tab:gray", linewidth=5, alpha=0.4, label="samples")
+    ax.plot(s, 1e3 * (decoded[:, channel] - end[channel]), color="tab:red",
+            label="decoded")
+    ax.plot(centres, 1e3 * (weights[:, channel] - end[channel]), "o", color="k",
+            markersize=3, label="weights")
+    ax.set(xlabel="s (time)", ylabel=name)
 axes[0].legend()
 fig.suptitle("RBF encoding of one correction (25 kernels, 150 waypoints)")
 fig.tight_layout()
@@ -88,9 +93,10 @@ by_length = rbf_decode(
 
 fig, ax = plt.subplots(figsize=(7, 3.6))
 for path, label, marker in ((decoded, "time", "o"), (by_length, "arc length", "x")):
-    ax.plot(1e3 * path[:, 0], 1e3 * path[:, 2], marker, markersize=3,
-            label=f"{label} waypoints")
-ax.set(xlabel="x (mm)", ylabel="z (mm)", title="150 waypoints in the x-z plane")
+    ax.plot(1e3 * (path[:, 0] - end[0]), 1e3 * (path[:, 2] - end[2]), marker,
+            markersize=3, label=f"{label} waypoints")
+ax.set(xlabel="x [mm]", ylabel="height above end [mm]",
+       title="150 waypoints in the x-z plane")
 ax.legend()
 fig.tight_layout()
 

@@ -91,10 +91,10 @@ print(f"{len(bags.data)} bags read; {clf.prototypes_.shape[0]} prototypes of "
 # Recognising the error type during the correction
 # ------------------------------------------------
 # While the operator is still moving the arm, only the beginning of the
-# correction exists. ``predict_prefix`` compares it with the beginning of
-# every prototype (open-end DTW: the best prefix of each prototype), whereas
-# ``predict`` would stretch the unfinished correction over a whole
-# prototype.
+# correction exists. ``predict_prefix`` compares it with the beginnings of
+# the training demonstrations (open-end DTW: the whole unfinished correction
+# against the best-matching beginning of each), whereas ``predict`` would
+# stretch the unfinished correction over a whole prototype.
 for fraction in (0.25, 0.5, 1.0):
     prefixes = [bags.data[i][: int(fraction * len(bags.data[i]))] for i in test]
     early = np.mean(clf.predict_prefix(prefixes) == labels[test])
@@ -130,13 +130,13 @@ ax.set_title(f"{tilted}: demonstrations and prototype")
 plt.show()
 
 # %%
-# On these four types, a quarter of the correction is already enough:
-# ``predict_prefix`` recognises all 12 new corrections from their first
-# 25 % (and 50 %), ``predict`` only half of them at 25 % and a third at 50 %.
+# On these four types, a quarter of the correction is already enough for
+# ``predict_prefix`` to name most new corrections, while ``predict`` on the
+# same beginnings is right far less often (the numbers are printed above).
 # The start of a correction is the error pose itself, which differs from
 # type to type by at least 6 mm on this simulated data: the open-end
-# comparison matches it with the start of the right prototype, while
+# comparison matches it with the start of the right demonstrations, while
 # ``predict`` stretches the beginning over the whole of every prototype. On
 # recorded data, where corrections of two types may begin alike, expect
 # the early accuracy to rise with the fraction seen (``skpih reproduce``
-# reports it on the ``adverse`` preset too).
+# reports it, on the ``adverse`` preset too).

@@ -9,7 +9,9 @@ each class at the length of its medoid, as tslearn's
 ``dtw_barycenter_averaging`` does, and queries are compared as given. Here it
 runs on GunPoint, a set of the UCR archive that aeon ships (no download),
 next to the usual baseline of time-series classification, the 1-nearest
-neighbour under DTW, from tslearn and from aeon in the same run.
+neighbour under DTW: skpih's own
+(:class:`~skpih.classification.DTWNeighborsClassifier`), tslearn's and
+aeon's, in the same run.
 """
 
 import warnings
@@ -21,7 +23,7 @@ from aeon.classification.distance_based import (
 )
 from aeon.datasets import load_gunpoint
 
-from skpih import DBAPrototypeClassifier
+from skpih import DBAPrototypeClassifier, DTWNeighborsClassifier
 from skpih.datasets import from_aeon
 
 with warnings.catch_warnings():
@@ -39,13 +41,14 @@ print(f"GunPoint: {len(X_train)} training and {len(X_test)} test series of "
       f"{X_train.shape[1]} samples, classes {sorted(set(y_train.tolist()))}")
 
 # %%
-# Four classifiers, one run
+# Five classifiers, one run
 # -------------------------
 # skpih with one DBA prototype per class and with ``"auto"`` prototypes per
-# class (one or more, chosen from the distances within each class), both
-# without resampling and under the dependent DTW (``metric="dtw"``, on one
-# channel the same as per-axis); the two 1-NN classifiers compare each query
-# with every training series.
+# class (one or more per class), both without resampling and under the
+# dependent DTW (``metric="dtw"``, on one channel the same as per-axis); the
+# three 1-NN classifiers compare each query with every training series
+# (skpih's with lower bounds that skip most of the DTW computations, and
+# without resampling, its default).
 OFF = dict(n_kernels=None, n_waypoints=None, metric="dtw")
 models = {
     "skpih, 1 prototype per class": (DBAPrototypeClassifier(**OFF), X_train,
@@ -53,6 +56,7 @@ models = {
     "skpih, 'auto' prototypes": (
         DBAPrototypeClassifier(n_prototypes_per_class="auto", **OFF),
         X_train, X_test),
+    "skpih 1-NN DTW": (DTWNeighborsClassifier(metric="dtw"), X_train, X_test),
     "tslearn 1-NN DTW": (TslearnKNeighbors(metric="dtw", n_neighbors=1),
                          X_train, X_test),
     "aeon 1-NN DTW": (AeonKNeighbors(distance="dtw", n_neighbors=1), X_aeon,
@@ -67,9 +71,10 @@ for name, (model, train, test) in models.items():
     results[name] = (np.mean(predicted == y_test), predicted)
     print(f"{name:30s} accuracy {results[name][0]:.3f}")
 
-same = np.array_equal(results["tslearn 1-NN DTW"][1],
-                      results["aeon 1-NN DTW"][1])
-print(f"tslearn and aeon predict the same labels: {same}")
+same = [np.array_equal(results["skpih 1-NN DTW"][1], results[peer][1])
+        for peer in ("tslearn 1-NN DTW", "aeon 1-NN DTW")]
+print(f"skpih's 1-NN predicts the labels of tslearn's: {same[0]}, "
+      f"of aeon's: {same[1]}")
 skpih_one = models["skpih, 1 prototype per class"][0]
 skpih_auto = models["skpih, 'auto' prototypes"][0]
 print(f"prototypes per class ('auto'): {skpih_auto.n_prototypes_.tolist()}; "
@@ -101,8 +106,9 @@ fig.tight_layout()
 # The numbers
 # -----------
 names = list(results)
-fig, ax = plt.subplots(figsize=(7, 2.6))
-ax.barh(names, [results[n][0] for n in names], color=["C3", "C1", "C0", "C2"])
+fig, ax = plt.subplots(figsize=(7, 3.0))
+ax.barh(names, [results[n][0] for n in names],
+        color=["C3", "C1", "C4", "C0", "C2"])
 ax.set_xlim(0.5, 1.0)
 ax.set_xlabel("test accuracy")
 ax.invert_yaxis()
@@ -111,13 +117,13 @@ for name in names:
     print(f"{name:30s} {results[name][0]:.3f}")
 
 # %%
-# tslearn's and aeon's 1-NN DTW agree label for label, as two
-# implementations of one method should, at 0.907. The nearest-prototype
-# classifier scores well below them on GunPoint (0.653 with one prototype
-# per class): one average per class loses the details that tell drawing a
-# gun from pointing, and more prototypes per class (``"auto"`` chose two
-# each) win part of that back (0.767). In exchange it compares each query
-# with two or four prototypes instead of all 50 training series, and its
+# The three 1-NN DTW classifiers agree label for label, as three
+# implementations of one method should. The nearest-prototype classifier
+# scores below them on GunPoint: one average per class loses the details
+# that tell drawing a gun from pointing, and more prototypes per class
+# (``"auto"``) win part of that back. In exchange it compares each query
+# with a few prototypes (counted above) instead of all 50 training series,
+# and its
 # prototypes are trajectories one can look at. On the robot corrections
 # skpih was written for, where the demonstrations of one type share one
 # shape, the averages are what the paper's method needs (see
