@@ -93,6 +93,8 @@ def format_markdown(results):
     settings = results["settings"]
     cls = results["classification_summary"]
     nov = results["novelty_summary"]
+    # the paper's values belong next to the preset that models its database
+    paper = bool(settings.get("paper_preset", False))
     lines = [
         "# skpih reproduce: Goerz et al., section 3",
         "",
@@ -109,13 +111,15 @@ def format_markdown(results):
         "",
         _markdown_table(
             ["configuration", "averaging", "similarity", "prototypes/type",
-             "accuracy", "min", "max", "paper (one split)"],
+             "accuracy", "min", "max"]
+            + (["paper (one split)"] if paper else []),
             [[r.configuration, r.averaging,
               SIMILARITY_NAMES.get(r.similarity, r.similarity),
               r.n_prototypes_per_class,
               _percent(r.accuracy_mean, r.accuracy_std),
-              _percent(r.accuracy_min), _percent(r.accuracy_max),
-              _percent(r.paper_accuracy)] for r in cls.itertuples()],
+              _percent(r.accuracy_min), _percent(r.accuracy_max)]
+             + ([_percent(r.paper_accuracy)] if paper else [])
+             for r in cls.itertuples()],
         ),
         "",
         "## Novelty detection (leave one error type out, one split each)",
@@ -279,7 +283,9 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         ``"novelty_summary"``
         (:func:`summarize_novelty`), ``"summary"`` (both summaries, one row
         per configuration) and ``"settings"`` (a pandas Series: data source,
-        n_repeats, train_size, n_test, random_state).
+        whether the data are the embedded ``paper`` preset (``paper_preset``:
+        the report then shows the paper's single-split accuracies beside
+        them), n_repeats, train_size, n_test, random_state).
 
     Examples
     --------
@@ -323,6 +329,7 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
                                   results["novelty_summary"])
     results["settings"] = pd.Series({
         "data": source if description is None else str(description),
+        "paper_preset": _models_the_paper(data, preset),
         "n_repeats": len(splits), "train_size": train_size,
         "n_test": len(splits[0][1]),
         "random_state": random_state if isinstance(random_state, Integral)
@@ -331,6 +338,14 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     if out is not None:
         _write(results, X, y, error_types, Path(out))
     return results
+
+
+def _models_the_paper(data, preset):
+    """Whether ``data`` are the embedded data of the ``paper`` preset (the
+    only ones the paper's single-split accuracies can stand beside)."""
+    if data is None:
+        return preset in (None, "paper")
+    return getattr(getattr(data, "preset", None), "name", None) == "paper"
 
 
 #: The files :func:`reproduce` writes to ``out`` (replaced as one set).
