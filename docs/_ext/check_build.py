@@ -2,14 +2,18 @@
 
 Run after ``sphinx-build -b html docs BUILD`` as
 ``python docs/_ext/check_build.py BUILD``. It checks what a silently
-missing autosummary template once hid: the page of
+missing autosummary template would hide: the page of
 :class:`skpih.classification.DBAPrototypeClassifier` must document its
 methods (``fit``, ``predict``, ``predict_proba``, ...) and end with an
-"Examples using" section that links to at least one gallery example; the
-other class pages must document the methods of their class; the pages of
-the user's first steps (getting started, its gallery example with its
-output, choosing a configuration, FAQ, glossary, changelog, how to cite)
-must exist. Exit status 1 with one line per problem.
+"Examples using" section that links to at least one gallery example; every
+class page must document the methods of its class and open with the
+summary table of its methods (linked to their entries, before the class's
+own documentation) and, where the class has fitted attributes, of those;
+the pages carry pydata-sphinx-theme's navigation bar and "On this page"
+table of contents; the pages of the user's first steps (getting started,
+its gallery example with its output, choosing a configuration, running on
+a dask cluster, FAQ, glossary, changelog, how to cite) must exist. Exit
+status 1 with one line per problem.
 """
 
 import re
@@ -30,13 +34,48 @@ REQUIRED = {
 }
 #: class pages that must have an "Examples using" section with a link
 WITH_EXAMPLES = ("skpih.classification.DBAPrototypeClassifier",)
+#: class pages whose summary must also tabulate fitted attributes
+WITH_ATTRIBUTES = ("skpih.classification.DBAPrototypeClassifier",
+                   "skpih.classification.RBFWeightClassifier")
 #: pages a newcomer is sent to from the start page
-PAGES = ("getting_started.html", "user_guide/choosing.html", "faq.html",
-         "glossary.html", "changelog.html", "citing.html")
+PAGES = ("getting_started.html", "user_guide/choosing.html",
+         "user_guide/dask.html", "faq.html", "glossary.html", "changelog.html",
+         "citing.html")
+#: markers of pydata-sphinx-theme: the top navigation bar (checked on the
+#: start page and on every class page) and the page's table of contents
+#: (on every class page; the start page has no sections)
+THEME = {"navigation bar": 'class="bd-navbar-elements navbar-nav"',
+         "'On this page' table of contents": 'class="page-toc'}
 #: the gallery example that the getting-started page runs, and a line of
 #: the output it must show (it ran to the end)
 GETTING_STARTED = ("auto_examples/plot_getting_started.html",
                    "recognised as new")
+
+
+def _summary_problems(page, name, methods, html):
+    """The summary tables at the top of a class page."""
+    found = []
+    start = html.find(f'id="{name}"')  # the class's own documentation
+    table = re.search(r'<table class="[^"]*autosummary[^"]*".*?</table>', html,
+                      re.DOTALL)
+    if table is None or (start != -1 and table.start() > start):
+        return [f"{page}: no summary table of the methods before the class's "
+                "documentation"]
+    for method in methods:
+        if f'href="#{name}.{method}"' not in table.group(0):
+            found.append(f"{page}: the summary table does not link to {method}")
+    if name in WITH_ATTRIBUTES:
+        attributes = html.find("skpih-attribute-summary")
+        if attributes == -1 or (start != -1 and attributes > start):
+            found.append(f"{page}: no summary table of the attributes before "
+                         "the class's documentation")
+    return found
+
+
+def _theme_problems(page, html, which=tuple(THEME)):
+    return [f"{page}: no {what} (pydata-sphinx-theme)"
+            for what, marker in THEME.items()
+            if what in which and marker not in html]
 
 
 def problems(build):
@@ -50,6 +89,8 @@ def problems(build):
         for method in methods:
             if f'id="{name}.{method}"' not in html:
                 found.append(f"{page.name}: no entry for the method {method}")
+        found += _summary_problems(page.name, name, methods, html)
+        found += _theme_problems(page.name, html)
         if name in WITH_EXAMPLES:
             section = html.partition("Examples using")[2]
             if not section:
@@ -60,12 +101,22 @@ def problems(build):
     for name in PAGES:
         if not (Path(build) / name).is_file():
             found.append(f"{name}: missing")
+    index = Path(build) / "index.html"
+    if not index.is_file():
+        found.append("index.html: missing")
+    else:
+        found += _theme_problems("index.html", index.read_text(encoding="utf-8"),
+                                 ("navigation bar",))
     example, expected = GETTING_STARTED
     page = Path(build) / example
     if not page.is_file():
         found.append(f"{example}: missing")
-    elif expected not in page.read_text(encoding="utf-8"):
-        found.append(f"{example}: its output lacks {expected!r} (did it run?)")
+    else:
+        # the printed output, not the source code that prints it
+        outputs = re.findall(r'class="sphx-glr-script-out.*?</pre>',
+                             page.read_text(encoding="utf-8"), re.DOTALL)
+        if not any(expected in output for output in outputs):
+            found.append(f"{example}: its output lacks {expected!r} (did it run?)")
     return found
 
 
