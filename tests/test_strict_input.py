@@ -181,3 +181,32 @@ def test_positions_within_the_workspace_do_not_warn():
     with warnings.catch_warnings():
         warnings.simplefilter("error", UnitWarning)
         DBAPrototypeClassifier(**FAST).fit(metres, y)
+
+
+def _flat(text):
+    return " ".join(text.split())
+
+
+def test_the_readme_and_the_converter_say_what_bad_input_gets():
+    from pathlib import Path
+
+    import skpih._utils.validation as converter
+
+    readme = _flat((Path(__file__).parents[1] / "README.md").read_text())
+    for sentence in (
+            "a string (even a numeric one) gets a `TypeError`",
+            "a non-unit quaternion in a pose model gets a `ValueError`",
+            "magnitudes out of range (above 1e100, or all below 1e-100) get "
+            "a `ValueError`",
+            "pose positions beyond 10 m from the origin, the likely trace of "
+            "millimetres, get a `UnitWarning`"):
+        assert sentence in readme
+    doc = _flat(converter.__doc__)
+    for sentence in ("a string (numeric or not), a dict, None, or an array "
+                     "of strings or objects: a ``TypeError``",
+                     "magnitudes out of range: a ``ValueError``",
+                     ":class:`~skpih.exceptions.UnitWarning`"):
+        assert sentence in doc
+    assert converter.MAX_ABS_VALUE == 1e100
+    assert converter.MIN_ABS_VALUE == 1e-100
+    assert converter.WORKSPACE_RADIUS == 10.0
