@@ -1,15 +1,23 @@
 """Novelty detection of the prototype classifiers.
 
-The references are recomputed here from the public building blocks
-(dba, rbf_encode/rbf_decode) and a plain DTW dynamic programme or Eq. 1 + 2
-written out (``_oracles``), following the documented rules:
+The references are recomputed here from independent building blocks:
+tslearn's DTW and DBA on trajectories resampled by
+:class:`~skpih.preprocessing.RBFResampler` (the per-axis DTW of Eq. 3 as
+one tslearn DTW per axis), and Eq. 1 + 2 written out on RBF weights
+(``_oracles``), following the documented rules:
 
-* leave-one-out scores: each demonstration against its class's prototypes
-  averaged without it (``"prototype"``), or against its nearest other
-  demonstration of the class (``"neighbors"``);
-* normalisation: a class's scale is the median of its leave-one-out scores;
-  a calibration score is a leave-one-out score divided by the median of the
-  class's other scores;
+* a query's raw score: ``"neighbors"``, its distance to the nearest
+  training demonstration of any class, measured against that
+  demonstration's class; ``"prototype"``, its distance to the nearest
+  prototype, against that prototype's class;
+* leave-one-out scores: each demonstration's distance to its nearest other
+  training demonstration of any class, measured against that one's class
+  (``"neighbors"``), or to its class's prototype averaged without it, against
+  its own class (``"prototype"``);
+* normalisation: a class's scale is the median of the leave-one-out scores
+  of its demonstrations; a query's score is divided by the scale of the
+  class it is measured against, a calibration score by that scale computed
+  without the score itself;
 * conformal threshold: the ``ceil((n + 1)(1 - alpha))``-th smallest
   calibration score; p-value ``(1 + #{calibration >= s}) / (n + 1)``.
 """
@@ -26,11 +34,13 @@ from sklearn.utils._param_validation import InvalidParameterError
 
 from skpih.classification import DBAPrototypeClassifier
 from skpih.exceptions import CalibrationWarning
+from skpih.preprocessing import RBFResampler
 from skpih.rbf import rbf_decode, rbf_encode
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
     from tslearn.barycenters import dtw_barycenter_averaging
+    from tslearn.metrics import cdist_dtw as tslearn_cdist_dtw
     from tslearn.metrics import dtw as tslearn_dtw
     from tslearn.utils import to_time_series_dataset
 
@@ -46,10 +56,77 @@ EXACT = fast(tol=0.0)
 
 @pytest.fixture(scope="module")
 def known():
+    """Three well separated types: every demonstration's nearest other one
+    is of its own type."""
     return make_set(["line", "arc", "lift"], 6, seed=0)
 
 
+def _twins(n, seed, shapes=("line", "line", "arc")):
+    """Types ``"line"`` and ``"twin"`` of one shape (a demonstration's
+    nearest other one is of either, and the prototypes label about half of
+    them wrongly), and ``"arc"``."""
+    X, _ = make_set(list(shapes), n, seed=seed)
+    names = {"line": ["line", "twin"], "arc": ["arc"]}
+    y = np.concatenate([[names[s][list(shapes[:i]).count(s)]] * n
+                        for i, s in enumerate(shapes)])
+    return X, y
+
+
+@pytest.fixture(scope="module")
+def twins():
+    return _twins(6, seed=0)
+
+
+@pytest.fixture(params=["known", "twins"])
+def data(request):
+    return request.getfixturevalue(request.param)
+
+
 # ----------------------------------------------------------- references
+def _as_queries(Classifier, X):
+    """Trajectories as the classifier compares them (FAST settings):
+    resampled to 30 waypoints by 8 kernels, or their 8 RBF weights."""
+    if Classifier is DBAPrototypeClassifier:
+        return RBFResampler(n_kernels=8, n_waypoints=30).fit_transform(X)
+    return np.stack([rbf_encode(t, 8) for t in X])
+
+
+def _cdist(Classifier, A, B):
+    """Distances between embedded sets: per-axis DTW (Eq. 3) as one tslearn
+    DTW per axis, or Eq. 1 + 2 on RBF weights."""
+    if Classifier is DBAPrototypeClassifier:
+        A, B = np.asarray(A), np.asarray(B)
+        return np.sqrt(sum(tslearn_cdist_dtw(A[:, :, [k]], B[:, :, [k]]) ** 2
+                           for k in range(A.shape[2])))
+    return np.array([[oracle.rbf_weight_sm(a, b) for b in B] for a in A])
+
+
+def _neighbors_calibration(Classifier, X, y):
+    """``(scales, sorted calibration scores, against)`` of
+    ``"neighbors"``: each demonstration's distance to its nearest other one
+    over all classes, ``against`` that one's class."""
+    D = _cdist(Classifier, _as_queries(Classifier, X), _as_queries(Classifier, X))
+    np.fill_diagonal(D, np.inf)
+    raw, against = D.min(axis=1), y[np.argmin(D, axis=1)]
+    scales = np.array([np.median(raw[y == c]) for c in np.unique(y)])
+    index = np.arange(len(y))
+    calibration = [raw[i] / np.median(raw[(y == against[i]) & (index != i)])
+                   for i in range(len(y))]
+    return scales, np.sort(calibration), against
+
+
+def _neighbors_scores(Classifier, X, y, queries):
+    """``(normalised scores, against)`` of queries under ``"neighbors"``:
+    the distance to the nearest training demonstration over its class's
+    scale."""
+    D = _cdist(Classifier, _as_queries(Classifier, queries),
+               _as_queries(Classifier, X))
+    against = y[np.argmin(D, axis=1)]
+    scales, _, _ = _neighbors_calibration(Classifier, X, y)
+    return D.min(axis=1) / scales[np.searchsorted(np.unique(y), against)], \
+        against
+
+
 def _embed(Classifier, trajectory):
     """A trajectory as the classifier compares it (FAST settings)."""
     if Classifier is DBAPrototypeClassifier:
@@ -84,88 +161,139 @@ def _prototype(Classifier, demos, support=None):
     return _embed(Classifier, rbf_decode(rbf_encode(barycenter, 8), 30))
 
 
-def _leave_one_out(Classifier, members, score):
+def _prototype_leave_one_out(Classifier, members):
+    """Each member's distance to the DBA of the others (from the class's
+    barycenter)."""
     embedded = [_embed(Classifier, t) for t in members]
-    support = _support(members) if score == "prototype" else None
-    loo = []
-    for i, query in enumerate(embedded):
-        if score == "prototype":  # DBA of the others from the class's
-            rest = members[:i] + members[i + 1:]
-            loo.append(_distance(Classifier, query,
-                                 _prototype(Classifier, rest, support)))
-        else:
-            loo.append(min(_distance(Classifier, query, other)
-                           for j, other in enumerate(embedded) if j != i))
-    return np.array(loo)
+    support = _support(members)
+    return np.array([
+        _distance(Classifier, query, _prototype(
+            Classifier, members[:i] + members[i + 1:], support))
+        for i, query in enumerate(embedded)])
 
 
-def _reference_calibration(Classifier, X, y, score):
-    """``(scales, sorted calibration scores)`` written out."""
+def _prototype_calibration(Classifier, X, y):
+    """``(scales, sorted calibration scores)`` of ``"prototype"``: each
+    demonstration against its own class, over the median of the class's
+    other scores."""
     scales, calibration = [], []
     for label in np.unique(y):
-        members = [t for t, lab in zip(X, y) if lab == label]
-        loo = _leave_one_out(Classifier, members, score)
+        loo = _prototype_leave_one_out(
+            Classifier, [t for t, lab in zip(X, y) if lab == label])
         scales.append(np.median(loo))
         calibration += [s / np.median(np.delete(loo, i))
                         for i, s in enumerate(loo)]
     return np.array(scales), np.sort(calibration)
 
 
-def _reference_scores(Classifier, clf, X, y, queries, score):
-    """Normalised novelty scores of ``queries`` written out."""
+def _prototype_scores(Classifier, clf, X, y, queries):
+    """Normalised ``"prototype"`` scores of ``queries``: the distance to the
+    nearest prototype over its class's scale."""
     nearest = clf.prototype_labels_[clf.transform(queries).argmin(axis=1)]
     out = []
     for query, label in zip(queries, nearest):
-        e = _embed(Classifier, query)
         members = [t for t, lab in zip(X, y) if lab == label]
-        if score == "prototype":
-            raw = _distance(Classifier, e, _prototype(Classifier, members))
-        else:
-            raw = min(_distance(Classifier, e, _embed(Classifier, t))
-                      for t in members)
-        out.append(raw / np.median(_leave_one_out(Classifier, members, score)))
+        raw = _distance(Classifier, _embed(Classifier, query),
+                        _prototype(Classifier, members))
+        out.append(raw / np.median(_prototype_leave_one_out(Classifier,
+                                                            members)))
     return np.array(out)
 
 
+def _p_values(scores, calibration):
+    return (1 + (calibration[None, :] >= scores[:, None]).sum(axis=1)) / (
+        calibration.size + 1)
+
+
+def _check_threshold(clf, scales, calibration, alpha):
+    n = calibration.size
+    k = math.ceil((n + 1) * (1 - alpha))
+    assert clf.novelty_alpha_ == alpha
+    assert clf.novelty_threshold_ == pytest.approx(calibration[k - 1], rel=1e-9)
+    assert_allclose(clf.thresholds_, clf.novelty_threshold_ * scales,
+                    rtol=1e-12)
+
+
 # ------------------------------------------------- calibration and scores
-@pytest.mark.parametrize("score", ["neighbors", "prototype"])
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_calibration_is_the_normalised_leave_one_out_scores(Classifier, score,
-                                                           known):
-    X, y = known
-    clf = Classifier(novelty_threshold="auto", novelty_score=score,
-                     novelty_alpha=0.2, **EXACT).fit(X, y)
-    scales, calibration = _reference_calibration(Classifier, X, y, score)
+def test_neighbors_calibration_is_each_demonstrations_nearest_other_of_any_class(
+        Classifier, data):
+    X, y = data
+    clf = Classifier(novelty_threshold="auto", novelty_alpha=0.2,
+                     **FAST).fit(X, y)
+    scales, calibration, against = _neighbors_calibration(Classifier, X, y)
+    if "twin" in y:  # both branches of the rule occur
+        assert np.any(against != y) and np.any(against == y)
     assert_allclose(clf.novelty_scales_, scales, rtol=1e-9)
     assert_allclose(clf.calibration_scores_, calibration, rtol=1e-9)
-    n = calibration.size  # 18: ceil(19 * 0.8) = 16th smallest
-    assert clf.novelty_alpha_ == 0.2
-    k = math.ceil((n + 1) * (1 - 0.2))
-    assert clf.novelty_threshold_ == pytest.approx(calibration[k - 1], rel=1e-9)
-    assert_allclose(clf.thresholds_, clf.novelty_threshold_ * scales, rtol=1e-12)
+    _check_threshold(clf, scales, calibration, 0.2)  # 18 scores: the 16th
 
 
-@pytest.mark.parametrize("score", ["neighbors", "prototype"])
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_scores_and_pvalues_against_brute_force(Classifier, score, known):
+def test_prototype_calibration_is_the_normalised_leave_one_out_scores(
+        Classifier, known):
     X, y = known
-    clf = Classifier(novelty_threshold="auto", novelty_score=score,
+    clf = Classifier(novelty_threshold="auto", novelty_score="prototype",
+                     novelty_alpha=0.2, **EXACT).fit(X, y)
+    scales, calibration = _prototype_calibration(Classifier, X, y)
+    assert_allclose(clf.novelty_scales_, scales, rtol=1e-9)
+    assert_allclose(clf.calibration_scores_, calibration, rtol=1e-9)
+    _check_threshold(clf, scales, calibration, 0.2)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_neighbors_scores_and_pvalues_against_brute_force(Classifier, data):
+    X, y = data
+    clf = Classifier(novelty_threshold="auto", novelty_alpha=0.2,
+                     **FAST).fit(X, y)
+    Xt = _twins(4, seed=1)[0] + make_set(["lift", "dive"], 2, seed=1)[0]
+    expected, against = _neighbors_scores(Classifier, X, y, Xt)
+    if "twin" in y:  # measured against another class than the prototype's
+        nearest = clf.prototype_labels_[clf.transform(Xt).argmin(axis=1)]
+        assert np.any(against != nearest)
+    assert_allclose(-clf.score_samples(Xt), expected, rtol=1e-9)
+    _, calibration, _ = _neighbors_calibration(Classifier, X, y)
+    assert_allclose(clf.novelty_pvalues(Xt), _p_values(expected, calibration),
+                    rtol=1e-12)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_prototype_scores_and_pvalues_against_brute_force(Classifier, known):
+    X, y = known
+    clf = Classifier(novelty_threshold="auto", novelty_score="prototype",
                      novelty_alpha=0.2, **EXACT).fit(X, y)
     Xt, _ = make_set(["line", "arc", "lift", "dive"], 2, seed=1)
-    expected = _reference_scores(Classifier, clf, X, y, Xt, score)
+    expected = _prototype_scores(Classifier, clf, X, y, Xt)
     assert_allclose(-clf.score_samples(Xt), expected, rtol=1e-9)
-    _, calibration = _reference_calibration(Classifier, X, y, score)
-    p = (1 + (calibration[None, :] >= expected[:, None]).sum(axis=1)) / (
-        calibration.size + 1)
-    assert_allclose(clf.novelty_pvalues(Xt), p, rtol=1e-12)
+    _, calibration = _prototype_calibration(Classifier, X, y)
+    assert_allclose(clf.novelty_pvalues(Xt), _p_values(expected, calibration),
+                    rtol=1e-12)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_a_known_query_keeps_its_prototypes_label_whatever_its_neighbour(
+        Classifier, twins):
+    # predict labels a query with its nearest prototype's class; the
+    # neighbours score measures it against its nearest demonstration's
+    X, y = twins
+    clf = Classifier(novelty_threshold="auto", novelty_alpha=0.2,
+                     **FAST).fit(X, y)
+    Xt, _ = _twins(6, seed=1)
+    expected, against = _neighbors_scores(Classifier, X, y, Xt)
+    nearest = clf.prototype_labels_[clf.transform(Xt).argmin(axis=1)]
+    _, calibration, _ = _neighbors_calibration(Classifier, X, y)
+    kept = _p_values(expected, calibration) > 0.2
+    assert np.any(kept & (against != nearest))
+    assert_array_equal(clf.predict(Xt)[kept], nearest[kept])
+    assert_array_equal(clf.predict(Xt)[~kept], "novel")
 
 
 @pytest.mark.parametrize("alpha", [0.06, 0.2, 0.5])
 @pytest.mark.parametrize("score", ["neighbors", "prototype"])
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
 def test_predict_is_novel_iff_pvalue_at_most_alpha(Classifier, score, alpha,
-                                                   known):
-    X, y = known
+                                                   data):
+    X, y = data
     clf = Classifier(novelty_threshold="auto", novelty_score=score,
                      novelty_alpha=alpha, **FAST).fit(X, y)
     Xt, _ = make_set(["line", "arc", "lift", "dive"], 5, seed=1)
@@ -181,22 +309,44 @@ def test_predict_is_novel_iff_pvalue_at_most_alpha(Classifier, score, alpha,
     assert 0 < np.mean(p <= alpha) < 1  # both outcomes occur
 
 
-@pytest.mark.parametrize("score", ["neighbors", "prototype"])
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_false_alarm_rate_is_within_a_binomial_tolerance(Classifier, score):
-    # Exchangeable data: every repetition draws a fresh training set (two
-    # types of 10) and one fresh correction of a known type from the same
-    # generator; the flags are then independent Bernoulli draws whose rate
-    # conformal calibration puts at alpha.
-    alpha, repeats = 0.2, 150
-    flagged = 0
+def _false_alarms(Classifier, score, shapes, alpha=0.2, repeats=150):
+    """``(flagged, wrong)``: of ``repeats`` fresh fits on two types of 10
+    and one fresh correction of a known type each, from one generator, how
+    many are flagged novel, and how many the nearest prototype labels
+    wrongly."""
+    flagged = wrong = 0
     for r in range(repeats):
-        X, y = make_set(["line", "arc"], 10, seed=1000 + r)
-        query, _ = make_set(["line", "arc"][r % 2: r % 2 + 1], 1, seed=5000 + r)
+        X, y = _twins(10, seed=1000 + r, shapes=shapes)
+        Xq, yq = _twins(1, seed=5000 + r, shapes=shapes)
+        query, label = Xq[r % 2: r % 2 + 1], yq[r % 2]
         clf = Classifier(novelty_threshold="auto", novelty_score=score,
                          novelty_alpha=alpha, **FAST).fit(X, y)
         flagged += int(clf.predict(query)[0] == "novel")
-    lo, hi = binom.ppf(0.0005, repeats, alpha), binom.isf(0.0005, repeats, alpha)
+        wrong += int(clf.prototype_labels_[clf.transform(query).argmin()]
+                     != label)
+    return flagged, wrong
+
+
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_false_alarm_rate_is_within_a_binomial_tolerance(Classifier, score):
+    # Exchangeable data: every repetition draws a fresh training set and
+    # one fresh correction of a known type from the same generator; the
+    # flags are then independent Bernoulli draws whose rate conformal
+    # calibration puts at alpha.
+    flagged, _ = _false_alarms(Classifier, score, ("line", "arc"))
+    lo, hi = binom.ppf(0.0005, 150, 0.2), binom.isf(0.0005, 150, 0.2)
+    assert lo <= flagged <= hi, (flagged, lo, hi)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_neighbors_false_alarm_rate_does_not_depend_on_the_prototypes_label(
+        Classifier):
+    # Two types of one shape: the nearest prototype labels about half of
+    # the queries wrongly, and the rate of false alarms is still alpha
+    flagged, wrong = _false_alarms(Classifier, "neighbors", ("line", "line"))
+    assert 0.25 * 150 <= wrong <= 0.75 * 150
+    lo, hi = binom.ppf(0.0005, 150, 0.2), binom.isf(0.0005, 150, 0.2)
     assert lo <= flagged <= hi, (flagged, lo, hi)
 
 
@@ -278,21 +428,59 @@ def test_single_known_class(Classifier, known):
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
-def test_class_with_one_demonstration_borrows_the_median_scale(Classifier, known):
+def test_a_class_of_one_demonstration_is_scaled_by_its_nearest_other(
+        Classifier, known):
+    # "neighbors": the lone demonstration's leave-one-out score is its
+    # distance to the nearest demonstration of another class, and so its
+    # class's scale; its calibration score is over that class's scale
     X, y = known
     single, _ = make_set(["dive"], 1, seed=8)
-    clf = Classifier(novelty_threshold="auto", **FAST).fit(
-        X + single, np.concatenate([y, ["dive"]]))
-    learned = Classifier(novelty_threshold="auto", **FAST).fit(X, y)
+    X, y = X + single, np.concatenate([y, ["dive"]])
+    clf = Classifier(novelty_threshold="auto", novelty_alpha=0.2,
+                     **FAST).fit(X, y)
+    scales, calibration, against = _neighbors_calibration(Classifier, X, y)
+    queries = _as_queries(Classifier, X)
+    lone = _cdist(Classifier, queries[-1:], queries[:-1]).min()
+    dive = list(clf.classes_).index("dive")
+    assert against[-1] != "dive"
+    assert clf.novelty_scales_[dive] == pytest.approx(lone, rel=1e-9)
+    assert_allclose(clf.novelty_scales_, scales, rtol=1e-9)
+    assert clf.calibration_scores_.size == len(X)
+    assert_allclose(clf.calibration_scores_, calibration, rtol=1e-9)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_classes_of_one_demonstration_each(Classifier, known):
+    # two demonstrations, each the other's nearest: both scores are their
+    # distance, both scales too, and both calibration scores 1
+    X, _ = known
+    pair, labels = [X[0], X[6]], ["line", "arc"]
+    clf = Classifier(novelty_threshold="auto", **FAST).fit(pair, labels)
+    queries = _as_queries(Classifier, pair)
+    distance = _cdist(Classifier, queries[:1], queries[1:])[0, 0]
+    assert_allclose(clf.novelty_scales_, [distance, distance], rtol=1e-9)
+    assert_allclose(clf.calibration_scores_, [1.0, 1.0], rtol=1e-12)
+    # one demonstration has no other, and "prototype" no average without it
+    for params, X_, y_ in (({}, pair[:1], labels[:1]),
+                           ({"novelty_score": "prototype"}, pair, labels)):
+        with pytest.raises(ValueError, match="needs a class with two or more"):
+            Classifier(novelty_threshold="auto", **params, **FAST).fit(X_, y_)
+
+
+@pytest.mark.parametrize("Classifier", CLASSIFIERS)
+def test_prototype_score_of_a_class_of_one_demonstration_borrows_the_median(
+        Classifier, known):
+    X, y = known
+    single, _ = make_set(["dive"], 1, seed=8)
+    params = dict(novelty_threshold="auto", novelty_score="prototype", **FAST)
+    clf = Classifier(**params).fit(X + single, np.concatenate([y, ["dive"]]))
+    learned = Classifier(**params).fit(X, y)
     dive = list(clf.classes_).index("dive")
     assert clf.novelty_scales_[dive] == pytest.approx(
         np.median(learned.novelty_scales_), rel=1e-12)
     assert_allclose(np.delete(clf.novelty_scales_, dive),
                     learned.novelty_scales_, rtol=1e-12)
     assert_array_equal(clf.calibration_scores_, learned.calibration_scores_)
-    with pytest.raises(ValueError, match="needs a class with two or more"):
-        Classifier(novelty_threshold="auto", **FAST).fit(X[:1] + single,
-                                                         ["line", "dive"])
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
@@ -396,6 +584,10 @@ def test_float_threshold_is_on_the_raw_score(Classifier, score, known):
     raw = -clf.score_samples(Xt)
     if score == "prototype":  # the distance to the nearest prototype
         assert_allclose(raw, clf.transform(Xt).min(axis=1), rtol=1e-12)
+    else:  # to the nearest training demonstration
+        assert_allclose(raw, _cdist(Classifier, _as_queries(Classifier, Xt),
+                                    _as_queries(Classifier, X)).min(axis=1),
+                        rtol=1e-9)
     assert_array_equal(clf.predict(Xt) == "novel", raw > 0.4)
     assert 0 < np.mean(raw > 0.4) < 1
     clf.set_params(novelty_threshold=np.inf).fit(X, y)
@@ -404,6 +596,30 @@ def test_float_threshold_is_on_the_raw_score(Classifier, score, known):
         assert not hasattr(clf, name)
     with pytest.raises(ValueError, match="novelty_pvalues needs the conformal"):
         clf.novelty_pvalues(Xt)
+
+
+@pytest.mark.parametrize("score", ["neighbors", "prototype"])
+def test_a_float_threshold_is_strict_beyond_the_rounding_tolerance(score,
+                                                                  known):
+    # novel when the raw score exceeds the threshold by more than 1e-9
+    # times the largest norm of a prototype; equal to it, not novel
+    X, y = known
+    query, _ = make_set(["dive"], 1, seed=5)
+    clf = DBAPrototypeClassifier(novelty_threshold=1.0, novelty_score=score,
+                                 **FAST).fit(X, y)
+    raw = -clf.score_samples(query)[0]
+    candidates = (_as_queries(DBAPrototypeClassifier, X)
+                  if score == "neighbors" else clf.prototypes_)
+    assert raw == pytest.approx(_cdist(
+        DBAPrototypeClassifier, _as_queries(DBAPrototypeClassifier, query),
+        candidates).min(), rel=1e-9)
+    tolerance = 1e-9 * max(np.linalg.norm(p) for p in clf.prototypes_)
+    for threshold, novel in ((raw, False), (raw + tolerance, False),
+                             (raw - 0.5 * tolerance, False),
+                             (raw - 2.0 * tolerance, True),
+                             (np.nextafter(raw, 0.0) - tolerance, True)):
+        clf.set_params(novelty_threshold=float(threshold)).fit(X, y)
+        assert (clf.predict(query)[0] == "novel") == novel, threshold
 
 
 @pytest.mark.parametrize("Classifier", CLASSIFIERS)
