@@ -90,13 +90,22 @@ def default_configurations(**params):
     >>> configurations["dba-qdtw"].get_params()["metric"]
     'qdtw'
     """
-    out = {}
+    out, valid = {}, set()
     for name, cls, own in _CONFIGURATIONS:
         estimator = cls(**own)
         extra = {"temperature": _TEMPERATURE, **params}
         known = estimator.get_params()
+        valid |= set(known)
         out[name] = estimator.set_params(**{k: v for k, v in extra.items()
                                             if k in known})
+    unknown = [k for k in params if k not in valid]
+    if unknown:
+        classes = ", ".join(dict.fromkeys(c.__name__
+                                          for _, c, _ in _CONFIGURATIONS))
+        raise ValueError(
+            f"Invalid parameter {unknown[0]!r} for estimator {classes}: it is "
+            "a parameter of none of the configurations' classifiers. Valid "
+            f"parameters are: {sorted(valid)!r}.")
     return out
 
 
