@@ -15,7 +15,9 @@
 * ``.. model-card::`` renders its reStructuredText content with
   ``{preset.field}`` placeholders replaced by the values of
   :data:`skpih.datasets.PRESETS`.
-* ``.. attribute-summary:: dotted.ClassName`` tabulates the ``Attributes``
+* ``.. class-lead:: dotted.ClassName`` writes the first paragraph of a
+  class's docstring, and ``.. attribute-summary:: dotted.ClassName``
+  tabulates the ``Attributes``
   section of a class's numpydoc docstring (name, type, first sentence), for
   the summary at the top of a class page (``_templates/autosummary/class.rst``).
 * :class:`GalleryOrder` orders the gallery from first steps to advanced
@@ -561,13 +563,42 @@ class GalleryOrder:
 
 
 def _first_sentence(lines):
-    """The text of ``lines`` up to its first full stop outside literals."""
+    """The text of ``lines`` up to its first full stop, semicolon or colon
+    outside literals and parentheses, ended with a full stop."""
     text = " ".join(line.strip() for line in lines).strip()
-    for match in re.finditer(r"[.;:](?=\s|$)", text):
-        if text[:match.start()].count("`") % 2 == 0 and not re.search(
-                r"\b(e\.g|i\.e|etc|vs)$", text[:match.start()]):
-            return text[:match.end()]
+    depth, ticks = 0, 0
+    for k, char in enumerate(text):
+        if char == "`":
+            ticks += 1
+        elif ticks % 2:
+            continue
+        elif char in "([{":
+            depth += 1
+        elif char in ")]}":
+            depth = max(0, depth - 1)
+        elif (char in ".;:" and depth == 0
+              and (k + 1 == len(text) or text[k + 1].isspace())
+              and not re.search(r"\b(e\.g|i\.e|etc|vs|Eq)$", text[:k])):
+            return text[:k] + "."
     return text
+
+
+class ClassLead(Directive):
+    """The first paragraph of a class's docstring, as a paragraph."""
+
+    required_arguments = 1
+
+    def run(self):
+        try:
+            cls = _resolve(self.arguments[0])
+        except (ImportError, AttributeError):
+            raise self.error(f"class-lead: no class {self.arguments[0]}")
+        lead = (inspect.getdoc(cls) or "").split("\n\n")[0].strip()
+        if not lead:
+            return []
+        self.state_machine.insert_input(lead.splitlines() + [""],
+                                        self.state.document.current_source)
+        return []
 
 
 class AttributeSummary(Directive):
@@ -603,6 +634,7 @@ class AttributeSummary(Directive):
 
 def setup(app):
     app.add_directive("attribute-summary", AttributeSummary)
+    app.add_directive("class-lead", ClassLead)
     app.add_directive("model-card", ModelCard)
     app.add_directive("markdown-include", MarkdownInclude)
     app.add_directive("error-catalogue", ErrorCatalogue)
