@@ -26,12 +26,18 @@ _PIECES = {
         class with at most ``k`` demonstrations gets one prototype per
         demonstration (that demonstration, resampled). ``"auto"``: each
         class gets its own number, from 1 to ``max_prototypes_per_class``
-        and at most half its demonstrations, chosen from the distances
-        between its demonstrations (as queries are compared): the k-medoids
-        partition of each k >= 2 whose clusters all hold two
-        demonstrations or more is scored by its mean silhouette, and the
-        best is taken if that is at least 0.5 (else one prototype). The
-        k-means of the chosen k starts from that partition's medoids. The
+        and at most its number of demonstrations, chosen by what tells the
+        classes apart. From the distances between all training
+        demonstrations (as queries are compared), each class's k-medoids
+        partitions stand in for its prototypes; starting from one per
+        class, the classes in turn take the smallest k with which the
+        nearest medoid over all classes labels the fewest training
+        demonstrations wrongly, the others held, until no class changes. A
+        class whose corrections take ways with another class between them
+        gets a prototype for each (a single demonstration nearer another
+        class may get one of its own); ways that separate nothing from
+        another class share one prototype, and a single known class keeps
+        one. The k-means of the chosen k starts from the medoids. The
         numbers chosen are ``n_prototypes_``.
     max_prototypes_per_class : int, default=3
         Largest number of prototypes ``n_prototypes_per_class="auto"``
@@ -64,15 +70,18 @@ _PIECES = {
     novelty_threshold : None, "auto" or float > 0, default=None
         Novelty detection. ``None``: off, every query gets a known label.
         ``"auto"``: a conformal threshold at the false-alarm rate
-        ``novelty_alpha``. Each training demonstration's leave-one-out
-        novelty score (see ``novelty_score``), divided by the median of its
-        class's (a class with one demonstration takes the median of the
-        others' medians), forms one calibration set ``calibration_scores_``;
-        a query is novel when the conformal p-value of its normalised score
-        against that set (:meth:`novelty_pvalues`) is at most
-        ``novelty_alpha_``. If new corrections of a known type are
-        exchangeable with its training corrections, at most a fraction
-        ``novelty_alpha`` of them is flagged, in expectation. A float: a
+        ``novelty_alpha``. A novelty score (see ``novelty_score``) is
+        measured against a class, and divided by that class's scale
+        ``novelty_scales_``, the median of the leave-one-out scores of its
+        demonstrations (a class without any takes the median of the
+        others'). The training demonstrations' leave-one-out scores, each
+        divided so (by a scale computed without the score itself), form one
+        calibration set ``calibration_scores_``; a query is novel
+        when the conformal p-value of its normalised score against that set
+        (:meth:`novelty_pvalues`) is at most ``novelty_alpha_``. If new
+        corrections of a known type are exchangeable with its training
+        corrections, at most a fraction ``novelty_alpha`` of them is
+        flagged, in expectation. A float: a
         query whose raw novelty score exceeds it (strictly, beyond a
         rounding tolerance of 1e-9 times the largest norm of a prototype)
         is novel. Novel queries are labelled ``novelty_label_``:
@@ -88,13 +97,17 @@ _PIECES = {
     "novelty_score": """
     novelty_score : {"neighbors", "prototype"}, default="neighbors"
         What a query's novelty is measured by, under the classifier's
-        distance: ``"prototype"``, the distance to its nearest prototype (the
-        paper's similarity measure); ``"neighbors"``, the distance to the
-        nearest training demonstration of that prototype's class, embedded
-        as queries are, which follows a class whose corrections take
-        several ways. Their leave-one-out counterparts are each
-        demonstration's distance to the prototypes averaged without it, and
-        to its nearest other demonstration.""",
+        distance: ``"neighbors"``, the distance to the nearest training
+        demonstration of any class, embedded as queries are, measured
+        against that demonstration's class: it follows a class whose
+        corrections take several ways, and its false-alarm rate on known
+        corrections does not depend on whether the nearest prototype labels
+        them right; ``"prototype"``, the distance to the nearest prototype
+        (the paper's similarity measure), against that prototype's class.
+        Their leave-one-out counterparts are each demonstration's distance
+        to its nearest other training demonstration (of any class, measured
+        against that one's), and to its class's prototypes averaged without
+        it (against its own class).""",
     "temperature": """
     temperature : "auto", "median" or float > 0, default="auto"
         Temperature ``T`` of :meth:`predict_proba`, ``softmax(-d_c / T)``.
@@ -192,7 +205,10 @@ _PIECES = {
         smallest achievable ``1 / (n + 1)``.
     novelty_scales_ : ndarray of shape (n_classes,)
         Each class's scale of novelty scores (``"auto"`` only): the median of
-        its leave-one-out scores, at least the rounding tolerance.
+        the leave-one-out scores of its demonstrations (with
+        ``"neighbors"``, a class of one demonstration has its distance to
+        the nearest demonstration of another class), at least the rounding
+        tolerance.
     calibration_scores_ : ndarray of shape (n,)
         The sorted normalised leave-one-out novelty scores of all training
         demonstrations (``"auto"`` only).
