@@ -82,24 +82,6 @@ class KMeansResult(NamedTuple):
     centroid_n_iter: tuple = ()
 
 
-def kmeans(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
-           n_init=1, random_state=None, window=None, orientation_weight=1.0,
-           n_jobs=None, memory=None):
-    """DTW k-means of validated trajectories: ``(labels, centroids)``.
-
-    Centroids in internal order, ``min(n_clusters, len(trajectories))`` of
-    them, stacked (they need one length: resampling on, or trajectories of
-    one length); ``window`` and ``orientation_weight`` are those of
-    ``metric``. See :func:`kmeans_run` for more.
-    """
-    result = kmeans_run(
-        trajectories, layout, n_clusters, metric, spec, max_iter=max_iter,
-        n_init=n_init, random_state=random_state, window=window,
-        orientation_weight=orientation_weight, n_jobs=n_jobs, memory=memory,
-    )
-    return result.labels, np.stack(result.centroids)
-
-
 def kmeans_run(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
                n_init=1, random_state=None, window=None, orientation_weight=1.0,
                n_jobs=None, memory=None, init="k-means++",

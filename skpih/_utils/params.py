@@ -51,11 +51,6 @@ def options(values):
 POSITIVE_INT = [Interval(Integral, 1, None, closed="left")]
 NON_NEGATIVE_REAL = [Interval(Real, 0, None, closed="left")]
 POSITIVE_REAL = [Interval(Real, 0, None, closed="neither")]
-WINDOW = [
-    None,
-    Interval(Integral, 0, None, closed="left"),
-    Interval(Real, 0, 1, closed="both"),
-]
 MEMORY = [None, str, HasMethods(["cache"])]
 N_JOBS = [None, Integral]
 BOOLEAN = ["boolean"]
@@ -66,13 +61,6 @@ PARAMETRIZATION = options(PARAMETRIZATIONS)
 METRIC = options(METRICS)
 AVERAGING = options(AVERAGINGS)
 ORIENTATION = options(ORIENTATIONS)
-
-#: Constraints of the RBF resampling parameters.
-RESAMPLING = {
-    "n_kernels": POSITIVE_INT,
-    "n_waypoints": POSITIVE_INT,
-    "parametrization": PARAMETRIZATION,
-}
 
 #: Constraints of the RBF resampling parameters where resampling can be
 #: turned off (``n_kernels=None`` and ``n_waypoints=None`` together, see
@@ -238,33 +226,6 @@ def check_window(window, n, m, name="window"):
             f"{type(window).__name__}."
         )
     return radius
-
-
-def validate_window(window, name="window"):
-    """Check a Sakoe-Chiba ``window`` argument without converting it.
-
-    The rule of :func:`check_window` (the one validation of a window),
-    applied before any length is known.
-
-    Parameters
-    ----------
-    window : None, int or float
-        See :func:`check_window`.
-    name : str, default="window"
-        Name of the argument, used in error messages.
-
-    Returns
-    -------
-    window : None, int or float
-        ``window``, unchanged.
-
-    Examples
-    --------
-    >>> validate_window(0.1)
-    0.1
-    """
-    check_window(window, 1, 1, name)
-    return window
 
 
 def check_n_jobs(n_jobs, name="n_jobs"):
