@@ -88,7 +88,12 @@ def kmeans_run(trajectories, layout, n_clusters, metric, spec, *, max_iter=10,
                centroid_init="medoid", progress=None):
     """DTW k-means of validated trajectories, with everything it found.
 
-    Parameters as :func:`kmeans`, and
+    ``trajectories`` (internal order) are clustered into ``n_clusters``
+    under ``metric`` (with ``window`` and ``orientation_weight``), the
+    centroids averaged by ``spec`` (an
+    :class:`~skpih._core.averaging.AveragingSpec`) through ``memory``; the
+    best of ``n_init`` k-means++ seedings (by inertia), each run for at most
+    ``max_iter`` assignment rounds, seeded by ``random_state``; and
 
     init : "k-means++" or list of ndarray
         Seeding by k-means++ under ``metric``, or ``n_clusters`` validated
