@@ -5,10 +5,10 @@ One error type, two correction strategies
 Human demonstrations of one error type can differ a lot: one operator lifts
 the peg over the hole, another slides it along the surface (the
 *multiple-modes problem* of the paper). One average cannot follow two
-frequent strategies. With ``n_prototypes_per_class="auto"`` the classifier
-chooses, for every class, how many ways its corrections take, then
-clusters them by DTW k-means with DBA centroids and keeps one prototype per
-cluster. A fixed ``n_prototypes_per_class=k`` gives every class ``k``.
+frequent strategies. With ``n_prototypes_per_class=k`` the classifier
+clusters the corrections of every class by DTW k-means with DBA centroids
+and keeps one prototype per cluster; ``n_prototypes_per_class="auto"``
+chooses the number for each class itself.
 """
 
 import matplotlib.pyplot as plt
@@ -34,18 +34,20 @@ bimodal = y == "x+10_y-10_rx0_ry0_rz0"
 print(data.frame["mode"][bimodal].value_counts().to_dict())
 
 # %%
-# One prototype versus "auto"
-# ---------------------------
-# ``n_prototypes_`` holds the number chosen for each class (in the order of
-# ``classes_``).
+# One prototype versus three
+# --------------------------
+# ``n_prototypes_`` holds the number of prototypes of each class (in the
+# order of ``classes_``); with ``"auto"``, the number chosen.
 one = DBAPrototypeClassifier(random_state=0).fit(X, y)
-two = DBAPrototypeClassifier(n_prototypes_per_class="auto", random_state=0).fit(X, y)
-print({str(c): int(k) for c, k in zip(two.classes_, two.n_prototypes_)})
+three = DBAPrototypeClassifier(n_prototypes_per_class=3, random_state=0).fit(X, y)
+auto = DBAPrototypeClassifier(n_prototypes_per_class="auto", random_state=0).fit(X, y)
+print("three per class:", {str(c): int(k) for c, k in zip(three.classes_, three.n_prototypes_)})
+print('"auto" chose:   ', {str(c): int(k) for c, k in zip(auto.classes_, auto.n_prototypes_)})
 
 fig = plt.figure(figsize=(10, 7))
 members = [traj for traj, b in zip(X, bimodal) if b]
 for k, (clf, title) in enumerate(((one, "one prototype"),
-                                  (two, 'n_prototypes_per_class="auto"'))):
+                                  (three, "n_prototypes_per_class=3"))):
     ax = fig.add_subplot(1, 2, k + 1, projection="3d")
     protos = clf.prototypes_[clf.prototype_labels_ == "x+10_y-10_rx0_ry0_rz0"]
     # equal scale on the three axes, millimetres from the corrections' end
@@ -72,13 +74,13 @@ fig.tight_layout()
 own = lambda clf: clf.prototype_labels_ == "x+10_y-10_rx0_ry0_rz0"  # noqa: E731
 queries = [traj for traj, b in zip(X, bimodal) if b]
 d_one = one.transform(queries)[:, own(one)].min(axis=1)
-d_two = two.transform(queries)[:, own(two)].min(axis=1)
-cluster = two.transform(queries)[:, own(two)].argmin(axis=1)
+d_three = three.transform(queries)[:, own(three)].min(axis=1)
+cluster = three.transform(queries)[:, own(three)].argmin(axis=1)
 
 fig, ax = plt.subplots(figsize=(6, 3.2))
 order = np.argsort(modes[bimodal])
 ax.plot(1e3 * d_one[order], "o-", label="one prototype")
-ax.plot(1e3 * d_two[order], "s-", label='"auto"')
+ax.plot(1e3 * d_three[order], "s-", label="three prototypes")
 ax.set_xticks(range(len(order)), modes[bimodal][order], rotation=45)
 ax.set(ylabel="distance to own class (mm)", title="per-axis DTW (Eq. 3)")
 ax.legend()
@@ -90,18 +92,19 @@ for c in np.unique(cluster):
     print(f"prototype {c}: {', '.join(sorted(set(modes[bimodal][members])))}, "
           f"raised {1e3 * lift[members].min():.0f}-{1e3 * lift[members].max():.0f} mm")
 print(f"mean distance to the own class: one prototype {1e3 * d_one.mean():.1f} mm, "
-      f"'auto' {1e3 * d_two.mean():.1f} mm")
+      f"three {1e3 * d_three.mean():.1f} mm")
 
 # %%
 # With one prototype, the DBA average follows one of the lifts and stays far
-# from the slides. ``"auto"`` gives this class one prototype per way its
-# corrections take, as printed above: the slides, and lifts of different
-# heights (the simulator draws the raise from 1 to 6 cm), each cluster of at
-# least two corrections. k-means from that partition gives each way its own
-# average, and the mean distance of the class's corrections to their nearest
-# prototype drops sharply. A class whose corrections take one way keeps one
-# prototype: splitting it would only halve the corrections each average
-# rests on. How ``"auto"`` chooses is stated in
-# :class:`~skpih.classification.DBAPrototypeClassifier`. When the number of
-# ways is known, or several classes share it, a fixed
-# ``n_prototypes_per_class`` is the simpler choice.
+# from the slides. Three prototypes give each way of correcting its own
+# average, as printed above: the slides, the low lifts and the high lifts
+# (the simulator draws the raise from 1 to 6 cm), and the mean distance of
+# the class's corrections to their nearest prototype drops sharply. The
+# price is fewer corrections behind each average, and the second type,
+# whose corrections take fewer ways, is split as well. ``"auto"`` chooses
+# each class's number from its own training corrections instead (its rule
+# is stated in :class:`~skpih.classification.DBAPrototypeClassifier`, what
+# it chose here is printed above); when the number of ways is known, or
+# several classes share it, a fixed ``n_prototypes_per_class`` is the
+# simpler choice. Keeping every correction instead of averages is
+# :class:`~skpih.classification.DTWNeighborsClassifier`.

@@ -100,8 +100,9 @@ for score, (values, p, is_novel) in results.items():
 # correct one error in several ways: a correction far from the average can
 # still be close to another correction of its type, while a correction of a
 # new type, near the average of some known type, lies far from every one of
-# its corrections. The neighbour score measures exactly that, and separates
-# known from new types better than the distance to the prototype.
+# its corrections. The neighbour score measures exactly that; the ROC AUCs
+# printed above compare how well each score separates known from new types
+# here, and :ref:`novelty` on the full simulated data.
 #
 # Calibration: is the false-alarm rate the one asked for?
 # -------------------------------------------------------

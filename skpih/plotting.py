@@ -350,8 +350,8 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
     (:func:`skpih.barycenters.mean_trajectory`, blue, dotted) and their DBA
     average (:func:`skpih.barycenters.dba`, red, solid), in three views side
     by side so that both averages are visible where they overlap in one: the
-    3-D view of the paper's figure, the positions from above (``x`` against
-    ``y``), and the height over the normalised time (or over ``x`` or ``y``,
+    3-D view of the paper's figure and, stacked beside it, the positions
+    from above (``x`` against ``y``) and the height over the normalised time (or over ``x`` or ``y``,
     ``side``), where the mean, a waypoint-by-waypoint compromise, and DBA,
     which follows the corrections' shared shape, part most visibly. All views use the reference of every skpih
     figure of trajectories: millimetres from the corrections' median end
@@ -386,7 +386,7 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
         correction's samples, an average's waypoints, evenly spaced), or the
         ``x`` or ``y`` position (a side view).
     figure : matplotlib Figure or None, default=None
-        An empty figure to draw on; a new one (14 x 5.2 inches) if None.
+        An empty figure to draw on; a new one (11 x 7.5 inches) if None.
 
     Returns
     -------
@@ -447,10 +447,12 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
         "DBA": dba(members, **params),
     }
     if figure is None:
-        figure = plt.figure(figsize=(14, 5.2))
-    grid = figure.add_gridspec(1, 3, width_ratios=(1, 1, 1.6), wspace=0.28,
-                               left=0.01, right=0.98, top=0.86, bottom=0.25)
-    ax3d = figure.add_subplot(grid[0, 0], projection="3d")
+        figure = plt.figure(figsize=(11, 7.5))
+    # the tall 3-D view on the left, the two projections stacked beside it
+    grid = figure.add_gridspec(2, 2, width_ratios=(1, 1.45), hspace=0.42,
+                               wspace=0.12, left=0.0, right=0.98, top=0.9,
+                               bottom=0.17)
+    ax3d = figure.add_subplot(grid[:, 0], projection="3d")
     plot_trajectories_3d(members, averages=averages, ax=ax3d)
     ax3d.get_legend().remove()
     ax3d.set_title("3-D view")
@@ -470,7 +472,7 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
     _project_mm(top, lines, (0, 1), origin)
     top.set(xlabel=_AXIS_LABELS["x"], ylabel=_AXIS_LABELS["y"],
             title="from above", aspect="equal", adjustable="box")
-    side_ax = figure.add_subplot(grid[0, 2])
+    side_ax = figure.add_subplot(grid[1, 1])
     column = {"x": 0, "y": 1, "time": None}[side]
     _project_mm(side_ax, lines, (column, 2), origin)
     side_ax.set(xlabel=_AXIS_LABELS[side] if side != "time"
@@ -485,8 +487,8 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
     names = [f"the {len(members)} corrections",
              "arithmetic mean (RBF-resampled)", "DBA average"]
     figure.legend(handles, names, loc="lower center", ncol=3,
-                  bbox_to_anchor=(0.5, 0.055), frameon=False)
-    figure.text(0.5, 0.02, "Positions in " + _REFERENCE_NOTE + ".",
+                  bbox_to_anchor=(0.5, 0.045), frameon=False)
+    figure.text(0.5, 0.015, "Positions in " + _REFERENCE_NOTE + ".",
                 ha="center", fontsize="small", color="0.3")
     title = _offsets_title(label, error_types) or str(label)
     figure.suptitle(f"{title}: {len(members)} corrections and their averages")

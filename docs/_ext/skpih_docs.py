@@ -1,7 +1,7 @@
 """Local Sphinx helpers of the skpih documentation.
 
-* ``.. markdown-include:: path`` renders the small Markdown file written by
-  ``python benchmarks/run.py`` (headings, paragraphs, lists, pipe tables,
+* ``.. markdown-include:: path`` renders a results page written by a script
+  of ``benchmarks/`` (headings, paragraphs, lists, pipe tables,
   images, code fences, inline code, links) without a Markdown parser
   dependency. A missing file renders a note that says how to produce it.
 * ``.. error-catalogue::`` runs each bad input of its content through the
@@ -173,9 +173,9 @@ class MarkdownInclude(Directive):
         path = Path(path)
         if not path.is_file():
             para = nodes.paragraph(text=(
-                f"{self.arguments[0]} is not in this checkout: run "
-                "`python benchmarks/run.py` to produce the benchmark table "
-                "and plots."))
+                f"{Path(self.arguments[0]).name} is not in this checkout: the "
+                "benchmark script that writes it produces it (benchmarks/"
+                "README.md names the script of each page)."))
             return [nodes.note("", para)]
         env.note_dependency(rel)
         rst, images = markdown_to_rst(
