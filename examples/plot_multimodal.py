@@ -102,9 +102,10 @@ print(f"mean distance to the own class: one prototype {1e3 * d_one.mean():.1f} m
 # the class's corrections to their nearest prototype drops sharply. The
 # price is fewer corrections behind each average, and the second type,
 # whose corrections take fewer ways, is split as well. ``"auto"`` chooses
-# each class's number from its own training corrections instead (its rule
-# is stated in :class:`~skpih.classification.DBAPrototypeClassifier`, what
-# it chose here is printed above); when the number of ways is known, or
+# each class's number by what tells the classes apart, adding prototypes
+# only where they change which class is nearest (its rule is stated in
+# :class:`~skpih.classification.DBAPrototypeClassifier`, what it chose here
+# is printed above); when the number of ways is known, or
 # several classes share it, a fixed ``n_prototypes_per_class`` is the
 # simpler choice. Keeping every correction instead of averages is
 # :class:`~skpih.classification.DTWNeighborsClassifier`.

@@ -10,7 +10,7 @@ one error type at a time, fits the classifier on the others with
 against held-in test corrections (known). It compares the two novelty
 scores, ``"prototype"`` (the distance to the nearest prototype, the paper's
 similarity measure) and ``"neighbors"`` (the distance to the nearest
-training correction of that prototype's class), and checks that the
+training correction of any type), and checks that the
 conformal threshold's false-alarm rate is the one asked for.
 """
 
@@ -42,7 +42,9 @@ train, test = stratified_splits(y, n_repeats=1, train_size=7, random_state=0)[0]
 # For every type: fit on the training corrections of the other five, then
 # score the held-out type's ten corrections and the known types' test
 # corrections. ``score_samples`` is the negated novelty score, normalised by
-# the scale of the nearest class; ``novelty_pvalues`` its conformal p-value
+# the scale of the class it is measured against (the nearest training
+# correction's, or the nearest prototype's); ``novelty_pvalues`` its
+# conformal p-value
 # against the training corrections' leave-one-out scores; ``predict`` says
 # ``"novel"`` exactly when the p-value is at most ``novelty_alpha`` (0.05
 # here, the default).
