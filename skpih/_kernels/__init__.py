@@ -13,9 +13,8 @@ One package, one job per module, plain names inside:
   with exact pruning by an upper bound (DBA's alignments, ``dtw_path``);
 * :mod:`.bounds` - LB_Kim and LB_Keogh lower bounds and the pruned
   nearest-prototype search;
-* :mod:`.dba` - DBA's accumulation of the aligned samples.
-* :mod:`.screen` - the input converter's one-pass screening of a set and
-  its quaternion normalisation.
+* :mod:`.dba` - DBA's accumulation of the aligned samples;
+* :mod:`.open_end` - open-end DTW of unfinished trajectories.
 
 Conventions shared by every kernel:
 

@@ -15,7 +15,7 @@ the value of every modelling parameter of
     ``benchmarks/calibrate_simulator.py`` against the paper's four reported
     accuracies, so agreement with the paper on it is by construction.
 ``"adverse"``
-    The earlier model: lifts of 1-6 cm or none (sliding, rotating first or
+    Tuned for no method: lifts of 1-6 cm or none (sliding, rotating first or
     while sliding), a 0.1 m flange-to-tip distance under which a rotation
     about the peg axis and some tilts leave types at (nearly) the same
     flange position, and no orientation wobble. The paper's position-only
@@ -264,8 +264,8 @@ PRESETS = MappingProxyType({
         lift_height=(0.01, 0.06),
         low_lift_height=(0.005, 0.015),
         orientation_wobble=0.0,
-        description="the earlier model: lifts of 1-6 cm or none, types at "
-                    "(nearly) one flange position",
+        description="tuned for no method: lifts of 1-6 cm or none, types "
+                    "at (nearly) one flange position",
         **_COMMON,
     ),
 })

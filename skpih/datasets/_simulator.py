@@ -411,9 +411,10 @@ def make_peg_in_hole(
         on every run.
     preset : {"paper", "adverse"} or SimulatorPreset, default="paper"
         The model: ``"paper"`` is consistent with the paper's database and
-        calibrated to its reported accuracies; ``"adverse"`` is the earlier
-        model, on which the paper's position-only measure fails (see
-        :data:`PRESETS`).
+        calibrated to its reported accuracies; ``"adverse"`` (lifts of 1-6 cm
+        or none, slides and rotations, types at nearly one flange position)
+        is tuned for no method, and the paper's position-only measure fails
+        on it (see :data:`PRESETS`).
     strategy_probabilities : dict, default=None
         Probabilities of the correction strategies (:data:`CORRECTION_MODES`):
         ``{mode: p}`` for all types (strategies that need an orientation error
@@ -535,8 +536,9 @@ def load_peg_in_hole(*, return_X_y=False, preset="paper"):
         If True, return ``(data, target)`` instead of the Bunch.
     preset : {"paper", "adverse"}, default="paper"
         The simulator preset (see :data:`PRESETS`): ``"paper"``, consistent
-        with and calibrated to the paper, or ``"adverse"``, the earlier model
-        on which methods are put to the test.
+        with and calibrated to the paper, or ``"adverse"``, tuned for no
+        method (lifts of 1-6 cm or none, slides and rotations), on which
+        methods are put to the test.
 
     Returns
     -------
