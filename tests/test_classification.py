@@ -727,20 +727,28 @@ def _flip_quaternions(X):
 @pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
 @settings(max_examples=30, deadline=None)
 @given(data=labelled_sets(), novelty=st.sampled_from([None, "auto"]),
+       score=st.sampled_from(["neighbors", "prototype"]),
        k=st.sampled_from([1, 2]))
-def test_random_valid_sets(Classifier, data, novelty, k):
+def test_random_valid_sets(Classifier, data, novelty, score, k):
     X, y = data
     # quaternions of random norms: read as poses only when declared
     layout = "pose" if X[0].shape[1] == 7 else "auto"
     clf = Classifier(n_kernels=5, n_waypoints=20,
                      averaging_params={"max_iter": 3},
-                     novelty_threshold=novelty, n_prototypes_per_class=k,
-                     random_state=0, layout=layout)
-    if novelty == "auto" and not np.any(np.bincount(y) > 1):
+                     novelty_threshold=novelty, novelty_score=score,
+                     n_prototypes_per_class=k, random_state=0, layout=layout)
+    # "prototype" leaves out a demonstration of its class's average, which
+    # needs two of them; "neighbors" its nearest other one, of any class
+    if (novelty == "auto" and score == "prototype"
+            and not np.any(np.bincount(y) > 1)):
         with pytest.raises(ValueError, match="needs a class with two or more"):
             clf.fit(X, y)
         return
     clf.fit(X, y)
+    if novelty == "auto":
+        assert clf.calibration_scores_.size == (
+            len(y) if score == "neighbors"
+            else np.sum(np.bincount(y)[y] > 1))
     D = clf.transform(X)
     assert np.all(np.isfinite(D)) and np.all(D >= 0)
     proba = clf.predict_proba(X)

@@ -284,9 +284,13 @@ def classifiers(draw, n_classes, pose):
 
 
 def _fit(clf, X, y):
-    """Fit, or check the one documented refusal of ``"auto"``."""
+    """Fit, or check the one documented refusal of ``"auto"``: no
+    leave-one-out score (``"prototype"``: no class of two demonstrations;
+    ``"neighbors"``, whose scores go to the nearest other demonstration of
+    any class: a single demonstration)."""
     single = all(np.sum(y == c) == 1 for c in np.unique(y))
-    if clf.novelty_threshold == "auto" and single:
+    if clf.novelty_threshold == "auto" and (
+            len(y) == 1 or single and clf.novelty_score == "prototype"):
         with pytest.raises(ValueError, match="needs a class with two or more"):
             clf.fit(X, y)
         return False
