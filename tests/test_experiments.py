@@ -121,7 +121,7 @@ def test_every_configuration_and_repeat_is_present(classification,
     frame, _ = classification
     assert list(configurations) == [
         "mean-rbf", "dba-rbf", "mean-dtw", "dba-dtw", "dba-qdtw",
-        "dba-dtw-k2", "dba-dtw-auto"]
+        "dba-dtw-k2", "dba-dtw-auto", "nn-dtw"]
     pairs = set(zip(frame["configuration"], frame["repeat"]))
     assert pairs == {(c, r) for c in configurations for r in range(3)}
     assert len(frame) == len(pairs)
@@ -133,6 +133,45 @@ def test_every_configuration_and_repeat_is_present(classification,
     assert described.loc["dba-qdtw", "similarity"] == "qdtw"
     assert described.loc["dba-dtw-k2", "n_prototypes_per_class"] == 2
     assert described.loc["dba-dtw", "n_prototypes_per_class"] == 1
+    # the nearest training correction: no averaging, one neighbour
+    assert described.loc["nn-dtw", "averaging"] == "none"
+    assert described.loc["nn-dtw", "similarity"] == "dtw_per_axis"
+    assert described.loc["nn-dtw", "n_prototypes_per_class"] == "1-NN"
+
+
+def test_parameters_go_to_the_classifiers_that_have_them(configurations):
+    from skpih.classification import DTWNeighborsClassifier
+
+    for name, estimator in configurations.items():
+        params = estimator.get_params()
+        assert params["n_waypoints"] == 30 and params["n_kernels"] == 8, name
+        if isinstance(estimator, DTWNeighborsClassifier):
+            assert "averaging_params" not in params
+            assert params["n_neighbors"] == 1
+            assert params["metric"] == "dtw_per_axis"
+        else:
+            assert params["averaging_params"] == {"max_iter": 5}, name
+            assert params["temperature"] == "median", name
+
+
+@pytest.mark.parametrize("name", ["nn-dtw"])
+def test_accuracy_is_nearest_training_correction_of_own_type(
+        data, classification, configurations, name):
+    # the neighbours configuration: correct iff the nearest training
+    # correction (per-axis DTW of the resampled corrections) is of the type
+    from skpih.metrics import cdist_dtw
+    from skpih.preprocessing import RBFResampler
+
+    frame, splits = classification
+    X, y = data.data, np.asarray(data.target)
+    train, test = splits[1]
+    resample = RBFResampler(n_kernels=8, n_waypoints=30)
+    distances = cdist_dtw(resample.fit_transform([X[i] for i in test])[:, :, :3],
+                          resample.transform([X[i] for i in train])[:, :, :3],
+                          metric="dtw_per_axis", layout="position")
+    nearest = y[train][np.argmin(distances, axis=1)]
+    row = frame[(frame["configuration"] == name) & (frame["repeat"] == 1)]
+    assert int(row["n_correct"].iloc[0]) == int(np.sum(nearest == y[test]))
 
 
 def test_accuracies_are_fractions_of_the_test_set(classification):
@@ -501,8 +540,10 @@ def test_classification_rows_count_the_prototypes(classification):
     per_config = frame.groupby("configuration")["n_prototypes_mean"]
     assert (per_config.get_group("dba-dtw") == 1.0).all()
     assert (per_config.get_group("dba-dtw-k2") == 2.0).all()
-    # three training corrections per type: "auto" has room for one mode only
+    # one correction per type labels every training correction right: "auto"
+    # takes no second mode
     assert (per_config.get_group("dba-dtw-auto") == 1.0).all()
+    assert per_config.get_group("nn-dtw").isna().all()  # no prototypes
 
 
 def test_reproduce_reports_the_prototypes_chosen_per_type(configurations):
@@ -530,28 +571,49 @@ def test_reproduce_reports_the_prototypes_chosen_per_type(configurations):
 
 
 def test_early_rows_cover_every_split_fraction_and_method(data, configurations):
-    subset = {k: configurations[k] for k in ("mean-rbf", "dba-dtw")}
+    subset = {k: configurations[k] for k in ("mean-rbf", "dba-dtw", "nn-dtw")}
     results = reproduce(data, n_repeats=2, train_size=TRAIN_SIZE,
                         configurations=subset, random_state=3, progress=False)
     early = results["early"]
-    # only the dba-dtw fits are evaluated on prefixes
-    assert set(early["configuration"]) == {"dba-dtw"}
-    assert len(early) == 2 * 4 * 2
+    # only the dba-dtw and nn-dtw fits are evaluated on prefixes
+    assert set(early["configuration"]) == {"dba-dtw", "nn-dtw"}
+    assert len(early) == 2 * 2 * 4 * 2
     assert sorted(set(early["fraction"])) == [0.25, 0.5, 0.75, 1.0]
     # predict on the whole correction is the classification experiment's
     cls = results["classification"].set_index(["configuration", "repeat"])
     whole = early[(early["fraction"] == 1.0) & (early["method"] == "predict")]
     for row in whole.itertuples():
-        assert row.n_correct == cls.loc[("dba-dtw", row.repeat), "n_correct"]
+        assert row.n_correct == cls.loc[(row.configuration, row.repeat),
+                                        "n_correct"]
     summary = results["early_summary"]
-    np.testing.assert_allclose(
-        summary.set_index(["fraction", "method"]).loc[(0.5, "predict_prefix"),
-                                                       "accuracy_mean"],
-        early[(early.fraction == 0.5)
-              & (early.method == "predict_prefix")]["accuracy"].mean())
+    for name in ("dba-dtw", "nn-dtw"):
+        rows = early[(early.configuration == name) & (early.fraction == 0.5)
+                     & (early.method == "predict_prefix")]
+        np.testing.assert_allclose(
+            summary.set_index(["configuration", "fraction", "method"]).loc[
+                (name, 0.5, "predict_prefix"), "accuracy_mean"],
+            rows["accuracy"].mean())
     text = format_markdown(results)
-    assert "## Early recognition (dba-dtw, mean ± std over 2 splits)" in text
+    for name in ("dba-dtw", "nn-dtw"):
+        assert f"## Early recognition ({name}, mean ± std over 2 splits)" \
+            in text
     assert "| predict_prefix |" in text and "| 25% seen |" in text
+
+
+def test_prefixes_are_evaluated_in_the_first_five_repeats_only(data,
+                                                              configurations):
+    from skpih.experiments._protocol import classification_tasks
+
+    X, y = data.data, np.asarray(data.target)
+    splits = stratified_splits(y, 7, TRAIN_SIZE, 0)
+    subset = {k: configurations[k] for k in ("mean-rbf", "dba-dtw", "nn-dtw")}
+    tasks, rows = classification_tasks(X, y, subset, splits, list(range(7)),
+                                       early=True)
+    evaluated = [args[2] for _, args, _ in tasks]
+    assert evaluated == [{"dba-dtw", "nn-dtw"}] * 5 + [set()] * 2
+    assert len(rows) == 7 * 3
+    tasks, _ = classification_tasks(X, y, subset, splits, list(range(7)))
+    assert all(args[2] == set() for _, args, _ in tasks)  # early=False
 
 
 def test_run_classification_does_not_evaluate_prefixes(data, configurations):
