@@ -6,6 +6,8 @@ novelty by the nearest training demonstration, early recognition against
 the training demonstrations, partial_fit and scikit-learn's checks.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 from aeon.classification.distance_based import (
@@ -13,9 +15,12 @@ from aeon.classification.distance_based import (
 )
 from aeon.datasets import load_classification
 from sklearn.utils.estimator_checks import parametrize_with_checks
-from tslearn.metrics import cdist_dtw as tslearn_cdist_dtw
-from tslearn.metrics import dtw as tslearn_dtw
-from tslearn.neighbors import KNeighborsTimeSeriesClassifier as TslearnKNN
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")  # tslearn warns about a missing h5py
+    from tslearn.metrics import cdist_dtw as tslearn_cdist_dtw
+    from tslearn.metrics import dtw as tslearn_dtw
+    from tslearn.neighbors import KNeighborsTimeSeriesClassifier as TslearnKNN
 
 from skpih import DTWNeighborsClassifier
 from skpih.datasets import from_aeon
@@ -168,6 +173,8 @@ def test_a_held_out_class_is_novel_and_known_queries_are_not():
     assert np.all(clf.novelty_pvalues(novel) <= 0.1)
 
 
+# ten demonstrations at first: novelty_alpha=0.05 is out of reach
+@pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_partial_fit_equals_fit_on_all_data():
     X, y = _walks()
     queries, _ = _walks(seed=4, n=6)
@@ -204,5 +211,8 @@ def test_prefix_scores_are_open_end_distances_to_the_demonstrations():
                                                  weights="distance"),
                           DTWNeighborsClassifier(n_kernels=8, n_waypoints=20,
                                                  metric="dtw")])
+# scikit-learn's check of a NaN target casts it to an integer first
+@pytest.mark.filterwarnings(
+    "ignore:invalid value encountered in cast:RuntimeWarning")
 def test_scikit_learn_checks(estimator, check):
     check(estimator)
