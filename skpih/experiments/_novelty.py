@@ -5,12 +5,15 @@ its ``predict``, ``novelty_pvalues`` and ``score_samples`` give the
 detections, the false alarms at several rates and the scores.
 """
 
+import warnings
+
 import numpy as np
 import pandas as pd
 from sklearn.base import clone
 from sklearn.metrics import roc_auc_score
 
 from .._utils.threads import one_blas_thread
+from ..exceptions import CalibrationWarning
 from ._configurations import (
     DESCRIPTION_COLUMNS,
     check_configurations,
@@ -42,8 +45,12 @@ def _novelty(estimator, X_train, y_train, X_query, y_query, is_test, held_out):
     corrections of the other types (known).
     """
     kept = y_train != held_out
-    estimator.set_params(novelty_threshold="auto").fit(
-        [t for t, k in zip(X_train, kept) if k], y_train[kept])
+    with warnings.catch_warnings():
+        # too few training corrections for the nominal rate: the fit uses
+        # the smallest achievable one, which the results record ("alpha")
+        warnings.simplefilter("ignore", CalibrationWarning)
+        estimator.set_params(novelty_threshold="auto").fit(
+            [t for t, k in zip(X_train, kept) if k], y_train[kept])
     novel = y_query == held_out
     rows = novel | (is_test & ~novel)
     queries = [t for t, r in zip(X_query, rows) if r]
