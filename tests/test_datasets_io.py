@@ -25,6 +25,10 @@ from skpih.datasets import (
     save_trajectory_directory,
 )
 
+# the readers and writers take values of any magnitude: positions beyond
+# any workspace get a UnitWarning (specified in tests/test_strict_input.py)
+pytestmark = pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
+
 HEADER = "t,x,y,z,qw,qx,qy,qz\n"
 
 

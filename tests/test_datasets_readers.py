@@ -19,6 +19,10 @@ from hypothesis import strategies as st
 
 from skpih.datasets import _parsing, load_trajectory_directory
 
+# the readers and writers take values of any magnitude: positions beyond
+# any workspace get a UnitWarning (specified in tests/test_strict_input.py)
+pytestmark = pytest.mark.filterwarnings("ignore::skpih.exceptions.UnitWarning")
+
 HEADER = "t,x,y,z,qw,qx,qy,qz"
 ROWS = [[0.0, 0.4, 0.0, 0.2, 1.0, 0.0, 0.0, 0.0],
         [0.01, 0.41, -1e-3, 0.2, 0.0, 1.0, 0.0, 0.0],
