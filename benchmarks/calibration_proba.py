@@ -20,7 +20,8 @@ Data, written to ``docs/calibration_proba_results.md``:
    with resampling off.
 2. The embedded data (``skpih.datasets.load_peg_in_hole``, presets
    ``paper`` and ``adverse``): the configurations of
-   ``skpih.experiments.default_configurations`` (``random_state=0``) over
+   ``skpih.experiments.default_configurations`` with a temperature
+   (the prototype classifiers; ``random_state=0``) over
    ``--splits`` splits of the paper's protocol (7 training corrections per
    type, seed 0), the test queries of all splits pooled.
 
@@ -155,6 +156,8 @@ def embedded(n_splits, presets=PRESETS):
         data = load_peg_in_hole(preset=preset)
         X, y = data.data, np.asarray(data.target)
         for name, base in default_configurations().items():
+            if "temperature" not in base.get_params():
+                continue  # the neighbours' probabilities are vote shares
             probas = {t: [] for t in TEMPERATURES}
             temperatures = {t: [] for t in TEMPERATURES}
             seconds = {t: [] for t in TEMPERATURES}
