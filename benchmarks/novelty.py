@@ -1,18 +1,27 @@
 """Novelty detection, measured: detection, false alarms, calibration, cost.
 
-Three measurements, written to ``docs/novelty_results.md`` (and the raw
-rows to ``docs/novelty_results.csv``):
+Two novelty scores: ``"neighbors"`` (the prototype classifiers' default and
+the only score of ``DTWNeighborsClassifier``), a query's distance to the
+nearest training demonstration of any class divided by the scale of that
+demonstration's class; ``"prototype"``, its distance to the nearest
+prototype divided by that prototype's class scale. Three measurements,
+written to ``docs/novelty_results.md`` (and the raw rows to
+``docs/novelty_results.csv``):
 
 1. Leave one error type out on the embedded data, each preset, over
    ``--splits`` splits (``skpih.experiments.run_novelty`` with
-   ``random_state`` 0, 1, ...): per configuration and novelty score the ROC
-   AUC, the detection rate at ``novelty_alpha=0.05`` and the measured
-   false-alarm rate at every nominal rate of
-   ``skpih.experiments.ALPHAS`` (pooled over the held-out types of a split,
-   then averaged over splits).
+   ``random_state`` 0, 1, ...; every configuration of
+   ``default_configurations``, ``nn-dtw`` the neighbours classifier): per
+   configuration and novelty score the ROC AUC, the detection rate at
+   ``novelty_alpha=0.05`` and the measured false-alarm rate at every
+   nominal rate of ``skpih.experiments.ALPHAS`` (pooled over the held-out
+   types of a split, then averaged over splits).
 2. Hold one class out on aeon's shipped JapaneseVowels and BasicMotions
-   (their train split for fitting, their test split for scoring): ROC AUC,
-   detection and false alarms at 0.05, per classifier and score.
+   (their train split for fitting; the test split of the other classes
+   known, the held-out class novel; ``benchmarks/neighbors.py``'s
+   measurement): ROC AUC, detection and false alarms per classifier and
+   score, the false alarms also on the known series labelled right and
+   wrong.
 3. Cost of novelty detection: the fit time of every configuration with
    ``novelty_threshold="auto"`` (each score) over the fit time without, on
    the embedded data's first split (best of ``--repeats`` fits, compiled).
@@ -35,13 +44,21 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sklearn.base import clone  # noqa: E402
-from sklearn.metrics import roc_auc_score  # noqa: E402
 
+from benchmarks.neighbors import (  # noqa: E402
+    AEON_RESAMPLING,
+    NOVELTY_LEGEND,
+    NOVELTY_SETS,
+    formatted,
+    hold_one_class_out,
+    novelty_table,
+    summarise_novelty,
+)
 from benchmarks.pages import argument_parser, best_time, command_line, header, \
     output_folder, publish, table  # noqa: E402
-
 from skpih.classification import (  # noqa: E402
     DBAPrototypeClassifier,
+    DTWNeighborsClassifier,
     RBFWeightClassifier,
 )
 from skpih.datasets import load_peg_in_hole  # noqa: E402
@@ -58,10 +75,12 @@ SCORES = ("neighbors", "prototype")
 
 # ----------------------------------------------------------------- part 1
 def leave_one_type_out(preset, n_splits, n_jobs):
-    """Rows of run_novelty over ``n_splits`` splits, with a ``split`` column."""
+    """Rows of run_novelty over ``n_splits`` splits, with a ``split`` column
+    (the neighbours classifier's one score named ``"neighbors"``)."""
     frames = []
     for seed in range(n_splits):
         frame = run_novelty(preset=preset, random_state=seed, n_jobs=n_jobs)
+        frame["novelty_score"] = frame["novelty_score"].fillna("neighbors")
         frames.append(frame.assign(preset=preset, split=seed))
         print(f"  {preset}: split {seed + 1}/{n_splits}", flush=True)
     return pd.concat(frames, ignore_index=True)
@@ -91,59 +110,23 @@ def summarise_splits(rows):
 
 
 # ----------------------------------------------------------------- part 2
-def _aeon(name):
-    import aeon.datasets as datasets
-
-    load = {"JapaneseVowels": datasets.load_japanese_vowels,
-            "BasicMotions": datasets.load_basic_motions}[name]
-    out = []
-    for split in ("train", "test"):
-        X, y = load(split=split)
-        # aeon: (channels, length) per series; skpih: (length, channels)
-        out += [[np.ascontiguousarray(np.asarray(x, float).T) for x in X],
-                np.asarray(y)]
+def aeon_classifiers(name):
+    """Every classifier and score on one of aeon's sets: the prototype
+    classifiers resampled by ``AEON_RESAMPLING``, the neighbours classifier
+    as given."""
+    out = {}
+    for label, (Classifier, params) in {
+            "DBA, dtw": (DBAPrototypeClassifier, {"metric": "dtw"}),
+            "DBA, dtw_per_axis": (DBAPrototypeClassifier,
+                                  {"metric": "dtw_per_axis"}),
+            "RBF weights": (RBFWeightClassifier, {})}.items():
+        for score in SCORES:
+            out[f"{label}, {score}"] = Classifier(
+                novelty_score=score, random_state=0, **AEON_RESAMPLING[name],
+                **params)
+    for metric in ("dtw", "dtw_per_axis"):
+        out[f"1-NN, {metric}"] = DTWNeighborsClassifier(metric=metric)
     return out
-
-
-AEON_SETTINGS = {"JapaneseVowels": {"n_kernels": 10, "n_waypoints": 30},
-                 "BasicMotions": {"n_kernels": 25, "n_waypoints": 100}}
-AEON_CLASSIFIERS = {
-    "DBA, dtw": (DBAPrototypeClassifier, {"metric": "dtw"}),
-    "DBA, dtw_per_axis": (DBAPrototypeClassifier, {"metric": "dtw_per_axis"}),
-    "RBF weights": (RBFWeightClassifier, {}),
-}
-
-
-def hold_one_class_out(datasets=tuple(AEON_SETTINGS)):
-    rows = []
-    for name in datasets:
-        settings = AEON_SETTINGS[name]
-        X_train, y_train, X_test, y_test = _aeon(name)
-        for label, (Classifier, params) in AEON_CLASSIFIERS.items():
-            for score in SCORES:
-                for held_out in np.unique(y_train):
-                    kept = y_train != held_out
-                    clf = Classifier(novelty_threshold="auto",
-                                     novelty_score=score, **settings,
-                                     **params).fit(
-                        [x for x, k in zip(X_train, kept) if k], y_train[kept])
-                    novel = y_test == held_out
-                    p = clf.novelty_pvalues(X_test)
-                    rows.append({
-                        "dataset": name, "classifier": label,
-                        "novelty_score": score, "held_out": held_out,
-                        "auc": roc_auc_score(novel, -clf.score_samples(X_test)),
-                        "detection_at_0.05": np.mean(p[novel] <= 0.05),
-                        "false_alarm_at_0.05": np.mean(p[~novel] <= 0.05),
-                        "known_accuracy": np.mean(
-                            clf.set_params(novelty_threshold=None).fit(
-                                [x for x, k in zip(X_train, kept) if k],
-                                y_train[kept]).predict(
-                                [x for x, n in zip(X_test, novel) if not n])
-                            == y_test[~novel]),
-                    })
-            print(f"  {name}: {label}", flush=True)
-    return pd.DataFrame(rows)
 
 
 # ----------------------------------------------------------------- part 3
@@ -152,20 +135,27 @@ def fit_cost(repeats):
     X, y = data.data, np.asarray(data.target)
     (train, _), = stratified_splits(y, 1, 7, 0)
     X_train, y_train = [X[i] for i in train], y[train]
-    variants = {"none": {"novelty_threshold": None}}
-    variants.update({score: {"novelty_threshold": "auto", "novelty_score": score}
-                     for score in SCORES})
     rows = []
     for name, estimator in default_configurations().items():
         row = {"configuration": name, "n_train": len(y_train),
                "n_types": int(np.unique(y_train).size)}
+        own = estimator.get_params()
+        variants = {"none": {"novelty_threshold": None}}
+        variants.update({score: {"novelty_threshold": "auto",
+                                 **({"novelty_score": score}
+                                    if "novelty_score" in own else {})}
+                         for score in SCORES
+                         if "novelty_score" in own or score == "neighbors"})
         for variant, params in variants.items():
-            model = clone(estimator).set_params(random_state=0, **params)
+            if "random_state" in own:
+                params = {"random_state": 0, **params}
+            model = clone(estimator).set_params(**params)
             model.fit(X_train, y_train)  # compiled, caches warm
             row[f"fit_{variant}_s"] = best_time(
                 lambda m=model: clone(m).fit(X_train, y_train), repeats)
         for score in SCORES:
-            row[f"ratio_{score}"] = row[f"fit_{score}_s"] / row["fit_none_s"]
+            row[f"ratio_{score}"] = row.get(f"fit_{score}_s", np.nan) / row[
+                "fit_none_s"]
         rows.append(row)
         print(f"  cost: {name}", flush=True)
     return pd.DataFrame(rows)
@@ -174,14 +164,26 @@ def fit_cost(repeats):
 # ----------------------------------------------------------------- report
 def report(splits, aeon, cost, command):
     lines = header("Novelty detection: measured", command)
+    lines += [
+        "Two novelty scores, each divided by a class scale and thresholded "
+        "by a conformal p-value at `novelty_alpha` against the training "
+        "demonstrations' leave-one-out scores: `neighbors` (the default, "
+        "and the only score of `DTWNeighborsClassifier`), the distance to "
+        "the nearest training demonstration of any class, divided by the "
+        "scale of that demonstration's class; `prototype`, the distance to "
+        "the nearest prototype, divided by the scale of its class.", ""]
     pct = "{:.1%}"
     if splits is not None:
         n = int(splits["n_splits"].max())
         lines += [
             "## Leave one error type out, embedded data", "",
-            f"Mean over {n} splits (`run_novelty(random_state=0..{n - 1})`); "
+            f"Mean over {n} split{'s' * (n > 1)} "
+            f"(`run_novelty(random_state=0..{n - 1})`); "
             "false-alarm and detection rates pooled over the held-out types "
-            "of a split. `FAR@a`: measured false-alarm rate on known test "
+            "of a split. Every configuration of `default_configurations()`; "
+            "`nn-dtw`, the neighbours classifier (per-axis DTW, resampled "
+            "as `dba-dtw`), has the neighbours score only. `FAR@a`: "
+            "measured false-alarm rate on known test "
             "corrections at nominal rate `a`; `det@0.05`: detected novel "
             "corrections at `novelty_alpha=0.05`.", ""]
         columns = ["preset", "configuration", "novelty_score", "auc_mean",
@@ -190,31 +192,28 @@ def report(splits, aeon, cost, command):
         lines += [table(splits, formats, columns).replace(
             "false_alarm_at_", "FAR@").replace("detection_at_0.05", "det@0.05"), ""]
     if aeon is not None:
-        summary = aeon.groupby(["dataset", "classifier", "novelty_score"],
-                               sort=False).agg(
-            auc_mean=("auc", "mean"), auc_min=("auc", "min"),
-            detection=("detection_at_0.05", "mean"),
-            false_alarm=("false_alarm_at_0.05", "mean"),
-            known_accuracy=("known_accuracy", "mean")).reset_index()
         lines += [
             "## Hold one class out, aeon's shipped data", "",
-            "Fitted on the train split without one class, scored on the test "
-            "split (the held-out class novel); means over the held-out "
-            "classes. `known accuracy`: accuracy on the other classes' test "
-            "series without novelty detection.", "",
-            table(summary,
-                  {"auc_mean": "{:.3f}", "auc_min": "{:.3f}", "detection": pct,
-                    "false_alarm": pct, "known_accuracy": pct}), ""]
+            "Fitted on the train split without one class; known queries: "
+            "the test split of the other classes; novel: the held-out "
+            "class's series of both splits. The prototype classifiers "
+            "resampled as " + ", ".join(
+                f"{n} `n_kernels={s['n_kernels']}, n_waypoints="
+                f"{s['n_waypoints']}`" for n, s in AEON_RESAMPLING.items())
+            + "; `1-NN`: `DTWNeighborsClassifier(metric=...)`, resampling "
+            "off.", "", NOVELTY_LEGEND, "",
+            novelty_table(summarise_novelty(aeon)), ""]
     if cost is not None:
         lines += [
             "## Cost of novelty detection", "",
             f"Fit on the embedded data's first split ({cost['n_train'][0]} "
             f"corrections of {cost['n_types'][0]} types), best of the "
             "repeats, seconds; ratio = fit with `novelty_threshold=\"auto\"` "
-            "over fit without.", "",
-            table(cost.drop(columns=["n_train", "n_types"]),
-                  {c: "{:.3f}" for c in cost.columns if c.endswith("_s")}
-                  | {c: "{:.2f}x" for c in cost.columns if c.startswith("ratio")}),
+            "over fit without (`nn-dtw`: the neighbours score only).", "",
+            table(formatted(cost.drop(columns=["n_train", "n_types"]),
+                            {c: "{:.3f}" for c in cost.columns if c.endswith("_s")}
+                            | {c: "{:.2f}x" for c in cost.columns
+                               if c.startswith("ratio")})),
             ""]
     return lines
 
@@ -240,8 +239,8 @@ def main(argv=None):
         raw.append(rows.assign(part="splits"))
         splits = summarise_splits(rows)
     if "aeon" in args.parts:
-        aeon = hold_one_class_out(("BasicMotions",) if args.quick
-                                  else tuple(AEON_SETTINGS))
+        aeon = hold_one_class_out(NOVELTY_SETS[:1] if args.quick
+                                  else NOVELTY_SETS, aeon_classifiers)
         raw.append(aeon.assign(part="aeon"))
     if "cost" in args.parts:
         cost = fit_cost(repeats)

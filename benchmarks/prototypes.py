@@ -1,20 +1,33 @@
-"""Prototypes per class, measured: accuracy and cost of ``"auto"``.
+"""Prototypes per class, measured: ``n_prototypes_per_class="auto"``
+against a fixed number.
 
-Two measurements, written to ``docs/prototypes_results.md``:
+``"auto"`` gives each class the smallest number of prototypes (at most
+``max_prototypes_per_class=3``) with which the nearest medoid labels the
+training demonstrations of all classes best. Three measurements, written to
+``docs/prototypes_results.md``:
 
-1. Accuracy of per-axis DTW with DBA prototypes (``dba-dtw``) with one,
-   two and ``"auto"`` prototypes per class, on both presets of the embedded
-   data, over ``--splits`` splits of the paper's protocol
-   (``skpih.experiments.run_classification``, seed 0), and the numbers of
-   prototypes ``"auto"`` chose (all types and splits pooled).
-2. Fit time of ``"auto"`` over the fit time with one prototype, for the
+1. The embedded data, both presets, the experiment's protocol
+   (``skpih.experiments.run_classification``, seed 0) with 7 and with 4
+   training corrections per type over ``--splits`` splits: the
+   experiment's ``dba-dtw`` (DBA prototypes, per-axis DTW) with k = 1, 2,
+   3 and ``"auto"``, and its ``nn-dtw`` (the nearest training correction)
+   for reference: accuracy and the mean number of prototypes per class.
+2. aeon's shipped BasicMotions and JapaneseVowels (train and test splits
+   pooled), the same protocol with 4 and with 5 training series per label,
+   ``DBAPrototypeClassifier(n_kernels=None, n_waypoints=None,
+   metric="dtw")`` with k = 1, 2, 3 and ``"auto"``, and
+   ``DTWNeighborsClassifier(metric="dtw")`` for reference: on the sets as
+   they are (one mode per class), and with classes merged into labels of
+   two modes each (consecutive pairs of the sorted classes; JapaneseVowels'
+   ninth class dropped).
+3. Fit CPU time of every k over the fit time with one prototype, for the
    DBA and the mean configurations, on the first split of each preset
-   (best of ``--repeats`` fits, compiled).
+   (median of ``--repeats`` fits after a first, compiling one).
 
 Usage::
 
     python benchmarks/prototypes.py            # writes docs/
-    python benchmarks/prototypes.py --quick    # 2 splits, paper preset, 1 repeat
+    python benchmarks/prototypes.py --quick    # 2 splits, paper preset, BasicMotions
     python benchmarks/prototypes.py --splits 5 --out /tmp/prototypes
 """
 
@@ -29,43 +42,90 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sklearn.base import clone  # noqa: E402
 
-from benchmarks.pages import argument_parser, best_time, command_line, header, \
+from benchmarks.harness import time_call  # noqa: E402
+from benchmarks.neighbors import aeon_pooled, formatted  # noqa: E402
+from benchmarks.pages import argument_parser, command_line, header, \
     output_folder, publish, table  # noqa: E402
-
+from skpih.classification import (  # noqa: E402
+    DBAPrototypeClassifier,
+    DTWNeighborsClassifier,
+)
 from skpih.datasets import load_peg_in_hole  # noqa: E402
 from skpih.experiments import (  # noqa: E402
     default_configurations,
     run_classification,
     stratified_splits,
-    summarize_classification,
 )
 
 PRESETS = ("paper", "adverse")
-CHOICES = (1, 2, "auto")
+AEON_SETS = ("BasicMotions", "JapaneseVowels")
+CHOICES = (1, 2, 3, "auto")
+REFERENCE = "1-NN"
 
 
-def accuracy(n_splits, n_jobs, presets=PRESETS):
-    rows, chosen = [], []
-    base = default_configurations()["dba-dtw"]
-    configurations = {f"k={k}": clone(base).set_params(n_prototypes_per_class=k)
-                      for k in CHOICES}
+def _with_choices(base, reference):
+    """``{"k=...": base with that number of prototypes}`` and the
+    reference."""
+    return {**{f"k={k}": clone(base).set_params(n_prototypes_per_class=k)
+               for k in CHOICES}, REFERENCE: reference}
+
+
+def merged_labels(y):
+    """Consecutive pairs of the sorted classes merged into one label
+    (``"a+b"``); a last class without a pair is dropped (None)."""
+    classes = np.unique(y)
+    pairs = {c: f"{classes[i - i % 2]}+{classes[i - i % 2 + 1]}"
+             for i, c in enumerate(classes) if i - i % 2 + 1 < classes.size}
+    return np.array([pairs.get(c) for c in y], dtype=object)
+
+
+def _summary(frame, **description):
+    """Per configuration: accuracy mean and standard deviation over the
+    splits, mean number of prototypes per class."""
+    rows = []
+    for name, group in frame.groupby("configuration", sort=False):
+        rows.append({**description, "classifier": name,
+                     "accuracy_mean": group["accuracy"].mean(),
+                     "accuracy_std": group["accuracy"].std(ddof=1),
+                     "mean_k": group["n_prototypes_mean"].mean()})
+    return rows
+
+
+def presets_accuracy(n_splits, n_jobs, presets=PRESETS, train_sizes=(7, 4)):
+    configurations = default_configurations()
+    choices = _with_choices(configurations["dba-dtw"], configurations["nn-dtw"])
+    rows = []
     for preset in presets:
-        summary = summarize_classification(run_classification(
-            preset=preset, n_repeats=n_splits, configurations=configurations,
-            random_state=0, n_jobs=n_jobs))
-        for r in summary.itertuples():
-            rows.append({"preset": preset, "n_prototypes_per_class": r.configuration,
-                         "accuracy_mean": r.accuracy_mean,
-                         "accuracy_std": r.accuracy_std})
-        data = load_peg_in_hole(preset=preset)
-        X, y = data.data, np.asarray(data.target)
-        for seed, (train, _) in enumerate(stratified_splits(y, n_splits, 7, 0)):
-            clf = clone(configurations["k=auto"]).fit([X[i] for i in train],
-                                                     y[train])
-            chosen += [{"preset": preset, "split": seed, "error_type": c, "k": k}
-                       for c, k in zip(clf.classes_, clf.n_prototypes_)]
-        print(f"  accuracy: {preset}", flush=True)
-    return pd.DataFrame(rows), pd.DataFrame(chosen)
+        for train_size in train_sizes:
+            rows += _summary(run_classification(
+                preset=preset, n_repeats=n_splits, train_size=train_size,
+                configurations=choices, random_state=0, n_jobs=n_jobs),
+                dataset=preset, labels="error types", train_size=train_size)
+            print(f"  accuracy: {preset}, {train_size} per type", flush=True)
+    return pd.DataFrame(rows)
+
+
+def aeon_accuracy(n_splits, n_jobs, names=AEON_SETS, train_sizes=(4, 5)):
+    base = DBAPrototypeClassifier(n_kernels=None, n_waypoints=None, metric="dtw",
+                                  temperature="median")
+    choices = _with_choices(base, DTWNeighborsClassifier(metric="dtw"))
+    rows = []
+    for name in names:
+        X, y = aeon_pooled(name)
+        merged = merged_labels(y)
+        keep = merged != None  # noqa: E711  (an object array)
+        variants = {"classes": (X, y),
+                    "merged pairs": ([x for x, k in zip(X, keep) if k],
+                                     merged[keep].astype(str))}
+        for labels, (Xv, yv) in variants.items():
+            for train_size in train_sizes:
+                rows += _summary(run_classification(
+                    (Xv, yv), n_repeats=n_splits, train_size=train_size,
+                    configurations=choices, random_state=0, n_jobs=n_jobs),
+                    dataset=name, labels=f"{labels} ({np.unique(yv).size})",
+                    train_size=train_size)
+            print(f"  accuracy: {name}, {labels}", flush=True)
+    return pd.DataFrame(rows)
 
 
 def cost(repeats, presets=PRESETS):
@@ -80,46 +140,75 @@ def cost(repeats, presets=PRESETS):
             for k in CHOICES:
                 model = clone(default_configurations()[name]).set_params(
                     n_prototypes_per_class=k, random_state=0)
-                model.fit(X_train, y_train)  # compiled, caches warm
-                row[f"fit_k={k}_s"] = best_time(
-                    lambda m=model: clone(m).fit(X_train, y_train), repeats)
-            row["ratio_auto_to_k=1"] = row["fit_k=auto_s"] / row["fit_k=1_s"]
+                row[f"fit_k={k}_s"] = time_call(
+                    lambda m=model: clone(m).fit(X_train, y_train), repeats,
+                    min_batch_s=0).median_cpu_s
+            for k in CHOICES[1:]:
+                row[f"k={k} / k=1"] = row[f"fit_k={k}_s"] / row["fit_k=1_s"]
             rows.append(row)
         print(f"  cost: {preset}", flush=True)
     return pd.DataFrame(rows)
 
 
-def report(acc, chosen, times, command, n_splits):
-    counts = (chosen.groupby(["preset", "k"]).size().unstack(fill_value=0)
-              .rename(columns=lambda k: f"k={k}").reset_index())
+def _accuracy_table(frame, keys):
+    columns = keys + ["classifier", "accuracy_mean", "accuracy_std", "mean_k"]
+    frame = frame.assign(mean_k=frame["mean_k"].where(
+        frame["classifier"] != REFERENCE))
+    return table(formatted(frame[columns], {
+        "accuracy_mean": "{:.2%}", "accuracy_std": "{:.2%}", "mean_k": "{:.2f}"})
+        .rename(columns={"accuracy_mean": "accuracy", "accuracy_std": "std",
+                         "mean_k": "mean k", "train_size": "train per label"}))
+
+
+def report(presets, aeon, times, command, n_splits):
+    splits = f"{n_splits} split{'s' * (n_splits > 1)}"
     return [
         *header("Prototypes per class: measured", command),
-        "## Accuracy", "",
-        f"`dba-dtw` (DBA prototypes, per-axis DTW) over {n_splits} splits of "
-        "the paper's protocol (7 training corrections per type, seed 0).", "",
-        table(acc, {"accuracy_mean": "{:.2%}", "accuracy_std": "{:.2%}"}), "",
-        "Numbers of prototypes `\"auto\"` chose, all error types and splits "
-        "pooled:", "",
-        table(counts), "",
+        "`k=1`, `k=2`, `k=3`: a fixed number of prototypes per class; "
+        "`k=auto`: `n_prototypes_per_class=\"auto\"` (at most 3); `mean k`: "
+        "the number of prototypes per class, averaged over the classes and "
+        "the splits; `1-NN`: the nearest training demonstration, for "
+        "reference. Accuracy: mean and standard deviation over the splits "
+        "of the experiment's protocol (`run_classification(..., "
+        f"random_state=0)`: {splits}, the given number of training series "
+        "per label drawn at random, all others test).", "",
+        "## The embedded data", "",
+        "The experiment's `dba-dtw` (DBA prototypes, per-axis DTW, RBF "
+        "resampling to 150 waypoints) and `nn-dtw` (`1-NN`), 12 error types "
+        "of 10 corrections.", "",
+        _accuracy_table(presets, ["dataset", "train_size"]), "",
+        "## aeon's BasicMotions and JapaneseVowels", "",
+        "Train and test splits pooled; `DBAPrototypeClassifier(n_kernels=None, "
+        "n_waypoints=None, metric=\"dtw\")` and `DTWNeighborsClassifier("
+        "metric=\"dtw\")` (`1-NN`). `classes`: the sets' own classes (one "
+        "mode each); `merged pairs`: consecutive pairs of the sorted classes "
+        "as one label (BasicMotions: badminton+running, standing+walking; "
+        "JapaneseVowels: speakers 1+2, 3+4, 5+6, 7+8, speaker 9 dropped), "
+        "each label of two modes; the number of labels in brackets.", "",
+        _accuracy_table(aeon, ["dataset", "labels", "train_size"]), "",
         "## Cost", "",
-        "Fit on the first split (84 corrections of 12 types), best of the "
-        "repeats, seconds.", "",
-        table(times, {**{c: "{:.3f}" for c in times.columns if c.endswith("_s")},
-                      "ratio_auto_to_k=1": "{:.2f}x"}), "",
+        "Fit on the first split of the embedded data (84 corrections of 12 "
+        "types), CPU seconds, median of the repeats after a first fit; `k=n "
+        "/ k=1`: over the fit with one prototype.", "",
+        table(formatted(times, {
+            **{c: "{:.3f}" for c in times.columns if c.endswith("_s")},
+            **{c: "{:.2f}x" for c in times.columns if c.endswith("/ k=1")}})), "",
     ]
 
 
 def main(argv=None):
-    args = argument_parser(__doc__, "2 splits, the paper preset, 1 repeat",
-                           splits=20, repeats=3, n_jobs=2).parse_args(argv)
-    n_splits = args.splits or (2 if args.quick else 20)
+    args = argument_parser(__doc__, "2 splits, the paper preset, BasicMotions, "
+                           "1 repeat", splits=10, repeats=3, n_jobs=2).parse_args(argv)
+    n_splits = args.splits or (2 if args.quick else 10)
     repeats = args.repeats or (1 if args.quick else 3)
     presets = PRESETS[:1] if args.quick else PRESETS
     warnings.simplefilter("ignore")
     command = command_line("prototypes.py", argv)
-    acc, chosen = accuracy(n_splits, args.n_jobs, presets)
+    acc = presets_accuracy(n_splits, args.n_jobs, presets)
+    aeon = aeon_accuracy(n_splits, args.n_jobs,
+                         AEON_SETS[:1] if args.quick else AEON_SETS)
     times = cost(repeats, presets)
-    publish(report(acc, chosen, times, command, n_splits),
+    publish(report(acc, aeon, times, command, n_splits),
             output_folder(args.out, args.quick, "prototypes"), "prototypes_results.md")
     return 0
 
