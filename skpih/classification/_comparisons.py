@@ -11,15 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._core.distances import cdist, metric_channels, nearest
+from .._core.distances import cdist, metric_channels, nearest_exact
 from .._core.rbf import encode, resample, weight_cdist
-
-
-#: Up to this many candidates, the nearest is the argmin of all distances:
-#: the pruned search computes one pair at a time, the matrix kernel several
-#: pairs at once (the same costs, bit for bit), which is faster when few
-#: candidates leave little to prune.
-FEW = 16
 
 
 def argmin(distances, exclude=None):
@@ -90,14 +83,15 @@ class DTWComparison:
 
     def nearest(self, Q, P, layout, n_jobs=None, exclude=None):
         """``(indices, distances)`` of the nearest of ``P`` to each of
-        ``Q``: a search pruned by lower bounds (exact). ``exclude``: for
-        each query, an index of ``P`` it may not take (-1: none)."""
-        if self.sign_ambiguous(layout) or len(P) <= FEW:
+        ``Q``, exact (:func:`~skpih._core.distances.nearest_exact`: pruned
+        by lower bounds where that pays). ``exclude``: for each query, an
+        index of ``P`` it may not take (-1: none)."""
+        if self.sign_ambiguous(layout):
             return argmin(self.pairwise(Q, P, layout, n_jobs), exclude)
-        indices, costs, _ = nearest(
+        indices, costs = nearest_exact(
             metric_channels(Q, self.metric, layout),
             metric_channels(P, self.metric, layout), self.metric, self.band,
-            True, n_jobs, self.orientation_weight, exclude)
+            n_jobs, self.orientation_weight, exclude)
         return indices, np.sqrt(costs)
 
 

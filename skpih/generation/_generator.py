@@ -40,6 +40,9 @@ AUTO_MODE_SILHOUETTE = 0.3
 AUTO_MAX_MODES = 4
 #: Waypoints of the RBF-resampled corrections that DBA averages.
 _DBA_WAYPOINTS = 150
+#: Spread of the positional residual weights (m) below which the corrections
+#: follow one path: a nanometre is no strategy.
+_SAME_PATH = 1e-9
 
 
 def minimum_jerk(s):
@@ -396,7 +399,9 @@ class StrategyGenerator(BaseEstimator):
         z = residuals[:, :, :3].reshape(n, -1)
         z = z - z.mean(axis=0)
         scale = z.std()
-        z = z / scale if scale > 0 else z
+        if scale <= _SAME_PATH:  # the same path up to rounding: one strategy
+            return np.zeros(n, dtype=int)
+        z = z / scale
         if self.n_modes != "auto":
             k = min(int(self.n_modes), n)
             return self._kmeans(z, k, rng)
