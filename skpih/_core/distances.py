@@ -266,8 +266,9 @@ def nearest_exact(queries, protos, metric, window, n_jobs, weight,
         indices, costs, runs = nearest(queries[:head], protos, metric,
                                        window, True, n_jobs, weight,
                                        exclude[:head])
-        if head == len(queries) or runs.sum() <= PRUNING_PAYS * head * len(
-                protos):
+        if head == len(queries):
+            return indices, costs
+        if runs.sum() <= PRUNING_PAYS * head * len(protos):
             rest = nearest(queries[head:], protos, metric, window, True,
                            n_jobs, weight, exclude[head:])[:2]
         else:

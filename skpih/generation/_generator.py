@@ -38,11 +38,10 @@ __all__ = ["StrategyGenerator"]
 #: into strategies, and the largest number of strategies it tries.
 AUTO_MODE_SILHOUETTE = 0.3
 AUTO_MAX_MODES = 4
+#: Strategies whose mean paths are everywhere closer than this (m) are one.
+MODE_SEPARATION = 0.005
 #: Waypoints of the RBF-resampled corrections that DBA averages.
 _DBA_WAYPOINTS = 150
-#: Spread of the positional residual weights (m) below which the corrections
-#: follow one path: a nanometre is no strategy.
-_SAME_PATH = 1e-9
 
 
 def minimum_jerk(s):
@@ -162,9 +161,10 @@ class StrategyGenerator(BaseEstimator):
         sample.
     n_modes : "auto" or int, default="auto"
         Number of strategies. ``"auto"``: k-means with 2 to 4 clusters on
-        the standardised positional residual weights; the largest number
-        whose silhouette score reaches 0.3 is used, else 1 (one regression
-        for all corrections).
+        the positional residual weights; the largest number whose
+        silhouette score reaches 0.3 and whose mean paths are at least 5 mm
+        apart (each pair, somewhere along the path) is used, else 1 (one
+        regression for all corrections).
     n_neighbors : int, default=3
         Number of nearest error types (nearest corrections, without ``y``)
         whose corrections vote for the strategy of a new error pose.
@@ -344,7 +344,7 @@ class StrategyGenerator(BaseEstimator):
         log_durations = np.log(np.array(
             [(len(t) - 1) / self.sampling_rate for t in trajectories]))
 
-        self.modes_ = self._find_modes(residuals, rng)
+        self.modes_ = self._find_modes(residuals, features, rng)
         self.n_modes_ = int(self.modes_.max()) + 1
         self._fit_votes(features, groups)
 
@@ -392,26 +392,42 @@ class StrategyGenerator(BaseEstimator):
         out[:, :, 3:] = self.profiles_[1][None, :, None] * deltas[:, None, 3:]
         return out
 
-    def _find_modes(self, residuals, rng):
+    def _find_modes(self, residuals, features, rng):
+        """Strategy of each correction: k-means on the positional residual
+        weights less their least-squares affine fit on the task parameters
+        (what the task parameters explain linearly is no strategy)."""
         n = len(residuals)
         if self.n_modes == 1 or n < 3:
             return np.zeros(n, dtype=int)
         z = residuals[:, :, :3].reshape(n, -1)
-        z = z - z.mean(axis=0)
+        design = np.hstack([np.ones((n, 1)), features])
+        z = z - design @ np.linalg.lstsq(design, z, rcond=None)[0]
         scale = z.std()
-        if scale <= _SAME_PATH:  # the same path up to rounding: one strategy
+        if scale == 0:
             return np.zeros(n, dtype=int)
         z = z / scale
         if self.n_modes != "auto":
             k = min(int(self.n_modes), n)
             return self._kmeans(z, k, rng)
+        basis = _end_fixed_basis(self.n_kernels, _DBA_WAYPOINTS)
         chosen = np.zeros(n, dtype=int)
         for k in range(2, min(AUTO_MAX_MODES, n - 1) + 1):
             labels = self._kmeans(z, k, rng)
             if (len(np.unique(labels)) == k
-                    and silhouette_score(z, labels) >= AUTO_MODE_SILHOUETTE):
+                    and silhouette_score(z, labels) >= AUTO_MODE_SILHOUETTE
+                    and self._separation(z * scale, labels, basis) >= MODE_SEPARATION):
                 chosen = labels
         return chosen
+
+    @staticmethod
+    def _separation(residuals, labels, basis):
+        """Smallest, over pairs of strategies, of the largest distance (m)
+        between their mean positional residual paths."""
+        n_kernels = basis.shape[1]
+        means = [basis @ residuals[labels == j].mean(axis=0).reshape(n_kernels, 3)
+                 for j in np.unique(labels)]
+        return min(np.linalg.norm(a - b, axis=1).max()
+                   for i, a in enumerate(means) for b in means[i + 1:])
 
     @staticmethod
     def _kmeans(z, k, rng):
