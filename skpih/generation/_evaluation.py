@@ -6,10 +6,11 @@ from numbers import Real
 
 import numpy as np
 import pandas as pd
-from sklearn.base import BaseEstimator, clone
+from sklearn.base import BaseEstimator, _fit_context, clone
 from sklearn.linear_model import LinearRegression
 from sklearn.preprocessing import StandardScaler
 from sklearn.utils import Bunch
+from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ..barycenters import dba, mean_trajectory
@@ -170,11 +171,18 @@ class PrototypeGenerator(BaseEstimator):
     (150, 7)
     """
 
+    _parameter_constraints = {
+        "average": [StrOptions({"dba", "mean"})],
+        "shift": [StrOptions({"blend", "translate"})],
+        "sampling_rate": [Interval(Real, 0, None, closed="neither")],
+    }
+
     def __init__(self, *, average="dba", shift="blend", sampling_rate=100.0):
         self.average = average
         self.shift = shift
         self.sampling_rate = sampling_rate
 
+    @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y):
         """Average the corrections of every error type.
 
@@ -190,10 +198,6 @@ class PrototypeGenerator(BaseEstimator):
         self : PrototypeGenerator
             The fitted baseline.
         """
-        if self.average not in ("dba", "mean"):
-            raise ValueError(f"average must be 'dba' or 'mean', got {self.average!r}.")
-        if self.shift not in ("blend", "translate"):
-            raise ValueError(f"shift must be 'blend' or 'translate', got {self.shift!r}.")
         trajectories = check_pose_set(X, "X")
         y = np.asarray(y)
         if y.shape != (len(trajectories),):
@@ -434,7 +438,7 @@ def evaluate_leave_type_out(data=None, *, preset="paper", generators=None,
             d = cdist_dtw([trajectory], real, metric="dtw_per_axis")[0]
             check = check_insertion(trajectory, peg_length, clearance=clearance,
                                     tolerance=tolerance)
-            rows.append(dict(
+            rows.append(dict(  # noqa: C408
                 preset=getattr(getattr(data, "preset", None), "name", preset),
                 held_out=label, generator=name,
                 normalized_dtw=float(d.min()) / scale, dtw=float(d.min()),
