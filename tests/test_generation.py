@@ -39,7 +39,9 @@ OFFSETS = [
     ((-0.01, -0.01, 0.0), (0.0, 0.0, 0.17)),
     ((0.0, 0.01, 0.0), (-0.1, 0.1, 0.0)),
 ]
-NEW_OFFSET = (np.array([0.005, -0.003, 0.0]), np.array([0.07, 0.02, -0.03]))
+#: a new error pose outside the training offsets: a regression alone would
+#: extrapolate, the learned profile carries the linear dependence
+NEW_OFFSET = (np.array([0.02, -0.015, 0.0]), np.array([0.25, 0.02, -0.03]))
 
 
 def correction(offset, rotvec, n_samples=200, *, cross=0.0, hump=0.03):
@@ -171,6 +173,11 @@ def test_path_starts_at_the_error_pose_and_ends_at_the_goal(fitted, start, goal,
     assert rotation_angles(trajectory[0, 3:], start_pose[3:]) <= 1e-7
     assert rotation_angles(trajectory[-1, 3:], goal_pose[3:]) <= 1e-7
     assert times[0] == 0.0 and np.all(np.diff(times) > 0)
+    # no jump onto the fixed ends: the first and last steps are no longer
+    # than a typical step (the blend starts and stops at rest)
+    if n_waypoints >= 10:
+        steps = np.linalg.norm(np.diff(trajectory[:, :3], axis=0), axis=1)
+        assert max(steps[0], steps[-1]) <= np.median(steps) + 1e-12
 
 
 def test_default_goal_is_the_mean_end_pose(fitted):
@@ -287,6 +294,15 @@ def test_fit_errors_name_the_argument():
         gen.fit(X, y, task_params=params)
     with pytest.raises(ValueError, match="X holds no trajectory"):
         gen.fit([], [])
+
+
+def test_a_failed_fit_leaves_the_generator_unfitted():
+    X, y = training_set()
+    gen = StrategyGenerator(average="mean")
+    with pytest.raises(ValueError, match="task_params"):
+        gen.fit(X, y, task_params=np.zeros((3, 2)))
+    with pytest.raises(NotFittedError):
+        gen.generate(X[0][0])
 
 
 def test_fewer_than_two_types_is_an_error():

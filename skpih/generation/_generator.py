@@ -320,19 +320,18 @@ class StrategyGenerator(BaseEstimator):
                 raise ValueError(
                     f"y holds {len(labels)} distinct error type; at least two "
                     "are needed to generalise to a new error pose.")
-        rng = check_random_state(self.random_state)
-
         ends = np.array([t[-1] for t in trajectories])
-        q_ref = markley_mean(ends[:, 3:])
-        self.goal_pose_ = np.concatenate([ends[:, :3].mean(axis=0), q_ref])
-
         if task_params is None:
             params = error_pose_params(np.array([t[0] for t in trajectories]),
                                        ends)
-            self.task_params_given_ = False
         else:
             params = check_task_params(task_params, n, "task_params")
-            self.task_params_given_ = True
+        rng = check_random_state(self.random_state)
+
+        # inputs valid: learn
+        q_ref = markley_mean(ends[:, 3:])
+        self.goal_pose_ = np.concatenate([ends[:, :3].mean(axis=0), q_ref])
+        self.task_params_given_ = task_params is not None
         self.n_task_params_ = params.shape[1]
         self.scaler_ = StandardScaler().fit(params)
         features = self.scaler_.transform(params)
@@ -556,9 +555,8 @@ class StrategyGenerator(BaseEstimator):
                 raise ValueError(
                     "task_params is required: the generator was fitted with "
                     f"{self.n_task_params_} task parameters per correction.")
-            params = check_task_params(np.asarray(task_params, dtype=float).reshape(1, -1)
-                                       if np.ndim(task_params) == 1 else task_params,
-                                       1, "task_params", self.n_task_params_)
+            params = check_task_params(task_params, 1, "task_params",
+                                       self.n_task_params_)
         else:
             if task_params is not None:
                 raise ValueError(
@@ -588,15 +586,12 @@ class StrategyGenerator(BaseEstimator):
         w = target[:-1].reshape(n_k, 6) + self._profile_weights(delta)[0]
         basis = _end_fixed_basis(n_k, n_waypoints)
         s = np.linspace(0.0, 1.0, n_waypoints)
+        # the blend is x0 at s = 0 and x1 at s = 1, the residual 0 at both
         x = x1 + (1.0 - minimum_jerk(s))[:, None] * delta + basis @ w
-        x[0], x[-1] = x0, x1  # the blend already gives them; exact to the bit
         quats = exp_map(x[:, 3:], q_ref)
         if quats[0] @ start[3:] < 0:
             quats = -quats
         trajectory = np.hstack([x[:, :3], quats])
-        # the ends are the given poses (the maps reproduce them to rounding)
-        trajectory[0] = start
-        trajectory[-1, 3:] = goal[3:] if quats[-1] @ goal[3:] >= 0 else -goal[3:]
         times = np.linspace(0.0, float(np.exp(target[-1])), n_waypoints)
         if not return_std:
             return trajectory, times
