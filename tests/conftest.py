@@ -20,3 +20,13 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "skpih"))
+
+
+def pytest_collection_modifyitems(config, items):
+    """scikit-learn's array-API checks are for estimators that take array-API
+    inputs, which skpih's do not claim: they would be skipped, so they are
+    not collected."""
+    kept = [item for item in items if "array_api" not in item.name]
+    if len(kept) != len(items):
+        config.hook.pytest_deselected(items=[i for i in items if i not in kept])
+        items[:] = kept

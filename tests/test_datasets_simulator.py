@@ -59,6 +59,11 @@ def paper():
     return load_peg_in_hole()
 
 
+@pytest.fixture(scope="module")
+def adverse():
+    return load_peg_in_hole(preset="adverse")
+
+
 def _rotation(quat_wxyz):
     return Rotation.from_quat(np.asarray(quat_wxyz)[..., [1, 2, 3, 0]])
 
@@ -276,13 +281,12 @@ def test_paper_preset_raises_most_corrections_and_lowers_a_minority(paper):
     assert (per_type["lift"] > per_type["low_lift"]).sum() >= 10
 
 
-def test_adverse_preset_keeps_the_earlier_strategies(db):
-    if db.preset.name != "adverse":
-        pytest.skip("adverse preset only")
+def test_adverse_preset_lifts_and_slides_upright_types(adverse):
     upright = [error_type_label(*o) for o in ADVERSE_TYPES if not any(o[2:])]
-    used = db.frame[db.frame["label"].isin(upright)]["mode"]
+    used = adverse.frame[adverse.frame["label"].isin(upright)]["mode"]
     assert set(used) == {"lift", "slide"}
-    assert set(db.frame["mode"]) == {"lift", "slide", "rotate_first", "simultaneous"}
+    assert set(adverse.frame["mode"]) == {"lift", "slide", "rotate_first",
+                                          "simultaneous"}
 
 
 def test_raise_heights_follow_the_mode(db):

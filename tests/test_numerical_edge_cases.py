@@ -178,18 +178,19 @@ def test_dba_of_identical_copies_is_their_resampling(orientation, scale):
         assert_allclose(result[:, 3:], sign * expected[:, 3:], atol=1e-9)
 
 
-@pytest.mark.parametrize("Classifier", CLASSIFIERS)
-@pytest.mark.parametrize("scale", [1e-9, 1e6])
-@pytest.mark.parametrize("params", [
-    {}, {"averaging": "mean"},
-    {"averaging_params": {"max_iter": 4, "orientation": "qdtw"}},
-    {"metric": "qdtw"}, {"metric": "dtw"},
+_SHARED = [{}, {"averaging": "mean"},
+           {"averaging_params": {"max_iter": 4, "orientation": "qdtw"}}]
+
+
+@pytest.mark.parametrize("Classifier, params", [
+    *[(Classifier, params) for Classifier in CLASSIFIERS for params in _SHARED],
+    (DBAPrototypeClassifier, {"metric": "qdtw"}),
+    (DBAPrototypeClassifier, {"metric": "dtw"}),
 ])
+@pytest.mark.parametrize("scale", [1e-9, 1e6])
 @pytest.mark.filterwarnings("ignore::skpih.exceptions.CalibrationWarning")
 def test_identical_pose_demonstrations_accept_the_identical_query(
         Classifier, scale, params):
-    if Classifier is RBFWeightClassifier and "metric" in params:
-        pytest.skip("DBAPrototypeClassifier parameter")
     rng = np.random.default_rng(3)
     a, b = smooth_pose(rng, 30, scale), smooth_pose(rng, 45, scale, turn=-1.0)
     X = [a] * 3 + [b] * 4
