@@ -19,8 +19,8 @@ Two measurements, written to ``docs/generation_results.md``:
 
 Usage::
 
-    python benchmarks/generation.py              # both parts, ~40 s
-    python benchmarks/generation.py --extras     # with the variants, ~2 min
+    python benchmarks/generation.py              # both parts, about 40 s
+    python benchmarks/generation.py --extras     # with the variants, about 90 s
     python benchmarks/generation.py --quick      # paper preset, into a temp folder
 """
 
