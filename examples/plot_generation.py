@@ -20,18 +20,17 @@ without the type flag its corrections as novel first.
 import tempfile
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from skpih import DBAPrototypeClassifier
 from skpih.datasets import (
-    HOLE_POSITION,
     load_peg_in_hole,
     load_trajectory_directory,
     save_trajectory_directory,
 )
 from skpih.generation import StrategyGenerator, check_insertion
 from skpih.metrics import cdist_dtw
+from skpih.plotting import plot_generated_correction
 from skpih.rbf import rbf_decode, rbf_encode
 
 # %%
@@ -57,33 +56,15 @@ print(f"{len(trajectory)} waypoints over {times[-1]:.2f} s; "
 # %%
 # Against the real corrections
 # ----------------------------
-# In 3-D and as the flange height over time (each real correction on its
-# own time axis, the generated one on its regressed duration, with two
-# standard deviations of its uncertainty). The generated path starts at the
-# error pose and ends at the goal exactly; in between it lifts the peg over
-# the hole as most operators did.
-fig = plt.figure(figsize=(11, 4.5))
-ax = fig.add_subplot(1, 2, 1, projection="3d")
-for x in real:
-    ax.plot(*(1e3 * (x[:, :3] - HOLE_POSITION)).T, color="0.6", linewidth=0.8)
-ax.plot(*(1e3 * (trajectory[:, :3] - HOLE_POSITION)).T, color="tab:red",
-        linewidth=2.5, label="generated")
-ax.plot([], [], color="0.6", label="real corrections (hidden type)")
-ax.set(xlabel="x (mm)", ylabel="y (mm)", zlabel="z (mm)")
-ax.view_init(elev=20, azim=-70)
-ax.legend(loc="upper left", fontsize="small")
-
-ax = fig.add_subplot(1, 2, 2)
-for x in real:
-    t = np.arange(len(x)) / db.sampling_rate
-    ax.plot(t, 1e3 * (x[:, 2] - HOLE_POSITION[2]), color="0.6", linewidth=0.8)
-height = 1e3 * (trajectory[:, 2] - HOLE_POSITION[2])
-ax.fill_between(times, height - 2e3 * std, height + 2e3 * std, color="tab:red",
-                alpha=0.2, label="± 2 std")
-ax.plot(times, height, color="tab:red", linewidth=2.5, label="generated")
-ax.set(xlabel="time (s)", ylabel="flange height above the hole entrance (mm)")
-ax.legend(fontsize="small")
-fig.tight_layout()
+# In 3-D and as the height over time (each real correction on its own time
+# axis, the generated one on its regressed duration, with two standard
+# deviations of its uncertainty), in millimetres from the real corrections'
+# median end point as every skpih figure of trajectories. The generated path
+# starts at the error pose and ends at the goal exactly; in between it lifts
+# the peg over the hole as most operators did.
+fig = plot_generated_correction(real, trajectory, times, std,
+                                sampling_rate=db.sampling_rate,
+                                title=f"{held_out}: generated")
 
 # %%
 # How close, in the evaluation's measure: the per-axis DTW to the nearest

@@ -11,7 +11,8 @@ The public names most users need are importable from the top level:
 
 The distances are in :mod:`skpih.metrics`, quaternion tools in
 :mod:`skpih.quaternion`, the RBF path encoding in :mod:`skpih.rbf`, data sets
-in :mod:`skpih.datasets` and the paper's experiment in
+in :mod:`skpih.datasets`, the generation of corrections for new error
+poses in :mod:`skpih.generation` and the paper's experiment in
 :mod:`skpih.experiments`. Importing skpih compiles nothing: the numba
 kernels compile (or load from their on-disk cache) on first call.
 """
@@ -25,6 +26,7 @@ from . import (
     datasets,
     exceptions,
     experiments,
+    generation,
     metrics,
     model_selection,
     preprocessing,
@@ -47,6 +49,7 @@ __all__ = [
     "datasets",
     "exceptions",
     "experiments",
+    "generation",
     "metrics",
     "model_selection",
     "preprocessing",

@@ -16,7 +16,8 @@ from ._utils.layouts import POSITION
 from ._utils.validation import check_trajectories, check_trajectory
 
 __all__ = ["FIGURE2_OFFSETS", "plot_trajectories_3d", "plot_figure2",
-           "plot_novelty_calibration", "plot_early_recognition"]
+           "plot_generated_correction", "plot_novelty_calibration",
+           "plot_early_recognition"]
 
 #: Offsets of the error type of the paper's Figure 2: peg tip at
 #: x = -10 mm, y = +10 mm, no rotation.
@@ -492,6 +493,86 @@ def plot_figure2(data, label=None, *, error_types=None, n_kernels=25,
                 ha="center", fontsize="small", color="0.3")
     title = _offsets_title(label, error_types) or str(label)
     figure.suptitle(f"{title}: {len(members)} corrections and their averages")
+    return figure
+
+
+def plot_generated_correction(real, generated, times, std=None, *,
+                              sampling_rate=100.0, title=None):
+    """Plot a generated correction against the real corrections of its type.
+
+    The real corrections as thin grey lines and the generated one in red, in
+    the 3-D view and as the height over time (each real correction on its
+    own time axis, the generated one on ``times``, with two standard
+    deviations of its positional uncertainty ``std`` when given). Positions
+    in the reference of every skpih figure of trajectories: millimetres from
+    the real corrections' median end point.
+
+    Parameters
+    ----------
+    real : list of array-like of shape (n_samples_i, 7) or (n_samples_i, 3)
+        The real corrections (poses or positions).
+    generated : array-like of shape (n_waypoints, 7) or (n_waypoints, 3)
+        The generated correction, e.g. from
+        :meth:`skpih.generation.StrategyGenerator.generate`.
+    times : array-like of shape (n_waypoints,)
+        Its time axis in seconds.
+    std : array-like of shape (n_waypoints,) or None, default=None
+        Its positional standard deviation in metres (``return_std=True``).
+    sampling_rate : float, default=100.0
+        Sampling rate of the real corrections in Hz.
+    title : str or None, default=None
+        Title of the figure.
+
+    Returns
+    -------
+    figure : matplotlib Figure
+        Its axes are the 3-D view and the height over time.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 1.0, 50)[:, None]
+    >>> real = [t * [0.01, 0.0, 0.0] + np.sin(np.pi * t) * [0.0, 0.0, 0.02]
+    ...         for _ in range(3)]
+    >>> figure = plot_generated_correction(real, real[0], np.linspace(0, 0.49, 50))
+    >>> [ax.get_title() for ax in figure.axes]
+    ['3-D view', 'height over time']
+    """
+    import matplotlib.pyplot as plt
+
+    real, layout = check_trajectories(real, name="real")
+    _positions(real, layout, "real")
+    generated, _ = check_trajectory(generated, layout=layout, name="generated")
+    times = np.asarray(times, dtype=np.float64)
+    if times.shape != (generated.shape[0],):
+        raise ValueError(f"times must have one entry per waypoint of generated "
+                         f"({generated.shape[0]}), got shape {times.shape}.")
+    figure = plt.figure(figsize=(11, 4.5))
+    ax3d = figure.add_subplot(1, 2, 1, projection="3d")
+    plot_trajectories_3d(real, averages={"generated": generated}, ax=ax3d,
+                         average_styles=[{"color": "tab:red",
+                                          "linewidth": 2.5}])
+    ax3d.set_title("3-D view")
+    origin = np.median([t[-1, POSITION] for t in real], axis=0)
+    ax = figure.add_subplot(1, 2, 2)
+    for traj in real:
+        ax.plot(np.arange(len(traj)) / float(sampling_rate),
+                _MM * (traj[:, 2] - origin[2]), color="0.5", linewidth=0.8)
+    height = _MM * (generated[:, 2] - origin[2])
+    if std is not None:
+        band = 2 * _MM * np.asarray(std, dtype=np.float64)
+        ax.fill_between(times, height - band, height + band, color="tab:red",
+                        alpha=0.2, label="± 2 standard deviations")
+    ax.plot(times, height, color="tab:red", linewidth=2.5, label="generated")
+    ax.plot([], [], color="0.5", linewidth=0.8,
+            label=f"the {len(real)} real corrections")
+    ax.set(xlabel="time (s)", ylabel=_AXIS_LABELS["z"],
+           title="height over time")
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    ax.legend(fontsize="small")
+    if title is not None:
+        figure.suptitle(title)
+    figure.tight_layout()
     return figure
 
 

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 
 from .._utils.files import check_output_folder, replace_files
+from ..generation import summarize_leave_type_out
 from ._configurations import (
     DESCRIPTION_COLUMNS,
     SIMILARITY_NAMES,
@@ -24,6 +25,7 @@ from ._protocol import (
     classification_tasks,
     draw_seeds,
     early_frame,
+    embedded_description,
     load,
     prototypes_frame,
     summarize_classification,
@@ -143,6 +145,9 @@ def format_markdown(results):
     early = results.get("early_summary")
     if early is not None and len(early):
         lines += _early_section(early)
+    generation = results.get("generation_summary")
+    if generation is not None and len(generation):
+        lines += _generation_section(generation)
     prototypes = results.get("prototypes")
     if prototypes is not None and len(prototypes):
         lines += _prototypes_section(prototypes, settings["n_repeats"])
@@ -172,6 +177,34 @@ def _early_section(early):
             "",
         ]
     return lines
+
+
+def _generation_section(summary):
+    """Markdown lines: the corrections generated for held-out error types."""
+    return [
+        "## Generation (leave one error type out)",
+        "",
+        "Each error type's correction generated from the other types' "
+        "corrections for its error pose "
+        "(`skpih.generation.evaluate_leave_type_out`): the per-axis DTW to the "
+        "nearest real correction of the type over the median between two of "
+        "them (below 1: as close as a second demonstration), the end-point "
+        "error and the geometric check (the peg tip never below the surface "
+        "outside the hole, the path ending inserted). `default`: "
+        "`StrategyGenerator()`; `linear`: a linear regression on the same "
+        "representation; `prototype`: the nearest known type's DBA average "
+        "blended to the new start.",
+        "",
+        _markdown_table(
+            ["generator", "normalised DTW (median)", "normalised DTW (worst)",
+             "end error (median)", "geometric check passed"],
+            [[r.generator, f"{r.median_normalized_dtw:.3f}",
+              f"{r.max_normalized_dtw:.3f}",
+              f"{r.median_end_position_error_mm:.2f} mm, "
+              f"{r.median_end_orientation_error_deg:.2f}°",
+              _percent(r.geometric_ok_rate)] for r in summary.itertuples()]),
+        "",
+    ]
 
 
 def _prototypes_section(prototypes, n_repeats):
@@ -303,6 +336,14 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     """
     if out is not None:  # before any computation
         check_output_folder(out, OUTPUT_FILES, overwrite=overwrite, name="out")
+    paper = _models_the_paper(data, preset)
+    if data is None:  # loaded here: the generation needs the simulated set-up
+        from ..datasets import load_peg_in_hole
+
+        data = load_peg_in_hole(preset="paper" if preset is None else preset)
+        if description is None:
+            description = embedded_description(data.preset.name)
+        preset = None
     X, y, source, error_types = load(data, preset)
     configurations = check_configurations(configurations)
     splits, seeds = draw_seeds(random_state, n_repeats, train_size, y)
@@ -311,8 +352,11 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
                                                splits, seeds, early=True)
     nov_tasks, nov_rows = novelty_tasks(X, y, configurations, splits[0],
                                         seeds[0])
+    gen_tasks = generation_tasks(data, random_state)
     # the novelty tasks are the longest: they start first
-    done = run_tasks(nov_tasks + cls_tasks, n_jobs, progress)
+    done = run_tasks(nov_tasks + gen_tasks + cls_tasks, n_jobs, progress)
+    generation = done[len(nov_rows)] if gen_tasks else None
+    done = done[:len(nov_rows)] + done[len(nov_rows) + len(gen_tasks):]
     novelty = novelty_frame(nov_rows, done[:len(nov_rows)],
                             list(configurations))
     classification = classification_frame(cls_rows, done[len(nov_rows):])
@@ -324,20 +368,46 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         "novelty": novelty,
         "novelty_summary": summarize_novelty(novelty),
     }
+    if generation is not None:
+        results["generation"] = generation
+        results["generation_summary"] = summarize_leave_type_out(generation)
     results["early_summary"] = summarize_early(results["early"])
     results["summary"] = _summary(results["classification_summary"],
                                   results["novelty_summary"])
     results["settings"] = pd.Series({
         "data": source if description is None else str(description),
-        "paper_preset": _models_the_paper(data, preset),
+        "paper_preset": paper,
         "n_repeats": len(splits), "train_size": train_size,
         "n_test": len(splits[0][1]),
         "random_state": random_state if isinstance(random_state, Integral)
         else repr(random_state),
     })
     if out is not None:
-        _write(results, X, y, error_types, Path(out))
+        _write(results, X, y, error_types, Path(out), data, random_state)
     return results
+
+
+def _generation_task(data, random_state):
+    """Every error type's correction generated from the other types'
+    (:func:`skpih.generation.evaluate_leave_type_out`), in a list."""
+    from ..generation import default_generators, evaluate_leave_type_out
+
+    seed = random_state if isinstance(random_state, Integral) else 0
+    return [evaluate_leave_type_out(
+        data, generators=default_generators(random_state=seed))]
+
+
+def generation_tasks(data, random_state):
+    """The generation task of simulated data of three error types or more
+    (a Bunch of the simulator, whose set-up gives the hole's geometry for
+    the geometric check), or none."""
+    peg_length = getattr(getattr(data, "preset", None), "peg_length", None)
+    if peg_length is None or not hasattr(data, "target"):
+        return []
+    n_types = len(np.unique(data.target))
+    if n_types < 3:  # one held out, two at least to learn from
+        return []
+    return [(_generation_task, (data, random_state), 3 * n_types)]
 
 
 def _models_the_paper(data, preset):
@@ -350,11 +420,37 @@ def _models_the_paper(data, preset):
 
 #: The files :func:`reproduce` writes to ``out`` (replaced as one set).
 OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
-                "novelty_runs.csv", "early_runs.csv", "figure2.png",
-                "novelty_calibration.png", "early.png")
+                "novelty_runs.csv", "early_runs.csv", "generation_runs.csv",
+                "figure2.png", "novelty_calibration.png", "early.png",
+                "generation.png")
 
 
-def _write(results, X, y, error_types, out):
+def _generation_figure(data, error_types, random_state):
+    """A held-out type's correction generated from the other types', drawn
+    against the type's real corrections: the type of the paper's Figure 2
+    (or the first), fitted and generated as the evaluation does."""
+    from ..generation import StrategyGenerator
+    from ..plotting import _figure2_label, plot_generated_correction
+    from ..quaternion import markley_mean
+
+    y = np.asarray(data.target)
+    label = _figure2_label(y, error_types)
+    held = y == label
+    seed = random_state if isinstance(random_state, Integral) else 0
+    generator = StrategyGenerator(random_state=seed).fit(
+        [x for x, h in zip(data.data, held) if not h], y[~held])
+    real = [x for x, h in zip(data.data, held) if h]
+    starts = np.array([x[0] for x in real])
+    start = np.concatenate([starts[:, :3].mean(axis=0),
+                            markley_mean(starts[:, 3:])])
+    trajectory, times, std = generator.generate(start, return_std=True)
+    return plot_generated_correction(
+        real, trajectory, times, std, sampling_rate=generator.sampling_rate,
+        title=f"{label}: generated from the other {len(np.unique(y)) - 1} "
+              "types' corrections")
+
+
+def _write(results, X, y, error_types, out, data=None, random_state=0):
     """Write the result files of :func:`reproduce` to ``out``, each
     replacing its old file whole (:func:`~skpih._utils.files.replace_files`)."""
     import matplotlib.pyplot as plt
@@ -388,4 +484,8 @@ def _write(results, X, y, error_types, out):
         ("novelty_calibration.png",
          figure(lambda: plot_novelty_calibration(results["novelty"])), True),
         ("early.png", figure(lambda: plot_early_recognition(results["early"])), True),
-    ])
+    ] + ([
+        ("generation_runs.csv", table("generation"), False),
+        ("generation.png", figure(lambda: _generation_figure(
+            data, error_types, random_state)), True),
+    ] if "generation" in results else []))
