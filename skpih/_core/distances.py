@@ -243,56 +243,6 @@ def nearest(queries, protos, metric, window, prune, n_jobs, weight,
     return indices, costs, n_runs
 
 
-#: Up to this many candidates, the matrix kernel (several pairs at once)
-#: computes them all faster than the pruned search (one pair at a time).
-FEW_CANDIDATES = 16
-#: Queries a search first answers with pruning, to see how much it prunes.
-PROBE_QUERIES = 16
-#: If the probe had to compute more than this fraction of the candidates,
-#: the other queries take the matrix kernel.
-PRUNING_PAYS = 0.5
-
-
-def nearest_exact(queries, protos, metric, window, n_jobs, weight,
-                  exclude=None):
-    """:func:`nearest` (pruned) or the argmin of the matrix of all costs,
-    whichever is faster: the same indices and costs (the kernels compute
-    each cost with the same operations, bit for bit; ties go to the lowest
-    index in both). Returns ``(indices, accumulated costs)``."""
-    exclude = (np.full(len(queries), -1, dtype=np.int64) if exclude is None
-               else np.asarray(exclude, dtype=np.int64))
-    if len(protos) > FEW_CANDIDATES:
-        head = min(len(queries), PROBE_QUERIES)
-        indices, costs, runs = nearest(queries[:head], protos, metric,
-                                       window, True, n_jobs, weight,
-                                       exclude[:head])
-        if head == len(queries):
-            return indices, costs
-        if runs.sum() <= PRUNING_PAYS * head * len(protos):
-            rest = nearest(queries[head:], protos, metric, window, True,
-                           n_jobs, weight, exclude[head:])[:2]
-        else:
-            rest = _argmin(queries[head:], protos, metric, window, n_jobs,
-                           weight, exclude[head:])
-        return np.concatenate([indices, rest[0]]), np.concatenate([costs,
-                                                                  rest[1]])
-    return _argmin(queries, protos, metric, window, n_jobs, weight, exclude)
-
-
-def _argmin(queries, protos, metric, window, n_jobs, weight, exclude):
-    """The nearest prototype of each query from the matrix of all costs
-    (``exclude`` as in :func:`nearest`)."""
-    if not len(queries):
-        return np.zeros(0, dtype=np.int64), np.zeros(0)
-    cost = accumulated_cdist(queries, protos, False, window, KIND[metric],
-                             weight, n_jobs)
-    if cost.shape[1] > 1:
-        rows = np.flatnonzero(exclude >= 0)
-        cost[rows, exclude[rows]] = np.inf
-    indices = np.argmin(cost, axis=1)
-    return indices, cost[np.arange(len(queries)), indices]
-
-
 def open_end_radii(window, x_lengths, y_lengths):
     """``(n_x, n_y)`` Sakoe-Chiba radii of open-end pairs
     (:func:`~skpih._utils.validation.check_window` of each pair's lengths)."""

@@ -11,8 +11,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._core.distances import cdist, metric_channels, nearest_exact
+from .._core.distances import cdist, metric_channels, nearest
 from .._core.rbf import encode, resample, weight_cdist
+
+
+#: Up to this many candidates the nearest is the argmin of all distances:
+#: the matrix kernel computes several pairs at once, the pruned search one
+#: at a time (the same costs, bit for bit), and few candidates leave little
+#: to prune.
+FEW = 16
 
 
 def argmin(distances, exclude=None):
@@ -83,15 +90,16 @@ class DTWComparison:
 
     def nearest(self, Q, P, layout, n_jobs=None, exclude=None):
         """``(indices, distances)`` of the nearest of ``P`` to each of
-        ``Q``, exact (:func:`~skpih._core.distances.nearest_exact`: pruned
-        by lower bounds where that pays). ``exclude``: for each query, an
-        index of ``P`` it may not take (-1: none)."""
-        if self.sign_ambiguous(layout):
+        ``Q``: a search pruned by lower bounds and early abandoning
+        (exact), or among :data:`FEW` candidates or fewer the argmin of
+        all distances. ``exclude``: for each query, an index of ``P`` it may
+        not take (-1: none)."""
+        if self.sign_ambiguous(layout) or len(P) <= FEW:
             return argmin(self.pairwise(Q, P, layout, n_jobs), exclude)
-        indices, costs = nearest_exact(
+        indices, costs, _ = nearest(
             metric_channels(Q, self.metric, layout),
             metric_channels(P, self.metric, layout), self.metric, self.band,
-            n_jobs, self.orientation_weight, exclude)
+            True, n_jobs, self.orientation_weight, exclude)
         return indices, np.sqrt(costs)
 
 

@@ -40,7 +40,13 @@ runs it, through the estimators' public API.
 """
 
 from ._configurations import PAPER_ACCURACY, default_configurations
-from ._novelty import ALPHAS, NOVELTY_SCORES, run_novelty, summarize_novelty
+from ._novelty import (
+    ALPHAS,
+    NOVELTY_CONFIGURATIONS,
+    NOVELTY_SCORES,
+    run_novelty,
+    summarize_novelty,
+)
 from ._protocol import (
     run_classification,
     stratified_splits,
@@ -55,6 +61,7 @@ __all__ = [
     "run_classification",
     "summarize_classification",
     "ALPHAS",
+    "NOVELTY_CONFIGURATIONS",
     "NOVELTY_SCORES",
     "run_novelty",
     "summarize_novelty",

@@ -28,6 +28,13 @@ from ._tasks import TaskMemory, run_tasks
 #: own ``novelty_alpha``.
 ALPHAS = (0.01, 0.05, 0.1, 0.2)
 
+#: The default configurations of the novelty experiment: its scores depend
+#: on how corrections are compared (RBF weights, per-axis DTW, QDTW) and,
+#: for the prototype score, on the prototypes (one, or two per type); the
+#: others would repeat these rows.
+NOVELTY_CONFIGURATIONS = ("dba-rbf", "dba-dtw", "dba-qdtw", "dba-dtw-k2",
+                          "nn-dtw")
+
 #: Novelty scores the experiment compares (where a classifier has them).
 NOVELTY_SCORES = ("neighbors", "prototype")
 
@@ -194,7 +201,8 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
         Training corrections per error type.
     configurations : None, list of str or dict of str to estimator, \
             default=None
-        As in :func:`run_classification`; the classifiers must accept
+        As in :func:`run_classification` (``None``: those of
+        :data:`NOVELTY_CONFIGURATIONS`); the classifiers must accept
         ``novelty_threshold="auto"``.
     random_state : int, RandomState instance or None, default=0
         Seed of the split and of the classifiers' own randomness: the split
@@ -245,7 +253,9 @@ def run_novelty(data=None, train_size=7, configurations=None, random_state=0,
     True
     """
     X, y, _, _ = load(data, preset)
-    configurations = check_configurations(configurations)
+    configurations = check_configurations(
+        list(NOVELTY_CONFIGURATIONS) if configurations is None
+        else configurations)
     splits, seeds = draw_seeds(random_state, 1, train_size, y)
     check_novelty(y, train_size)
     tasks, rows = novelty_tasks(X, y, configurations, splits[0], seeds[0])

@@ -12,8 +12,10 @@ from ._configurations import (
     DESCRIPTION_COLUMNS,
     SIMILARITY_NAMES,
     check_configurations,
+    default_configurations,
 )
 from ._novelty import (
+    NOVELTY_CONFIGURATIONS,
     check_novelty,
     novelty_frame,
     novelty_tasks,
@@ -190,10 +192,9 @@ def _generation_section(summary):
         "nearest real correction of the type over the median between two of "
         "them (below 1: as close as a second demonstration), the end-point "
         "error and the geometric check (the peg tip never below the surface "
-        "outside the hole, the path ending inserted). `default`: "
-        "`StrategyGenerator()`; `linear`: a linear regression on the same "
-        "representation; `prototype`: the nearest known type's DBA average "
-        "blended to the new start.",
+        "outside the hole, the path ending inserted), for "
+        "`StrategyGenerator()`; `benchmarks/generation.py` compares it with "
+        "baselines.",
         "",
         _markdown_table(
             ["generator", "normalised DTW (median)", "normalised DTW (worst)",
@@ -350,15 +351,20 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
     check_novelty(y, train_size)
     cls_tasks, cls_rows = classification_tasks(X, y, configurations,
                                                splits, seeds, early=True)
-    nov_tasks, nov_rows = novelty_tasks(X, y, configurations, splits[0],
-                                        seeds[0])
+    novelty_configurations = (
+        {name: configurations[name] for name in NOVELTY_CONFIGURATIONS
+         if name in configurations}
+        if set(configurations) == set(default_configurations())
+        else configurations)
+    nov_tasks, nov_rows = novelty_tasks(X, y, novelty_configurations,
+                                        splits[0], seeds[0])
     gen_tasks = generation_tasks(data, random_state)
     # the novelty tasks are the longest: they start first
     done = run_tasks(nov_tasks + gen_tasks + cls_tasks, n_jobs, progress)
     generation = done[len(nov_rows)] if gen_tasks else None
     done = done[:len(nov_rows)] + done[len(nov_rows) + len(gen_tasks):]
     novelty = novelty_frame(nov_rows, done[:len(nov_rows)],
-                            list(configurations))
+                            list(novelty_configurations))
     classification = classification_frame(cls_rows, done[len(nov_rows):])
     results = {
         "classification": classification,
@@ -388,13 +394,15 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
 
 
 def _generation_task(data, random_state):
-    """Every error type's correction generated from the other types'
-    (:func:`skpih.generation.evaluate_leave_type_out`), in a list."""
-    from ..generation import default_generators, evaluate_leave_type_out
+    """Every error type's correction generated from the other types' by
+    the default generator (:func:`skpih.generation.evaluate_leave_type_out`;
+    its baselines are measured by ``benchmarks/generation.py``), in a
+    list."""
+    from ..generation import StrategyGenerator, evaluate_leave_type_out
 
     seed = random_state if isinstance(random_state, Integral) else 0
     return [evaluate_leave_type_out(
-        data, generators=default_generators(random_state=seed))]
+        data, generators={"default": StrategyGenerator(random_state=seed)})]
 
 
 def generation_tasks(data, random_state):
@@ -407,7 +415,7 @@ def generation_tasks(data, random_state):
     n_types = len(np.unique(data.target))
     if n_types < 3:  # one held out, two at least to learn from
         return []
-    return [(_generation_task, (data, random_state), 3 * n_types)]
+    return [(_generation_task, (data, random_state), n_types)]
 
 
 def _models_the_paper(data, preset):
