@@ -211,17 +211,17 @@ def _load_data(args):
 
 
 def _kernels_cached():
-    """Whether numba has cached the kernels' machine code (an index file
-    beside the kernels' modules, or under ``NUMBA_CACHE_DIR``)."""
+    """Whether numba has cached the kernels' machine code: an index file
+    under ``NUMBA_CACHE_DIR`` if it is set, else beside the kernels'
+    modules (numba's own choice of place)."""
     from pathlib import Path
 
     from . import _kernels
 
-    places = [Path(_kernels.__file__).parent / "__pycache__"]
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        places.append(Path(os.environ["NUMBA_CACHE_DIR"]))
-    return any(next(place.rglob("sweep.*.nbi"), None) is not None
-               for place in places if place.is_dir())
+    place = (Path(os.environ["NUMBA_CACHE_DIR"])
+             if os.environ.get("NUMBA_CACHE_DIR")
+             else Path(_kernels.__file__).parent / "__pycache__")
+    return place.is_dir() and next(place.rglob("sweep.*.nbi"), None) is not None
 
 
 def _scheduler(address):

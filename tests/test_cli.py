@@ -323,6 +323,28 @@ def test_jobs_within_the_cpus_are_passed_on(no_computation):
     assert [call["n_jobs"] for call in no_computation] == [1, -1]
 
 
+@pytest.mark.parametrize("cached", [False, True])
+def test_a_first_run_says_once_that_it_compiles(no_computation, monkeypatch,
+                                                capsys, tmp_path, cached):
+    cache = tmp_path / "numba"
+    if cached:  # what numba leaves after compiling the kernels
+        (cache / "skpih" / "_kernels").mkdir(parents=True)
+        (cache / "skpih" / "_kernels" / "sweep.pair_cost-1.py311.nbi").touch()
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(cache))
+    with pytest.raises(_Stop):
+        main(["reproduce", "--out", str(tmp_path / "out")])
+    notices = [line for line in capsys.readouterr().err.splitlines()
+               if "compiling the numba kernels" in line]
+    assert len(notices) == (0 if cached else 1)
+
+
+def test_version_prints_the_version(capsys):
+    from skpih import __version__
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"skpih {__version__}"
+
+
 # --------------------------------------------------- interrupts and output
 def test_an_interrupt_is_one_line_and_status_130(monkeypatch, capsys):
     import skpih.experiments
