@@ -61,9 +61,6 @@ CLEARANCE = _CHECK["clearance"].default
 SURFACE_TOLERANCE = _CHECK["tolerance"].default
 
 PRESETS = ("paper", "adverse")
-#: What the default generator is held to, per preset: median and worst
-#: normalised DTW over the held-out types.
-GOALS = {"paper": (0.8, 1.5), "adverse": (0.45, 1.0)}
 
 
 def generators(extras):
@@ -120,36 +117,6 @@ def timings(presets, repeats):
     return pd.DataFrame(rows)
 
 
-def goal_rows(summary):
-    rows = []
-    for preset, (median_goal, worst_goal) in GOALS.items():
-        part = summary[summary["preset"] == preset].set_index("generator")
-        if "default" not in part.index:
-            continue
-        d = part.loc["default"]
-        others = part.drop(index="default")
-        baselines = others.loc[[g for g in ("prototype", "linear") if g in others.index]]
-        checks = [
-            (f"median normalised DTW <= {median_goal}", d["median_normalized_dtw"],
-             d["median_normalized_dtw"] <= median_goal),
-            (f"worst normalised DTW <= {worst_goal}", d["max_normalized_dtw"],
-             d["max_normalized_dtw"] <= worst_goal),
-            ("median end-point error <= 1 mm", d["median_end_position_error_mm"],
-             d["median_end_position_error_mm"] <= 1.0),
-            ("median end-point error <= 1 deg", d["median_end_orientation_error_deg"],
-             d["median_end_orientation_error_deg"] <= 1.0),
-            ("geometric check passed by >= 90 % of types", d["geometric_ok_rate"],
-             d["geometric_ok_rate"] >= 0.9),
-            ("median normalised DTW below every baseline's",
-             d["median_normalized_dtw"],
-             bool((d["median_normalized_dtw"] < baselines["median_normalized_dtw"]).all())),
-        ]
-        for goal, value, met in checks:
-            rows.append(dict(preset=preset, goal=goal, measured=value,
-                             met="yes" if met else "no"))
-    return pd.DataFrame(rows)
-
-
 def per_type_table(results, preset, column, fmt):
     part = results[results["preset"] == preset]
     wide = part.pivot(index="held_out", columns="generator", values=column)
@@ -197,10 +164,6 @@ def report(results, summary, timing, command, extras):
         "",
         table(summary.drop(columns=["median_fit_s", "median_generate_ms"]),
               {"median_": "{:.3f}", "max_": "{:.3f}", "geometric_ok_rate": "{:.0%}"}),
-        "",
-        "## Goals of the default generator",
-        "",
-        table(goal_rows(summary), {"measured": "{:.3f}"}),
         "",
     ]
     for preset in PRESETS:

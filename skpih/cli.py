@@ -245,6 +245,7 @@ def _reproduce(args):
     matplotlib.use("Agg")  # files only, never a window
     from ._utils.files import check_output_folder
     from .experiments import OUTPUT_FILES, format_markdown, reproduce
+    from .experiments._report import GENERATION_FILES
 
     try:
         check_output_folder(args.out, OUTPUT_FILES, overwrite=args.overwrite,
@@ -279,8 +280,9 @@ def _reproduce(args):
             _error(f"--out {args.out}: cannot write the results: {exc}")
             return 1
     print(format_markdown(results))
-    print(f"Wrote {', '.join(OUTPUT_FILES[:-1])} and {OUTPUT_FILES[-1]} to "
-          f"{args.out}")
+    written = [name for name in OUTPUT_FILES
+               if "generation" in results or name not in GENERATION_FILES]
+    print(f"Wrote {', '.join(written[:-1])} and {written[-1]} to {args.out}")
     return 0
 
 

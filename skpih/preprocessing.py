@@ -21,7 +21,6 @@ from ._utils.layouts import (
     QUATERNION,
     check_table_width,
     record_table_width,
-    single_trajectory_hint,
     table_width,
 )
 from ._utils.params import (
@@ -34,7 +33,7 @@ from ._utils.params import (
 )
 from ._utils.threads import one_blas_thread
 from ._utils.validation import (
-    check_fitted_trajectories,
+    check_fitted_input,
     check_quaternions,
     check_trajectories,
     to_nan_padded,
@@ -63,18 +62,11 @@ class _TrajectoryTransformer(TransformerMixin, BaseEstimator):
         quaternions at every sample) and its channel count and the width of
         a 2-D array are checked against fit's.
         """
-        fitted = not reset and hasattr(self, "layout_")
+        if not reset and hasattr(self, "layout_"):
+            # a fitted transformer reads its input in the layout of fit
+            return check_fitted_input(self, X), self.layout_
         if not reset:
             check_table_width(self, X)
-        if fitted:  # a fitted transformer reads its input in the layout of fit
-            return check_fitted_trajectories(
-                X, self.layout_, self.quaternion_order, self.layout == "auto",
-                self.n_channels_in_, lambda trajectories: ValueError(
-                    f"X has {trajectories[0].shape[1]} channels, but "
-                    f"{type(self).__name__} was fitted on "
-                    f"{self.n_channels_in_} channels."
-                    + single_trajectory_hint(X, trajectories,
-                                             self.n_channels_in_)))
         trajectories, layout = check_trajectories(
             X, layout=self.layout, quaternion_order=self.quaternion_order)
         if reset:

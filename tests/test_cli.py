@@ -414,7 +414,7 @@ def test_outputs_replace_the_old_files_and_keep_other_files(data_dir, expected, 
                                                             umask):
     out = tmp_path / "out"
     out.mkdir()
-    for name in OUTPUTS:
+    for name in (*OUTPUTS, "generation.png", "generation_runs.csv"):
         (out / name).write_text("old")
     (out / ".results.csv.0123456789ab.skpih-tmp").write_text("left by a killed run")
     (out / "mine.txt").write_text("kept")
@@ -423,6 +423,8 @@ def test_outputs_replace_the_old_files_and_keep_other_files(data_dir, expected, 
                  "3", "--seed", "5", "--out", str(out), "--overwrite"]) == 0
     _check_outputs(out, expected)
     assert (out / "mine.txt").read_text() == "kept"
-    assert sorted(p.name for p in out.iterdir()) == sorted([*OUTPUT_FILES, "mine.txt"])
-    assert {stat.S_IMODE((out / name).stat().st_mode) for name in OUTPUT_FILES} == {0o640}
+    # recorded data: no generation experiment, its files from another run removed
+    written = [name for name in OUTPUT_FILES if not name.startswith("generation")]
+    assert sorted(p.name for p in out.iterdir()) == sorted([*written, "mine.txt"])
+    assert {stat.S_IMODE((out / name).stat().st_mode) for name in written} == {0o640}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]

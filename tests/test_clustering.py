@@ -301,7 +301,7 @@ def test_poses_in_scalar_last_order():
     assert km.layout_ == "pose"
     np.testing.assert_allclose(np.linalg.norm(km.cluster_centers_[..., 3:], axis=-1), 1.0)
     with pytest.raises(ValueError,
-                       match="X has 3 channels, but DTWKMeans was fitted on 7 channels"):
+                       match="X has 3 channels, but DTWKMeans was fitted on trajectories with 7 channels"):
         km.predict(X)
 
 

@@ -32,7 +32,7 @@ def test_the_whole_correction_is_the_last_fraction():
 def test_reproduce_generates_the_held_out_types_of_simulated_data(tmp_path):
     from skpih.datasets import make_peg_in_hole
     from skpih.experiments import default_configurations, reproduce
-    from skpih.generation import evaluate_leave_type_out
+    from skpih.generation import StrategyGenerator, evaluate_leave_type_out
 
     data = make_peg_in_hole(n_corrections=4, random_state=0, error_types=[
         "x-10_y+10_rx0_ry0_rz0", "x+10_y0_rx0_ry0_rz0", "x0_y-10_rx0_ry0_rz0"])
@@ -41,7 +41,9 @@ def test_reproduce_generates_the_held_out_types_of_simulated_data(tmp_path):
         averaging_params={"max_iter": 3})["dba-dtw"]}
     results = reproduce(data, n_repeats=1, train_size=3, progress=False,
                         configurations=configurations, out=tmp_path / "out")
-    expected = evaluate_leave_type_out(data)
+    # the report's table is the default generator's
+    expected = evaluate_leave_type_out(
+        data, generators={"default": StrategyGenerator(random_state=0)})
     np.testing.assert_allclose(
         results["generation"]["normalized_dtw"].to_numpy(),
         expected["normalized_dtw"].to_numpy())

@@ -173,7 +173,7 @@ def test_path_starts_at_the_error_pose_and_ends_at_the_goal(fitted, start, goal,
     assert rotation_angles(trajectory[0, 3:], start_pose[3:]) <= 1e-7
     assert rotation_angles(trajectory[-1, 3:], goal_pose[3:]) <= 1e-7
     assert times[0] == 0.0 and np.all(np.diff(times) > 0)
-    # no jump onto the fixed ends: the first and last steps are no longer
+    # no jump onto the fixed ends: the first and last steps are not longer
     # than a typical step (the blend starts and stops at rest)
     if n_waypoints >= 10:
         steps = np.linalg.norm(np.diff(trajectory[:, :3], axis=0), axis=1)

@@ -472,12 +472,12 @@ def test_transformers_and_clusterer_suggest_a_list_for_one_bare_trajectory():
 
     resampler = RBFResampler(n_kernels=4, n_waypoints=8).fit(X4)
     with pytest.raises(ValueError, match=_exact(
-            "X has 1 channels, but RBFResampler was fitted on 3 channels."
+            "X has 1 channels, but RBFResampler was fitted on trajectories with 3 channels."
             + BARE.format(n=5, d=3))):
         resampler.transform(A)
     kmeans = DTWKMeans(n_clusters=2, n_kernels=4, n_waypoints=8).fit(X4)
     with pytest.raises(ValueError, match=_exact(
-            "X has 1 channels, but DTWKMeans was fitted on 3 channels."
+            "X has 1 channels, but DTWKMeans was fitted on trajectories with 3 channels."
             + BARE.format(n=5, d=3))):
         kmeans.predict(A)
 

@@ -116,7 +116,7 @@ def test_stateless_transformers_check_channels_after_fit(transformer):
     assert transformer.n_channels_in_ == 7
     assert not hasattr(transformer, "n_features_in_")  # not a table
     assert transformer.layout_ == "pose"
-    with pytest.raises(ValueError, match="X has 3 channels, but .* on 7 channels"):
+    with pytest.raises(ValueError, match="X has 3 channels, but .* with 7 channels"):
         transformer.transform([t[:, :3] for t in X])
 
 

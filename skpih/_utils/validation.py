@@ -64,6 +64,7 @@ __all__ = [
     "WORKSPACE_RADIUS",
     "as_float_array",
     "check_fitted_trajectories",
+    "check_fitted_input",
     "check_quaternions",
     "check_trajectories",
     "check_trajectory",
@@ -554,6 +555,25 @@ def check_trajectories(
         elif len(shapes) == 1 and (shape := next(iter(shapes)))[0] < n_channels:
             check_axis_order((len(out),) + shape, name, False)
     return out, resolved
+
+
+def check_fitted_input(estimator, X):
+    """The queries ``X`` of a fitted ``estimator`` (its ``layout``,
+    ``quaternion_order``, ``layout_``, ``n_channels_in_`` and, after a fit on
+    a table, ``n_features_in_``), read in the layout of fit:
+    :func:`check_fitted_trajectories`, with the error that names what the
+    estimator was fitted on."""
+    from .layouts import check_table_width, single_trajectory_hint
+
+    X = unwrap_array_like(X)
+    check_table_width(estimator, X)
+    n = estimator.n_channels_in_
+    return check_fitted_trajectories(
+        X, estimator.layout_, estimator.quaternion_order,
+        estimator.layout == "auto", n, lambda trajectories: ValueError(
+            f"X has {trajectories[0].shape[1]} channels, but "
+            f"{type(estimator).__name__} was fitted on trajectories with {n} "
+            "channels." + single_trajectory_hint(X, trajectories, n)))[0]
 
 
 def check_fitted_trajectories(X, layout, quaternion_order, unit_quaternions,

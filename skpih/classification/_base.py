@@ -23,7 +23,6 @@ from .._core.timing import prefix_grid, resample_at
 from .._utils.layouts import (
     check_table_width,
     record_table_width,
-    single_trajectory_hint,
 )
 from .._utils.params import (
     NON_NEGATIVE_REAL,
@@ -35,7 +34,7 @@ from .._utils.params import (
 )
 from .._utils.threads import one_blas_thread
 from .._utils.validation import (
-    check_fitted_trajectories,
+    check_fitted_input,
     check_trajectories,
     unwrap_array_like,
 )
@@ -187,17 +186,7 @@ class _TrajectoryClassifier(ClassifierMixin, BaseEstimator):
         # the parameters the queries use may have changed since fit
         self._validate_params()
         self._check_params()
-        X = unwrap_array_like(X)
-        check_table_width(self, X)
-        trajectories, _ = check_fitted_trajectories(
-            X, self.layout_, self.quaternion_order, self.layout == "auto",
-            self.n_channels_in_, lambda trajectories: ValueError(
-                f"X has {trajectories[0].shape[1]} channels, but "
-                f"{type(self).__name__} was fitted on trajectories with "
-                f"{self.n_channels_in_} channels."
-                + single_trajectory_hint(X, trajectories,
-                                         self.n_channels_in_)))
-        return trajectories
+        return check_fitted_input(self, X)
 
     # ------------------------------------------------------------- fitting
     @one_blas_thread

@@ -12,9 +12,7 @@ from .._core.averaging import AveragingSpec
 from .._core.distances import cdist
 from .._core.kmeans import kmeans_run
 from .._utils.layouts import (
-    check_table_width,
     record_table_width,
-    single_trajectory_hint,
 )
 from .._utils.params import (
     AVERAGING,
@@ -35,7 +33,7 @@ from .._utils.params import (
 )
 from .._utils.threads import one_blas_thread
 from .._utils.validation import (
-    check_fitted_trajectories,
+    check_fitted_input,
     check_trajectories,
     to_nan_padded,
     to_user_order,
@@ -354,15 +352,7 @@ class DTWKMeans(TransformerMixin, ClusterMixin, BaseEstimator):
 
     def _distances(self, X):
         check_is_fitted(self)
-        X = unwrap_array_like(X)
-        check_table_width(self, X)
-        trajectories, _ = check_fitted_trajectories(
-            X, self.layout_, self.quaternion_order, self.layout == "auto",
-            self.n_channels_in_, lambda trajectories: ValueError(
-                f"X has {trajectories[0].shape[1]} channels, but "
-                f"{type(self).__name__} was fitted on {self.n_channels_in_} "
-                "channels."
-                + single_trajectory_hint(X, trajectories, self.n_channels_in_)))
+        trajectories = check_fitted_input(self, X)
         return cdist(trajectories, self._centroids, self.metric, self.layout_,
                      self._band, self.orientation_weight, self.n_jobs)
 

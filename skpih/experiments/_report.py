@@ -1,5 +1,7 @@
 """The whole experiment and its report: tables, markdown, files (private)."""
 
+import contextlib
+import os
 from numbers import Integral
 from pathlib import Path
 
@@ -271,7 +273,10 @@ def reproduce(data=None, n_repeats=20, train_size=7, configurations=None,
         ``novelty_runs.csv``, ``early_runs.csv``, ``figure2.png``
         (:func:`skpih.plotting.plot_figure2`), ``novelty_calibration.png``
         (:func:`skpih.plotting.plot_novelty_calibration`) and ``early.png``
-        (:func:`skpih.plotting.plot_early_recognition`): the names of
+        (:func:`skpih.plotting.plot_early_recognition`), and for simulated
+        data of three error types or more ``generation_runs.csv`` and
+        ``generation.png`` (:func:`skpih.plotting.plot_generated_correction`;
+        for other data, these two are removed if there): the names of
         :data:`OUTPUT_FILES`. Before any computation it is checked to be a
         folder (or creatable) in which files can be created and to hold
         nothing but these files, unless ``overwrite``. The files are written
@@ -431,6 +436,8 @@ OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
                 "novelty_runs.csv", "early_runs.csv", "generation_runs.csv",
                 "figure2.png", "novelty_calibration.png", "early.png",
                 "generation.png")
+#: The files of the generation experiment, run on simulated data only.
+GENERATION_FILES = ("generation_runs.csv", "generation.png")
 
 
 def _generation_figure(data, error_types, random_state):
@@ -497,3 +504,7 @@ def _write(results, X, y, error_types, out, data=None, random_state=0):
         ("generation.png", figure(lambda: _generation_figure(
             data, error_types, random_state)), True),
     ] if "generation" in results else []))
+    if "generation" not in results:  # none from another data set stays beside
+        for name in GENERATION_FILES:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(out / name)
