@@ -316,6 +316,6 @@ def case_temperature(cfg, peers):
             ratio = auto.median_s / fixed.median_s
             auto.extra["ratio_auto"] = ratio
             auto.note = (f"fit {ratio:.2f}x the time of temperature=1.0; fitted "
-                         f"temperature_ {auto.extra['temperature_']:.3g}")
+                         f"`temperature_` {auto.extra['temperature_']:.3g}")
         rows += pair
     return rows
