@@ -28,10 +28,12 @@ from ._tasks import TaskMemory, run_tasks
 #: own ``novelty_alpha``.
 ALPHAS = (0.01, 0.05, 0.1, 0.2)
 
-#: The default configurations of the novelty experiment: its scores depend
-#: on how corrections are compared (RBF weights, per-axis DTW, QDTW) and,
-#: for the prototype score, on the prototypes (one, or two per type); the
-#: others would repeat these rows.
+#: The default configurations of the novelty experiment: one per way of
+#: comparing corrections (RBF weights, per-axis DTW, QDTW), DBA prototypes
+#: one and two per type, and the neighbours classifier. The neighbours
+#: score depends on the comparison only, so the other configurations would
+#: repeat its rows; their prototype scores differ (pass them in
+#: ``configurations`` to measure them).
 NOVELTY_CONFIGURATIONS = ("dba-rbf", "dba-dtw", "dba-qdtw", "dba-dtw-k2",
                           "nn-dtw")
 
