@@ -167,12 +167,28 @@ def _envelopes(pflat, poff, n, radii):
     """Band envelopes ``(n_proto, n, d)`` of the prototypes, queries of
     length ``n``."""
     n_proto = poff.shape[0] - 1
-    upper = np.empty((n_proto, n, pflat.shape[1]))
-    lower = np.empty_like(upper)
-    for c in range(n_proto):
+    if n_proto == 0:
+        return (np.empty((0, n, pflat.shape[1])),) * 2
+    # without a band, each prototype's extremes at every row, all at once
+    upper = np.repeat(np.maximum.reduceat(pflat, poff[:-1], axis=0)[:, None],
+                      n, axis=1)
+    lower = np.repeat(np.minimum.reduceat(pflat, poff[:-1], axis=0)[:, None],
+                      n, axis=1)
+    for c in np.flatnonzero(np.asarray(radii) >= 0):
         upper[c], lower[c] = band_envelopes(pflat[poff[c]:poff[c + 1]], n,
                                             int(radii[c]))
     return upper, lower
+
+
+def _search_lanes(kind, n_channels, n_samples):
+    """Prototypes one sweep of the pruned search computes together: as
+    many as the cdist kernel's :data:`LANES` lanes hold (per-axis DTW takes
+    a lane per channel), fewer for long queries, whose sweep buffers of
+    ``n_samples`` per lane would outgrow the L1 cache
+    (:data:`~skpih._kernels.sweep.CHANNEL_LANES_MAX` cells per diagonal)."""
+    per_lane = n_channels if kind == KIND["dtw_per_axis"] else 1
+    return max(1, min(LANES // per_lane,
+                      _sweep.CHANNEL_LANES_MAX // max(n_samples * per_lane, 1)))
 
 
 def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
@@ -194,7 +210,8 @@ def _search_block(queries, pflat, poff, radii, upper, lower, prune, kind,
         order = np.broadcast_to(np.arange(n_proto), (n_q, n_proto))
     return _bounds.nearest_block(qflat, qoff, pflat, poff, radii, lb,
                                  np.ascontiguousarray(order), prune, kind,
-                                 weight)
+                                 weight, _search_lanes(kind, qflat.shape[1],
+                                                       len(queries[0])))
 
 
 def nearest(queries, protos, metric, window, prune, n_jobs, weight,

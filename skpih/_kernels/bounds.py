@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from .cost import INF, PER_CHANNEL
-from .sweep import wavefront_pair_cost
+from .sweep import dtw_lanes
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -93,37 +93,64 @@ def lower_bounds(qflat, qoff, pflat, poff, upper, lower, kind, n_lb):
 
 @njit(cache=True, nogil=True)
 def nearest_block(qflat, qoff, pflat, poff, radii, lb, order, prune, kind,
-                  weight):
+                  weight, lanes):
     """Nearest prototype of each query (all of one length).
 
     ``lb`` are the lower bounds of :func:`lower_bounds` and ``order`` each
     query's prototypes by increasing bound (any order without ``prune``).
+    The prototypes are visited in that order in batches of consecutive ones
+    of one length and radius, each batch one sweep of up to ``lanes`` lanes
+    (:func:`~skpih._kernels.sweep.dtw_lanes`, abandoned when every lane is
+    above the best cost so far); a query's batches grow from one prototype
+    to ``lanes``, so that the first costs lower the bound early.
     Returns ``(index, accumulated cost, number of DP runs)`` per query.
     Ties go to the lowest prototype index, with and without pruning: both
     compare the same accumulated costs, pruning only skips candidates whose
-    bound is strictly above the best cost so far, and early abandoning only
-    stops a DP that is strictly above it.
+    bound is strictly above the best cost so far (and so is their cost),
+    and early abandoning only stops a sweep whose every lane is strictly
+    above it.
     """
     n_q = qoff.shape[0] - 1
     n_proto = poff.shape[0] - 1
     best_idx = np.full(n_q, -1, dtype=np.int64)
     best_cost = np.full(n_q, INF)
     n_runs = np.zeros(n_q, dtype=np.int64)
+    batch = np.empty(max(lanes, 1), dtype=np.int64)
+    starts = np.empty(max(lanes, 1), dtype=np.int64)
     for s in range(n_q):
         a = qflat[qoff[s]:qoff[s + 1]]
         bi = -1
         bc = INF
-        for t in range(n_proto):
-            c = order[s, t]
-            if prune and lb[s, c] > bc:
+        t = 0
+        limit = 1
+        while t < n_proto:
+            first = order[s, t]
+            if prune and lb[s, first] > bc:
                 break
-            b = pflat[poff[c]:poff[c + 1]]
-            cost = wavefront_pair_cost(a, b, radii[c], bc if prune else INF,
-                                       kind, weight)
-            n_runs[s] += 1
-            if bi < 0 or cost < bc or (cost == bc and c < bi):
-                bi = c
-                bc = cost
+            m = poff[first + 1] - poff[first]
+            radius = radii[first]
+            size = 0
+            while t < n_proto and size < limit:
+                c = order[s, t]
+                if (size > 0 and prune and lb[s, c] > bc) or \
+                        poff[c + 1] - poff[c] != m or radii[c] != radius:
+                    break
+                batch[size] = c
+                starts[size] = poff[c]
+                size += 1
+                t += 1
+            acc = dtw_lanes(a, pflat, starts[:size], m, radius,
+                            bc if prune else INF, kind, weight)
+            n_runs[s] += size
+            for u in range(size):
+                cost = 0.0
+                for r in range(acc.shape[0]):
+                    cost += acc[r, u]
+                c = batch[u]
+                if bi < 0 or cost < bc or (cost == bc and c < bi):
+                    bi = c
+                    bc = cost
+            limit = min(2 * limit, lanes)
         best_idx[s] = bi
         best_cost[s] = bc
     return best_idx, best_cost, n_runs

@@ -15,9 +15,9 @@ from .._core.distances import cdist, metric_channels, nearest
 from .._core.rbf import encode, resample, weight_cdist
 
 #: Up to this many candidates the nearest is the argmin of all distances:
-#: the matrix kernel computes several pairs at once, the pruned search one
-#: at a time (the same costs, bit for bit), and few candidates leave little
-#: to prune.
+#: the matrix kernel computes eight pairs at once, the pruned search fewer
+#: (its batches grow from one, and the same costs, bit for bit), and few
+#: candidates leave little to prune.
 FEW = 16
 
 
