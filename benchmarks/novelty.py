@@ -65,6 +65,7 @@ from skpih.datasets import load_peg_in_hole  # noqa: E402
 from skpih.exceptions import CalibrationWarning  # noqa: E402
 from skpih.experiments import (  # noqa: E402
     ALPHAS,
+    NOVELTY_CONFIGURATIONS,
     default_configurations,
     run_novelty,
     stratified_splits,
@@ -79,7 +80,8 @@ def leave_one_type_out(preset, n_splits, n_jobs):
     (the neighbours classifier's one score named ``"neighbors"``)."""
     frames = []
     for seed in range(n_splits):
-        frame = run_novelty(preset=preset, random_state=seed, n_jobs=n_jobs)
+        frame = run_novelty(preset=preset, random_state=seed, n_jobs=n_jobs,
+                            configurations=[*NOVELTY_CONFIGURATIONS, "nn-dtw"])
         frame["novelty_score"] = frame["novelty_score"].fillna("neighbors")
         frames.append(frame.assign(preset=preset, split=seed))
         print(f"  {preset}: split {seed + 1}/{n_splits}", flush=True)
@@ -180,10 +182,10 @@ def report(splits, aeon, cost, command):
             f"Mean over {n} split{'s' * (n > 1)} "
             f"(`run_novelty(random_state=0..{n - 1})`); "
             "false-alarm and detection rates pooled over the held-out types "
-            "of a split. The configurations of `NOVELTY_CONFIGURATIONS`: one "
+            "of a split. The configurations of `NOVELTY_CONFIGURATIONS`, one "
             "per way of comparing corrections, DBA prototypes one and two "
             "per type (the neighbours score depends on the comparison "
-            "only); "
+            "only), and `nn-dtw`; "
             "`nn-dtw`, the neighbours classifier (per-axis DTW, resampled "
             "as `dba-dtw`), has the neighbours score only. `FAR@a`: "
             "measured false-alarm rate on known test "

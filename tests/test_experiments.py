@@ -600,9 +600,8 @@ def test_early_rows_cover_every_split_fraction_and_method(data, configurations):
     assert "| predict_prefix |" in text and "| 25% seen |" in text
 
 
-def test_prefixes_are_evaluated_in_the_first_five_repeats_only(data,
-                                                              configurations):
-    from skpih.experiments._protocol import classification_tasks
+def test_prefixes_are_evaluated_in_the_first_repeats_only(data, configurations):
+    from skpih.experiments._protocol import EARLY_REPEATS, classification_tasks
 
     X, y = data.data, np.asarray(data.target)
     splits = stratified_splits(y, 7, TRAIN_SIZE, 0)
@@ -610,7 +609,9 @@ def test_prefixes_are_evaluated_in_the_first_five_repeats_only(data,
     tasks, rows = classification_tasks(X, y, subset, splits, list(range(7)),
                                        early=True)
     evaluated = [args[2] for _, args, _ in tasks]
-    assert evaluated == [{"dba-dtw", "nn-dtw"}] * 5 + [set()] * 2
+    assert EARLY_REPEATS < 7
+    assert evaluated == ([{"dba-dtw", "nn-dtw"}] * EARLY_REPEATS
+                         + [set()] * (7 - EARLY_REPEATS))
     assert len(rows) == 7 * 3
     tasks, _ = classification_tasks(X, y, subset, splits, list(range(7)))
     assert all(args[2] == set() for _, args, _ in tasks)  # early=False

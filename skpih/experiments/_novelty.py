@@ -29,13 +29,13 @@ from ._tasks import TaskMemory, run_tasks
 ALPHAS = (0.01, 0.05, 0.1, 0.2)
 
 #: The default configurations of the novelty experiment: one per way of
-#: comparing corrections (RBF weights, per-axis DTW, QDTW), DBA prototypes
-#: one and two per type, and the neighbours classifier. The neighbours
-#: score depends on the comparison only, so the other configurations would
-#: repeat its rows; their prototype scores differ (pass them in
-#: ``configurations`` to measure them).
-NOVELTY_CONFIGURATIONS = ("dba-rbf", "dba-dtw", "dba-qdtw", "dba-dtw-k2",
-                          "nn-dtw")
+#: comparing corrections (RBF weights, per-axis DTW, QDTW), with DBA
+#: prototypes one and two per type. The neighbours score depends on the
+#: comparison only, so the other configurations would repeat its rows
+#: (``dba-dtw``'s are those of the neighbours classifier ``nn-dtw``); their
+#: prototype scores differ (pass them in ``configurations`` to measure
+#: them).
+NOVELTY_CONFIGURATIONS = ("dba-rbf", "dba-dtw", "dba-qdtw", "dba-dtw-k2")
 
 #: Novelty scores the experiment compares (where a classifier has them).
 NOVELTY_SCORES = ("neighbors", "prototype")

@@ -181,7 +181,7 @@ EARLY_CONFIGURATIONS = ("dba-dtw", "nn-dtw")
 #: Repeats whose fits are evaluated on unfinished corrections (the first
 #: ones): each evaluation compares every prefix with every training
 #: correction, at each fraction.
-EARLY_REPEATS = 5
+EARLY_REPEATS = 3
 
 
 def prefix(trajectory, fraction):

@@ -138,7 +138,8 @@ def format_markdown(results):
         _markdown_table(
             ["configuration", "novelty score", "ROC AUC (mean ± std)",
              "detection rate", "false-alarm rate", "nominal rate"],
-            [[r.configuration, r.novelty_score or "-",
+            [[r.configuration,
+              r.novelty_score if isinstance(r.novelty_score, str) else "-",
               f"{r.auc_mean:.3f} ± {r.auc_std:.3f}",
               _percent(r.detection_rate), _percent(r.false_alarm_rate),
               _percent(r.alpha)]
