@@ -598,6 +598,8 @@ def test_early_rows_cover_every_split_fraction_and_method(data, configurations):
         assert f"## Early recognition ({name}, mean ± std over 2 splits)" \
             in text
     assert "| predict_prefix |" in text and "| 25% seen |" in text
+    # the neighbours classifier has one novelty score, not a named one
+    assert "| nn-dtw | - |" in text and "| nn-dtw | nan |" not in text
 
 
 def test_prefixes_are_evaluated_in_the_first_repeats_only(data, configurations):
