@@ -245,7 +245,7 @@ def _reproduce(args):
     matplotlib.use("Agg")  # files only, never a window
     from ._utils.files import check_output_folder
     from .experiments import OUTPUT_FILES, format_markdown, reproduce
-    from .experiments._report import GENERATION_FILES
+    from .experiments._report import written_files
 
     try:
         check_output_folder(args.out, OUTPUT_FILES, overwrite=args.overwrite,
@@ -280,8 +280,7 @@ def _reproduce(args):
             _error(f"--out {args.out}: cannot write the results: {exc}")
             return 1
     print(format_markdown(results))
-    written = [name for name in OUTPUT_FILES
-               if "generation" in results or name not in GENERATION_FILES]
+    written = written_files(results)
     print(f"Wrote {', '.join(written[:-1])} and {written[-1]} to {args.out}")
     return 0
 

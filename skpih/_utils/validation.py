@@ -63,7 +63,6 @@ __all__ = [
     "MIN_ABS_VALUE",
     "WORKSPACE_RADIUS",
     "as_float_array",
-    "check_fitted_trajectories",
     "check_fitted_input",
     "check_quaternions",
     "check_trajectories",
@@ -560,41 +559,36 @@ def check_trajectories(
 def check_fitted_input(estimator, X):
     """The queries ``X`` of a fitted ``estimator`` (its ``layout``,
     ``quaternion_order``, ``layout_``, ``n_channels_in_`` and, after a fit on
-    a table, ``n_features_in_``), read in the layout of fit:
-    :func:`check_fitted_trajectories`, with the error that names what the
-    estimator was fitted on."""
+    a table, ``n_features_in_``), read in the layout of fit.
+
+    A channel count other than fit's is a ValueError that says what the
+    estimator was fitted on (and, through
+    :func:`~skpih._utils.layouts.single_trajectory_hint`, how to pass one
+    bare trajectory), also where the fitted layout itself refuses the count
+    (``X`` then read as generic channels): "layout='position' needs 3
+    channels" would not say it.
+
+    Returns
+    -------
+    trajectories : list of ndarray
+        As :func:`check_trajectories`.
+    """
     from .layouts import check_table_width, single_trajectory_hint
 
     X = unwrap_array_like(X)
     check_table_width(estimator, X)
-    n = estimator.n_channels_in_
-    return check_fitted_trajectories(
-        X, estimator.layout_, estimator.quaternion_order,
-        estimator.layout == "auto", n, lambda trajectories: ValueError(
+    layout, n = estimator.layout_, estimator.n_channels_in_
+
+    def mismatch(trajectories):
+        return ValueError(
             f"X has {trajectories[0].shape[1]} channels, but "
             f"{type(estimator).__name__} was fitted on trajectories with {n} "
-            "channels." + single_trajectory_hint(X, trajectories, n)))[0]
+            "channels." + single_trajectory_hint(X, trajectories, n))
 
-
-def check_fitted_trajectories(X, layout, quaternion_order, unit_quaternions,
-                              n_channels_in, mismatch):
-    """The queries ``X`` of a fitted estimator, read in its fitted ``layout``.
-
-    A channel count other than fit's ``n_channels_in`` is the ValueError
-    ``mismatch(trajectories)`` (``X`` read as generic channels), also where
-    the fitted layout itself refuses the count: it says what the estimator
-    was fitted on (and, through
-    :func:`~skpih._utils.layouts.single_trajectory_hint`, how to pass one
-    bare trajectory), which "layout='position' needs 3 channels" does not.
-
-    Returns
-    -------
-    trajectories, layout : as :func:`check_trajectories`
-    """
     try:
-        trajectories, resolved = check_trajectories(
-            X, layout=layout, quaternion_order=quaternion_order,
-            unit_quaternions=unit_quaternions)
+        trajectories, _ = check_trajectories(
+            X, layout=layout, quaternion_order=estimator.quaternion_order,
+            unit_quaternions=estimator.layout == "auto")
     except ValueError as error:
         if LAYOUT_CHANNELS.get(layout) is None:
             raise
@@ -603,12 +597,12 @@ def check_fitted_trajectories(X, layout, quaternion_order, unit_quaternions,
                                             check_axes=False)
         except (TypeError, ValueError):
             raise error from None
-        if generic[0].shape[1] != n_channels_in:
+        if generic[0].shape[1] != n:
             raise mismatch(generic) from None
         raise
-    if trajectories[0].shape[1] != n_channels_in:
+    if trajectories[0].shape[1] != n:
         raise mismatch(trajectories)
-    return trajectories, resolved
+    return trajectories
 
 
 def check_trajectory(a, *, layout="auto", quaternion_order="wxyz", name="a",

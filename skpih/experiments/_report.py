@@ -441,6 +441,13 @@ OUTPUT_FILES = ("results.csv", "results.md", "classification_runs.csv",
 GENERATION_FILES = ("generation_runs.csv", "generation.png")
 
 
+def written_files(results):
+    """The names of :data:`OUTPUT_FILES` that :func:`reproduce` writes for
+    ``results``: the generation files only with a generation table."""
+    return [name for name in OUTPUT_FILES
+            if "generation" in results or name not in GENERATION_FILES]
+
+
 def _generation_figure(data, error_types, random_state):
     """A held-out type's correction generated from the other types', drawn
     against the type's real corrections: the type of the paper's Figure 2
